@@ -1,0 +1,50 @@
+cmake_minimum_required(VERSION 3.22)
+project(faultnav VERSION 0.1.0 DESCRIPTION "Fault-tolerant fuzzy motion planning for Mecanum robots" LANGUAGES CXX)
+
+option(FAULTNAV_BUILD_TESTS "Build the GoogleTest suite" ${PROJECT_IS_TOP_LEVEL})
+option(FAULTNAV_BUILD_BENCHMARKS "Build the Google Benchmark binaries" ${PROJECT_IS_TOP_LEVEL})
+option(FAULTNAV_BUILD_CLI "Build the faultnav command-line tool" ${PROJECT_IS_TOP_LEVEL})
+option(FAULTNAV_SANITIZE "Build with -fsanitize=address,undefined" OFF)
+
+include(GNUInstallDirs)
+include(CMakePackageConfigHelpers)
+list(APPEND CMAKE_MODULE_PATH "${CMAKE_CURRENT_SOURCE_DIR}/cmake")
+include(FaultnavOptions)
+
+find_package(Eigen3 3.3 REQUIRED NO_MODULE)
+find_package(yaml-cpp REQUIRED)
+find_package(fmt REQUIRED)
+
+add_subdirectory(robot)
+
+# Umbrella target over every module.
+add_library(faultnav INTERFACE)
+add_library(faultnav::faultnav ALIAS faultnav)
+target_link_libraries(faultnav INTERFACE faultnav::robot)
+
+if(FAULTNAV_BUILD_CLI)
+  add_subdirectory(cli)
+endif()
+
+if(FAULTNAV_BUILD_TESTS)
+  enable_testing()
+  add_subdirectory(tests)
+endif()
+
+if(FAULTNAV_BUILD_BENCHMARKS)
+  add_subdirectory(bench)
+endif()
+
+# ---- install and package config ------------------------------------------------------------
+install(TARGETS faultnav EXPORT faultnavTargets)
+install(EXPORT faultnavTargets NAMESPACE faultnav:: DESTINATION ${CMAKE_INSTALL_LIBDIR}/cmake/faultnav)
+configure_package_config_file(cmake/faultnav-config.cmake.in
+  ${CMAKE_CURRENT_BINARY_DIR}/faultnav-config.cmake
+  INSTALL_DESTINATION ${CMAKE_INSTALL_LIBDIR}/cmake/faultnav)
+write_basic_package_version_file(${CMAKE_CURRENT_BINARY_DIR}/faultnav-config-version.cmake
+  COMPATIBILITY SameMinorVersion)
+install(FILES
+  ${CMAKE_CURRENT_BINARY_DIR}/faultnav-config.cmake
+  ${CMAKE_CURRENT_BINARY_DIR}/faultnav-config-version.cmake
+  DESTINATION ${CMAKE_INSTALL_LIBDIR}/cmake/faultnav)
+install(FILES robot/kuka_omnirob.yaml DESTINATION ${CMAKE_INSTALL_DATADIR}/faultnav/robot)

@@ -1,0 +1,50 @@
+# The README's two commands: `make demo` and `make test`. Both install missing Debian
+# packages, configure a Release build and build with -j2.
+BUILD_DIR ?= build
+SANITIZE_DIR ?= build-sanitize
+JOBS ?= 2
+DEMO_OUT ?= demo-out
+CMAKE_FLAGS ?=
+
+.PHONY: all deps configure build test demo sanitize consumer bench clean
+
+all: build
+
+deps:
+	@bash scripts/install-deps.sh
+
+configure: deps
+	cmake -S . -B $(BUILD_DIR) -DCMAKE_BUILD_TYPE=Release $(CMAKE_FLAGS)
+
+build: configure
+	cmake --build $(BUILD_DIR) -j$(JOBS)
+
+test: build
+	ctest --test-dir $(BUILD_DIR) --output-on-failure -j$(JOBS)
+	$(MAKE) --no-print-directory consumer
+
+# Builds tests/consumer against an installed faultnav: proves find_package(faultnav) works.
+consumer:
+	rm -rf $(BUILD_DIR)/stage $(BUILD_DIR)/consumer
+	cmake --install $(BUILD_DIR) --prefix $(CURDIR)/$(BUILD_DIR)/stage > /dev/null
+	cmake -S tests/consumer -B $(BUILD_DIR)/consumer -DCMAKE_BUILD_TYPE=Release \
+	  -DCMAKE_PREFIX_PATH=$(CURDIR)/$(BUILD_DIR)/stage
+	cmake --build $(BUILD_DIR)/consumer -j$(JOBS)
+	$(BUILD_DIR)/consumer/faultnav_consumer
+
+demo: build
+	bash scripts/demo.sh $(BUILD_DIR)/cli/faultnav $(DEMO_OUT)
+
+# Unit tests under AddressSanitizer + UndefinedBehaviorSanitizer.
+sanitize: deps
+	cmake -S . -B $(SANITIZE_DIR) -DCMAKE_BUILD_TYPE=RelWithDebInfo -DFAULTNAV_SANITIZE=ON \
+	  -DFAULTNAV_BUILD_BENCHMARKS=OFF $(CMAKE_FLAGS)
+	cmake --build $(SANITIZE_DIR) -j$(JOBS)
+	ASAN_OPTIONS=detect_leaks=1:abort_on_error=1 UBSAN_OPTIONS=print_stacktrace=1:halt_on_error=1 \
+	  ctest --test-dir $(SANITIZE_DIR) -L sanitize --output-on-failure -j$(JOBS)
+
+bench: build
+	@for b in $(BUILD_DIR)/bench/bench_*; do [ -x "$$b" ] && "$$b"; done
+
+clean:
+	rm -rf $(BUILD_DIR) $(SANITIZE_DIR) $(DEMO_OUT)

@@ -1,0 +1,10 @@
+find_package(CLI11 CONFIG REQUIRED)
+find_package(nlohmann_json 3 REQUIRED)
+
+add_executable(faultnav_cli main.cpp cli_common.cpp cmd_faults.cpp)
+set_target_properties(faultnav_cli PROPERTIES OUTPUT_NAME faultnav)
+faultnav_apply_build_options(faultnav_cli)
+target_compile_definitions(faultnav_cli PRIVATE FAULTNAV_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
+target_link_libraries(faultnav_cli PRIVATE faultnav::faultnav fmt::fmt nlohmann_json::nlohmann_json)
+target_link_libraries(faultnav_cli PRIVATE CLI11::CLI11)
+install(TARGETS faultnav_cli RUNTIME DESTINATION ${CMAKE_INSTALL_BINDIR})

@@ -1,0 +1,16 @@
+#pragma once
+// Each subcommand registers itself on the app and, when parsed, sets the runner.
+
+#include <functional>
+
+namespace CLI {
+class App;
+}
+
+namespace faultnav::cli {
+
+using CommandRunner = std::function<int()>;
+
+void add_faults_commands(CLI::App& app, CommandRunner& runner);
+
+}  // namespace faultnav::cli

@@ -1,0 +1,36 @@
+// faultnav: the command-line tool. Exit 0 on success, 1 when a run or check fails, 2 on bad
+// input or usage.
+
+#include <CLI/CLI.hpp>
+#include <fmt/format.h>
+
+#include <iostream>
+
+#include "cli_common.hpp"
+#include "commands.hpp"
+#include "faultnav/robot/error.hpp"
+
+int main(int argc, char** argv) {
+  using namespace faultnav::cli;
+  CLI::App app{"faultnav: fault-tolerant fuzzy motion planning for four-Mecanum-wheel robots"};
+  app.require_subcommand(1);
+  CommandRunner runner;
+  add_faults_commands(app, runner);
+  try {
+    app.parse(argc, argv);
+  } catch (const CLI::CallForHelp& e) {
+    return app.exit(e);
+  } catch (const CLI::CallForAllHelp& e) {
+    return app.exit(e);
+  } catch (const CLI::ParseError& e) {
+    std::cerr << fmt::format("faultnav: usage error: {}\nRun 'faultnav --help' or 'faultnav SUBCOMMAND --help'.\n",
+                             e.what());
+    return kExitBadInput;
+  }
+  try {
+    return runner ? runner() : kExitBadInput;
+  } catch (const faultnav::Error& e) {
+    std::cerr << "faultnav: error: " << e.what() << "\n";
+    return kExitBadInput;
+  }
+}

@@ -1,0 +1,100 @@
+#include "faultnav/robot/fault_detection.hpp"
+
+#include <fmt/format.h>
+
+#include <cmath>
+
+#include "faultnav/robot/error.hpp"
+
+namespace faultnav {
+
+void validate(const FdiParameters& p, std::string_view source) {
+  const auto check = [&](double v, std::string_view field, bool allow_zero) {
+    if (!std::isfinite(v) || v < 0.0 || (!allow_zero && v == 0.0)) {
+      throw Error(fmt::format("{}: field '{}' must be a finite {} number, got {}", source, field,
+                              allow_zero ? "non-negative" : "positive", v));
+    }
+  };
+  check(p.torque_constant_NmA, "torque_constant_NmA", false);
+  check(p.torque_noise_std_Nm, "torque_noise_std_Nm", true);
+  check(p.current_noise_std_A, "current_noise_std_A", true);
+  check(p.residual_threshold_Nm, "residual_threshold_Nm", false);
+  if (p.debounce_samples < 1 || p.debounce_samples > 10000) {
+    throw Error(fmt::format("{}: field 'debounce_samples' must be in 1..10000, got {}", source, p.debounce_samples));
+  }
+}
+
+MotorSensorSimulator::MotorSensorSimulator(FdiParameters params, std::uint64_t seed)
+    : params_(params), rng_(seed) {
+  validate(params_, "fault detection parameters");
+}
+
+MotorMeasurement MotorSensorSimulator::measure(const WheelVector& commanded_Nm, FaultSet actual_faults) {
+  MotorMeasurement sample;
+  for (int i = 0; i < 4; ++i) {
+    // The motor draws the current of its command; a failed wheel receives no torque.
+    const double wheel_torque = actual_faults.failed(i + 1) ? 0.0 : commanded_Nm[i];
+    const double current = commanded_Nm[i] / params_.torque_constant_NmA;
+    sample.torque_Nm[i] = wheel_torque + params_.torque_noise_std_Nm * unit_normal_(rng_);
+    sample.current_A[i] = current + params_.current_noise_std_A * unit_normal_(rng_);
+  }
+  return sample;
+}
+
+FaultDetector::FaultDetector(FdiParameters params) : params_(params) {
+  validate(params_, "fault detection parameters");
+}
+
+FaultSet FaultDetector::update(const MotorMeasurement& sample, double time_s) {
+  residual_ = sample.torque_Nm - params_.torque_constant_NmA * sample.current_A;
+  std::uint8_t newly = 0;
+  for (int i = 0; i < 4; ++i) {
+    over_count_[i] = std::abs(residual_[i]) >= params_.residual_threshold_Nm ? over_count_[i] + 1 : 0;
+    if (over_count_[i] >= params_.debounce_samples && !detected_.failed(i + 1)) {
+      newly |= static_cast<std::uint8_t>(1U << i);
+      detected_at_[i] = time_s;
+    }
+  }
+  detected_ = detected_ | FaultSet::from_mask(newly);
+  return detected_;
+}
+
+std::optional<double> FaultDetector::detection_time_s(int wheel) const { return detected_at_.at(wheel - 1); }
+
+FaultSet faults_at(FaultSet initial, const std::vector<FaultEvent>& events, double time_s) {
+  FaultSet active = initial;
+  for (const auto& e : events) {
+    if (e.time_s <= time_s) active = active | e.wheels;
+  }
+  return active;
+}
+
+std::optional<double> FdiReport::Detection::latency_s() const {
+  if (!detection_time_s) return std::nullopt;
+  return *detection_time_s - fault_time_s;
+}
+
+FdiReport make_fdi_report(const FaultDetector& detector, FaultSet initial, const std::vector<FaultEvent>& events) {
+  FdiReport report;
+  for (int w = 1; w <= 4; ++w) {
+    std::optional<double> fault_time;
+    if (initial.failed(w)) fault_time = 0.0;
+    for (const auto& e : events) {
+      if (e.wheels.failed(w) && (!fault_time || e.time_s < *fault_time)) fault_time = e.time_s;
+    }
+    const auto detected = detector.detection_time_s(w);
+    if (fault_time) {
+      if (detected && *detected < *fault_time) {
+        ++report.false_alarms;  // reported before it happened
+        report.detections.push_back({w, *fault_time, std::nullopt});
+      } else {
+        report.detections.push_back({w, *fault_time, detected});
+      }
+    } else if (detected) {
+      ++report.false_alarms;
+    }
+  }
+  return report;
+}
+
+}  // namespace faultnav

@@ -1,0 +1,95 @@
+#include "faultnav/robot/mecanum_dynamics.hpp"
+
+#include <fmt/format.h>
+
+#include <Eigen/Eigenvalues>
+#include <Eigen/LU>
+#include <cmath>
+
+#include "faultnav/robot/error.hpp"
+
+namespace faultnav {
+
+MecanumModel::MecanumModel(const RobotParameters& params) : params_(params) {
+  validate(params_, "robot parameters");
+  const double r = params_.wheel_radius_m;
+  const double l = params_.lever_arm_m();
+  jv_ = faultnav::forward_jacobian(r, l);
+  jinv_ = faultnav::inverse_jacobian(r, l);
+  force_map_ = jinv_.transpose();
+  const Eigen::Matrix3d rigid = Eigen::Vector3d(params_.mass_kg, params_.mass_kg, params_.yaw_inertia_kgm2).asDiagonal();
+  mass_body_ = rigid + params_.wheel_inertia_kgm2 * force_map_ * jinv_;
+  mass_body_inverse_ = mass_body_.inverse();
+  damping_body_ = params_.wheel_friction_Nms * force_map_ * jinv_;
+  max_yaw_rate_radps_ = params_.max_wheel_torque_Nm * r / (params_.wheel_friction_Nms * l);
+  // RK4 is stable for h·|λ| ≤ 2.78 on the real axis and ≤ 2.82 on the imaginary one (the
+  // Coriolis terms rotate (v_x, v_y) at ω_z); keep a margin.
+  // The translational modes have eigenvalues −λ ± iω_z, so bound by their modulus.
+  const Eigen::Vector3cd rates = (mass_body_inverse_ * damping_body_).eigenvalues();
+  double fastest_damping = 0.0;
+  for (const auto& rate : rates) fastest_damping = std::max(fastest_damping, std::abs(rate));
+  max_stable_step_s_ = 2.5 / std::hypot(fastest_damping, max_yaw_rate_radps_);
+}
+
+Eigen::Matrix4d MecanumModel::wheel_space_mass_matrix() const {
+  const Eigen::Matrix3d rigid = Eigen::Vector3d(params_.mass_kg, params_.mass_kg, params_.yaw_inertia_kgm2).asDiagonal();
+  return jv_.transpose() * rigid * jv_ + params_.wheel_inertia_kgm2 * Eigen::Matrix4d::Identity();
+}
+
+BodyVector MecanumModel::generalized_force(const WheelVector& torques_Nm) const { return force_map_ * torques_Nm; }
+
+BodyVector MecanumModel::body_acceleration(const BodyVector& twist, const WheelVector& torques_Nm) const {
+  const double m = params_.mass_kg;
+  // Rotating-frame (Coriolis) terms of a rigid body written in its own frame.
+  const BodyVector coriolis(-m * twist.z() * twist.y(), m * twist.z() * twist.x(), 0.0);
+  return mass_body_inverse_ * (force_map_ * torques_Nm - coriolis - damping_body_ * twist);
+}
+
+double MecanumModel::kinetic_energy(const BodyVector& twist) const { return 0.5 * twist.dot(mass_body_ * twist); }
+
+BodyVector MecanumModel::steady_twist(const WheelVector& torques_Nm) const {
+  return damping_body_.ldlt().solve(force_map_ * torques_Nm);
+}
+
+WheelVector limit_torques(const WheelVector& torques_Nm, const WheelVector& wheel_speeds_radps,
+                          const RobotParameters& params) {
+  WheelVector limited = torques_Nm.cwiseMax(-params.max_wheel_torque_Nm).cwiseMin(params.max_wheel_torque_Nm);
+  if (params.max_wheel_speed_radps > 0.0) {
+    for (int i = 0; i < 4; ++i) {
+      const bool at_limit = std::abs(wheel_speeds_radps[i]) >= params.max_wheel_speed_radps;
+      if (at_limit && limited[i] * wheel_speeds_radps[i] > 0.0) limited[i] = 0.0;
+    }
+  }
+  return limited;
+}
+
+namespace {
+using StateVector = Eigen::Matrix<double, 6, 1>;  // x, y, θ, v_x, v_y, ω_z
+
+StateVector derivative(const MecanumModel& model, const StateVector& s, const WheelVector& torques) {
+  const BodyVector twist = s.tail<3>();
+  StateVector ds;
+  ds.head<3>() = body_to_world(s[2], twist);
+  ds.tail<3>() = model.body_acceleration(twist, torques);
+  return ds;
+}
+}  // namespace
+
+RobotState integrate_rk4(const MecanumModel& model, const RobotState& state, const WheelVector& torques_Nm,
+                         double step_s) {
+  if (!(step_s > 0.0) || step_s > model.max_stable_step_s()) {
+    throw Error(fmt::format("integration step {} s is outside (0, {:.6g}] s, the RK4 stability limit of this robot",
+                            step_s, model.max_stable_step_s()));
+  }
+  StateVector s;
+  s << state.pose.x_m, state.pose.y_m, state.pose.theta_rad, state.twist.vx_mps, state.twist.vy_mps,
+      state.twist.omega_radps;
+  const StateVector k1 = derivative(model, s, torques_Nm);
+  const StateVector k2 = derivative(model, s + 0.5 * step_s * k1, torques_Nm);
+  const StateVector k3 = derivative(model, s + 0.5 * step_s * k2, torques_Nm);
+  const StateVector k4 = derivative(model, s + step_s * k3, torques_Nm);
+  s += (step_s / 6.0) * (k1 + 2.0 * k2 + 2.0 * k3 + k4);
+  return RobotState{Pose2{s[0], s[1], wrap_angle(s[2])}, Twist2{s[3], s[4], s[5]}};
+}
+
+}  // namespace faultnav

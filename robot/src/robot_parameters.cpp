@@ -1,0 +1,126 @@
+#include "faultnav/robot/robot_parameters.hpp"
+
+#include <fmt/format.h>
+#include <yaml-cpp/yaml.h>
+
+#include <cmath>
+#include <fstream>
+#include <functional>
+#include <map>
+#include <sstream>
+
+#include "faultnav/robot/error.hpp"
+
+namespace faultnav {
+namespace {
+
+void require_positive(double value, std::string_view source, std::string_view field) {
+  if (!std::isfinite(value) || value <= 0.0) {
+    throw Error(fmt::format("{}: field '{}' must be a finite positive number, got {}", source, field, value));
+  }
+}
+
+void require_range(double value, double lo, double hi, std::string_view source, std::string_view field,
+                   std::string_view unit) {
+  if (!(value >= lo && value <= hi)) {
+    throw Error(fmt::format("{}: field '{}' = {} is outside the plausible range [{}, {}] {}", source, field, value,
+                            lo, hi, unit));
+  }
+}
+
+using DoubleField = double RobotParameters::*;
+const std::map<std::string, DoubleField, std::less<>>& double_fields() {
+  static const std::map<std::string, DoubleField, std::less<>> fields{
+      {"wheel_radius_m", &RobotParameters::wheel_radius_m},
+      {"half_track_m", &RobotParameters::half_track_m},
+      {"half_wheelbase_m", &RobotParameters::half_wheelbase_m},
+      {"mass_kg", &RobotParameters::mass_kg},
+      {"yaw_inertia_kgm2", &RobotParameters::yaw_inertia_kgm2},
+      {"wheel_inertia_kgm2", &RobotParameters::wheel_inertia_kgm2},
+      {"wheel_friction_Nms", &RobotParameters::wheel_friction_Nms},
+      {"max_wheel_torque_Nm", &RobotParameters::max_wheel_torque_Nm},
+      {"max_wheel_speed_radps", &RobotParameters::max_wheel_speed_radps},
+      {"footprint_length_m", &RobotParameters::footprint_length_m},
+      {"footprint_width_m", &RobotParameters::footprint_width_m},
+      {"footprint_height_m", &RobotParameters::footprint_height_m},
+      {"torque_constant_NmA", &RobotParameters::torque_constant_NmA},
+  };
+  return fields;
+}
+
+}  // namespace
+
+void validate(const RobotParameters& p, std::string_view source) {
+  require_positive(p.wheel_radius_m, source, "wheel_radius_m");
+  require_positive(p.half_track_m, source, "half_track_m");
+  require_positive(p.half_wheelbase_m, source, "half_wheelbase_m");
+  require_positive(p.mass_kg, source, "mass_kg");
+  require_positive(p.yaw_inertia_kgm2, source, "yaw_inertia_kgm2");
+  require_positive(p.wheel_inertia_kgm2, source, "wheel_inertia_kgm2");
+  require_positive(p.wheel_friction_Nms, source, "wheel_friction_Nms");
+  require_positive(p.max_wheel_torque_Nm, source, "max_wheel_torque_Nm");
+  require_positive(p.footprint_length_m, source, "footprint_length_m");
+  require_positive(p.footprint_width_m, source, "footprint_width_m");
+  require_positive(p.footprint_height_m, source, "footprint_height_m");
+  require_positive(p.torque_constant_NmA, source, "torque_constant_NmA");
+  if (!std::isfinite(p.max_wheel_speed_radps) || p.max_wheel_speed_radps < 0.0) {
+    throw Error(fmt::format("{}: field 'max_wheel_speed_radps' must be finite and >= 0 (0 = no limit), got {}",
+                            source, p.max_wheel_speed_radps));
+  }
+  // Ranges a wheeled ground robot can have; they catch unit slips (mm for m, g for kg).
+  require_range(p.wheel_radius_m, 0.005, 2.0, source, "wheel_radius_m", "m");
+  require_range(p.half_track_m, 0.01, 10.0, source, "half_track_m", "m");
+  require_range(p.half_wheelbase_m, 0.01, 10.0, source, "half_wheelbase_m", "m");
+  require_range(p.mass_kg, 0.05, 1e5, source, "mass_kg", "kg");
+  require_range(p.footprint_length_m, 0.01, 50.0, source, "footprint_length_m", "m");
+  require_range(p.footprint_width_m, 0.01, 50.0, source, "footprint_width_m", "m");
+  require_range(p.max_wheel_torque_Nm, 1e-4, 1e5, source, "max_wheel_torque_Nm", "N·m");
+  // The wheels must fit under the footprint.
+  if (p.half_wheelbase_m > 0.5 * p.footprint_length_m + p.wheel_radius_m ||
+      p.half_track_m > 0.5 * p.footprint_width_m + p.wheel_radius_m) {
+    throw Error(fmt::format("{}: wheels (a = {} m, b = {} m) lie outside the footprint {} × {} m", source,
+                            p.half_track_m, p.half_wheelbase_m, p.footprint_length_m, p.footprint_width_m));
+  }
+}
+
+RobotParameters parse_robot_parameters(std::string_view yaml_text, std::string_view source) {
+  YAML::Node root;
+  try {
+    root = YAML::Load(std::string(yaml_text));
+  } catch (const YAML::Exception& e) {
+    throw Error(fmt::format("{}:{}: malformed YAML: {}", source, e.mark.line + 1, e.msg));
+  }
+  if (!root.IsMap()) throw Error(fmt::format("{}: expected a mapping of robot parameters", source));
+  RobotParameters params;
+  for (const auto& entry : root) {
+    const auto key = entry.first.as<std::string>();
+    const YAML::Node& value = entry.second;
+    if (key == "name") {
+      if (!value.IsScalar()) throw Error(fmt::format("{}: field 'name' must be a string", source));
+      params.name = value.as<std::string>();
+      continue;
+    }
+    const auto it = double_fields().find(key);
+    if (it == double_fields().end()) {
+      throw Error(fmt::format("{}:{}: unknown field '{}'", source, entry.first.Mark().line + 1, key));
+    }
+    try {
+      if (!value.IsScalar()) throw YAML::Exception(value.Mark(), "not a scalar");
+      params.*(it->second) = value.as<double>();
+    } catch (const YAML::Exception&) {
+      throw Error(fmt::format("{}:{}: field '{}' must be a number", source, value.Mark().line + 1, key));
+    }
+  }
+  validate(params, source);
+  return params;
+}
+
+RobotParameters load_robot_parameters(const std::filesystem::path& path) {
+  std::ifstream file(path);
+  if (!file) throw Error(fmt::format("{}: cannot open robot parameter file", path.string()));
+  std::stringstream text;
+  text << file.rdbuf();
+  return parse_robot_parameters(text.str(), path.string());
+}
+
+}  // namespace faultnav

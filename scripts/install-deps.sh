@@ -1,0 +1,36 @@
+#!/usr/bin/env bash
+# Installs the Debian packages faultnav needs, only when some are missing (apt-get update
+# runs only then). Safe to call before every build.
+set -euo pipefail
+
+packages=(
+  build-essential cmake pkg-config
+  libeigen3-dev libyaml-cpp-dev libfmt-dev libcli11-dev nlohmann-json3-dev
+  libompl-dev libfcl-dev libccd-dev libassimp-dev libcairo2-dev
+  # Debian's OMPL CMake config names these Boost libraries without depending on them.
+  libboost-serialization-dev libboost-filesystem-dev libboost-system-dev
+  libgtest-dev libgmock-dev libbenchmark-dev
+  # GPL reference implementation: tests and benchmarks only, never linked into the library.
+  libfuzzylite-dev
+)
+
+missing=()
+for p in "${packages[@]}"; do
+  status=$(dpkg-query -W -f='${Status}' "$p" 2>/dev/null || true)
+  [[ "$status" == "install ok installed" ]] || missing+=("$p")
+done
+
+if ((${#missing[@]} == 0)); then
+  echo "install-deps: all ${#packages[@]} packages present"
+  exit 0
+fi
+
+echo "install-deps: installing ${missing[*]}"
+sudo=()
+if [[ $(id -u) -ne 0 ]]; then
+  command -v sudo >/dev/null || { echo "install-deps: need root or sudo to install ${missing[*]}" >&2; exit 1; }
+  sudo=(sudo)
+fi
+export DEBIAN_FRONTEND=noninteractive
+"${sudo[@]}" apt-get update -q
+"${sudo[@]}" apt-get install -y -q --no-install-recommends "${missing[@]}"

@@ -1,0 +1,30 @@
+find_package(GTest REQUIRED)
+include(GoogleTest)
+
+# One test binary per module; every test gets the label "unit", and "sanitize" too when the
+# build is instrumented, so `ctest -L sanitize` selects the sanitizer run.
+function(faultnav_add_test name)
+  cmake_parse_arguments(ARG "" "" "SOURCES;LIBS;LABELS" ${ARGN})
+  add_executable(${name} ${ARG_SOURCES})
+  faultnav_apply_build_options(${name})
+  target_compile_definitions(${name} PRIVATE FAULTNAV_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
+  target_include_directories(${name} PRIVATE ${CMAKE_CURRENT_SOURCE_DIR})
+  target_link_libraries(${name} PRIVATE ${ARG_LIBS} GTest::gtest_main)
+  set(labels unit ${ARG_LABELS})
+  if(FAULTNAV_SANITIZE)
+    list(APPEND labels sanitize)
+  endif()
+  gtest_discover_tests(${name} PROPERTIES LABELS "${labels}" DISCOVERY_TIMEOUT 60)
+endfunction()
+
+faultnav_add_test(test_robot
+  SOURCES test_kinematics.cpp test_dynamics.cpp test_fault_set.cpp test_allocation.cpp
+          test_fault_detection.cpp test_robot_parameters.cpp
+  LIBS faultnav::robot)
+
+if(FAULTNAV_BUILD_CLI)
+  find_package(nlohmann_json 3 REQUIRED)
+  faultnav_add_test(test_cli SOURCES test_cli.cpp LIBS nlohmann_json::nlohmann_json LABELS cli)
+  target_compile_definitions(test_cli PRIVATE FAULTNAV_CLI="$<TARGET_FILE:faultnav_cli>")
+  add_dependencies(test_cli faultnav_cli)
+endif()

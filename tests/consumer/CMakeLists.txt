@@ -1,0 +1,6 @@
+# A tiny project that uses an installed faultnav exactly as a user would.
+cmake_minimum_required(VERSION 3.22)
+project(faultnav_consumer LANGUAGES CXX)
+find_package(faultnav REQUIRED)
+add_executable(faultnav_consumer main.cpp)
+target_link_libraries(faultnav_consumer PRIVATE faultnav::faultnav)

@@ -1,0 +1,125 @@
+#include <gtest/gtest.h>
+
+#include <Eigen/LU>
+#include <numbers>
+
+#include "faultnav/robot/error.hpp"
+#include "faultnav/robot/mecanum_dynamics.hpp"
+#include "test_support.hpp"
+
+namespace faultnav {
+namespace {
+
+RobotParameters random_parameters(test::Random& rnd) {
+  RobotParameters p;
+  p.wheel_radius_m = rnd.uniform(0.03, 0.3);
+  p.footprint_length_m = rnd.uniform(0.3, 3.0);
+  p.footprint_width_m = rnd.uniform(0.3, 3.0);
+  p.half_wheelbase_m = rnd.uniform(0.1, 0.5) * p.footprint_length_m;
+  p.half_track_m = rnd.uniform(0.1, 0.5) * p.footprint_width_m;
+  p.mass_kg = rnd.uniform(5, 500);
+  p.yaw_inertia_kgm2 = p.mass_kg * rnd.uniform(0.01, 1.0);
+  p.wheel_inertia_kgm2 = rnd.uniform(0.001, 0.1);
+  p.wheel_friction_Nms = rnd.uniform(0.05, 5);
+  p.max_wheel_torque_Nm = rnd.uniform(1, 50);
+  return p;
+}
+
+TEST(Dynamics, EnergyNeverGrowsWithZeroTorque) {
+  // Coriolis terms do no work and friction dissipates: E(t+h) ≤ E(t) at every step.
+  test::Random rnd;
+  for (int c = 0; c < test::case_count(50); ++c) {
+    const MecanumModel model(random_parameters(rnd));
+    const double yaw_rate = model.max_yaw_rate_radps();
+    RobotState s{{0, 0, rnd.uniform(-3, 3)},
+                 {rnd.uniform(-2, 2), rnd.uniform(-2, 2), rnd.uniform(-yaw_rate, yaw_rate)}};
+    const double h = 0.5 * model.max_stable_step_s();
+    double energy = model.kinetic_energy(to_vector(s.twist));
+    for (int k = 0; k < 400; ++k) {
+      s = integrate_rk4(model, s, WheelVector::Zero(), h);
+      const double next = model.kinetic_energy(to_vector(s.twist));
+      ASSERT_LE(next, energy * (1 + 1e-12) + 1e-15) << "case " << c << " step " << k;
+      energy = next;
+    }
+  }
+}
+
+TEST(Dynamics, ConstantTorqueReachesPredictedSteadyVelocity) {
+  // Forward drive τ = c (1, 1, −1, −1): F_x = 4c/r against damping 4μ/r², so v_x → c r / μ.
+  const RobotParameters p;
+  const MecanumModel model(p);
+  const double c = 3.0;
+  const WheelVector tau(c, c, -c, -c);
+  RobotState s;
+  for (int k = 0; k < 4000; ++k) s = integrate_rk4(model, s, tau, 0.005);  // 20 s ≫ time constant 0.4 s
+  EXPECT_NEAR(s.twist.vx_mps, c * p.wheel_radius_m / p.wheel_friction_Nms, 1e-9);
+  EXPECT_NEAR(s.twist.vy_mps, 0.0, 1e-12);
+  EXPECT_NEAR(s.twist.omega_radps, 0.0, 1e-12);
+  EXPECT_TRUE(to_vector(s.twist).isApprox(model.steady_twist(tau), 1e-9));
+  // Pure spin τ = c (1,1,1,1): M_z = 4 c L / r against 4 μ L² / r², so ω → c r / (μ L).
+  RobotState spin;
+  for (int k = 0; k < 4000; ++k) spin = integrate_rk4(model, spin, WheelVector::Constant(c), 0.005);
+  EXPECT_NEAR(spin.twist.omega_radps, c * p.wheel_radius_m / (p.wheel_friction_Nms * p.lever_arm_m()), 1e-9);
+}
+
+TEST(Dynamics, ForwardTwistAtNinetyDegreesMovesPlusY) {
+  const MecanumModel model{RobotParameters{}};
+  RobotState s{{0, 0, std::numbers::pi / 2}, {1.0, 0, 0}};
+  // τ = (μ_k / r)(1, 1, −1, −1) holds v_x = 1 m/s against friction.
+  const double c = model.parameters().wheel_friction_Nms / model.parameters().wheel_radius_m;
+  const WheelVector hold(c, c, -c, -c);
+  for (int k = 0; k < 100; ++k) s = integrate_rk4(model, s, hold, 0.01);
+  EXPECT_NEAR(s.pose.x_m, 0.0, 1e-9);
+  EXPECT_NEAR(s.pose.y_m, 1.0, 1e-9);
+}
+
+TEST(Dynamics, WheelSpaceFormAgreesWhenNotRotating) {
+  // The paper's form M ω̇ + D ω = τ, restricted to the no-slip range ω = J⁺ ξ̇ (the fourth
+  // wheel mode is a constraint force), gives the same body acceleration as the 3-DOF model
+  // when ω_z = 0, i.e. without rotating-frame terms.
+  test::Random rnd;
+  for (int c = 0; c < test::case_count(500); ++c) {
+    const MecanumModel model(random_parameters(rnd));
+    const BodyVector twist(rnd.uniform(-2, 2), rnd.uniform(-2, 2), 0.0);
+    const WheelVector tau(rnd.uniform(-5, 5), rnd.uniform(-5, 5), rnd.uniform(-5, 5), rnd.uniform(-5, 5));
+    const auto& jinv = model.inverse_jacobian();
+    const Eigen::Matrix4d m_wheel = model.wheel_space_mass_matrix();
+    const Eigen::Matrix4d d_wheel = model.parameters().wheel_friction_Nms * Eigen::Matrix4d::Identity();
+    const Eigen::Matrix3d reduced_mass = jinv.transpose() * m_wheel * jinv;
+    const BodyVector wheel_form = reduced_mass.lu().solve(jinv.transpose() * (tau - d_wheel * jinv * twist));
+    const BodyVector body_form = model.body_acceleration(twist, tau);
+    EXPECT_LT((wheel_form - body_form).cwiseAbs().maxCoeff(), 1e-9 * (1 + body_form.norm()));
+  }
+}
+
+TEST(Dynamics, RefusesUnstableOrInvalidStep) {
+  const MecanumModel model{RobotParameters{}};
+  const RobotState s;
+  EXPECT_NO_THROW((void)integrate_rk4(model, s, WheelVector::Zero(), model.max_stable_step_s()));
+  EXPECT_THROW((void)integrate_rk4(model, s, WheelVector::Zero(), 1.01 * model.max_stable_step_s()), Error);
+  EXPECT_THROW((void)integrate_rk4(model, s, WheelVector::Zero(), 0.0), Error);
+  EXPECT_THROW((void)integrate_rk4(model, s, WheelVector::Zero(), std::nan("")), Error);
+}
+
+TEST(Dynamics, StableStepStaysFiniteOverRandomParameters) {
+  test::Random rnd;
+  for (int c = 0; c < test::case_count(100); ++c) {
+    const MecanumModel model(random_parameters(rnd));
+    RobotState s{{0, 0, 0}, {1, -1, 0}};
+    const WheelVector tau = WheelVector::Constant(model.parameters().max_wheel_torque_Nm);
+    for (int k = 0; k < 2000; ++k) s = integrate_rk4(model, s, tau, model.max_stable_step_s());
+    EXPECT_TRUE(std::isfinite(s.pose.x_m) && std::isfinite(s.twist.vx_mps) && std::isfinite(s.twist.omega_radps));
+  }
+}
+
+TEST(Dynamics, TorqueLimits) {
+  RobotParameters p;
+  p.max_wheel_torque_Nm = 5;
+  p.max_wheel_speed_radps = 10;
+  const WheelVector limited = limit_torques(WheelVector(7, -9, 2, 4), WheelVector(0, 0, 11, -12), p);
+  // Saturated to ±5; wheel 3 is over speed and pushed further → 0; wheel 4 is braked → kept.
+  EXPECT_TRUE(limited.isApprox(WheelVector(5, -5, 0, 4)));
+}
+
+}  // namespace
+}  // namespace faultnav
