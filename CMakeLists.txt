@@ -14,13 +14,15 @@ include(FaultnavOptions)
 find_package(Eigen3 3.3 REQUIRED NO_MODULE)
 find_package(yaml-cpp REQUIRED)
 find_package(fmt REQUIRED)
+include(FaultnavOmpl)
 
 add_subdirectory(robot)
+add_subdirectory(collision)
 
 # Umbrella target over every module.
 add_library(faultnav INTERFACE)
 add_library(faultnav::faultnav ALIAS faultnav)
-target_link_libraries(faultnav INTERFACE faultnav::robot)
+target_link_libraries(faultnav INTERFACE faultnav::robot faultnav::collision)
 
 if(FAULTNAV_BUILD_CLI)
   add_subdirectory(cli)
@@ -47,4 +49,6 @@ install(FILES
   ${CMAKE_CURRENT_BINARY_DIR}/faultnav-config.cmake
   ${CMAKE_CURRENT_BINARY_DIR}/faultnav-config-version.cmake
   DESTINATION ${CMAKE_INSTALL_LIBDIR}/cmake/faultnav)
+install(FILES cmake/FaultnavOmpl.cmake DESTINATION ${CMAKE_INSTALL_LIBDIR}/cmake/faultnav)
 install(FILES robot/kuka_omnirob.yaml DESTINATION ${CMAKE_INSTALL_DATADIR}/faultnav/robot)
+install(DIRECTORY maps meshes DESTINATION ${CMAKE_INSTALL_DATADIR}/faultnav)

@@ -22,6 +22,10 @@ faultnav_add_test(test_robot
           test_fault_detection.cpp test_robot_parameters.cpp
   LIBS faultnav::robot)
 
+faultnav_add_test(test_collision
+  SOURCES test_collision_world.cpp
+  LIBS faultnav::collision)
+
 if(FAULTNAV_BUILD_CLI)
   find_package(nlohmann_json 3 REQUIRED)
   faultnav_add_test(test_cli SOURCES test_cli.cpp LIBS nlohmann_json::nlohmann_json LABELS cli)

@@ -1,0 +1,73 @@
+#pragma once
+//! Planar collision and nearest-obstacle queries for a rectangular robot footprint among
+//! vertical walls, backed by FCL (BVH meshes, boxes, a dynamic AABB-tree broadphase).
+//!
+//! Planar semantics: the footprint is an FCL box taller than every obstacle, so a wall of any
+//! height or z offset blocks it and distances are planar.
+
+#include <memory>
+#include <vector>
+
+#include <Eigen/Core>
+
+#include "faultnav/collision/geometry.hpp"
+#include "faultnav/robot/pose.hpp"
+
+namespace faultnav {
+
+//! The robot's planar footprint, a rectangle centred on P.
+struct Footprint {
+  double length_m = 1.2;  //!< along body x
+  double width_m = 0.7;   //!< along body y
+};
+
+//! The nearest obstacle to the footprint at a pose (the boundary counts as one).
+struct NearestObstacle {
+  bool in_collision = false;       //!< footprint overlaps an obstacle or leaves the bounds
+  double distance_m = 0.0;         //!< D_O, footprint to obstacle; 0 in collision
+  Eigen::Vector2d point_on_robot = Eigen::Vector2d::Zero();     //!< world frame
+  Eigen::Vector2d point_on_obstacle = Eigen::Vector2d::Zero();  //!< world frame
+  //! Direction of the obstacle seen from the robot, relative to the heading, CCW (left)
+  //! positive, in (−π, π]: the angle of point_on_obstacle − point_on_robot, which is unique
+  //! for convex shapes at positive distance.
+  double bearing_rad = 0.0;
+  int obstacle_index = -1;         //!< index into obstacles(); −1 for the boundary
+  [[nodiscard]] bool is_boundary() const { return obstacle_index < 0; }
+};
+
+class CollisionWorld {
+ public:
+  //! Builds the FCL models; throws faultnav::Error on empty bounds or an empty mesh.
+  CollisionWorld(Bounds2 bounds, std::vector<Obstacle> obstacles, Footprint footprint);
+  ~CollisionWorld();
+  CollisionWorld(CollisionWorld&&) noexcept;
+  CollisionWorld& operator=(CollisionWorld&&) noexcept;
+  CollisionWorld(const CollisionWorld&) = delete;
+  CollisionWorld& operator=(const CollisionWorld&) = delete;
+
+  [[nodiscard]] const Bounds2& bounds() const;
+  [[nodiscard]] const std::vector<Obstacle>& obstacles() const;
+  [[nodiscard]] const Footprint& footprint() const;
+  [[nodiscard]] std::size_t triangle_count() const;
+
+  //! Footprint corners at a pose, counter-clockwise from front-left… world frame.
+  [[nodiscard]] std::array<Eigen::Vector2d, 4> footprint_corners(const Pose2& pose) const;
+  //! Every footprint corner inside the bounds.
+  [[nodiscard]] bool inside_bounds(const Pose2& pose) const;
+  //! Footprint overlaps (or touches) an obstacle; bounds not considered.
+  [[nodiscard]] bool collides_with_obstacle(const Pose2& pose) const;
+  //! Valid: inside the bounds and free of every obstacle.
+  [[nodiscard]] bool is_valid(const Pose2& pose) const;
+  //! Distance to the nearest obstacle only (no boundary); +inf when there are none.
+  [[nodiscard]] NearestObstacle nearest_obstacle(const Pose2& pose) const;
+  //! Nearest of the obstacles and the boundary, as the fuzzy controller needs it.
+  [[nodiscard]] NearestObstacle nearest(const Pose2& pose) const;
+  //! Clearance: nearest(pose).distance_m (0 when invalid).
+  [[nodiscard]] double clearance(const Pose2& pose) const;
+
+ private:
+  struct Impl;
+  std::unique_ptr<Impl> impl_;
+};
+
+}  // namespace faultnav

@@ -1,0 +1,75 @@
+#pragma once
+//! Scenario (map) files: workspace bounds, obstacles, missions, robot and fault schedule.
+//!
+//! ```yaml
+//! name: paper
+//! robot: ../robot/kuka_omnirob.yaml      # optional; relative to this file
+//! bounds: [0, 0, 45, 45]                 # x_min, y_min, x_max, y_max [m]
+//! start: [10, 10, 0.0]                   # x, y [m], heading [rad]
+//! goal: [35, 35]                         # x, y [m]
+//! goal_tolerance_m: 0.5
+//! obstacles:
+//!   - mesh: ../meshes/paper_wall_1.stl   # any file assimp reads
+//!     pose: [0, 0, 0]                    # x, y, yaw [m, m, rad]; optional z_m
+//!     scale: 1.0                         # or [sx, sy, sz]
+//!     up_axis: z                         # x, y or z
+//!   - box: {center: [20, 5], size: [4, 0.3], yaw: 0.0, height: 1.0}
+//!   - occupancy_grid: ros_map.yaml        # ROS map_server map
+//! faults: "24"                           # optional: wheels failed from the start
+//! fault_schedule:                        # optional: wheels that fail during the run
+//!   - {time_s: 12.5, wheels: "1"}
+//! missions:                              # optional: more start/goal cases
+//!   - {name: second, start: [5, 40, 0], goal: [40, 5]}
+//! ```
+
+#include <filesystem>
+#include <optional>
+#include <string>
+#include <vector>
+
+#include "faultnav/collision/collision_world.hpp"
+#include "faultnav/collision/geometry.hpp"
+#include "faultnav/robot/fault_detection.hpp"
+#include "faultnav/robot/fault_set.hpp"
+#include "faultnav/robot/robot_parameters.hpp"
+
+namespace faultnav {
+
+struct Mission {
+  std::string name = "main";
+  Pose2 start;
+  Eigen::Vector2d goal = Eigen::Vector2d::Zero();
+  std::string field_prefix;  //!< where the file gives it, for messages: "" or "missions[i]."
+};
+
+struct Scenario {
+  std::filesystem::path source;       //!< the file it was read from
+  std::string name;
+  Bounds2 bounds;
+  std::vector<Obstacle> obstacles;
+  std::vector<Mission> missions;      //!< missions[0] is start → goal
+  std::filesystem::path robot_file;   //!< empty: the shipped default robot
+  double goal_tolerance_m = 0.5;
+  FaultSet initial_faults;
+  std::vector<FaultEvent> fault_schedule;
+};
+
+//! Values given on the command line for a bare mesh file (or to override a scene's).
+struct ScenarioOverrides {
+  std::optional<Pose2> start;
+  std::optional<Eigen::Vector2d> goal;
+  std::optional<Bounds2> bounds;
+};
+
+//! Loads a scene YAML, a ROS map_server YAML, or a bare mesh file (bounds inferred from the
+//! mesh with a margin when absent). Throws faultnav::Error naming the file and field.
+[[nodiscard]] Scenario load_scenario(const std::filesystem::path& path, const ScenarioOverrides& overrides = {});
+
+//! Builds the collision world of a scenario for a robot.
+[[nodiscard]] CollisionWorld make_collision_world(const Scenario& scenario, const RobotParameters& robot);
+
+//! Throws faultnav::Error naming the file and field when a mission's start is out of bounds
+//! or in collision, or its goal is out of bounds or cannot hold the footprint at any heading.
+void validate_missions(const Scenario& scenario, const CollisionWorld& world);
+
+}  // namespace faultnav

@@ -1,0 +1,246 @@
+#include "faultnav/collision/scenario.hpp"
+
+#include <cmath>
+#include <limits>
+#include <numbers>
+#include <set>
+
+#include "faultnav/collision/mesh_loader.hpp"
+#include "faultnav/collision/occupancy_grid.hpp"
+#include "yaml_fields.hpp"
+
+namespace faultnav {
+namespace {
+
+using detail::YamlFile;
+
+std::filesystem::path resolve(const std::filesystem::path& base_file, const std::string& name) {
+  std::filesystem::path p = name;
+  return p.is_relative() ? (base_file.parent_path() / p).lexically_normal() : p;
+}
+
+Bounds2 extent_of(const std::vector<Obstacle>& obstacles) {
+  constexpr double inf = std::numeric_limits<double>::infinity();
+  Bounds2 e{inf, inf, -inf, -inf};
+  for (const auto& o : obstacles) {
+    const Bounds2 b = planar_extent(o);
+    e = {std::min(e.x_min_m, b.x_min_m), std::min(e.y_min_m, b.y_min_m), std::max(e.x_max_m, b.x_max_m),
+         std::max(e.y_max_m, b.y_max_m)};
+  }
+  return e;
+}
+
+Bounds2 with_margin(Bounds2 b, double margin) {
+  return {b.x_min_m - margin, b.y_min_m - margin, b.x_max_m + margin, b.y_max_m + margin};
+}
+
+Pose2 read_start(const YamlFile& f, const YAML::Node& node, const std::string& field) {
+  const auto v = f.numbers(node, field, 2, 3);
+  return {v[0], v[1], v.size() == 3 ? v[2] : 0.0};
+}
+
+Eigen::Vector2d read_goal(const YamlFile& f, const YAML::Node& node, const std::string& field) {
+  const auto v = f.numbers(node, field, 2, 3);
+  return {v[0], v[1]};
+}
+
+FaultSet read_faults(const YamlFile& f, const YAML::Node& node, const std::string& field) {
+  return FaultSet::parse(f.text(node, field), fmt::format("{}: field '{}'", f.source(), field));
+}
+
+void read_obstacle(const YamlFile& f, const std::filesystem::path& path, const YAML::Node& node, std::size_t index,
+                   std::vector<Obstacle>& out) {
+  const std::string field = fmt::format("obstacles[{}]", index);
+  if (!node.IsMap()) f.fail(node, field, "must be a mapping with one of mesh, box, occupancy_grid");
+  static const std::set<std::string> known{"mesh", "box", "occupancy_grid", "pose", "scale", "up_axis", "name", "z_m", "height"};
+  for (const auto& kv : node) {
+    const auto key = kv.first.as<std::string>();
+    if (!known.contains(key)) f.fail(kv.first, fmt::format("{}.{}", field, key), "is not a known obstacle field");
+  }
+  const int kinds = (node["mesh"] ? 1 : 0) + (node["box"] ? 1 : 0) + (node["occupancy_grid"] ? 1 : 0);
+  if (kinds != 1) f.fail(node, field, "must have exactly one of mesh, box, occupancy_grid");
+  const std::string name = node["name"] ? f.text(node["name"], field + ".name") : field;
+  if (node["mesh"]) {
+    MeshPlacement placement;
+    if (node["pose"]) {
+      const auto pose = f.numbers(node["pose"], field + ".pose", 2, 3);
+      placement.x_m = pose[0];
+      placement.y_m = pose[1];
+      placement.yaw_rad = pose.size() == 3 ? pose[2] : 0.0;
+    }
+    if (node["z_m"]) placement.z_m = f.number(node["z_m"], field + ".z_m");
+    if (node["scale"]) {
+      if (node["scale"].IsSequence()) {
+        const auto s = f.numbers(node["scale"], field + ".scale", 3, 3);
+        placement.scale = {s[0], s[1], s[2]};
+      } else {
+        placement.scale.setConstant(f.number(node["scale"], field + ".scale"));
+      }
+      if (!(placement.scale.array() > 0).all()) f.fail(node["scale"], field + ".scale", "must be > 0");
+    }
+    if (node["up_axis"]) {
+      const std::string axis = f.text(node["up_axis"], field + ".up_axis");
+      if (axis != "x" && axis != "y" && axis != "z") f.fail(node["up_axis"], field + ".up_axis", "must be x, y or z");
+      placement.up_axis = axis[0];
+    }
+    const auto mesh_path = resolve(path, f.text(node["mesh"], field + ".mesh"));
+    try {
+      out.push_back({name, load_mesh(mesh_path, placement)});
+    } catch (const Error& e) {
+      throw Error(fmt::format("{}: field '{}.mesh': {}", f.source(), field, e.what()));
+    }
+  } else if (node["box"]) {
+    const YAML::Node box_node = node["box"];
+    if (!box_node.IsMap()) f.fail(box_node, field + ".box", "must be a mapping {center, size, yaw, height}");
+    BoxObstacle box;
+    const auto center = f.numbers(box_node["center"], field + ".box.center", 2, 2);
+    const auto size = f.numbers(box_node["size"], field + ".box.size", 2, 2);
+    if (size[0] <= 0 || size[1] <= 0) f.fail(box_node["size"], field + ".box.size", "must be > 0");
+    box.center_x_m = center[0];
+    box.center_y_m = center[1];
+    box.length_m = size[0];
+    box.width_m = size[1];
+    if (box_node["yaw"]) box.yaw_rad = f.number(box_node["yaw"], field + ".box.yaw");
+    if (box_node["height"]) box.height_m = f.positive(box_node["height"], field + ".box.height");
+    if (box_node["z_min"]) box.z_min_m = f.number(box_node["z_min"], field + ".box.z_min");
+    out.push_back({name, box});
+  } else {
+    const auto grid_path = resolve(path, f.text(node["occupancy_grid"], field + ".occupancy_grid"));
+    const double height = node["height"] ? f.positive(node["height"], field + ".height") : 1.0;
+    auto grid = load_occupancy_grid(grid_path, height);
+    for (auto& o : grid.obstacles) out.push_back(std::move(o));
+  }
+}
+
+Scenario load_scene_yaml(const std::filesystem::path& path, const YAML::Node& root, const YamlFile& f) {
+  Scenario s;
+  s.source = path;
+  s.name = path.stem().string();
+  static const std::set<std::string> known{"name", "robot", "bounds", "start", "goal", "goal_tolerance_m", "obstacles",
+                                           "faults", "fault_schedule", "missions", "description"};
+  for (const auto& kv : root) {
+    const auto key = kv.first.as<std::string>();
+    if (!known.contains(key)) f.fail(kv.first, key, "is not a known scene field");
+  }
+  if (root["name"]) s.name = f.text(root["name"], "name");
+  if (root["robot"]) s.robot_file = resolve(path, f.text(root["robot"], "robot"));
+  if (root["goal_tolerance_m"]) s.goal_tolerance_m = f.positive(root["goal_tolerance_m"], "goal_tolerance_m");
+  if (root["obstacles"]) {
+    if (!root["obstacles"].IsSequence()) f.fail(root["obstacles"], "obstacles", "must be a list");
+    for (std::size_t i = 0; i < root["obstacles"].size(); ++i) read_obstacle(f, path, root["obstacles"][i], i, s.obstacles);
+  }
+  if (root["bounds"]) {
+    const auto b = f.numbers(root["bounds"], "bounds", 4, 4);
+    s.bounds = {b[0], b[1], b[2], b[3]};
+    if (!(s.bounds.x_max_m > s.bounds.x_min_m && s.bounds.y_max_m > s.bounds.y_min_m)) {
+      f.fail(root["bounds"], "bounds", "must be [x_min, y_min, x_max, y_max] with max > min");
+    }
+  } else if (!s.obstacles.empty()) {
+    s.bounds = with_margin(extent_of(s.obstacles), 1.0);
+  } else {
+    f.fail(root, "bounds", "is required when there are no obstacles");
+  }
+  if (root["start"] || root["goal"]) {
+    if (!root["start"]) f.fail(root, "start", "is required with goal");
+    if (!root["goal"]) f.fail(root, "goal", "is required with start");
+    s.missions.push_back({"main", read_start(f, root["start"], "start"), read_goal(f, root["goal"], "goal"), ""});
+  }
+  if (root["missions"]) {
+    const YAML::Node list = root["missions"];
+    if (!list.IsSequence()) f.fail(list, "missions", "must be a list");
+    for (std::size_t i = 0; i < list.size(); ++i) {
+      const std::string field = fmt::format("missions[{}]", i);
+      Mission m;
+      m.field_prefix = field + ".";
+      m.name = list[i]["name"] ? f.text(list[i]["name"], field + ".name") : fmt::format("mission{}", i + 1);
+      m.start = read_start(f, list[i]["start"], field + ".start");
+      m.goal = read_goal(f, list[i]["goal"], field + ".goal");
+      s.missions.push_back(m);
+    }
+  }
+  if (root["faults"]) s.initial_faults = read_faults(f, root["faults"], "faults");
+  if (root["fault_schedule"]) {
+    const YAML::Node list = root["fault_schedule"];
+    if (!list.IsSequence()) f.fail(list, "fault_schedule", "must be a list of {time_s, wheels}");
+    for (std::size_t i = 0; i < list.size(); ++i) {
+      const std::string field = fmt::format("fault_schedule[{}]", i);
+      const double t = f.number(list[i]["time_s"], field + ".time_s");
+      if (t < 0) f.fail(list[i]["time_s"], field + ".time_s", "must be >= 0");
+      s.fault_schedule.push_back({t, read_faults(f, list[i]["wheels"], field + ".wheels")});
+    }
+  }
+  return s;
+}
+
+}  // namespace
+
+Scenario load_scenario(const std::filesystem::path& path, const ScenarioOverrides& overrides) {
+  if (!std::filesystem::is_regular_file(path)) throw Error(fmt::format("{}: map file not found", path.string()));
+  const std::string ext = path.extension().string();
+  Scenario s;
+  if (ext == ".yaml" || ext == ".yml") {
+    const YamlFile f(path.string());
+    const YAML::Node root = f.load();
+    if (!root.IsMap()) throw Error(fmt::format("{}: expected a scene mapping", path.string()));
+    if (root["image"] && root["resolution"]) {  // a ROS map_server map
+      auto grid = load_occupancy_grid(path);
+      s.source = path;
+      s.name = path.stem().string();
+      s.bounds = grid.extent;
+      s.obstacles = std::move(grid.obstacles);
+    } else {
+      s = load_scene_yaml(path, root, f);
+    }
+  } else {  // a bare mesh file
+    s.source = path;
+    s.name = path.stem().string();
+    s.obstacles.push_back({path.filename().string(), load_mesh(path)});
+    s.bounds = with_margin(extent_of(s.obstacles), 1.0);
+  }
+  if (overrides.bounds) s.bounds = *overrides.bounds;
+  if (overrides.start || overrides.goal) {
+    if (s.missions.empty()) {
+      if (!overrides.start || !overrides.goal) {
+        throw Error(fmt::format("{}: the map has no start/goal: give both --start and --goal", path.string()));
+      }
+      s.missions.push_back({"main", *overrides.start, *overrides.goal, ""});
+    } else {
+      if (overrides.start) s.missions[0].start = *overrides.start;
+      if (overrides.goal) s.missions[0].goal = *overrides.goal;
+    }
+  }
+  return s;
+}
+
+CollisionWorld make_collision_world(const Scenario& scenario, const RobotParameters& robot) {
+  return CollisionWorld(scenario.bounds, scenario.obstacles, Footprint{robot.footprint_length_m, robot.footprint_width_m});
+}
+
+void validate_missions(const Scenario& scenario, const CollisionWorld& world) {
+  for (const Mission& m : scenario.missions) {
+    const std::string& prefix = m.field_prefix;
+    const std::string where = scenario.source.string();
+    if (!std::isfinite(m.start.x_m) || !std::isfinite(m.start.y_m) || !std::isfinite(m.start.theta_rad)) {
+      throw Error(fmt::format("{}: field '{}start' must be finite", where, prefix));
+    }
+    if (!world.inside_bounds(m.start)) {
+      throw Error(fmt::format("{}: field '{}start': ({}, {}, {}) puts the footprint outside the bounds", where, prefix,
+                              m.start.x_m, m.start.y_m, m.start.theta_rad));
+    }
+    if (world.collides_with_obstacle(m.start)) {
+      throw Error(fmt::format("{}: field '{}start': ({}, {}) is inside an obstacle", where, prefix, m.start.x_m,
+                              m.start.y_m));
+    }
+    if (!world.bounds().contains(m.goal.x(), m.goal.y())) {
+      throw Error(fmt::format("{}: field '{}goal': ({}, {}) is outside the bounds", where, prefix, m.goal.x(), m.goal.y()));
+    }
+    bool fits = false;
+    for (int k = 0; k < 36 && !fits; ++k) fits = world.is_valid({m.goal.x(), m.goal.y(), k * std::numbers::pi / 18});
+    if (!fits) {
+      throw Error(fmt::format("{}: field '{}goal': ({}, {}) is inside an obstacle (no heading fits the footprint)",
+                              where, prefix, m.goal.x(), m.goal.y()));
+    }
+  }
+}
+
+}  // namespace faultnav

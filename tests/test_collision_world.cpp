@@ -1,0 +1,142 @@
+#include <gtest/gtest.h>
+
+#include <numbers>
+
+#include "faultnav/collision/collision_world.hpp"
+#include "faultnav/robot/error.hpp"
+#include "faultnav/robot/mecanum_kinematics.hpp"
+#include "planar_reference.hpp"
+#include "test_support.hpp"
+
+namespace faultnav {
+namespace {
+
+test::Polygon polygon(const std::array<Eigen::Vector2d, 4>& c) { return {c.begin(), c.end()}; }
+
+struct RandomBoxWorld {
+  Bounds2 bounds{0, 0, 30, 20};
+  std::vector<Obstacle> obstacles;
+  std::vector<test::Polygon> polygons;
+};
+
+RandomBoxWorld make_world(test::Random& rnd, int count) {
+  RandomBoxWorld w;
+  for (int i = 0; i < count; ++i) {
+    BoxObstacle b;
+    b.center_x_m = rnd.uniform(2, 28);
+    b.center_y_m = rnd.uniform(2, 18);
+    b.length_m = rnd.uniform(0.1, 4);
+    b.width_m = rnd.uniform(0.1, 2);
+    b.yaw_rad = rnd.uniform(-3.2, 3.2);
+    b.z_min_m = rnd.uniform(-1, 3);  // any height or z offset must block the robot
+    b.height_m = rnd.uniform(0.05, 3);
+    w.obstacles.push_back({"box" + std::to_string(i), b});
+    w.polygons.push_back(polygon(corners(b)));
+  }
+  return w;
+}
+
+TEST(CollisionWorld, AgreesWithAnalyticBoxWorlds) {
+  test::Random rnd;
+  const Footprint footprint{1.2, 0.7};
+  int checked_distance = 0;
+  int checked_collision = 0;
+  const int worlds = 20;
+  const int poses_per_world = test::case_count(10000) / worlds + 1;
+  for (int wi = 0; wi < worlds; ++wi) {
+    const auto w = make_world(rnd, rnd.integer(1, 12));
+    const CollisionWorld world(w.bounds, w.obstacles, footprint);
+    for (int k = 0; k < poses_per_world; ++k) {
+      const Pose2 pose{rnd.uniform(-1, 31), rnd.uniform(-1, 21), rnd.uniform(-4, 4)};
+      const auto robot = polygon(world.footprint_corners(pose));
+      // Reference: nearest obstacle, overlap, and the boundary as an obstacle.
+      bool overlaps = false;
+      test::PlanarDistance best;
+      int best_index = -1;
+      double second = std::numeric_limits<double>::infinity();
+      for (std::size_t i = 0; i < w.polygons.size(); ++i) {
+        if (test::overlap(robot, w.polygons[i])) {
+          overlaps = true;
+          continue;
+        }
+        const auto d = test::distance(robot, w.polygons[i]);
+        if (d.distance < best.distance) {
+          second = best.distance;
+          best = d;
+          best_index = static_cast<int>(i);
+        } else {
+          second = std::min(second, d.distance);
+        }
+      }
+      bool inside = true;
+      for (const auto& c : robot) inside = inside && w.bounds.contains(c.x(), c.y());
+      ASSERT_EQ(world.inside_bounds(pose), inside);
+      if (!overlaps && best.distance < 1e-6) continue;  // touching: either answer is right
+      ASSERT_EQ(world.collides_with_obstacle(pose), overlaps) << "pose " << pose.x_m << "," << pose.y_m;
+      ++checked_collision;
+      if (overlaps) {
+        EXPECT_TRUE(world.nearest_obstacle(pose).in_collision);
+        continue;
+      }
+      const auto got = world.nearest_obstacle(pose);
+      ASSERT_NEAR(got.distance_m, best.distance, 1e-6);
+      ++checked_distance;
+      if (second - best.distance > 1e-6 && best.distance > 1e-3) {
+        EXPECT_EQ(got.obstacle_index, best_index);
+        const Eigen::Vector2d v = best.on_q - best.on_p;
+        const double bearing = wrap_angle(std::atan2(v.y(), v.x()) - pose.theta_rad);
+        EXPECT_NEAR(wrap_angle(got.bearing_rad - bearing), 0.0, 1e-4);
+        EXPECT_NEAR((got.point_on_obstacle - got.point_on_robot).norm(), best.distance, 1e-6);
+      }
+      // nearest() adds the boundary.
+      if (inside) {
+        double boundary = std::numeric_limits<double>::infinity();
+        for (const auto& c : robot) {
+          boundary = std::min({boundary, c.x() - w.bounds.x_min_m, w.bounds.x_max_m - c.x(), c.y() - w.bounds.y_min_m,
+                               w.bounds.y_max_m - c.y()});
+        }
+        const auto both = world.nearest(pose);
+        EXPECT_NEAR(both.distance_m, std::min(boundary, best.distance), 1e-6);
+        EXPECT_EQ(both.is_boundary(), boundary < best.distance);
+      }
+    }
+  }
+  EXPECT_GE(checked_collision, test::case_count(10000) * 9 / 10);
+  EXPECT_GE(checked_distance, test::case_count(10000) / 4);
+}
+
+TEST(CollisionWorld, BearingSignConvention) {
+  // A wall straight to the robot's left (robot heading +x): bearing +90°.
+  BoxObstacle wall;
+  wall.center_x_m = 5;
+  wall.center_y_m = 8;
+  wall.length_m = 6;
+  wall.width_m = 0.2;
+  const CollisionWorld world({0, 0, 10, 10}, {{"wall", wall}}, {1.0, 0.6});
+  const auto left = world.nearest_obstacle({5, 5, 0});
+  EXPECT_NEAR(left.bearing_rad, std::numbers::pi / 2, 1e-9);
+  EXPECT_NEAR(left.distance_m, 8 - 0.1 - 5 - 0.3, 1e-9);
+  // Turn the robot to face +y: the wall is straight ahead.
+  EXPECT_NEAR(world.nearest_obstacle({5, 5, std::numbers::pi / 2}).bearing_rad, 0.0, 1e-9);
+  // Facing −x: it is to the right.
+  EXPECT_NEAR(world.nearest_obstacle({5, 5, std::numbers::pi}).bearing_rad, -std::numbers::pi / 2, 1e-9);
+}
+
+TEST(CollisionWorld, BoundaryCountsAsAnObstacle) {
+  const CollisionWorld world({0, 0, 10, 10}, {}, {1.0, 0.6});
+  const auto n = world.nearest({9, 5, 0});
+  EXPECT_TRUE(n.is_boundary());
+  EXPECT_NEAR(n.distance_m, 0.5, 1e-12);
+  EXPECT_NEAR(n.bearing_rad, 0.0, 1e-12);
+  EXPECT_FALSE(world.is_valid({9.6, 5, 0}));
+  EXPECT_TRUE(world.nearest({9.6, 5, 0}).in_collision);
+  EXPECT_TRUE(std::isinf(world.nearest_obstacle({5, 5, 0}).distance_m));
+}
+
+TEST(CollisionWorld, RejectsEmptyBounds) {
+  EXPECT_THROW(CollisionWorld({0, 0, 0, 10}, {}, {1, 1}), Error);
+  EXPECT_THROW(CollisionWorld({0, 0, 10, std::nan("")}, {}, {1, 1}), Error);
+}
+
+}  // namespace
+}  // namespace faultnav
