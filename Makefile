@@ -20,7 +20,7 @@ build: configure
 	cmake --build $(BUILD_DIR) -j$(JOBS)
 
 test: build
-	ctest --test-dir $(BUILD_DIR) --output-on-failure -j$(JOBS)
+	ctest --test-dir $(BUILD_DIR) --output-on-failure --no-tests=error -j$(JOBS)
 	$(MAKE) --no-print-directory consumer
 
 # Builds tests/consumer against an installed faultnav: proves find_package(faultnav) works.
@@ -41,7 +41,7 @@ sanitize: deps
 	  -DFAULTNAV_BUILD_BENCHMARKS=OFF $(CMAKE_FLAGS)
 	cmake --build $(SANITIZE_DIR) -j$(JOBS)
 	ASAN_OPTIONS=detect_leaks=1:abort_on_error=1 UBSAN_OPTIONS=print_stacktrace=1:halt_on_error=1 \
-	  ctest --test-dir $(SANITIZE_DIR) -L sanitize --output-on-failure -j$(JOBS)
+	  ctest --test-dir $(SANITIZE_DIR) -L sanitize --output-on-failure --no-tests=error -j$(JOBS)
 
 bench: build
 	@for b in $(BUILD_DIR)/bench/bench_*; do [ -x "$$b" ] && "$$b"; done

@@ -3,9 +3,12 @@
 #include <fmt/format.h>
 #include <unistd.h>
 
+#include <cmath>
 #include <cstdlib>
 #include <fstream>
 #include <vector>
+
+#include <CLI/CLI.hpp>
 
 #include "faultnav/robot/error.hpp"
 
@@ -34,6 +37,72 @@ std::filesystem::path find_data_file(const std::filesystem::path& relative) {
 RobotParameters robot_from_option(const std::string& robot_file) {
   return load_robot_parameters(robot_file.empty() ? find_data_file("robot/kuka_omnirob.yaml")
                                                   : std::filesystem::path(robot_file));
+}
+
+std::vector<double> parse_numbers(const std::string& text, std::string_view flag, std::size_t min_count,
+                                  std::size_t max_count) {
+  std::vector<double> values;
+  std::size_t pos = 0;
+  while (pos <= text.size()) {
+    const std::size_t comma = text.find(',', pos);
+    const std::string item = text.substr(pos, comma == std::string::npos ? std::string::npos : comma - pos);
+    std::size_t used = 0;
+    double v = 0.0;
+    try {
+      v = std::stod(item, &used);
+    } catch (const std::exception&) {
+      used = 0;
+    }
+    if (used == 0 || used != item.size() || !std::isfinite(v)) {
+      throw Error(fmt::format("{}: '{}' is not a list of finite numbers separated by commas", flag, text));
+    }
+    values.push_back(v);
+    if (comma == std::string::npos) break;
+    pos = comma + 1;
+  }
+  if (values.size() < min_count || values.size() > max_count) {
+    throw Error(fmt::format("{}: expected {} numbers, got {}", flag,
+                            min_count == max_count ? fmt::format("{}", min_count) : fmt::format("{} to {}", min_count, max_count),
+                            values.size()));
+  }
+  return values;
+}
+
+void MapOptions::add_to(CLI::App& command, bool map_required) {
+  auto* map = command.add_option("MAP", map_file, "Scene YAML, ROS map_server YAML, or a mesh file (STL, OBJ, DAE, ...)");
+  if (map_required) map->required();
+  command.add_option("--start", start, "Start pose x,y,theta [m, m, rad] (required for a bare mesh)");
+  command.add_option("--goal", goal, "Goal x,y [m] (required for a bare mesh)");
+  command.add_option("--bounds", bounds, "Workspace x_min,y_min,x_max,y_max [m] (default: the map's, or the mesh extent + 1 m)");
+  command.add_option("--robot", robot_file, "Robot parameter YAML (default: the map's, else the shipped omniRob)");
+}
+
+ScenarioOverrides MapOptions::overrides() const {
+  ScenarioOverrides o;
+  if (!start.empty()) {
+    const auto v = parse_numbers(start, "--start", 2, 3);
+    o.start = Pose2{v[0], v[1], v.size() == 3 ? v[2] : 0.0};
+  }
+  if (!goal.empty()) {
+    const auto v = parse_numbers(goal, "--goal", 2, 2);
+    o.goal = Eigen::Vector2d(v[0], v[1]);
+  }
+  if (!bounds.empty()) {
+    const auto v = parse_numbers(bounds, "--bounds", 4, 4);
+    if (!(v[2] > v[0] && v[3] > v[1])) throw Error("--bounds: need x_min < x_max and y_min < y_max");
+    o.bounds = Bounds2{v[0], v[1], v[2], v[3]};
+  }
+  return o;
+}
+
+LoadedMap load_map(const MapOptions& options) {
+  Scenario scenario = load_scenario(options.map_file, options.overrides());
+  RobotParameters robot = !options.robot_file.empty()        ? load_robot_parameters(options.robot_file)
+                          : !scenario.robot_file.empty() ? load_robot_parameters(scenario.robot_file)
+                                                         : robot_from_option("");
+  CollisionWorld world = make_collision_world(scenario, robot);
+  validate_missions(scenario, world);
+  return {std::move(scenario), std::move(robot), std::move(world)};
 }
 
 void write_file_atomically(const std::filesystem::path& path, const std::string& text) {

@@ -4,7 +4,12 @@
 #include <filesystem>
 #include <string>
 
+#include "faultnav/collision/scenario.hpp"
 #include "faultnav/robot/robot_parameters.hpp"
+
+namespace CLI {
+class App;
+}
 
 namespace faultnav::cli {
 
@@ -19,6 +24,32 @@ inline constexpr int kExitBadInput = 2;
 
 //! The robot parameters named by --robot, or the shipped default.
 [[nodiscard]] RobotParameters robot_from_option(const std::string& robot_file);
+
+//! Parses "x,y" or "x,y,theta" (m, m, rad); throws faultnav::Error naming `flag`.
+[[nodiscard]] std::vector<double> parse_numbers(const std::string& text, std::string_view flag, std::size_t min_count,
+                                                std::size_t max_count);
+
+//! The map argument shared by every command that takes one: a scene YAML, a ROS map YAML or
+//! a bare mesh file, with --start/--goal/--bounds for the latter (or to override).
+struct MapOptions {
+  std::string map_file;
+  std::string start;
+  std::string goal;
+  std::string bounds;
+  std::string robot_file;
+  void add_to(CLI::App& command, bool map_required = true);
+  [[nodiscard]] ScenarioOverrides overrides() const;
+};
+
+//! A loaded map with its robot and collision world.
+struct LoadedMap {
+  Scenario scenario;
+  RobotParameters robot;
+  CollisionWorld world;
+};
+
+//! Loads the map, its robot (--robot, the map's, or the shipped default) and builds the world.
+[[nodiscard]] LoadedMap load_map(const MapOptions& options);
 
 //! Writes text to path through a temporary file and a rename, so a reader never sees half.
 void write_file_atomically(const std::filesystem::path& path, const std::string& text);

@@ -12,5 +12,6 @@ namespace faultnav::cli {
 using CommandRunner = std::function<int()>;
 
 void add_faults_commands(CLI::App& app, CommandRunner& runner);
+void add_map_commands(CLI::App& app, CommandRunner& runner);
 
 }  // namespace faultnav::cli

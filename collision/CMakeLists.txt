@@ -6,6 +6,7 @@ pkg_check_modules(CAIRO REQUIRED IMPORTED_TARGET cairo)
 faultnav_add_module(collision SOURCES
   src/geometry.cpp
   src/mesh_loader.cpp
+  src/planar_distance.cpp
   src/collision_world.cpp
   src/occupancy_grid.cpp
   src/scenario.cpp

@@ -1,20 +1,22 @@
 find_package(GTest REQUIRED)
 include(GoogleTest)
 
-# One test binary per module; every test gets the label "unit", and "sanitize" too when the
-# build is instrumented, so `ctest -L sanitize` selects the sanitizer run.
+# One test binary per module. Tests are labelled "unit", or "sanitize" in an instrumented
+# build, so `ctest -L sanitize` selects the sanitizer run. (One label each: gtest_discover_tests
+# does not pass a list through PROPERTIES.)
 function(faultnav_add_test name)
-  cmake_parse_arguments(ARG "" "" "SOURCES;LIBS;LABELS" ${ARGN})
+  cmake_parse_arguments(ARG "" "" "SOURCES;LIBS" ${ARGN})
   add_executable(${name} ${ARG_SOURCES})
   faultnav_apply_build_options(${name})
   target_compile_definitions(${name} PRIVATE FAULTNAV_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
   target_include_directories(${name} PRIVATE ${CMAKE_CURRENT_SOURCE_DIR})
   target_link_libraries(${name} PRIVATE ${ARG_LIBS} GTest::gtest_main)
-  set(labels unit ${ARG_LABELS})
   if(FAULTNAV_SANITIZE)
-    list(APPEND labels sanitize)
+    set(label sanitize)
+  else()
+    set(label unit)
   endif()
-  gtest_discover_tests(${name} PROPERTIES LABELS "${labels}" DISCOVERY_TIMEOUT 60)
+  gtest_discover_tests(${name} PROPERTIES LABELS ${label} DISCOVERY_TIMEOUT 60)
 endfunction()
 
 faultnav_add_test(test_robot
@@ -23,12 +25,12 @@ faultnav_add_test(test_robot
   LIBS faultnav::robot)
 
 faultnav_add_test(test_collision
-  SOURCES test_collision_world.cpp
+  SOURCES test_collision_world.cpp test_loaders.cpp test_ompl_validity.cpp
   LIBS faultnav::collision)
 
 if(FAULTNAV_BUILD_CLI)
   find_package(nlohmann_json 3 REQUIRED)
-  faultnav_add_test(test_cli SOURCES test_cli.cpp LIBS nlohmann_json::nlohmann_json LABELS cli)
+  faultnav_add_test(test_cli SOURCES test_cli.cpp LIBS nlohmann_json::nlohmann_json)
   target_compile_definitions(test_cli PRIVATE FAULTNAV_CLI="$<TARGET_FILE:faultnav_cli>")
   add_dependencies(test_cli faultnav_cli)
 endif()

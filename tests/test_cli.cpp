@@ -70,11 +70,57 @@ TEST(Cli, UsageErrorsExitTwo) {
   EXPECT_NE(missing.out.find("/nonexistent.yaml"), std::string::npos);
 }
 
+std::string source(const std::string& relative) { return std::string(FAULTNAV_SOURCE_DIR) + "/" + relative; }
+
+TEST(Cli, CheckPaperMap) {
+  const auto r = run("check " + source("maps/paper.yaml") + " --json");
+  ASSERT_EQ(r.exit_code, 0) << r.out;
+  const auto j = nlohmann::json::parse(r.out);
+  EXPECT_TRUE(j.at("valid").get<bool>());
+  EXPECT_EQ(j.at("obstacles").size(), 4U);
+  EXPECT_EQ(j.at("triangles").get<int>(), 48);
+  EXPECT_GT(j.at("missions")[0].at("start_clearance_m").get<double>(), 1.0);
+  const auto text = run("check " + source("maps/paper.yaml"));
+  EXPECT_EQ(text.exit_code, 0);
+  EXPECT_NE(text.out.find("wall_1"), std::string::npos);
+}
+
+TEST(Cli, QueryReportsDistanceAndBearing) {
+  // Pose (20, 20) facing +x: wall 1 is ahead-left.
+  const auto r = run("query " + source("maps/paper.yaml") + " --pose 20,20,0 --json");
+  ASSERT_EQ(r.exit_code, 0) << r.out;
+  const auto j = nlohmann::json::parse(r.out);
+  EXPECT_TRUE(j.at("valid").get<bool>());
+  EXPECT_GT(j.at("distance_m").get<double>(), 0.0);
+  EXPECT_GT(j.at("bearing_rad").get<double>(), 0.0);
+  EXPECT_EQ(j.at("footprint_m"), nlohmann::json({1.2, 0.7}));
+  const auto inside = nlohmann::json::parse(run("query " + source("maps/paper.yaml") + " --pose 22,22,0 --json").out);
+  EXPECT_FALSE(inside.at("valid").get<bool>());
+  EXPECT_EQ(inside.at("distance_m").get<double>(), 0.0);
+}
+
+TEST(Cli, BareMeshNeedsStartAndGoal) {
+  const auto mesh = source("tests/data/box.obj");
+  EXPECT_EQ(run("check " + mesh).exit_code, 0);  // geometry only
+  EXPECT_EQ(run("check " + mesh + " --start -1,3.5,0 --goal 3.5,0 --bounds -2,-2,5,5").exit_code, 0);
+  EXPECT_EQ(run("check " + mesh + " --start 1,2,0 --goal 3.5,0 --bounds -2,-2,5,5").exit_code, 2);  // start inside the box
+  EXPECT_EQ(run("check " + mesh + " --start 1,x,0 --goal 2.5,0").exit_code, 2);
+}
+
+TEST(Cli, BadMapsExitTwoWithTheFileNamed) {
+  for (const char* bad : {"tests/data/empty.stl", "tests/data/garbage.stl", "tests/data/missing.yaml"}) {
+    const auto r = run(std::string("check ") + source(bad));
+    EXPECT_EQ(r.exit_code, 2) << bad;
+    EXPECT_NE(r.out.find(bad), std::string::npos) << r.out;
+  }
+}
+
 TEST(Cli, HelpOnEverySubcommand) {
-  for (const char* sub : {"faults", "robot"}) {
+  for (const char* sub : {"faults", "robot", "check", "query"}) {
     const auto r = run(std::string(sub) + " --help");
     EXPECT_EQ(r.exit_code, 0) << sub;
     EXPECT_NE(r.out.find("--json"), std::string::npos) << sub;
+    EXPECT_EQ(run(std::string(sub) + " --bogus").exit_code, 2) << sub;
   }
 }
 

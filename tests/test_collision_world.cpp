@@ -3,6 +3,7 @@
 #include <numbers>
 
 #include "faultnav/collision/collision_world.hpp"
+#include "faultnav/collision/planar_distance.hpp"
 #include "faultnav/robot/error.hpp"
 #include "faultnav/robot/mecanum_kinematics.hpp"
 #include "planar_reference.hpp"
@@ -136,6 +137,35 @@ TEST(CollisionWorld, BoundaryCountsAsAnObstacle) {
 TEST(CollisionWorld, RejectsEmptyBounds) {
   EXPECT_THROW(CollisionWorld({0, 0, 0, 10}, {}, {1, 1}), Error);
   EXPECT_THROW(CollisionWorld({0, 0, 10, std::nan("")}, {}, {1, 1}), Error);
+}
+
+}  // namespace
+}  // namespace faultnav
+
+namespace faultnav {
+namespace {
+
+TEST(PlanarDistance, HandComputedCases) {
+  // Unit square footprint at the origin; a vertical segment at x = 2 from y = −5 to 5: the
+  // nearest points are the right edge (x = 0.5) and the segment, 1.5 apart.
+  const PlanarRectangle r{{0, 0}, 0.0, 0.5, 0.5};
+  const std::array<Eigen::Vector2d, 2> segment{Eigen::Vector2d(2, -5), Eigen::Vector2d(2, 5)};
+  const auto d = rectangle_polygon_distance(r, segment);
+  EXPECT_NEAR(d.distance_m, 1.5, 1e-15);
+  EXPECT_NEAR(d.on_polygon.x(), 2.0, 1e-15);
+  // A point diagonal from a corner: distance to the corner (0.5, 0.5).
+  const std::array<Eigen::Vector2d, 1> point{Eigen::Vector2d(1.5, 1.5)};
+  EXPECT_NEAR(rectangle_polygon_distance(r, point).distance_m, std::sqrt(2.0), 1e-15);
+  // Rotated by 45°: the corner points at +x, reaching x = √0.5.
+  const PlanarRectangle diamond{{0, 0}, M_PI / 4, 0.5, 0.5};
+  EXPECT_NEAR(rectangle_polygon_distance(diamond, segment).distance_m, 2 - std::sqrt(0.5), 1e-12);
+  // Overlap and touching count as overlap; a small gap does not.
+  const std::array<Eigen::Vector2d, 3> triangle{Eigen::Vector2d(0.4, 0), Eigen::Vector2d(3, -1), Eigen::Vector2d(3, 1)};
+  EXPECT_TRUE(rectangle_polygon_overlap(r, triangle));
+  const std::array<Eigen::Vector2d, 2> touching{Eigen::Vector2d(0.5, -1), Eigen::Vector2d(0.5, 1)};
+  EXPECT_TRUE(rectangle_polygon_overlap(r, touching));
+  const std::array<Eigen::Vector2d, 2> near_miss{Eigen::Vector2d(0.5 + 1e-9, -1), Eigen::Vector2d(0.5 + 1e-9, 1)};
+  EXPECT_FALSE(rectangle_polygon_overlap(r, near_miss));
 }
 
 }  // namespace

@@ -8,10 +8,14 @@
 #include <fcl/narrowphase/distance.h>
 #include <fmt/format.h>
 
+#include <algorithm>
 #include <cmath>
+#include <cstdint>
 #include <limits>
 #include <numbers>
+#include <set>
 
+#include "faultnav/collision/planar_distance.hpp"
 #include "faultnav/robot/error.hpp"
 #include "faultnav/robot/mecanum_kinematics.hpp"
 
@@ -27,70 +31,54 @@ fcl::Transform3d planar_transform(double x, double y, double z, double yaw) {
   return tf;
 }
 
-using Mesh = fcl::BVHModel<fcl::OBBRSSd>;
-
-std::shared_ptr<Mesh> mesh_of(const std::vector<fcl::Vector3d>& vertices, const std::vector<fcl::Triangle>& triangles) {
-  auto model = std::make_shared<Mesh>();
-  model->beginModel();
-  model->addSubModel(vertices, triangles);
-  model->endModel();
-  model->computeLocalAABB();
-  return model;
-}
-
-// A centred length × width box between z_lo and z_hi, as 12 triangles.
-std::shared_ptr<Mesh> box_mesh(double length, double width, double z_lo, double z_hi) {
-  std::vector<fcl::Vector3d> v;
-  for (const double z : {z_lo, z_hi}) {
-    for (const auto& [x, y] : {std::pair{0.5, 0.5}, {-0.5, 0.5}, {-0.5, -0.5}, {0.5, -0.5}}) {
-      v.emplace_back(x * length, y * width, z);
-    }
-  }
-  const std::array<std::array<int, 4>, 6> quads{{{0, 3, 2, 1}, {4, 5, 6, 7}, {0, 1, 5, 4}, {1, 2, 6, 5}, {2, 3, 7, 6}, {3, 0, 4, 7}}};
-  std::vector<fcl::Triangle> t;
-  for (const auto& q : quads) {
-    t.emplace_back(q[0], q[1], q[2]);
-    t.emplace_back(q[0], q[2], q[3]);
-  }
-  return mesh_of(v, t);
-}
+// One convex planar piece of an obstacle: a box's rectangle or a mesh triangle's shadow.
+struct PlanarPart {
+  std::array<Eigen::Vector2d, 4> vertices;
+  std::uint8_t count = 0;
+  int obstacle = 0;
+  [[nodiscard]] std::span<const Eigen::Vector2d> polygon() const { return {vertices.data(), count}; }
+};
 
 struct DistanceQuery {
   const fcl::CollisionObjectd* robot = nullptr;
-  fcl::DistanceRequestd request;
-  double best = kInfinity;
-  Eigen::Vector3d on_robot = Eigen::Vector3d::Zero();
-  Eigen::Vector3d on_obstacle = Eigen::Vector3d::Zero();
-  const fcl::CollisionObjectd* nearest = nullptr;
+  PlanarRectangle footprint;
+  const std::vector<PlanarPart>* parts = nullptr;
+  PlanarDistance best{std::numeric_limits<double>::infinity(), {}, {}};
+  int nearest_obstacle = -1;
+  bool in_contact = false;
 };
 
-// Broadphase callback: exact distance for one candidate pair, keeping the nearest points
-// straight (FCL may swap its arguments internally, so read result.o1).
+// Broadphase callback: exact planar distance to one candidate part; `dist` lets FCL prune.
 bool distance_callback(fcl::CollisionObjectd* a, fcl::CollisionObjectd* b, void* data, double& dist) {
   auto* query = static_cast<DistanceQuery*>(data);
-  const fcl::CollisionObjectd* robot = query->robot;
-  const fcl::CollisionObjectd* other = a == robot ? b : a;
-  fcl::DistanceResultd result;
-  double d = 0.0;
-  Eigen::Vector3d on_robot = robot->getTranslation();
-  Eigen::Vector3d on_other = other->getTranslation();
-  try {
-    fcl::distance(robot, other, query->request, result);
-    d = result.min_distance;
-    const bool robot_first = result.o1 == robot->collisionGeometry().get();
-    on_robot = result.nearest_points[robot_first ? 0 : 1];
-    on_other = result.nearest_points[robot_first ? 1 : 0];
-  } catch (const std::exception&) {
-    d = 0.0;  // a solver failure is treated as contact: never report false clearance
+  const fcl::CollisionObjectd* other = a == query->robot ? b : a;
+  const auto& part = (*query->parts)[reinterpret_cast<std::uintptr_t>(other->getUserData())];
+  if (rectangle_polygon_overlap(query->footprint, part.polygon())) {
+    query->best = {0.0, query->footprint.center, query->footprint.center};
+    query->nearest_obstacle = part.obstacle;
+    query->in_contact = true;
+    dist = 0.0;
+    return true;
   }
-  if (d < query->best) {
-    query->best = std::max(d, 0.0);
-    query->on_robot = on_robot;
-    query->on_obstacle = on_other;
-    query->nearest = other;
+  const PlanarDistance d = rectangle_polygon_distance(query->footprint, part.polygon());
+  if (d.distance_m < query->best.distance_m) {
+    query->best = d;
+    query->nearest_obstacle = part.obstacle;
   }
-  dist = query->best;
-  return query->best <= 0.0;
+  dist = query->best.distance_m;
+  return dist <= 0.0;
+}
+
+std::shared_ptr<fcl::Boxd> aabb_box(const PlanarPart& part, fcl::Transform3d& at) {
+  Eigen::Vector2d lo = part.vertices[0];
+  Eigen::Vector2d hi = lo;
+  for (const auto& v : part.polygon()) {
+    lo = lo.cwiseMin(v);
+    hi = hi.cwiseMax(v);
+  }
+  const Eigen::Vector2d size = (hi - lo).cwiseMax(1e-9);
+  at = planar_transform(0.5 * (lo.x() + hi.x()), 0.5 * (lo.y() + hi.y()), 0.5, 0.0);
+  return std::make_shared<fcl::Boxd>(size.x(), size.y(), 1.0);
 }
 
 }  // namespace
@@ -99,25 +87,24 @@ struct CollisionWorld::Impl {
   Bounds2 bounds;
   std::vector<Obstacle> obstacles;
   Footprint footprint;
-  // Two views of every obstacle: exact primitives for contact (FCL's box–box test is SAT
-  // based and exact; a mesh is only a surface, so a box swallowed whole would be missed), and
-  // BVH meshes for distance (exact triangle distances; GJK box–box distance is not).
+  // Contact: FCL's exact primitives (its box–box test is SAT based) and BVH meshes.
   std::vector<std::unique_ptr<fcl::CollisionObjectd>> contact_objects;
-  std::vector<std::unique_ptr<fcl::CollisionObjectd>> distance_objects;
   fcl::DynamicAABBTreeCollisionManagerd contact_manager;
+  // Distance: every obstacle as convex planar parts, culled by FCL's AABB tree.
+  std::vector<PlanarPart> parts;
+  std::vector<std::unique_ptr<fcl::CollisionObjectd>> part_objects;
   fcl::DynamicAABBTreeCollisionManagerd distance_manager;
   std::shared_ptr<fcl::Boxd> robot_solid;
-  std::shared_ptr<Mesh> robot_surface;
   std::size_t triangles = 0;
 
-  [[nodiscard]] static fcl::CollisionObjectd robot_at(const std::shared_ptr<fcl::CollisionGeometryd>& shape,
-                                                      const Pose2& pose) {
-    fcl::CollisionObjectd robot(shape, planar_transform(pose.x_m, pose.y_m, 0.0, pose.theta_rad));
+  // The robot box spans z [−0.5, 1.5] around obstacles normalised to [0, 1].
+  [[nodiscard]] fcl::CollisionObjectd robot_at(const Pose2& pose) const {
+    fcl::CollisionObjectd robot(robot_solid, planar_transform(pose.x_m, pose.y_m, 0.5, pose.theta_rad));
     robot.computeAABB();
     return robot;
   }
-  [[nodiscard]] int index_of(const fcl::CollisionObjectd* object) const {
-    return object == nullptr ? -1 : static_cast<int>(reinterpret_cast<std::intptr_t>(object->getUserData()));
+  [[nodiscard]] PlanarRectangle rectangle_at(const Pose2& pose) const {
+    return {Eigen::Vector2d(pose.x_m, pose.y_m), pose.theta_rad, 0.5 * footprint.length_m, 0.5 * footprint.width_m};
   }
 };
 
@@ -131,23 +118,27 @@ CollisionWorld::CollisionWorld(Bounds2 bounds, std::vector<Obstacle> obstacles, 
   if (!(footprint.length_m > 0 && footprint.width_m > 0)) throw Error("footprint: length and width must be > 0");
   impl_->bounds = bounds;
   impl_->footprint = footprint;
-  // Planar semantics: every obstacle is given the same vertical extent [0, 1] m (x and y are
-  // kept, z is mapped affinely), and the robot box spans [−0.5, 1.5] m. The 3-D distance is
-  // then exactly the planar one, whatever the walls' real heights or offsets, and no shape
-  // is tall and thin. Boxes are BVH meshes too: FCL 0.7's GJK box–box distance is off by up
-  // to decimetres (fcl issue #508; measured against the analytic reference in the tests),
-  // while mesh–mesh distance uses exact triangle–triangle distances.
+  // Planar semantics: every obstacle gets the vertical extent [0, 1] (x and y kept, z mapped
+  // affinely) and the robot box spans [−0.5, 1.5], so any wall blocks it whatever its height.
+  const auto tag = [](fcl::CollisionObjectd& object, std::size_t index) {
+    object.setUserData(reinterpret_cast<void*>(static_cast<std::uintptr_t>(index)));
+    object.computeAABB();
+  };
   for (std::size_t i = 0; i < obstacles.size(); ++i) {
-    std::shared_ptr<fcl::CollisionGeometryd> geometry;
     std::shared_ptr<fcl::CollisionGeometryd> solid;
     fcl::Transform3d tf = fcl::Transform3d::Identity();
     if (const auto* box = std::get_if<BoxObstacle>(&obstacles[i].shape)) {
       if (!(box->length_m > 0 && box->width_m > 0 && box->height_m > 0)) {
         throw Error(fmt::format("obstacle '{}': box sizes must be > 0", obstacles[i].name));
       }
-      geometry = box_mesh(box->length_m, box->width_m, 0.0, 1.0);
       solid = std::make_shared<fcl::Boxd>(box->length_m, box->width_m, 1.0);
-      tf = planar_transform(box->center_x_m, box->center_y_m, 0.0, box->yaw_rad);
+      tf = planar_transform(box->center_x_m, box->center_y_m, 0.5, box->yaw_rad);
+      PlanarPart part;
+      const auto c = corners(*box);
+      std::copy(c.begin(), c.end(), part.vertices.begin());
+      part.count = 4;
+      part.obstacle = static_cast<int>(i);
+      impl_->parts.push_back(part);
     } else {
       const auto& mesh = std::get<TriangleMesh>(obstacles[i].shape);
       if (mesh.triangles.empty()) throw Error(fmt::format("{}: mesh has no triangles", mesh.source));
@@ -160,28 +151,58 @@ CollisionWorld::CollisionWorld(Bounds2 bounds, std::vector<Obstacle> obstacles, 
       const double z_span = z_hi - z_lo;
       std::vector<fcl::Vector3d> vertices;
       vertices.reserve(mesh.vertices.size());
-      for (const auto& v : mesh.vertices) {
-        vertices.emplace_back(v.x(), v.y(), z_span > 0 ? (v.z() - z_lo) / z_span : 0.5);
-      }
+      for (const auto& v : mesh.vertices) vertices.emplace_back(v.x(), v.y(), z_span > 0 ? (v.z() - z_lo) / z_span : 0.5);
       std::vector<fcl::Triangle> tris;
       tris.reserve(mesh.triangles.size());
-      for (const auto& t : mesh.triangles) tris.emplace_back(t[0], t[1], t[2]);
+      std::set<std::vector<std::pair<double, double>>> seen;
+      for (const auto& t : mesh.triangles) {
+        tris.emplace_back(t[0], t[1], t[2]);
+        // The triangle's shadow on the ground: a triangle, or a segment for a vertical face.
+        PlanarPart part;
+        part.obstacle = static_cast<int>(i);
+        for (const int k : t) {
+          const Eigen::Vector2d p = mesh.vertices.at(static_cast<std::size_t>(k)).head<2>();
+          bool repeated = false;
+          for (int j = 0; j < part.count; ++j) repeated = repeated || (part.vertices[j] - p).squaredNorm() < 1e-24;
+          if (!repeated) part.vertices[part.count++] = p;
+        }
+        if (part.count == 3) {
+          const Eigen::Vector2d u = part.vertices[1] - part.vertices[0];
+          const Eigen::Vector2d w = part.vertices[2] - part.vertices[0];
+          if (std::abs(u.x() * w.y() - u.y() * w.x()) < 1e-18) {  // collinear: keep the two ends
+            const Eigen::Vector2d d = u.squaredNorm() > w.squaredNorm() ? u : w;
+            std::array<Eigen::Vector2d, 3> pts{part.vertices[0], part.vertices[1], part.vertices[2]};
+            std::sort(pts.begin(), pts.end(), [&d](const auto& a, const auto& b) { return a.dot(d) < b.dot(d); });
+            part.vertices[0] = pts[0];
+            part.vertices[1] = pts[2];
+            part.count = 2;
+          }
+        }
+        // Top and bottom faces, and both halves of a side face, cast the same shadow.
+        auto key = std::vector<std::pair<double, double>>();
+        for (const auto& v : part.polygon()) key.emplace_back(v.x(), v.y());
+        std::sort(key.begin(), key.end());
+        if (seen.insert(key).second) impl_->parts.push_back(part);
+      }
+      auto model = std::make_shared<fcl::BVHModel<fcl::OBBRSSd>>();
+      model->beginModel();
+      model->addSubModel(vertices, tris);
+      model->endModel();
+      model->computeLocalAABB();
       impl_->triangles += mesh.triangles.size();
-      geometry = mesh_of(vertices, tris);
-      solid = geometry;
+      solid = model;
     }
-    const auto add = [i](auto& list, const std::shared_ptr<fcl::CollisionGeometryd>& shape, fcl::Transform3d at) {
-      auto object = std::make_unique<fcl::CollisionObjectd>(shape, at);
-      object->setUserData(reinterpret_cast<void*>(static_cast<std::intptr_t>(i)));
-      object->computeAABB();
-      list.push_back(std::move(object));
-    };
-    add(impl_->distance_objects, geometry, tf);
-    fcl::Transform3d solid_tf = tf;
-    if (solid != geometry) solid_tf.translation().z() = 0.5;  // fcl::Box is centred
-    add(impl_->contact_objects, solid, solid_tf);
+    auto object = std::make_unique<fcl::CollisionObjectd>(solid, tf);
+    tag(*object, i);
+    impl_->contact_objects.push_back(std::move(object));
   }
-  impl_->robot_surface = box_mesh(footprint.length_m, footprint.width_m, -0.5, 1.5);
+  for (std::size_t p = 0; p < impl_->parts.size(); ++p) {
+    fcl::Transform3d at;
+    auto box = aabb_box(impl_->parts[p], at);
+    auto object = std::make_unique<fcl::CollisionObjectd>(box, at);
+    tag(*object, p);
+    impl_->part_objects.push_back(std::move(object));
+  }
   impl_->robot_solid = std::make_shared<fcl::Boxd>(footprint.length_m, footprint.width_m, 2.0);
   const auto register_all = [](auto& manager, auto& objects) {
     std::vector<fcl::CollisionObjectd*> raw;
@@ -191,7 +212,7 @@ CollisionWorld::CollisionWorld(Bounds2 bounds, std::vector<Obstacle> obstacles, 
     manager.setup();
   };
   register_all(impl_->contact_manager, impl_->contact_objects);
-  register_all(impl_->distance_manager, impl_->distance_objects);
+  register_all(impl_->distance_manager, impl_->part_objects);
   impl_->obstacles = std::move(obstacles);
 }
 
@@ -223,12 +244,13 @@ bool CollisionWorld::inside_bounds(const Pose2& pose) const {
 
 bool CollisionWorld::collides_with_obstacle(const Pose2& pose) const {
   if (impl_->contact_objects.empty()) return false;
-  // The solid box is centred at z = 0.5 and spans [−0.5, 1.5].
-  fcl::CollisionObjectd robot = Impl::robot_at(impl_->robot_solid, pose);
-  robot.setTranslation(fcl::Vector3d(pose.x_m, pose.y_m, 0.5));
-  robot.computeAABB();
+  fcl::CollisionObjectd robot = impl_->robot_at(pose);
   fcl::DefaultCollisionData<double> data;
-  impl_->contact_manager.collide(&robot, &data, fcl::DefaultCollisionFunction<double>);
+  try {
+    impl_->contact_manager.collide(&robot, &data, fcl::DefaultCollisionFunction<double>);
+  } catch (const std::exception&) {
+    return true;  // a solver failure counts as contact: never report false clearance
+  }
   return data.result.isCollision();
 }
 
@@ -240,28 +262,29 @@ bool CollisionWorld::is_valid(const Pose2& pose) const {
 NearestObstacle CollisionWorld::nearest_obstacle(const Pose2& pose) const {
   NearestObstacle out;
   out.distance_m = kInfinity;
-  if (impl_->distance_objects.empty()) return out;
-  fcl::CollisionObjectd robot = Impl::robot_at(impl_->robot_surface, pose);
   out.point_on_robot = Eigen::Vector2d(pose.x_m, pose.y_m);
-  if (collides_with_obstacle(pose)) {
-    // Contact: distance is 0 by definition; do not ask the distance solver (FCL reports −1
-    // without points there, and signed distance can abort on meshes).
-    out.in_collision = true;
-    out.distance_m = 0.0;
-    return out;
-  }
+  if (impl_->parts.empty()) return out;
+  // Contact and distance come from the same planar parts (overlap by separating axes), so
+  // they always agree; FCL's own distance would report −1 without points in contact.
+  fcl::CollisionObjectd robot = impl_->robot_at(pose);
   DistanceQuery query;
   query.robot = &robot;
-  query.request.enable_nearest_points = true;
-  query.request.enable_signed_distance = false;
+  query.footprint = impl_->rectangle_at(pose);
+  query.parts = &impl_->parts;
   impl_->distance_manager.distance(&robot, &query, distance_callback);
-  out.distance_m = query.best;
-  out.point_on_robot = query.on_robot.head<2>();
-  out.point_on_obstacle = query.on_obstacle.head<2>();
-  out.obstacle_index = impl_->index_of(query.nearest);
-  out.in_collision = query.best <= 0.0;
+  if (query.in_contact) {
+    out.in_collision = true;
+    out.distance_m = 0.0;
+    out.obstacle_index = query.nearest_obstacle;
+    return out;
+  }
+  out.distance_m = query.best.distance_m;
+  out.point_on_robot = query.best.on_rectangle;
+  out.point_on_obstacle = query.best.on_polygon;
+  out.obstacle_index = query.nearest_obstacle;
   const Eigen::Vector2d direction = out.point_on_obstacle - out.point_on_robot;
-  const Eigen::Vector2d toward = direction.squaredNorm() > 0 ? direction : out.point_on_obstacle - Eigen::Vector2d(pose.x_m, pose.y_m);
+  const Eigen::Vector2d toward =
+      direction.squaredNorm() > 0 ? direction : out.point_on_obstacle - Eigen::Vector2d(pose.x_m, pose.y_m);
   out.bearing_rad = wrap_angle(std::atan2(toward.y(), toward.x()) - pose.theta_rad);
   return out;
 }

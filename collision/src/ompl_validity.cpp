@@ -72,7 +72,8 @@ bool ClearanceMotionValidator::checkMotion(const ob::State* s1, const ob::State*
     }
     last_ok = t;
     if (t >= 1.0 || sweep <= 0.0) break;
-    t = std::min(1.0, t + nearest.distance_m / sweep);
+    // 0.9: approach a wall geometrically so that the last valid state ends up close to it.
+    t = std::min(1.0, t + 0.9 * nearest.distance_m / sweep);
   }
   if (!ok && last_valid.first != nullptr) si_->getStateSpace()->interpolate(s1, s2, last_ok, last_valid.first);
   last_valid.second = last_ok;

@@ -99,6 +99,7 @@ int rank_of(const Eigen::MatrixXd& columns) {
 
 // Reduced row echelon basis of the span of the columns, returned as columns.
 Eigen::Matrix3Xd rref_basis(const Eigen::Matrix3Xd& columns) {
+  if (columns.cols() == 0) return columns;
   Eigen::MatrixXd rows = columns.transpose();
   const double scale = std::max(1.0, rows.cwiseAbs().maxCoeff());
   int pivot_row = 0;

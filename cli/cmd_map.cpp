@@ -1,0 +1,156 @@
+// `faultnav check` and `faultnav query`: map validation and single-pose geometry queries.
+
+#include <CLI/CLI.hpp>
+#include <fmt/format.h>
+
+#include <iostream>
+#include <memory>
+#include <numbers>
+#include <nlohmann/json.hpp>
+
+#include "cli_common.hpp"
+#include "commands.hpp"
+
+namespace faultnav::cli {
+namespace {
+
+nlohmann::json bounds_json(const Bounds2& b) { return {b.x_min_m, b.y_min_m, b.x_max_m, b.y_max_m}; }
+
+// Best clearance the footprint can have at a goal point over 36 headings.
+double goal_clearance(const CollisionWorld& world, const Eigen::Vector2d& goal) {
+  double best = 0.0;
+  for (int k = 0; k < 36; ++k) best = std::max(best, world.clearance({goal.x(), goal.y(), k * std::numbers::pi / 18}));
+  return best;
+}
+
+struct CheckOptions {
+  MapOptions map;
+  bool json = false;
+};
+
+int run_check(const CheckOptions& options) {
+  const LoadedMap loaded = load_map(options.map);
+  const Scenario& s = loaded.scenario;
+  const CollisionWorld& world = loaded.world;
+  nlohmann::json j;
+  j["map"] = s.source.string();
+  j["name"] = s.name;
+  j["valid"] = true;
+  j["bounds"] = bounds_json(s.bounds);
+  j["triangles"] = world.triangle_count();
+  j["robot"] = loaded.robot.name;
+  j["footprint_m"] = {loaded.robot.footprint_length_m, loaded.robot.footprint_width_m};
+  j["faults"] = s.initial_faults.to_string();
+  nlohmann::json obstacles = nlohmann::json::array();
+  for (const auto& o : s.obstacles) {
+    const auto* mesh = std::get_if<TriangleMesh>(&o.shape);
+    obstacles.push_back({{"name", o.name},
+                         {"kind", mesh != nullptr ? "mesh" : "box"},
+                         {"triangles", mesh != nullptr ? mesh->triangles.size() : 0},
+                         {"source", mesh != nullptr ? mesh->source : ""},
+                         {"extent", bounds_json(planar_extent(o))}});
+  }
+  j["obstacles"] = obstacles;
+  nlohmann::json missions = nlohmann::json::array();
+  for (const auto& m : s.missions) {
+    missions.push_back({{"name", m.name},
+                        {"start", {m.start.x_m, m.start.y_m, m.start.theta_rad}},
+                        {"goal", {m.goal.x(), m.goal.y()}},
+                        {"start_clearance_m", world.clearance(m.start)},
+                        {"goal_clearance_m", goal_clearance(world, m.goal)}});
+  }
+  j["missions"] = missions;
+  nlohmann::json schedule = nlohmann::json::array();
+  for (const auto& e : s.fault_schedule) schedule.push_back({{"time_s", e.time_s}, {"wheels", e.wheels.wheels()}});
+  j["fault_schedule"] = schedule;
+  if (options.json) {
+    std::cout << j.dump(2) << "\n";
+    return kExitOk;
+  }
+  std::cout << fmt::format("map {} ({})\n", s.source.string(), s.name);
+  std::cout << fmt::format("  bounds      [{}, {}] .. [{}, {}] m\n", s.bounds.x_min_m, s.bounds.y_min_m, s.bounds.x_max_m,
+                           s.bounds.y_max_m);
+  std::cout << fmt::format("  robot       {}, footprint {} x {} m\n", loaded.robot.name, loaded.robot.footprint_length_m,
+                           loaded.robot.footprint_width_m);
+  std::cout << fmt::format("  obstacles   {} ({} mesh triangles)\n", s.obstacles.size(), world.triangle_count());
+  const std::size_t shown = std::min<std::size_t>(s.obstacles.size(), 20);
+  for (std::size_t i = 0; i < shown; ++i) {
+    const auto& o = obstacles[i];
+    std::cout << fmt::format("    {:<16} {:<4} {:>6} triangles  x [{:.3f}, {:.3f}]  y [{:.3f}, {:.3f}]\n",
+                             o["name"].get<std::string>(), o["kind"].get<std::string>(), o["triangles"].get<std::size_t>(),
+                             o["extent"][0].get<double>(), o["extent"][2].get<double>(), o["extent"][1].get<double>(),
+                             o["extent"][3].get<double>());
+  }
+  if (shown < s.obstacles.size()) std::cout << fmt::format("    ... and {} more\n", s.obstacles.size() - shown);
+  for (const auto& m : missions) {
+    std::cout << fmt::format("  mission {:<8} start ({}, {}, {:.4g} rad) clearance {:.3f} m; goal ({}, {}) clearance {:.3f} m\n",
+                             m["name"].get<std::string>(), m["start"][0].get<double>(), m["start"][1].get<double>(),
+                             m["start"][2].get<double>(), m["start_clearance_m"].get<double>(), m["goal"][0].get<double>(),
+                             m["goal"][1].get<double>(), m["goal_clearance_m"].get<double>());
+  }
+  if (s.missions.empty()) std::cout << "  missions    none (give --start and --goal)\n";
+  std::cout << fmt::format("  faults      {}{}\n", s.initial_faults.to_string(),
+                           s.fault_schedule.empty() ? "" : fmt::format(", {} scheduled", s.fault_schedule.size()));
+  std::cout << "ok\n";
+  return kExitOk;
+}
+
+struct QueryOptions {
+  MapOptions map;
+  std::string pose;
+  bool json = false;
+};
+
+int run_query(const QueryOptions& options) {
+  const LoadedMap loaded = load_map(options.map);
+  const auto v = parse_numbers(options.pose, "--pose", 3, 3);
+  const Pose2 pose{v[0], v[1], v[2]};
+  const CollisionWorld& world = loaded.world;
+  const NearestObstacle nearest = world.nearest(pose);
+  const std::string obstacle =
+      nearest.is_boundary() ? "boundary" : loaded.scenario.obstacles.at(static_cast<std::size_t>(nearest.obstacle_index)).name;
+  const bool valid = world.is_valid(pose);
+  nlohmann::json j = {
+      {"pose", {pose.x_m, pose.y_m, pose.theta_rad}},
+      {"valid", valid},
+      {"inside_bounds", world.inside_bounds(pose)},
+      {"in_collision", nearest.in_collision},
+      {"distance_m", nearest.distance_m},
+      {"bearing_rad", nearest.bearing_rad},
+      {"bearing_deg", nearest.bearing_rad * 180.0 / std::numbers::pi},
+      {"nearest_obstacle", obstacle},
+      {"nearest_point_robot", {nearest.point_on_robot.x(), nearest.point_on_robot.y()}},
+      {"nearest_point_obstacle", {nearest.point_on_obstacle.x(), nearest.point_on_obstacle.y()}},
+      {"footprint_m", {world.footprint().length_m, world.footprint().width_m}},
+  };
+  if (options.json) {
+    std::cout << j.dump(2) << "\n";
+  } else {
+    std::cout << fmt::format(
+        "pose ({}, {}, {} rad): {}\n  nearest {}: distance {:.6f} m, bearing {:.4f} rad ({:.2f} deg, + = left)\n"
+        "  nearest points: robot ({:.4f}, {:.4f}), obstacle ({:.4f}, {:.4f})\n",
+        pose.x_m, pose.y_m, pose.theta_rad, valid ? "valid" : "INVALID", obstacle, nearest.distance_m, nearest.bearing_rad,
+        nearest.bearing_rad * 180.0 / std::numbers::pi, nearest.point_on_robot.x(), nearest.point_on_robot.y(),
+        nearest.point_on_obstacle.x(), nearest.point_on_obstacle.y());
+  }
+  return kExitOk;
+}
+
+}  // namespace
+
+void add_map_commands(CLI::App& app, CommandRunner& runner) {
+  auto check_options = std::make_shared<CheckOptions>();
+  auto* check = app.add_subcommand("check", "Load and validate a map: obstacles, triangles, bounds, start/goal clearance");
+  check_options->map.add_to(*check);
+  check->add_flag("--json", check_options->json, "Print JSON");
+  check->callback([&runner, check_options] { runner = [check_options] { return run_check(*check_options); }; });
+
+  auto query_options = std::make_shared<QueryOptions>();
+  auto* query = app.add_subcommand("query", "Validity, nearest-obstacle distance, bearing and points for one pose");
+  query_options->map.add_to(*query);
+  query->add_option("--pose", query_options->pose, "Pose x,y,theta [m, m, rad]")->required();
+  query->add_flag("--json", query_options->json, "Print JSON");
+  query->callback([&runner, query_options] { runner = [query_options] { return run_query(*query_options); }; });
+}
+
+}  // namespace faultnav::cli

@@ -1,0 +1,101 @@
+#include "faultnav/collision/planar_distance.hpp"
+
+#include <algorithm>
+#include <cmath>
+#include <limits>
+
+namespace faultnav {
+namespace {
+
+Eigen::Vector2d closest_on_segment(const Eigen::Vector2d& p, const Eigen::Vector2d& a, const Eigen::Vector2d& b) {
+  const Eigen::Vector2d ab = b - a;
+  const double length2 = ab.squaredNorm();
+  if (length2 == 0.0) return a;
+  const double t = std::clamp((p - a).dot(ab) / length2, 0.0, 1.0);
+  return a + t * ab;
+}
+
+}  // namespace
+
+PlanarDistance rectangle_polygon_distance(const PlanarRectangle& r, std::span<const Eigen::Vector2d> polygon) {
+  const double c = std::cos(r.yaw_rad);
+  const double s = std::sin(r.yaw_rad);
+  const auto to_local = [&](const Eigen::Vector2d& p) {
+    const Eigen::Vector2d d = p - r.center;
+    return Eigen::Vector2d(c * d.x() + s * d.y(), -s * d.x() + c * d.y());
+  };
+  const auto to_world = [&](const Eigen::Vector2d& p) {
+    return Eigen::Vector2d(r.center.x() + c * p.x() - s * p.y(), r.center.y() + s * p.x() + c * p.y());
+  };
+  PlanarDistance best;
+  double best2 = std::numeric_limits<double>::infinity();
+  // Polygon vertices against the rectangle: clamp in the rectangle's frame.
+  thread_local std::vector<Eigen::Vector2d> local;
+  local.resize(polygon.size());
+  for (std::size_t i = 0; i < polygon.size(); ++i) {
+    local[i] = to_local(polygon[i]);
+    const Eigen::Vector2d q(std::clamp(local[i].x(), -r.half_length_m, r.half_length_m),
+                            std::clamp(local[i].y(), -r.half_width_m, r.half_width_m));
+    const double d2 = (q - local[i]).squaredNorm();
+    if (d2 < best2) {
+      best2 = d2;
+      best.on_rectangle = q;
+      best.on_polygon = local[i];
+    }
+  }
+  // Rectangle corners against the polygon's edges.
+  const std::array<Eigen::Vector2d, 4> corners{Eigen::Vector2d(r.half_length_m, r.half_width_m),
+                                               Eigen::Vector2d(-r.half_length_m, r.half_width_m),
+                                               Eigen::Vector2d(-r.half_length_m, -r.half_width_m),
+                                               Eigen::Vector2d(r.half_length_m, -r.half_width_m)};
+  const std::size_t n = local.size();
+  const std::size_t edges = n < 2 ? 0 : (n == 2 ? 1 : n);
+  for (std::size_t e = 0; e < edges; ++e) {
+    const Eigen::Vector2d& a = local[e];
+    const Eigen::Vector2d& b = local[(e + 1) % n];
+    for (const auto& corner : corners) {
+      const Eigen::Vector2d q = closest_on_segment(corner, a, b);
+      const double d2 = (q - corner).squaredNorm();
+      if (d2 < best2) {
+        best2 = d2;
+        best.on_rectangle = corner;
+        best.on_polygon = q;
+      }
+    }
+  }
+  best.distance_m = std::sqrt(best2);
+  best.on_rectangle = to_world(best.on_rectangle);
+  best.on_polygon = to_world(best.on_polygon);
+  return best;
+}
+
+bool rectangle_polygon_overlap(const PlanarRectangle& r, std::span<const Eigen::Vector2d> polygon) {
+  const double c = std::cos(r.yaw_rad);
+  const double s = std::sin(r.yaw_rad);
+  std::vector<Eigen::Vector2d> local;
+  local.reserve(polygon.size());
+  for (const auto& p : polygon) {
+    const Eigen::Vector2d d = p - r.center;
+    local.emplace_back(c * d.x() + s * d.y(), -s * d.x() + c * d.y());
+  }
+  const auto separated_on = [&](const Eigen::Vector2d& axis) {
+    double lo = std::numeric_limits<double>::infinity();
+    double hi = -lo;
+    for (const auto& p : local) {
+      lo = std::min(lo, axis.dot(p));
+      hi = std::max(hi, axis.dot(p));
+    }
+    const double extent = std::abs(axis.x()) * r.half_length_m + std::abs(axis.y()) * r.half_width_m;
+    return lo > extent || hi < -extent;
+  };
+  if (separated_on({1, 0}) || separated_on({0, 1})) return false;
+  const std::size_t n = local.size();
+  for (std::size_t e = 0; e < n; ++e) {
+    const Eigen::Vector2d edge = local[(e + 1) % n] - local[e];
+    if (edge.squaredNorm() == 0.0) continue;
+    if (separated_on({-edge.y(), edge.x()})) return false;
+  }
+  return true;
+}
+
+}  // namespace faultnav
