@@ -18,11 +18,12 @@ include(FaultnavOmpl)
 
 add_subdirectory(robot)
 add_subdirectory(collision)
+add_subdirectory(planner)
 
 # Umbrella target over every module.
 add_library(faultnav INTERFACE)
 add_library(faultnav::faultnav ALIAS faultnav)
-target_link_libraries(faultnav INTERFACE faultnav::robot faultnav::collision)
+target_link_libraries(faultnav INTERFACE faultnav::robot faultnav::collision faultnav::planner)
 
 if(FAULTNAV_BUILD_CLI)
   add_subdirectory(cli)

@@ -28,6 +28,13 @@ faultnav_add_test(test_collision
   SOURCES test_collision_world.cpp test_loaders.cpp test_ompl_validity.cpp
   LIBS faultnav::collision)
 
+# fuzzylite is GPL: the reference in tests and benchmarks only, never linked into the library.
+find_package(PkgConfig REQUIRED)
+pkg_check_modules(FUZZYLITE REQUIRED IMPORTED_TARGET fuzzylite)
+faultnav_add_test(test_planner
+  SOURCES test_fuzzy.cpp
+  LIBS faultnav::planner PkgConfig::FUZZYLITE)
+
 if(FAULTNAV_BUILD_CLI)
   find_package(nlohmann_json 3 REQUIRED)
   faultnav_add_test(test_cli SOURCES test_cli.cpp LIBS nlohmann_json::nlohmann_json)

@@ -1,0 +1,6 @@
+faultnav_add_module(planner SOURCES
+  src/membership.cpp
+  src/sugeno.cpp
+  src/fis_io.cpp)
+target_link_libraries(faultnav_planner PUBLIC faultnav::collision PRIVATE fmt::fmt)
+install(DIRECTORY rules DESTINATION ${CMAKE_INSTALL_DATADIR}/faultnav/planner)

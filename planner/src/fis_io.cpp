@@ -1,0 +1,341 @@
+#include "faultnav/planner/fis_io.hpp"
+
+#include <fmt/format.h>
+#include <fmt/ranges.h>
+
+#include <cctype>
+#include <cmath>
+#include <fstream>
+#include <map>
+#include <sstream>
+
+#include "faultnav/robot/error.hpp"
+
+namespace faultnav {
+namespace {
+
+std::string trim(std::string_view s) {
+  std::size_t a = 0;
+  std::size_t b = s.size();
+  while (a < b && std::isspace(static_cast<unsigned char>(s[a]))) ++a;
+  while (b > a && std::isspace(static_cast<unsigned char>(s[b - 1]))) --b;
+  return std::string(s.substr(a, b - a));
+}
+
+struct Line {
+  std::string text;
+  int number = 0;
+};
+
+struct Section {
+  std::string name;
+  int line = 0;
+  std::vector<std::pair<std::string, Line>> entries;  // key → value (in order)
+  std::vector<Line> raw;                              // for [Rules]
+};
+
+class FisParser {
+ public:
+  FisParser(std::string_view text, std::string_view source) : source_(source) {
+    std::istringstream in{std::string(text)};
+    std::string line;
+    int number = 0;
+    Section* current = nullptr;
+    while (std::getline(in, line)) {
+      ++number;
+      const std::string t = trim(line);
+      if (t.empty() || t[0] == '%' || t[0] == '#') continue;
+      if (t.front() == '[' && t.back() == ']') {
+        sections_.push_back({t.substr(1, t.size() - 2), number, {}, {}});
+        current = &sections_.back();
+        continue;
+      }
+      if (current == nullptr) fail(number, fmt::format("'{}' comes before any [Section]", t));
+      if (current->name == "Rules") {
+        current->raw.push_back({t, number});
+        continue;
+      }
+      const auto eq = t.find('=');
+      if (eq == std::string::npos) fail(number, fmt::format("expected key=value, got '{}'", t));
+      current->entries.emplace_back(trim(std::string_view(t).substr(0, eq)), Line{trim(std::string_view(t).substr(eq + 1)), number});
+    }
+  }
+
+  [[noreturn]] void fail(int line, const std::string& what) const {
+    throw Error(fmt::format("{}:{}: {}", source_, line, what));
+  }
+
+  const Section& section(const std::string& name) const {
+    for (const auto& s : sections_) {
+      if (s.name == name) return s;
+    }
+    throw Error(fmt::format("{}: missing section [{}]", source_, name));
+  }
+
+  const Line* find(const Section& s, const std::string& key) const {
+    for (const auto& [k, v] : s.entries) {
+      if (k == key) return &v;
+    }
+    return nullptr;
+  }
+
+  const Line& get(const Section& s, const std::string& key) const {
+    if (const Line* v = find(s, key)) return *v;
+    throw Error(fmt::format("{}:{}: [{}] has no {}", source_, s.line, s.name, key));
+  }
+
+  std::string quoted(const Line& v, const std::string& key) const {
+    const std::string& t = v.text;
+    if (t.size() < 2 || t.front() != '\'' || t.back() != '\'') fail(v.number, fmt::format("{} must be a quoted string", key));
+    return t.substr(1, t.size() - 2);
+  }
+
+  double number(const std::string& text, int line, const std::string& key) const {
+    std::size_t used = 0;
+    double v = 0.0;
+    try {
+      v = std::stod(text, &used);
+    } catch (const std::exception&) {
+      used = 0;
+    }
+    if (used == 0 || used != text.size() || !std::isfinite(v)) fail(line, fmt::format("{}: '{}' is not a finite number", key, text));
+    return v;
+  }
+
+  int integer(const Line& v, const std::string& key) const {
+    const double d = number(v.text, v.number, key);
+    if (d != std::floor(d) || d < 0 || d > 1e6) fail(v.number, fmt::format("{} must be a non-negative integer", key));
+    return static_cast<int>(d);
+  }
+
+  std::vector<double> vector(const std::string& text, int line, const std::string& key) const {
+    const std::string t = trim(text);
+    if (t.size() < 2 || t.front() != '[' || t.back() != ']') fail(line, fmt::format("{} must be [numbers]", key));
+    std::vector<double> out;
+    std::istringstream in(t.substr(1, t.size() - 2));
+    std::string item;
+    while (in >> item) {
+      // MATLAB separates by spaces; tolerate commas.
+      std::size_t start = 0;
+      while (start <= item.size()) {
+        const std::size_t comma = item.find(',', start);
+        const std::string piece = item.substr(start, comma == std::string::npos ? std::string::npos : comma - start);
+        if (!piece.empty()) out.push_back(number(piece, line, key));
+        if (comma == std::string::npos) break;
+        start = comma + 1;
+      }
+    }
+    return out;
+  }
+
+  std::string_view source() const { return source_; }
+
+ private:
+  std::string source_;
+  std::vector<Section> sections_;
+};
+
+// MF1='name':'type',[params]
+struct MfLine {
+  std::string name;
+  std::string type;
+  std::vector<double> params;
+};
+
+MfLine parse_mf(const FisParser& p, const Line& v, const std::string& key) {
+  const std::string& t = v.text;
+  const auto q1 = t.find('\'');
+  const auto q2 = t.find('\'', q1 + 1);
+  const auto q3 = t.find('\'', q2 + 1);
+  const auto q4 = t.find('\'', q3 + 1);
+  const auto colon = t.find(':', q2 == std::string::npos ? 0 : q2);
+  const auto comma = t.find(',', q4 == std::string::npos ? 0 : q4);
+  if (q1 != 0 || q4 == std::string::npos || colon == std::string::npos || colon > q3 || comma == std::string::npos) {
+    p.fail(v.number, fmt::format("{} must look like 'name':'type',[parameters]", key));
+  }
+  return {t.substr(q1 + 1, q2 - q1 - 1), t.substr(q3 + 1, q4 - q3 - 1), p.vector(t.substr(comma + 1), v.number, key)};
+}
+
+template <typename Range>
+void read_range(const FisParser& p, const Section& s, Range& out_min, Range& out_max) {
+  const Line& r = p.get(s, "Range");
+  const auto v = p.vector(r.text, r.number, "Range");
+  if (v.size() != 2) p.fail(r.number, "Range must be [min max]");
+  out_min = v[0];
+  out_max = v[1];
+}
+
+}  // namespace
+
+SugenoSystem parse_fis(std::string_view text, std::string_view source) {
+  const FisParser p(text, source);
+  const Section& sys = p.section("System");
+  SugenoSystem s;
+  s.name = p.find(sys, "Name") ? p.quoted(p.get(sys, "Name"), "Name") : std::string(source);
+  const Line& type = p.get(sys, "Type");
+  if (p.quoted(type, "Type") != "sugeno") {
+    p.fail(type.number, fmt::format("Type {} is not supported: faultnav evaluates Sugeno systems", type.text));
+  }
+  const int num_inputs = p.integer(p.get(sys, "NumInputs"), "NumInputs");
+  const int num_outputs = p.integer(p.get(sys, "NumOutputs"), "NumOutputs");
+  const int num_rules = p.integer(p.get(sys, "NumRules"), "NumRules");
+  const auto method = [&](const char* key, const char* fallback) {
+    const Line* v = p.find(sys, key);
+    return std::pair<std::string, int>{v ? p.quoted(*v, key) : fallback, v ? v->number : sys.line};
+  };
+  if (const auto [and_m, line] = method("AndMethod", "prod"); and_m == "min") {
+    s.and_method = AndMethod::min;
+  } else if (and_m == "prod") {
+    s.and_method = AndMethod::prod;
+  } else {
+    p.fail(line, fmt::format("AndMethod '{}' is not min or prod", and_m));
+  }
+  if (const auto [or_m, line] = method("OrMethod", "probor"); or_m == "max") {
+    s.or_method = OrMethod::max;
+  } else if (or_m == "probor") {
+    s.or_method = OrMethod::probor;
+  } else {
+    p.fail(line, fmt::format("OrMethod '{}' is not max or probor", or_m));
+  }
+  if (const auto [d, line] = method("DefuzzMethod", "wtaver"); d == "wtaver") {
+    s.defuzz_method = DefuzzMethod::wtaver;
+  } else if (d == "wtsum") {
+    s.defuzz_method = DefuzzMethod::wtsum;
+  } else {
+    p.fail(line, fmt::format("DefuzzMethod '{}' is not wtaver or wtsum", d));
+  }
+  s.imp_method = method("ImpMethod", "prod").first;
+  s.agg_method = method("AggMethod", "sum").first;
+
+  for (int i = 1; i <= num_inputs; ++i) {
+    const Section& sec = p.section(fmt::format("Input{}", i));
+    FuzzyInput in;
+    in.name = p.quoted(p.get(sec, "Name"), "Name");
+    read_range(p, sec, in.range_min, in.range_max);
+    const int count = p.integer(p.get(sec, "NumMFs"), "NumMFs");
+    for (int k = 1; k <= count; ++k) {
+      const std::string key = fmt::format("MF{}", k);
+      const Line& v = p.get(sec, key);
+      const MfLine mf = parse_mf(p, v, key);
+      MembershipFunction f;
+      f.name = mf.name;
+      f.kind = parse_membership_kind(mf.type, fmt::format("{}:{}", p.source(), v.number));
+      f.params = mf.params;
+      if (f.params.size() != parameter_count(f.kind)) {
+        p.fail(v.number, fmt::format("{} '{}' needs {} parameters, got {}", mf.type, mf.name, parameter_count(f.kind), f.params.size()));
+      }
+      in.terms.push_back(f);
+    }
+    s.inputs.push_back(in);
+  }
+  for (int o = 1; o <= num_outputs; ++o) {
+    const Section& sec = p.section(fmt::format("Output{}", o));
+    FuzzyOutput out;
+    out.name = p.quoted(p.get(sec, "Name"), "Name");
+    read_range(p, sec, out.range_min, out.range_max);
+    const int count = p.integer(p.get(sec, "NumMFs"), "NumMFs");
+    for (int k = 1; k <= count; ++k) {
+      const std::string key = fmt::format("MF{}", k);
+      const Line& v = p.get(sec, key);
+      const MfLine mf = parse_mf(p, v, key);
+      if (mf.type != "constant" && mf.type != "linear") {
+        p.fail(v.number, fmt::format("Sugeno output term '{}' must be constant or linear, got '{}'", mf.name, mf.type));
+      }
+      const bool linear = mf.type == "linear";
+      const std::size_t want = linear ? static_cast<std::size_t>(num_inputs) + 1 : 1;
+      if (mf.params.size() != want) {
+        p.fail(v.number, fmt::format("{} term '{}' needs {} parameters, got {}", mf.type, mf.name, want, mf.params.size()));
+      }
+      out.terms.push_back({mf.name, linear, mf.params});
+    }
+    s.outputs.push_back(out);
+  }
+  const Section& rules = p.section("Rules");
+  for (const Line& line : rules.raw) {
+    // "a1 a2 ..., c1 c2 ... (w) : k"
+    const std::string& t = line.text;
+    const auto comma = t.find(',');
+    const auto open = t.find('(', comma == std::string::npos ? 0 : comma);
+    const auto close = t.find(')', open == std::string::npos ? 0 : open);
+    const auto colon = t.find(':', close == std::string::npos ? 0 : close);
+    if (comma == std::string::npos || open == std::string::npos || close == std::string::npos || colon == std::string::npos) {
+      p.fail(line.number, fmt::format("rule '{}' must look like 'a1 a2, c1 (weight) : connection'", t));
+    }
+    const auto ints = [&](const std::string& part, const char* what) {
+      std::vector<int> v;
+      std::istringstream in(part);
+      std::string item;
+      while (in >> item) {
+        const double d = p.number(item, line.number, what);
+        if (d != std::floor(d)) p.fail(line.number, fmt::format("{} index '{}' is not an integer", what, item));
+        v.push_back(static_cast<int>(d));
+      }
+      return v;
+    };
+    FuzzyRule rule;
+    rule.antecedents = ints(t.substr(0, comma), "antecedent");
+    rule.consequents = ints(t.substr(comma + 1, open - comma - 1), "consequent");
+    rule.weight = p.number(trim(t.substr(open + 1, close - open - 1)), line.number, "weight");
+    const double connection = p.number(trim(t.substr(colon + 1)), line.number, "connection");
+    if (connection != 1.0 && connection != 2.0) p.fail(line.number, "connection must be 1 (AND) or 2 (OR)");
+    rule.use_or = connection == 2.0;
+    if (rule.antecedents.size() != static_cast<std::size_t>(num_inputs) ||
+        rule.consequents.size() != static_cast<std::size_t>(num_outputs)) {
+      p.fail(line.number, fmt::format("rule needs {} antecedents and {} consequents", num_inputs, num_outputs));
+    }
+    s.rules.push_back(rule);
+  }
+  if (s.rules.size() != static_cast<std::size_t>(num_rules)) {
+    throw Error(fmt::format("{}: NumRules={} but [Rules] has {} rules", source, num_rules, s.rules.size()));
+  }
+  validate(s, source);
+  return s;
+}
+
+SugenoSystem load_fis(const std::filesystem::path& path) {
+  std::ifstream in(path);
+  if (!in) throw Error(fmt::format("{}: cannot open .fis file", path.string()));
+  std::stringstream text;
+  text << in.rdbuf();
+  return parse_fis(text.str(), path.string());
+}
+
+std::string format_fis(const SugenoSystem& s) {
+  const auto num = [](double v) { return fmt::format("{:.17g}", v); };
+  const auto vec = [](const std::vector<double>& v) { return fmt::format("[{:.17g}]", fmt::join(v, " ")); };
+  std::string out;
+  out += fmt::format("[System]\nName='{}'\nType='sugeno'\nVersion=2.0\nNumInputs={}\nNumOutputs={}\nNumRules={}\n", s.name,
+                     s.inputs.size(), s.outputs.size(), s.rules.size());
+  out += fmt::format("AndMethod='{}'\nOrMethod='{}'\nImpMethod='{}'\nAggMethod='{}'\nDefuzzMethod='{}'\n",
+                     s.and_method == AndMethod::min ? "min" : "prod", s.or_method == OrMethod::max ? "max" : "probor",
+                     s.imp_method, s.agg_method, s.defuzz_method == DefuzzMethod::wtaver ? "wtaver" : "wtsum");
+  for (std::size_t i = 0; i < s.inputs.size(); ++i) {
+    const auto& in = s.inputs[i];
+    out += fmt::format("\n[Input{}]\nName='{}'\nRange=[{} {}]\nNumMFs={}\n", i + 1, in.name, num(in.range_min),
+                       num(in.range_max), in.terms.size());
+    for (std::size_t k = 0; k < in.terms.size(); ++k) {
+      out += fmt::format("MF{}='{}':'{}',{}\n", k + 1, in.terms[k].name, to_string(in.terms[k].kind), vec(in.terms[k].params));
+    }
+  }
+  for (std::size_t o = 0; o < s.outputs.size(); ++o) {
+    const auto& op = s.outputs[o];
+    out += fmt::format("\n[Output{}]\nName='{}'\nRange=[{} {}]\nNumMFs={}\n", o + 1, op.name, num(op.range_min),
+                       num(op.range_max), op.terms.size());
+    for (std::size_t k = 0; k < op.terms.size(); ++k) {
+      out += fmt::format("MF{}='{}':'{}',{}\n", k + 1, op.terms[k].name, op.terms[k].linear ? "linear" : "constant",
+                         vec(op.terms[k].coefficients));
+    }
+  }
+  out += "\n[Rules]\n";
+  for (const auto& r : s.rules) {
+    std::string line;
+    for (const int a : r.antecedents) line += fmt::format("{} ", a);
+    line.back() = ',';
+    for (const int c : r.consequents) line += fmt::format(" {}", c);
+    line += fmt::format(" ({}) : {}\n", num(r.weight), r.use_or ? 2 : 1);
+    out += line;
+  }
+  return out;
+}
+
+}  // namespace faultnav

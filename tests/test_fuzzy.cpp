@@ -1,0 +1,172 @@
+// The Sugeno engine and the .fis reader against fuzzylite 6 (GPL, used only here as the
+// reference implementation).
+
+#include <fl/Headers.h>
+#include <gtest/gtest.h>
+
+#include <fstream>
+#include <memory>
+
+#include "faultnav/planner/fis_io.hpp"
+#include "faultnav/robot/error.hpp"
+#include "test_support.hpp"
+
+namespace faultnav {
+namespace {
+
+struct Reference {
+  std::unique_ptr<fl::Engine> engine;
+  explicit Reference(const std::string& path) {
+    fl::fuzzylite::setMachEps(1e-300);  // exact comparisons, as the engine makes them
+    engine.reset(fl::FisImporter().fromFile(path));
+  }
+  std::vector<double> evaluate(const std::vector<double>& x) {
+    for (std::size_t i = 0; i < x.size(); ++i) engine->getInputVariable(i)->setValue(x[i]);
+    engine->process();
+    std::vector<double> y;
+    for (std::size_t o = 0; o < engine->numberOfOutputVariables(); ++o) y.push_back(engine->getOutputVariable(o)->getValue());
+    return y;
+  }
+};
+
+void compare_with_fuzzylite(const std::string& path, int cases) {
+  const std::string& relative = path;
+  const SugenoEngine engine(load_fis(path));
+  Reference reference(path);
+  test::Random rnd;
+  const auto& inputs = engine.system().inputs;
+  std::vector<double> x(inputs.size());
+  std::vector<double> y(engine.system().outputs.size());
+  int compared = 0;
+  for (int k = 0; k < cases; ++k) {
+    for (std::size_t i = 0; i < x.size(); ++i) x[i] = rnd.uniform(inputs[i].range_min, inputs[i].range_max);
+    engine.evaluate(x, y);
+    const auto want = reference.evaluate(x);
+    for (std::size_t o = 0; o < y.size(); ++o) {
+      if (std::isnan(want[o])) continue;  // no rule fired: fuzzylite gives NaN, MATLAB mid-range
+      ASSERT_NEAR(y[o], want[o], 1e-12) << relative << " case " << k;
+      ++compared;
+    }
+  }
+  EXPECT_GT(compared, cases / 2);
+}
+
+TEST(Sugeno, RunToGoalMatchesFuzzylite) { compare_with_fuzzylite(test::source_path("planner/rules/run_to_goal.fis"), test::case_count(100000)); }
+TEST(Sugeno, ObstacleAvoidanceMatchesFuzzylite) {
+  compare_with_fuzzylite(test::source_path("planner/rules/obstacle_avoidance.fis"), test::case_count(100000));
+}
+TEST(Sugeno, EveryTermKindAndOperatorMatchesFuzzylite) {
+  compare_with_fuzzylite(test::source_path("tests/data/all_terms.fis"), test::case_count(100000));
+}
+
+TEST(Sugeno, ProductAndProborVariantsMatchFuzzylite) {
+  auto system = load_fis(test::source_path("tests/data/all_terms.fis"));
+  system.and_method = AndMethod::prod;
+  system.or_method = OrMethod::probor;
+  system.defuzz_method = DefuzzMethod::wtsum;
+  const auto path = std::filesystem::temp_directory_path() / "faultnav_prod_probor.fis";
+  std::ofstream(path) << format_fis(system);
+  compare_with_fuzzylite(path.string(), test::case_count(20000));
+}
+
+TEST(Sugeno, OnlyTheFiringRulesAreVisited) {
+  const SugenoEngine engine(load_fis(test::source_path("planner/rules/obstacle_avoidance.fis")));
+  EXPECT_EQ(engine.indexed_rule_count(), 324U);
+}
+
+TEST(Sugeno, NoFiringRuleGivesMidRangeAsMatlab) {
+  // One rule on a = low [0, 1, 2]; at a = 5 nothing fires → the middle of y's range [2, 8].
+  const auto text = R"([System]
+Name='gap'
+Type='sugeno'
+NumInputs=1
+NumOutputs=1
+NumRules=1
+AndMethod='prod'
+OrMethod='max'
+DefuzzMethod='wtaver'
+[Input1]
+Name='a'
+Range=[0 10]
+NumMFs=1
+MF1='low':'trimf',[0 1 2]
+[Output1]
+Name='y'
+Range=[2 8]
+NumMFs=1
+MF1='k':'constant',[3]
+[Rules]
+1, 1 (1) : 1
+)";
+  const SugenoEngine engine(parse_fis(text, "gap.fis"));
+  EXPECT_DOUBLE_EQ(engine.evaluate(std::vector<double>{1.0}), 3.0);
+  EXPECT_DOUBLE_EQ(engine.evaluate(std::vector<double>{5.0}), 5.0);   // no rule fires
+  EXPECT_DOUBLE_EQ(engine.evaluate(std::vector<double>{-4.0}), 5.0);  // saturated to 0, where μ = 0
+  EXPECT_DOUBLE_EQ(engine.evaluate(std::vector<double>{1.5}), 3.0);
+}
+
+TEST(Fis, RoundTripIsExact) {
+  for (const char* f : {"planner/rules/run_to_goal.fis", "planner/rules/obstacle_avoidance.fis", "tests/data/all_terms.fis"}) {
+    const auto a = load_fis(test::source_path(f));
+    const auto text = format_fis(a);
+    const auto b = parse_fis(text, "round trip");
+    EXPECT_EQ(format_fis(b), text) << f;
+    ASSERT_EQ(a.rules.size(), b.rules.size());
+    for (std::size_t r = 0; r < a.rules.size(); ++r) {
+      EXPECT_EQ(a.rules[r].antecedents, b.rules[r].antecedents);
+      EXPECT_EQ(a.rules[r].weight, b.rules[r].weight);
+    }
+    EXPECT_EQ(a.inputs[0].terms[0].params, b.inputs[0].terms[0].params);
+  }
+}
+
+std::string fis_error(const std::string& text) {
+  try {
+    (void)parse_fis(text, "bad.fis");
+  } catch (const Error& e) {
+    return e.what();
+  }
+  return "";
+}
+
+TEST(Fis, MalformedFilesNameTheLine) {
+  const std::string good = R"([System]
+Name='x'
+Type='sugeno'
+NumInputs=1
+NumOutputs=1
+NumRules=1
+[Input1]
+Name='a'
+Range=[0 1]
+NumMFs=1
+MF1='t':'trimf',[0 0.5 1]
+[Output1]
+Name='y'
+Range=[0 1]
+NumMFs=1
+MF1='k':'constant',[1]
+[Rules]
+1, 1 (1) : 1
+)";
+  EXPECT_EQ(fis_error(good), "");
+  const auto replace = [&](const std::string& from, const std::string& to) {
+    std::string s = good;
+    s.replace(s.find(from), from.size(), to);
+    return fis_error(s);
+  };
+  EXPECT_NE(replace("Type='sugeno'", "Type='mamdani'").find("bad.fis:3"), std::string::npos);
+  EXPECT_NE(replace("'trimf'", "'foomf'").find("unknown membership function 'foomf'"), std::string::npos);
+  EXPECT_NE(replace("[0 0.5 1]", "[0 0.5]").find("needs 3 parameters"), std::string::npos);
+  EXPECT_NE(replace("[0 0.5 1]", "[1 0.5 0]").find("not ordered"), std::string::npos);
+  EXPECT_NE(replace("Range=[0 1]", "Range=[1 0]").find("Range"), std::string::npos);
+  EXPECT_NE(replace("1, 1 (1) : 1", "2, 1 (1) : 1").find("rule 1"), std::string::npos);
+  EXPECT_NE(replace("1, 1 (1) : 1", "1 1 (1) : 1").find("bad.fis:18"), std::string::npos);
+  EXPECT_NE(replace("NumRules=1", "NumRules=2").find("NumRules=2"), std::string::npos);
+  EXPECT_NE(replace("[0 0.5 1]", "[0 nan 1]").find("finite"), std::string::npos);
+  EXPECT_NE(replace("[Input1]", "[Inputs]").find("[Input1]"), std::string::npos);
+  EXPECT_NE(replace("NumRules=1", "NumRules=1\nAndMethod='avg'").find("AndMethod 'avg'"), std::string::npos);
+}
+
+}  // namespace
+}  // namespace faultnav
