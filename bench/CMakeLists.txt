@@ -9,3 +9,8 @@ function(faultnav_add_benchmark name)
 endfunction()
 
 faultnav_add_benchmark(bench_collision SOURCES bench_collision.cpp LIBS faultnav::collision)
+
+# fuzzylite (GPL) is the reference here only.
+find_package(PkgConfig REQUIRED)
+pkg_check_modules(FUZZYLITE REQUIRED IMPORTED_TARGET fuzzylite)
+faultnav_add_benchmark(bench_fuzzy SOURCES bench_fuzzy.cpp LIBS faultnav::planner PkgConfig::FUZZYLITE)

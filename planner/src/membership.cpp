@@ -55,8 +55,9 @@ MembershipKind parse_membership_kind(std::string_view name, std::string_view whe
 
 std::size_t parameter_count(MembershipKind kind) { return kParamCounts.at(static_cast<std::size_t>(kind)); }
 
-double MembershipFunction::operator()(double x) const {
-  const auto& p = params;
+double MembershipFunction::operator()(double x) const { return evaluate_membership(kind, params.data(), x); }
+
+double evaluate_membership(MembershipKind kind, const double* p, double x) {
   switch (kind) {
     case MembershipKind::trimf: {
       const double a = p[0], b = p[1], c = p[2];

@@ -93,6 +93,53 @@ SugenoEngine::SugenoEngine(SugenoSystem system) : system_(std::move(system)) {
   const std::size_t n = system_.inputs.size();
   radix_.resize(n);
   stride_.resize(n);
+  dont_care_used_.assign(n, false);
+  term_offset_.push_back(0);
+  for (const auto& in : system_.inputs) {
+    for (const auto& mf : in.terms) {
+      CompiledTerm t{mf.kind, {}};
+      std::copy(mf.params.begin(), mf.params.end(), t.p.begin());
+      if (mf.kind == MembershipKind::trimf) t.p = {mf.params[0], mf.params[1], mf.params[1], mf.params[2]};
+      if (mf.kind == MembershipKind::trimf || mf.kind == MembershipKind::trapmf) {
+        t.piecewise_linear = true;
+        t.inverse_rise = 1.0 / (t.p[1] - t.p[0]);  // may be +inf: only used where x < b = a
+        t.inverse_fall = 1.0 / (t.p[3] - t.p[2]);
+      }
+      terms_.push_back(t);
+    }
+    term_offset_.push_back(terms_.size());
+  }
+  for (std::size_t i = 0; i < n; ++i) {
+    SortedSupports ss;
+    ss.usable = true;
+    for (std::size_t t = term_offset_[i]; t < term_offset_[i + 1]; ++t) ss.usable = ss.usable && terms_[t].piecewise_linear;
+    if (ss.usable) {
+      for (std::size_t t = 0; t < term_offset_[i + 1] - term_offset_[i]; ++t) ss.order.push_back(t);
+      const auto* base = &terms_[term_offset_[i]];
+      std::sort(ss.order.begin(), ss.order.end(), [base](std::size_t a, std::size_t b) { return base[a].p[0] < base[b].p[0]; });
+      for (const std::size_t t : ss.order) {
+        ss.starts.push_back(base[t].p[0]);
+        ss.ends.push_back(base[t].p[3]);
+      }
+      ss.usable = std::is_sorted(ss.ends.begin(), ss.ends.end());
+    }
+    sorted_supports_.push_back(std::move(ss));
+  }
+  std::vector<std::size_t> first_output_term;
+  for (const auto& out : system_.outputs) {
+    first_output_term.push_back(output_terms_.size());
+    for (const auto& t : out.terms) {
+      output_terms_.push_back({t.linear, t.coefficients.back(), linear_coefficients_.size()});
+      if (t.linear) linear_coefficients_.insert(linear_coefficients_.end(), t.coefficients.begin(), t.coefficients.end());
+    }
+  }
+  for (const auto& rule : system_.rules) {
+    rule_weight_.push_back(rule.weight);
+    for (std::size_t o = 0; o < system_.outputs.size(); ++o) {
+      const int c = rule.consequents[o];
+      consequent_.push_back(c == 0 ? -1 : static_cast<int>(first_output_term[o]) + c - 1);
+    }
+  }
   std::size_t tuples = 1;
   for (std::size_t i = n; i-- > 0;) {
     radix_[i] = system_.inputs[i].terms.size() + 1;
@@ -112,7 +159,10 @@ SugenoEngine::SugenoEngine(SugenoSystem system) : system_(std::move(system)) {
       continue;
     }
     std::size_t key = 0;
-    for (std::size_t i = 0; i < n; ++i) key += static_cast<std::size_t>(rule.antecedents[i]) * stride_[i];
+    for (std::size_t i = 0; i < n; ++i) {
+      key += static_cast<std::size_t>(rule.antecedents[i]) * stride_[i];
+      if (rule.antecedents[i] == 0) dont_care_used_[i] = true;
+    }
     buckets[key].push_back(r);
   }
   bucket_start_.assign(buckets.size() + 1, 0);
@@ -126,6 +176,24 @@ double SugenoEngine::evaluate(std::span<const double> inputs) const {
   return out;
 }
 
+namespace {
+// Per-thread scratch, grown once: evaluate() allocates nothing in steady state and stays
+// safe to call from several threads on one engine.
+struct Scratch {
+  std::vector<double> x, mu, numerator, denominator;
+  std::vector<std::size_t> active, begin, choice;
+};
+Scratch& scratch() {
+  thread_local Scratch s;
+  return s;
+}
+template <typename T>
+T* sized(std::vector<T>& v, std::size_t n) {
+  if (v.size() < n) v.resize(n);
+  return v.data();
+}
+}  // namespace
+
 void SugenoEngine::evaluate(std::span<const double> raw_inputs, std::span<double> outputs) const {
   const std::size_t n = system_.inputs.size();
   const std::size_t m = system_.outputs.size();
@@ -133,52 +201,57 @@ void SugenoEngine::evaluate(std::span<const double> raw_inputs, std::span<double
     throw Error(fmt::format("{}: expected {} inputs and {} outputs, got {} and {}", system_.name, n, m, raw_inputs.size(),
                             outputs.size()));
   }
-  constexpr std::size_t kSmall = 16;
-  std::array<double, kSmall> x_small{};
-  std::vector<double> x_large;
-  double* x = n <= kSmall ? x_small.data() : (x_large.resize(n), x_large.data());
+  // Stack scratch for systems of ordinary size; a per-thread heap scratch beyond.
+  constexpr std::size_t kInputs = 16;
+  constexpr std::size_t kTerms = 160;
+  constexpr std::size_t kOutputs = 8;
+  const bool small = n <= kInputs && terms_.size() <= kTerms && m <= kOutputs;
+  Scratch* sc = small ? nullptr : &scratch();
+  std::array<double, kInputs> x_stack;  // not initialised on purpose
+  std::array<double, kTerms> mu_stack;
+  std::array<double, kOutputs> numerator_stack;
+  std::array<double, kOutputs> denominator_stack;
+  double* x = small ? x_stack.data() : sized(sc->x, n);
+  double* mu = small ? mu_stack.data() : sized(sc->mu, terms_.size());
+  double* numerator = small ? numerator_stack.data() : sized(sc->numerator, m);
+  double* denominator = small ? denominator_stack.data() : sized(sc->denominator, m);
+  std::fill_n(numerator, m, 0.0);
+  std::fill_n(denominator, m, 0.0);
+  const std::size_t* offset = term_offset_.data();
+  const auto membership = [this](std::size_t t, double xi) {
+    const CompiledTerm& term = terms_[t];
+    if (term.piecewise_linear) {
+      // Branch-free trimf/trapmf: the textbook values to an ulp.
+      const double rise = xi >= term.p[1] ? 1.0 : (xi - term.p[0]) * term.inverse_rise;
+      const double fall = xi <= term.p[2] ? 1.0 : (term.p[3] - xi) * term.inverse_fall;
+      return std::max(0.0, std::min(rise, fall));
+    }
+    return evaluate_membership(term.kind, term.p.data(), xi);
+  };
+  const bool every_term_needed = !scanned_rules_.empty() || bucket_start_.empty();
   for (std::size_t i = 0; i < n; ++i) {
     const auto& in = system_.inputs[i];
     const double v = raw_inputs[i];
     x[i] = std::isnan(v) ? v : std::clamp(v, in.range_min, in.range_max);
+    if (every_term_needed || !sorted_supports_[i].usable) {
+      for (std::size_t t = offset[i]; t < offset[i + 1]; ++t) mu[t] = membership(t, x[i]);
+    }
   }
-  // μ of every term of every input (small: a few dozen evaluations).
-  std::array<double, 128> mu_small{};
-  std::vector<double> mu_large;
-  std::size_t total_terms = 0;
-  for (const auto& in : system_.inputs) total_terms += in.terms.size();
-  double* mu = total_terms <= mu_small.size() ? mu_small.data() : (mu_large.resize(total_terms), mu_large.data());
-  std::array<std::size_t, kSmall + 1> offset_small{};
-  std::vector<std::size_t> offset_large;
-  std::size_t* offset = n + 1 <= offset_small.size() ? offset_small.data() : (offset_large.resize(n + 1), offset_large.data());
-  offset[0] = 0;
-  for (std::size_t i = 0; i < n; ++i) {
-    const auto& terms = system_.inputs[i].terms;
-    for (std::size_t t = 0; t < terms.size(); ++t) mu[offset[i] + t] = terms[t](x[i]);
-    offset[i + 1] = offset[i] + terms.size();
-  }
-
-  std::array<double, 8> num_small{};
-  std::array<double, 8> den_small{};
-  std::vector<double> num_large;
-  std::vector<double> den_large;
-  double* numerator = m <= 8 ? num_small.data() : (num_large.assign(m, 0.0), num_large.data());  // zeroed
-  double* denominator = m <= 8 ? den_small.data() : (den_large.assign(m, 0.0), den_large.data());
   const bool product = system_.and_method == AndMethod::prod;
 
   const auto fire = [&](std::size_t r, double strength) {
-    const auto& rule = system_.rules[r];
-    const double w = strength * rule.weight;
+    const double w = strength * rule_weight_[r];
     if (w == 0.0) return;
     for (std::size_t o = 0; o < m; ++o) {
-      const int c = rule.consequents[o];
-      if (c == 0) continue;
-      const auto& term = system_.outputs[o].terms[static_cast<std::size_t>(c - 1)];
-      double z = term.coefficients.back();
+      const int c = consequent_[r * m + o];
+      if (c < 0) continue;
+      const CompiledOutputTerm& term = output_terms_[static_cast<std::size_t>(c)];
+      double z = term.constant;
       if (term.linear) {
+        const double* k = &linear_coefficients_[term.coefficients];
         z = 0.0;
-        for (std::size_t i = 0; i < n; ++i) z += term.coefficients[i] * x[i];
-        z += term.coefficients[n];
+        for (std::size_t i = 0; i < n; ++i) z += k[i] * x[i];
+        z += k[n];
       }
       numerator[o] += w * z;
       denominator[o] += w;
@@ -187,27 +260,39 @@ void SugenoEngine::evaluate(std::span<const double> raw_inputs, std::span<double
 
   // Indexed rules: enumerate tuples of firing terms (plus "don't care") per input.
   if (!bucket_start_.empty()) {
-    std::array<std::size_t, 160> active_small{};
-    std::vector<std::size_t> active_large;
-    std::size_t* active = total_terms + n <= active_small.size() ? active_small.data()
-                                                                 : (active_large.resize(total_terms + n), active_large.data());
-    std::array<std::size_t, kSmall + 1> begin_small{};
-    std::array<std::size_t, kSmall> choice_small{};
-    std::vector<std::size_t> begin_large;
-    std::vector<std::size_t> choice_large;
-    std::size_t* begin = n + 1 <= begin_small.size() ? begin_small.data() : (begin_large.resize(n + 1), begin_large.data());
-    std::size_t* choice = n <= kSmall ? choice_small.data() : (choice_large.assign(n, 0), choice_large.data());
+    std::array<std::size_t, kTerms + kInputs> active_stack;
+    std::array<std::size_t, kInputs + 1> begin_stack;
+    std::array<std::size_t, kInputs> choice_stack;
+    std::size_t* active = small ? active_stack.data() : sized(sc->active, terms_.size() + n);
+    std::size_t* begin = small ? begin_stack.data() : sized(sc->begin, n + 1);
+    std::size_t* choice = small ? choice_stack.data() : sized(sc->choice, n);
     std::size_t used = 0;
+    bool possible = true;
     for (std::size_t i = 0; i < n; ++i) {
       begin[i] = used;
-      active[used++] = 0;  // don't care
-      for (std::size_t t = 0; t < system_.inputs[i].terms.size(); ++t) {
-        if (mu[offset[i] + t] > 0.0) active[used++] = t + 1;
+      if (dont_care_used_[i]) active[used++] = 0;  // "don't care" only where a rule uses it
+      const SortedSupports& ss = sorted_supports_[i];
+      if (!every_term_needed && ss.usable) {
+        // Terms whose support [a, d] holds x: from the first with d ≥ x to the last with a ≤ x.
+        const auto first = static_cast<std::size_t>(std::lower_bound(ss.ends.begin(), ss.ends.end(), x[i]) - ss.ends.begin());
+        const auto last = static_cast<std::size_t>(std::upper_bound(ss.starts.begin(), ss.starts.end(), x[i]) - ss.starts.begin());
+        for (std::size_t k = first; k < last; ++k) {
+          const std::size_t t = offset[i] + ss.order[k];
+          mu[t] = membership(t, x[i]);
+          active[used] = ss.order[k] + 1;
+          used += mu[t] > 0.0 ? 1 : 0;
+        }
+      } else {
+        for (std::size_t t = offset[i]; t < offset[i + 1]; ++t) {
+          active[used] = t - offset[i] + 1;  // branch-free append: which terms fire is data-dependent
+          used += mu[t] > 0.0 ? 1 : 0;
+        }
       }
       choice[i] = begin[i];
+      possible = possible && used > begin[i];
     }
     begin[n] = used;
-    while (true) {
+    while (possible) {
       std::size_t key = 0;
       double strength = product ? 1.0 : std::numeric_limits<double>::infinity();
       bool any_term = false;

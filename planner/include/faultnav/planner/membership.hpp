@@ -16,6 +16,9 @@ enum class MembershipKind { trimf, trapmf, gaussmf, gauss2mf, gbellmf, sigmf, ds
 //! How many parameters MATLAB gives each kind.
 [[nodiscard]] std::size_t parameter_count(MembershipKind kind);
 
+//! μ(x) of a kind with MATLAB-ordered parameters `p` (parameter_count(kind) of them).
+[[nodiscard]] double evaluate_membership(MembershipKind kind, const double* p, double x);
+
 //! One fuzzy term: a name, a kind and MATLAB-ordered parameters.
 struct MembershipFunction {
   std::string name;

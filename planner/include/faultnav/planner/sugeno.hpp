@@ -12,6 +12,7 @@
 //! looked up (with triangle/trapezoid terms, at most 2 per input fire). Other rules are
 //! evaluated one by one.
 
+#include <array>
 #include <span>
 #include <string>
 #include <vector>
@@ -86,6 +87,35 @@ class SugenoEngine {
   std::vector<std::size_t> bucket_start_;     // CSR over tuples
   std::vector<std::size_t> bucket_rules_;
   std::vector<std::size_t> scanned_rules_;
+  std::vector<bool> dont_care_used_;          // per input: some indexed rule ignores it
+  // Flat copies for the hot path (no pointer chasing through nested vectors).
+  struct CompiledTerm {
+    MembershipKind kind;
+    std::array<double, 4> p;
+    bool piecewise_linear = false;  // trimf/trapmf: a, b, c, d with precomputed slopes
+    double inverse_rise = 0.0;      // 1 / (b − a)
+    double inverse_fall = 0.0;      // 1 / (d − c)
+  };
+  struct CompiledOutputTerm {
+    bool linear = false;
+    double constant = 0.0;
+    std::size_t coefficients = 0;  // offset into linear_coefficients_
+  };
+  std::vector<CompiledTerm> terms_;
+  std::vector<std::size_t> term_offset_;      // per input, into terms_ (n + 1)
+  std::vector<CompiledOutputTerm> output_terms_;
+  std::vector<double> linear_coefficients_;
+  std::vector<int> consequent_;               // rule × output → index into output_terms_, −1 = none
+  std::vector<double> rule_weight_;
+  // Inputs whose terms are all trimf/trapmf with supports ordered alike at both ends: the
+  // firing terms are a contiguous run found by binary search, so others are not evaluated.
+  struct SortedSupports {
+    bool usable = false;
+    std::vector<std::size_t> order;  // term indices by support start
+    std::vector<double> starts;      // a, in that order
+    std::vector<double> ends;        // d, in that order (also sorted when usable)
+  };
+  std::vector<SortedSupports> sorted_supports_;
 };
 
 }  // namespace faultnav
