@@ -32,7 +32,7 @@ ANGLE_MFS = [
 ]
 DIST_TERMS = ["VeryClose", "Close", "Far", "VeryFar"]
 GOAL_DIST_MFS = [("trapmf", [0, 0, 1, 3]), ("trimf", [1, 3, 8]), ("trimf", [3, 8, 20]), ("trapmf", [8, 20, 60, 60])]
-OBST_DIST_MFS = [("trapmf", [0, 0, 0.3, 0.8]), ("trimf", [0.3, 0.8, 1.6]), ("trimf", [0.8, 1.6, 3.0]), ("trapmf", [1.6, 3.0, 10, 10])]
+OBST_DIST_MFS = [("trapmf", [0, 0, 0.15, 0.4]), ("trimf", [0.15, 0.4, 0.9]), ("trimf", [0.4, 0.9, 1.8]), ("trapmf", [0.9, 1.8, 10, 10])]
 OUT_TERMS = ["VeryLargeRight", "LargeRight", "Right", "SmallRight", "Forward", "SmallLeft", "Left", "LargeLeft", "VeryLargeLeft"]
 OUT_VALUES = [-1.0, -0.7, -0.45, -0.2, 0.0, 0.2, 0.45, 0.7, 1.0]
 
@@ -55,11 +55,13 @@ def obstacle_avoidance(g, d, b):
     """g: angle to goal -4..4, d: obstacle distance 0..3, b: angle to obstacle -4..4.
     Turn away from the obstacle's side; an obstacle dead ahead is passed on the goal's side
     (left when the goal is dead ahead too). Magnitude: VeryClose hardest; Close follows the
-    goal angle; far obstacles nudge (Table 2). An obstacle behind the robot while the goal is
-    ahead only nudges."""
+    goal angle (decisively for one dead ahead); far obstacles nudge (Table 2). An obstacle
+    behind the robot while the goal is ahead only nudges."""
     direction = -sign(b) if b != 0 else (sign(g) if g != 0 else 1)
     if abs(b) == 4 and abs(g) <= 2:
         mag = 1
+    elif b == 0 and d == 1:
+        mag = max(3, abs(g))  # dead ahead and close: turn decisively (no sample constrains it)
     else:
         mag = [4, max(1, abs(g)), max(1, abs(g) // 2), 1][d]
     return direction * mag

@@ -1,0 +1,209 @@
+#include "plot.hpp"
+
+#include <cairo-svg.h>
+#include <cairo.h>
+#include <fmt/format.h>
+#include <unistd.h>
+
+#include <algorithm>
+#include <array>
+#include <cmath>
+#include <functional>
+#include <limits>
+
+#include "faultnav/robot/error.hpp"
+
+namespace faultnav::cli {
+namespace {
+
+constexpr std::array<std::array<double, 3>, 8> kPalette{{{0.12, 0.47, 0.71},
+                                                         {0.84, 0.15, 0.16},
+                                                         {0.17, 0.63, 0.17},
+                                                         {1.00, 0.50, 0.05},
+                                                         {0.58, 0.40, 0.74},
+                                                         {0.55, 0.34, 0.29},
+                                                         {0.89, 0.47, 0.76},
+                                                         {0.50, 0.50, 0.50}}};
+
+// Renders with `draw` into a PNG or SVG surface at a temporary path, then renames.
+void render(const std::filesystem::path& path, double width, double height, const std::function<void(cairo_t*)>& draw) {
+  const std::string ext = path.extension().string();
+  if (ext != ".png" && ext != ".svg") throw Error(fmt::format("{}: plots are written as .png or .svg", path.string()));
+  const std::string temporary = path.string() + fmt::format(".tmp{}", ::getpid()) + ext;
+  cairo_surface_t* surface = ext == ".svg" ? cairo_svg_surface_create(temporary.c_str(), width, height)
+                                           : cairo_image_surface_create(CAIRO_FORMAT_ARGB32, static_cast<int>(width),
+                                                                        static_cast<int>(height));
+  cairo_t* cr = cairo_create(surface);
+  cairo_set_source_rgb(cr, 1, 1, 1);
+  cairo_paint(cr);
+  draw(cr);
+  cairo_destroy(cr);
+  cairo_status_t status = CAIRO_STATUS_SUCCESS;
+  if (ext == ".png") status = cairo_surface_write_to_png(surface, temporary.c_str());
+  cairo_surface_finish(surface);
+  if (status == CAIRO_STATUS_SUCCESS) status = cairo_surface_status(surface);
+  cairo_surface_destroy(surface);
+  std::error_code ec;
+  if (status != CAIRO_STATUS_SUCCESS) {
+    std::filesystem::remove(temporary, ec);
+    throw Error(fmt::format("{}: cannot write plot: {}", path.string(), cairo_status_to_string(status)));
+  }
+  std::filesystem::rename(temporary, path, ec);
+  if (ec) throw Error(fmt::format("{}: cannot rename plot into place: {}", path.string(), ec.message()));
+}
+
+struct Frame {
+  double left, top, width, height;  // pixel box of the plot area
+  double x0, x1, y0, y1;            // data range
+  [[nodiscard]] double px(double x) const { return left + (x - x0) / (x1 - x0) * width; }
+  [[nodiscard]] double py(double y) const { return top + height - (y - y0) / (y1 - y0) * height; }
+};
+
+double nice_step(double span) {
+  const double raw = span / 6.0;
+  const double magnitude = std::pow(10.0, std::floor(std::log10(raw)));
+  for (const double m : {1.0, 2.0, 5.0, 10.0}) {
+    if (raw <= m * magnitude) return m * magnitude;
+  }
+  return 10.0 * magnitude;
+}
+
+void text(cairo_t* cr, double x, double y, const std::string& s, double size, double align_x = 0.0, bool vertical = false) {
+  cairo_set_font_size(cr, size);
+  cairo_text_extents_t e;
+  cairo_text_extents(cr, s.c_str(), &e);
+  cairo_save(cr);
+  cairo_move_to(cr, x, y);
+  if (vertical) cairo_rotate(cr, -M_PI / 2);
+  cairo_rel_move_to(cr, -align_x * e.width, 0);
+  cairo_show_text(cr, s.c_str());
+  cairo_restore(cr);
+}
+
+void axes(cairo_t* cr, const Frame& f, const std::string& title, const std::string& xl, const std::string& yl) {
+  cairo_set_source_rgb(cr, 0.92, 0.92, 0.92);
+  cairo_set_line_width(cr, 1.0);
+  const double xs = nice_step(f.x1 - f.x0);
+  const double ys = nice_step(f.y1 - f.y0);
+  for (double x = std::ceil(f.x0 / xs) * xs; x <= f.x1 + 1e-9; x += xs) {
+    cairo_move_to(cr, f.px(x), f.top);
+    cairo_line_to(cr, f.px(x), f.top + f.height);
+  }
+  for (double y = std::ceil(f.y0 / ys) * ys; y <= f.y1 + 1e-9; y += ys) {
+    cairo_move_to(cr, f.left, f.py(y));
+    cairo_line_to(cr, f.left + f.width, f.py(y));
+  }
+  cairo_stroke(cr);
+  cairo_set_source_rgb(cr, 0.2, 0.2, 0.2);
+  cairo_rectangle(cr, f.left, f.top, f.width, f.height);
+  cairo_stroke(cr);
+  for (double x = std::ceil(f.x0 / xs) * xs; x <= f.x1 + 1e-9; x += xs) text(cr, f.px(x), f.top + f.height + 14, fmt::format("{:g}", x), 10, 0.5);
+  for (double y = std::ceil(f.y0 / ys) * ys; y <= f.y1 + 1e-9; y += ys) text(cr, f.left - 6, f.py(y) + 3, fmt::format("{:g}", y), 10, 1.0);
+  text(cr, f.left + f.width / 2, f.top - 8, title, 13, 0.5);
+  text(cr, f.left + f.width / 2, f.top + f.height + 30, xl, 11, 0.5);
+  text(cr, f.left - 42, f.top + f.height / 2, yl, 11, 0.5, true);
+}
+
+void polyline(cairo_t* cr, const Frame& f, const Series& s, std::size_t color, double width) {
+  const auto& c = kPalette[color % kPalette.size()];
+  cairo_set_source_rgb(cr, c[0], c[1], c[2]);
+  cairo_set_line_width(cr, width);
+  for (std::size_t i = 0; i < s.x.size(); ++i) {
+    if (i == 0) {
+      cairo_move_to(cr, f.px(s.x[i]), f.py(s.y[i]));
+    } else {
+      cairo_line_to(cr, f.px(s.x[i]), f.py(s.y[i]));
+    }
+  }
+  cairo_stroke(cr);
+}
+
+void legend(cairo_t* cr, const Frame& f, const std::vector<Series>& series) {
+  double y = f.top + 14;
+  for (std::size_t i = 0; i < series.size(); ++i) {
+    if (series[i].label.empty()) continue;
+    const auto& c = kPalette[i % kPalette.size()];
+    cairo_set_source_rgb(cr, c[0], c[1], c[2]);
+    cairo_rectangle(cr, f.left + f.width - 150, y - 8, 12, 8);
+    cairo_fill(cr);
+    cairo_set_source_rgb(cr, 0.1, 0.1, 0.1);
+    text(cr, f.left + f.width - 133, y, series[i].label, 10);
+    y += 14;
+  }
+}
+
+}  // namespace
+
+void write_charts(const std::filesystem::path& path, const std::vector<Chart>& charts, double width_px, double chart_height_px) {
+  const double height = chart_height_px * static_cast<double>(charts.size());
+  render(path, width_px, height, [&](cairo_t* cr) {
+    for (std::size_t k = 0; k < charts.size(); ++k) {
+      const Chart& chart = charts[k];
+      double x0 = std::numeric_limits<double>::infinity(), x1 = -x0, y0 = x0, y1 = -x0;
+      for (const auto& s : chart.series) {
+        for (const double v : s.x) x0 = std::min(x0, v), x1 = std::max(x1, v);
+        for (const double v : s.y) y0 = std::min(y0, v), y1 = std::max(y1, v);
+      }
+      if (!(x1 > x0)) x0 = 0, x1 = 1;
+      if (!(y1 > y0)) y0 -= 1, y1 += 1;
+      const double pad = 0.05 * (y1 - y0);
+      const Frame f{70, k * chart_height_px + 30, width_px - 100, chart_height_px - 75, x0, x1, y0 - pad, y1 + pad};
+      axes(cr, f, chart.title, chart.x_label, chart.y_label);
+      for (std::size_t i = 0; i < chart.series.size(); ++i) polyline(cr, f, chart.series[i], i, 1.4);
+      legend(cr, f, chart.series);
+    }
+  });
+}
+
+void write_map_plot(const std::filesystem::path& path, const std::string& title, const CollisionWorld& world,
+                    const std::vector<Series>& paths, const Pose2& start, const Eigen::Vector2d& goal) {
+  const Bounds2& b = world.bounds();
+  const double side = 720;
+  const double aspect = b.height_m() / b.width_m();
+  const double width = side + 110;
+  const double height = side * aspect + 90;
+  render(path, width, height, [&](cairo_t* cr) {
+    const Frame f{70, 40, side, side * aspect, b.x_min_m, b.x_max_m, b.y_min_m, b.y_max_m};
+    axes(cr, f, title, "x [m]", "y [m]");
+    // Obstacles: boxes as rectangles, meshes as their triangles' shadows (each filled on its
+    // own: faces of opposite orientation would cancel under one fill rule).
+    cairo_set_source_rgb(cr, 0.35, 0.35, 0.38);
+    cairo_set_line_width(cr, 0.8);
+    const auto shade = [&](const auto& points) {
+      cairo_move_to(cr, f.px(points[0].x()), f.py(points[0].y()));
+      for (std::size_t i = 1; i < points.size(); ++i) cairo_line_to(cr, f.px(points[i].x()), f.py(points[i].y()));
+      cairo_close_path(cr);
+      cairo_fill_preserve(cr);
+      cairo_stroke(cr);
+    };
+    for (const auto& o : world.obstacles()) {
+      if (const auto* box = std::get_if<BoxObstacle>(&o.shape)) {
+        shade(corners(*box));
+      } else {
+        const auto& mesh = std::get<TriangleMesh>(o.shape);
+        for (const auto& t : mesh.triangles) {
+          std::array<Eigen::Vector2d, 3> tri;
+          for (int i = 0; i < 3; ++i) tri[static_cast<std::size_t>(i)] = mesh.vertices[static_cast<std::size_t>(t[i])].head<2>();
+          shade(tri);
+        }
+      }
+    }
+    for (std::size_t i = 0; i < paths.size(); ++i) polyline(cr, f, paths[i], i, 1.8);
+    // Start (with its footprint) and goal.
+    cairo_set_source_rgb(cr, 0.1, 0.6, 0.1);
+    const auto fp = world.footprint_corners(start);
+    cairo_move_to(cr, f.px(fp[0].x()), f.py(fp[0].y()));
+    for (int i = 1; i < 4; ++i) cairo_line_to(cr, f.px(fp[i].x()), f.py(fp[i].y()));
+    cairo_close_path(cr);
+    cairo_stroke(cr);
+    cairo_set_source_rgb(cr, 0.85, 0.1, 0.1);
+    cairo_arc(cr, f.px(goal.x()), f.py(goal.y()), 6, 0, 2 * M_PI);
+    cairo_fill(cr);
+    cairo_set_source_rgb(cr, 0.1, 0.1, 0.1);
+    text(cr, f.px(start.x_m) + 8, f.py(start.y_m) + 14, "start", 11);
+    text(cr, f.px(goal.x()) + 8, f.py(goal.y()) - 8, "goal", 11);
+    legend(cr, f, paths);
+  });
+}
+
+}  // namespace faultnav::cli

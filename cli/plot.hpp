@@ -1,0 +1,34 @@
+#pragma once
+// PNG/SVG figures with cairo: line charts and the path over the map (the paper's Figures 8–18).
+
+#include <filesystem>
+#include <string>
+#include <vector>
+
+#include "faultnav/collision/collision_world.hpp"
+
+namespace faultnav::cli {
+
+struct Series {
+  std::string label;
+  std::vector<double> x;
+  std::vector<double> y;
+};
+
+struct Chart {
+  std::string title;
+  std::string x_label;
+  std::string y_label;
+  std::vector<Series> series;
+};
+
+//! Writes charts stacked vertically into one figure; the format follows the extension
+//! (.png or .svg). Written to a temporary file and renamed.
+void write_charts(const std::filesystem::path& path, const std::vector<Chart>& charts, double width_px = 900,
+                  double chart_height_px = 260);
+
+//! Paths (x, y series) over the map: bounds, obstacles, start and goal markers.
+void write_map_plot(const std::filesystem::path& path, const std::string& title, const CollisionWorld& world,
+                    const std::vector<Series>& paths, const Pose2& start, const Eigen::Vector2d& goal);
+
+}  // namespace faultnav::cli

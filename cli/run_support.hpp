@@ -1,0 +1,45 @@
+#pragma once
+// Shared by `run` and `sweep`: options, the result as JSON, and the files a run writes.
+
+#include <filesystem>
+#include <nlohmann/json.hpp>
+#include <string>
+#include <vector>
+
+#include "cli_common.hpp"
+#include "faultnav/planner/closed_loop.hpp"
+
+namespace CLI {
+class App;
+}
+
+namespace faultnav::cli {
+
+struct RunCommandOptions {
+  MapOptions map;
+  std::string faults;                 // --faults (empty: the map's)
+  std::vector<std::string> fault_at;  // --fault-at T:W
+  std::string out_dir;
+  std::string rules_dir;
+  std::string planner = "fuzzy";
+  bool json = false;
+  bool no_fdi = false;
+  std::uint64_t seed = 1;
+  double max_time_s = 600.0;
+  double control_period_s = 0.02;
+  double influence_range_m = ControllerParameters{}.influence_range_m;
+  double repulsion_gain = ControllerParameters{}.repulsion_gain;
+  void add_to(CLI::App& command);
+  [[nodiscard]] RunOptions run_options(const Scenario& scenario) const;
+};
+
+//! Parses "T:W" (fail wheels W at time T s).
+[[nodiscard]] FaultEvent parse_fault_at(const std::string& text);
+[[nodiscard]] FuzzyRuleBases load_rules(const std::string& rules_dir);
+[[nodiscard]] nlohmann::json result_json(const RunResult& result, const Mission& mission, FaultSet initial,
+                                         const std::vector<FaultEvent>& schedule);
+//! trajectory.csv, path/torques/error plots (PNG and SVG) and result.json into `dir`.
+void write_run_files(const std::filesystem::path& dir, const std::string& title, const CollisionWorld& world,
+                     const Mission& mission, const RunResult& result, const nlohmann::json& summary);
+
+}  // namespace faultnav::cli

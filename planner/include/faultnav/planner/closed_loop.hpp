@@ -1,0 +1,76 @@
+#pragma once
+//! The closed loop: sense (FCL) → two fuzzy inferences → allocation → integrate, at a fixed
+//! control period, until an outcome. It never throws once started and never reports success
+//! for a run that touched an obstacle or left the bounds.
+
+#include <cstdint>
+#include <string>
+#include <vector>
+
+#include "faultnav/collision/scenario.hpp"
+#include "faultnav/planner/fault_tolerant_controller.hpp"
+#include "faultnav/robot/fault_detection.hpp"
+
+namespace faultnav {
+
+enum class Outcome { reached, collision, out_of_bounds, stuck, timeout, uncontrollable };
+[[nodiscard]] std::string_view to_string(Outcome outcome);
+
+struct RunOptions {
+  ControllerParameters controller;
+  FdiParameters fdi;
+  bool use_fdi = true;               //!< false: the controller knows the faults at once
+  std::uint64_t seed = 1;            //!< sensor noise
+  double control_period_s = 0.02;
+  double integration_step_s = 0.01;  //!< ≤ control_period_s; the period is split evenly
+  double max_time_s = 600.0;
+  double stuck_time_s = 30.0;        //!< stuck: the goal distance has not improved by
+  double stuck_progress_m = 0.5;     //!< stuck_progress_m within stuck_time_s
+  double goal_tolerance_m = 0.5;
+  bool record_trajectory = true;
+};
+
+//! Throws faultnav::Error naming the field.
+void validate(const RunOptions& options, std::string_view source);
+
+//! One control period of the run.
+struct TrajectorySample {
+  double time_s = 0.0;
+  RobotState state;
+  WheelVector commanded_Nm = WheelVector::Zero();
+  WheelVector applied_Nm = WheelVector::Zero();
+  double obstacle_distance_m = 0.0;
+  double obstacle_bearing_rad = 0.0;
+  double goal_distance_m = 0.0;
+  double attraction = 0.0;
+  double repulsion = 0.0;
+  std::uint8_t actual_faults = 0;    //!< FaultSet mask
+  std::uint8_t known_faults = 0;     //!< what the FDI has reported
+};
+
+struct RunResult {
+  Outcome outcome = Outcome::timeout;
+  std::string message;               //!< why it ended, and where
+  bool reached = false;
+  PaperState state = PaperState::S1; //!< of the faults at the end
+  FaultSet faults;                   //!< actual faults at the end
+  int collisions = 0;
+  int boundary_violations = 0;
+  double path_length_m = 0.0;
+  double min_clearance_m = 0.0;
+  double time_s = 0.0;               //!< simulated time at the end
+  double time_to_goal_s = -1.0;      //!< −1 when not reached
+  double control_effort_N2m2s = 0.0; //!< ∫ Σ τ_i² dt
+  long steps = 0;                    //!< control periods
+  double wall_time_s = 0.0;
+  FdiReport fdi;
+  std::vector<TrajectorySample> trajectory;
+};
+
+//! Runs one mission. Faults `initial` are present from t = 0, `schedule` adds more. A fault set
+//! that is (or becomes) uncontrollable is refused before starting: outcome uncontrollable.
+[[nodiscard]] RunResult run_closed_loop(const MecanumModel& model, const CollisionWorld& world,
+                                        const FuzzyRuleBases& rules, const Mission& mission, FaultSet initial,
+                                        const std::vector<FaultEvent>& schedule, const RunOptions& options);
+
+}  // namespace faultnav

@@ -1,0 +1,79 @@
+#pragma once
+//! The paper's controller: two Sugeno inferences combined like a potential field,
+//! τ = Γ(F_att + μ F_rep), μ = α when D_O ≤ d_o, else 0 (eqs. 14–15).
+//!
+//! How the fuzzy outputs become torques (the paper leaves it open): both rule bases output a
+//! normalised steering command in [−1, 1]. Their sum s = u_att + μ u_rep sets the yaw rate
+//! ω = s ω_max, and the robot drives at speed v along its *drive direction* d: body x when the
+//! healthy wheels can translate along x (S1, S2, S4), body y for S3, the commandable body
+//! diagonal for S5 — "the direction it can still drive". Angles to goal and obstacle are
+//! measured from d. A twist loop turns (v d, ω) into a generalized force
+//! F = D_b ξ* + C(ξ)ξ + M_b K (ξ* − ξ), and Γ, the least-squares allocation on the wheels the
+//! FDI reports healthy, turns F into wheel torques within τ_max.
+
+#include <filesystem>
+
+#include "faultnav/collision/collision_world.hpp"
+#include "faultnav/planner/sugeno.hpp"
+#include "faultnav/robot/allocation.hpp"
+#include "faultnav/robot/fault_set.hpp"
+
+namespace faultnav {
+
+struct ControllerParameters {
+  double influence_range_m = 1.5;         //!< d_o: the obstacle controller acts within it
+  double repulsion_gain = 1.0;            //!< α
+  double max_speed_mps = 0.8;             //!< capped further by what the healthy wheels allow
+  double max_yaw_rate_radps = 0.8;        //!< ω at steering command ±1
+  double goal_slow_radius_m = 2.0;        //!< speed falls linearly inside it
+  double twist_gain_per_s = 4.0;          //!< K of the twist loop
+  double speed_margin = 0.8;              //!< fraction of the fault set's top speed used
+};
+
+//! Throws faultnav::Error naming the field when a parameter is NaN, negative or zero.
+void validate(const ControllerParameters& params, std::string_view source);
+
+//! The two rule bases (MATLAB .fis files).
+struct FuzzyRuleBases {
+  SugenoEngine run_to_goal;         //!< (angle to goal, distance to goal) → steering
+  SugenoEngine obstacle_avoidance;  //!< (angle to goal, distance to obstacle, angle to obstacle) → steering
+  //! Loads run_to_goal.fis and obstacle_avoidance.fis from a directory and checks their shape.
+  static FuzzyRuleBases load(const std::filesystem::path& directory);
+};
+
+//! What one control step decided, for logs and plots.
+struct ControlCommand {
+  WheelVector torques_Nm = WheelVector::Zero();
+  BodyVector desired_twist = BodyVector::Zero();
+  double angle_to_goal_rad = 0.0;   //!< from the drive direction
+  double distance_to_goal_m = 0.0;
+  double attraction = 0.0;          //!< u_att
+  double repulsion = 0.0;           //!< u_rep (0 outside d_o)
+  double mu = 0.0;                  //!< α or 0
+};
+
+class FaultTolerantController {
+ public:
+  FaultTolerantController(const MecanumModel& model, const FuzzyRuleBases& rules, ControllerParameters params);
+  //! Switches Γ and the drive direction to what the wheels `faults` leave (FDI's report).
+  void set_known_faults(FaultSet faults);
+  [[nodiscard]] FaultSet known_faults() const { return faults_; }
+  //! Body-frame drive direction currently in use.
+  [[nodiscard]] Eigen::Vector2d drive_direction() const { return direction_sign_ * drive_; }
+  [[nodiscard]] ControlCommand compute(const RobotState& state, const Eigen::Vector2d& goal,
+                                       const NearestObstacle& nearest);
+
+ private:
+  const MecanumModel* model_;
+  const FuzzyRuleBases* rules_;
+  ControllerParameters params_;
+  FaultSet faults_;
+  Eigen::Matrix<double, 4, 3> allocation_ = Eigen::Matrix<double, 4, 3>::Zero();
+  Eigen::Vector2d drive_ = Eigen::Vector2d::UnitX();
+  double direction_sign_ = 1.0;
+  double speed_cap_mps_ = 0.0;
+  double yaw_cap_radps_ = 0.0;
+  double circumradius_m_ = 0.0;
+};
+
+}  // namespace faultnav

@@ -1,0 +1,164 @@
+#include "faultnav/planner/closed_loop.hpp"
+
+#include <fmt/format.h>
+
+#include <chrono>
+#include <cmath>
+#include <limits>
+
+#include "faultnav/robot/error.hpp"
+
+namespace faultnav {
+
+std::string_view to_string(Outcome outcome) {
+  switch (outcome) {
+    case Outcome::reached: return "reached";
+    case Outcome::collision: return "collision";
+    case Outcome::out_of_bounds: return "out_of_bounds";
+    case Outcome::stuck: return "stuck";
+    case Outcome::timeout: return "timeout";
+    case Outcome::uncontrollable: return "uncontrollable";
+  }
+  return "?";
+}
+
+void validate(const RunOptions& o, std::string_view source) {
+  validate(o.controller, source);
+  validate(o.fdi, source);
+  const auto positive = [&](double v, const char* field) {
+    if (!std::isfinite(v) || v <= 0.0) throw Error(fmt::format("{}: field '{}' must be a finite positive number, got {}", source, field, v));
+  };
+  positive(o.control_period_s, "control_period_s");
+  positive(o.integration_step_s, "integration_step_s");
+  positive(o.max_time_s, "max_time_s");
+  positive(o.stuck_time_s, "stuck_time_s");
+  positive(o.stuck_progress_m, "stuck_progress_m");
+  positive(o.goal_tolerance_m, "goal_tolerance_m");
+  if (o.integration_step_s > o.control_period_s) {
+    throw Error(fmt::format("{}: integration_step_s ({}) must not exceed control_period_s ({})", source,
+                            o.integration_step_s, o.control_period_s));
+  }
+  if (o.max_time_s / o.control_period_s > 1e8) throw Error(fmt::format("{}: max_time_s / control_period_s is over 1e8 steps", source));
+}
+
+RunResult run_closed_loop(const MecanumModel& model, const CollisionWorld& world, const FuzzyRuleBases& rules,
+                          const Mission& mission, FaultSet initial, const std::vector<FaultEvent>& schedule,
+                          const RunOptions& options) {
+  validate(options, "run options");
+  const auto wall_start = std::chrono::steady_clock::now();
+  RunResult result;
+  FaultSet final_faults = initial;
+  for (const auto& e : schedule) final_faults = final_faults | e.wheels;
+  result.faults = final_faults;
+  result.state = classify(final_faults);
+  const FaultAnalysis analysis = analyze(model, final_faults);
+  if (!analysis.controllable) {
+    result.outcome = Outcome::uncontrollable;
+    result.message = fmt::format("fault set {} ({}, {}) leaves {} healthy wheel(s): the robot is not controllable, so "
+                                 "the run is refused",
+                                 final_faults.to_string(), to_string(result.state), describe(result.state),
+                                 4 - final_faults.count());
+    return result;
+  }
+  if (model.max_stable_step_s() < options.integration_step_s) {
+    throw Error(fmt::format("run options: integration_step_s {} exceeds the stable step {:.4g} s of this robot",
+                            options.integration_step_s, model.max_stable_step_s()));
+  }
+
+  FaultTolerantController controller(model, rules, options.controller);
+  MotorSensorSimulator sensors(options.fdi, options.seed);
+  FaultDetector detector(options.fdi);
+  const int substeps = std::max(1, static_cast<int>(std::ceil(options.control_period_s / options.integration_step_s - 1e-9)));
+  const double h = options.control_period_s / substeps;
+
+  RobotState state{mission.start, {}};
+  double best_goal_distance = std::numeric_limits<double>::infinity();
+  double best_time = 0.0;
+  result.min_clearance_m = std::numeric_limits<double>::infinity();
+  const auto finish = [&](Outcome outcome, std::string message) {
+    result.outcome = outcome;
+    result.message = std::move(message);
+  };
+  double t = 0.0;
+  bool done = false;
+  while (!done) {
+    const FaultSet actual = faults_at(initial, schedule, t);
+    if (!options.use_fdi) controller.set_known_faults(actual);
+    const NearestObstacle nearest = world.nearest(state.pose);
+    result.min_clearance_m = std::min(result.min_clearance_m, nearest.distance_m);
+    const Eigen::Vector2d position(state.pose.x_m, state.pose.y_m);
+    const double goal_distance = (mission.goal - position).norm();
+    if (goal_distance <= options.goal_tolerance_m) {
+      result.reached = true;
+      result.time_to_goal_s = t;
+      finish(Outcome::reached, fmt::format("reached the goal at t = {:.2f} s", t));
+      break;
+    }
+    if (goal_distance < best_goal_distance - options.stuck_progress_m) {
+      best_goal_distance = goal_distance;
+      best_time = t;
+    }
+    if (t - best_time > options.stuck_time_s) {
+      finish(Outcome::stuck, fmt::format("no progress toward the goal for {:.0f} s, at ({:.2f}, {:.2f}), {:.2f} m from it",
+                                         options.stuck_time_s, state.pose.x_m, state.pose.y_m, goal_distance));
+      break;
+    }
+    if (t >= options.max_time_s) {
+      finish(Outcome::timeout, fmt::format("time-out after {:.0f} s at ({:.2f}, {:.2f})", t, state.pose.x_m, state.pose.y_m));
+      break;
+    }
+
+    const ControlCommand cmd = controller.compute(state, mission.goal, nearest);
+    const WheelVector wheel_speeds = model.inverse_jacobian() * to_vector(state.twist);
+    WheelVector applied = limit_torques(cmd.torques_Nm, wheel_speeds, model.parameters());
+    for (int w = 1; w <= 4; ++w) {
+      if (actual.failed(w)) applied[w - 1] = 0.0;  // a failed wheel gets no torque
+    }
+    if (options.use_fdi) {
+      const FaultSet reported = detector.update(sensors.measure(cmd.torques_Nm, actual), t);
+      if (reported != controller.known_faults()) controller.set_known_faults(reported);
+    }
+    if (options.record_trajectory) {
+      result.trajectory.push_back({t, state, cmd.torques_Nm, applied, nearest.distance_m, nearest.bearing_rad,
+                                   goal_distance, cmd.attraction, cmd.repulsion, actual.mask(),
+                                   controller.known_faults().mask()});
+    }
+    for (int k = 0; k < substeps; ++k) {
+      const RobotState next = integrate_rk4(model, state, applied, h);
+      result.path_length_m += std::hypot(next.pose.x_m - state.pose.x_m, next.pose.y_m - state.pose.y_m);
+      result.control_effort_N2m2s += applied.squaredNorm() * h;
+      state = next;
+      if (!std::isfinite(state.pose.x_m) || !std::isfinite(state.pose.y_m)) {
+        finish(Outcome::collision, "the state became non-finite");
+        done = true;
+        break;
+      }
+      if (!world.inside_bounds(state.pose)) {
+        ++result.boundary_violations;
+        finish(Outcome::out_of_bounds, fmt::format("left the bounds at t = {:.2f} s at ({:.2f}, {:.2f})", t + (k + 1) * h,
+                                                   state.pose.x_m, state.pose.y_m));
+        done = true;
+        break;
+      }
+      if (world.collides_with_obstacle(state.pose)) {
+        ++result.collisions;
+        const auto hit = world.nearest_obstacle(state.pose);
+        const std::string name =
+            hit.obstacle_index >= 0 ? world.obstacles()[static_cast<std::size_t>(hit.obstacle_index)].name : "an obstacle";
+        finish(Outcome::collision, fmt::format("hit {} at t = {:.2f} s at ({:.2f}, {:.2f})", name, t + (k + 1) * h,
+                                               state.pose.x_m, state.pose.y_m));
+        done = true;
+        break;
+      }
+    }
+    t += options.control_period_s;
+    ++result.steps;
+  }
+  result.time_s = t;
+  result.fdi = make_fdi_report(detector, initial, schedule);
+  if (!std::isfinite(result.min_clearance_m)) result.min_clearance_m = 0.0;
+  result.wall_time_s = std::chrono::duration<double>(std::chrono::steady_clock::now() - wall_start).count();
+  return result;
+}
+
+}  // namespace faultnav

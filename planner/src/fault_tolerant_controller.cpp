@@ -1,0 +1,143 @@
+#include "faultnav/planner/fault_tolerant_controller.hpp"
+
+#include <fmt/format.h>
+
+#include <cmath>
+#include <numbers>
+
+#include "faultnav/planner/fis_io.hpp"
+#include "faultnav/robot/error.hpp"
+
+namespace faultnav {
+namespace {
+constexpr double kReverseAngle_rad = 2.6;   // ~150°
+constexpr double kApproachGain_per_s = 0.6;  // speed toward an obstacle ahead per metre of gap
+constexpr double kStopMargin_m = 0.08;
+constexpr double kBesideAngle_rad = 1.9;     // ~110°: ahead and beside
+}  // namespace
+
+void validate(const ControllerParameters& p, std::string_view source) {
+  const auto positive = [&](double v, const char* field) {
+    if (!std::isfinite(v) || v <= 0.0) throw Error(fmt::format("{}: field '{}' must be a finite positive number, got {}", source, field, v));
+  };
+  positive(p.influence_range_m, "influence_range_m");
+  if (!std::isfinite(p.repulsion_gain) || p.repulsion_gain < 0.0) {
+    throw Error(fmt::format("{}: field 'repulsion_gain' must be finite and >= 0, got {}", source, p.repulsion_gain));
+  }
+  positive(p.max_speed_mps, "max_speed_mps");
+  positive(p.max_yaw_rate_radps, "max_yaw_rate_radps");
+  positive(p.goal_slow_radius_m, "goal_slow_radius_m");
+  positive(p.twist_gain_per_s, "twist_gain_per_s");
+  positive(p.speed_margin, "speed_margin");
+  if (p.speed_margin > 1.0) throw Error(fmt::format("{}: field 'speed_margin' must be <= 1", source));
+}
+
+FuzzyRuleBases FuzzyRuleBases::load(const std::filesystem::path& directory) {
+  const auto rtg_path = directory / "run_to_goal.fis";
+  const auto oa_path = directory / "obstacle_avoidance.fis";
+  FuzzyRuleBases rules{SugenoEngine(load_fis(rtg_path)), SugenoEngine(load_fis(oa_path))};
+  if (rules.run_to_goal.system().inputs.size() != 2 || rules.run_to_goal.system().outputs.size() != 1) {
+    throw Error(fmt::format("{}: Run-To-Goal needs 2 inputs (angle, distance to goal) and 1 output", rtg_path.string()));
+  }
+  if (rules.obstacle_avoidance.system().inputs.size() != 3 || rules.obstacle_avoidance.system().outputs.size() != 1) {
+    throw Error(fmt::format("{}: obstacle avoidance needs 3 inputs (angle to goal, distance and angle to obstacle) and "
+                            "1 output",
+                            oa_path.string()));
+  }
+  return rules;
+}
+
+FaultTolerantController::FaultTolerantController(const MecanumModel& model, const FuzzyRuleBases& rules,
+                                                 ControllerParameters params)
+    : model_(&model), rules_(&rules), params_(params) {
+  validate(params_, "controller parameters");
+  circumradius_m_ = 0.5 * std::hypot(model.parameters().footprint_length_m, model.parameters().footprint_width_m);
+  set_known_faults(FaultSet{});
+}
+
+void FaultTolerantController::set_known_faults(FaultSet faults) {
+  faults_ = faults;
+  allocation_ = allocation_matrix(*model_, faults);
+  const FaultAnalysis analysis = analyze(*model_, faults);
+  const Eigen::Vector2d previous = drive_;
+  if (analysis.can_translate_x) {
+    drive_ = Eigen::Vector2d::UnitX();
+  } else if (analysis.can_translate_y) {
+    drive_ = Eigen::Vector2d::UnitY();
+  } else if (analysis.can_translate_diagonal_pos) {
+    drive_ = Eigen::Vector2d(1, 1).normalized();
+  } else if (analysis.can_translate_diagonal_neg) {
+    drive_ = Eigen::Vector2d(1, -1).normalized();
+  }
+  if (drive_ != previous) direction_sign_ = 1.0;
+  // Top speed along the drive direction and top yaw rate, from steady state: F = D_b ξ.
+  const double tau_max = model_->parameters().max_wheel_torque_Nm;
+  const auto top = [&](const BodyVector& unit_twist) {
+    const double peak = (allocation_ * (model_->body_damping_matrix() * unit_twist)).cwiseAbs().maxCoeff();
+    return peak > 0.0 ? tau_max / peak : 0.0;
+  };
+  speed_cap_mps_ = std::min(params_.max_speed_mps, params_.speed_margin * top(BodyVector(drive_.x(), drive_.y(), 0.0)));
+  yaw_cap_radps_ = std::min(params_.max_yaw_rate_radps, params_.speed_margin * top(BodyVector(0, 0, 1)));
+}
+
+ControlCommand FaultTolerantController::compute(const RobotState& state, const Eigen::Vector2d& goal,
+                                                const NearestObstacle& nearest) {
+  ControlCommand cmd;
+  const Eigen::Vector2d to_goal = goal - Eigen::Vector2d(state.pose.x_m, state.pose.y_m);
+  cmd.distance_to_goal_m = to_goal.norm();
+  const double goal_bearing_body = wrap_angle(std::atan2(to_goal.y(), to_goal.x()) - state.pose.theta_rad);
+  // Drive forward or backward along the drive axis: reverse only when the goal lies well
+  // behind and no obstacle is near (reversing while avoiding one makes the robot dither).
+  const double axis_angle = std::atan2(drive_.y(), drive_.x());
+  const double current_error = wrap_angle(goal_bearing_body - axis_angle - (direction_sign_ > 0 ? 0.0 : std::numbers::pi));
+  if (std::abs(current_error) > kReverseAngle_rad && nearest.distance_m > params_.influence_range_m) {
+    direction_sign_ = -direction_sign_;
+  }
+  const Eigen::Vector2d d = direction_sign_ * drive_;
+  const double drive_angle = std::atan2(d.y(), d.x());
+  cmd.angle_to_goal_rad = wrap_angle(goal_bearing_body - drive_angle);
+
+  const std::array<double, 2> rtg_in{cmd.angle_to_goal_rad, cmd.distance_to_goal_m};
+  cmd.attraction = rules_->run_to_goal.evaluate(rtg_in);
+  double obstacle_angle = 0.0;
+  if (nearest.distance_m <= params_.influence_range_m) {
+    obstacle_angle = wrap_angle(nearest.bearing_rad - drive_angle);
+    const std::array<double, 3> oa_in{cmd.angle_to_goal_rad, nearest.distance_m, obstacle_angle};
+    cmd.repulsion = rules_->obstacle_avoidance.evaluate(oa_in);
+    cmd.mu = params_.repulsion_gain;
+  }
+  const double steering = std::clamp(cmd.attraction + cmd.mu * cmd.repulsion, -1.0, 1.0);
+
+  // Speed: slower near the goal, when steering hard, and with an obstacle close ahead.
+  const double goal_factor = std::clamp(cmd.distance_to_goal_m / params_.goal_slow_radius_m, 0.15, 1.0);
+  const double turn_factor = std::max(0.15, 1.0 - 0.8 * std::abs(steering));
+  // Approaching an obstacle ahead, the speed is limited to what can still stop short of it
+  // (v ≤ k (D_O − margin)); the rule bases steer, this keeps a late turn from touching.
+  // Beside an obstacle the same limit applies more gently: turning at speed makes an
+  // under-actuated robot skid outward (its wheels cannot cancel the rotating-frame force).
+  double obstacle_factor = 1.0;
+  if (cmd.mu > 0.0 && std::abs(obstacle_angle) < kBesideAngle_rad) {
+    const double gain = std::abs(obstacle_angle) < std::numbers::pi / 3 ? kApproachGain_per_s : 2.0 * kApproachGain_per_s;
+    const double stop_speed = gain * (nearest.distance_m - kStopMargin_m) / std::max(speed_cap_mps_, 1e-9);
+    obstacle_factor = std::clamp(stop_speed, 0.0, 1.0);
+  }
+  const double speed = speed_cap_mps_ * goal_factor * turn_factor * obstacle_factor;
+  // Turning swings the footprint's corners by |ω| R: near an obstacle, limit that sweep too.
+  double yaw_rate = steering * yaw_cap_radps_;
+  if (cmd.mu > 0.0) {
+    const double sweep_limit = kApproachGain_per_s * 2.0 * std::max(nearest.distance_m - kStopMargin_m, 0.0) / circumradius_m_;
+    yaw_rate = std::clamp(yaw_rate, -sweep_limit, sweep_limit);
+  }
+  cmd.desired_twist = BodyVector(speed * d.x(), speed * d.y(), yaw_rate);
+
+  // Twist loop: friction and rotating-frame feed-forward plus a proportional term.
+  const BodyVector twist = to_vector(state.twist);
+  const double m = model_->parameters().mass_kg;
+  const BodyVector coriolis(-m * twist.z() * twist.y(), m * twist.z() * twist.x(), 0.0);
+  const BodyVector force = model_->body_damping_matrix() * cmd.desired_twist + coriolis +
+                           model_->body_mass_matrix() * (params_.twist_gain_per_s * (cmd.desired_twist - twist));
+  cmd.torques_Nm = saturate_uniformly(allocation_ * force, model_->parameters().max_wheel_torque_Nm);
+  return cmd;
+}
+
+}  // namespace faultnav
