@@ -65,7 +65,7 @@ RunResult run_closed_loop(const MecanumModel& model, const CollisionWorld& world
                             options.integration_step_s, model.max_stable_step_s()));
   }
 
-  FaultTolerantController controller(model, rules, options.controller);
+  FaultTolerantController controller(model, rules, options.controller, &world);
   MotorSensorSimulator sensors(options.fdi, options.seed);
   FaultDetector detector(options.fdi);
   const int substeps = std::max(1, static_cast<int>(std::ceil(options.control_period_s / options.integration_step_s - 1e-9)));

@@ -14,6 +14,11 @@ constexpr double kReverseAngle_rad = 2.6;   // ~150°
 constexpr double kApproachGain_per_s = 0.6;  // speed toward an obstacle ahead per metre of gap
 constexpr double kStopMargin_m = 0.08;
 constexpr double kBesideAngle_rad = 1.9;     // ~110°: ahead and beside
+constexpr double kLookAheadRange_m = 0.6;    // check commands by look-ahead within this clearance
+constexpr double kLookAheadTime_s = 0.5;
+constexpr double kFrontalAngle_rad = 0.5;    // obstacle "dead ahead" of the drive direction
+constexpr double kFrontalRange_m = 1.0;
+constexpr double kFrontalMinimum = 0.5;      // |u_rep| at least this when dead ahead
 }  // namespace
 
 void validate(const ControllerParameters& p, std::string_view source) {
@@ -48,8 +53,8 @@ FuzzyRuleBases FuzzyRuleBases::load(const std::filesystem::path& directory) {
 }
 
 FaultTolerantController::FaultTolerantController(const MecanumModel& model, const FuzzyRuleBases& rules,
-                                                 ControllerParameters params)
-    : model_(&model), rules_(&rules), params_(params) {
+                                                 ControllerParameters params, const CollisionWorld* world)
+    : model_(&model), rules_(&rules), world_(world), params_(params) {
   validate(params_, "controller parameters");
   circumradius_m_ = 0.5 * std::hypot(model.parameters().footprint_length_m, model.parameters().footprint_width_m);
   set_known_faults(FaultSet{});
@@ -80,6 +85,37 @@ void FaultTolerantController::set_known_faults(FaultSet faults) {
   yaw_cap_radps_ = std::min(params_.max_yaw_rate_radps, params_.speed_margin * top(BodyVector(0, 0, 1)));
 }
 
+BodyVector FaultTolerantController::safe_twist(const RobotState& state, const BodyVector& desired,
+                                               const Eigen::Vector2d& drive, double clearance) const {
+  // Turning swings the footprint's corners by |ω| R, and an under-actuated robot skids; so
+  // near an obstacle the command is simulated kinematically over a short horizon and checked.
+  const auto predicted_clearance = [&](const BodyVector& twist) {
+    Pose2 p = state.pose;
+    constexpr int kSteps = 5;
+    const double dt = kLookAheadTime_s / kSteps;
+    for (int k = 0; k < kSteps; ++k) {
+      const Eigen::Vector3d w = body_to_world(p.theta_rad, twist);
+      p = {p.x_m + dt * w.x(), p.y_m + dt * w.y(), p.theta_rad + dt * w.z()};
+    }
+    return world_ == nullptr ? clearance : world_->clearance(p);
+  };
+  const double floor_m = std::min(clearance, kStopMargin_m);
+  const double back = 0.3 * speed_cap_mps_;
+  // In order of preference: as commanded, slower, turn in place, back off turning, back off.
+  const std::array<BodyVector, 5> candidates{
+      desired,
+      BodyVector(0.5 * desired.x(), 0.5 * desired.y(), desired.z()),
+      BodyVector(0, 0, desired.z()),
+      BodyVector(-back * drive.x(), -back * drive.y(), desired.z()),
+      BodyVector(-back * drive.x(), -back * drive.y(), 0.0),
+  };
+  for (const auto& c : candidates) {
+    const double ahead = predicted_clearance(c);
+    if (ahead >= floor_m && (ahead >= clearance || ahead >= kStopMargin_m)) return c;
+  }
+  return BodyVector::Zero();
+}
+
 ControlCommand FaultTolerantController::compute(const RobotState& state, const Eigen::Vector2d& goal,
                                                 const NearestObstacle& nearest) {
   ControlCommand cmd;
@@ -105,6 +141,15 @@ ControlCommand FaultTolerantController::compute(const RobotState& state, const E
     const std::array<double, 3> oa_in{cmd.angle_to_goal_rad, nearest.distance_m, obstacle_angle};
     cmd.repulsion = rules_->obstacle_avoidance.evaluate(oa_in);
     cmd.mu = params_.repulsion_gain;
+    // Deadlock breaker: with an obstacle dead ahead, the rules pass it on the goal's side, so
+    // their output changes sign as the goal crosses the drive axis and can cancel the
+    // attraction exactly. The side chosen first is kept until the obstacle is out of range.
+    if (std::abs(obstacle_angle) < kFrontalAngle_rad && nearest.distance_m < kFrontalRange_m) {
+      if (avoid_side_ == 0.0) avoid_side_ = cmd.repulsion < 0.0 ? -1.0 : 1.0;
+      cmd.repulsion = avoid_side_ * std::max(std::abs(cmd.repulsion), kFrontalMinimum);
+    }
+  } else {
+    avoid_side_ = 0.0;
   }
   const double steering = std::clamp(cmd.attraction + cmd.mu * cmd.repulsion, -1.0, 1.0);
 
@@ -122,13 +167,10 @@ ControlCommand FaultTolerantController::compute(const RobotState& state, const E
     obstacle_factor = std::clamp(stop_speed, 0.0, 1.0);
   }
   const double speed = speed_cap_mps_ * goal_factor * turn_factor * obstacle_factor;
-  // Turning swings the footprint's corners by |ω| R: near an obstacle, limit that sweep too.
-  double yaw_rate = steering * yaw_cap_radps_;
-  if (cmd.mu > 0.0) {
-    const double sweep_limit = kApproachGain_per_s * 2.0 * std::max(nearest.distance_m - kStopMargin_m, 0.0) / circumradius_m_;
-    yaw_rate = std::clamp(yaw_rate, -sweep_limit, sweep_limit);
+  cmd.desired_twist = BodyVector(speed * d.x(), speed * d.y(), steering * yaw_cap_radps_);
+  if (cmd.mu > 0.0 && nearest.distance_m < kLookAheadRange_m) {
+    cmd.desired_twist = safe_twist(state, cmd.desired_twist, d, nearest.distance_m);
   }
-  cmd.desired_twist = BodyVector(speed * d.x(), speed * d.y(), yaw_rate);
 
   // Twist loop: friction and rotating-frame feed-forward plus a proportional term.
   const BodyVector twist = to_vector(state.twist);

@@ -54,7 +54,11 @@ struct ControlCommand {
 
 class FaultTolerantController {
  public:
-  FaultTolerantController(const MecanumModel& model, const FuzzyRuleBases& rules, ControllerParameters params);
+  //! With a world, each command is checked by looking ahead: a twist whose predicted footprint
+  //! would come closer than the stop margin to an obstacle is replaced by a safer one (turn in
+  //! place, back off, or stop).
+  FaultTolerantController(const MecanumModel& model, const FuzzyRuleBases& rules, ControllerParameters params,
+                          const CollisionWorld* world = nullptr);
   //! Switches Γ and the drive direction to what the wheels `faults` leave (FDI's report).
   void set_known_faults(FaultSet faults);
   [[nodiscard]] FaultSet known_faults() const { return faults_; }
@@ -66,6 +70,9 @@ class FaultTolerantController {
  private:
   const MecanumModel* model_;
   const FuzzyRuleBases* rules_;
+  const CollisionWorld* world_;
+  [[nodiscard]] BodyVector safe_twist(const RobotState& state, const BodyVector& desired, const Eigen::Vector2d& drive,
+                                      double clearance) const;
   ControllerParameters params_;
   FaultSet faults_;
   Eigen::Matrix<double, 4, 3> allocation_ = Eigen::Matrix<double, 4, 3>::Zero();
@@ -74,6 +81,7 @@ class FaultTolerantController {
   double speed_cap_mps_ = 0.0;
   double yaw_cap_radps_ = 0.0;
   double circumradius_m_ = 0.0;
+  double avoid_side_ = 0.0;  // −1 right, +1 left, 0 none: kept while an obstacle is ahead
 };
 
 }  // namespace faultnav
