@@ -4,6 +4,7 @@
 #include <sys/wait.h>
 
 #include <array>
+#include <filesystem>
 #include <cstdio>
 #include <nlohmann/json.hpp>
 #include <string>
@@ -115,8 +116,43 @@ TEST(Cli, BadMapsExitTwoWithTheFileNamed) {
   }
 }
 
+TEST(Cli, RunWritesResultFilesAndJson) {
+  const auto dir = std::filesystem::temp_directory_path() / "faultnav_cli_run";
+  std::filesystem::remove_all(dir);
+  const auto r = run("run " + source("maps/paper.yaml") + " --faults 1 --json --out " + dir.string());
+  ASSERT_EQ(r.exit_code, 0) << r.out;
+  const auto j = nlohmann::json::parse(r.out);
+  for (const char* field : {"outcome", "reached", "collisions", "boundary_violations", "path_length_m", "min_clearance_m",
+                            "time_to_goal_s", "steps", "wall_time_s", "state", "faults"}) {
+    EXPECT_TRUE(j.contains(field)) << field;
+  }
+  EXPECT_EQ(j.at("outcome"), "reached");
+  EXPECT_EQ(j.at("state"), "S2");
+  EXPECT_EQ(j.at("faults"), nlohmann::json({1}));
+  for (const char* file : {"trajectory.csv", "result.json", "path.png", "path.svg", "torques.png", "torques.svg", "error.png", "error.svg"}) {
+    EXPECT_TRUE(std::filesystem::file_size(dir / file) > 100) << file;
+  }
+  for (const auto& entry : std::filesystem::directory_iterator(dir)) {
+    EXPECT_EQ(entry.path().string().find(".tmp"), std::string::npos) << "left a temporary file";
+  }
+}
+
+TEST(Cli, RunExitCodes) {
+  // Uncontrollable: exit 1 with a message; bad wheel: exit 2; mid-run fault accepted.
+  const auto s6 = run("run " + source("maps/paper.yaml") + " --faults 123");
+  EXPECT_EQ(s6.exit_code, 1);
+  EXPECT_NE(s6.out.find("not controllable"), std::string::npos);
+  EXPECT_EQ(run("run " + source("maps/paper.yaml") + " --faults 15").exit_code, 2);
+  EXPECT_EQ(run("run " + source("maps/paper.yaml") + " --fault-at x:1").exit_code, 2);
+  EXPECT_EQ(run("run " + source("maps/paper.yaml") + " --control-period -1").exit_code, 2);
+  const auto mid = run("run " + source("maps/paper.yaml") + " --fault-at 12.5:1 --json");
+  ASSERT_EQ(mid.exit_code, 0) << mid.out;
+  const auto j = nlohmann::json::parse(mid.out);
+  EXPECT_TRUE(j.at("fdi").at("detections")[0].at("detected").get<bool>());
+}
+
 TEST(Cli, HelpOnEverySubcommand) {
-  for (const char* sub : {"faults", "robot", "check", "query"}) {
+  for (const char* sub : {"faults", "robot", "check", "query", "run", "sweep"}) {
     const auto r = run(std::string(sub) + " --help");
     EXPECT_EQ(r.exit_code, 0) << sub;
     EXPECT_NE(r.out.find("--json"), std::string::npos) << sub;

@@ -2,6 +2,7 @@
 
 #include <fmt/format.h>
 
+#include <Eigen/LU>
 #include <cmath>
 #include <numbers>
 
@@ -75,6 +76,9 @@ void FaultTolerantController::set_known_faults(FaultSet faults) {
     drive_ = Eigen::Vector2d(1, -1).normalized();
   }
   if (drive_ != previous) direction_sign_ = 1.0;
+  // The steady twist the healthy wheels make when asked for ξ: D_b⁻¹ J⁺ᵀ Γ D_b ξ.
+  const Eigen::Matrix3d damping = model_->body_damping_matrix();
+  realizable_ = damping.inverse() * model_->force_map() * allocation_ * damping;
   // Top speed along the drive direction and top yaw rate, from steady state: F = D_b ξ.
   const double tau_max = model_->parameters().max_wheel_torque_Nm;
   const auto top = [&](const BodyVector& unit_twist) {
@@ -89,7 +93,12 @@ BodyVector FaultTolerantController::safe_twist(const RobotState& state, const Bo
                                                const Eigen::Vector2d& drive, double clearance) const {
   // Turning swings the footprint's corners by |ω| R, and an under-actuated robot skids; so
   // near an obstacle the command is simulated kinematically over a short horizon and checked.
-  const auto predicted_clearance = [&](const BodyVector& twist) {
+  // The robot does not follow a command at once, and an under-actuated one cannot follow it
+  // exactly: predict with the mean of the current twist and the steady twist the healthy
+  // wheels really produce for the candidate (e.g. an S4 robot skids sideways as it turns).
+  const BodyVector current = to_vector(state.twist);
+  const auto predicted_clearance = [&](const BodyVector& candidate) {
+    const BodyVector twist = 0.5 * (current + realizable_ * candidate);
     Pose2 p = state.pose;
     constexpr int kSteps = 5;
     const double dt = kLookAheadTime_s / kSteps;

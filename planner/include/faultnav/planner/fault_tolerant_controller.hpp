@@ -76,6 +76,7 @@ class FaultTolerantController {
   ControllerParameters params_;
   FaultSet faults_;
   Eigen::Matrix<double, 4, 3> allocation_ = Eigen::Matrix<double, 4, 3>::Zero();
+  Eigen::Matrix3d realizable_ = Eigen::Matrix3d::Identity();
   Eigen::Vector2d drive_ = Eigen::Vector2d::UnitX();
   double direction_sign_ = 1.0;
   double speed_cap_mps_ = 0.0;

@@ -1,0 +1,181 @@
+#include <gtest/gtest.h>
+
+#include "faultnav/planner/closed_loop.hpp"
+#include "faultnav/planner/fis_io.hpp"
+#include "faultnav/robot/error.hpp"
+#include "test_support.hpp"
+
+namespace faultnav {
+namespace {
+
+struct PaperMap {
+  Scenario scenario = load_scenario(test::source_path("maps/paper.yaml"));
+  RobotParameters robot = load_robot_parameters(scenario.robot_file);
+  MecanumModel model{robot};
+  CollisionWorld world = make_collision_world(scenario, robot);
+  FuzzyRuleBases rules = FuzzyRuleBases::load(test::source_path("planner/rules"));
+  RunResult run(FaultSet initial, const std::vector<FaultEvent>& schedule = {}, std::uint64_t seed = 1) const {
+    RunOptions o;
+    o.seed = seed;
+    o.goal_tolerance_m = scenario.goal_tolerance_m;
+    return run_closed_loop(model, world, rules, scenario.missions[0], initial, schedule, o);
+  }
+};
+
+const PaperMap& paper() {
+  static const PaperMap map;
+  return map;
+}
+
+// Re-checks every recorded state with the collision world, independently of the loop.
+void expect_collision_free(const RunResult& r, const CollisionWorld& world) {
+  for (const auto& s : r.trajectory) ASSERT_TRUE(world.is_valid(s.state.pose)) << "t = " << s.time_s;
+}
+
+TEST(ClosedLoop, EveryControllableSetIsSafeAndMostReachTheGoal) {
+  // The paper's five scenarios and the other six controllable sets. Known limitation: the
+  // side pairs {2,3} and {1,4} (S4) and the diagonal {2,4} get stuck at a wall on this map
+  // (they cannot turn without skidding); they must still stop safely, in bounded time.
+  const std::vector<std::string> reaching{"none", "1", "2", "3", "4", "12", "34", "13"};
+  for (const auto set : all_fault_sets()) {
+    if (set.count() > 2) continue;
+    const auto r = paper().run(set);
+    SCOPED_TRACE("faults " + set.to_string() + ": " + r.message);
+    EXPECT_EQ(r.collisions, 0);
+    EXPECT_EQ(r.boundary_violations, 0);
+    EXPECT_NE(r.outcome, Outcome::collision);
+    EXPECT_NE(r.outcome, Outcome::out_of_bounds);
+    expect_collision_free(r, paper().world);
+    const bool should_reach = std::find(reaching.begin(), reaching.end(), set.to_string()) != reaching.end();
+    if (should_reach) {
+      EXPECT_EQ(r.outcome, Outcome::reached);
+      EXPECT_TRUE(r.reached);
+      EXPECT_GT(r.time_to_goal_s, 0.0);
+    } else {
+      EXPECT_EQ(r.outcome, Outcome::stuck);  // detected in bounded time, not hung
+    }
+    EXPECT_EQ(r.fdi.false_alarms, 0);
+  }
+}
+
+TEST(ClosedLoop, ThreeOrFourFailedWheelsAreRefused) {
+  for (const char* set : {"123", "124", "134", "234", "1234"}) {
+    const auto r = paper().run(FaultSet::parse(set));
+    EXPECT_EQ(r.outcome, Outcome::uncontrollable) << set;
+    EXPECT_FALSE(r.reached);
+    EXPECT_EQ(r.steps, 0);
+    EXPECT_NE(r.message.find("not controllable"), std::string::npos);
+  }
+  // A schedule that ends uncontrollable is refused up front too.
+  EXPECT_EQ(paper().run(FaultSet::parse("12"), {{10.0, FaultSet::parse("3")}}).outcome, Outcome::uncontrollable);
+}
+
+TEST(ClosedLoop, FaultsMidRunAreDetectedAndTheRunStaysSafe) {
+  // Every single wheel and every pair, failing at three times: detected within 100 ms with no
+  // false alarm, never a collision; single faults always still reach the goal.
+  for (const auto faults : all_fault_sets()) {
+    if (faults.empty() || faults.count() > 2) continue;
+    for (const double t : {5.0, 20.0, 40.0}) {
+      const auto r = paper().run(FaultSet{}, {{t, faults}}, 7);
+      SCOPED_TRACE("wheels " + faults.to_string() + " at " + std::to_string(t) + " s: " + r.message);
+      if (faults.count() == 1) {
+        EXPECT_EQ(r.outcome, Outcome::reached);
+      } else {
+        EXPECT_TRUE(r.outcome == Outcome::reached || r.outcome == Outcome::stuck);
+      }
+      EXPECT_EQ(r.collisions, 0);
+      EXPECT_EQ(r.boundary_violations, 0);
+      EXPECT_EQ(r.fdi.false_alarms, 0);
+      ASSERT_EQ(r.fdi.detections.size(), static_cast<std::size_t>(faults.count()));
+      for (const auto& d : r.fdi.detections) {
+        ASSERT_TRUE(d.latency_s().has_value()) << "wheel " << d.wheel << " not detected";
+        EXPECT_LT(*d.latency_s(), 0.1);
+      }
+      // Γ switched only after the report: just before it the controller still used the wheel.
+      bool used_after_fault = false;
+      for (const auto& s : r.trajectory) {
+        if (s.time_s >= t && s.time_s < t + 0.02 && (s.known_faults & faults.mask()) == 0) used_after_fault = true;
+      }
+      EXPECT_TRUE(used_after_fault);
+      expect_collision_free(r, paper().world);
+    }
+  }
+}
+
+TEST(ClosedLoop, WithoutFdiTheControllerKnowsAtOnce) {
+  RunOptions o;
+  o.use_fdi = false;
+  const auto& m = paper();
+  const auto r = run_closed_loop(m.model, m.world, m.rules, m.scenario.missions[0], FaultSet::parse("1"), {}, o);
+  EXPECT_EQ(r.outcome, Outcome::reached);
+  EXPECT_EQ(r.trajectory.front().known_faults, FaultSet::parse("1").mask());
+}
+
+TEST(ClosedLoop, FailedWheelsGetNoTorque) {
+  const auto r = paper().run(FaultSet::parse("24"));
+  for (const auto& s : r.trajectory) {
+    EXPECT_EQ(s.applied_Nm[1], 0.0);
+    EXPECT_EQ(s.applied_Nm[3], 0.0);
+    EXPECT_LE(s.applied_Nm.cwiseAbs().maxCoeff(), paper().robot.max_wheel_torque_Nm);
+  }
+}
+
+TEST(ClosedLoop, BadOptionsAreRefused) {
+  RunOptions o;
+  o.control_period_s = 0.0;
+  const auto& m = paper();
+  EXPECT_THROW((void)run_closed_loop(m.model, m.world, m.rules, m.scenario.missions[0], {}, {}, o), Error);
+  o = {};
+  o.integration_step_s = 0.05;  // more than the control period
+  EXPECT_THROW((void)run_closed_loop(m.model, m.world, m.rules, m.scenario.missions[0], {}, {}, o), Error);
+  o = {};
+  o.controller.influence_range_m = std::nan("");
+  EXPECT_THROW((void)run_closed_loop(m.model, m.world, m.rules, m.scenario.missions[0], {}, {}, o), Error);
+}
+
+TEST(RuleBases, EverySampleRowOfThePaperTablesIsARule) {
+  const auto rtg = load_fis(test::source_path("planner/rules/run_to_goal.fis"));
+  const auto oa = load_fis(test::source_path("planner/rules/obstacle_avoidance.fis"));
+  EXPECT_EQ(rtg.rules.size(), 36U);
+  EXPECT_EQ(oa.rules.size(), 324U);
+  const auto index = [](const auto& terms, const std::string& name) {
+    for (std::size_t i = 0; i < terms.size(); ++i) {
+      if (terms[i].name == name) return static_cast<int>(i) + 1;
+    }
+    return -1;
+  };
+  const auto has_rule = [&](const SugenoSystem& s, const std::vector<std::string>& in, const std::string& out) {
+    std::vector<int> a;
+    for (std::size_t i = 0; i < in.size(); ++i) a.push_back(index(s.inputs[i].terms, in[i]));
+    const int c = index(s.outputs[0].terms, out);
+    for (const auto& r : s.rules) {
+      if (r.antecedents == a && r.consequents[0] == c) return true;
+    }
+    return false;
+  };
+  const std::vector<std::array<std::string, 3>> table1{
+      {"HighRight", "VeryClose", "VeryLargeRight"}, {"Right", "VeryClose", "VeryLargeRight"},
+      {"QuitRight", "VeryClose", "VeryLargeRight"}, {"CloseRight", "VeryClose", "VeryLargeRight"},
+      {"HighRight", "Close", "VeryLargeRight"},     {"Right", "Close", "LargeRight"},
+      {"QuitRight", "Close", "Right"},              {"CloseRight", "Far", "SmallRight"},
+      {"Forward", "Far", "Forward"},                {"Forward", "VeryClose", "Forward"},
+      {"Left", "VeryFar", "SmallLeft"},             {"Left", "VeryClose", "VeryLargeLeft"}};
+  for (const auto& row : table1) EXPECT_TRUE(has_rule(rtg, {row[0], row[1]}, row[2])) << row[0] << " " << row[1];
+  // Table 2's "HighRight" output is VeryLargeRight.
+  const std::vector<std::array<std::string, 4>> table2{
+      {"HighRight", "VeryClose", "HighRight", "VeryLargeLeft"}, {"Right", "VeryClose", "Right", "VeryLargeLeft"},
+      {"QuitRight", "VeryClose", "CloseRight", "VeryLargeLeft"}, {"CloseRight", "VeryClose", "Forward", "VeryLargeRight"},
+      {"HighRight", "Close", "HighRight", "VeryLargeLeft"},      {"Right", "Close", "Left", "LargeRight"},
+      {"QuitRight", "Close", "CloseLeft", "Right"},              {"CloseRight", "Far", "Forward", "SmallRight"},
+      {"Forward", "Far", "CloseRight", "SmallLeft"},             {"Forward", "VeryClose", "Left", "VeryLargeRight"},
+      {"Left", "VeryFar", "Right", "SmallLeft"},                 {"Left", "VeryClose", "Right", "VeryLargeLeft"}};
+  for (const auto& row : table2) EXPECT_TRUE(has_rule(oa, {row[0], row[1], row[2]}, row[3])) << row[0] << " " << row[1] << " " << row[2];
+  // Inputs in the paper's column order.
+  EXPECT_EQ(rtg.inputs[0].name, "AngleToGoal");
+  EXPECT_EQ(rtg.inputs[1].name, "DistanceToGoal");
+  EXPECT_EQ(oa.inputs[1].name, "DistanceToObstacle");
+  EXPECT_EQ(oa.inputs[2].name, "AngleToObstacle");
+}
+
+}  // namespace
+}  // namespace faultnav
