@@ -14,3 +14,5 @@ faultnav_add_benchmark(bench_collision SOURCES bench_collision.cpp LIBS faultnav
 find_package(PkgConfig REQUIRED)
 pkg_check_modules(FUZZYLITE REQUIRED IMPORTED_TARGET fuzzylite)
 faultnav_add_benchmark(bench_fuzzy SOURCES bench_fuzzy.cpp LIBS faultnav::planner PkgConfig::FUZZYLITE)
+faultnav_add_benchmark(bench_control_step SOURCES bench_control_step.cpp LIBS faultnav::planner)
+faultnav_add_benchmark(shortest_path SOURCES shortest_path.cpp LIBS faultnav::collision)

@@ -10,7 +10,8 @@ checks that), and the parameters are our choice, documented here and in the READ
   -2.0, -1.0, -0.35, 0, 0.35, 1.0, 2.0 rad.
 * Distance to goal in m: VeryClose < 1-3, Close ~3, Far ~8, VeryFar > 20 (range 0-60).
 * Distance to obstacle in m: VeryClose < 0.3-0.8, Close ~0.8, Far ~1.6, VeryFar > 3 (range 0-10).
-* Output: a normalised steering command in [-1, 1] (-1 = hardest right), nine constants.
+* Output: a normalised steering command in [-1, 1] (-1 = hardest right), nine constants
+  -1, -0.75, -0.5, -0.3, 0, 0.3, 0.5, 0.75, 1 (the controller scales it to a yaw rate).
 
 Run from the repository root; the outputs are committed.
 """
@@ -34,7 +35,7 @@ DIST_TERMS = ["VeryClose", "Close", "Far", "VeryFar"]
 GOAL_DIST_MFS = [("trapmf", [0, 0, 1, 3]), ("trimf", [1, 3, 8]), ("trimf", [3, 8, 20]), ("trapmf", [8, 20, 60, 60])]
 OBST_DIST_MFS = [("trapmf", [0, 0, 0.15, 0.4]), ("trimf", [0.15, 0.4, 0.9]), ("trimf", [0.4, 0.9, 1.8]), ("trapmf", [0.9, 1.8, 10, 10])]
 OUT_TERMS = ["VeryLargeRight", "LargeRight", "Right", "SmallRight", "Forward", "SmallLeft", "Left", "LargeLeft", "VeryLargeLeft"]
-OUT_VALUES = [-1.0, -0.7, -0.45, -0.2, 0.0, 0.2, 0.45, 0.7, 1.0]
+OUT_VALUES = [-1.0, -0.75, -0.5, -0.3, 0.0, 0.3, 0.5, 0.75, 1.0]
 
 
 def sign(v):
