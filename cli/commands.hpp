@@ -14,5 +14,6 @@ using CommandRunner = std::function<int()>;
 void add_faults_commands(CLI::App& app, CommandRunner& runner);
 void add_map_commands(CLI::App& app, CommandRunner& runner);
 void add_run_commands(CLI::App& app, CommandRunner& runner);
+void add_fis_commands(CLI::App& app, CommandRunner& runner);
 
 }  // namespace faultnav::cli

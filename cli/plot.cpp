@@ -16,14 +16,18 @@
 namespace faultnav::cli {
 namespace {
 
-constexpr std::array<std::array<double, 3>, 8> kPalette{{{0.12, 0.47, 0.71},
+constexpr std::array<std::array<double, 3>, 12> kPalette{{{0.12, 0.47, 0.71},
                                                          {0.84, 0.15, 0.16},
                                                          {0.17, 0.63, 0.17},
                                                          {1.00, 0.50, 0.05},
                                                          {0.58, 0.40, 0.74},
                                                          {0.55, 0.34, 0.29},
                                                          {0.89, 0.47, 0.76},
-                                                         {0.50, 0.50, 0.50}}};
+                                                         {0.50, 0.50, 0.50},
+                                                         {0.74, 0.74, 0.13},
+                                                         {0.09, 0.75, 0.81},
+                                                         {0.00, 0.00, 0.00},
+                                                         {0.60, 0.80, 0.20}}};
 
 // Renders with `draw` into a PNG or SVG surface at a temporary path, then renames.
 void render(const std::filesystem::path& path, double width, double height, const std::function<void(cairo_t*)>& draw) {

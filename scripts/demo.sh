@@ -1,13 +1,30 @@
 #!/usr/bin/env bash
-# The main job: robot summary and the fault-set table (the controller issue adds the paper's
-# scenarios and their plots).
-set -euo pipefail
+# The main job: the robot, its 16 fault sets, then the paper's map under all 11 controllable
+# fault sets (the paper's five scenarios first) with per-run CSV and plots, a summary table and
+# combined figures; then an S6 set, which must be refused.
+set -uo pipefail
 faultnav=${1:-build/cli/faultnav}
 out=${2:-demo-out}
 mkdir -p "$out"
 "$faultnav" robot
 echo
 "$faultnav" faults
-"$faultnav" faults --json > "$out/faults.json.tmp" && mv "$out/faults.json.tmp" "$out/faults.json"
 echo
-echo "demo: wrote $out/faults.json"
+"$faultnav" check maps/paper.yaml
+echo
+echo "== maps/paper.yaml under the 11 controllable fault sets (paper's scenarios: none, 1, 24, 23, 12)"
+"$faultnav" sweep maps/paper.yaml --faults none,1,24,23,12,2,3,4,34,14,13 --out "$out/paper"
+sweep_status=$?
+echo
+echo "== a fault injected mid-run: wheel 1 fails at 12.5 s"
+"$faultnav" run maps/paper.yaml --fault-at 12.5:1 --out "$out/paper/fault_at_12.5_wheel_1"
+echo
+echo "== three failed wheels (S6) must be refused:"
+if "$faultnav" run maps/paper.yaml --faults 123; then
+  echo "demo: ERROR: an uncontrollable fault set was not refused" >&2
+  exit 1
+fi
+echo
+echo "demo: wrote $out/paper (summary.md, summary.csv, paths.png/svg, errors.png/svg, one folder per fault set)"
+# The sweep exits 1 when some fault set did not reach the goal; the summary says which.
+[[ $sweep_status -le 1 ]]

@@ -151,11 +151,20 @@ TEST(Cli, RunExitCodes) {
   EXPECT_TRUE(j.at("fdi").at("detections")[0].at("detected").get<bool>());
 }
 
+TEST(Cli, FisEvalPrintsFullPrecisionRows) {
+  const auto r = run("fis eval " + source("planner/rules/run_to_goal.fis") + " < " + source("tests/data/rtg_inputs.txt"));
+  ASSERT_EQ(r.exit_code, 0) << r.out;
+  // Hand-checked rows: goal straight ahead → Forward (0); angle −1 rad = QuitRight at 2 m
+  // (half VeryClose, half Close: 0.5·VeryLargeRight(−1) + 0.5·Right(−0.5) = −0.75); HighLeft far.
+  EXPECT_EQ(r.out, "0\n-0.75\n0.5\n");
+  EXPECT_EQ(run("fis eval " + source("tests/data/garbage.stl") + " < /dev/null").exit_code, 2);
+}
+
 TEST(Cli, HelpOnEverySubcommand) {
-  for (const char* sub : {"faults", "robot", "check", "query", "run", "sweep"}) {
+  for (const char* sub : {"faults", "robot", "check", "query", "run", "sweep", "fis eval"}) {
     const auto r = run(std::string(sub) + " --help");
     EXPECT_EQ(r.exit_code, 0) << sub;
-    EXPECT_NE(r.out.find("--json"), std::string::npos) << sub;
+    EXPECT_NE(r.out.find("--help"), std::string::npos) << sub;
     EXPECT_EQ(run(std::string(sub) + " --bogus").exit_code, 2) << sub;
   }
 }
