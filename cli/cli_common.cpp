@@ -11,6 +11,7 @@
 #include <CLI/CLI.hpp>
 
 #include "faultnav/robot/error.hpp"
+#include "faultnav/robot/text_input.hpp"
 
 namespace faultnav::cli {
 namespace {
@@ -46,17 +47,9 @@ std::vector<double> parse_numbers(const std::string& text, std::string_view flag
   while (pos <= text.size()) {
     const std::size_t comma = text.find(',', pos);
     const std::string item = text.substr(pos, comma == std::string::npos ? std::string::npos : comma - pos);
-    std::size_t used = 0;
-    double v = 0.0;
-    try {
-      v = std::stod(item, &used);
-    } catch (const std::exception&) {
-      used = 0;
-    }
-    if (used == 0 || used != item.size() || !std::isfinite(v)) {
-      throw Error(fmt::format("{}: '{}' is not a list of finite numbers separated by commas", flag, text));
-    }
-    values.push_back(v);
+    const auto v = parse_finite_number(item);
+    if (!v) throw Error(fmt::format("{}: '{}' is not a list of finite numbers separated by commas", flag, text));
+    values.push_back(*v);
     if (comma == std::string::npos) break;
     pos = comma + 1;
   }

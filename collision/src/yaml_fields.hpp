@@ -11,6 +11,7 @@
 #include <vector>
 
 #include "faultnav/robot/error.hpp"
+#include "faultnav/robot/text_input.hpp"
 
 namespace faultnav::detail {
 
@@ -19,12 +20,9 @@ class YamlFile {
   explicit YamlFile(std::string source) : source_(std::move(source)) {}
 
   [[nodiscard]] YAML::Node load() const {
-    std::ifstream in(source_);
-    if (!in) throw Error(fmt::format("{}: cannot open file", source_));
-    std::stringstream text;
-    text << in.rdbuf();
+    const std::string text = read_text_file(source_, "file");
     try {
-      return YAML::Load(text.str());
+      return YAML::Load(text);
     } catch (const YAML::Exception& e) {
       throw Error(fmt::format("{}:{}: malformed YAML: {}", source_, e.mark.line + 1, e.msg));
     }

@@ -10,6 +10,7 @@
 #include <sstream>
 
 #include "faultnav/robot/error.hpp"
+#include "faultnav/robot/text_input.hpp"
 
 namespace faultnav {
 namespace {
@@ -91,15 +92,9 @@ class FisParser {
   }
 
   double number(const std::string& text, int line, const std::string& key) const {
-    std::size_t used = 0;
-    double v = 0.0;
-    try {
-      v = std::stod(text, &used);
-    } catch (const std::exception&) {
-      used = 0;
-    }
-    if (used == 0 || used != text.size() || !std::isfinite(v)) fail(line, fmt::format("{}: '{}' is not a finite number", key, text));
-    return v;
+    const auto v = parse_finite_number(text);
+    if (!v) fail(line, fmt::format("{}: '{}' is not a finite number", key, text));
+    return *v;
   }
 
   int integer(const Line& v, const std::string& key) const {
@@ -293,11 +288,7 @@ SugenoSystem parse_fis(std::string_view text, std::string_view source) {
 }
 
 SugenoSystem load_fis(const std::filesystem::path& path) {
-  std::ifstream in(path);
-  if (!in) throw Error(fmt::format("{}: cannot open .fis file", path.string()));
-  std::stringstream text;
-  text << in.rdbuf();
-  return parse_fis(text.str(), path.string());
+  return parse_fis(read_text_file(path, ".fis file"), path.string());
 }
 
 std::string format_fis(const SugenoSystem& s) {

@@ -10,6 +10,7 @@
 #include <sstream>
 
 #include "faultnav/robot/error.hpp"
+#include "faultnav/robot/text_input.hpp"
 
 namespace faultnav {
 namespace {
@@ -116,11 +117,7 @@ RobotParameters parse_robot_parameters(std::string_view yaml_text, std::string_v
 }
 
 RobotParameters load_robot_parameters(const std::filesystem::path& path) {
-  std::ifstream file(path);
-  if (!file) throw Error(fmt::format("{}: cannot open robot parameter file", path.string()));
-  std::stringstream text;
-  text << file.rdbuf();
-  return parse_robot_parameters(text.str(), path.string());
+  return parse_robot_parameters(read_text_file(path, "robot parameter file"), path.string());
 }
 
 }  // namespace faultnav
