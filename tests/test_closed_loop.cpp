@@ -34,9 +34,10 @@ void expect_collision_free(const RunResult& r, const CollisionWorld& world) {
 
 TEST(ClosedLoop, EveryControllableSetIsSafeAndMostReachTheGoal) {
   // The paper's five scenarios and the other six controllable sets. Known limitation: the
-  // rear pair {3,4}, the side pair {1,4} and the diagonal {2,4} get stuck at a wall on this
-  // map (they cannot turn without skidding); they must still stop safely, in bounded time.
-  const std::vector<std::string> reaching{"none", "1", "2", "3", "4", "12", "23", "13"};
+  // rear pair {3,4} and the side pair {1,4} get stuck at wall 1 on this map (they can turn
+  // only about a point off their centre, which swings them into it); they must still stop
+  // safely, in bounded time.
+  const std::vector<std::string> reaching{"none", "1", "2", "3", "4", "12", "23", "13", "24"};
   for (const auto set : all_fault_sets()) {
     if (set.count() > 2) continue;
     const auto r = paper().run(set);

@@ -14,12 +14,14 @@ namespace {
 constexpr double kReverseAngle_rad = 2.6;   // ~150°
 constexpr double kApproachGain_per_s = 0.6;  // speed toward an obstacle ahead per metre of gap
 constexpr double kStopMargin_m = 0.08;
-constexpr double kBesideAngle_rad = 1.9;     // ~110°: ahead and beside
 constexpr double kLookAheadRange_m = 0.6;    // check commands by look-ahead within this clearance
 constexpr double kLookAheadTime_s = 0.5;
-constexpr double kFrontalAngle_rad = 0.5;    // obstacle "dead ahead" of the drive direction
+constexpr double kFrontalAngle_rad = 1.2;    // obstacle in front of the drive direction (±70°)    // obstacle "dead ahead" of the drive direction    // obstacle "dead ahead" of the drive direction    // obstacle "dead ahead" of the drive direction    // obstacle "dead ahead" of the drive direction    // obstacle "dead ahead" of the drive direction    // obstacle "dead ahead" of the drive direction    // obstacle "dead ahead" of the drive direction    // obstacle "dead ahead" of the drive direction    // obstacle "dead ahead" of the drive direction
 constexpr double kFrontalRange_m = 1.0;
-constexpr double kFrontalMinimum = 0.5;      // |u_rep| at least this when dead ahead
+constexpr double kFrontalMinimum = 0.7;      // |u_rep| at least this then      // |u_rep| at least this when dead ahead      // |u_rep| at least this when dead ahead      // |u_rep| at least this when dead ahead      // |u_rep| at least this when dead ahead      // |u_rep| at least this when dead ahead      // |u_rep| at least this when dead ahead      // |u_rep| at least this when dead ahead      // |u_rep| at least this when dead ahead      // |u_rep| at least this when dead ahead
+constexpr int kEscapeSteps = 60;             // control periods an escape lasts
+constexpr double kAlignAngle_rad = 0.6;      // turn before driving when the goal is this far off
+constexpr double kEscapeSpeed = 0.4;         // fraction of the top speed and yaw rate
 }  // namespace
 
 void validate(const ControllerParameters& p, std::string_view source) {
@@ -79,6 +81,18 @@ void FaultTolerantController::set_known_faults(FaultSet faults) {
   // The steady twist the healthy wheels make when asked for ξ: D_b⁻¹ J⁺ᵀ Γ D_b ξ.
   const Eigen::Matrix3d damping = model_->body_damping_matrix();
   realizable_ = damping.inverse() * model_->force_map() * allocation_ * damping;
+  // The turn the healthy wheels can make: the realizable twist with ω = 1 and nothing along
+  // the drive direction. For S1, S2, S5 it is a pure rotation; for S3 and S4 it carries a
+  // sideways velocity (the robot turns about a point on its drive axis, like a unicycle whose
+  // wheel axle is offset), which the command includes instead of fighting it.
+  const BodyVector turn = realizable_ * BodyVector(0, 0, 1);
+  if (std::abs(turn.z()) > 1e-9) {
+    Eigen::Vector2d lateral = turn.head<2>() / turn.z();
+    lateral -= lateral.dot(drive_) * drive_;
+    turn_lateral_ = lateral;
+  } else {
+    turn_lateral_.setZero();
+  }
   // Top speed along the drive direction and top yaw rate, from steady state: F = D_b ξ.
   const double tau_max = model_->parameters().max_wheel_torque_Nm;
   const auto top = [&](const BodyVector& unit_twist) {
@@ -86,11 +100,12 @@ void FaultTolerantController::set_known_faults(FaultSet faults) {
     return peak > 0.0 ? tau_max / peak : 0.0;
   };
   speed_cap_mps_ = std::min(params_.max_speed_mps, params_.speed_margin * top(BodyVector(drive_.x(), drive_.y(), 0.0)));
-  yaw_cap_radps_ = std::min(params_.max_yaw_rate_radps, params_.speed_margin * top(BodyVector(0, 0, 1)));
+  yaw_cap_radps_ = std::min(params_.max_yaw_rate_radps,
+                            params_.speed_margin * top(BodyVector(turn_lateral_.x(), turn_lateral_.y(), 1.0)));
 }
 
 BodyVector FaultTolerantController::safe_twist(const RobotState& state, const BodyVector& desired,
-                                               const Eigen::Vector2d& drive, double clearance) const {
+                                               const Eigen::Vector2d& drive, double clearance) {
   // Turning swings the footprint's corners by |ω| R, and an under-actuated robot skids; so
   // near an obstacle the command is simulated kinematically over a short horizon and checked.
   // The robot does not follow a command at once, and an under-actuated one cannot follow it
@@ -109,20 +124,47 @@ BodyVector FaultTolerantController::safe_twist(const RobotState& state, const Bo
     return world_ == nullptr ? clearance : world_->clearance(p);
   };
   const double floor_m = std::min(clearance, kStopMargin_m);
-  const double back = 0.3 * speed_cap_mps_;
-  // In order of preference: as commanded, slower, turn in place, back off turning, back off.
-  const std::array<BodyVector, 5> candidates{
-      desired,
-      BodyVector(0.5 * desired.x(), 0.5 * desired.y(), desired.z()),
-      BodyVector(0, 0, desired.z()),
-      BodyVector(-back * drive.x(), -back * drive.y(), desired.z()),
-      BodyVector(-back * drive.x(), -back * drive.y(), 0.0),
-  };
-  for (const auto& c : candidates) {
+  const auto safe = [&](const BodyVector& c) {
     const double ahead = predicted_clearance(c);
-    if (ahead >= floor_m && (ahead >= clearance || ahead >= kStopMargin_m)) return c;
+    return ahead >= floor_m && (ahead >= clearance || ahead >= kStopMargin_m);
+  };
+  // Escape: when neither the command, nor a slower one, nor turning in place is safe, move for
+  // a while (ignoring the fuzzy command) the realizable way that opens the most clearance:
+  // back or forth along the drive axis, turning, or — where the wheels allow — sideways.
+  const auto escape = [&]() {
+    const double v = kEscapeSpeed * speed_cap_mps_;
+    const double w = kEscapeSpeed * yaw_cap_radps_;
+    const Eigen::Vector2d side(-drive.y(), drive.x());
+    std::vector<BodyVector> moves;
+    for (const double sv : {-1.0, 1.0}) {
+      for (const double sw : {-1.0, 0.0, 1.0}) {
+        moves.emplace_back(sv * v * drive.x() + sw * w * turn_lateral_.x(), sv * v * drive.y() + sw * w * turn_lateral_.y(), sw * w);
+      }
+      const BodyVector sideways(sv * v * side.x(), sv * v * side.y(), 0.0);
+      if ((realizable_ * sideways - sideways).norm() < 1e-6 * v) moves.push_back(sideways);
+      moves.emplace_back(sv * w * turn_lateral_.x(), sv * w * turn_lateral_.y(), sv * w);
+    }
+    BodyVector best = BodyVector::Zero();
+    double best_clearance = clearance;
+    for (const auto& m : moves) {
+      const double ahead = predicted_clearance(m);
+      if (ahead > best_clearance) {
+        best_clearance = ahead;
+        best = m;
+      }
+    }
+    return best;
+  };
+  if (escape_steps_ > 0) {
+    --escape_steps_;
+    return escape();
   }
-  return BodyVector::Zero();
+  for (const BodyVector& c : {desired, BodyVector(0.5 * desired.x(), 0.5 * desired.y(), desired.z()),
+                              BodyVector(desired.z() * turn_lateral_.x(), desired.z() * turn_lateral_.y(), desired.z())}) {
+    if (safe(c)) return c;
+  }
+  escape_steps_ = kEscapeSteps;
+  return escape();
 }
 
 ControlCommand FaultTolerantController::compute(const RobotState& state, const Eigen::Vector2d& goal,
@@ -165,18 +207,26 @@ ControlCommand FaultTolerantController::compute(const RobotState& state, const E
   // Speed: slower near the goal, when steering hard, and with an obstacle close ahead.
   const double goal_factor = std::clamp(cmd.distance_to_goal_m / params_.goal_slow_radius_m, 0.15, 1.0);
   const double turn_factor = std::max(0.15, 1.0 - 0.8 * std::abs(steering));
-  // Approaching an obstacle ahead, the speed is limited to what can still stop short of it
-  // (v ≤ k (D_O − margin)); the rule bases steer, this keeps a late turn from touching.
-  // Beside an obstacle the same limit applies more gently: turning at speed makes an
-  // under-actuated robot skid outward (its wheels cannot cancel the rotating-frame force).
+  // Approaching an obstacle, the closing speed v cos(φ_o) is limited to what can still stop
+  // short of it, k (D_O − margin): the rule bases steer, this keeps a late turn from touching,
+  // while driving along a wall beside the robot stays free. (Skids are left to the look-ahead.)
   double obstacle_factor = 1.0;
-  if (cmd.mu > 0.0 && std::abs(obstacle_angle) < kBesideAngle_rad) {
-    const double gain = std::abs(obstacle_angle) < std::numbers::pi / 3 ? kApproachGain_per_s : 2.0 * kApproachGain_per_s;
-    const double stop_speed = gain * (nearest.distance_m - kStopMargin_m) / std::max(speed_cap_mps_, 1e-9);
-    obstacle_factor = std::clamp(stop_speed, 0.0, 1.0);
+  if (cmd.mu > 0.0) {
+    const double closing = std::cos(obstacle_angle);
+    if (closing > 0.05) {
+      const double stop_speed = kApproachGain_per_s * (nearest.distance_m - kStopMargin_m) / closing;
+      obstacle_factor = std::clamp(stop_speed / std::max(speed_cap_mps_, 1e-9), 0.0, 1.0);
+    }
   }
-  const double speed = speed_cap_mps_ * goal_factor * turn_factor * obstacle_factor;
-  cmd.desired_twist = BodyVector(speed * d.x(), speed * d.y(), steering * yaw_cap_radps_);
+  // As the paper's flow chart starts: face the goal first (turn on the spot, or about the
+  // point the healthy wheels turn around) when it lies well off the drive direction and no
+  // obstacle is near; after a fault switches the drive direction this re-aligns too.
+  const double align_factor =
+      (cmd.mu == 0.0 && std::abs(cmd.angle_to_goal_rad) > kAlignAngle_rad) ? 0.0 : 1.0;
+  const double speed = speed_cap_mps_ * goal_factor * turn_factor * obstacle_factor * align_factor;
+  const double yaw_rate = steering * yaw_cap_radps_;
+  cmd.desired_twist = BodyVector(speed * d.x() + yaw_rate * turn_lateral_.x(), speed * d.y() + yaw_rate * turn_lateral_.y(),
+                                 yaw_rate);
   if (cmd.mu > 0.0 && nearest.distance_m < kLookAheadRange_m) {
     cmd.desired_twist = safe_twist(state, cmd.desired_twist, d, nearest.distance_m);
   }

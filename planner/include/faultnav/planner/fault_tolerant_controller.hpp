@@ -72,17 +72,19 @@ class FaultTolerantController {
   const FuzzyRuleBases* rules_;
   const CollisionWorld* world_;
   [[nodiscard]] BodyVector safe_twist(const RobotState& state, const BodyVector& desired, const Eigen::Vector2d& drive,
-                                      double clearance) const;
+                                      double clearance);
   ControllerParameters params_;
   FaultSet faults_;
   Eigen::Matrix<double, 4, 3> allocation_ = Eigen::Matrix<double, 4, 3>::Zero();
   Eigen::Matrix3d realizable_ = Eigen::Matrix3d::Identity();
+  Eigen::Vector2d turn_lateral_ = Eigen::Vector2d::Zero();  // body velocity per rad/s of turn
   Eigen::Vector2d drive_ = Eigen::Vector2d::UnitX();
   double direction_sign_ = 1.0;
   double speed_cap_mps_ = 0.0;
   double yaw_cap_radps_ = 0.0;
   double circumradius_m_ = 0.0;
   double avoid_side_ = 0.0;  // −1 right, +1 left, 0 none: kept while an obstacle is ahead
+  int escape_steps_ = 0;     // control periods left in an escape manoeuvre
 };
 
 }  // namespace faultnav
