@@ -5,6 +5,8 @@
 
 #include <array>
 #include <filesystem>
+#include <fstream>
+#include <iterator>
 #include <cstdio>
 #include <nlohmann/json.hpp>
 #include <string>
@@ -160,8 +162,47 @@ TEST(Cli, FisEvalPrintsFullPrecisionRows) {
   EXPECT_EQ(run("fis eval " + source("tests/data/garbage.stl") + " < /dev/null").exit_code, 2);
 }
 
+std::size_t count(const std::string& text, const std::string& what) {
+  std::size_t n = 0;
+  for (auto pos = text.find(what); pos != std::string::npos; pos = text.find(what, pos + 1)) ++n;
+  return n;
+}
+
+TEST(Cli, VerifyPassingCasesWriteJunit) {
+  const auto xml_path = std::filesystem::temp_directory_path() / "faultnav_verify_pass.xml";
+  std::filesystem::remove(xml_path);
+  const auto r = run("verify " + source("maps/paper.yaml") + " --faults none,1,12 --jobs 2 --junit " + xml_path.string());
+  ASSERT_EQ(r.exit_code, 0) << r.out;
+  EXPECT_NE(r.out.find("3 passed, 0 failed"), std::string::npos);
+  std::ifstream in(xml_path);
+  const std::string xml((std::istreambuf_iterator<char>(in)), std::istreambuf_iterator<char>());
+  EXPECT_EQ(xml.rfind("<?xml", 0), 0U);
+  EXPECT_EQ(count(xml, "<testcase "), 3U);
+  EXPECT_EQ(count(xml, "<failure"), 0U);
+  EXPECT_NE(xml.find("tests=\"3\" failures=\"0\""), std::string::npos);
+}
+
+TEST(Cli, VerifyTrapAndUncontrollableCasesFail) {
+  const auto xml_path = std::filesystem::temp_directory_path() / "faultnav_verify_fail.xml";
+  const auto r = run("verify " + source("maps/u_trap.yaml") + " " + source("maps/paper.yaml") +
+                     " --faults none,123 --junit " + xml_path.string());
+  EXPECT_EQ(r.exit_code, 1) << r.out;
+  std::ifstream in(xml_path);
+  const std::string xml((std::istreambuf_iterator<char>(in)), std::istreambuf_iterator<char>());
+  EXPECT_EQ(count(xml, "<testcase "), 4U);
+  EXPECT_EQ(count(xml, "<testsuite "), 2U);
+  // The trapped case names its outcome and where it stopped; S6 fails as uncontrollable.
+  EXPECT_NE(xml.find("classname=\"u_trap.main\" name=\"faults none (S1)\""), std::string::npos);
+  EXPECT_NE(xml.find("<failure type=\"stuck\" message=\"stuck: no progress"), std::string::npos);
+  EXPECT_EQ(count(xml, "<failure type=\"uncontrollable\""), 2U);
+  EXPECT_EQ(count(xml, "<failure"), 3U);
+  EXPECT_EQ(run("verify " + source("tests/data/garbage.stl")).exit_code, 2);
+  EXPECT_EQ(run("verify " + source("maps/paper.yaml") + " --faults 5").exit_code, 2);
+  EXPECT_EQ(run("verify " + source("maps/paper.yaml") + " --planner hybrid").exit_code, 2);
+}
+
 TEST(Cli, HelpOnEverySubcommand) {
-  for (const char* sub : {"faults", "robot", "check", "query", "run", "sweep", "fis eval"}) {
+  for (const char* sub : {"faults", "robot", "check", "query", "run", "sweep", "fis eval", "verify"}) {
     const auto r = run(std::string(sub) + " --help");
     EXPECT_EQ(r.exit_code, 0) << sub;
     EXPECT_NE(r.out.find("--help"), std::string::npos) << sub;

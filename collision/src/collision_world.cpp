@@ -322,4 +322,28 @@ NearestObstacle CollisionWorld::nearest(const Pose2& pose) const {
 
 double CollisionWorld::clearance(const Pose2& pose) const { return nearest(pose).distance_m; }
 
+Pose2 interpolate(const Pose2& a, const Pose2& b, double t) {
+  return {a.x_m + t * (b.x_m - a.x_m), a.y_m + t * (b.y_m - a.y_m),
+          wrap_angle(a.theta_rad + t * wrap_angle(b.theta_rad - a.theta_rad))};
+}
+
+MotionCheck check_motion(const CollisionWorld& world, const Pose2& a, const Pose2& b, double min_clearance_m) {
+  const double circumradius = 0.5 * std::hypot(world.footprint().length_m, world.footprint().width_m);
+  // Upper bound on how far any footprint point moves per unit of the motion parameter.
+  const double sweep = std::hypot(b.x_m - a.x_m, b.y_m - a.y_m) + circumradius * std::abs(wrap_angle(b.theta_rad - a.theta_rad));
+  MotionCheck result;
+  double t = 0.0;
+  while (true) {
+    const auto nearest = world.nearest(interpolate(a, b, t));
+    if (nearest.in_collision || nearest.distance_m < min_clearance_m) return result;
+    result.last_free_fraction = t;
+    if (t >= 1.0 || sweep <= 0.0) break;
+    // 0.9: approach a wall geometrically so that the last free pose ends up close to it.
+    t = std::min(1.0, t + 0.9 * nearest.distance_m / sweep);
+  }
+  result.free = true;
+  result.last_free_fraction = 1.0;
+  return result;
+}
+
 }  // namespace faultnav

@@ -44,8 +44,7 @@ ClearanceMotionValidator::ClearanceMotionValidator(const ob::SpaceInformationPtr
                                                    std::shared_ptr<const CollisionWorld> world, double min_clearance_m)
     : ob::MotionValidator(si),
       world_(std::move(world)),
-      min_clearance_m_(min_clearance_m),
-      circumradius_m_(0.5 * std::hypot(world_->footprint().length_m, world_->footprint().width_m)) {}
+      min_clearance_m_(min_clearance_m) {}
 
 bool ClearanceMotionValidator::checkMotion(const ob::State* s1, const ob::State* s2) const {
   std::pair<ob::State*, double> unused{nullptr, 0.0};
@@ -55,35 +54,15 @@ bool ClearanceMotionValidator::checkMotion(const ob::State* s1, const ob::State*
 bool ClearanceMotionValidator::checkMotion(const ob::State* s1, const ob::State* s2,
                                            std::pair<ob::State*, double>& last_valid) const {
   const ob::StateSpace& space = *si_->getStateSpace();
-  const Pose2 a = pose_of(space, s1);
-  const Pose2 b = pose_of(space, s2);
-  // Upper bound on how far any footprint point moves per unit of the interpolation parameter.
-  const double sweep = std::hypot(b.x_m - a.x_m, b.y_m - a.y_m) + circumradius_m_ * std::abs(wrap_angle(b.theta_rad - a.theta_rad));
-  ob::State* probe = si_->allocState();
-  double t = 0.0;
-  double last_ok = 0.0;
-  bool ok = true;
-  while (true) {
-    si_->getStateSpace()->interpolate(s1, s2, t, probe);
-    const auto nearest = world_->nearest(pose_of(space, probe));
-    if (nearest.in_collision || nearest.distance_m < min_clearance_m_) {
-      ok = false;
-      break;
-    }
-    last_ok = t;
-    if (t >= 1.0 || sweep <= 0.0) break;
-    // 0.9: approach a wall geometrically so that the last valid state ends up close to it.
-    t = std::min(1.0, t + 0.9 * nearest.distance_m / sweep);
-  }
-  if (!ok && last_valid.first != nullptr) si_->getStateSpace()->interpolate(s1, s2, last_ok, last_valid.first);
-  last_valid.second = last_ok;
-  si_->freeState(probe);
-  if (ok) {
+  const MotionCheck check = check_motion(*world_, pose_of(space, s1), pose_of(space, s2), min_clearance_m_);
+  if (!check.free && last_valid.first != nullptr) space.interpolate(s1, s2, check.last_free_fraction, last_valid.first);
+  last_valid.second = check.last_free_fraction;
+  if (check.free) {
     ++valid_;
   } else {
     ++invalid_;
   }
-  return ok;
+  return check.free;
 }
 
 void use_faultnav_checkers(const ob::SpaceInformationPtr& si, std::shared_ptr<const CollisionWorld> world) {

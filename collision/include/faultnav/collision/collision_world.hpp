@@ -35,6 +35,23 @@ struct NearestObstacle {
   [[nodiscard]] bool is_boundary() const { return obstacle_index < 0; }
 };
 
+class CollisionWorld;
+
+//! Pose on the straight motion from a to b: position linear, heading along the shorter turn.
+[[nodiscard]] Pose2 interpolate(const Pose2& a, const Pose2& b, double t);
+
+struct MotionCheck {
+  bool free = false;
+  double last_free_fraction = 0.0;  //!< the motion is free on [0, this]
+};
+
+//! Checks the motion from a to b by conservative advancement: from each checked pose it steps no
+//! farther than the clearance allows (no footprint point moves more than the clearance, counting
+//! rotation by the footprint's circumradius), so no wall, however thin, can be crossed unseen.
+//! Poses closer than `min_clearance_m` to an obstacle or the boundary count as contact.
+[[nodiscard]] MotionCheck check_motion(const CollisionWorld& world, const Pose2& a, const Pose2& b,
+                                       double min_clearance_m = 1e-4);
+
 class CollisionWorld {
  public:
   //! Builds the FCL models; throws faultnav::Error on empty bounds or an empty mesh.

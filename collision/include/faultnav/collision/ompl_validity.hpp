@@ -27,10 +27,8 @@ class SE2ValidityChecker : public ompl::base::StateValidityChecker {
   std::shared_ptr<const CollisionWorld> world_;
 };
 
-//! Checks a motion by conservative advancement: from each checked state it steps no farther
-//! than the clearance allows (no footprint point moves more than the clearance, counting
-//! rotation by the footprint's circumradius), so no accepted segment can cross a wall, however
-//! thin. States closer than `min_clearance_m` to an obstacle count as contact.
+//! Checks a motion with faultnav::check_motion (conservative advancement), so no accepted
+//! segment can cross a wall, however thin. States closer than `min_clearance_m` count as contact.
 class ClearanceMotionValidator : public ompl::base::MotionValidator {
  public:
   ClearanceMotionValidator(const ompl::base::SpaceInformationPtr& si, std::shared_ptr<const CollisionWorld> world,
@@ -42,7 +40,6 @@ class ClearanceMotionValidator : public ompl::base::MotionValidator {
  private:
   std::shared_ptr<const CollisionWorld> world_;
   double min_clearance_m_;
-  double circumradius_m_;
 };
 
 //! Installs both on a space information object.

@@ -1,0 +1,270 @@
+// `faultnav verify`: CI checks of maps — every map × mission × fault set is run and its
+// trajectory re-checked for collisions independently of the controller; a terminal table,
+// JUnit XML and JSON. Exit 0 when every case passes, 1 when any fails, 2 on bad input.
+
+#include <CLI/CLI.hpp>
+#include <fmt/format.h>
+
+#include <atomic>
+#include <chrono>
+#include <iostream>
+#include <memory>
+#include <mutex>
+#include <thread>
+
+#include "commands.hpp"
+#include "faultnav/robot/error.hpp"
+#include "run_support.hpp"
+
+namespace faultnav::cli {
+namespace {
+
+struct VerifyOptions {
+  std::vector<std::string> maps;
+  std::string faults = "all";
+  std::string planner = "fuzzy";
+  std::string junit;
+  std::string robot_file;
+  std::string rules_dir;
+  bool json = false;
+  int jobs = 1;
+  std::uint64_t seed = 1;
+  double max_time_s = 600.0;
+};
+
+struct VerifyCase {
+  std::size_t map = 0;
+  std::size_t mission = 0;
+  FaultSet faults;
+  std::string invalid;        // why the mission itself is invalid, if it is
+  // results
+  bool passed = false;
+  std::string outcome;
+  std::string message;
+  double path_length_m = 0.0;
+  double min_clearance_m = 0.0;
+  double wall_time_s = 0.0;
+  std::string state;
+};
+
+struct LoadedVerifyMap {
+  Scenario scenario;
+  RobotParameters robot;
+  std::unique_ptr<MecanumModel> model;
+  std::unique_ptr<CollisionWorld> world;
+};
+
+std::string xml_escape(const std::string& s) {
+  std::string out;
+  for (const char c : s) {
+    switch (c) {
+      case '&': out += "&amp;"; break;
+      case '<': out += "&lt;"; break;
+      case '>': out += "&gt;"; break;
+      case '"': out += "&quot;"; break;
+      case '\'': out += "&apos;"; break;
+      default:
+        if (static_cast<unsigned char>(c) >= 0x20 || c == '\n' || c == '\t') out += c;
+    }
+  }
+  return out;
+}
+
+// The trajectory re-checked with the world alone, motion by motion: the controller's own
+// checks are not trusted.
+std::string independent_collision_check(const CollisionWorld& world, const RunResult& r) {
+  for (std::size_t i = 1; i < r.trajectory.size(); ++i) {
+    const auto& a = r.trajectory[i - 1];
+    const auto& b = r.trajectory[i];
+    if (!check_motion(world, a.state.pose, b.state.pose, 1e-6).free) {
+      return fmt::format("independent check: the footprint touches an obstacle or the boundary between t = {:.2f} s and "
+                         "{:.2f} s near ({:.2f}, {:.2f})",
+                         a.time_s, b.time_s, b.state.pose.x_m, b.state.pose.y_m);
+    }
+  }
+  return "";
+}
+
+int run_verify(const VerifyOptions& options) {
+  if (options.planner != "fuzzy") {
+    throw Error(fmt::format("--planner: '{}' is not available in this version (use fuzzy)", options.planner));
+  }
+  if (options.jobs < 1 || options.jobs > 256) throw Error("--jobs: must be in 1..256");
+  // Explicit S6 sets are kept (and fail as uncontrollable); "all" is the 11 controllable ones.
+  std::vector<FaultSet> sets;
+  if (options.faults == "all") {
+    for (const auto s : all_fault_sets()) {
+      if (classify(s) != PaperState::S6) sets.push_back(s);
+    }
+  } else {
+    std::size_t start = 0;
+    while (start <= options.faults.size()) {
+      const std::size_t comma = options.faults.find(',', start);
+      const std::string item = options.faults.substr(start, comma == std::string::npos ? std::string::npos : comma - start);
+      if (item.empty()) throw Error(fmt::format("--faults: empty item in '{}'", options.faults));
+      sets.push_back(FaultSet::parse(item, "--faults"));
+      if (comma == std::string::npos) break;
+      start = comma + 1;
+    }
+  }
+  const FuzzyRuleBases rules = load_rules(options.rules_dir);
+  std::vector<LoadedVerifyMap> maps;
+  std::vector<VerifyCase> cases;
+  for (std::size_t m = 0; m < options.maps.size(); ++m) {
+    LoadedVerifyMap loaded;
+    loaded.scenario = load_scenario(options.maps[m]);  // malformed input: exit 2
+    loaded.robot = !options.robot_file.empty()            ? load_robot_parameters(options.robot_file)
+                   : !loaded.scenario.robot_file.empty() ? load_robot_parameters(loaded.scenario.robot_file)
+                                                         : robot_from_option("");
+    loaded.model = std::make_unique<MecanumModel>(loaded.robot);
+    loaded.world = std::make_unique<CollisionWorld>(make_collision_world(loaded.scenario, loaded.robot));
+    if (loaded.scenario.missions.empty()) {
+      throw Error(fmt::format("{}: the map has no start/goal mission to verify", loaded.scenario.source.string()));
+    }
+    for (std::size_t k = 0; k < loaded.scenario.missions.size(); ++k) {
+      std::string invalid;
+      Scenario one = loaded.scenario;
+      one.missions = {loaded.scenario.missions[k]};
+      try {
+        validate_missions(one, *loaded.world);  // a start or goal in collision fails the case
+      } catch (const Error& e) {
+        invalid = e.what();
+      }
+      for (const auto set : sets) {
+        VerifyCase c;
+        c.map = m;
+        c.mission = k;
+        c.faults = set;
+        c.invalid = invalid;
+        cases.push_back(std::move(c));
+      }
+    }
+    maps.push_back(std::move(loaded));
+  }
+
+  std::atomic<std::size_t> next{0};
+  std::atomic<std::size_t> done{0};
+  std::mutex progress;
+  const auto worker = [&] {
+    for (std::size_t i = next++; i < cases.size(); i = next++) {
+      VerifyCase& c = cases[i];
+      const LoadedVerifyMap& map = maps[c.map];
+      c.state = std::string(to_string(classify(c.faults)));
+      if (!c.invalid.empty()) {
+        c.outcome = "invalid_mission";
+        c.message = c.invalid;
+      } else {
+        RunOptions o;
+        o.seed = options.seed;
+        o.max_time_s = options.max_time_s;
+        o.goal_tolerance_m = map.scenario.goal_tolerance_m;
+        const Mission& mission = map.scenario.missions[c.mission];
+        const RunResult r = run_closed_loop(*map.model, *map.world, rules, mission, c.faults, map.scenario.fault_schedule, o);
+        c.outcome = std::string(to_string(r.outcome));
+        c.message = r.message;
+        c.path_length_m = r.path_length_m;
+        c.min_clearance_m = r.min_clearance_m;
+        c.wall_time_s = r.wall_time_s;
+        const std::string check = r.outcome == Outcome::uncontrollable ? "" : independent_collision_check(*map.world, r);
+        if (!check.empty()) {
+          c.outcome = "collision";
+          c.message = check;
+        }
+        c.passed = r.reached && check.empty() && r.collisions == 0 && r.boundary_violations == 0;
+      }
+      const std::lock_guard lock(progress);
+      std::cerr << fmt::format("\r[{}/{}] verifying", ++done, cases.size()) << std::flush;
+    }
+  };
+  const auto start_time = std::chrono::steady_clock::now();
+  std::vector<std::thread> threads;
+  for (int j = 1; j < options.jobs; ++j) threads.emplace_back(worker);
+  worker();
+  for (auto& t : threads) t.join();
+  std::cerr << "\n";
+  const double total_time = std::chrono::duration<double>(std::chrono::steady_clock::now() - start_time).count();
+
+  std::size_t failures = 0;
+  for (const auto& c : cases) failures += c.passed ? 0 : 1;
+  nlohmann::json all = nlohmann::json::array();
+  for (const auto& c : cases) {
+    const auto& map = maps[c.map];
+    all.push_back({{"map", map.scenario.source.string()},
+                   {"map_name", map.scenario.name},
+                   {"mission", map.scenario.missions[c.mission].name},
+                   {"faults", c.faults.wheels()},
+                   {"state", c.state},
+                   {"passed", c.passed},
+                   {"outcome", c.outcome},
+                   {"message", c.message},
+                   {"path_length_m", c.path_length_m},
+                   {"min_clearance_m", c.min_clearance_m},
+                   {"wall_time_s", c.wall_time_s}});
+  }
+  if (!options.junit.empty()) {
+    std::string xml = fmt::format("<?xml version=\"1.0\" encoding=\"UTF-8\"?>\n<testsuites name=\"faultnav verify\" tests=\"{}\" "
+                                  "failures=\"{}\" errors=\"0\" time=\"{:.3f}\">\n",
+                                  cases.size(), failures, total_time);
+    for (std::size_t m = 0; m < maps.size(); ++m) {
+      std::size_t tests = 0, failed = 0;
+      double time = 0.0;
+      for (const auto& c : cases) {
+        if (c.map != m) continue;
+        ++tests;
+        failed += c.passed ? 0 : 1;
+        time += c.wall_time_s;
+      }
+      xml += fmt::format("  <testsuite name=\"{}\" tests=\"{}\" failures=\"{}\" errors=\"0\" time=\"{:.3f}\" file=\"{}\">\n",
+                         xml_escape(maps[m].scenario.name), tests, failed, time, xml_escape(maps[m].scenario.source.string()));
+      for (const auto& c : cases) {
+        if (c.map != m) continue;
+        const std::string mission = maps[m].scenario.missions[c.mission].name;
+        xml += fmt::format("    <testcase classname=\"{}.{}\" name=\"faults {} ({})\" time=\"{:.3f}\"",
+                           xml_escape(maps[m].scenario.name), xml_escape(mission), c.faults.to_string(), c.state, c.wall_time_s);
+        if (c.passed) {
+          xml += "/>\n";
+        } else {
+          xml += fmt::format(">\n      <failure type=\"{}\" message=\"{}: {}\">{}</failure>\n    </testcase>\n", c.outcome,
+                             c.outcome, xml_escape(c.message), xml_escape(c.message));
+        }
+      }
+      xml += "  </testsuite>\n";
+    }
+    xml += "</testsuites>\n";
+    write_file_atomically(options.junit, xml);
+  }
+  if (options.json) {
+    std::cout << all.dump(2) << "\n";
+  } else {
+    std::cout << fmt::format("{:<12} {:<10} {:<7} {:<5} {:<15} {:>9} {:>10} {:>8}  {}\n", "map", "mission", "faults", "state",
+                             "outcome", "path [m]", "clear [m]", "time [s]", "result");
+    for (const auto& c : cases) {
+      std::cout << fmt::format("{:<12} {:<10} {:<7} {:<5} {:<15} {:>9.2f} {:>10.3f} {:>8.3f}  {}\n", maps[c.map].scenario.name,
+                               maps[c.map].scenario.missions[c.mission].name, c.faults.to_string(), c.state, c.outcome,
+                               c.path_length_m, c.min_clearance_m, c.wall_time_s,
+                               c.passed ? "PASS" : "FAIL: " + c.message);
+    }
+    std::cout << fmt::format("{} passed, {} failed\n", cases.size() - failures, failures);
+  }
+  return failures == 0 ? kExitOk : kExitFailed;
+}
+
+}  // namespace
+
+void add_verify_commands(CLI::App& app, CommandRunner& runner) {
+  auto options = std::make_shared<VerifyOptions>();
+  auto* verify = app.add_subcommand("verify", "CI check: every map x mission x fault set reaches its goal with no collision");
+  verify->add_option("MAP", options->maps, "Scene YAML files (several allowed)")->required();
+  verify->add_option("--faults", options->faults, "all (the 11 controllable sets) or a list such as none,1,24 (S6 sets fail)");
+  verify->add_option("--planner", options->planner, "fuzzy (the paper's controller)");
+  verify->add_option("--junit", options->junit, "Write JUnit XML here (one testcase per map x mission x fault set)");
+  verify->add_option("--jobs", options->jobs, "Cases run in parallel");
+  verify->add_option("--robot", options->robot_file, "Robot parameter YAML (default: each map's)");
+  verify->add_option("--rules", options->rules_dir, "Directory with the .fis rule bases");
+  verify->add_option("--seed", options->seed, "Sensor-noise seed");
+  verify->add_option("--max-time", options->max_time_s, "Time-out per case [s]");
+  verify->add_flag("--json", options->json, "Print JSON instead of the table");
+  verify->callback([&runner, options] { runner = [options] { return run_verify(*options); }; });
+}
+
+}  // namespace faultnav::cli
