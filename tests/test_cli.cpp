@@ -182,6 +182,17 @@ TEST(Cli, VerifyPassingCasesWriteJunit) {
   EXPECT_NE(xml.find("tests=\"3\" failures=\"0\""), std::string::npos);
 }
 
+TEST(Cli, VerifyPaperMapUnderAllControllableSets) {
+  const auto xml_path = std::filesystem::temp_directory_path() / "faultnav_verify_all.xml";
+  const auto r = run("verify " + source("maps/paper.yaml") + " --faults all --junit " + xml_path.string());
+  ASSERT_EQ(r.exit_code, 0) << r.out;
+  std::ifstream in(xml_path);
+  const std::string xml((std::istreambuf_iterator<char>(in)), std::istreambuf_iterator<char>());
+  EXPECT_EQ(count(xml, "<testcase "), 11U);
+  EXPECT_EQ(count(xml, "<failure"), 0U);
+  EXPECT_NE(xml.find("tests=\"11\" failures=\"0\""), std::string::npos);
+}
+
 TEST(Cli, VerifyTrapAndUncontrollableCasesFail) {
   const auto xml_path = std::filesystem::temp_directory_path() / "faultnav_verify_fail.xml";
   const auto r = run("verify " + source("maps/u_trap.yaml") + " " + source("maps/paper.yaml") +

@@ -32,31 +32,34 @@ void expect_collision_free(const RunResult& r, const CollisionWorld& world) {
   for (const auto& s : r.trajectory) ASSERT_TRUE(world.is_valid(s.state.pose)) << "t = " << s.time_s;
 }
 
-TEST(ClosedLoop, EveryControllableSetIsSafeAndMostReachTheGoal) {
-  // The paper's five scenarios and the other six controllable sets. Known limitation: the
-  // rear pair {3,4} and the side pair {1,4} get stuck at wall 1 on this map (they can turn
-  // only about a point off their centre, which swings them into it); they must still stop
-  // safely, in bounded time.
-  const std::vector<std::string> reaching{"none", "1", "2", "3", "4", "12", "23", "13", "24"};
-  for (const auto set : all_fault_sets()) {
-    if (set.count() > 2) continue;
-    const auto r = paper().run(set);
-    SCOPED_TRACE("faults " + set.to_string() + ": " + r.message);
-    EXPECT_EQ(r.collisions, 0);
-    EXPECT_EQ(r.boundary_violations, 0);
-    EXPECT_NE(r.outcome, Outcome::collision);
-    EXPECT_NE(r.outcome, Outcome::out_of_bounds);
-    expect_collision_free(r, paper().world);
-    const bool should_reach = std::find(reaching.begin(), reaching.end(), set.to_string()) != reaching.end();
-    if (should_reach) {
+TEST(ClosedLoop, EveryControllableSetReachesTheGoalSafely) {
+  // The paper's five scenarios and the other six controllable sets, with three noise seeds.
+  for (const std::uint64_t seed : {1, 2, 3}) {
+    for (const auto set : all_fault_sets()) {
+      if (set.count() > 2) continue;
+      const auto r = paper().run(set, {}, seed);
+      SCOPED_TRACE("faults " + set.to_string() + " seed " + std::to_string(seed) + ": " + r.message);
       EXPECT_EQ(r.outcome, Outcome::reached);
       EXPECT_TRUE(r.reached);
       EXPECT_GT(r.time_to_goal_s, 0.0);
-    } else {
-      EXPECT_EQ(r.outcome, Outcome::stuck);  // detected in bounded time, not hung
+      EXPECT_EQ(r.collisions, 0);
+      EXPECT_EQ(r.boundary_violations, 0);
+      expect_collision_free(r, paper().world);
+      EXPECT_EQ(r.fdi.false_alarms, 0);
+      EXPECT_LE(r.path_length_m, 1.5 * 36.13);  // shortest collision-free path: 36.13 m
     }
-    EXPECT_EQ(r.fdi.false_alarms, 0);
   }
+}
+
+TEST(ClosedLoop, ATrapEndsAsStuckInBoundedTime) {
+  const Scenario trap = load_scenario(test::source_path("maps/u_trap.yaml"));
+  const auto& m = paper();
+  const CollisionWorld world = make_collision_world(trap, m.robot);
+  RunOptions o;
+  const auto r = run_closed_loop(m.model, world, m.rules, trap.missions[0], {}, {}, o);
+  EXPECT_EQ(r.outcome, Outcome::stuck);
+  EXPECT_LT(r.time_s, o.stuck_time_s + 60.0);
+  EXPECT_EQ(r.collisions, 0);
 }
 
 TEST(ClosedLoop, ThreeOrFourFailedWheelsAreRefused) {
@@ -72,14 +75,16 @@ TEST(ClosedLoop, ThreeOrFourFailedWheelsAreRefused) {
 }
 
 TEST(ClosedLoop, FaultsMidRunAreDetectedAndTheRunStaysSafe) {
-  // Every single wheel and every pair, failing at three times: detected within 100 ms with no
-  // false alarm, never a collision; single faults always still reach the goal.
+  // Every single wheel and every pair, failing before, at and after the wall: detected within
+  // 100 ms with no false alarm and never a collision. Single faults always still reach the
+  // goal, pairs do when they fail in free space (5 s, 40 s); a pair failing while the robot is
+  // at wall 1 (20 s) may end stuck (known limitation: {1,4} at 20 s does).
   for (const auto faults : all_fault_sets()) {
     if (faults.empty() || faults.count() > 2) continue;
     for (const double t : {5.0, 20.0, 40.0}) {
       const auto r = paper().run(FaultSet{}, {{t, faults}}, 7);
       SCOPED_TRACE("wheels " + faults.to_string() + " at " + std::to_string(t) + " s: " + r.message);
-      if (faults.count() == 1) {
+      if (faults.count() == 1 || t != 20.0) {
         EXPECT_EQ(r.outcome, Outcome::reached);
       } else {
         EXPECT_TRUE(r.outcome == Outcome::reached || r.outcome == Outcome::stuck);

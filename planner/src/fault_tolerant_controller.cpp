@@ -77,7 +77,7 @@ void FaultTolerantController::set_known_faults(FaultSet faults) {
   } else if (analysis.can_translate_diagonal_neg) {
     drive_ = Eigen::Vector2d(1, -1).normalized();
   }
-  if (drive_ != previous) direction_sign_ = 1.0;
+  if (drive_ != previous) direction_sign_ = 1.0;  // (the pivot rule below may reverse it)
   // The steady twist the healthy wheels make when asked for ξ: D_b⁻¹ J⁺ᵀ Γ D_b ξ.
   const Eigen::Matrix3d damping = model_->body_damping_matrix();
   realizable_ = damping.inverse() * model_->force_map() * allocation_ * damping;
@@ -93,6 +93,14 @@ void FaultTolerantController::set_known_faults(FaultSet faults) {
   } else {
     turn_lateral_.setZero();
   }
+  // Where the robot turns about (its instantaneous centre of rotation) for S3/S4: drive so that
+  // it trails behind the centre, as a car's rear axle does; pivoting about a point ahead, the
+  // robot would steer like a forklift and swing its tail into the wall it follows. Such a
+  // robot keeps that direction (it turns about the pivot to face the goal instead of reversing).
+  // The pivot p has zero velocity: lateral + ω ẑ × p = 0 per unit ω, so p = (−lateral_y, lateral_x).
+  const Eigen::Vector2d pivot(-turn_lateral_.y(), turn_lateral_.x());
+  fixed_direction_ = pivot.norm() > 1e-3;
+  if (fixed_direction_) direction_sign_ = pivot.dot(drive_) > 0.0 ? -1.0 : 1.0;
   // Top speed along the drive direction and top yaw rate, from steady state: F = D_b ξ.
   const double tau_max = model_->parameters().max_wheel_torque_Nm;
   const auto top = [&](const BodyVector& unit_twist) {
@@ -177,7 +185,7 @@ ControlCommand FaultTolerantController::compute(const RobotState& state, const E
   // behind and no obstacle is near (reversing while avoiding one makes the robot dither).
   const double axis_angle = std::atan2(drive_.y(), drive_.x());
   const double current_error = wrap_angle(goal_bearing_body - axis_angle - (direction_sign_ > 0 ? 0.0 : std::numbers::pi));
-  if (std::abs(current_error) > kReverseAngle_rad && nearest.distance_m > params_.influence_range_m) {
+  if (!fixed_direction_ && std::abs(current_error) > kReverseAngle_rad && nearest.distance_m > params_.influence_range_m) {
     direction_sign_ = -direction_sign_;
   }
   const Eigen::Vector2d d = direction_sign_ * drive_;

@@ -85,6 +85,7 @@ class FaultTolerantController {
   double circumradius_m_ = 0.0;
   double avoid_side_ = 0.0;  // −1 right, +1 left, 0 none: kept while an obstacle is ahead
   int escape_steps_ = 0;     // control periods left in an escape manoeuvre
+  bool fixed_direction_ = false;  // S3/S4: the drive sign that trails the pivot is kept
 };
 
 }  // namespace faultnav
