@@ -128,10 +128,10 @@ void legend(cairo_t* cr, const Frame& f, const std::vector<Series>& series) {
     if (series[i].label.empty()) continue;
     const auto& c = kPalette[i % kPalette.size()];
     cairo_set_source_rgb(cr, c[0], c[1], c[2]);
-    cairo_rectangle(cr, f.left + f.width - 150, y - 8, 12, 8);
+    cairo_rectangle(cr, f.left + 12, y - 8, 12, 8);
     cairo_fill(cr);
     cairo_set_source_rgb(cr, 0.1, 0.1, 0.1);
-    text(cr, f.left + f.width - 133, y, series[i].label, 10);
+    text(cr, f.left + 29, y, series[i].label, 10);
     y += 14;
   }
 }
