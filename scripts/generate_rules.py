@@ -59,7 +59,9 @@ def obstacle_avoidance(g, d, b):
     goal angle (decisively for one dead ahead); far obstacles nudge (Table 2). An obstacle
     behind the robot while the goal is ahead only nudges."""
     direction = -sign(b) if b != 0 else (sign(g) if g != 0 else 1)
-    if abs(b) == 4 and abs(g) <= 2:
+    if d >= 2 and abs(b) >= 3 and g != 0 and sign(g) == sign(b) and (g, d, b) != (3, 3, -3):
+        mag = 0  # far, beside or behind, goal on the same side: let the attraction lead
+    elif abs(b) == 4 and abs(g) <= 2:
         mag = 1
     elif b == 0 and d == 1:
         mag = max(3, abs(g))  # dead ahead and close: turn decisively (no sample constrains it)
