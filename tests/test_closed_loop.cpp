@@ -75,20 +75,14 @@ TEST(ClosedLoop, ThreeOrFourFailedWheelsAreRefused) {
 }
 
 TEST(ClosedLoop, FaultsMidRunAreDetectedAndTheRunStaysSafe) {
-  // Every single wheel and every pair, failing before, at and after the wall: detected within
-  // 100 ms with no false alarm and never a collision. Single faults always still reach the
-  // goal, pairs do when they fail in free space (5 s, 40 s); a pair failing while the robot is
-  // at wall 1 (20 s) may end stuck (known limitation: {1,4} at 20 s does).
+  // Every single wheel and every pair, failing before, near and after wall 1: detected within
+  // 100 ms with no false alarm, never a collision, and the goal is still reached.
   for (const auto faults : all_fault_sets()) {
     if (faults.empty() || faults.count() > 2) continue;
     for (const double t : {5.0, 20.0, 40.0}) {
       const auto r = paper().run(FaultSet{}, {{t, faults}}, 7);
       SCOPED_TRACE("wheels " + faults.to_string() + " at " + std::to_string(t) + " s: " + r.message);
-      if (faults.count() == 1 || t != 20.0) {
-        EXPECT_EQ(r.outcome, Outcome::reached);
-      } else {
-        EXPECT_TRUE(r.outcome == Outcome::reached || r.outcome == Outcome::stuck);
-      }
+      EXPECT_EQ(r.outcome, Outcome::reached);
       EXPECT_EQ(r.collisions, 0);
       EXPECT_EQ(r.boundary_violations, 0);
       EXPECT_EQ(r.fdi.false_alarms, 0);
