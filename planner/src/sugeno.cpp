@@ -274,8 +274,13 @@ void SugenoEngine::evaluate(std::span<const double> raw_inputs, std::span<double
       const SortedSupports& ss = sorted_supports_[i];
       if (!every_term_needed && ss.usable) {
         // Terms whose support [a, d] holds x: from the first with d ≥ x to the last with a ≤ x.
-        const auto first = static_cast<std::size_t>(std::lower_bound(ss.ends.begin(), ss.ends.end(), x[i]) - ss.ends.begin());
-        const auto last = static_cast<std::size_t>(std::upper_bound(ss.starts.begin(), ss.starts.end(), x[i]) - ss.starts.begin());
+        // Counting instead of binary search: branch-free over a handful of terms.
+        std::size_t first = 0;
+        std::size_t last = 0;
+        for (std::size_t k = 0; k < ss.ends.size(); ++k) {
+          first += ss.ends[k] < x[i] ? 1 : 0;
+          last += ss.starts[k] <= x[i] ? 1 : 0;
+        }
         for (std::size_t k = first; k < last; ++k) {
           const std::size_t t = offset[i] + ss.order[k];
           mu[t] = membership(t, x[i]);
