@@ -183,6 +183,8 @@ struct SweepOptions {
   std::string fault_list = "all";
 };
 
+}  // namespace
+
 std::vector<FaultSet> parse_fault_list(const std::string& text) {
   if (text == "all") {  // the 11 controllable sets, in the paper's order of states
     std::vector<FaultSet> sets;
@@ -201,6 +203,8 @@ std::vector<FaultSet> parse_fault_list(const std::string& text) {
   }
   return sets;
 }
+
+namespace {
 
 int run_sweep(const SweepOptions& options) {
   const LoadedMap loaded = load_map(options.run.map);

@@ -91,22 +91,7 @@ int run_verify(const VerifyOptions& options) {
   }
   if (options.jobs < 1 || options.jobs > 256) throw Error("--jobs: must be in 1..256");
   // Explicit S6 sets are kept (and fail as uncontrollable); "all" is the 11 controllable ones.
-  std::vector<FaultSet> sets;
-  if (options.faults == "all") {
-    for (const auto s : all_fault_sets()) {
-      if (classify(s) != PaperState::S6) sets.push_back(s);
-    }
-  } else {
-    std::size_t start = 0;
-    while (start <= options.faults.size()) {
-      const std::size_t comma = options.faults.find(',', start);
-      const std::string item = options.faults.substr(start, comma == std::string::npos ? std::string::npos : comma - start);
-      if (item.empty()) throw Error(fmt::format("--faults: empty item in '{}'", options.faults));
-      sets.push_back(FaultSet::parse(item, "--faults"));
-      if (comma == std::string::npos) break;
-      start = comma + 1;
-    }
-  }
+  const std::vector<FaultSet> sets = parse_fault_list(options.faults);
   const FuzzyRuleBases rules = load_rules(options.rules_dir);
   std::vector<LoadedVerifyMap> maps;
   std::vector<VerifyCase> cases;

@@ -33,6 +33,8 @@ struct RunCommandOptions {
   [[nodiscard]] RunOptions run_options(const Scenario& scenario) const;
 };
 
+//! "all" (the 11 controllable sets, in the paper's order of states) or "none,1,24,…".
+[[nodiscard]] std::vector<FaultSet> parse_fault_list(const std::string& text);
 //! Parses "T:W" (fail wheels W at time T s).
 [[nodiscard]] FaultEvent parse_fault_at(const std::string& text);
 [[nodiscard]] FuzzyRuleBases load_rules(const std::string& rules_dir);
