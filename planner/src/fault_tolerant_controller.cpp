@@ -16,9 +16,9 @@ constexpr double kApproachGain_per_s = 0.6;  // speed toward an obstacle ahead p
 constexpr double kStopMargin_m = 0.08;
 constexpr double kLookAheadRange_m = 0.6;    // check commands by look-ahead within this clearance
 constexpr double kLookAheadTime_s = 0.5;
-constexpr double kFrontalAngle_rad = 1.2;    // obstacle in front of the drive direction (±70°)    // obstacle "dead ahead" of the drive direction    // obstacle "dead ahead" of the drive direction    // obstacle "dead ahead" of the drive direction    // obstacle "dead ahead" of the drive direction    // obstacle "dead ahead" of the drive direction    // obstacle "dead ahead" of the drive direction    // obstacle "dead ahead" of the drive direction    // obstacle "dead ahead" of the drive direction    // obstacle "dead ahead" of the drive direction
+constexpr double kFrontalAngle_rad = 1.2;    // obstacle "in front" of the drive direction: ±70°
 constexpr double kFrontalRange_m = 1.0;
-constexpr double kFrontalMinimum = 0.7;      // |u_rep| at least this then      // |u_rep| at least this when dead ahead      // |u_rep| at least this when dead ahead      // |u_rep| at least this when dead ahead      // |u_rep| at least this when dead ahead      // |u_rep| at least this when dead ahead      // |u_rep| at least this when dead ahead      // |u_rep| at least this when dead ahead      // |u_rep| at least this when dead ahead      // |u_rep| at least this when dead ahead
+constexpr double kFrontalMinimum = 0.7;      // |u_rep| at least this for an obstacle in front
 constexpr int kEscapeSteps = 60;             // control periods an escape lasts
 constexpr double kAlignAngle_rad = 0.6;      // turn before driving when the goal is this far off
 constexpr double kEscapeSpeed = 0.4;         // fraction of the top speed and yaw rate
@@ -59,7 +59,6 @@ FaultTolerantController::FaultTolerantController(const MecanumModel& model, cons
                                                  ControllerParameters params, const CollisionWorld* world)
     : model_(&model), rules_(&rules), world_(world), params_(params) {
   validate(params_, "controller parameters");
-  circumradius_m_ = 0.5 * std::hypot(model.parameters().footprint_length_m, model.parameters().footprint_width_m);
   set_known_faults(FaultSet{});
 }
 
@@ -200,7 +199,7 @@ ControlCommand FaultTolerantController::compute(const RobotState& state, const E
     const std::array<double, 3> oa_in{cmd.angle_to_goal_rad, nearest.distance_m, obstacle_angle};
     cmd.repulsion = rules_->obstacle_avoidance.evaluate(oa_in);
     cmd.mu = params_.repulsion_gain;
-    // Deadlock breaker: with an obstacle dead ahead, the rules pass it on the goal's side, so
+    // Deadlock breaker: with an obstacle in front, the rules pass it on the goal's side, so
     // their output changes sign as the goal crosses the drive axis and can cancel the
     // attraction exactly. The side chosen first is kept until the obstacle is out of range.
     if (std::abs(obstacle_angle) < kFrontalAngle_rad && nearest.distance_m < kFrontalRange_m) {

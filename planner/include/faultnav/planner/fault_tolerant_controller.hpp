@@ -82,7 +82,6 @@ class FaultTolerantController {
   double direction_sign_ = 1.0;
   double speed_cap_mps_ = 0.0;
   double yaw_cap_radps_ = 0.0;
-  double circumradius_m_ = 0.0;
   double avoid_side_ = 0.0;  // −1 right, +1 left, 0 none: kept while an obstacle is ahead
   int escape_steps_ = 0;     // control periods left in an escape manoeuvre
   bool fixed_direction_ = false;  // S3/S4: the drive sign that trails the pivot is kept
