@@ -10,6 +10,12 @@
 //! measured from d. A twist loop turns (v d, ω) into a generalized force
 //! F = D_b ξ* + C(ξ)ξ + M_b K (ξ* − ξ), and Γ, the least-squares allocation on the wheels the
 //! FDI reports healthy, turns F into wheel torques within τ_max.
+//!
+//! Not in the paper (see the README): S3/S4 turns carry the sideways velocity their healthy
+//! wheels make and the robot drives with its turning pivot trailing; it faces the goal before
+//! driving when no obstacle is near; near obstacles the closing speed is limited, commands are
+//! checked by a short look-ahead (with an escape manoeuvre), and the avoidance side for an
+//! obstacle in front is kept.
 
 #include <filesystem>
 
