@@ -122,16 +122,17 @@ void polyline(cairo_t* cr, const Frame& f, const Series& s, std::size_t color, d
   cairo_stroke(cr);
 }
 
-void legend(cairo_t* cr, const Frame& f, const std::vector<Series>& series) {
+void legend(cairo_t* cr, const Frame& f, const std::vector<Series>& series, bool at_left) {
+  const double x = at_left ? f.left + 12 : f.left + f.width - 150;
   double y = f.top + 14;
   for (std::size_t i = 0; i < series.size(); ++i) {
     if (series[i].label.empty()) continue;
     const auto& c = kPalette[i % kPalette.size()];
     cairo_set_source_rgb(cr, c[0], c[1], c[2]);
-    cairo_rectangle(cr, f.left + 12, y - 8, 12, 8);
+    cairo_rectangle(cr, x, y - 8, 12, 8);
     cairo_fill(cr);
     cairo_set_source_rgb(cr, 0.1, 0.1, 0.1);
-    text(cr, f.left + 29, y, series[i].label, 10);
+    text(cr, x + 17, y, series[i].label, 10);
     y += 14;
   }
 }
@@ -154,7 +155,7 @@ void write_charts(const std::filesystem::path& path, const std::vector<Chart>& c
       const Frame f{70, k * chart_height_px + 30, width_px - 100, chart_height_px - 75, x0, x1, y0 - pad, y1 + pad};
       axes(cr, f, chart.title, chart.x_label, chart.y_label);
       for (std::size_t i = 0; i < chart.series.size(); ++i) polyline(cr, f, chart.series[i], i, 1.4);
-      legend(cr, f, chart.series);
+      legend(cr, f, chart.series, false);
     }
   });
 }
@@ -206,7 +207,7 @@ void write_map_plot(const std::filesystem::path& path, const std::string& title,
     cairo_set_source_rgb(cr, 0.1, 0.1, 0.1);
     text(cr, f.px(start.x_m) + 8, f.py(start.y_m) + 14, "start", 11);
     text(cr, f.px(goal.x()) + 8, f.py(goal.y()) - 8, "goal", 11);
-    legend(cr, f, paths);
+    legend(cr, f, paths, true);
   });
 }
 
