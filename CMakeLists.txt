@@ -5,6 +5,7 @@ option(FAULTNAV_BUILD_TESTS "Build the GoogleTest suite" ${PROJECT_IS_TOP_LEVEL}
 option(FAULTNAV_BUILD_BENCHMARKS "Build the Google Benchmark binaries" ${PROJECT_IS_TOP_LEVEL})
 option(FAULTNAV_BUILD_CLI "Build the faultnav command-line tool" ${PROJECT_IS_TOP_LEVEL})
 option(FAULTNAV_SANITIZE "Build with -fsanitize=address,undefined" OFF)
+option(FAULTNAV_BUILD_FUZZERS "Build the libFuzzer targets in fuzz/ (clang)" OFF)
 
 include(GNUInstallDirs)
 include(CMakePackageConfigHelpers)
@@ -36,6 +37,10 @@ endif()
 
 if(FAULTNAV_BUILD_BENCHMARKS)
   add_subdirectory(bench)
+endif()
+
+if(FAULTNAV_BUILD_FUZZERS)
+  add_subdirectory(fuzz)
 endif()
 
 # ---- install and package config ------------------------------------------------------------

@@ -1,0 +1,11 @@
+# libFuzzer targets (clang only): configure with -DCMAKE_CXX_COMPILER=clang++
+# -DFAULTNAV_BUILD_FUZZERS=ON; see the README for how to run them.
+foreach(target fis scene ros_map)
+  add_executable(fuzz_${target} fuzz_${target}.cpp)
+  target_compile_features(fuzz_${target} PRIVATE cxx_std_20)
+  target_compile_options(fuzz_${target} PRIVATE -fsanitize=fuzzer,address,undefined -g)
+  target_link_options(fuzz_${target} PRIVATE -fsanitize=fuzzer,address,undefined)
+endforeach()
+target_link_libraries(fuzz_fis PRIVATE faultnav::planner)
+target_link_libraries(fuzz_scene PRIVATE faultnav::collision)
+target_link_libraries(fuzz_ros_map PRIVATE faultnav::collision)
