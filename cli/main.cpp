@@ -36,5 +36,10 @@ int main(int argc, char** argv) {
   } catch (const faultnav::Error& e) {
     std::cerr << "faultnav: error: " << e.what() << "\n";
     return kExitBadInput;
+  } catch (const std::exception& e) {
+    // A library below us threw something faultnav did not turn into a message: still a clear
+    // failure, not an abort.
+    std::cerr << "faultnav: error: unexpected failure while reading input: " << e.what() << "\n";
+    return kExitBadInput;
   }
 }

@@ -7,6 +7,7 @@
 #include "test_support.hpp"
 
 #include <fstream>
+#include <iterator>
 
 namespace faultnav {
 namespace {
@@ -187,6 +188,26 @@ TEST(Scenario, BadScenesNameFileAndField) {
                 .find("missions[0].start"),
             std::string::npos);
   EXPECT_NE(error_of([&] { (void)load_scenario(dir / "none.yaml"); }).find("not found"), std::string::npos);
+}
+
+TEST(FuzzRegressions, CrashingInputsNowGiveClearErrors) {
+  // Found by fuzz/fuzz_scene: a mapping key that is itself a list made yaml-cpp throw past us.
+  const auto scene = test::source_path("tests/data/fuzz_scene_crash_1.yaml");
+  EXPECT_NE(error_of([&] { (void)load_scenario(scene); }).find(scene), std::string::npos);
+  // Found by fuzz/fuzz_ros_map: an image name the file system rejects made is_regular_file throw.
+  const auto dir = std::filesystem::temp_directory_path() / "faultnav_fuzz_regression";
+  std::filesystem::create_directories(dir);
+  std::ifstream in(test::source_path("tests/data/fuzz_ros_map_crash_1"), std::ios::binary);
+  const std::string bytes((std::istreambuf_iterator<char>(in)), std::istreambuf_iterator<char>());
+  std::ofstream(dir / "map.yaml", std::ios::binary) << bytes.substr(0, bytes.find('\0'));
+  EXPECT_NO_FATAL_FAILURE({
+    try {
+      (void)load_occupancy_grid(dir / "map.yaml");
+    } catch (const Error&) {
+    }
+  });
+  // Key types in the other YAML readers.
+  EXPECT_THROW((void)parse_robot_parameters("[a, b]: 1\n", "robot.yaml"), Error);
 }
 
 }  // namespace

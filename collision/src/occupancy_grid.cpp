@@ -126,7 +126,8 @@ OccupancyGridMap load_occupancy_grid(const std::filesystem::path& yaml_path, dou
 
   std::filesystem::path image_path = image_name;
   if (image_path.is_relative()) image_path = yaml_path.parent_path() / image_path;
-  if (!std::filesystem::is_regular_file(image_path)) {
+  std::error_code ec;
+  if (!std::filesystem::is_regular_file(image_path, ec)) {
     throw Error(fmt::format("{}: field 'image': {} not found", file.source(), image_path.string()));
   }
   const std::string ext = image_path.extension().string();

@@ -54,7 +54,7 @@ void read_obstacle(const YamlFile& f, const std::filesystem::path& path, const Y
   if (!node.IsMap()) f.fail(node, field, "must be a mapping with one of mesh, box, occupancy_grid");
   static const std::set<std::string> known{"mesh", "box", "occupancy_grid", "pose", "scale", "up_axis", "name", "z_m", "height"};
   for (const auto& kv : node) {
-    const auto key = kv.first.as<std::string>();
+    const auto key = f.key(kv.first, field);
     if (!known.contains(key)) f.fail(kv.first, fmt::format("{}.{}", field, key), "is not a known obstacle field");
   }
   const int kinds = (node["mesh"] ? 1 : 0) + (node["box"] ? 1 : 0) + (node["occupancy_grid"] ? 1 : 0);
@@ -119,7 +119,7 @@ Scenario load_scene_yaml(const std::filesystem::path& path, const YAML::Node& ro
   static const std::set<std::string> known{"name", "robot", "bounds", "start", "goal", "goal_tolerance_m", "obstacles",
                                            "faults", "fault_schedule", "missions", "description"};
   for (const auto& kv : root) {
-    const auto key = kv.first.as<std::string>();
+    const auto key = f.key(kv.first, "scene");
     if (!known.contains(key)) f.fail(kv.first, key, "is not a known scene field");
   }
   if (root["name"]) s.name = f.text(root["name"], "name");
@@ -175,7 +175,8 @@ Scenario load_scene_yaml(const std::filesystem::path& path, const YAML::Node& ro
 }  // namespace
 
 Scenario load_scenario(const std::filesystem::path& path, const ScenarioOverrides& overrides) {
-  if (!std::filesystem::is_regular_file(path)) throw Error(fmt::format("{}: map file not found", path.string()));
+  std::error_code ec;
+  if (!std::filesystem::is_regular_file(path, ec)) throw Error(fmt::format("{}: map file not found", path.string()));
   const std::string ext = path.extension().string();
   Scenario s;
   if (ext == ".yaml" || ext == ".yml") {

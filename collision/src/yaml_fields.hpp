@@ -69,6 +69,12 @@ class YamlFile {
     return node.Scalar();
   }
 
+  //! A mapping key as text; keys that are lists or maps (valid YAML) are an error here.
+  [[nodiscard]] std::string key(const YAML::Node& node, std::string_view where) const {
+    if (!node.IsScalar()) fail(node, where, "has a key that is not a plain name");
+    return node.Scalar();
+  }
+
   [[nodiscard]] const std::string& source() const { return source_; }
 
  private:

@@ -94,11 +94,14 @@ RobotParameters parse_robot_parameters(std::string_view yaml_text, std::string_v
   if (!root.IsMap()) throw Error(fmt::format("{}: expected a mapping of robot parameters", source));
   RobotParameters params;
   for (const auto& entry : root) {
-    const auto key = entry.first.as<std::string>();
+    if (!entry.first.IsScalar()) {
+      throw Error(fmt::format("{}:{}: a key is not a plain field name", source, entry.first.Mark().line + 1));
+    }
+    const auto key = entry.first.Scalar();
     const YAML::Node& value = entry.second;
     if (key == "name") {
       if (!value.IsScalar()) throw Error(fmt::format("{}: field 'name' must be a string", source));
-      params.name = value.as<std::string>();
+      params.name = value.Scalar();
       continue;
     }
     const auto it = double_fields().find(key);
