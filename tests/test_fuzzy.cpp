@@ -5,6 +5,7 @@
 #include <gtest/gtest.h>
 
 #include <fstream>
+#include <limits>
 #include <memory>
 
 #include "faultnav/planner/fis_io.hpp"
@@ -166,6 +167,14 @@ MF1='k':'constant',[1]
   EXPECT_NE(replace("[0 0.5 1]", "[0 nan 1]").find("finite"), std::string::npos);
   EXPECT_NE(replace("[Input1]", "[Inputs]").find("[Input1]"), std::string::npos);
   EXPECT_NE(replace("NumRules=1", "NumRules=1\nAndMethod='avg'").find("AndMethod 'avg'"), std::string::npos);
+}
+
+TEST(Fis, FuzzRegressionHugeRuleIndex) {
+  // Found by fuzz/fuzz_fis: a rule index beyond int range slipped past validation.
+  EXPECT_THROW((void)load_fis(test::source_path("tests/data/fuzz_fis_crash_1.fis")), Error);
+  SugenoSystem s = load_fis(test::source_path("planner/rules/run_to_goal.fis"));
+  s.rules[0].antecedents[0] = std::numeric_limits<int>::min();
+  EXPECT_THROW(validate(s, "test"), Error);
 }
 
 }  // namespace

@@ -262,7 +262,9 @@ SugenoSystem parse_fis(std::string_view text, std::string_view source) {
       std::string item;
       while (in >> item) {
         const double d = p.number(item, line.number, what);
-        if (d != std::floor(d)) p.fail(line.number, fmt::format("{} index '{}' is not an integer", what, item));
+        if (d != std::floor(d) || std::abs(d) > 1e6) {
+          p.fail(line.number, fmt::format("{} index '{}' is not an integer term index", what, item));
+        }
         v.push_back(static_cast<int>(d));
       }
       return v;

@@ -73,7 +73,7 @@ void validate(const SugenoSystem& s, std::string_view source) {
       throw Error(fmt::format("{}: needs {} input and {} output indices", where, s.inputs.size(), s.outputs.size()));
     }
     for (std::size_t i = 0; i < s.inputs.size(); ++i) {
-      if (std::abs(rule.antecedents[i]) > static_cast<int>(s.inputs[i].terms.size())) {
+      if (std::abs(static_cast<long long>(rule.antecedents[i])) > static_cast<long long>(s.inputs[i].terms.size())) {
         throw Error(fmt::format("{}: input {} names term {}, but '{}' has {}", where, i + 1, rule.antecedents[i],
                                 s.inputs[i].name, s.inputs[i].terms.size()));
       }
