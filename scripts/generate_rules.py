@@ -15,6 +15,7 @@ checks that), and the parameters are our choice, documented here and in the READ
 
 Run from the repository root; the outputs are committed.
 """
+import itertools
 import math
 from pathlib import Path
 
@@ -108,40 +109,35 @@ def system(name, ninputs, nrules):
                       "DefuzzMethod='wtaver'"])
 
 
+def write_system(path, name, rule, samples, inputs):
+    """All rules of a complete table: one per combination of input terms, in MATLAB's order.
+    Angle inputs are passed to `rule` as -4..4 (HighRight = -4), distances as 0..3. Asserts
+    every sample row of the paper's table."""
+    rules = []
+    table = {}
+    for combo in itertools.product(*(range(len(terms)) for _, _, terms, _ in inputs)):
+        args = [i - 4 if terms is ANGLE_TERMS else i for i, (_, _, terms, _) in zip(combo, inputs)]
+        o = rule(*args) + 4
+        table[tuple(terms[i] for i, (_, _, terms, _) in zip(combo, inputs))] = OUT_TERMS[o]
+        rules.append(" ".join(str(i + 1) for i in combo) + f", {o + 1} (1) : 1")
+    for row in samples:
+        assert table[row[:-1]] == row[-1], row
+    sections = [system(name, len(inputs), len(rules))]
+    sections += [fmt_input(k, n, rng, terms, mfs) for k, (n, rng, terms, mfs) in enumerate(inputs, 1)]
+    sections += [fmt_output("SteeringCommand"), "[Rules]\n" + "\n".join(rules)]
+    path.write_text("\n\n".join(sections) + "\n")
+
+
 def main():
     out = Path("planner/rules")
     out.mkdir(parents=True, exist_ok=True)
-    rules = []
-    table = {}
-    for ai in range(9):
-        for di in range(4):
-            o = run_to_goal(ai - 4, di) + 4
-            table[(ANGLE_TERMS[ai], DIST_TERMS[di])] = OUT_TERMS[o]
-            rules.append(f"{ai + 1} {di + 1}, {o + 1} (1) : 1")
-    for row in TABLE1:
-        assert table[row[:2]] == row[2], row
-    text = "\n\n".join([system("run_to_goal", 2, len(rules)),
-                        fmt_input(1, "AngleToGoal", (-PI, PI), ANGLE_TERMS, ANGLE_MFS),
-                        fmt_input(2, "DistanceToGoal", (0, 60), DIST_TERMS, GOAL_DIST_MFS),
-                        fmt_output("SteeringCommand"), "[Rules]\n" + "\n".join(rules)]) + "\n"
-    (out / "run_to_goal.fis").write_text(text)
-
-    rules = []
-    table = {}
-    for gi in range(9):
-        for di in range(4):
-            for bi in range(9):
-                o = obstacle_avoidance(gi - 4, di, bi - 4) + 4
-                table[(ANGLE_TERMS[gi], DIST_TERMS[di], ANGLE_TERMS[bi])] = OUT_TERMS[o]
-                rules.append(f"{gi + 1} {di + 1} {bi + 1}, {o + 1} (1) : 1")
-    for row in TABLE2:
-        assert table[row[:3]] == row[3], row
-    text = "\n\n".join([system("obstacle_avoidance", 3, len(rules)),
-                        fmt_input(1, "AngleToGoal", (-PI, PI), ANGLE_TERMS, ANGLE_MFS),
-                        fmt_input(2, "DistanceToObstacle", (0, 10), DIST_TERMS, OBST_DIST_MFS),
-                        fmt_input(3, "AngleToObstacle", (-PI, PI), ANGLE_TERMS, ANGLE_MFS),
-                        fmt_output("SteeringCommand"), "[Rules]\n" + "\n".join(rules)]) + "\n"
-    (out / "obstacle_avoidance.fis").write_text(text)
+    write_system(out / "run_to_goal.fis", "run_to_goal", run_to_goal, TABLE1,
+                 [("AngleToGoal", (-PI, PI), ANGLE_TERMS, ANGLE_MFS),
+                  ("DistanceToGoal", (0, 60), DIST_TERMS, GOAL_DIST_MFS)])
+    write_system(out / "obstacle_avoidance.fis", "obstacle_avoidance", obstacle_avoidance, TABLE2,
+                 [("AngleToGoal", (-PI, PI), ANGLE_TERMS, ANGLE_MFS),
+                  ("DistanceToObstacle", (0, 10), DIST_TERMS, OBST_DIST_MFS),
+                  ("AngleToObstacle", (-PI, PI), ANGLE_TERMS, ANGLE_MFS)])
 
 
 if __name__ == "__main__":

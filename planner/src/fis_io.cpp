@@ -178,27 +178,15 @@ SugenoSystem parse_fis(std::string_view text, std::string_view source) {
     const Line* v = p.find(sys, key);
     return std::pair<std::string, int>{v ? p.quoted(*v, key) : fallback, v ? v->number : sys.line};
   };
-  if (const auto [and_m, line] = method("AndMethod", "prod"); and_m == "min") {
-    s.and_method = AndMethod::min;
-  } else if (and_m == "prod") {
-    s.and_method = AndMethod::prod;
-  } else {
-    p.fail(line, fmt::format("AndMethod '{}' is not min or prod", and_m));
-  }
-  if (const auto [or_m, line] = method("OrMethod", "probor"); or_m == "max") {
-    s.or_method = OrMethod::max;
-  } else if (or_m == "probor") {
-    s.or_method = OrMethod::probor;
-  } else {
-    p.fail(line, fmt::format("OrMethod '{}' is not max or probor", or_m));
-  }
-  if (const auto [d, line] = method("DefuzzMethod", "wtaver"); d == "wtaver") {
-    s.defuzz_method = DefuzzMethod::wtaver;
-  } else if (d == "wtsum") {
-    s.defuzz_method = DefuzzMethod::wtsum;
-  } else {
-    p.fail(line, fmt::format("DefuzzMethod '{}' is not wtaver or wtsum", d));
-  }
+  // A method with two spellings: true for the first, false for the second, else an error.
+  const auto either = [&](const char* key, const char* first, const char* second, const char* fallback) {
+    const auto [value, line] = method(key, fallback);
+    if (value != first && value != second) p.fail(line, fmt::format("{} '{}' is not {} or {}", key, value, first, second));
+    return value == first;
+  };
+  s.and_method = either("AndMethod", "min", "prod", "prod") ? AndMethod::min : AndMethod::prod;
+  s.or_method = either("OrMethod", "max", "probor", "probor") ? OrMethod::max : OrMethod::probor;
+  s.defuzz_method = either("DefuzzMethod", "wtaver", "wtsum", "wtaver") ? DefuzzMethod::wtaver : DefuzzMethod::wtsum;
   s.imp_method = method("ImpMethod", "prod").first;
   s.agg_method = method("AggMethod", "sum").first;
 
