@@ -118,4 +118,15 @@ void write_file_atomically(const std::filesystem::path& path, const std::string&
   }
 }
 
+CLI::Validator non_negative_integer() {
+  return CLI::Validator(
+      [](const std::string& text) -> std::string {
+        if (text.empty() || text.find_first_not_of("0123456789") != std::string::npos) {
+          return "must be a non-negative integer, got '" + text + "'";
+        }
+        return "";
+      },
+      "UINT>=0");
+}
+
 }  // namespace faultnav::cli

@@ -9,6 +9,7 @@
 
 namespace CLI {
 class App;
+class Validator;
 }
 
 namespace faultnav::cli {
@@ -50,6 +51,9 @@ struct LoadedMap {
 
 //! Loads the map, its robot (--robot, the map's, or the shipped default) and builds the world.
 [[nodiscard]] LoadedMap load_map(const MapOptions& options);
+
+//! Accepts a decimal integer ≥ 0 (CLI11 would otherwise wrap "-3" into a huge unsigned).
+[[nodiscard]] CLI::Validator non_negative_integer();
 
 //! Writes text to path through a temporary file and a rename, so a reader never sees half.
 void write_file_atomically(const std::filesystem::path& path, const std::string& text);

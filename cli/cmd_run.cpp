@@ -22,7 +22,7 @@ void RunCommandOptions::add_to(CLI::App& command) {
   command.add_option("--out", out_dir, "Write trajectory CSV, plots (PNG+SVG) and result.json into this directory");
   command.add_option("--planner", planner, "fuzzy: the paper's controller")->check(CLI::IsMember({"fuzzy"}));
   command.add_option("--rules", rules_dir, "Directory with run_to_goal.fis and obstacle_avoidance.fis");
-  command.add_option("--seed", seed, "Sensor-noise seed");
+  command.add_option("--seed", seed, "Sensor-noise seed")->check(non_negative_integer());
   command.add_option("--max-time", max_time_s, "Time-out [s]");
   command.add_option("--control-period", control_period_s, "Control period [s]");
   command.add_option("--influence-range", influence_range_m, "d_o: obstacle controller range [m]");

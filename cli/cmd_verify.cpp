@@ -246,7 +246,7 @@ void add_verify_commands(CLI::App& app, CommandRunner& runner) {
   verify->add_option("--jobs", options->jobs, "Cases run in parallel");
   verify->add_option("--robot", options->robot_file, "Robot parameter YAML (default: each map's)");
   verify->add_option("--rules", options->rules_dir, "Directory with the .fis rule bases");
-  verify->add_option("--seed", options->seed, "Sensor-noise seed");
+  verify->add_option("--seed", options->seed, "Sensor-noise seed")->check(non_negative_integer());
   verify->add_option("--max-time", options->max_time_s, "Time-out per case [s]");
   verify->add_flag("--json", options->json, "Print JSON instead of the table");
   verify->callback([&runner, options] { runner = [options] { return run_verify(*options); }; });

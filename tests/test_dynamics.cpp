@@ -1,6 +1,8 @@
 #include <gtest/gtest.h>
 
+#include <Eigen/Eigenvalues>
 #include <Eigen/LU>
+#include <cmath>
 #include <numbers>
 
 #include "faultnav/robot/error.hpp"
@@ -20,9 +22,39 @@ RobotParameters random_parameters(test::Random& rnd) {
   p.mass_kg = rnd.uniform(5, 500);
   p.yaw_inertia_kgm2 = p.mass_kg * rnd.uniform(0.01, 1.0);
   p.wheel_inertia_kgm2 = rnd.uniform(0.001, 0.1);
-  p.wheel_friction_Nms = rnd.uniform(0.05, 5);
   p.max_wheel_torque_Nm = rnd.uniform(1, 50);
+  // At least the friction that keeps the top speed τ_max r / μ_k within validate()'s 50 m/s.
+  p.wheel_friction_Nms = std::max(rnd.uniform(0.05, 5), p.max_wheel_torque_Nm * p.wheel_radius_m / 45.0);
   return p;
+}
+
+double log_uniform(test::Random& rnd, double lo, double hi) {
+  return std::exp(rnd.uniform(std::log(lo), std::log(hi)));
+}
+
+// Any parameter set validate() accepts: each field log-uniform over its whole allowed range,
+// redrawn until the combination (wheels under the footprint, top speed) is accepted too.
+RobotParameters random_parameters_full_range(test::Random& rnd) {
+  for (;;) {
+    RobotParameters p;
+    p.wheel_radius_m = log_uniform(rnd, 0.005, 2.0);
+    p.footprint_length_m = log_uniform(rnd, 0.01, 50.0);
+    p.footprint_width_m = log_uniform(rnd, 0.01, 50.0);
+    p.footprint_height_m = log_uniform(rnd, 0.01, 50.0);
+    p.half_wheelbase_m = log_uniform(rnd, 0.01, 10.0);
+    p.half_track_m = log_uniform(rnd, 0.01, 10.0);
+    p.mass_kg = log_uniform(rnd, 0.05, 1e5);
+    p.yaw_inertia_kgm2 = log_uniform(rnd, 1e-6, 1e7);
+    p.wheel_inertia_kgm2 = log_uniform(rnd, 1e-8, 1e3);
+    p.wheel_friction_Nms = log_uniform(rnd, 1e-4, 1e5);
+    p.max_wheel_torque_Nm = log_uniform(rnd, 1e-4, 1e5);
+    p.torque_constant_NmA = log_uniform(rnd, 1e-4, 1e4);
+    try {
+      validate(p, "random");
+      return p;
+    } catch (const Error&) {
+    }
+  }
 }
 
 TEST(Dynamics, EnergyNeverGrowsWithZeroTorque) {
@@ -109,6 +141,45 @@ TEST(Dynamics, StableStepStaysFiniteOverRandomParameters) {
     const WheelVector tau = WheelVector::Constant(model.parameters().max_wheel_torque_Nm);
     for (int k = 0; k < 2000; ++k) s = integrate_rk4(model, s, tau, model.max_stable_step_s());
     EXPECT_TRUE(std::isfinite(s.pose.x_m) && std::isfinite(s.twist.vx_mps) && std::isfinite(s.twist.omega_radps));
+  }
+}
+
+// Over the whole parameter range validate() accepts, any step in (0, max_stable_step_s()],
+// random poses and twists, random torques within ±τ_max and any fault set (failed wheels
+// unactuated, even uncontrollable sets), the state stays finite and bounded.
+TEST(Dynamics, IntegrationStaysFiniteOverTheWholeAllowedRange) {
+  test::Random rnd;
+  for (int c = 0; c < test::case_count(300); ++c) {
+    const RobotParameters p = random_parameters_full_range(rnd);
+    const MecanumModel model(p);
+    const double top_speed_mps = p.max_wheel_torque_Nm * p.wheel_radius_m / p.wheel_friction_Nms;
+    const int failed_mask = rnd.integer(0, 15);
+    RobotState s{{rnd.uniform(-1e3, 1e3), rnd.uniform(-1e3, 1e3), rnd.uniform(-10, 10)},
+                 {rnd.uniform(-1, 1) * top_speed_mps, rnd.uniform(-1, 1) * top_speed_mps,
+                  rnd.uniform(-1, 1) * model.max_yaw_rate_radps()}};
+    const double initial_energy = model.kinetic_energy(to_vector(s.twist));
+    for (int k = 0; k < 500; ++k) {
+      WheelVector tau;
+      for (int w = 0; w < 4; ++w) {
+        tau[w] = (failed_mask >> w & 1) != 0 ? 0.0 : rnd.uniform(-1, 1) * p.max_wheel_torque_Nm;
+      }
+      s = integrate_rk4(model, s, tau, rnd.uniform(0.01, 1.0) * model.max_stable_step_s());
+    }
+    SCOPED_TRACE(::testing::Message() << "case " << c << ": r " << p.wheel_radius_m << " m " << p.mass_kg << " mu "
+                                      << p.wheel_friction_Nms << " tau " << p.max_wheel_torque_Nm << " step "
+                                      << model.max_stable_step_s() << " faults " << failed_mask);
+    ASSERT_TRUE(std::isfinite(s.pose.x_m) && std::isfinite(s.pose.y_m) && std::isfinite(s.pose.theta_rad));
+    ASSERT_TRUE(std::isfinite(s.twist.vx_mps) && std::isfinite(s.twist.vy_mps) && std::isfinite(s.twist.omega_radps));
+    // Power in Σ τ_i ω_i is below the loss μ Σ ω_i² once ‖ω‖ > 2 τ_max / μ_k (the rotating-frame
+    // terms do no work), so E never exceeds max(E₀, ½ λ (2 τ_max / μ_k)²), λ the largest
+    // generalized eigenvalue of (M_b, J⁺ᵀJ⁺).
+    const Eigen::Matrix3d wheel_metric = model.inverse_jacobian().transpose() * model.inverse_jacobian();
+    const Eigen::GeneralizedSelfAdjointEigenSolver<Eigen::Matrix3d> eig(model.body_mass_matrix(), wheel_metric,
+                                                                         Eigen::EigenvaluesOnly);
+    const double wheel_speed_bound = 2.0 * p.max_wheel_torque_Nm / p.wheel_friction_Nms;
+    const double energy_bound = 0.5 * eig.eigenvalues().maxCoeff() * wheel_speed_bound * wheel_speed_bound;
+    EXPECT_LE(model.kinetic_energy(to_vector(s.twist)), 1.01 * std::max(initial_energy, energy_bound));
+    EXPECT_LE(std::abs(s.twist.omega_radps), 1.05 * model.max_yaw_rate_radps());
   }
 }
 

@@ -1,11 +1,14 @@
 #include <gtest/gtest.h>
 
+#include "faultnav/collision/collision_world.hpp"
 #include "faultnav/collision/mesh_loader.hpp"
 #include "faultnav/collision/occupancy_grid.hpp"
 #include "faultnav/collision/scenario.hpp"
 #include "faultnav/robot/error.hpp"
 #include "test_support.hpp"
 
+#include <cmath>
+#include <filesystem>
 #include <fstream>
 #include <iterator>
 
@@ -92,6 +95,22 @@ TEST(MeshLoader, BadMeshesNameTheFile) {
   bad.scale.x() = 0;
   EXPECT_NE(error_of([&] { (void)load_mesh(test::source_path("tests/data/box.obj"), bad); }).find("scale"),
             std::string::npos);
+}
+
+// Walls are triangle sets projected onto the plane, so a mesh need not be closed or
+// manifold: three vertical fins sharing one edge (a non-manifold edge) are a valid wall.
+TEST(MeshLoader, NonManifoldOpenMeshIsAValidWall) {
+  const auto path = std::filesystem::temp_directory_path() / "faultnav_non_manifold.obj";
+  std::ofstream(path) << "v 0 0 0\nv 0 0 1\nv 2 0 0\nv 0 2 0\nv -2 0 0\nf 1 2 3\nf 1 2 4\nf 1 2 5\n";
+  auto mesh = load_mesh(path);
+  std::filesystem::remove(path);
+  EXPECT_EQ(mesh.triangles.size(), 3U);
+  const CollisionWorld world(Bounds2{-10, -10, 10, 10}, {Obstacle{"fins", std::move(mesh)}}, Footprint{1.2, 0.7});
+  EXPECT_FALSE(world.is_valid({0.5, 0.5, 0}));
+  EXPECT_FALSE(world.is_valid({1.0, -0.2, 0}));  // across the x-axis fin
+  // Footprint corner (4.4, 4.65) to the nearest fin point (0, 2).
+  const auto n = world.nearest_obstacle({5, 5, 0});
+  EXPECT_NEAR(n.distance_m, std::hypot(4.4, 2.65), 1e-9);
 }
 
 TEST(OccupancyGrid, PgmAndPngAgree) {

@@ -1,5 +1,7 @@
 #include <gtest/gtest.h>
 
+#include <regex>
+
 #include "faultnav/robot/error.hpp"
 #include "faultnav/robot/robot_parameters.hpp"
 #include "test_support.hpp"
@@ -43,7 +45,21 @@ TEST(RobotParameters, BadValuesNameTheFileAndField) {
   EXPECT_NE(error_of("- 1").find("expected a mapping"), std::string::npos);
   EXPECT_NE(error_of("half_wheelbase_m: 3").find("outside the footprint"), std::string::npos);
   EXPECT_NE(error_of("mass_kg: -1").find("robot.yaml"), std::string::npos);
-  EXPECT_EQ(error_of("mass_kg: 80"), "");
+}
+
+TEST(RobotParameters, EveryPhysicalFieldIsRequired) {
+  const std::string full = test::read_file(test::source_path("robot/kuka_omnirob.yaml"));
+  EXPECT_EQ(error_of(full), "");
+  const std::string without_mass = std::regex_replace(full, std::regex("\nmass_kg:[^\n]*"), "");
+  EXPECT_NE(error_of(without_mass).find("field 'mass_kg' is missing"), std::string::npos) << error_of(without_mass);
+  const std::string without_speed = std::regex_replace(full, std::regex("\nmax_wheel_speed_radps:[^\n]*"), "");
+  EXPECT_EQ(error_of(without_speed), "");  // optional: 0 = no limit
+}
+
+TEST(RobotParameters, ImplausibleCombinationsAreRefused) {
+  EXPECT_NE(error_of("wheel_friction_Nms: 0.001").find("top speed"), std::string::npos);
+  EXPECT_NE(error_of("yaw_inertia_kgm2: 1e300").find("'yaw_inertia_kgm2'"), std::string::npos);
+  EXPECT_NE(error_of("torque_constant_NmA: 1e-9").find("'torque_constant_NmA'"), std::string::npos);
 }
 
 TEST(RobotParameters, MissingFile) {

@@ -18,6 +18,16 @@ struct GrayImage {
   std::vector<unsigned char> pixels;  // row-major, row 0 at the top
 };
 
+// 10⁸ cells (10 000 × 10 000, a 500 m square at 5 cm) bounds the memory a map may take before
+// its pixels are read; a header claiming more is a corrupt or hostile file.
+constexpr std::size_t kMaxGridCells = 100'000'000;
+
+void require_supported_size(const std::filesystem::path& path, int width, int height) {
+  if (static_cast<std::size_t>(width) * static_cast<std::size_t>(height) > kMaxGridCells) {
+    throw Error(fmt::format("{}: image {}x{} has more than {} cells", path.string(), width, height, kMaxGridCells));
+  }
+}
+
 GrayImage read_pgm(const std::filesystem::path& path) {
   std::ifstream in(path, std::ios::binary);
   if (!in) throw Error(fmt::format("{}: cannot open image", path.string()));
@@ -53,6 +63,7 @@ GrayImage read_pgm(const std::filesystem::path& path) {
                             max_value));
   }
   const auto count = static_cast<std::size_t>(image.width) * static_cast<std::size_t>(image.height);
+  require_supported_size(path, image.width, image.height);
   image.pixels.resize(count);
   const auto scale = [&](int v) { return static_cast<unsigned char>(std::lround(255.0 * v / max_value)); };
   for (std::size_t i = 0; i < count; ++i) {
@@ -122,6 +133,14 @@ OccupancyGridMap load_occupancy_grid(const std::filesystem::path& yaml_path, dou
   const bool negate = root["negate"] ? file.number(root["negate"], "negate") != 0.0 : false;
   const std::string mode = root["mode"] ? file.text(root["mode"], "mode") : "trinary";
   if (occupied_thresh < 0.0 || occupied_thresh > 1.0) file.fail(root["occupied_thresh"], "occupied_thresh", "must be in [0, 1]");
+  // free_thresh only separates free from unknown (both drivable here) but a value above
+  // occupied_thresh means the thresholds were swapped.
+  if (root["free_thresh"]) {
+    const double free_thresh = file.number(root["free_thresh"], "free_thresh");
+    if (free_thresh < 0.0 || free_thresh > occupied_thresh) {
+      file.fail(root["free_thresh"], "free_thresh", fmt::format("must be in [0, occupied_thresh = {}], got {}", occupied_thresh, free_thresh));
+    }
+  }
   if (mode != "trinary" && mode != "scale" && mode != "raw") file.fail(root["mode"], "mode", "must be trinary, scale or raw");
 
   std::filesystem::path image_path = image_name;

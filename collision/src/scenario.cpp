@@ -44,8 +44,26 @@ Eigen::Vector2d read_goal(const YamlFile& f, const YAML::Node& node, const std::
   return {v[0], v[1]};
 }
 
+// Faults as digits ("24", "none") or as a list of wheel numbers ([2, 4], []).
 FaultSet read_faults(const YamlFile& f, const YAML::Node& node, const std::string& field) {
-  return FaultSet::parse(f.text(node, field), fmt::format("{}: field '{}'", f.source(), field));
+  std::string digits;
+  if (node.IsSequence()) {
+    for (std::size_t i = 0; i < node.size(); ++i) {
+      const double wheel = f.number(node[i], fmt::format("{}[{}]", field, i));
+      if (wheel != std::floor(wheel) || wheel < 1 || wheel > 4) {
+        f.fail(node[i], fmt::format("{}[{}]", field, i),
+               fmt::format("names wheel {}; wheels are 1 front-left, 2 front-right, 3 rear-right, 4 rear-left", wheel));
+      }
+      digits += static_cast<char>('0' + static_cast<int>(wheel));
+    }
+    if (digits.empty()) digits = "none";
+  } else {
+    if (!node.IsDefined() || !node.IsScalar()) f.fail(node, field, "must be wheel digits (\"24\"), none, or a list of wheels");
+    digits = node.Scalar();
+  }
+  const int line = node.Mark().line >= 0 ? node.Mark().line + 1 : 0;
+  return FaultSet::parse(digits, line > 0 ? fmt::format("{}:{}: field '{}'", f.source(), line, field)
+                                          : fmt::format("{}: field '{}'", f.source(), field));
 }
 
 void read_obstacle(const YamlFile& f, const std::filesystem::path& path, const YAML::Node& node, std::size_t index,
@@ -183,7 +201,7 @@ Scenario load_scenario(const std::filesystem::path& path, const ScenarioOverride
     const YamlFile f(path.string());
     const YAML::Node root = f.load();
     if (!root.IsMap()) throw Error(fmt::format("{}: expected a scene mapping", path.string()));
-    if (root["image"] && root["resolution"]) {  // a ROS map_server map
+    if (root["image"]) {  // a ROS map_server map
       auto grid = load_occupancy_grid(path);
       s.source = path;
       s.name = path.stem().string();

@@ -17,6 +17,8 @@ namespace faultnav::detail {
 
 class YamlFile {
  public:
+  static constexpr double kMaxMagnitude = 1e6;
+
   explicit YamlFile(std::string source) : source_(std::move(source)) {}
 
   [[nodiscard]] YAML::Node load() const {
@@ -35,7 +37,8 @@ class YamlFile {
   }
 
   [[nodiscard]] double number(const YAML::Node& node, std::string_view field) const {
-    if (!node.IsDefined() || !node.IsScalar()) fail(node, field, "must be a number");
+    if (!node.IsDefined()) fail(node, field, "is missing (a number)");
+    if (!node.IsScalar()) fail(node, field, "must be a number");
     double v = 0.0;
     try {
       v = node.as<double>();
@@ -43,6 +46,9 @@ class YamlFile {
       fail(node, field, fmt::format("must be a number, got '{}'", node.Scalar()));
     }
     if (!std::isfinite(v)) fail(node, field, "must be finite");
+    // Scenes are in metres and seconds: beyond 1000 km (or 11 days) a value is a slip, and
+    // positions that large lose the millimetre precision the collision checks need.
+    if (std::abs(v) > kMaxMagnitude) fail(node, field, fmt::format("= {} is beyond the limit ±{:g}", v, kMaxMagnitude));
     return v;
   }
 
@@ -54,7 +60,8 @@ class YamlFile {
 
   [[nodiscard]] std::vector<double> numbers(const YAML::Node& node, std::string_view field, std::size_t min_count,
                                             std::size_t max_count) const {
-    if (!node.IsDefined() || !node.IsSequence() || node.size() < min_count || node.size() > max_count) {
+    if (!node.IsDefined()) fail(node, field, "is missing (a list of numbers)");
+    if (!node.IsSequence() || node.size() < min_count || node.size() > max_count) {
       fail(node, field,
            min_count == max_count ? fmt::format("must be a list of {} numbers", min_count)
                                   : fmt::format("must be a list of {} to {} numbers", min_count, max_count));
@@ -65,7 +72,8 @@ class YamlFile {
   }
 
   [[nodiscard]] std::string text(const YAML::Node& node, std::string_view field) const {
-    if (!node.IsDefined() || !node.IsScalar()) fail(node, field, "must be a string");
+    if (!node.IsDefined()) fail(node, field, "is missing (a string)");
+    if (!node.IsScalar()) fail(node, field, "must be a string");
     return node.Scalar();
   }
 

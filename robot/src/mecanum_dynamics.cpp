@@ -22,13 +22,17 @@ MecanumModel::MecanumModel(const RobotParameters& params) : params_(params) {
   mass_body_inverse_ = mass_body_.inverse();
   damping_body_ = params_.wheel_friction_Nms * force_map_ * jinv_;
   max_yaw_rate_radps_ = params_.max_wheel_torque_Nm * r / (params_.wheel_friction_Nms * l);
-  // RK4 is stable for h·|λ| ≤ 2.78 on the real axis and ≤ 2.82 on the imaginary one (the
-  // Coriolis terms rotate (v_x, v_y) at ω_z); keep a margin.
+  // RK4 alone is stable for h·|λ| ≤ 2.78 (real axis) and ≤ 2.82 (imaginary: the Coriolis
+  // terms rotate (v_x, v_y) at ω_z). But ω_z is itself a fast mode, and the rotation of
+  // (v_x, v_y) sees its poorly resolved stage values: near that limit energy grows without
+  // bound (the full-range property test measured 240× in 500 steps at h·|λ| = 2.5, and
+  // 1 % overshoots at 1.0). h·|λ| ≤ 0.5 keeps E within its physical bound over the whole
+  // allowed parameter range, and still allows 77 ms steps for the omniRob.
   // The translational modes have eigenvalues −λ ± iω_z, so bound by their modulus.
   const Eigen::Vector3cd rates = (mass_body_inverse_ * damping_body_).eigenvalues();
   double fastest_damping = 0.0;
   for (const auto& rate : rates) fastest_damping = std::max(fastest_damping, std::abs(rate));
-  max_stable_step_s_ = 2.5 / std::hypot(fastest_damping, max_yaw_rate_radps_);
+  max_stable_step_s_ = 0.5 / std::hypot(fastest_damping, max_yaw_rate_radps_);
 }
 
 Eigen::Matrix4d MecanumModel::wheel_space_mass_matrix() const {

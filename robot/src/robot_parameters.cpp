@@ -76,6 +76,19 @@ void validate(const RobotParameters& p, std::string_view source) {
   require_range(p.footprint_length_m, 0.01, 50.0, source, "footprint_length_m", "m");
   require_range(p.footprint_width_m, 0.01, 50.0, source, "footprint_width_m", "m");
   require_range(p.max_wheel_torque_Nm, 1e-4, 1e5, source, "max_wheel_torque_Nm", "N·m");
+  require_range(p.footprint_height_m, 0.01, 50.0, source, "footprint_height_m", "m");
+  require_range(p.yaw_inertia_kgm2, 1e-6, 1e7, source, "yaw_inertia_kgm2", "kg·m²");
+  require_range(p.wheel_inertia_kgm2, 1e-8, 1e3, source, "wheel_inertia_kgm2", "kg·m²");
+  require_range(p.wheel_friction_Nms, 1e-4, 1e5, source, "wheel_friction_Nms", "N·m·s");
+  require_range(p.torque_constant_NmA, 1e-4, 1e4, source, "torque_constant_NmA", "N·m/A");
+  // Viscous friction alone bounds the speed at τ_max r / μ_k; beyond 50 m/s the parameters
+  // describe no ground robot (and the integrator would need microsecond steps).
+  const double top_speed_mps = p.max_wheel_torque_Nm * p.wheel_radius_m / p.wheel_friction_Nms;
+  if (top_speed_mps > 50.0) {
+    throw Error(fmt::format("{}: fields 'max_wheel_torque_Nm', 'wheel_radius_m', 'wheel_friction_Nms' give a top speed "
+                            "τ_max r / μ_k = {:g} m/s, beyond the plausible 50 m/s",
+                            source, top_speed_mps));
+  }
   // The wheels must fit under the footprint.
   if (p.half_wheelbase_m > 0.5 * p.footprint_length_m + p.wheel_radius_m ||
       p.half_track_m > 0.5 * p.footprint_width_m + p.wheel_radius_m) {
@@ -116,6 +129,12 @@ RobotParameters parse_robot_parameters(std::string_view yaml_text, std::string_v
     }
   }
   validate(params, source);
+  // Every physical field must be given: a silent default would mix two robots.
+  for (const auto& [field, member] : double_fields()) {
+    if (field != "max_wheel_speed_radps" && !root[field]) {
+      throw Error(fmt::format("{}: field '{}' is missing (only name and max_wheel_speed_radps are optional)", source, field));
+    }
+  }
   return params;
 }
 
