@@ -3,7 +3,11 @@
 #include <fmt/format.h>
 #include <unistd.h>
 
+#include <atomic>
 #include <cmath>
+#include <iostream>
+#include <mutex>
+#include <thread>
 #include <cstdlib>
 #include <fstream>
 #include <vector>
@@ -116,6 +120,28 @@ void write_file_atomically(const std::filesystem::path& path, const std::string&
     std::filesystem::remove(temporary);
     throw Error(fmt::format("{}: cannot rename output into place: {}", path.string(), ec.message()));
   }
+}
+
+void run_parallel(std::size_t count, int jobs, const std::string& label, const std::function<void(std::size_t)>& task) {
+  std::atomic<std::size_t> next{0};
+  std::atomic<std::size_t> done{0};
+  std::mutex progress;
+  const auto worker = [&] {
+    for (std::size_t i = next++; i < count; i = next++) {
+      task(i);
+      const std::lock_guard lock(progress);
+      std::cerr << fmt::format("\r[{}/{}] {}", ++done, count, label) << std::flush;
+    }
+  };
+  std::vector<std::thread> threads;
+  for (int j = 1; j < jobs; ++j) threads.emplace_back(worker);
+  worker();
+  for (auto& t : threads) t.join();
+  std::cerr << "\n";
+}
+
+std::vector<double> parse_number_list(const std::string& text, std::string_view flag) {
+  return parse_numbers(text, flag, 1, 1000);
 }
 
 CLI::Validator non_negative_integer() {

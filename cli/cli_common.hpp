@@ -2,6 +2,7 @@
 // Shared helpers of the faultnav command-line tool.
 
 #include <filesystem>
+#include <functional>
 #include <string>
 
 #include "faultnav/collision/scenario.hpp"
@@ -51,6 +52,13 @@ struct LoadedMap {
 
 //! Loads the map, its robot (--robot, the map's, or the shipped default) and builds the world.
 [[nodiscard]] LoadedMap load_map(const MapOptions& options);
+
+//! Runs task(i) for i in [0, count) on `jobs` threads, with a "[done/count] label" progress
+//! line on stderr. Tasks must not throw.
+void run_parallel(std::size_t count, int jobs, const std::string& label, const std::function<void(std::size_t)>& task);
+
+//! Parses "a,b,c" into numbers; throws faultnav::Error naming `flag`.
+[[nodiscard]] std::vector<double> parse_number_list(const std::string& text, std::string_view flag);
 
 //! Accepts a decimal integer ≥ 0 (CLI11 would otherwise wrap "-3" into a huge unsigned).
 [[nodiscard]] CLI::Validator non_negative_integer();

@@ -127,46 +127,34 @@ int run_verify(const VerifyOptions& options) {
     maps.push_back(std::move(loaded));
   }
 
-  std::atomic<std::size_t> next{0};
-  std::atomic<std::size_t> done{0};
-  std::mutex progress;
-  const auto worker = [&] {
-    for (std::size_t i = next++; i < cases.size(); i = next++) {
-      VerifyCase& c = cases[i];
-      const LoadedVerifyMap& map = maps[c.map];
-      c.state = std::string(to_string(classify(c.faults)));
-      if (!c.invalid.empty()) {
-        c.outcome = "invalid_mission";
-        c.message = c.invalid;
-      } else {
-        RunOptions o;
-        o.seed = options.seed;
-        o.max_time_s = options.max_time_s;
-        o.goal_tolerance_m = map.scenario.goal_tolerance_m;
-        const Mission& mission = map.scenario.missions[c.mission];
-        const RunResult r = run_closed_loop(*map.model, *map.world, rules, mission, c.faults, map.scenario.fault_schedule, o);
-        c.outcome = std::string(to_string(r.outcome));
-        c.message = r.message;
-        c.path_length_m = r.path_length_m;
-        c.min_clearance_m = r.min_clearance_m;
-        c.wall_time_s = r.wall_time_s;
-        const std::string check = r.outcome == Outcome::uncontrollable ? "" : independent_collision_check(*map.world, r);
-        if (!check.empty()) {
-          c.outcome = "collision";
-          c.message = check;
-        }
-        c.passed = r.reached && check.empty() && r.collisions == 0 && r.boundary_violations == 0;
-      }
-      const std::lock_guard lock(progress);
-      std::cerr << fmt::format("\r[{}/{}] verifying", ++done, cases.size()) << std::flush;
-    }
-  };
   const auto start_time = std::chrono::steady_clock::now();
-  std::vector<std::thread> threads;
-  for (int j = 1; j < options.jobs; ++j) threads.emplace_back(worker);
-  worker();
-  for (auto& t : threads) t.join();
-  std::cerr << "\n";
+  run_parallel(cases.size(), options.jobs, "verifying", [&](std::size_t i) {
+    VerifyCase& c = cases[i];
+    const LoadedVerifyMap& map = maps[c.map];
+    c.state = std::string(to_string(classify(c.faults)));
+    if (!c.invalid.empty()) {
+      c.outcome = "invalid_mission";
+      c.message = c.invalid;
+    } else {
+      RunOptions o;
+      o.seed = options.seed;
+      o.max_time_s = options.max_time_s;
+      o.goal_tolerance_m = map.scenario.goal_tolerance_m;
+      const Mission& mission = map.scenario.missions[c.mission];
+      const RunResult r = run_closed_loop(*map.model, *map.world, rules, mission, c.faults, map.scenario.fault_schedule, o);
+      c.outcome = std::string(to_string(r.outcome));
+      c.message = r.message;
+      c.path_length_m = r.path_length_m;
+      c.min_clearance_m = r.min_clearance_m;
+      c.wall_time_s = r.wall_time_s;
+      const std::string check = r.outcome == Outcome::uncontrollable ? "" : independent_collision_check(*map.world, r);
+      if (!check.empty()) {
+        c.outcome = "collision";
+        c.message = check;
+      }
+      c.passed = r.reached && check.empty() && r.collisions == 0 && r.boundary_violations == 0;
+    }
+  });
   const double total_time = std::chrono::duration<double>(std::chrono::steady_clock::now() - start_time).count();
 
   std::size_t failures = 0;

@@ -16,5 +16,6 @@ void add_map_commands(CLI::App& app, CommandRunner& runner);
 void add_run_commands(CLI::App& app, CommandRunner& runner);
 void add_fis_commands(CLI::App& app, CommandRunner& runner);
 void add_verify_commands(CLI::App& app, CommandRunner& runner);
+void add_fdi_commands(CLI::App& app, CommandRunner& runner);
 
 }  // namespace faultnav::cli

@@ -149,8 +149,16 @@ void write_charts(const std::filesystem::path& path, const std::vector<Chart>& c
         for (const double v : s.x) x0 = std::min(x0, v), x1 = std::max(x1, v);
         for (const double v : s.y) y0 = std::min(y0, v), y1 = std::max(y1, v);
       }
-      if (!(x1 > x0)) x0 = 0, x1 = 1;
-      if (!(y1 > y0)) y0 -= 1, y1 += 1;
+      if (!std::isfinite(x0) || !std::isfinite(x1)) x0 = 0, x1 = 1;
+      if (!std::isfinite(y0) || !std::isfinite(y1)) y0 = 0, y1 = 1;
+      if (!(x1 > x0)) x0 -= 1, x1 += 1;
+      // A flat series (or one flat up to rounding, 59.999… and 60) gets a readable range.
+      if (y1 - y0 < 1e-6 * std::max({1.0, std::abs(y0), std::abs(y1)})) {
+        const double centre = 0.5 * (y0 + y1);
+        const double half = std::max(1.0, 0.1 * std::abs(centre));
+        y0 = centre - half;
+        y1 = centre + half;
+      }
       const double pad = 0.05 * (y1 - y0);
       const Frame f{70, k * chart_height_px + 30, width_px - 100, chart_height_px - 75, x0, x1, y0 - pad, y1 + pad};
       axes(cr, f, chart.title, chart.x_label, chart.y_label);

@@ -212,8 +212,30 @@ TEST(Cli, VerifyTrapAndUncontrollableCasesFail) {
   EXPECT_EQ(run("verify " + source("maps/paper.yaml") + " --planner hybrid").exit_code, 2);
 }
 
+TEST(Cli, FdiSweepReportsFalseAlarmsAndLatency) {
+  const auto dir = std::filesystem::temp_directory_path() / "faultnav_cli_fdi";
+  std::filesystem::remove_all(dir);
+  const auto r = run("fdi-sweep " + source("maps/paper.yaml") +
+                     " --noise 0.2 --thresholds 0.4,1.5 --debounce 1,3 --fault-times 10 --hours 0.05 --jobs 2 --out " +
+                     dir.string());
+  ASSERT_EQ(r.exit_code, 0) << r.out;
+  const auto j = nlohmann::json::parse(std::ifstream(dir / "fdi_sweep.json"));
+  ASSERT_EQ(j.size(), 4U);
+  // r* = 0.4 N·m is 1.8 σ_r: alarms every few seconds without debounce; the default r* none.
+  EXPECT_GT(j[0].at("false_alarms").get<int>(), 10);
+  EXPECT_EQ(j[3].at("false_alarms").get<int>(), 0);
+  EXPECT_EQ(j[3].at("runs").get<int>(), 4);
+  EXPECT_EQ(j[3].at("missed").get<int>(), 0);
+  EXPECT_LT(j[3].at("max_latency_s").get<double>(), 0.1);
+  for (const char* file : {"fdi_sweep.csv", "fdi_sweep.json", "fdi_sweep.md", "fdi_false_alarms.png", "fdi_latency.svg"}) {
+    EXPECT_TRUE(std::filesystem::exists(dir / file)) << file;
+  }
+  EXPECT_EQ(run("fdi-sweep --debounce 0").exit_code, 2);
+  EXPECT_EQ(run("fdi-sweep --thresholds x").exit_code, 2);
+}
+
 TEST(Cli, HelpOnEverySubcommand) {
-  for (const char* sub : {"faults", "robot", "check", "query", "run", "sweep", "fis eval", "verify"}) {
+  for (const char* sub : {"faults", "robot", "check", "query", "run", "sweep", "fis eval", "verify", "fdi-sweep"}) {
     const auto r = run(std::string(sub) + " --help");
     EXPECT_EQ(r.exit_code, 0) << sub;
     EXPECT_NE(r.out.find("--help"), std::string::npos) << sub;

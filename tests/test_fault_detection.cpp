@@ -1,5 +1,7 @@
 #include <gtest/gtest.h>
 
+#include <cmath>
+
 #include "faultnav/robot/error.hpp"
 #include "faultnav/robot/fault_detection.hpp"
 
@@ -47,6 +49,30 @@ TEST(FaultDetection, UncommandedFaultyWheelIsNotSeenAndReportedAsMissed) {
   const auto report = make_fdi_report(detector, FaultSet::parse("1"), {});
   ASSERT_EQ(report.detections.size(), 1U);
   EXPECT_FALSE(report.detections[0].latency_s().has_value());
+}
+
+// The simulated false-alarm rate agrees with the analytic run-length estimate where alarms are
+// frequent enough to count, and the documented defaults give none.
+TEST(FaultDetection, SimulatedFalseAlarmsMatchTheAnalyticRate) {
+  FdiParameters frequent;
+  frequent.residual_threshold_Nm = 0.5;  // 2.2 σ_r
+  frequent.debounce_samples = 1;
+  const auto single = simulate_false_alarms(frequent, 0.02, 0.2, 5);
+  const double expected_single = expected_false_alarms_per_hour(frequent, 0.02);
+  EXPECT_GT(single.false_alarms, 1000);
+  EXPECT_NEAR(single.per_hour() / expected_single, 1.0, 0.08);
+  frequent.debounce_samples = 3;
+  frequent.residual_threshold_Nm = 0.4;
+  const auto debounced = simulate_false_alarms(frequent, 0.02, 1.0, 6);
+  const double expected_debounced = expected_false_alarms_per_hour(frequent, 0.02);
+  EXPECT_GT(debounced.false_alarms, 100);
+  EXPECT_NEAR(debounced.per_hour() / expected_debounced, 1.0, 0.25);
+  EXPECT_LT(expected_debounced, expected_single / 10);
+
+  const FdiParameters defaults;
+  EXPECT_NEAR(residual_noise_std_Nm(defaults), std::hypot(0.2, 0.5 * 0.2), 1e-12);
+  EXPECT_LT(expected_false_alarms_per_hour(defaults, 0.02), 1e-9);
+  EXPECT_EQ(simulate_false_alarms(defaults, 0.02, 1.0, 7).false_alarms, 0);
 }
 
 TEST(FaultDetection, RejectsBadParameters) {

@@ -213,6 +213,11 @@ TEST(FuzzRegressions, CrashingInputsNowGiveClearErrors) {
   // Found by fuzz/fuzz_scene: a mapping key that is itself a list made yaml-cpp throw past us.
   const auto scene = test::source_path("tests/data/fuzz_scene_crash_1.yaml");
   EXPECT_NE(error_of([&] { (void)load_scenario(scene); }).find(scene), std::string::npos);
+  // Found by fuzz/fuzz_scene in session 2: a fault_schedule entry without wheels (the new
+  // list form of faults asked an undefined node for its type).
+  const auto schedule = test::source_path("tests/data/fuzz_scene_crash_2.yaml");
+  EXPECT_NE(error_of([&] { (void)load_scenario(schedule); }).find("'fault_schedule[0].wheels' is missing"), std::string::npos)
+      << error_of([&] { (void)load_scenario(schedule); });
   // Found by fuzz/fuzz_ros_map: an image name the file system rejects made is_regular_file throw.
   const auto dir = std::filesystem::temp_directory_path() / "faultnav_fuzz_regression";
   std::filesystem::create_directories(dir);

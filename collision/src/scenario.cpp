@@ -47,6 +47,7 @@ Eigen::Vector2d read_goal(const YamlFile& f, const YAML::Node& node, const std::
 // Faults as digits ("24", "none") or as a list of wheel numbers ([2, 4], []).
 FaultSet read_faults(const YamlFile& f, const YAML::Node& node, const std::string& field) {
   std::string digits;
+  if (!node.IsDefined()) f.fail(node, field, "is missing (wheel digits such as \"24\", none, or a list of wheels)");
   if (node.IsSequence()) {
     for (std::size_t i = 0; i < node.size(); ++i) {
       const double wheel = f.number(node[i], fmt::format("{}[{}]", field, i));
@@ -58,7 +59,7 @@ FaultSet read_faults(const YamlFile& f, const YAML::Node& node, const std::strin
     }
     if (digits.empty()) digits = "none";
   } else {
-    if (!node.IsDefined() || !node.IsScalar()) f.fail(node, field, "must be wheel digits (\"24\"), none, or a list of wheels");
+    if (!node.IsScalar()) f.fail(node, field, "must be wheel digits (\"24\"), none, or a list of wheels");
     digits = node.Scalar();
   }
   const int line = node.Mark().line >= 0 ? node.Mark().line + 1 : 0;

@@ -3,6 +3,7 @@
 #include <fmt/format.h>
 
 #include <cmath>
+#include <numbers>
 
 #include "faultnav/robot/error.hpp"
 
@@ -95,6 +96,43 @@ FdiReport make_fdi_report(const FaultDetector& detector, FaultSet initial, const
     }
   }
   return report;
+}
+
+double residual_noise_std_Nm(const FdiParameters& params) {
+  return std::hypot(params.torque_noise_std_Nm, params.torque_constant_NmA * params.current_noise_std_A);
+}
+
+double expected_false_alarms_per_hour(const FdiParameters& params, double sample_period_s) {
+  validate(params, "fault detection parameters");
+  if (!(sample_period_s > 0.0) || !std::isfinite(sample_period_s)) {
+    throw Error(fmt::format("sample period must be a finite positive number, got {}", sample_period_s));
+  }
+  const double sigma = residual_noise_std_Nm(params);
+  const double p = sigma > 0.0 ? std::erfc(params.residual_threshold_Nm / (sigma * std::numbers::sqrt2)) : 0.0;
+  // A run starts at a sample over r* that follows one under it; it alarms if the next
+  // debounce − 1 samples are over too.
+  const double runs_per_sample = (1.0 - p) * std::pow(p, params.debounce_samples);
+  return 4.0 * runs_per_sample * 3600.0 / sample_period_s;
+}
+
+FalseAlarmMeasurement simulate_false_alarms(const FdiParameters& params, double sample_period_s, double hours,
+                                            std::uint64_t seed) {
+  if (!(hours > 0.0) || !std::isfinite(hours)) throw Error(fmt::format("hours must be positive, got {}", hours));
+  (void)expected_false_alarms_per_hour(params, sample_period_s);  // validates
+  MotorSensorSimulator sensors(params, seed);
+  FaultDetector detector(params);
+  FalseAlarmMeasurement m{hours, 0};
+  const auto samples = static_cast<long>(std::ceil(hours * 3600.0 / sample_period_s));
+  // The command does not change a healthy residual; a varying one exercises the sign logic.
+  WheelVector command(6.0, -6.0, 4.0, -8.0);
+  for (long k = 0; k < samples; ++k) {
+    if (k % 500 == 0) command = -command;
+    if (!detector.update(sensors.measure(command, FaultSet{}), k * sample_period_s).empty()) {
+      m.false_alarms += static_cast<long>(detector.detected().count());
+      detector = FaultDetector(params);
+    }
+  }
+  return m;
 }
 
 }  // namespace faultnav

@@ -87,6 +87,25 @@ struct FdiReport {
   int false_alarms = 0;               //!< wheels reported that had not failed (at that time)
 };
 
+//! σ of a healthy wheel's residual r = τ_m − K i: √(σ_τ² + K² σ_i²) (it does not depend on
+//! the command, so false alarms depend on the noise alone).
+[[nodiscard]] double residual_noise_std_Nm(const FdiParameters& params);
+
+//! Expected false alarms per hour of driving, 4 wheels sampled every `sample_period_s`: the
+//! rate of runs of `debounce_samples` samples with |r| ≥ r*, p = erfc(r* / (σ_r √2)).
+[[nodiscard]] double expected_false_alarms_per_hour(const FdiParameters& params, double sample_period_s);
+
+struct FalseAlarmMeasurement {
+  double hours = 0.0;
+  long false_alarms = 0;
+  [[nodiscard]] double per_hour() const { return hours > 0.0 ? false_alarms / hours : 0.0; }
+};
+
+//! Simulates `hours` of healthy noisy driving through MotorSensorSimulator and FaultDetector
+//! (the detector latches, so it is restarted after each alarm), seeded.
+[[nodiscard]] FalseAlarmMeasurement simulate_false_alarms(const FdiParameters& params, double sample_period_s,
+                                                          double hours, std::uint64_t seed);
+
 //! Builds the report from the detector's state and the true fault history.
 [[nodiscard]] FdiReport make_fdi_report(const FaultDetector& detector, FaultSet initial,
                                         const std::vector<FaultEvent>& events);
