@@ -5,6 +5,7 @@
 #include <chrono>
 #include <cmath>
 #include <limits>
+#include <vector>
 
 #include "faultnav/robot/error.hpp"
 
@@ -18,6 +19,7 @@ std::string_view to_string(Outcome outcome) {
     case Outcome::stuck: return "stuck";
     case Outcome::timeout: return "timeout";
     case Outcome::uncontrollable: return "uncontrollable";
+    case Outcome::cancelled: return "cancelled";
   }
   return "?";
 }
@@ -34,6 +36,7 @@ void validate(const RunOptions& o, std::string_view source) {
   positive(o.stuck_time_s, "stuck_time_s");
   positive(o.stuck_progress_m, "stuck_progress_m");
   positive(o.goal_tolerance_m, "goal_tolerance_m");
+  positive(o.via_radius_m, "via_radius_m");
   if (o.integration_step_s > o.control_period_s) {
     throw Error(fmt::format("{}: integration_step_s ({}) must not exceed control_period_s ({})", source,
                             o.integration_step_s, o.control_period_s));
@@ -71,7 +74,7 @@ RunResult run_closed_loop(const MecanumModel& model, const CollisionWorld& world
   const int substeps = std::max(1, static_cast<int>(std::ceil(options.control_period_s / options.integration_step_s - 1e-9)));
   const double h = options.control_period_s / substeps;
 
-  RobotState state{mission.start, {}};
+  RobotState state{mission.start, options.start_twist};
   double best_goal_distance = std::numeric_limits<double>::infinity();
   double best_time = 0.0;
   result.min_clearance_m = std::numeric_limits<double>::infinity();
@@ -79,6 +82,13 @@ RunResult run_closed_loop(const MecanumModel& model, const CollisionWorld& world
     result.outcome = outcome;
     result.message = std::move(message);
   };
+  // The route: via points, then the goal. Progress is the distance left along it, so
+  // following a detour away from the goal is not mistaken for being stuck.
+  std::vector<Eigen::Vector2d> route = mission.via_m;
+  route.push_back(mission.goal);
+  std::vector<double> remaining_after(route.size(), 0.0);
+  for (std::size_t i = route.size() - 1; i-- > 0;) remaining_after[i] = remaining_after[i + 1] + (route[i + 1] - route[i]).norm();
+  std::size_t target = 0;
   double t = 0.0;
   bool done = false;
   while (!done) {
@@ -94,9 +104,16 @@ RunResult run_closed_loop(const MecanumModel& model, const CollisionWorld& world
       finish(Outcome::reached, fmt::format("reached the goal at t = {:.2f} s", t));
       break;
     }
-    if (goal_distance < best_goal_distance - options.stuck_progress_m) {
-      best_goal_distance = goal_distance;
+    while (target + 1 < route.size() && (route[target] - position).norm() <= options.via_radius_m) ++target;
+    const double route_distance = (route[target] - position).norm() + remaining_after[target];
+    if (route_distance < best_goal_distance - options.stuck_progress_m) {
+      best_goal_distance = route_distance;
       best_time = t;
+    }
+    if (options.stop_requested && options.stop_requested()) {
+      finish(Outcome::cancelled, fmt::format("stopped by the caller at t = {:.2f} s at ({:.2f}, {:.2f})", t, state.pose.x_m,
+                                             state.pose.y_m));
+      break;
     }
     if (t - best_time > options.stuck_time_s) {
       finish(Outcome::stuck, fmt::format("no progress toward the goal for {:.0f} s, at ({:.2f}, {:.2f}), {:.2f} m from it",
@@ -108,7 +125,7 @@ RunResult run_closed_loop(const MecanumModel& model, const CollisionWorld& world
       break;
     }
 
-    const ControlCommand cmd = controller.compute(state, mission.goal, nearest);
+    const ControlCommand cmd = controller.compute(state, route[target], nearest);
     const WheelVector wheel_speeds = model.inverse_jacobian() * to_vector(state.twist);
     WheelVector applied = limit_torques(cmd.torques_Nm, wheel_speeds, model.parameters());
     for (int w = 1; w <= 4; ++w) {
@@ -155,6 +172,7 @@ RunResult run_closed_loop(const MecanumModel& model, const CollisionWorld& world
     ++result.steps;
   }
   result.time_s = t;
+  result.final_state = state;
   result.fdi = make_fdi_report(detector, initial, schedule);
   if (!std::isfinite(result.min_clearance_m)) result.min_clearance_m = 0.0;
   result.wall_time_s = std::chrono::duration<double>(std::chrono::steady_clock::now() - wall_start).count();

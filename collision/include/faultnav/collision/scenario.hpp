@@ -40,6 +40,8 @@ struct Mission {
   Pose2 start;
   Eigen::Vector2d goal = Eigen::Vector2d::Zero();
   std::string field_prefix;  //!< where the file gives it, for messages: "" or "missions[i]."
+  //! Visited in order before the goal (a route to follow, e.g. a geometric planner's path).
+  std::vector<Eigen::Vector2d> via_m = {};
 };
 
 struct Scenario {

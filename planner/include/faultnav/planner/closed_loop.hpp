@@ -4,6 +4,7 @@
 //! for a run that touched an obstacle or left the bounds.
 
 #include <cstdint>
+#include <functional>
 #include <string>
 #include <vector>
 
@@ -13,7 +14,7 @@
 
 namespace faultnav {
 
-enum class Outcome { reached, collision, out_of_bounds, stuck, timeout, uncontrollable };
+enum class Outcome { reached, collision, out_of_bounds, stuck, timeout, uncontrollable, cancelled };
 [[nodiscard]] std::string_view to_string(Outcome outcome);
 
 struct RunOptions {
@@ -27,7 +28,12 @@ struct RunOptions {
   double stuck_time_s = 30.0;        //!< stuck: the goal distance has not improved by
   double stuck_progress_m = 0.5;     //!< stuck_progress_m within stuck_time_s
   double goal_tolerance_m = 0.5;
+  Twist2 start_twist;                //!< the robot's body twist at the start (at rest by default)
+  double via_radius_m = 1.0;         //!< a via point counts as passed within this distance
   bool record_trajectory = true;
+  //! Polled every control period; true ends the run as `cancelled` (an OMPL termination
+  //! condition, a GUI's stop button). Empty: never.
+  std::function<bool()> stop_requested;
 };
 
 //! Throws faultnav::Error naming the field.
@@ -64,6 +70,7 @@ struct RunResult {
   long steps = 0;                    //!< control periods
   double wall_time_s = 0.0;
   FdiReport fdi;
+  RobotState final_state;            //!< where the run ended (after the last recorded sample)
   std::vector<TrajectorySample> trajectory;
 };
 

@@ -1,0 +1,70 @@
+#pragma once
+//! faultnav's fault-tolerant fuzzy controller as an OMPL planner. It does not search: it runs
+//! the closed loop from the start toward the goal and returns the trajectory it drove.
+//!
+//! - FuzzyPlanner: geometric problems (SE(2), or compound with SE(2) first); returns a
+//!   PathGeometric of the poses at every control period.
+//! - FuzzyControlPlanner: ompl::control problems set up by make_control_setup(); returns a
+//!   PathControl whose controls are the applied wheel torques, built by propagating them with
+//!   the problem's own propagator, so PathControl::check() accepts it.
+//!
+//! Status: INVALID_START (no valid start), INVALID_GOAL (the goal fits no footprint),
+//! UNRECOGNIZED_GOAL_TYPE, ABORT (an uncontrollable fault set, or a control period that is no
+//! whole number of propagation steps), TIMEOUT (the termination condition fired first),
+//! EXACT_SOLUTION (reached), APPROXIMATE_SOLUTION (stuck or simulated time-out: the valid
+//! trajectory so far, with its distance to the goal).
+
+#include <memory>
+#include <string>
+
+#include <ompl/base/Planner.h>
+
+#include "faultnav/planner/closed_loop.hpp"
+
+namespace faultnav {
+
+class FuzzyPlanner : public ompl::base::Planner {
+ public:
+  FuzzyPlanner(const ompl::base::SpaceInformationPtr& si, std::shared_ptr<const MecanumModel> model,
+               std::shared_ptr<const CollisionWorld> world, std::shared_ptr<const FuzzyRuleBases> rules,
+               const std::string& name = "fuzzy");
+
+  ompl::base::PlannerStatus solve(const ompl::base::PlannerTerminationCondition& ptc) override;
+  void clear() override;
+  void getPlannerData(ompl::base::PlannerData& data) const override;
+
+  //! Declared as OMPL parameters too: faults, influence_range, repulsion_gain,
+  //! control_period, use_fdi, seed, max_time, stuck_time.
+  void set_faults(FaultSet faults) { faults_ = faults; }
+  [[nodiscard]] FaultSet faults() const { return faults_; }
+  [[nodiscard]] RunOptions& run_options() { return options_; }
+  [[nodiscard]] const RunOptions& run_options() const { return options_; }
+  //! The closed-loop run behind the last solve().
+  [[nodiscard]] const RunResult& last_run() const { return last_run_; }
+
+ protected:
+  //! Adds the solution path for the run to the problem definition.
+  virtual ompl::base::PlannerStatus add_solution(const RunResult& run, bool exact, double distance_to_goal);
+  [[nodiscard]] const MecanumModel& model() const { return *model_; }
+
+ private:
+  std::shared_ptr<const MecanumModel> model_;
+  std::shared_ptr<const CollisionWorld> world_;
+  std::shared_ptr<const FuzzyRuleBases> rules_;
+  FaultSet faults_;
+  RunOptions options_;
+  RunResult last_run_;
+};
+
+class FuzzyControlPlanner : public FuzzyPlanner {
+ public:
+  //! `si` must be an ompl::control::SpaceInformation with a WheelTorquePropagator.
+  FuzzyControlPlanner(const ompl::base::SpaceInformationPtr& si, std::shared_ptr<const MecanumModel> model,
+                      std::shared_ptr<const CollisionWorld> world, std::shared_ptr<const FuzzyRuleBases> rules,
+                      const std::string& name = "fuzzy");
+
+ protected:
+  ompl::base::PlannerStatus add_solution(const RunResult& run, bool exact, double distance_to_goal) override;
+};
+
+}  // namespace faultnav

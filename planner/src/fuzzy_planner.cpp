@@ -1,0 +1,247 @@
+#include "faultnav/planner/fuzzy_planner.hpp"
+
+#include <fmt/format.h>
+
+#include <ompl/base/goals/GoalState.h>
+#include <ompl/base/spaces/SE2StateSpace.h>
+#include <ompl/control/PathControl.h>
+#include <ompl/control/SpaceInformation.h>
+#include <ompl/control/spaces/RealVectorControlSpace.h>
+#include <ompl/geometric/PathGeometric.h>
+#include <ompl/util/Console.h>
+
+#include <cmath>
+#include <numbers>
+
+#include "faultnav/planner/ompl_problem.hpp"
+#include "faultnav/robot/error.hpp"
+
+namespace faultnav {
+
+namespace ob = ompl::base;
+namespace oc = ompl::control;
+
+namespace {
+
+void set_pose(const ob::StateSpace& space, ob::State* state, const Pose2& pose) {
+  ob::State* se2 = state;
+  if (space.getType() != ob::STATE_SPACE_SE2) se2 = state->as<ob::CompoundState>()->components[0];
+  se2->as<ob::SE2StateSpace::StateType>()->setXY(pose.x_m, pose.y_m);
+  se2->as<ob::SE2StateSpace::StateType>()->setYaw(pose.theta_rad);
+}
+
+}  // namespace
+
+FuzzyPlanner::FuzzyPlanner(const ob::SpaceInformationPtr& si, std::shared_ptr<const MecanumModel> model,
+                           std::shared_ptr<const CollisionWorld> world, std::shared_ptr<const FuzzyRuleBases> rules,
+                           const std::string& name)
+    : ob::Planner(si, name), model_(std::move(model)), world_(std::move(world)), rules_(std::move(rules)) {
+  specs_.approximateSolutions = true;
+  specs_.directed = true;
+  options_.max_time_s = 600.0;
+  // ParamSet takes std::function setters, so the parameters can live in RunOptions.
+  params_.declareParam<std::string>(
+      "faults", [this](const std::string& text) { faults_ = FaultSet::parse(text, "faults"); },
+      [this] { return faults_.to_string(); });
+  params_.declareParam<double>(
+      "influence_range", [this](double v) { options_.controller.influence_range_m = v; },
+      [this] { return options_.controller.influence_range_m; });
+  params_.declareParam<double>(
+      "repulsion_gain", [this](double v) { options_.controller.repulsion_gain = v; },
+      [this] { return options_.controller.repulsion_gain; });
+  params_.declareParam<double>(
+      "control_period", [this](double v) { options_.control_period_s = v; }, [this] { return options_.control_period_s; });
+  params_.declareParam<bool>("use_fdi", [this](bool v) { options_.use_fdi = v; }, [this] { return options_.use_fdi; });
+  params_.declareParam<unsigned int>(
+      "seed", [this](unsigned int v) { options_.seed = v; }, [this] { return static_cast<unsigned int>(options_.seed); });
+  params_.declareParam<double>(
+      "max_time", [this](double v) { options_.max_time_s = v; }, [this] { return options_.max_time_s; });
+  params_.declareParam<double>(
+      "stuck_time", [this](double v) { options_.stuck_time_s = v; }, [this] { return options_.stuck_time_s; });
+  params_["influence_range"].setRangeSuggestion("0.5:0.1:5.0");
+  params_["repulsion_gain"].setRangeSuggestion("0.0:0.1:3.0");
+  params_["control_period"].setRangeSuggestion("0.005:0.005:0.1");
+  params_["use_fdi"].setRangeSuggestion("0,1");
+  params_["max_time"].setRangeSuggestion("10:10:3600");
+  params_["stuck_time"].setRangeSuggestion("5:5:120");
+}
+
+void FuzzyPlanner::clear() {
+  ob::Planner::clear();
+  last_run_ = {};
+}
+
+ob::PlannerStatus FuzzyPlanner::solve(const ob::PlannerTerminationCondition& ptc) {
+  checkValidity();
+  const ob::State* start = pis_.nextStart();
+  if (start == nullptr) {
+    OMPL_ERROR("%s: no valid start state", getName().c_str());
+    return ob::PlannerStatus::INVALID_START;
+  }
+  const ob::GoalPtr& goal = pdef_->getGoal();
+  Eigen::Vector2d goal_position;
+  double tolerance_m = 0.5;
+  if (const auto* position_goal = dynamic_cast<const PositionGoal*>(goal.get())) {
+    goal_position = position_goal->position_m();
+    tolerance_m = position_goal->getThreshold();
+  } else if (const auto* state_goal = dynamic_cast<const ob::GoalState*>(goal.get())) {
+    const Pose2 p = pose_of(*si_->getStateSpace(), state_goal->getState());
+    goal_position = {p.x_m, p.y_m};
+    tolerance_m = state_goal->getThreshold();
+  } else if (auto* region = dynamic_cast<ob::GoalSampleableRegion*>(goal.get())) {
+    ob::State* sample = si_->allocState();
+    region->sampleGoal(sample);
+    const Pose2 p = pose_of(*si_->getStateSpace(), sample);
+    si_->freeState(sample);
+    goal_position = {p.x_m, p.y_m};
+    tolerance_m = region->getThreshold();
+  } else {
+    OMPL_ERROR("%s: the goal must be a PositionGoal, a GoalState or a sampleable region", getName().c_str());
+    return ob::PlannerStatus::UNRECOGNIZED_GOAL_TYPE;
+  }
+  bool goal_fits = false;
+  for (int k = 0; k < 36 && !goal_fits; ++k) {
+    goal_fits = world_->is_valid({goal_position.x(), goal_position.y(), k * std::numbers::pi / 18});
+  }
+  if (!goal_fits || !std::isfinite(tolerance_m) || tolerance_m <= 0.0) {
+    OMPL_ERROR("%s: the goal (%g, %g) fits no footprint, or its tolerance %g is not positive", getName().c_str(),
+               goal_position.x(), goal_position.y(), tolerance_m);
+    return ob::PlannerStatus::INVALID_GOAL;
+  }
+
+  Mission mission;
+  mission.start = pose_of(*si_->getStateSpace(), start);
+  mission.goal = goal_position;
+  RunOptions options = options_;
+  options.goal_tolerance_m = tolerance_m;
+  options.record_trajectory = true;
+  options.stop_requested = [&ptc] { return ptc(); };
+  if (si_->getStateSpace()->getType() != ob::STATE_SPACE_SE2 && dynamic_cast<const oc::SpaceInformation*>(si_.get())) {
+    options.start_twist = robot_state_of(start).twist;
+  }
+  try {
+    last_run_ = run_closed_loop(*model_, *world_, *rules_, mission, faults_, {}, options);
+  } catch (const Error& e) {
+    OMPL_ERROR("%s: %s", getName().c_str(), e.what());
+    return ob::PlannerStatus::ABORT;
+  }
+  switch (last_run_.outcome) {
+    case Outcome::uncontrollable:
+      OMPL_ERROR("%s: %s", getName().c_str(), last_run_.message.c_str());
+      return ob::PlannerStatus::ABORT;
+    case Outcome::cancelled:
+      return ob::PlannerStatus::TIMEOUT;
+    case Outcome::reached:
+      return add_solution(last_run_, true, 0.0);
+    default: {
+      const auto& last = last_run_.trajectory.empty() ? Pose2{} : last_run_.trajectory.back().state.pose;
+      OMPL_INFORM("%s: %s", getName().c_str(), last_run_.message.c_str());
+      return add_solution(last_run_, false, std::hypot(last.x_m - goal_position.x(), last.y_m - goal_position.y()));
+    }
+  }
+}
+
+ob::PlannerStatus FuzzyPlanner::add_solution(const RunResult& run, bool exact, double distance_to_goal) {
+  auto path = std::make_shared<ompl::geometric::PathGeometric>(si_);
+  ob::State* state = si_->allocState();
+  const bool compound = si_->getStateSpace()->getType() != ob::STATE_SPACE_SE2;
+  const auto append = [&](const RobotState& robot) {
+    if (compound) {
+      set_robot_state(state, robot);
+    } else {
+      set_pose(*si_->getStateSpace(), state, robot.pose);
+    }
+    path->append(state);
+  };
+  for (const auto& sample : run.trajectory) append(sample.state);
+  // The state the run ended in, unless the run ended by touching something.
+  if (run.outcome != Outcome::collision && run.outcome != Outcome::out_of_bounds) append(run.final_state);
+  si_->freeState(state);
+  if (path->getStateCount() == 0) return ob::PlannerStatus::APPROXIMATE_SOLUTION;
+  ob::PlannerSolution solution(path);
+  solution.setPlannerName(getName());
+  if (!exact) solution.setApproximate(distance_to_goal);
+  pdef_->addSolutionPath(solution);
+  return exact ? ob::PlannerStatus::EXACT_SOLUTION : ob::PlannerStatus::APPROXIMATE_SOLUTION;
+}
+
+FuzzyControlPlanner::FuzzyControlPlanner(const ob::SpaceInformationPtr& si, std::shared_ptr<const MecanumModel> model,
+                                         std::shared_ptr<const CollisionWorld> world,
+                                         std::shared_ptr<const FuzzyRuleBases> rules, const std::string& name)
+    : FuzzyPlanner(si, std::move(model), std::move(world), std::move(rules), name) {
+  const auto* csi = dynamic_cast<const oc::SpaceInformation*>(si.get());
+  if (csi == nullptr) throw Error("FuzzyControlPlanner needs an ompl::control::SpaceInformation");
+  // The fault set is the propagator's: the planner drives the robot the problem describes.
+  if (const auto* propagator = dynamic_cast<const WheelTorquePropagator*>(csi->getStatePropagator().get())) {
+    set_faults(propagator->faults());
+  }
+}
+
+ob::PlannerStatus FuzzyControlPlanner::add_solution(const RunResult& run, bool exact, double distance_to_goal) {
+  const auto* csi = static_cast<const oc::SpaceInformation*>(si_.get());
+  const double step_s = csi->getPropagationStepSize();
+  const double steps_exact = run_options().control_period_s / step_s;
+  const auto steps = static_cast<unsigned int>(std::lround(steps_exact));
+  if (steps == 0 || std::abs(steps_exact - steps) > 1e-9) {
+    OMPL_ERROR("%s: control period %g s is not a whole number of propagation steps (%g s)", getName().c_str(),
+               run_options().control_period_s, step_s);
+    return ob::PlannerStatus::ABORT;
+  }
+  if (run.trajectory.empty()) return ob::PlannerStatus::APPROXIMATE_SOLUTION;
+  // Replay the applied torques through the problem's propagator: the states are then exactly
+  // what check() recomputes. Stop if the replay left the valid set (it does not when the
+  // propagator integrates as the closed loop does; tested).
+  auto path = std::make_shared<oc::PathControl>(si_);
+  ob::State* state = si_->allocState();
+  ob::State* next = si_->allocState();
+  oc::Control* control = csi->allocControl();
+  set_robot_state(state, run.trajectory.front().state);
+  path->append(state);
+  for (const auto& sample : run.trajectory) {
+    auto* u = control->as<oc::RealVectorControlSpace::ControlType>();
+    for (int w = 0; w < 4; ++w) u->values[w] = sample.applied_Nm[w];
+    if (csi->propagateWhileValid(state, control, static_cast<int>(steps), next) != steps) {
+      exact = false;
+      break;
+    }
+    // PathControl::append(state, control, duration) stores the state the control starts
+    // from; the last state is appended alone.
+    path->getControls().push_back(csi->cloneControl(control));
+    path->getControlDurations().push_back(steps * step_s);
+    path->getStates().push_back(si_->cloneState(next));
+    si_->copyState(state, next);
+  }
+  csi->freeControl(control);
+  si_->freeState(next);
+  const double final_distance = pdef_->getGoal()->isSatisfied(state) ? 0.0 : distance_to_goal;
+  si_->freeState(state);
+  if (exact && final_distance > 0.0) exact = false;
+  ob::PlannerSolution solution(path);
+  solution.setPlannerName(getName());
+  if (!exact) solution.setApproximate(std::max(final_distance, 1e-9));
+  pdef_->addSolutionPath(solution);
+  return exact ? ob::PlannerStatus::EXACT_SOLUTION : ob::PlannerStatus::APPROXIMATE_SOLUTION;
+}
+
+void FuzzyPlanner::getPlannerData(ob::PlannerData& data) const {
+  ob::Planner::getPlannerData(data);
+  // The driven trajectory is the planner's only "graph": a chain of the recorded poses.
+  ob::State* state = si_->allocState();
+  const ob::PlannerDataVertex* previous = nullptr;
+  unsigned int previous_index = 0;
+  for (const auto& sample : last_run_.trajectory) {
+    if (si_->getStateSpace()->getType() == ob::STATE_SPACE_SE2) {
+      set_pose(*si_->getStateSpace(), state, sample.state.pose);
+    } else {
+      set_robot_state(state, sample.state);
+    }
+    const unsigned int index = data.addVertex(ob::PlannerDataVertex(state));
+    if (previous != nullptr) data.addEdge(previous_index, index);
+    previous = &data.getVertex(index);
+    previous_index = index;
+  }
+  si_->freeState(state);
+  data.properties["closed loop steps INTEGER"] = std::to_string(last_run_.steps);
+}
+
+}  // namespace faultnav

@@ -1,0 +1,160 @@
+// faultnav's controller as an OMPL planner (geometric and control), the kinodynamic problem
+// OMPL's planners share with it, and route following with via points.
+
+#include <gtest/gtest.h>
+
+#include <ompl/base/terminationconditions/IterationTerminationCondition.h>
+#include <ompl/control/PathControl.h>
+#include <ompl/control/planners/rrt/RRT.h>
+#include <ompl/control/spaces/RealVectorControlSpace.h>
+#include <ompl/geometric/PathGeometric.h>
+#include <ompl/util/Console.h>
+
+#include "faultnav/planner/fuzzy_planner.hpp"
+#include "faultnav/planner/ompl_problem.hpp"
+#include "test_support.hpp"
+
+namespace faultnav {
+namespace {
+
+namespace ob = ompl::base;
+namespace oc = ompl::control;
+
+struct Problem {
+  Scenario scenario = load_scenario(test::source_path("maps/paper.yaml"));
+  std::shared_ptr<const MecanumModel> model =
+      std::make_shared<const MecanumModel>(load_robot_parameters(scenario.robot_file));
+  std::shared_ptr<const CollisionWorld> world =
+      std::make_shared<const CollisionWorld>(make_collision_world(scenario, model->parameters()));
+  std::shared_ptr<const FuzzyRuleBases> rules =
+      std::make_shared<const FuzzyRuleBases>(FuzzyRuleBases::load(test::source_path("planner/rules")));
+};
+
+const Problem& paper() {
+  static const Problem problem;
+  return problem;
+}
+
+TEST(FuzzyPlanner, GeometricProblemGivesAValidExactPath) {
+  ompl::msg::setLogLevel(ompl::msg::LOG_WARN);
+  const auto& p = paper();
+  auto setup = make_geometric_setup(p.world, p.scenario.missions[0], 0.5);
+  auto planner = std::make_shared<FuzzyPlanner>(setup->getSpaceInformation(), p.model, p.world, p.rules);
+  planner->params().setParam("faults", "24");
+  EXPECT_EQ(planner->faults(), FaultSet::parse("24"));
+  EXPECT_EQ(planner->params().getParam("faults")->getValue(), "24");
+  setup->setPlanner(planner);
+  ASSERT_EQ(setup->solve(10.0), ob::PlannerStatus::EXACT_SOLUTION);
+  auto& path = setup->getSolutionPath();
+  EXPECT_TRUE(path.check());
+  EXPECT_TRUE(setup->getGoal()->isSatisfied(path.getStates().back()));
+  EXPECT_EQ(planner->last_run().outcome, Outcome::reached);
+  // The path is the trajectory the robot drove: its planar length is the run's.
+  double length = 0.0;
+  for (std::size_t i = 1; i < path.getStateCount(); ++i) {
+    const Pose2 a = pose_of(*setup->getStateSpace(), path.getState(i - 1));
+    const Pose2 b = pose_of(*setup->getStateSpace(), path.getState(i));
+    length += std::hypot(b.x_m - a.x_m, b.y_m - a.y_m);
+  }
+  EXPECT_NEAR(length, planner->last_run().path_length_m, 0.05 * length);
+}
+
+TEST(FuzzyPlanner, ControlProblemGivesAPathControlThatChecks) {
+  const auto& p = paper();
+  auto setup = make_control_setup(p.model, p.world, p.scenario.missions[0], FaultSet::parse("13"), 0.5);
+  auto planner = std::make_shared<FuzzyControlPlanner>(setup->getSpaceInformation(), p.model, p.world, p.rules);
+  EXPECT_EQ(planner->faults(), FaultSet::parse("13"));  // taken from the propagator
+  setup->setPlanner(planner);
+  ASSERT_EQ(setup->solve(10.0), ob::PlannerStatus::EXACT_SOLUTION);
+  oc::PathControl& path = setup->getSolutionPath();
+  EXPECT_TRUE(path.check());
+  EXPECT_TRUE(setup->getGoal()->isSatisfied(path.getStates().back()));
+  // Failed wheels 1 and 3 carry no torque in any control.
+  for (const oc::Control* c : path.getControls()) {
+    const auto* u = c->as<oc::RealVectorControlSpace::ControlType>();
+    EXPECT_EQ(u->values[0], 0.0);
+    EXPECT_EQ(u->values[2], 0.0);
+  }
+  // Its duration is the simulated time to the goal.
+  EXPECT_NEAR(path.length(), planner->last_run().time_to_goal_s, 1e-6);
+}
+
+TEST(FuzzyPlanner, ReportsInvalidStartUncontrollableAndTimeout) {
+  const auto& p = paper();
+  Mission blocked = p.scenario.missions[0];
+  blocked.start = {12.0, 30.0, 0.0};  // inside wall 2
+  auto setup = make_geometric_setup(p.world, blocked, 0.5);
+  setup->setPlanner(std::make_shared<FuzzyPlanner>(setup->getSpaceInformation(), p.model, p.world, p.rules));
+  EXPECT_EQ(setup->solve(1.0), ob::PlannerStatus::INVALID_START);
+
+  auto s6 = make_geometric_setup(p.world, p.scenario.missions[0], 0.5);
+  auto s6_planner = std::make_shared<FuzzyPlanner>(s6->getSpaceInformation(), p.model, p.world, p.rules);
+  s6_planner->set_faults(FaultSet::parse("123"));
+  s6->setPlanner(s6_planner);
+  EXPECT_EQ(s6->solve(1.0), ob::PlannerStatus::ABORT);
+
+  auto timed = make_geometric_setup(p.world, p.scenario.missions[0], 0.5);
+  auto timed_planner = std::make_shared<FuzzyPlanner>(timed->getSpaceInformation(), p.model, p.world, p.rules);
+  timed->setPlanner(timed_planner);
+  timed->setup();
+  timed_planner->setProblemDefinition(timed->getProblemDefinition());
+  EXPECT_EQ(timed_planner->solve(ob::IterationTerminationCondition(100)), ob::PlannerStatus::TIMEOUT);
+  EXPECT_EQ(timed_planner->last_run().outcome, Outcome::cancelled);
+}
+
+TEST(KinodynamicProblem, PropagatorMatchesTheClosedLoopAndOmplPathsCheck) {
+  const auto& p = paper();
+  auto setup = make_control_setup(p.model, p.world, p.scenario.missions[0], FaultSet::parse("2"), 0.5);
+  setup->setup();
+  const auto si = setup->getSpaceInformation();
+  // One propagation step of a torque = two RK4 steps of 10 ms, the closed loop's integration.
+  ob::ScopedState<> start(si->getStateSpace());
+  set_robot_state(start.get(), RobotState{{10, 10, 0.3}, {0.2, -0.1, 0.05}});
+  oc::Control* u = si->allocControl();
+  auto* values = u->as<oc::RealVectorControlSpace::ControlType>()->values;
+  values[0] = 4;
+  values[1] = 9;  // wheel 2 failed: ignored
+  values[2] = -3;
+  values[3] = 20;  // beyond τ_max: limited to 10
+  ob::ScopedState<> next(si->getStateSpace());
+  si->propagate(start.get(), u, 1, next.get());
+  RobotState expected{{10, 10, 0.3}, {0.2, -0.1, 0.05}};
+  for (int k = 0; k < 2; ++k) expected = integrate_rk4(*p.model, expected, WheelVector(4, 0, -3, 10), 0.01);
+  const RobotState got = robot_state_of(next.get());
+  EXPECT_DOUBLE_EQ(got.pose.x_m, expected.pose.x_m);
+  EXPECT_DOUBLE_EQ(got.twist.omega_radps, expected.twist.omega_radps);
+  si->freeControl(u);
+
+  // A kinodynamic peer on the same problem: whatever it returns is consistent with the model.
+  auto rrt = std::make_shared<oc::RRT>(si);
+  setup->setPlanner(rrt);
+  const auto status = setup->solve(0.5);
+  if (status == ob::PlannerStatus::EXACT_SOLUTION || status == ob::PlannerStatus::APPROXIMATE_SOLUTION) {
+    EXPECT_TRUE(setup->getSolutionPath().check());
+  }
+}
+
+TEST(ClosedLoop, FollowsViaPointsInOrder) {
+  const auto& p = paper();
+  Mission detour = p.scenario.missions[0];
+  detour.via_m = {{10.0, 40.0}, {30.0, 40.0}};  // up the left side, then across the top
+  RunOptions o;
+  const auto r = run_closed_loop(*p.model, *p.world, *p.rules, detour, FaultSet{}, {}, o);
+  ASSERT_EQ(r.outcome, Outcome::reached) << r.message;
+  double closest_first = 1e9, closest_second = 1e9;
+  std::size_t first_index = 0, second_index = 0;
+  for (std::size_t i = 0; i < r.trajectory.size(); ++i) {
+    const auto& q = r.trajectory[i].state.pose;
+    const double d1 = std::hypot(q.x_m - 10.0, q.y_m - 40.0);
+    const double d2 = std::hypot(q.x_m - 30.0, q.y_m - 40.0);
+    if (d1 < closest_first) closest_first = d1, first_index = i;
+    if (d2 < closest_second) closest_second = d2, second_index = i;
+  }
+  EXPECT_LT(closest_first, o.via_radius_m + 0.1);
+  EXPECT_LT(closest_second, o.via_radius_m + 0.1);
+  EXPECT_LT(first_index, second_index);
+  EXPECT_GT(r.path_length_m, 50.0);  // the detour, not the 40 m direct route
+}
+
+}  // namespace
+}  // namespace faultnav
