@@ -21,6 +21,7 @@ int main(int argc, char** argv) {
   add_fis_commands(app, runner);
   add_verify_commands(app, runner);
   add_fdi_commands(app, runner);
+  add_bench_commands(app, runner);
   try {
     app.parse(argc, argv);
   } catch (const CLI::CallForHelp& e) {

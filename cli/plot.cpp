@@ -84,12 +84,13 @@ void text(cairo_t* cr, double x, double y, const std::string& s, double size, do
   cairo_restore(cr);
 }
 
-void axes(cairo_t* cr, const Frame& f, const std::string& title, const std::string& xl, const std::string& yl) {
+void axes(cairo_t* cr, const Frame& f, const std::string& title, const std::string& xl, const std::string& yl,
+          bool x_ticks = true) {
   cairo_set_source_rgb(cr, 0.92, 0.92, 0.92);
   cairo_set_line_width(cr, 1.0);
   const double xs = nice_step(f.x1 - f.x0);
   const double ys = nice_step(f.y1 - f.y0);
-  for (double x = std::ceil(f.x0 / xs) * xs; x <= f.x1 + 1e-9; x += xs) {
+  for (double x = std::ceil(f.x0 / xs) * xs; x_ticks && x <= f.x1 + 1e-9; x += xs) {
     cairo_move_to(cr, f.px(x), f.top);
     cairo_line_to(cr, f.px(x), f.top + f.height);
   }
@@ -101,7 +102,7 @@ void axes(cairo_t* cr, const Frame& f, const std::string& title, const std::stri
   cairo_set_source_rgb(cr, 0.2, 0.2, 0.2);
   cairo_rectangle(cr, f.left, f.top, f.width, f.height);
   cairo_stroke(cr);
-  for (double x = std::ceil(f.x0 / xs) * xs; x <= f.x1 + 1e-9; x += xs) text(cr, f.px(x), f.top + f.height + 14, fmt::format("{:g}", x), 10, 0.5);
+  for (double x = std::ceil(f.x0 / xs) * xs; x_ticks && x <= f.x1 + 1e-9; x += xs) text(cr, f.px(x), f.top + f.height + 14, fmt::format("{:g}", x), 10, 0.5);
   for (double y = std::ceil(f.y0 / ys) * ys; y <= f.y1 + 1e-9; y += ys) text(cr, f.left - 6, f.py(y) + 3, fmt::format("{:g}", y), 10, 1.0);
   text(cr, f.left + f.width / 2, f.top - 8, title, 13, 0.5);
   text(cr, f.left + f.width / 2, f.top + f.height + 30, xl, 11, 0.5);
@@ -164,6 +165,55 @@ void write_charts(const std::filesystem::path& path, const std::vector<Chart>& c
       axes(cr, f, chart.title, chart.x_label, chart.y_label);
       for (std::size_t i = 0; i < chart.series.size(); ++i) polyline(cr, f, chart.series[i], i, 1.4);
       legend(cr, f, chart.series, false);
+    }
+  });
+}
+
+void write_bar_charts(const std::filesystem::path& path, const std::vector<BarChart>& charts, double width_px,
+                      double chart_height_px) {
+  const double height = chart_height_px * static_cast<double>(charts.size());
+  render(path, width_px, height, [&](cairo_t* cr) {
+    for (std::size_t k = 0; k < charts.size(); ++k) {
+      const BarChart& chart = charts[k];
+      const auto value = [&](double v) { return chart.log_y ? (v > 0 ? std::log10(v) : std::nan("")) : v; };
+      double y0 = chart.log_y ? std::numeric_limits<double>::infinity() : 0.0;
+      double y1 = -std::numeric_limits<double>::infinity();
+      for (const auto& s : chart.series) {
+        for (const double v : s.y) {
+          if (std::isfinite(value(v))) y0 = std::min(y0, value(v)), y1 = std::max(y1, value(v));
+        }
+      }
+      if (!std::isfinite(y0) || !std::isfinite(y1)) y0 = 0, y1 = 1;
+      if (chart.log_y) y0 = std::floor(y0), y1 = std::ceil(y1);
+      if (!(y1 > y0)) y1 = y0 + 1;
+      const std::size_t groups = std::max<std::size_t>(1, chart.categories.size());
+      const Frame f{70, k * chart_height_px + 30, width_px - 250, chart_height_px - 80, 0.0, static_cast<double>(groups),
+                    y0, y1 + 0.05 * (y1 - y0)};
+      // Axes without x ticks: the categories label the groups.
+      axes(cr, f, chart.title, "", chart.log_y ? "log10 " + chart.y_label : chart.y_label, false);
+      const double group_px = f.width / static_cast<double>(groups);
+      const double bar_px = 0.8 * group_px / static_cast<double>(std::max<std::size_t>(1, chart.series.size()));
+      for (std::size_t g = 0; g < chart.categories.size(); ++g) {
+        cairo_set_source_rgb(cr, 0.1, 0.1, 0.1);
+        text(cr, f.left + (g + 0.5) * group_px, f.top + f.height + 14, chart.categories[g], 10, 0.5);
+        for (std::size_t i = 0; i < chart.series.size(); ++i) {
+          const double x = f.left + g * group_px + 0.1 * group_px + i * bar_px;
+          const double v = g < chart.series[i].y.size() ? value(chart.series[i].y[g]) : std::nan("");
+          if (!std::isfinite(v)) {
+            cairo_set_source_rgb(cr, 0.5, 0.5, 0.5);
+            text(cr, x + bar_px / 2, f.top + f.height - 3, "x", 8, 0.5);
+            continue;
+          }
+          const auto& c = kPalette[i % kPalette.size()];
+          cairo_set_source_rgb(cr, c[0], c[1], c[2]);
+          const double base = f.py(std::max(f.y0, chart.log_y ? f.y0 : 0.0));
+          cairo_rectangle(cr, x, f.py(v), 0.9 * bar_px, base - f.py(v));
+          cairo_fill(cr);
+        }
+      }
+      Frame legend_frame = f;
+      legend_frame.width += 150 + 20;
+      legend(cr, legend_frame, chart.series, false);
     }
   });
 }

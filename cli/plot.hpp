@@ -27,6 +27,20 @@ struct Chart {
 void write_charts(const std::filesystem::path& path, const std::vector<Chart>& charts, double width_px = 900,
                   double chart_height_px = 260);
 
+//! Grouped bars: one group per category (e.g. fault set), one bar per series (e.g. planner).
+//! NaN values draw no bar (and are marked "n/a"); log_y plots log10 of positive values.
+struct BarChart {
+  std::string title;
+  std::string y_label;
+  std::vector<std::string> categories;
+  std::vector<Series> series;  //!< y[i] belongs to categories[i]; x unused
+  bool log_y = false;
+};
+
+//! Bar charts stacked vertically into one PNG or SVG (temporary file, then renamed).
+void write_bar_charts(const std::filesystem::path& path, const std::vector<BarChart>& charts, double width_px = 1000,
+                      double chart_height_px = 300);
+
 //! Paths (x, y series) over the map: bounds, obstacles, start and goal markers.
 void write_map_plot(const std::filesystem::path& path, const std::string& title, const CollisionWorld& world,
                     const std::vector<Series>& paths, const Pose2& start, const Eigen::Vector2d& goal);

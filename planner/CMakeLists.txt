@@ -5,6 +5,7 @@ faultnav_add_module(planner SOURCES
   src/fault_tolerant_controller.cpp
   src/closed_loop.cpp
   src/ompl_problem.cpp
-  src/fuzzy_planner.cpp)
+  src/fuzzy_planner.cpp
+  src/planner_benchmark.cpp)
 target_link_libraries(faultnav_planner PUBLIC faultnav::collision PRIVATE fmt::fmt)
 install(DIRECTORY rules DESTINATION ${CMAKE_INSTALL_DATADIR}/faultnav/planner)

@@ -218,6 +218,10 @@ TEST(FuzzRegressions, CrashingInputsNowGiveClearErrors) {
   const auto schedule = test::source_path("tests/data/fuzz_scene_crash_2.yaml");
   EXPECT_NE(error_of([&] { (void)load_scenario(schedule); }).find("'fault_schedule[0].wheels' is missing"), std::string::npos)
       << error_of([&] { (void)load_scenario(schedule); });
+  // Found by fuzz/fuzz_scene in session 2: a fault_schedule entry that is a scalar (yaml-cpp
+  // throws BadSubscript on scalar["time_s"]); missions had the same hole.
+  const auto scalar_entry = test::source_path("tests/data/fuzz_scene_crash_3.yaml");
+  EXPECT_NE(error_of([&] { (void)load_scenario(scalar_entry); }).find(scalar_entry), std::string::npos);
   // Found by fuzz/fuzz_ros_map: an image name the file system rejects made is_regular_file throw.
   const auto dir = std::filesystem::temp_directory_path() / "faultnav_fuzz_regression";
   std::filesystem::create_directories(dir);

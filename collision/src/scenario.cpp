@@ -169,6 +169,7 @@ Scenario load_scene_yaml(const std::filesystem::path& path, const YAML::Node& ro
     if (!list.IsSequence()) f.fail(list, "missions", "must be a list");
     for (std::size_t i = 0; i < list.size(); ++i) {
       const std::string field = fmt::format("missions[{}]", i);
+      if (!list[i].IsMap()) f.fail(list[i], field, "must be a mapping {name, start, goal}");
       Mission m;
       m.field_prefix = field + ".";
       m.name = list[i]["name"] ? f.text(list[i]["name"], field + ".name") : fmt::format("mission{}", i + 1);
@@ -183,6 +184,7 @@ Scenario load_scene_yaml(const std::filesystem::path& path, const YAML::Node& ro
     if (!list.IsSequence()) f.fail(list, "fault_schedule", "must be a list of {time_s, wheels}");
     for (std::size_t i = 0; i < list.size(); ++i) {
       const std::string field = fmt::format("fault_schedule[{}]", i);
+      if (!list[i].IsMap()) f.fail(list[i], field, "must be a mapping {time_s, wheels}");
       const double t = f.number(list[i]["time_s"], field + ".time_s");
       if (t < 0) f.fail(list[i]["time_s"], field + ".time_s", "must be >= 0");
       s.fault_schedule.push_back({t, read_faults(f, list[i]["wheels"], field + ".wheels")});

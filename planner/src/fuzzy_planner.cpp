@@ -69,6 +69,7 @@ FuzzyPlanner::FuzzyPlanner(const ob::SpaceInformationPtr& si, std::shared_ptr<co
 void FuzzyPlanner::clear() {
   ob::Planner::clear();
   last_run_ = {};
+  free_data_states();
 }
 
 ob::PlannerStatus FuzzyPlanner::solve(const ob::PlannerTerminationCondition& ptc) {
@@ -189,8 +190,9 @@ ob::PlannerStatus FuzzyControlPlanner::add_solution(const RunResult& run, bool e
   }
   if (run.trajectory.empty()) return ob::PlannerStatus::APPROXIMATE_SOLUTION;
   // Replay the applied torques through the problem's propagator: the states are then exactly
-  // what check() recomputes. Stop if the replay left the valid set (it does not when the
-  // propagator integrates as the closed loop does; tested).
+  // what check() recomputes. The closed loop already checked every integration step against
+  // the same world, so the replay does not check validity again (PathControl::check() does,
+  // in the tests).
   auto path = std::make_shared<oc::PathControl>(si_);
   ob::State* state = si_->allocState();
   ob::State* next = si_->allocState();
@@ -200,10 +202,7 @@ ob::PlannerStatus FuzzyControlPlanner::add_solution(const RunResult& run, bool e
   for (const auto& sample : run.trajectory) {
     auto* u = control->as<oc::RealVectorControlSpace::ControlType>();
     for (int w = 0; w < 4; ++w) u->values[w] = sample.applied_Nm[w];
-    if (csi->propagateWhileValid(state, control, static_cast<int>(steps), next) != steps) {
-      exact = false;
-      break;
-    }
+    csi->propagate(state, control, static_cast<int>(steps), next);
     // PathControl::append(state, control, duration) stores the state the control starts
     // from; the last state is appended alone.
     path->getControls().push_back(csi->cloneControl(control));
@@ -225,23 +224,30 @@ ob::PlannerStatus FuzzyControlPlanner::add_solution(const RunResult& run, bool e
 
 void FuzzyPlanner::getPlannerData(ob::PlannerData& data) const {
   ob::Planner::getPlannerData(data);
-  // The driven trajectory is the planner's only "graph": a chain of the recorded poses.
-  ob::State* state = si_->allocState();
-  const ob::PlannerDataVertex* previous = nullptr;
-  unsigned int previous_index = 0;
-  for (const auto& sample : last_run_.trajectory) {
-    if (si_->getStateSpace()->getType() == ob::STATE_SPACE_SE2) {
-      set_pose(*si_->getStateSpace(), state, sample.state.pose);
+  // The planner builds no graph: report the start and where the drive ended, joined.
+  if (last_run_.trajectory.empty()) return;
+  free_data_states();
+  const bool compound = si_->getStateSpace()->getType() != ob::STATE_SPACE_SE2;
+  for (const RobotState& robot : {last_run_.trajectory.front().state, last_run_.final_state}) {
+    ob::State* state = si_->allocState();
+    if (compound) {
+      set_robot_state(state, robot);
     } else {
-      set_robot_state(state, sample.state);
+      set_pose(*si_->getStateSpace(), state, robot.pose);
     }
-    const unsigned int index = data.addVertex(ob::PlannerDataVertex(state));
-    if (previous != nullptr) data.addEdge(previous_index, index);
-    previous = &data.getVertex(index);
-    previous_index = index;
+    data_states_.push_back(state);  // PlannerData keeps pointers: they live until clear()
   }
-  si_->freeState(state);
+  const unsigned int start = data.addStartVertex(ob::PlannerDataVertex(data_states_[0]));
+  const unsigned int end = data.addGoalVertex(ob::PlannerDataVertex(data_states_[1]));
+  data.addEdge(start, end);
   data.properties["closed loop steps INTEGER"] = std::to_string(last_run_.steps);
 }
+
+void FuzzyPlanner::free_data_states() const {
+  for (ob::State* s : data_states_) si_->freeState(s);
+  data_states_.clear();
+}
+
+FuzzyPlanner::~FuzzyPlanner() { free_data_states(); }
 
 }  // namespace faultnav

@@ -28,6 +28,9 @@ class FuzzyPlanner : public ompl::base::Planner {
   FuzzyPlanner(const ompl::base::SpaceInformationPtr& si, std::shared_ptr<const MecanumModel> model,
                std::shared_ptr<const CollisionWorld> world, std::shared_ptr<const FuzzyRuleBases> rules,
                const std::string& name = "fuzzy");
+  ~FuzzyPlanner() override;
+  FuzzyPlanner(const FuzzyPlanner&) = delete;
+  FuzzyPlanner& operator=(const FuzzyPlanner&) = delete;
 
   ompl::base::PlannerStatus solve(const ompl::base::PlannerTerminationCondition& ptc) override;
   void clear() override;
@@ -51,9 +54,12 @@ class FuzzyPlanner : public ompl::base::Planner {
   std::shared_ptr<const MecanumModel> model_;
   std::shared_ptr<const CollisionWorld> world_;
   std::shared_ptr<const FuzzyRuleBases> rules_;
+  void free_data_states() const;
+
   FaultSet faults_;
   RunOptions options_;
   RunResult last_run_;
+  mutable std::vector<ompl::base::State*> data_states_;  //!< owned; what getPlannerData() reported
 };
 
 class FuzzyControlPlanner : public FuzzyPlanner {

@@ -1,0 +1,426 @@
+// `faultnav bench` (the fuzzy planner against OMPL's planners: OMPL benchmark logs, summary,
+// plots; shardable) and `faultnav bench-merge` (joins shards).
+//
+// Work is split into units: one run of every planner on one experiment (map × fault set).
+// Each unit runs in its own process (so OMPL's per-process memory figure means something
+// and a crashing planner cannot take the sweep down), seeded by its unit number, and writes
+// DIR/units/EXPERIMENT.runR.json. Logs, summary and plots are built from the unit files, so
+// merged shards give exactly the runs one unsharded invocation gives.
+
+#include <CLI/CLI.hpp>
+#include <fmt/format.h>
+#include <sys/wait.h>
+#include <unistd.h>
+
+#include <ompl/util/Console.h>
+#include <ompl/util/RandomNumbers.h>
+
+#include <algorithm>
+#include <cmath>
+#include <fstream>
+#include <iostream>
+#include <map>
+#include <nlohmann/json.hpp>
+#include <sstream>
+
+#include "commands.hpp"
+#include "faultnav/planner/planner_benchmark.hpp"
+#include "faultnav/robot/error.hpp"
+#include "faultnav/robot/text_input.hpp"
+#include "plot.hpp"
+#include "run_support.hpp"
+
+namespace faultnav::cli {
+namespace {
+
+const char* const kDefaultPlanners = "fuzzy,RRTConnect,RRTstar,PRMstar,BITstar,KPIECE1,cRRT,cKPIECE1,cSST,cEST,cPDST";
+
+struct BenchOptions {
+  std::vector<std::string> maps;
+  std::string planners = kDefaultPlanners;
+  std::string faults = "all";
+  int runs = 10;
+  double time_s = 5.0;
+  double memory_mb = 4096.0;
+  int jobs = 1;
+  std::string out_dir = "bench-out";
+  std::string shard = "1/1";
+  std::uint64_t seed = 1;
+};
+
+struct BenchMergeOptions {
+  std::vector<std::string> inputs;
+  std::string out_dir;
+};
+
+nlohmann::json to_json(const ExperimentRecord& e) {
+  nlohmann::json planners = nlohmann::json::array();
+  for (const auto& p : e.planners) {
+    planners.push_back({{"name", p.name}, {"planner", p.planner}, {"common", p.common}, {"runs", p.runs},
+                        {"run_indices", p.run_indices}});
+  }
+  return {{"name", e.name},
+          {"host", e.host},
+          {"cpu_info", e.cpu_info},
+          {"start_time", e.start_time},
+          {"setup_info", e.setup_info},
+          {"ompl_version", e.ompl_version},
+          {"seed", e.seed},
+          {"time_limit_s", e.time_limit_s},
+          {"memory_limit_mb", e.memory_limit_mb},
+          {"total_duration_s", e.total_duration_s},
+          {"parameters", e.parameters},
+          {"planners", planners}};
+}
+
+ExperimentRecord from_json(const nlohmann::json& j) {
+  ExperimentRecord e;
+  e.name = j.at("name");
+  e.host = j.at("host");
+  e.cpu_info = j.at("cpu_info");
+  e.start_time = j.at("start_time");
+  e.setup_info = j.at("setup_info");
+  e.ompl_version = j.at("ompl_version");
+  e.seed = j.at("seed");
+  e.time_limit_s = j.at("time_limit_s");
+  e.memory_limit_mb = j.at("memory_limit_mb");
+  e.total_duration_s = j.at("total_duration_s");
+  e.parameters = j.at("parameters").get<std::map<std::string, std::string>>();
+  for (const auto& p : j.at("planners")) {
+    PlannerRuns runs;
+    runs.name = p.at("name");
+    runs.planner = p.at("planner");
+    runs.common = p.at("common").get<RunProperties>();
+    runs.runs = p.at("runs").get<std::vector<RunProperties>>();
+    runs.run_indices = p.at("run_indices").get<std::vector<int>>();
+    e.planners.push_back(std::move(runs));
+  }
+  return e;
+}
+
+std::vector<std::string> split(const std::string& text, char separator) {
+  std::vector<std::string> items;
+  std::stringstream in(text);
+  for (std::string item; std::getline(in, item, separator);) {
+    if (!item.empty()) items.push_back(item);
+  }
+  return items;
+}
+
+std::pair<int, int> parse_shard(const std::string& text) {
+  const auto slash = text.find('/');
+  const auto k = slash == std::string::npos ? std::nullopt : parse_finite_number(text.substr(0, slash));
+  const auto n = slash == std::string::npos ? std::nullopt : parse_finite_number(text.substr(slash + 1));
+  if (!k || !n || *k != std::floor(*k) || *n != std::floor(*n) || *n < 1 || *k < 1 || *k > *n || *n > 100000) {
+    throw Error(fmt::format("--shard: '{}' must be k/n with 1 <= k <= n, e.g. 2/8", text));
+  }
+  return {static_cast<int>(*k), static_cast<int>(*n)};
+}
+
+struct Experiment {
+  BenchmarkProblem problem;
+  std::string name;
+};
+
+struct Unit {
+  std::size_t experiment = 0;
+  int run = 0;
+  std::size_t number = 0;  //!< across the whole sweep: the seed and the shard key
+};
+
+double median(std::vector<double> v) {
+  v.erase(std::remove_if(v.begin(), v.end(), [](double x) { return !std::isfinite(x); }), v.end());
+  if (v.empty()) return std::nan("");
+  std::sort(v.begin(), v.end());
+  const std::size_t n = v.size();
+  return n % 2 == 1 ? v[n / 2] : 0.5 * (v[n / 2 - 1] + v[n / 2]);
+}
+
+double number(const RunProperties& run, const std::string& key) {
+  const auto it = run.find(key);
+  if (it == run.end()) return std::nan("");
+  const auto v = parse_finite_number(it->second);
+  return v ? *v : std::nan("");
+}
+
+std::string cell(double v, const char* format = "{:.3g}") { return std::isfinite(v) ? fmt::format(fmt::runtime(format), v) : "-"; }
+
+// Logs, summary (Markdown, CSV, JSON) and plots from every unit file under out/units.
+int write_results(const std::filesystem::path& out) {
+  std::map<std::string, ExperimentRecord> experiments;
+  std::vector<std::string> order;
+  std::vector<std::filesystem::path> files;
+  for (const auto& entry : std::filesystem::directory_iterator(out / "units")) {
+    if (entry.path().extension() == ".json") files.push_back(entry.path());
+  }
+  std::sort(files.begin(), files.end());
+  for (const auto& file : files) {
+    nlohmann::json j;
+    try {
+      j = nlohmann::json::parse(std::ifstream(file));
+    } catch (const nlohmann::json::exception& e) {
+      throw Error(fmt::format("{}: not a faultnav bench unit: {}", file.string(), e.what()));
+    }
+    ExperimentRecord record = from_json(j);
+    const auto it = experiments.find(record.name);
+    if (it == experiments.end()) {
+      order.push_back(record.name);
+      experiments.emplace(record.name, std::move(record));
+    } else {
+      merge_experiment(it->second, record);
+    }
+  }
+  if (experiments.empty()) throw Error(fmt::format("{}: no benchmark units found", (out / "units").string()));
+  std::sort(order.begin(), order.end(), [&](const std::string& a, const std::string& b) {
+    const auto& ea = experiments.at(a).parameters;
+    const auto& eb = experiments.at(b).parameters;
+    return std::make_pair(ea.at("map TEXT"), a) < std::make_pair(eb.at("map TEXT"), b);
+  });
+
+  std::string md = "| experiment | faults | planner | runs | solved | executes under faults | median time [s] | "
+                   "median time, solved [s] | median path [m] | median min clearance [m] | median effort [N²m²s] | "
+                   "median time to goal [s] | collisions |\n|---|---|---|---:|---:|---:|---:|---:|---:|---:|---:|---:|---:|\n";
+  std::string csv = "experiment,map,faults,state,planner,log_name,runs,solved,executes_under_faults,median_time_s,"
+                    "median_solved_time_s,median_path_length_m,median_min_clearance_m,median_control_effort,"
+                    "median_time_to_goal_s,collisions\n";
+  nlohmann::json summary = nlohmann::json::array();
+  std::vector<std::string> planner_order;
+  std::map<std::pair<std::string, std::string>, std::array<double, 3>> plotted;  // (faults, planner) → success, time, length
+  std::vector<std::string> fault_labels;
+  std::size_t total_runs = 0;
+  for (const auto& name : order) {
+    const ExperimentRecord& e = experiments.at(name);
+    std::ostringstream log;
+    write_ompl_log(log, e);
+    write_file_atomically(out / (name + ".log"), log.str());
+    const std::string faults = e.parameters.at("faults TEXT");
+    const std::string label = fmt::format("{} {}", e.parameters.at("map TEXT"), faults);
+    if (std::find(fault_labels.begin(), fault_labels.end(), label) == fault_labels.end()) fault_labels.push_back(label);
+    for (const auto& p : e.planners) {
+      if (std::find(planner_order.begin(), planner_order.end(), p.planner) == planner_order.end()) planner_order.push_back(p.planner);
+      int solved = 0, executes = 0, collisions = 0;
+      std::vector<double> time, solved_time, length, clearance, effort, to_goal;
+      for (const auto& run : p.runs) {
+        const bool exact = number(run, "solved BOOLEAN") == 1.0;
+        const int hits = static_cast<int>(std::isfinite(number(run, "collisions INTEGER")) ? number(run, "collisions INTEGER") : 0);
+        collisions += hits;
+        time.push_back(number(run, "time REAL"));
+        if (exact && hits == 0) {
+          ++solved;
+          solved_time.push_back(number(run, "time REAL"));
+          length.push_back(number(run, "path length m REAL"));
+          clearance.push_back(number(run, "min clearance m REAL"));
+        }
+        if (number(run, "executes under faults BOOLEAN") == 1.0) {
+          ++executes;
+          effort.push_back(number(run, "control effort REAL"));
+          to_goal.push_back(number(run, "time to goal s REAL"));
+        }
+      }
+      total_runs += p.runs.size();
+      const double n = static_cast<double>(p.runs.size());
+      const double success = n > 0 ? solved / n : std::nan("");
+      md += fmt::format("| {} | {} | {} | {} | {:.0f} % | {:.0f} % | {} | {} | {} | {} | {} | {} | {} |\n", name, faults, p.planner,
+                        p.runs.size(), 100 * success, n > 0 ? 100 * executes / n : 0.0, cell(median(time)),
+                        cell(median(solved_time)), cell(median(length), "{:.1f}"), cell(median(clearance), "{:.2f}"),
+                        cell(median(effort), "{:.0f}"), cell(median(to_goal), "{:.1f}"), collisions);
+      csv += fmt::format("{},{},{},{},{},{},{},{},{},{},{},{},{},{},{},{}\n", name, e.parameters.at("map TEXT"), faults,
+                         e.parameters.at("paper state TEXT"), p.planner, p.name, p.runs.size(), solved, executes,
+                         cell(median(time), "{:.6g}"), cell(median(solved_time), "{:.6g}"), cell(median(length), "{:.6g}"),
+                         cell(median(clearance), "{:.6g}"), cell(median(effort), "{:.6g}"), cell(median(to_goal), "{:.6g}"),
+                         collisions);
+      const auto json_number = [](double v) { return std::isfinite(v) ? nlohmann::json(v) : nlohmann::json(); };
+      summary.push_back({{"experiment", name}, {"map", e.parameters.at("map TEXT")}, {"faults", faults},
+                         {"state", e.parameters.at("paper state TEXT")}, {"planner", p.planner}, {"log_name", p.name},
+                         {"runs", p.runs.size()}, {"solved", solved}, {"executes_under_faults", executes},
+                         {"success_rate", json_number(success)}, {"median_time_s", json_number(median(time))},
+                         {"median_solved_time_s", json_number(median(solved_time))},
+                         {"median_path_length_m", json_number(median(length))},
+                         {"median_min_clearance_m", json_number(median(clearance))},
+                         {"median_control_effort", json_number(median(effort))},
+                         {"median_time_to_goal_s", json_number(median(to_goal))}, {"collisions", collisions}});
+      plotted[{label, p.planner}] = {100 * success, median(solved_time), median(length)};
+    }
+  }
+  write_file_atomically(out / "summary.md", md);
+  write_file_atomically(out / "summary.csv", csv);
+  write_file_atomically(out / "summary.json", summary.dump(2) + "\n");
+  std::vector<BarChart> charts{{"success rate (exact solution, no collision)", "success [%]", fault_labels, {}, false},
+                               {"median time to first solution (solved runs)", "time [s]", fault_labels, {}, true},
+                               {"median path length (solved runs)", "path [m]", fault_labels, {}, false}};
+  for (const auto& planner : planner_order) {
+    for (std::size_t c = 0; c < charts.size(); ++c) {
+      Series s{planner, {}, {}};
+      for (const auto& label : fault_labels) {
+        const auto it = plotted.find({label, planner});
+        s.y.push_back(it == plotted.end() ? std::nan("") : it->second[c]);
+      }
+      charts[c].series.push_back(std::move(s));
+    }
+  }
+  for (const char* ext : {".png", ".svg"}) write_bar_charts(out / (std::string("summary") + ext), charts);
+  std::cout << md;
+  std::cerr << fmt::format("{} experiments, {} runs: {}/*.log (ompl_benchmark_statistics {}/*.log -d {}/bench.db), summary.md, "
+                           "summary.csv, summary.json, summary.png, summary.svg\n",
+                           order.size(), total_runs, out.string(), out.string(), out.string());
+  return kExitOk;
+}
+
+int run_bench(const BenchOptions& options) {
+  if (options.runs < 1 || options.runs > 100000) throw Error("--runs: must be in 1..100000");
+  if (!(options.time_s > 0.0) || options.time_s > 86400) throw Error("--time: must be in (0, 86400] s");
+  if (!(options.memory_mb > 0.0)) throw Error("--memory: must be positive");
+  if (options.jobs < 1 || options.jobs > 256) throw Error("--jobs: must be in 1..256");
+  const auto [shard, shards] = parse_shard(options.shard);
+  const auto planners = split(options.planners, ',');
+  if (planners.empty()) throw Error("--planners: name at least one planner");
+  for (const auto& p : planners) {
+    const auto& known = benchmark_planner_names();
+    if (std::find(known.begin(), known.end(), p) == known.end()) {
+      throw Error(fmt::format("--planners: unknown planner '{}' (known: {})", p, fmt::join(known, ", ")));
+    }
+  }
+  const auto sets = parse_fault_list(options.faults);
+  const auto rules = std::make_shared<const FuzzyRuleBases>(load_rules(""));
+  std::vector<Experiment> experiments;
+  for (const auto& map_file : options.maps) {
+    MapOptions map_options;
+    map_options.map_file = map_file;
+    LoadedMap loaded = load_map(map_options);
+    if (loaded.scenario.missions.empty()) throw Error(fmt::format("{}: the map has no start and goal", map_file));
+    auto model = std::make_shared<const MecanumModel>(loaded.robot);
+    auto world = std::make_shared<const CollisionWorld>(std::move(loaded.world));
+    for (const FaultSet set : sets) {
+      if (!analyze(*model, set).controllable) {
+        throw Error(fmt::format("--faults: {} ({}) is not controllable; benchmark controllable sets only", set.to_string(),
+                                to_string(classify(set))));
+      }
+      Experiment e;
+      e.problem = {loaded.scenario.name, model, world, rules, loaded.scenario.missions[0], set, loaded.scenario.goal_tolerance_m};
+      e.name = experiment_name(loaded.scenario.name, set);
+      experiments.push_back(std::move(e));
+    }
+  }
+  std::vector<Unit> units;
+  std::size_t number = 0;
+  for (std::size_t e = 0; e < experiments.size(); ++e) {
+    for (int r = 0; r < options.runs; ++r, ++number) {
+      if (static_cast<int>(number % static_cast<std::size_t>(shards)) == shard - 1) units.push_back({e, r, number});
+    }
+  }
+  const std::filesystem::path out = options.out_dir;
+  std::filesystem::remove_all(out / "units");
+  std::filesystem::create_directories(out / "units");
+  std::cerr << fmt::format("bench: {} experiments x {} runs x {} planners, shard {}/{}: {} units, {} jobs, {} s per planner run\n",
+                           experiments.size(), options.runs, planners.size(), shard, shards, units.size(), options.jobs,
+                           options.time_s);
+
+  // One process per unit, at most `jobs` at a time.
+  std::map<pid_t, std::size_t> running;
+  std::size_t next = 0, done = 0, failed = 0;
+  std::string first_failure;
+  const auto wait_one = [&] {
+    int status = 0;
+    const pid_t pid = ::wait(&status);
+    if (pid <= 0) return;
+    const Unit& u = units[running.at(pid)];
+    running.erase(pid);
+    ++done;
+    const bool ok = WIFEXITED(status) && WEXITSTATUS(status) == 0;
+    if (!ok) {
+      ++failed;
+      if (first_failure.empty()) {
+        first_failure = fmt::format("{} run {} {}", experiments[u.experiment].name, u.run,
+                                    WIFSIGNALED(status) ? fmt::format("died of signal {}", WTERMSIG(status))
+                                                        : fmt::format("exited {}", WEXITSTATUS(status)));
+      }
+    }
+    const int width = 30;
+    const int filled = static_cast<int>(width * done / std::max<std::size_t>(1, units.size()));
+    std::cerr << fmt::format("\r[{}{}] {}/{} {:<40}", std::string(filled, '#'), std::string(width - filled, '.'), done,
+                             units.size(), fmt::format("{} run {}", experiments[u.experiment].name, u.run))
+              << std::flush;
+  };
+  std::cout.flush();
+  std::cerr.flush();
+  while (done < units.size()) {
+    while (next < units.size() && running.size() < static_cast<std::size_t>(options.jobs)) {
+      const Unit& u = units[next];
+      const pid_t pid = ::fork();
+      if (pid < 0) throw Error("bench: cannot start a worker process (fork failed)");
+      if (pid == 0) {
+        int code = 0;
+        try {
+          ompl::msg::setLogLevel(ompl::msg::LOG_NONE);
+          ompl::RNG::setSeed(static_cast<std::uint_fast32_t>(options.seed * 1000003ULL + u.number + 1));
+          const Experiment& e = experiments[u.experiment];
+          const ExperimentRecord record = run_benchmark_experiment(e.problem, planners, options.time_s, u.run, options.memory_mb);
+          write_file_atomically(out / "units" / fmt::format("{}.run{:05d}.json", e.name, u.run), to_json(record).dump() + "\n");
+        } catch (const std::exception& ex) {
+          std::cerr << "\nfaultnav: bench worker: " << ex.what() << "\n";
+          code = 2;
+        }
+        std::cout.flush();
+        ::_exit(code);
+      }
+      running[pid] = next++;
+    }
+    wait_one();
+  }
+  std::cerr << "\n";
+  if (failed > 0) throw Error(fmt::format("bench: {} of {} units failed (first: {})", failed, units.size(), first_failure));
+  return write_results(out);
+}
+
+int run_bench_merge(const BenchMergeOptions& options) {
+  const std::filesystem::path out = options.out_dir;
+  std::filesystem::create_directories(out / "units");
+  std::size_t copied = 0;
+  for (const auto& input : options.inputs) {
+    const std::filesystem::path units = std::filesystem::path(input) / "units";
+    std::error_code ec;
+    if (!std::filesystem::is_directory(units, ec)) throw Error(fmt::format("{}: not a bench output (no units/ directory)", input));
+    for (const auto& entry : std::filesystem::directory_iterator(units)) {
+      if (entry.path().extension() != ".json") continue;
+      const auto target = out / "units" / entry.path().filename();
+      if (std::filesystem::equivalent(entry.path().parent_path(), out / "units", ec)) continue;
+      if (std::filesystem::exists(target)) {
+        throw Error(fmt::format("{}: unit {} is in more than one input (overlapping shards?)", input,
+                                entry.path().filename().string()));
+      }
+      std::filesystem::copy_file(entry.path(), target);
+      ++copied;
+    }
+  }
+  std::cerr << fmt::format("bench-merge: {} unit files from {} inputs\n", copied, options.inputs.size());
+  return write_results(out);
+}
+
+}  // namespace
+
+void add_bench_commands(CLI::App& app, CommandRunner& runner) {
+  auto options = std::make_shared<BenchOptions>();
+  CLI::App* bench = app.add_subcommand(
+      "bench", "Benchmark the fuzzy planner against OMPL's geometric and kinodynamic planners under wheel faults");
+  bench->add_option("MAP", options->maps, "Maps (scene YAML, ROS map YAML, mesh with its start/goal)")->required();
+  bench->add_option("--planners", options->planners, "Comma-separated: fuzzy, RRTConnect, RRTstar, PRMstar, BITstar, "
+                                                     "KPIECE1, RRT, EST, PRM, cRRT, cKPIECE1, cSST, cEST, cPDST")
+      ->capture_default_str();
+  bench->add_option("--faults", options->faults, "Fault sets: all (the 11 controllable) or none,1,24,...")->capture_default_str();
+  bench->add_option("--runs", options->runs, "Runs per planner and experiment")->capture_default_str();
+  bench->add_option("--time", options->time_s, "Time limit per planner run [s]")->capture_default_str();
+  bench->add_option("--memory", options->memory_mb, "Memory limit per planner run [MB]")->capture_default_str();
+  bench->add_option("--jobs", options->jobs, "Worker processes")->capture_default_str();
+  bench->add_option("--out", options->out_dir, "Output directory (its units/ is replaced)")->capture_default_str();
+  bench->add_option("--shard", options->shard, "Run shard k of n (k/n) of the units; join with bench-merge")->capture_default_str();
+  bench->add_option("--seed", options->seed, "Base seed; unit u uses a seed derived from it and u")->check(non_negative_integer());
+  bench->callback([options, &runner] { runner = [options] { return run_bench(*options); }; });
+
+  auto merge = std::make_shared<BenchMergeOptions>();
+  CLI::App* bench_merge = app.add_subcommand("bench-merge", "Join the outputs of sharded bench runs into one");
+  bench_merge->add_option("INPUT", merge->inputs, "Output directories of the shards")->required();
+  bench_merge->add_option("--out", merge->out_dir, "Merged output directory")->required();
+  bench_merge->callback([merge, &runner] { runner = [merge] { return run_bench_merge(*merge); }; });
+}
+
+}  // namespace faultnav::cli

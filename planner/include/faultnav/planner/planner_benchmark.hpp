@@ -1,0 +1,83 @@
+#pragma once
+//! faultnav's planner against OMPL's geometric and kinodynamic planners on one mission under
+//! one fault set, run through ompl::tools::Benchmark and written in OMPL's benchmark log
+//! format (ompl_benchmark_statistics turns it into Planner Arena's SQLite database).
+//!
+//! One experiment = map × fault set. Its geometric part (SE(2), faultnav's checkers) and its
+//! control part (SE(2) × twist, wheel torques, the failed wheels unactuated) are two
+//! ompl::tools::Benchmark runs whose planners are merged into one log. Every planner stops at
+//! its first exact solution, so "time" is the time to the first solution.
+
+#include <map>
+#include <ostream>
+#include <string>
+#include <vector>
+
+#include "faultnav/planner/closed_loop.hpp"
+
+namespace faultnav {
+
+//! Planner names the benchmark knows: "fuzzy" (FuzzyControlPlanner, on the control problem);
+//! geometric RRTConnect, RRTstar, PRMstar, BITstar, KPIECE1, RRT, EST, PRM; kinodynamic cRRT,
+//! cKPIECE1, cSST, cEST, cPDST.
+[[nodiscard]] const std::vector<std::string>& benchmark_planner_names();
+[[nodiscard]] bool is_geometric_planner(const std::string& name);
+
+struct BenchmarkProblem {
+  std::string map_name;
+  std::shared_ptr<const MecanumModel> model;
+  std::shared_ptr<const CollisionWorld> world;
+  std::shared_ptr<const FuzzyRuleBases> rules;
+  Mission mission;
+  FaultSet faults;
+  double goal_tolerance_m = 0.5;
+};
+
+//! "paper_faults_24": the experiment name (also the log's file stem).
+[[nodiscard]] std::string experiment_name(const std::string& map_name, FaultSet faults);
+
+//! OMPL's run properties, keyed "name TYPE" as in ompl::tools::Benchmark.
+using RunProperties = std::map<std::string, std::string>;
+
+struct PlannerRuns {
+  std::string name;                 //!< as in the log: geometric_RRTConnect, control_fuzzy, …
+  std::string planner;              //!< as on the command line: RRTConnect, fuzzy, …
+  RunProperties common;             //!< planner and space parameters
+  std::vector<RunProperties> runs;  //!< one per run, in run order
+  std::vector<int> run_indices;     //!< the run number of each entry (shards interleave)
+};
+
+struct ExperimentRecord {
+  std::string name;
+  std::string host;
+  std::string cpu_info;
+  std::string start_time;           //!< ISO 8601
+  std::string setup_info;
+  std::string ompl_version;
+  std::uint64_t seed = 0;
+  double time_limit_s = 0.0;
+  double memory_limit_mb = 0.0;
+  double total_duration_s = 0.0;
+  std::map<std::string, std::string> parameters;  //!< experiment properties: "map TEXT" = …
+  std::vector<PlannerRuns> planners;
+  [[nodiscard]] std::size_t run_count() const;    //!< runs per planner (the largest)
+};
+
+//! Runs every planner once (`run_index` is recorded with the runs) for at most `time_limit_s`
+//! each. Extra properties per run, beside OMPL's: "path length m REAL" (planar, centre),
+//! "min clearance m REAL", "control effort REAL" (∫ Σ τ² dt), "time to goal s REAL"
+//! (duration of the driven or planned motion), "collisions INTEGER" (re-checked with
+//! check_motion), and for geometric solutions "executes under faults BOOLEAN" with
+//! "executed path length m REAL": the fuzzy controller follows the path as via points under
+//! the fault set.
+[[nodiscard]] ExperimentRecord run_benchmark_experiment(const BenchmarkProblem& problem,
+                                                        const std::vector<std::string>& planners, double time_limit_s,
+                                                        int run_index, double memory_limit_mb = 4096.0);
+
+//! Appends `more`'s runs to `into` (same experiment: same planners), summing durations.
+void merge_experiment(ExperimentRecord& into, const ExperimentRecord& more);
+
+//! OMPL's benchmark log format (as ompl::tools::Benchmark::saveResultsToStream writes it).
+void write_ompl_log(std::ostream& out, const ExperimentRecord& experiment);
+
+}  // namespace faultnav
