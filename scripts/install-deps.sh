@@ -12,6 +12,8 @@ packages=(
   libgtest-dev libgmock-dev libbenchmark-dev
   # GPL reference implementation: tests and benchmarks only, never linked into the library.
   libfuzzylite-dev
+  # ompl_benchmark_statistics: turns `faultnav bench` logs into Planner Arena's database (tested).
+  ompl-demos python3
 )
 
 missing=()

@@ -172,6 +172,11 @@ std::vector<BadInputCase> cases() {
       {"cli_goal_out_of_bounds", {}, paper + "--goal 500,5", {"paper.yaml", "'goal'", "outside the bounds"}},
       {"cli_negative_seed", {}, paper + "--seed -3", {"--seed"}},
       {"cli_unknown_planner", {}, paper + "--planner astar", {"--planner"}},
+      {"cli_bench_unknown_planner", {}, "bench {src}/maps/paper.yaml --planners fuzzy,astar --out {dir}/out",
+       {"--planners", "astar"}},
+      {"cli_bench_uncontrollable_faults", {}, "bench {src}/maps/paper.yaml --faults 123 --out {dir}/out",
+       {"--faults", "123", "not controllable"}},
+      {"cli_bench_bad_shard", {}, "bench {src}/maps/paper.yaml --shard 3/2 --out {dir}/out", {"--shard"}},
       {"cli_bad_bounds", {}, paper + "--bounds 0,0,-5,5", {"--bounds"}},
   };
 }

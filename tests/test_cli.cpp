@@ -9,7 +9,9 @@
 #include <iterator>
 #include <cstdio>
 #include <nlohmann/json.hpp>
+#include <sstream>
 #include <string>
+#include <vector>
 
 namespace {
 
@@ -18,8 +20,8 @@ struct CommandResult {
   std::string out;
 };
 
-CommandResult run(const std::string& args) {
-  const std::string command = std::string(FAULTNAV_CLI) + " " + args + " 2>&1";
+CommandResult shell(const std::string& command_line) {
+  const std::string command = command_line + " 2>&1";
   CommandResult result;
   FILE* pipe = popen(command.c_str(), "r");
   if (pipe == nullptr) return result;
@@ -29,6 +31,8 @@ CommandResult run(const std::string& args) {
   result.exit_code = WIFEXITED(status) ? WEXITSTATUS(status) : -1;
   return result;
 }
+
+CommandResult run(const std::string& args) { return shell(std::string(FAULTNAV_CLI) + " " + args); }
 
 TEST(Cli, FaultsJsonListsAllSixteenSets) {
   const auto r = run("faults --json");
@@ -234,8 +238,70 @@ TEST(Cli, FdiSweepReportsFalseAlarmsAndLatency) {
   EXPECT_EQ(run("fdi-sweep --thresholds x").exit_code, 2);
 }
 
+std::string read_text(const std::filesystem::path& path) {
+  std::ifstream in(path);
+  return {std::istreambuf_iterator<char>(in), std::istreambuf_iterator<char>()};
+}
+
+// "<n> runs" lines of an OMPL log, one per planner.
+std::vector<std::string> run_count_lines(const std::string& log) {
+  std::vector<std::string> lines;
+  std::istringstream in(log);
+  for (std::string line; std::getline(in, line);) {
+    if (line.size() > 5 && line.ends_with(" runs")) lines.push_back(line);
+  }
+  return lines;
+}
+
+TEST(Cli, BenchWritesOmplLogsAndShardsMergeToTheSameRuns) {
+  const auto base = std::filesystem::temp_directory_path() / "faultnav_cli_bench";
+  std::filesystem::remove_all(base);
+  const std::string common = "bench " + source("maps/paper.yaml") + " --planners fuzzy,RRTConnect,cRRT --faults none,24 --runs 2 --time 0.2 ";
+  const auto whole = run(common + "--jobs 2 --out " + (base / "whole").string());
+  ASSERT_EQ(whole.exit_code, 0) << whole.out;
+  for (const char* file : {"paper_faults_none.log", "paper_faults_24.log", "summary.md", "summary.csv", "summary.json",
+                           "summary.png", "summary.svg"}) {
+    EXPECT_TRUE(std::filesystem::exists(base / "whole" / file)) << file;
+  }
+  const std::string log = read_text(base / "whole" / "paper_faults_24.log");
+  EXPECT_EQ(log.rfind("OMPL version", 0), 0U);
+  for (const char* planner : {"control_fuzzy", "geometric_RRTConnect", "control_cRRT"}) {
+    EXPECT_NE(log.find(std::string("\n") + planner + "\n"), std::string::npos) << planner;
+  }
+  EXPECT_NE(log.find("\n2 runs per planner\n"), std::string::npos);
+  EXPECT_EQ(run_count_lines(log), (std::vector<std::string>{"2 runs", "2 runs", "2 runs"}));
+  // The fuzzy planner solves both sets, without collisions.
+  const auto summary = nlohmann::json::parse(std::ifstream(base / "whole" / "summary.json"));
+  for (const auto& row : summary) {
+    if (row.at("planner") == "fuzzy") {
+      EXPECT_EQ(row.at("solved"), 2) << row.dump();
+    }
+    EXPECT_EQ(row.at("collisions"), 0) << row.dump();
+  }
+
+  ASSERT_EQ(run(common + "--shard 1/2 --out " + (base / "s1").string()).exit_code, 0);
+  ASSERT_EQ(run(common + "--shard 2/2 --out " + (base / "s2").string()).exit_code, 0);
+  const auto merged = run("bench-merge " + (base / "s1").string() + " " + (base / "s2").string() + " --out " + (base / "merged").string());
+  ASSERT_EQ(merged.exit_code, 0) << merged.out;
+  for (const char* file : {"paper_faults_none.log", "paper_faults_24.log"}) {
+    EXPECT_EQ(run_count_lines(read_text(base / "merged" / file)), run_count_lines(read_text(base / "whole" / file))) << file;
+  }
+  // Merging a shard twice is refused.
+  EXPECT_EQ(run("bench-merge " + (base / "s1").string() + " " + (base / "s1").string() + " --out " + (base / "twice").string()).exit_code, 2);
+
+  // Planner Arena's importer accepts the logs, with every planner in the runs table.
+  if (std::system("command -v ompl_benchmark_statistics > /dev/null 2>&1") != 0) GTEST_SKIP() << "ompl-demos not installed";
+  const auto db = base / "whole" / "bench.db";
+  ASSERT_EQ(shell("ompl_benchmark_statistics " + (base / "whole").string() + "/*.log -d " + db.string()).exit_code, 0);
+  const auto planners = shell("python3 -c \"import sqlite3; c = sqlite3.connect('" + db.string() +
+                            "'); print(sorted(r[0] for r in c.execute('select distinct p.name from runs r join plannerConfigs p "
+                            "on r.plannerid = p.id'))); print(c.execute('select count(*) from runs').fetchone()[0])\"");
+  EXPECT_NE(planners.out.find("['control_cRRT', 'control_fuzzy', 'geometric_RRTConnect']"), std::string::npos) << planners.out;
+  EXPECT_NE(planners.out.find("\n12\n"), std::string::npos) << planners.out;  // 2 experiments x 3 planners x 2 runs
+}
+
 TEST(Cli, HelpOnEverySubcommand) {
-  for (const char* sub : {"faults", "robot", "check", "query", "run", "sweep", "fis eval", "verify", "fdi-sweep"}) {
+  for (const char* sub : {"faults", "robot", "check", "query", "run", "sweep", "fis eval", "verify", "fdi-sweep", "bench", "bench-merge"}) {
     const auto r = run(std::string(sub) + " --help");
     EXPECT_EQ(r.exit_code, 0) << sub;
     EXPECT_NE(r.out.find("--help"), std::string::npos) << sub;
