@@ -46,9 +46,11 @@ endif()
 # ---- install and package config ------------------------------------------------------------
 install(TARGETS faultnav EXPORT faultnavTargets)
 install(EXPORT faultnavTargets NAMESPACE faultnav:: DESTINATION ${CMAKE_INSTALL_LIBDIR}/cmake/faultnav)
+set(FAULTNAV_INSTALL_DATA_DIR ${CMAKE_INSTALL_DATADIR}/faultnav)
 configure_package_config_file(cmake/faultnav-config.cmake.in
   ${CMAKE_CURRENT_BINARY_DIR}/faultnav-config.cmake
-  INSTALL_DESTINATION ${CMAKE_INSTALL_LIBDIR}/cmake/faultnav)
+  INSTALL_DESTINATION ${CMAKE_INSTALL_LIBDIR}/cmake/faultnav
+  PATH_VARS FAULTNAV_INSTALL_DATA_DIR)
 write_basic_package_version_file(${CMAKE_CURRENT_BINARY_DIR}/faultnav-config-version.cmake
   COMPATIBILITY SameMinorVersion)
 install(FILES

@@ -8,6 +8,9 @@
 #include <ompl/control/planners/rrt/RRT.h>
 #include <ompl/control/spaces/RealVectorControlSpace.h>
 #include <ompl/geometric/PathGeometric.h>
+#include <ompl/geometric/planners/informedtrees/BITstar.h>
+
+#include <chrono>
 #include <ompl/util/Console.h>
 
 #include "faultnav/planner/fuzzy_planner.hpp"
@@ -132,6 +135,19 @@ TEST(KinodynamicProblem, PropagatorMatchesTheClosedLoopAndOmplPathsCheck) {
   if (status == ob::PlannerStatus::EXACT_SOLUTION || status == ob::PlannerStatus::APPROXIMATE_SOLUTION) {
     EXPECT_TRUE(setup->getSolutionPath().check());
   }
+}
+
+// BIT* adds every goal sample the goal allows at setup: a position goal must offer a finite
+// number (an unbounded count made it sample goals for minutes, found by `faultnav bench`).
+TEST(GeometricProblem, SamplingPlannersSolveItAndGoalSamplesAreFinite) {
+  const auto& p = paper();
+  auto setup = make_geometric_setup(p.world, p.scenario.missions[0], 0.5);
+  EXPECT_LE(setup->getGoal()->as<ob::GoalSampleableRegion>()->maxSampleCount(), 1000U);
+  setup->setPlanner(std::make_shared<ompl::geometric::BITstar>(setup->getSpaceInformation()));
+  const auto start = std::chrono::steady_clock::now();
+  EXPECT_EQ(setup->solve(5.0), ob::PlannerStatus::EXACT_SOLUTION);
+  EXPECT_LT(std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count(), 6.0);
+  EXPECT_TRUE(setup->getSolutionPath().check());
 }
 
 TEST(ClosedLoop, FollowsViaPointsInOrder) {

@@ -45,7 +45,9 @@ void PositionGoal::sampleGoal(ob::State* state) const {
   }
 }
 
-unsigned int PositionGoal::maxSampleCount() const { return std::numeric_limits<unsigned int>::max(); }
+// Finite on purpose: planners such as BIT* add every goal sample they may ask for at setup,
+// and 36 headings are plenty of goal states for a position goal.
+unsigned int PositionGoal::maxSampleCount() const { return 36; }
 
 PlanarProjection::PlanarProjection(const ob::StateSpace* space, const Bounds2& bounds, double cell_size_m)
     : ob::ProjectionEvaluator(space), cell_size_m_(cell_size_m) {

@@ -19,7 +19,7 @@
 namespace faultnav {
 
 //! Reached when the robot centre is within `tolerance_m` of a point; any heading, any
-//! velocity. Samples valid goal states (random heading, robot at rest).
+//! velocity. Samples valid goal states (random heading, robot at rest), at most 36 of them.
 class PositionGoal : public ompl::base::GoalSampleableRegion {
  public:
   PositionGoal(const ompl::base::SpaceInformationPtr& si, Eigen::Vector2d position_m, double tolerance_m);
