@@ -3,7 +3,11 @@
 
 #include <benchmark/benchmark.h>
 
+#include <ompl/util/Console.h>
+
 #include "faultnav/planner/closed_loop.hpp"
+#include "faultnav/planner/fuzzy_planner.hpp"
+#include "faultnav/planner/ompl_problem.hpp"
 
 namespace {
 
@@ -50,6 +54,35 @@ void BM_WholeRun(benchmark::State& state) {
   }
 }
 BENCHMARK(BM_WholeRun)->Unit(benchmark::kMillisecond);
+
+void BM_WholeRunRecorded(benchmark::State& state) {
+  const Paper p;
+  RunOptions options;
+  for (auto _ : state) {
+    benchmark::DoNotOptimize(run_closed_loop(p.model, p.world, p.rules, p.scenario.missions[0], {}, {}, options));
+  }
+}
+BENCHMARK(BM_WholeRunRecorded)->Unit(benchmark::kMillisecond);
+
+// The OMPL planner as the benchmark times it: solve() on the kinodynamic problem, including
+// the replay of the torques into a PathControl. Arg: 0 no fault, 1 wheels 2+4 failed.
+void BM_FuzzyControlPlannerSolve(benchmark::State& state) {
+  ompl::msg::setLogLevel(ompl::msg::LOG_WARN);
+  const Paper p;
+  auto model = std::make_shared<const MecanumModel>(p.model);
+  auto world = std::make_shared<const CollisionWorld>(make_collision_world(p.scenario, p.robot));
+  auto rules = std::make_shared<const FuzzyRuleBases>(p.rules);
+  auto setup = make_control_setup(model, world, p.scenario.missions[0], FaultSet::parse(state.range(0) ? "24" : "none"), 0.5);
+  auto planner = std::make_shared<FuzzyControlPlanner>(setup->getSpaceInformation(), model, world, rules);
+  setup->setPlanner(planner);
+  setup->setup();
+  for (auto _ : state) {
+    setup->clear();
+    benchmark::DoNotOptimize(planner->solve(ompl::base::timedPlannerTerminationCondition(10.0)));
+  }
+  state.SetLabel(state.range(0) ? "faults 24" : "no fault");
+}
+BENCHMARK(BM_FuzzyControlPlannerSolve)->Arg(0)->Arg(1)->Unit(benchmark::kMillisecond);
 
 }  // namespace
 

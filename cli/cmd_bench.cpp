@@ -296,7 +296,10 @@ int run_bench(const BenchOptions& options) {
                                 to_string(classify(set))));
       }
       Experiment e;
-      e.problem = {loaded.scenario.name, model, world, rules, loaded.scenario.missions[0], set, loaded.scenario.goal_tolerance_m};
+      e.problem = {loaded.scenario.name, model,
+                   world,                   rules,
+                   loaded.scenario.missions[0], set,
+                   loaded.scenario.goal_tolerance_m, loaded.scenario.time_limit_s > 0.0 ? loaded.scenario.time_limit_s : 600.0};
       e.name = experiment_name(loaded.scenario.name, set);
       experiments.push_back(std::move(e));
     }
@@ -403,7 +406,7 @@ void add_bench_commands(CLI::App& app, CommandRunner& runner) {
   CLI::App* bench = app.add_subcommand(
       "bench", "Benchmark the fuzzy planner against OMPL's geometric and kinodynamic planners under wheel faults");
   bench->add_option("MAP", options->maps, "Maps (scene YAML, ROS map YAML, mesh with its start/goal)")->required();
-  bench->add_option("--planners", options->planners, "Comma-separated: fuzzy, RRTConnect, RRTstar, PRMstar, BITstar, "
+  bench->add_option("--planners", options->planners, "Comma-separated: fuzzy, hybrid, RRTConnect, RRTstar, PRMstar, BITstar, "
                                                      "KPIECE1, RRT, EST, PRM, cRRT, cKPIECE1, cSST, cEST, cPDST")
       ->capture_default_str();
   bench->add_option("--faults", options->faults, "Fault sets: all (the 11 controllable) or none,1,24,...")->capture_default_str();

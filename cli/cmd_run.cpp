@@ -9,6 +9,7 @@
 #include <sstream>
 
 #include "commands.hpp"
+#include "faultnav/planner/hybrid_planner.hpp"
 #include "faultnav/robot/error.hpp"
 #include "plot.hpp"
 #include "run_support.hpp"
@@ -20,10 +21,11 @@ void RunCommandOptions::add_to(CLI::App& command) {
   command.add_option("--faults", faults, "Failed wheels from the start, as digits (24) or none (default: the map's)");
   command.add_option("--fault-at", fault_at, "T:W fails wheels W at time T s, e.g. 12.5:1 (repeatable)");
   command.add_option("--out", out_dir, "Write trajectory CSV, plots (PNG+SVG) and result.json into this directory");
-  command.add_option("--planner", planner, "fuzzy: the paper's controller")->check(CLI::IsMember({"fuzzy"}));
+  command.add_option("--planner", planner, "fuzzy: the paper's controller; hybrid: a global route as via points, re-planned when stuck")
+      ->check(CLI::IsMember({"fuzzy", "hybrid"}));
   command.add_option("--rules", rules_dir, "Directory with run_to_goal.fis and obstacle_avoidance.fis");
   command.add_option("--seed", seed, "Sensor-noise seed")->check(non_negative_integer());
-  command.add_option("--max-time", max_time_s, "Time-out [s]");
+  command.add_option("--max-time", max_time_s, "Time-out [s] (default: the map's time_limit_s, else 600)");
   command.add_option("--control-period", control_period_s, "Control period [s]");
   command.add_option("--influence-range", influence_range_m, "d_o: obstacle controller range [m]");
   command.add_option("--repulsion-gain", repulsion_gain, "alpha: weight of the obstacle controller");
@@ -35,7 +37,7 @@ RunOptions RunCommandOptions::run_options(const Scenario& scenario) const {
   RunOptions o;
   o.seed = seed;
   o.use_fdi = !no_fdi;
-  o.max_time_s = max_time_s;
+  o.max_time_s = max_time_s ? *max_time_s : scenario.time_limit_s > 0.0 ? scenario.time_limit_s : 600.0;
   o.control_period_s = control_period_s;
   o.integration_step_s = std::min(o.integration_step_s, control_period_s);
   o.goal_tolerance_m = scenario.goal_tolerance_m;
@@ -53,6 +55,14 @@ FaultEvent parse_fault_at(const std::string& text) {
   const FaultSet wheels = FaultSet::parse(text.substr(colon + 1), "--fault-at");
   if (wheels.empty()) throw Error(fmt::format("--fault-at: '{}' names no wheel", text));
   return {t, wheels};
+}
+
+RunResult drive(const std::string& planner, const MecanumModel& model, const CollisionWorld& world,
+               const FuzzyRuleBases& rules, const Mission& mission, FaultSet initial,
+               const std::vector<FaultEvent>& schedule, const RunOptions& options) {
+  if (planner == "hybrid") return run_hybrid(model, world, rules, mission, initial, schedule, options).run;
+  if (planner != "fuzzy") throw Error(fmt::format("--planner: '{}' is not fuzzy or hybrid", planner));
+  return run_closed_loop(model, world, rules, mission, initial, schedule, options);
 }
 
 FuzzyRuleBases load_rules(const std::string& rules_dir) {
@@ -155,7 +165,7 @@ int run_one(const RunCommandOptions& options) {
   const FuzzyRuleBases rules = load_rules(options.rules_dir);
   const MecanumModel model(loaded.robot);
   const Mission& mission = loaded.scenario.missions[0];
-  const RunResult result = run_closed_loop(model, loaded.world, rules, mission, initial, schedule, run_options);
+  const RunResult result = drive(options.planner, model, loaded.world, rules, mission, initial, schedule, run_options);
   const nlohmann::json summary = result_json(result, mission, initial, schedule);
   if (!options.out_dir.empty() && result.outcome != Outcome::uncontrollable) {
     const std::string title = fmt::format("{} - faults {} ({})", loaded.scenario.name, result.faults.to_string(), to_string(result.state));
@@ -229,7 +239,7 @@ int run_sweep(const SweepOptions& options) {
   for (std::size_t k = 0; k < sets.size(); ++k) {
     const FaultSet set = sets[k];
     std::cerr << fmt::format("\r[{}/{}] faults {:<5}", k + 1, sets.size(), set.to_string()) << std::flush;
-    const RunResult r = run_closed_loop(model, loaded.world, rules, mission, set, schedule, run_options);
+    const RunResult r = drive(options.run.planner, model, loaded.world, rules, mission, set, schedule, run_options);
     nlohmann::json j = result_json(r, mission, set, schedule);
     double latency = 0.0;
     for (const auto& d : r.fdi.detections) latency = std::max(latency, d.latency_s().value_or(0.0));

@@ -6,9 +6,11 @@
 #include <fmt/format.h>
 
 #include <atomic>
+#include <cmath>
 #include <chrono>
 #include <iostream>
 #include <memory>
+#include <optional>
 #include <mutex>
 #include <thread>
 
@@ -29,7 +31,7 @@ struct VerifyOptions {
   bool json = false;
   int jobs = 1;
   std::uint64_t seed = 1;
-  double max_time_s = 600.0;
+  std::optional<double> max_time_s;  // unset: each map's time_limit_s, else 600 s
 };
 
 struct VerifyCase {
@@ -86,10 +88,10 @@ std::string independent_collision_check(const CollisionWorld& world, const RunRe
 }
 
 int run_verify(const VerifyOptions& options) {
-  if (options.planner != "fuzzy") {
-    throw Error(fmt::format("--planner: '{}' is not available in this version (use fuzzy)", options.planner));
-  }
   if (options.jobs < 1 || options.jobs > 256) throw Error("--jobs: must be in 1..256");
+  if (options.max_time_s && (!std::isfinite(*options.max_time_s) || *options.max_time_s <= 0.0)) {
+    throw Error(fmt::format("--max-time: must be a finite positive number of seconds, got {}", *options.max_time_s));
+  }
   // Explicit S6 sets are kept (and fail as uncontrollable); "all" is the 11 controllable ones.
   const std::vector<FaultSet> sets = parse_fault_list(options.faults);
   const FuzzyRuleBases rules = load_rules(options.rules_dir);
@@ -138,10 +140,12 @@ int run_verify(const VerifyOptions& options) {
     } else {
       RunOptions o;
       o.seed = options.seed;
-      o.max_time_s = options.max_time_s;
+      o.max_time_s = options.max_time_s                 ? *options.max_time_s
+                     : map.scenario.time_limit_s > 0.0 ? map.scenario.time_limit_s
+                                                       : 600.0;
       o.goal_tolerance_m = map.scenario.goal_tolerance_m;
       const Mission& mission = map.scenario.missions[c.mission];
-      const RunResult r = run_closed_loop(*map.model, *map.world, rules, mission, c.faults, map.scenario.fault_schedule, o);
+      const RunResult r = drive(options.planner, *map.model, *map.world, rules, mission, c.faults, map.scenario.fault_schedule, o);
       c.outcome = std::string(to_string(r.outcome));
       c.message = r.message;
       c.path_length_m = r.path_length_m;
@@ -229,13 +233,14 @@ void add_verify_commands(CLI::App& app, CommandRunner& runner) {
   auto* verify = app.add_subcommand("verify", "CI check: every map x mission x fault set reaches its goal with no collision");
   verify->add_option("MAP", options->maps, "Scene YAML files (several allowed)")->required();
   verify->add_option("--faults", options->faults, "all (the 11 controllable sets) or a list such as none,1,24 (S6 sets fail)");
-  verify->add_option("--planner", options->planner, "fuzzy (the paper's controller)");
+  verify->add_option("--planner", options->planner, "fuzzy (the paper's controller) or hybrid (route guidance)")
+      ->check(CLI::IsMember({"fuzzy", "hybrid"}));
   verify->add_option("--junit", options->junit, "Write JUnit XML here (one testcase per map x mission x fault set)");
   verify->add_option("--jobs", options->jobs, "Cases run in parallel");
   verify->add_option("--robot", options->robot_file, "Robot parameter YAML (default: each map's)");
   verify->add_option("--rules", options->rules_dir, "Directory with the .fis rule bases");
   verify->add_option("--seed", options->seed, "Sensor-noise seed")->check(non_negative_integer());
-  verify->add_option("--max-time", options->max_time_s, "Time-out per case [s]");
+  verify->add_option("--max-time", options->max_time_s, "Time-out per case [s] (default: the map's time_limit_s, else 600)");
   verify->add_flag("--json", options->json, "Print JSON instead of the table");
   verify->callback([&runner, options] { runner = [options] { return run_verify(*options); }; });
 }

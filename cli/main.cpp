@@ -5,6 +5,8 @@
 #include <fmt/format.h>
 
 #include <iostream>
+#include <ompl/util/Console.h>
+#include <ompl/util/RandomNumbers.h>
 
 #include "cli_common.hpp"
 #include "commands.hpp"
@@ -12,6 +14,10 @@
 
 int main(int argc, char** argv) {
   using namespace faultnav::cli;
+  // OMPL logs every planning call at INFO; faultnav reports what matters itself.
+  ompl::msg::setLogLevel(ompl::msg::LOG_WARN);
+  // Routes (hybrid) and sampling planners repeat from run to run (bench re-seeds per unit).
+  ompl::RNG::setSeed(20261214);
   CLI::App app{"faultnav: fault-tolerant fuzzy motion planning for four-Mecanum-wheel robots"};
   app.require_subcommand(1);
   CommandRunner runner;

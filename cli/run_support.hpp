@@ -2,6 +2,7 @@
 // Shared by `run` and `sweep`: options, the result as JSON, and the files a run writes.
 
 #include <filesystem>
+#include <optional>
 #include <nlohmann/json.hpp>
 #include <string>
 #include <vector>
@@ -25,7 +26,7 @@ struct RunCommandOptions {
   bool json = false;
   bool no_fdi = false;
   std::uint64_t seed = 1;
-  double max_time_s = 600.0;
+  std::optional<double> max_time_s;  // unset: the map's time_limit_s, else 600 s
   double control_period_s = 0.02;
   double influence_range_m = ControllerParameters{}.influence_range_m;
   double repulsion_gain = ControllerParameters{}.repulsion_gain;
@@ -38,6 +39,11 @@ struct RunCommandOptions {
 //! Parses "T:W" (fail wheels W at time T s).
 [[nodiscard]] FaultEvent parse_fault_at(const std::string& text);
 [[nodiscard]] FuzzyRuleBases load_rules(const std::string& rules_dir);
+//! Drives a mission with the named planner: "fuzzy" (the paper's controller alone) or
+//! "hybrid" (route guidance, faultnav/planner/hybrid_planner.hpp).
+[[nodiscard]] RunResult drive(const std::string& planner, const MecanumModel& model, const CollisionWorld& world,
+                              const FuzzyRuleBases& rules, const Mission& mission, FaultSet initial,
+                              const std::vector<FaultEvent>& schedule, const RunOptions& options);
 [[nodiscard]] nlohmann::json result_json(const RunResult& result, const Mission& mission, FaultSet initial,
                                          const std::vector<FaultEvent>& schedule);
 //! trajectory.csv, path/torques/error plots (PNG and SVG) and result.json into `dir`.

@@ -32,7 +32,7 @@ faultnav_add_test(test_collision
 find_package(PkgConfig REQUIRED)
 pkg_check_modules(FUZZYLITE REQUIRED IMPORTED_TARGET fuzzylite)
 faultnav_add_test(test_planner
-  SOURCES test_fuzzy.cpp test_closed_loop.cpp test_ompl_planners.cpp
+  SOURCES test_fuzzy.cpp test_closed_loop.cpp test_ompl_planners.cpp test_maps.cpp
   LIBS faultnav::planner PkgConfig::FUZZYLITE)
 
 if(FAULTNAV_BUILD_CLI)

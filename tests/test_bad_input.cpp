@@ -177,6 +177,7 @@ std::vector<BadInputCase> cases() {
       {"cli_bench_uncontrollable_faults", {}, "bench {src}/maps/paper.yaml --faults 123 --out {dir}/out",
        {"--faults", "123", "not controllable"}},
       {"cli_bench_bad_shard", {}, "bench {src}/maps/paper.yaml --shard 3/2 --out {dir}/out", {"--shard"}},
+      {"cli_verify_nan_time", {}, "verify {src}/maps/paper.yaml --max-time nan", {"--max-time"}},
       {"cli_bad_bounds", {}, paper + "--bounds 0,0,-5,5", {"--bounds"}},
   };
 }

@@ -213,7 +213,9 @@ TEST(Cli, VerifyTrapAndUncontrollableCasesFail) {
   EXPECT_EQ(count(xml, "<failure"), 3U);
   EXPECT_EQ(run("verify " + source("tests/data/garbage.stl")).exit_code, 2);
   EXPECT_EQ(run("verify " + source("maps/paper.yaml") + " --faults 5").exit_code, 2);
-  EXPECT_EQ(run("verify " + source("maps/paper.yaml") + " --planner hybrid").exit_code, 2);
+  EXPECT_EQ(run("verify " + source("maps/paper.yaml") + " --planner astar").exit_code, 2);
+  // Route guidance gets out of the trap the paper's controller is stuck in.
+  EXPECT_EQ(run("verify " + source("maps/u_trap.yaml") + " --planner hybrid --faults none,24").exit_code, 0);
 }
 
 TEST(Cli, FdiSweepReportsFalseAlarmsAndLatency) {

@@ -135,7 +135,7 @@ Scenario load_scene_yaml(const std::filesystem::path& path, const YAML::Node& ro
   Scenario s;
   s.source = path;
   s.name = path.stem().string();
-  static const std::set<std::string> known{"name", "robot", "bounds", "start", "goal", "goal_tolerance_m", "obstacles",
+  static const std::set<std::string> known{"name", "robot", "bounds", "start", "goal", "goal_tolerance_m", "time_limit_s", "obstacles",
                                            "faults", "fault_schedule", "missions", "description"};
   for (const auto& kv : root) {
     const auto key = f.key(kv.first, "scene");
@@ -144,6 +144,7 @@ Scenario load_scene_yaml(const std::filesystem::path& path, const YAML::Node& ro
   if (root["name"]) s.name = f.text(root["name"], "name");
   if (root["robot"]) s.robot_file = resolve(path, f.text(root["robot"], "robot"));
   if (root["goal_tolerance_m"]) s.goal_tolerance_m = f.positive(root["goal_tolerance_m"], "goal_tolerance_m");
+  if (root["time_limit_s"]) s.time_limit_s = f.positive(root["time_limit_s"], "time_limit_s");
   if (root["obstacles"]) {
     if (!root["obstacles"].IsSequence()) f.fail(root["obstacles"], "obstacles", "must be a list");
     for (std::size_t i = 0; i < root["obstacles"].size(); ++i) read_obstacle(f, path, root["obstacles"][i], i, s.obstacles);

@@ -75,6 +75,7 @@ RunResult run_closed_loop(const MecanumModel& model, const CollisionWorld& world
   const double h = options.control_period_s / substeps;
 
   RobotState state{mission.start, options.start_twist};
+  const double footprint_radius_m = 0.5 * std::hypot(world.footprint().length_m, world.footprint().width_m);
   double best_goal_distance = std::numeric_limits<double>::infinity();
   double best_time = 0.0;
   result.min_clearance_m = std::numeric_limits<double>::infinity();
@@ -140,6 +141,9 @@ RunResult run_closed_loop(const MecanumModel& model, const CollisionWorld& world
                                    goal_distance, cmd.attraction, cmd.repulsion, actual.mask(),
                                    controller.known_faults().mask()});
     }
+    const Pose2 period_start = state.pose;
+    // nearest() includes the boundary, so this is a lower bound on the obstacle clearance.
+    const double obstacle_clearance = nearest.distance_m;
     for (int k = 0; k < substeps; ++k) {
       const RobotState next = integrate_rk4(model, state, applied, h);
       result.path_length_m += std::hypot(next.pose.x_m - state.pose.x_m, next.pose.y_m - state.pose.y_m);
@@ -157,7 +161,12 @@ RunResult run_closed_loop(const MecanumModel& model, const CollisionWorld& world
         done = true;
         break;
       }
-      if (world.collides_with_obstacle(state.pose)) {
+      // No footprint point moved farther than |Δp| + |Δθ| r since the period began, when the
+      // clearance to every obstacle was nearest.distance_m: closer than that, no contact is
+      // possible and the exact (FCL) test is skipped.
+      const double moved = std::hypot(state.pose.x_m - period_start.x_m, state.pose.y_m - period_start.y_m) +
+                           std::abs(wrap_angle(state.pose.theta_rad - period_start.theta_rad)) * footprint_radius_m;
+      if ((nearest.in_collision || moved >= obstacle_clearance) && world.collides_with_obstacle(state.pose)) {
         ++result.collisions;
         const auto hit = world.nearest_obstacle(state.pose);
         const std::string name =

@@ -58,6 +58,8 @@ FuzzyPlanner::FuzzyPlanner(const ob::SpaceInformationPtr& si, std::shared_ptr<co
       "max_time", [this](double v) { options_.max_time_s = v; }, [this] { return options_.max_time_s; });
   params_.declareParam<double>(
       "stuck_time", [this](double v) { options_.stuck_time_s = v; }, [this] { return options_.stuck_time_s; });
+  params_.declareParam<bool>("hybrid", [this](bool v) { hybrid_ = v; }, [this] { return hybrid_; });
+  params_["hybrid"].setRangeSuggestion("0,1");
   params_["influence_range"].setRangeSuggestion("0.5:0.1:5.0");
   params_["repulsion_gain"].setRangeSuggestion("0.0:0.1:3.0");
   params_["control_period"].setRangeSuggestion("0.005:0.005:0.1");
@@ -121,7 +123,8 @@ ob::PlannerStatus FuzzyPlanner::solve(const ob::PlannerTerminationCondition& ptc
     options.start_twist = robot_state_of(start).twist;
   }
   try {
-    last_run_ = run_closed_loop(*model_, *world_, *rules_, mission, faults_, {}, options);
+    last_run_ = hybrid_ ? run_hybrid(*model_, *world_, *rules_, mission, faults_, {}, options, hybrid_options_).run
+                        : run_closed_loop(*model_, *world_, *rules_, mission, faults_, {}, options);
   } catch (const Error& e) {
     OMPL_ERROR("%s: %s", getName().c_str(), e.what());
     return ob::PlannerStatus::ABORT;
@@ -189,29 +192,28 @@ ob::PlannerStatus FuzzyControlPlanner::add_solution(const RunResult& run, bool e
     return ob::PlannerStatus::ABORT;
   }
   if (run.trajectory.empty()) return ob::PlannerStatus::APPROXIMATE_SOLUTION;
-  // Replay the applied torques through the problem's propagator: the states are then exactly
-  // what check() recomputes. The closed loop already checked every integration step against
-  // the same world, so the replay does not check validity again (PathControl::check() does,
-  // in the tests).
+  // The states the closed loop recorded at every control period are exactly what the
+  // problem's propagator computes from the previous state and the applied torques: the same
+  // RK4 steps of the same size on the same model, with the torques already limited and the
+  // failed wheels at zero (PathControl::check() recomputes them; tested). So the path is
+  // built from them directly instead of integrating the whole drive a second time.
   auto path = std::make_shared<oc::PathControl>(si_);
   ob::State* state = si_->allocState();
-  ob::State* next = si_->allocState();
   oc::Control* control = csi->allocControl();
   set_robot_state(state, run.trajectory.front().state);
   path->append(state);
-  for (const auto& sample : run.trajectory) {
+  // A run that ended by touching something keeps only the motions before the contact.
+  const bool touched = run.outcome == Outcome::collision || run.outcome == Outcome::out_of_bounds;
+  const std::size_t controls = touched ? run.trajectory.size() - 1 : run.trajectory.size();
+  for (std::size_t i = 0; i < controls; ++i) {
     auto* u = control->as<oc::RealVectorControlSpace::ControlType>();
-    for (int w = 0; w < 4; ++w) u->values[w] = sample.applied_Nm[w];
-    csi->propagate(state, control, static_cast<int>(steps), next);
-    // PathControl::append(state, control, duration) stores the state the control starts
-    // from; the last state is appended alone.
+    for (int w = 0; w < 4; ++w) u->values[w] = run.trajectory[i].applied_Nm[w];
+    set_robot_state(state, i + 1 < run.trajectory.size() ? run.trajectory[i + 1].state : run.final_state);
     path->getControls().push_back(csi->cloneControl(control));
     path->getControlDurations().push_back(steps * step_s);
-    path->getStates().push_back(si_->cloneState(next));
-    si_->copyState(state, next);
+    path->getStates().push_back(si_->cloneState(state));
   }
   csi->freeControl(control);
-  si_->freeState(next);
   const double final_distance = pdef_->getGoal()->isSatisfied(state) ? 0.0 : distance_to_goal;
   si_->freeState(state);
   if (exact && final_distance > 0.0) exact = false;

@@ -39,13 +39,15 @@ namespace oc = ompl::control;
 namespace og = ompl::geometric;
 
 const std::vector<std::string>& benchmark_planner_names() {
-  static const std::vector<std::string> names{"fuzzy",  "RRTConnect", "RRTstar",  "PRMstar", "BITstar", "KPIECE1",
+  static const std::vector<std::string> names{"fuzzy",  "hybrid", "RRTConnect", "RRTstar",  "PRMstar", "BITstar", "KPIECE1",
                                               "RRT",    "EST",        "PRM",      "cRRT",    "cKPIECE1", "cSST",
                                               "cEST",   "cPDST"};
   return names;
 }
 
-bool is_geometric_planner(const std::string& name) { return name != "fuzzy" && !name.starts_with('c'); }
+bool is_geometric_planner(const std::string& name) {
+  return name != "fuzzy" && name != "hybrid" && !name.starts_with('c');
+}
 
 std::string experiment_name(const std::string& map_name, FaultSet faults) {
   return fmt::format("{}_faults_{}", map_name, faults.to_string());
@@ -84,13 +86,18 @@ ob::PlannerPtr make_geometric_planner(const std::string& name, const ob::SpaceIn
 ob::PlannerPtr make_control_planner(const std::string& name, const oc::SpaceInformationPtr& si,
                                     const BenchmarkProblem& problem) {
   ob::PlannerPtr p;
-  if (name == "fuzzy") p = std::make_shared<FuzzyControlPlanner>(si, problem.model, problem.world, problem.rules);
+  if (name == "fuzzy" || name == "hybrid") {
+    auto fuzzy = std::make_shared<FuzzyControlPlanner>(si, problem.model, problem.world, problem.rules);
+    fuzzy->set_hybrid(name == "hybrid");
+    fuzzy->run_options().max_time_s = problem.max_drive_time_s;
+    p = fuzzy;
+  }
   if (name == "cRRT") p = std::make_shared<oc::RRT>(si);
   if (name == "cKPIECE1") p = std::make_shared<oc::KPIECE1>(si);
   if (name == "cSST") p = std::make_shared<oc::SST>(si);
   if (name == "cEST") p = std::make_shared<oc::EST>(si);
   if (name == "cPDST") p = std::make_shared<oc::PDST>(si);
-  if (!p) throw Error(fmt::format("unknown planner '{}' (known: fuzzy, RRTConnect, RRTstar, PRMstar, BITstar, KPIECE1, "
+  if (!p) throw Error(fmt::format("unknown planner '{}' (known: fuzzy, hybrid, RRTConnect, RRTstar, PRMstar, BITstar, KPIECE1, "
                                   "RRT, EST, PRM, cRRT, cKPIECE1, cSST, cEST, cPDST)",
                                   name));
   p->setName(name);
@@ -196,6 +203,7 @@ ExperimentRecord run_benchmark_experiment(const BenchmarkProblem& problem, const
       for (std::size_t i = 1; i + 1 < poses.size(); ++i) follow.via_m.emplace_back(poses[i].x_m, poses[i].y_m);
       RunOptions options;
       options.goal_tolerance_m = problem.goal_tolerance_m;
+      options.max_time_s = problem.max_drive_time_s;
       options.record_trajectory = false;
       const RunResult driven =
           run_closed_loop(*problem.model, *problem.world, *problem.rules, follow, problem.faults, {}, options);

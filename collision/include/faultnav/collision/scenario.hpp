@@ -52,6 +52,7 @@ struct Scenario {
   std::vector<Mission> missions;      //!< missions[0] is start → goal
   std::filesystem::path robot_file;   //!< empty: the shipped default robot
   double goal_tolerance_m = 0.5;
+  double time_limit_s = 0.0;          //!< simulated time a run may take; 0: the tool's default
   FaultSet initial_faults;
   std::vector<FaultEvent> fault_schedule;
 };

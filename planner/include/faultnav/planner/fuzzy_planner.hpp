@@ -7,6 +7,7 @@
 //! - FuzzyControlPlanner: ompl::control problems set up by make_control_setup(); returns a
 //!   PathControl whose controls are the applied wheel torques, built by propagating them with
 //!   the problem's own propagator, so PathControl::check() accepts it.
+//! - set_hybrid(true) (OMPL parameter "hybrid"): the same with route guidance (hybrid_planner.hpp).
 //!
 //! Status: INVALID_START (no valid start), INVALID_GOAL (the goal fits no footprint),
 //! UNRECOGNIZED_GOAL_TYPE, ABORT (an uncontrollable fault set, or a control period that is no
@@ -20,6 +21,7 @@
 #include <ompl/base/Planner.h>
 
 #include "faultnav/planner/closed_loop.hpp"
+#include "faultnav/planner/hybrid_planner.hpp"
 
 namespace faultnav {
 
@@ -42,6 +44,10 @@ class FuzzyPlanner : public ompl::base::Planner {
   [[nodiscard]] FaultSet faults() const { return faults_; }
   [[nodiscard]] RunOptions& run_options() { return options_; }
   [[nodiscard]] const RunOptions& run_options() const { return options_; }
+  //! Route guidance (run_hybrid) instead of the paper's purely reactive loop.
+  void set_hybrid(bool hybrid) { hybrid_ = hybrid; }
+  [[nodiscard]] bool hybrid() const { return hybrid_; }
+  [[nodiscard]] HybridOptions& hybrid_options() { return hybrid_options_; }
   //! The closed-loop run behind the last solve().
   [[nodiscard]] const RunResult& last_run() const { return last_run_; }
 
@@ -58,6 +64,8 @@ class FuzzyPlanner : public ompl::base::Planner {
 
   FaultSet faults_;
   RunOptions options_;
+  bool hybrid_ = false;
+  HybridOptions hybrid_options_;
   RunResult last_run_;
   mutable std::vector<ompl::base::State*> data_states_;  //!< owned; what getPlannerData() reported
 };

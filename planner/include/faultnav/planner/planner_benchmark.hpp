@@ -17,7 +17,8 @@
 
 namespace faultnav {
 
-//! Planner names the benchmark knows: "fuzzy" (FuzzyControlPlanner, on the control problem);
+//! Planner names the benchmark knows: "fuzzy" and "hybrid" (FuzzyControlPlanner without and
+//! with route guidance, on the control problem);
 //! geometric RRTConnect, RRTstar, PRMstar, BITstar, KPIECE1, RRT, EST, PRM; kinodynamic cRRT,
 //! cKPIECE1, cSST, cEST, cPDST.
 [[nodiscard]] const std::vector<std::string>& benchmark_planner_names();
@@ -31,6 +32,7 @@ struct BenchmarkProblem {
   Mission mission;
   FaultSet faults;
   double goal_tolerance_m = 0.5;
+  double max_drive_time_s = 600.0;  //!< simulated time the fuzzy and hybrid planners may drive
 };
 
 //! "paper_faults_24": the experiment name (also the log's file stem).

@@ -1,0 +1,213 @@
+#include "faultnav/planner/hybrid_planner.hpp"
+
+#include <fmt/format.h>
+
+#include <ompl/base/spaces/SE2StateSpace.h>
+#include <ompl/geometric/PathSimplifier.h>
+#include <ompl/geometric/planners/rrt/RRTConnect.h>
+
+#include <algorithm>
+#include <chrono>
+#include <cmath>
+#include <limits>
+#include <numbers>
+
+#include "faultnav/planner/ompl_problem.hpp"
+#include "faultnav/robot/error.hpp"
+
+namespace faultnav {
+
+namespace ob = ompl::base;
+namespace og = ompl::geometric;
+
+void validate(const HybridOptions& o, std::string_view source) {
+  const auto positive = [&](double v, const char* field) {
+    if (!std::isfinite(v) || v <= 0.0) {
+      throw Error(fmt::format("{}: field '{}' must be a finite positive number, got {}", source, field, v));
+    }
+  };
+  positive(o.route_time_s, "route_time_s");
+  positive(o.stuck_time_s, "stuck_time_s");
+  positive(o.via_spacing_m, "via_spacing_m");
+  positive(o.via_radius_m, "via_radius_m");
+  positive(o.influence_range_m, "influence_range_m");
+  if (!std::isfinite(o.full_mobility_clearance_m) || o.full_mobility_clearance_m < 0.0) {
+    throw Error(fmt::format("{}: field 'full_mobility_clearance_m' must be >= 0", source));
+  }
+  if (!std::isfinite(o.reduced_mobility_clearance_m) || o.reduced_mobility_clearance_m < 0.0) {
+    throw Error(fmt::format("{}: field 'reduced_mobility_clearance_m' must be >= 0", source));
+  }
+  if (o.max_replans < 0 || o.max_replans > 1000) throw Error(fmt::format("{}: field 'max_replans' must be in 0..1000", source));
+}
+
+double route_clearance_m(FaultSet faults, const HybridOptions& options) {
+  return faults.count() >= 2 ? options.reduced_mobility_clearance_m : options.full_mobility_clearance_m;
+}
+
+namespace {
+
+// Valid and at least `margin` away from every obstacle and the boundary.
+class MarginValidityChecker : public ob::StateValidityChecker {
+ public:
+  MarginValidityChecker(const ob::SpaceInformationPtr& si, const CollisionWorld& world, double margin_m)
+      : ob::StateValidityChecker(si), world_(world), margin_m_(margin_m) {}
+  bool isValid(const ob::State* state) const override {
+    const NearestObstacle n = world_.nearest(pose_of(*si_->getStateSpace(), state));
+    return !n.in_collision && n.distance_m >= margin_m_;
+  }
+
+ private:
+  const CollisionWorld& world_;
+  double margin_m_;
+};
+
+std::optional<std::vector<Pose2>> plan_with_margin(const CollisionWorld& world, const Pose2& start,
+                                                             const Eigen::Vector2d& goal, double tolerance_m,
+                                                             double margin_m, double time_s) {
+  auto space = std::make_shared<ob::SE2StateSpace>();
+  ob::RealVectorBounds b(2);
+  const Bounds2& bounds = world.bounds();
+  b.low = {bounds.x_min_m, bounds.y_min_m};
+  b.high = {bounds.x_max_m, bounds.y_max_m};
+  space->setBounds(b);
+  og::SimpleSetup setup(space);
+  const ob::SpaceInformationPtr& si = setup.getSpaceInformation();
+  // The world outlives the setup (both live in this call), so a non-owning pointer is enough.
+  const std::shared_ptr<const CollisionWorld> borrowed(&world, [](const CollisionWorld*) {});
+  si->setStateValidityChecker(std::make_shared<MarginValidityChecker>(si, world, margin_m));
+  si->setMotionValidator(std::make_shared<ClearanceMotionValidator>(si, borrowed, std::max(margin_m, 1e-4)));
+  ob::ScopedState<ob::SE2StateSpace> s(space);
+  s->setXY(start.x_m, start.y_m);
+  s->setYaw(start.theta_rad);
+  setup.setStartState(s);
+  setup.setGoal(std::make_shared<PositionGoal>(si, goal, tolerance_m));
+  setup.setPlanner(std::make_shared<og::RRTConnect>(si));
+  if (setup.solve(time_s) != ob::PlannerStatus::EXACT_SOLUTION) return std::nullopt;
+  setup.simplifySolution(std::min(0.5, time_s));
+  std::vector<Pose2> route;
+  for (const ob::State* state : setup.getSolutionPath().getStates()) route.push_back(pose_of(*space, state));
+  return route;
+}
+
+}  // namespace
+
+std::optional<std::vector<Pose2>> plan_route(const CollisionWorld& world, const Pose2& start,
+                                                      const Eigen::Vector2d& goal, double tolerance_m, double clearance_m,
+                                                      double time_s) {
+  // No margin beyond what the start and the roomiest goal heading have: they must be valid.
+  double goal_room = 0.0;
+  for (int k = 0; k < 36; ++k) goal_room = std::max(goal_room, world.clearance({goal.x(), goal.y(), k * std::numbers::pi / 18}));
+  const double room = std::min(world.clearance(start), goal_room);
+  double margin = std::min(clearance_m, 0.9 * room);
+  for (int attempt = 0; attempt < 3; ++attempt) {
+    if (auto route = plan_with_margin(world, start, goal, tolerance_m, margin, time_s)) return route;
+    margin = attempt == 0 ? 0.5 * margin : 0.0;
+  }
+  return std::nullopt;
+}
+
+namespace {
+
+// Points every `spacing` along the route after its start, without the goal (the mission's).
+std::vector<Eigen::Vector2d> via_points(const std::vector<Pose2>& route, double spacing) {
+  std::vector<Eigen::Vector2d> via;
+  for (std::size_t i = 1; i < route.size(); ++i) {
+    const Eigen::Vector2d a(route[i - 1].x_m, route[i - 1].y_m);
+    const Eigen::Vector2d b(route[i].x_m, route[i].y_m);
+    const int pieces = std::max(1, static_cast<int>(std::ceil((b - a).norm() / spacing)));
+    for (int k = 1; k <= pieces; ++k) via.push_back(a + (b - a) * (static_cast<double>(k) / pieces));
+  }
+  if (!via.empty()) via.pop_back();
+  return via;
+}
+
+void append_leg(RunResult& total, const RunResult& leg, double offset_s) {
+  for (TrajectorySample s : leg.trajectory) {
+    s.time_s += offset_s;
+    total.trajectory.push_back(s);
+  }
+  total.path_length_m += leg.path_length_m;
+  total.collisions += leg.collisions;
+  total.boundary_violations += leg.boundary_violations;
+  total.control_effort_N2m2s += leg.control_effort_N2m2s;
+  total.steps += leg.steps;
+  total.wall_time_s += leg.wall_time_s;
+  total.min_clearance_m = std::min(total.min_clearance_m, leg.min_clearance_m);
+  total.fdi.false_alarms += leg.fdi.false_alarms;
+  for (FdiReport::Detection d : leg.fdi.detections) {
+    const bool known = std::any_of(total.fdi.detections.begin(), total.fdi.detections.end(),
+                                   [&](const FdiReport::Detection& e) { return e.wheel == d.wheel; });
+    if (known) continue;  // a later leg re-detects a wheel that failed before it started
+    d.fault_time_s += offset_s;
+    if (d.detection_time_s) *d.detection_time_s += offset_s;
+    total.fdi.detections.push_back(d);
+  }
+}
+
+}  // namespace
+
+HybridRunResult run_hybrid(const MecanumModel& model, const CollisionWorld& world, const FuzzyRuleBases& rules,
+                           const Mission& mission, FaultSet initial, const std::vector<FaultEvent>& schedule,
+                           const RunOptions& options, const HybridOptions& hybrid) {
+  validate(options, "run options");
+  validate(hybrid, "hybrid options");
+  HybridRunResult out;
+  RunResult& total = out.run;
+  total.min_clearance_m = std::numeric_limits<double>::infinity();
+  FaultSet final_faults = initial;
+  for (const auto& e : schedule) final_faults = final_faults | e.wheels;
+  total.faults = final_faults;
+  total.state = classify(final_faults);
+  if (!analyze(model, final_faults).controllable) {
+    // The closed loop refuses it with its message; nothing to plan for.
+    total = run_closed_loop(model, world, rules, mission, initial, schedule, options);
+    return out;
+  }
+  RobotState current{mission.start, options.start_twist};
+  double elapsed = 0.0;
+  for (int attempt = 0;; ++attempt) {
+    const FaultSet now = faults_at(initial, schedule, elapsed);
+    const auto planning_start = std::chrono::steady_clock::now();
+    auto route = plan_route(world, current.pose, mission.goal, options.goal_tolerance_m, route_clearance_m(now, hybrid),
+                            hybrid.route_time_s);
+    out.planning_time_s += std::chrono::duration<double>(std::chrono::steady_clock::now() - planning_start).count();
+    if (!route) {
+      total.outcome = Outcome::stuck;
+      total.message = fmt::format("no route to the goal from ({:.2f}, {:.2f})", current.pose.x_m, current.pose.y_m);
+      break;
+    }
+    out.routes.push_back(*route);
+    Mission leg = mission;
+    leg.start = current.pose;
+    leg.via_m = via_points(*route, hybrid.via_spacing_m);
+    RunOptions o = options;
+    o.via_radius_m = hybrid.via_radius_m;
+    o.controller.influence_range_m = std::min(o.controller.influence_range_m, hybrid.influence_range_m);
+    o.start_twist = current.twist;
+    o.stuck_time_s = hybrid.stuck_time_s;
+    o.max_time_s = options.max_time_s - elapsed;
+    o.seed = options.seed + static_cast<std::uint64_t>(attempt);
+    std::vector<FaultEvent> later;
+    for (const auto& e : schedule) {
+      if (e.time_s > elapsed) later.push_back({e.time_s - elapsed, e.wheels});
+    }
+    const RunResult r = run_closed_loop(model, world, rules, leg, now, later, o);
+    append_leg(total, r, elapsed);
+    if (r.reached) total.time_to_goal_s = elapsed + r.time_to_goal_s;
+    elapsed += r.time_s;
+    current = r.final_state;
+    total.outcome = r.outcome;
+    total.reached = r.reached;
+    total.message = r.reached ? fmt::format("reached the goal at t = {:.2f} s", total.time_to_goal_s) : r.message;
+    if (r.outcome != Outcome::stuck || attempt >= hybrid.max_replans || o.max_time_s <= o.control_period_s) break;
+    ++out.replans;
+  }
+  if (out.replans > 0) total.message += fmt::format(" (after {} re-plan{})", out.replans, out.replans == 1 ? "" : "s");
+  total.time_s = elapsed;
+  total.final_state = current;
+  if (!std::isfinite(total.min_clearance_m)) total.min_clearance_m = 0.0;
+  total.wall_time_s += out.planning_time_s;
+  return out;
+}
+
+}  // namespace faultnav

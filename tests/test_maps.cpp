@@ -1,0 +1,134 @@
+// The harder maps of maps/ and the hybrid planner: every map's mission has a collision-free
+// path (found by the route planner, re-checked independently), the paper's reactive
+// controller is trapped where the issue says it is, and route guidance gets through.
+
+#include <gtest/gtest.h>
+
+#include <chrono>
+
+#include <ompl/util/RandomNumbers.h>
+
+#include "faultnav/planner/fuzzy_planner.hpp"
+#include "faultnav/planner/hybrid_planner.hpp"
+#include "faultnav/planner/ompl_problem.hpp"
+#include "test_support.hpp"
+
+namespace faultnav {
+namespace {
+
+// Routes come from RRTConnect: seed OMPL before it creates any generator (each ctest case
+// is its own process), so a run repeats; FAULTNAV_TEST_SEED varies it.
+const bool kOmplSeeded = [] {
+  ompl::RNG::setSeed(static_cast<std::uint_fast32_t>(test::seed() % 4000000000ULL + 1));
+  return true;
+}();
+
+struct LoadedMap {
+  Scenario scenario;
+  MecanumModel model;
+  CollisionWorld world;
+};
+
+LoadedMap load(const std::string& name) {
+  Scenario scenario = load_scenario(test::source_path("maps/" + name + ".yaml"));
+  const RobotParameters robot = load_robot_parameters(scenario.robot_file);
+  CollisionWorld world = make_collision_world(scenario, robot);
+  return {std::move(scenario), MecanumModel(robot), std::move(world)};
+}
+
+const FuzzyRuleBases& rules() {
+  static const FuzzyRuleBases r = FuzzyRuleBases::load(test::source_path("planner/rules"));
+  return r;
+}
+
+const std::vector<std::string> kMaps{"paper", "u_trap", "maze", "narrow_passage", "goal_near_wall", "forest", "warehouse", "office"};
+
+TEST(Maps, EveryMissionHasACollisionFreePath) {
+  for (const auto& name : kMaps) {
+    SCOPED_TRACE(name);
+    const LoadedMap m = load(name);
+    ASSERT_FALSE(m.scenario.missions.empty());
+    validate_missions(m.scenario, m.world);
+    const Mission& mission = m.scenario.missions[0];
+    const auto route = plan_route(m.world, mission.start, mission.goal, m.scenario.goal_tolerance_m, 0.0, 20.0);
+    ASSERT_TRUE(route.has_value());
+    // Re-check the route independently: every segment swept by conservative advancement.
+    Pose2 previous = mission.start;
+    for (std::size_t i = 1; i < route->size(); ++i) {
+      ASSERT_TRUE(check_motion(m.world, (*route)[i - 1], (*route)[i]).free) << "segment " << i;
+      previous = (*route)[i];
+    }
+    EXPECT_LE(std::hypot(previous.x_m - mission.goal.x(), previous.y_m - mission.goal.y()), m.scenario.goal_tolerance_m);
+  }
+}
+
+TEST(Maps, ScaleMapIsLargeAndLoadsQuickly) {
+  const auto start = std::chrono::steady_clock::now();
+  const LoadedMap m = load("warehouse");
+  const double seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
+  EXPECT_GE(m.world.obstacles().size(), 5000U);
+  EXPECT_GE(m.world.bounds().width_m(), 200.0);
+  EXPECT_GE(m.world.bounds().height_m(), 200.0);
+  EXPECT_LT(seconds, 30.0);  // interactive; the README gives the Release figure
+}
+
+TEST(Hybrid, RouteClearanceFollowsTheFaultSet) {
+  const HybridOptions o;
+  EXPECT_EQ(route_clearance_m(FaultSet{}, o), o.full_mobility_clearance_m);
+  EXPECT_EQ(route_clearance_m(FaultSet::parse("3"), o), o.full_mobility_clearance_m);
+  for (const char* s : {"12", "23", "13"}) EXPECT_EQ(route_clearance_m(FaultSet::parse(s), o), o.reduced_mobility_clearance_m);
+}
+
+TEST(Hybrid, GetsOutOfTrapsThePaperControllerIsStuckIn) {
+  struct Case {
+    const char* map;
+    const char* faults;
+  };
+  for (const Case c : {Case{"u_trap", "none"}, Case{"u_trap", "24"}, Case{"narrow_passage", "14"}, Case{"maze", "2"},
+                       Case{"office", "3"}}) {
+    SCOPED_TRACE(std::string(c.map) + " faults " + c.faults);
+    const LoadedMap m = load(c.map);
+    RunOptions o;
+    o.goal_tolerance_m = m.scenario.goal_tolerance_m;
+    const RunResult fuzzy = run_closed_loop(m.model, m.world, rules(), m.scenario.missions[0], FaultSet::parse(c.faults), {}, o);
+    // Detect, don't hang: the trap ends as stuck, long before the time-out.
+    EXPECT_EQ(fuzzy.outcome, Outcome::stuck) << fuzzy.message;
+    EXPECT_LT(fuzzy.time_s, o.max_time_s / 2);
+    const HybridRunResult hybrid =
+        run_hybrid(m.model, m.world, rules(), m.scenario.missions[0], FaultSet::parse(c.faults), {}, o);
+    EXPECT_EQ(hybrid.run.outcome, Outcome::reached) << hybrid.run.message;
+    EXPECT_EQ(hybrid.run.collisions, 0);
+    EXPECT_EQ(hybrid.run.boundary_violations, 0);
+    for (const auto& s : hybrid.run.trajectory) ASSERT_TRUE(m.world.is_valid(s.state.pose)) << "t = " << s.time_s;
+    EXPECT_FALSE(hybrid.routes.empty());
+  }
+}
+
+TEST(Hybrid, MidRunFaultIsHandledAcrossLegs) {
+  const LoadedMap m = load("u_trap");
+  RunOptions o;
+  const std::vector<FaultEvent> schedule{{10.0, FaultSet::parse("3")}};
+  const HybridRunResult r = run_hybrid(m.model, m.world, rules(), m.scenario.missions[0], FaultSet{}, schedule, o);
+  EXPECT_EQ(r.run.outcome, Outcome::reached) << r.run.message;
+  EXPECT_EQ(r.run.faults, FaultSet::parse("3"));
+  ASSERT_EQ(r.run.fdi.detections.size(), 1U);
+  ASSERT_TRUE(r.run.fdi.detections[0].latency_s().has_value());
+  EXPECT_LT(*r.run.fdi.detections[0].latency_s(), 0.1);
+}
+
+TEST(Hybrid, AsAnOmplPlannerItSolvesTheControlProblem) {
+  const LoadedMap m = load("u_trap");
+  auto model = std::make_shared<const MecanumModel>(m.model);
+  auto world = std::make_shared<const CollisionWorld>(make_collision_world(m.scenario, m.model.parameters()));
+  auto rule_bases = std::make_shared<const FuzzyRuleBases>(rules());
+  auto setup = make_control_setup(model, world, m.scenario.missions[0], FaultSet::parse("13"), 0.5);
+  auto planner = std::make_shared<FuzzyControlPlanner>(setup->getSpaceInformation(), model, world, rule_bases, "hybrid");
+  planner->params().setParam("hybrid", "1");
+  EXPECT_TRUE(planner->hybrid());
+  setup->setPlanner(planner);
+  ASSERT_EQ(setup->solve(10.0), ompl::base::PlannerStatus::EXACT_SOLUTION);
+  EXPECT_TRUE(setup->getSolutionPath().check());
+}
+
+}  // namespace
+}  // namespace faultnav
