@@ -5,20 +5,34 @@
 
 #include <ompl/util/Console.h>
 
+#include <random>
+
 #include "faultnav/planner/closed_loop.hpp"
 #include "faultnav/planner/fuzzy_planner.hpp"
+#include "faultnav/planner/hybrid_planner.hpp"
 #include "faultnav/planner/ompl_problem.hpp"
 
 namespace {
 
 using namespace faultnav;
 
-struct Paper {
-  Scenario scenario = load_scenario(std::string(FAULTNAV_SOURCE_DIR) + "/maps/paper.yaml");
-  RobotParameters robot = load_robot_parameters(scenario.robot_file);
-  MecanumModel model{robot};
-  CollisionWorld world = make_collision_world(scenario, robot);
-  FuzzyRuleBases rules = FuzzyRuleBases::load(std::string(FAULTNAV_SOURCE_DIR) + "/planner/rules");
+// A shipped map with its robot, world and the rule bases.
+struct LoadedScene {
+  explicit LoadedScene(const std::string& map)
+      : scenario(load_scenario(std::string(FAULTNAV_SOURCE_DIR) + "/maps/" + map)),
+        robot(load_robot_parameters(scenario.robot_file)),
+        model(robot),
+        world(make_collision_world(scenario, robot)),
+        rules(FuzzyRuleBases::load(std::string(FAULTNAV_SOURCE_DIR) + "/planner/rules")) {}
+  Scenario scenario;
+  RobotParameters robot;
+  MecanumModel model;
+  CollisionWorld world;
+  FuzzyRuleBases rules;
+};
+
+struct Paper : LoadedScene {
+  Paper() : LoadedScene("paper.yaml") {}
 };
 
 void BM_ControlStep(benchmark::State& state) {
@@ -83,6 +97,51 @@ void BM_FuzzyControlPlannerSolve(benchmark::State& state) {
   state.SetLabel(state.range(0) ? "faults 24" : "no fault");
 }
 BENCHMARK(BM_FuzzyControlPlannerSolve)->Arg(0)->Arg(1)->Unit(benchmark::kMillisecond);
+
+// Scale: the 220 m x 220 m warehouse with 5 000 obstacles. Loading (YAML + the FCL world),
+// one nearest-obstacle query, one route (RRTConnect + shortcut, as the hybrid planner plans
+// it), and a whole hybrid drive.
+const std::string kWarehouse = std::string(FAULTNAV_SOURCE_DIR) + "/maps/warehouse.yaml";
+
+void BM_WarehouseLoad(benchmark::State& state) {
+  for (auto _ : state) {
+    const Scenario scenario = load_scenario(kWarehouse);
+    benchmark::DoNotOptimize(make_collision_world(scenario, RobotParameters{}));
+  }
+}
+BENCHMARK(BM_WarehouseLoad)->Unit(benchmark::kMillisecond);
+
+struct Warehouse : LoadedScene {
+  Warehouse() : LoadedScene("warehouse.yaml") {}
+};
+
+void BM_WarehouseNearest(benchmark::State& state) {
+  const Warehouse w;
+  std::mt19937_64 rng(1);
+  std::uniform_real_distribution<double> u(2.0, 218.0);
+  for (auto _ : state) benchmark::DoNotOptimize(w.world.nearest({u(rng), u(rng), 0.3}));
+}
+BENCHMARK(BM_WarehouseNearest)->Unit(benchmark::kMicrosecond);
+
+void BM_WarehouseRoute(benchmark::State& state) {
+  ompl::msg::setLogLevel(ompl::msg::LOG_WARN);
+  const Warehouse w;
+  const Mission& m = w.scenario.missions[0];
+  for (auto _ : state) benchmark::DoNotOptimize(plan_route(w.world, m.start, m.goal, 0.5, 0.3, 10.0));
+}
+BENCHMARK(BM_WarehouseRoute)->Unit(benchmark::kMillisecond);
+
+void BM_WarehouseHybridDrive(benchmark::State& state) {
+  ompl::msg::setLogLevel(ompl::msg::LOG_WARN);
+  const Warehouse w;
+  RunOptions options;
+  options.max_time_s = 3000;
+  options.record_trajectory = false;
+  for (auto _ : state) {
+    benchmark::DoNotOptimize(run_hybrid(w.model, w.world, w.rules, w.scenario.missions[0], {}, {}, options));
+  }
+}
+BENCHMARK(BM_WarehouseHybridDrive)->Unit(benchmark::kMillisecond);
 
 }  // namespace
 

@@ -3,7 +3,6 @@
 // naming the file (and the line or field), and no output left behind in --out.
 
 #include <gtest/gtest.h>
-#include <sys/wait.h>
 
 #include <array>
 #include <cstdio>
@@ -13,6 +12,7 @@
 #include <string>
 #include <vector>
 
+#include "cli_runner.hpp"
 #include "test_support.hpp"
 
 namespace {
@@ -182,22 +182,8 @@ std::vector<BadInputCase> cases() {
   };
 }
 
-struct CommandResult {
-  int exit_code = -1;
-  std::string out;
-};
-
-CommandResult run_cli(const std::string& args) {
-  const std::string command = std::string(FAULTNAV_CLI) + " " + args + " 2>&1";
-  CommandResult result;
-  FILE* pipe = popen(command.c_str(), "r");
-  if (pipe == nullptr) return result;
-  std::array<char, 4096> buffer{};
-  while (const std::size_t n = fread(buffer.data(), 1, buffer.size(), pipe)) result.out.append(buffer.data(), n);
-  const int status = pclose(pipe);
-  result.exit_code = WIFEXITED(status) ? WEXITSTATUS(status) : -1;
-  return result;
-}
+using faultnav::test::CommandResult;
+using faultnav::test::run_cli;
 
 class BadInput : public testing::TestWithParam<BadInputCase> {};
 

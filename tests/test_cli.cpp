@@ -1,7 +1,8 @@
 // Runs the faultnav binary as a user would and checks its output and exit codes.
 
 #include <gtest/gtest.h>
-#include <sys/wait.h>
+
+#include "cli_runner.hpp"
 
 #include <array>
 #include <filesystem>
@@ -15,24 +16,9 @@
 
 namespace {
 
-struct CommandResult {
-  int exit_code = -1;
-  std::string out;
-};
-
-CommandResult shell(const std::string& command_line) {
-  const std::string command = command_line + " 2>&1";
-  CommandResult result;
-  FILE* pipe = popen(command.c_str(), "r");
-  if (pipe == nullptr) return result;
-  std::array<char, 4096> buffer{};
-  while (const std::size_t n = fread(buffer.data(), 1, buffer.size(), pipe)) result.out.append(buffer.data(), n);
-  const int status = pclose(pipe);
-  result.exit_code = WIFEXITED(status) ? WEXITSTATUS(status) : -1;
-  return result;
-}
-
-CommandResult run(const std::string& args) { return shell(std::string(FAULTNAV_CLI) + " " + args); }
+using faultnav::test::CommandResult;
+using faultnav::test::shell;
+CommandResult run(const std::string& args) { return faultnav::test::run_cli(args); }
 
 TEST(Cli, FaultsJsonListsAllSixteenSets) {
   const auto r = run("faults --json");
