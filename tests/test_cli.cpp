@@ -244,7 +244,7 @@ std::vector<std::string> run_count_lines(const std::string& log) {
 TEST(Cli, BenchWritesOmplLogsAndShardsMergeToTheSameRuns) {
   const auto base = std::filesystem::temp_directory_path() / "faultnav_cli_bench";
   std::filesystem::remove_all(base);
-  const std::string common = "bench " + source("maps/paper.yaml") + " --planners fuzzy,RRTConnect,cRRT --faults none,24 --runs 2 --time 0.2 ";
+  const std::string common = "bench " + source("maps/paper.yaml") + " --planners fuzzy,RRTConnect,cRRT --faults none,24 --runs 2 --time 1 ";
   const auto whole = run(common + "--jobs 2 --out " + (base / "whole").string());
   ASSERT_EQ(whole.exit_code, 0) << whole.out;
   for (const char* file : {"paper_faults_none.log", "paper_faults_24.log", "summary.md", "summary.csv", "summary.json",

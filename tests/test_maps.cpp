@@ -94,8 +94,12 @@ TEST(Hybrid, GetsOutOfTrapsThePaperControllerIsStuckIn) {
     // Detect, don't hang: the trap ends as stuck, long before the time-out.
     EXPECT_EQ(fuzzy.outcome, Outcome::stuck) << fuzzy.message;
     EXPECT_LT(fuzzy.time_s, o.max_time_s / 2);
+    // A generous planning budget: RRTConnect stops at its first route (milliseconds in
+    // Release), but the maze takes seconds under the sanitizers.
+    HybridOptions h;
+    h.route_time_s = 20.0;
     const HybridRunResult hybrid =
-        run_hybrid(m.model, m.world, rules(), m.scenario.missions[0], FaultSet::parse(c.faults), {}, o);
+        run_hybrid(m.model, m.world, rules(), m.scenario.missions[0], FaultSet::parse(c.faults), {}, o, h);
     EXPECT_EQ(hybrid.run.outcome, Outcome::reached) << hybrid.run.message;
     EXPECT_EQ(hybrid.run.collisions, 0);
     EXPECT_EQ(hybrid.run.boundary_violations, 0);
