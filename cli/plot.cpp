@@ -195,7 +195,8 @@ void write_bar_charts(const std::filesystem::path& path, const std::vector<BarCh
       const double bar_px = 0.8 * group_px / static_cast<double>(std::max<std::size_t>(1, chart.series.size()));
       for (std::size_t g = 0; g < chart.categories.size(); ++g) {
         cairo_set_source_rgb(cr, 0.1, 0.1, 0.1);
-        text(cr, f.left + (g + 0.5) * group_px, f.top + f.height + 14, chart.categories[g], 10, 0.5);
+        // Two staggered rows, so long labels of neighbouring groups do not overlap.
+        text(cr, f.left + (g + 0.5) * group_px, f.top + f.height + (g % 2 == 0 ? 14 : 27), chart.categories[g], 10, 0.5);
         for (std::size_t i = 0; i < chart.series.size(); ++i) {
           const double x = f.left + g * group_px + 0.1 * group_px + i * bar_px;
           const double v = g < chart.series[i].y.size() ? value(chart.series[i].y[g]) : std::nan("");
