@@ -25,6 +25,13 @@ if "$faultnav" run maps/paper.yaml --faults 123; then
   exit 1
 fi
 echo
+echo "== beyond the paper: the harder maps, the paper's reactive controller against route guidance"
+maps=(maps/u_trap.yaml maps/maze.yaml maps/narrow_passage.yaml maps/goal_near_wall.yaml maps/forest.yaml maps/office.yaml maps/warehouse.yaml)
+"$faultnav" verify "${maps[@]}" --planner fuzzy --faults none,1 --jobs 2 --junit "$out/harder_fuzzy.xml" | tail -1
+"$faultnav" verify "${maps[@]}" --planner hybrid --faults none,1 --jobs 2 --junit "$out/harder_hybrid.xml" | tail -1
+"$faultnav" run maps/maze.yaml --planner hybrid --out "$out/maze_hybrid"
+echo
+echo "demo: wrote $out/harder_{fuzzy,hybrid}.xml and $out/maze_hybrid"
 echo "demo: wrote $out/paper (summary.md, summary.csv, paths.png/svg, errors.png/svg, one folder per fault set)"
 # The sweep exits 1 when some fault set did not reach the goal; the summary says which.
 [[ $sweep_status -le 1 ]]
