@@ -27,6 +27,18 @@ def write_scene(file, name, description, bounds, start, goal, boxes, extra=""):
     (MAPS / file).write_text(text)
 
 
+def wall_runs(cells):
+    """(first, end) index pairs of the runs of True in `cells`."""
+    runs, start = [], None
+    for k, present in enumerate(list(cells) + [False]):
+        if present and start is None:
+            start = k
+        elif not present and start is not None:
+            runs.append((start, k))
+            start = None
+    return runs
+
+
 def maze():
     # A perfect maze (seeded depth-first search) of 8 x 8 cells: corridors 2.0 m wide (2.9 x the
     # robot's width, wide enough to turn in place: its diagonal is 1.39 m), walls 0.3 m thick.
@@ -63,32 +75,17 @@ def maze():
     boxes.append(box(size / 2, size - wall / 2, size, wall))
     boxes.append(box(wall / 2, size / 2, wall, size))
     boxes.append(box(size - wall / 2, size / 2, wall, size))
-    for i in range(n - 1):  # vertical walls east of column i
-        j = 0
-        while j < n:
-            if right[i][j]:
-                k = j
-                while k < n and right[i][k]:
-                    k += 1
-                x = (i + 1) * pitch + wall / 2
-                y0, y1 = j * pitch, k * pitch + wall
-                boxes.append(box(x, (y0 + y1) / 2, wall, y1 - y0))
-                j = k
-            else:
-                j += 1
-    for j in range(n - 1):  # horizontal walls north of row j
-        i = 0
-        while i < n:
-            if up[i][j]:
-                k = i
-                while k < n and up[k][j]:
-                    k += 1
-                y = (j + 1) * pitch + wall / 2
-                x0, x1 = i * pitch, k * pitch + wall
-                boxes.append(box((x0 + x1) / 2, y, x1 - x0, wall))
-                i = k
-            else:
-                i += 1
+    # Inner walls: along each grid line, consecutive wall cells merged into one box.
+    for line in range(n - 1):
+        offset = (line + 1) * pitch + wall / 2
+        for a, b in wall_runs([right[line][c] for c in range(n)]):  # east of column `line`
+            y0, y1 = a * pitch, b * pitch + wall
+            boxes.append(box(offset, (y0 + y1) / 2, wall, y1 - y0))
+    for line in range(n - 1):
+        offset = (line + 1) * pitch + wall / 2
+        for a, b in wall_runs([up[c][line] for c in range(n)]):  # north of row `line`
+            x0, x1 = a * pitch, b * pitch + wall
+            boxes.append(box((x0 + x1) / 2, offset, x1 - x0, wall))
     centre = lambda c: wall + corridor / 2 + c * pitch
     write_scene("maze.yaml", "maze", "8 x 8 perfect maze, 2.0 m corridors (2.9 x the robot width), seed 11",
                 [0, 0, size, size], [centre(0), centre(0), 0], [centre(n - 1), centre(n - 1)], boxes)
