@@ -86,6 +86,24 @@ RunResult run_closed_loop(const MecanumModel& model, const CollisionWorld& world
   // The route: via points, then the goal. Progress is the distance left along it, so
   // following a detour away from the goal is not mistaken for being stuck.
   std::vector<Eigen::Vector2d> route = mission.via_m;
+  // A tracked route: its pivot points replace the via points, and a small state machine turns
+  // at each vertex, then drives the segment (see TrackedRoute).
+  const TrackedRoute* tracked = options.tracked_route ? &*options.tracked_route : nullptr;
+  DriveKinematics route_kinematics;
+  std::vector<SegmentDrive> segment_drives;
+  if (tracked != nullptr) {
+    route_kinematics = route_drive_kinematics(model, tracked->faults);
+    route.clear();
+    for (std::size_t i = 1; i < tracked->poses.size(); ++i) {
+      const Eigen::Vector2d from = world_point(tracked->poses[i - 1], route_kinematics.pivot_m);
+      const Eigen::Vector2d to = world_point(tracked->poses[i], route_kinematics.pivot_m);
+      segment_drives.push_back(segment_drive(route_kinematics, tracked->poses[i - 1].theta_rad, from, to));
+      route.push_back(to);
+    }
+  }
+  enum class Phase { turn_to_segment, drive, turn_at_vertex, done };
+  Phase phase = tracked != nullptr && !segment_drives.empty() ? Phase::turn_to_segment : Phase::done;
+  std::size_t segment = 0;
   route.push_back(mission.goal);
   std::vector<double> remaining_after(route.size(), 0.0);
   for (std::size_t i = route.size() - 1; i-- > 0;) remaining_after[i] = remaining_after[i + 1] + (route[i + 1] - route[i]).norm();
@@ -105,8 +123,13 @@ RunResult run_closed_loop(const MecanumModel& model, const CollisionWorld& world
       finish(Outcome::reached, fmt::format("reached the goal at t = {:.2f} s", t));
       break;
     }
-    while (target + 1 < route.size() && (route[target] - position).norm() <= options.via_radius_m) ++target;
-    const double route_distance = (route[target] - position).norm() + remaining_after[target];
+    const Eigen::Vector2d reference = tracked != nullptr ? world_point(state.pose, route_kinematics.pivot_m) : position;
+    if (tracked == nullptr) {
+      while (target + 1 < route.size() && (route[target] - position).norm() <= options.via_radius_m) ++target;
+    } else {
+      target = phase == Phase::done ? route.size() - 1 : segment;
+    }
+    const double route_distance = (route[target] - reference).norm() + remaining_after[target];
     if (route_distance < best_goal_distance - options.stuck_progress_m) {
       best_goal_distance = route_distance;
       best_time = t;
@@ -126,7 +149,48 @@ RunResult run_closed_loop(const MecanumModel& model, const CollisionWorld& world
       break;
     }
 
-    const ControlCommand cmd = controller.compute(state, route[target], nearest);
+    if (tracked != nullptr && phase != Phase::done && (controller.known_faults().mask() & ~tracked->faults.mask()) != 0) {
+      result.route_invalidated = true;
+      finish(Outcome::stuck, fmt::format("the FDI reported faults {} at t = {:.2f} s: the route for {} no longer fits",
+                                         controller.known_faults().to_string(), t, tracked->faults.to_string()));
+      break;
+    }
+    ControlCommand cmd;
+    // Advance the tracking state machine as far as the robot already is.
+    for (bool advanced = true; advanced && tracked != nullptr && phase != Phase::done;) {
+      advanced = false;
+      const SegmentDrive& drive = segment_drives[segment];
+      if (phase == Phase::turn_to_segment &&
+          std::abs(wrap_angle(drive.heading_rad - state.pose.theta_rad)) <= tracked->heading_tolerance_rad) {
+        phase = Phase::drive;
+        advanced = true;
+      } else if (phase == Phase::drive) {
+        const Eigen::Vector2d from = segment == 0 ? world_point(tracked->poses[0], route_kinematics.pivot_m) : route[segment - 1];
+        const Eigen::Vector2d along = route[segment] - from;
+        const double length = along.norm();
+        const double left = length > 1e-9 ? length - (reference - from).dot(along / length) : 0.0;
+        if (left <= tracked->arrival_tolerance_m) {
+          phase = Phase::turn_at_vertex;
+          advanced = true;
+        }
+      } else if (phase == Phase::turn_at_vertex &&
+                 std::abs(wrap_angle(tracked->poses[segment + 1].theta_rad - state.pose.theta_rad)) <=
+                     tracked->heading_tolerance_rad) {
+        ++segment;
+        phase = segment < segment_drives.size() ? Phase::turn_to_segment : Phase::done;
+        advanced = true;
+      }
+    }
+    switch (phase) {
+      case Phase::turn_to_segment: cmd = controller.turn_to(state, segment_drives[segment].heading_rad); break;
+      case Phase::drive:
+        cmd = controller.follow_segment(
+            state, segment == 0 ? world_point(tracked->poses[0], route_kinematics.pivot_m) : route[segment - 1],
+            route[segment], segment_drives[segment].sign, tracked->look_ahead_m);
+        break;
+      case Phase::turn_at_vertex: cmd = controller.turn_to(state, tracked->poses[segment + 1].theta_rad); break;
+      case Phase::done: cmd = controller.compute(state, route[target], nearest); break;
+    }
     const WheelVector wheel_speeds = model.inverse_jacobian() * to_vector(state.twist);
     WheelVector applied = limit_torques(cmd.torques_Nm, wheel_speeds, model.parameters());
     for (int w = 1; w <= 4; ++w) {

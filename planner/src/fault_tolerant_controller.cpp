@@ -62,53 +62,72 @@ FaultTolerantController::FaultTolerantController(const MecanumModel& model, cons
   set_known_faults(FaultSet{});
 }
 
-void FaultTolerantController::set_known_faults(FaultSet faults) {
-  faults_ = faults;
-  allocation_ = allocation_matrix(*model_, faults);
-  const FaultAnalysis analysis = analyze(*model_, faults);
-  const Eigen::Vector2d previous = drive_;
+double DriveKinematics::drive_angle_rad(double sign) const {
+  return std::atan2(sign * drive_axis.y(), sign * drive_axis.x());
+}
+
+DriveKinematics drive_kinematics(const MecanumModel& model, FaultSet faults) {
+  DriveKinematics k;
+  const FaultAnalysis analysis = analyze(model, faults);
   if (analysis.can_translate_x) {
-    drive_ = Eigen::Vector2d::UnitX();
+    k.drive_axis = Eigen::Vector2d::UnitX();
   } else if (analysis.can_translate_y) {
-    drive_ = Eigen::Vector2d::UnitY();
+    k.drive_axis = Eigen::Vector2d::UnitY();
   } else if (analysis.can_translate_diagonal_pos) {
-    drive_ = Eigen::Vector2d(1, 1).normalized();
+    k.drive_axis = Eigen::Vector2d(1, 1).normalized();
   } else if (analysis.can_translate_diagonal_neg) {
-    drive_ = Eigen::Vector2d(1, -1).normalized();
+    k.drive_axis = Eigen::Vector2d(1, -1).normalized();
   }
-  if (drive_ != previous) direction_sign_ = 1.0;  // (the pivot rule below may reverse it)
-  // The steady twist the healthy wheels make when asked for ξ: D_b⁻¹ J⁺ᵀ Γ D_b ξ.
-  const Eigen::Matrix3d damping = model_->body_damping_matrix();
-  realizable_ = damping.inverse() * model_->force_map() * allocation_ * damping;
+  const Eigen::Matrix3d damping = model.body_damping_matrix();
+  k.realizable = damping.inverse() * model.force_map() * allocation_matrix(model, faults) * damping;
   // The turn the healthy wheels can make: the realizable twist with ω = 1 and nothing along
   // the drive direction. For S1, S2, S5 it is a pure rotation; for S3 and S4 it carries a
   // sideways velocity (the robot turns about a point on its drive axis, like a unicycle whose
   // wheel axle is offset), which the command includes instead of fighting it.
-  const BodyVector turn = realizable_ * BodyVector(0, 0, 1);
+  const BodyVector turn = k.realizable * BodyVector(0, 0, 1);
   if (std::abs(turn.z()) > 1e-9) {
     Eigen::Vector2d lateral = turn.head<2>() / turn.z();
-    lateral -= lateral.dot(drive_) * drive_;
-    turn_lateral_ = lateral;
-  } else {
-    turn_lateral_.setZero();
+    lateral -= lateral.dot(k.drive_axis) * k.drive_axis;
+    k.turn_lateral_mps_per_radps = lateral;
   }
-  // Where the robot turns about (its instantaneous centre of rotation) for S3/S4: drive so that
-  // it trails behind the centre, as a car's rear axle does; pivoting about a point ahead, the
-  // robot would steer like a forklift and swing its tail into the wall it follows. Such a
-  // robot keeps that direction (it turns about the pivot to face the goal instead of reversing).
   // The pivot p has zero velocity: lateral + ω ẑ × p = 0 per unit ω, so p = (−lateral_y, lateral_x).
-  const Eigen::Vector2d pivot(-turn_lateral_.y(), turn_lateral_.x());
-  fixed_direction_ = pivot.norm() > 1e-3;
-  if (fixed_direction_) direction_sign_ = pivot.dot(drive_) > 0.0 ? -1.0 : 1.0;
+  // For S3/S4 drive so that it trails behind the centre, as a car's rear axle does; pivoting
+  // about a point ahead, the robot would steer like a forklift and swing its tail into the wall
+  // it follows. Such a robot keeps that direction (it turns about the pivot to face the goal
+  // instead of reversing).
+  k.pivot_m = Eigen::Vector2d(-k.turn_lateral_mps_per_radps.y(), k.turn_lateral_mps_per_radps.x());
+  k.reversible = k.pivot_m.norm() <= 1e-3;
+  if (k.reversible) {
+    k.pivot_m.setZero();
+  } else {
+    k.preferred_sign = k.pivot_m.dot(k.drive_axis) > 0.0 ? -1.0 : 1.0;
+  }
+  return k;
+}
+
+DriveKinematics route_drive_kinematics(const MecanumModel& model, FaultSet faults) {
+  DriveKinematics k = drive_kinematics(model, faults);
+  k.reversible = true;
+  return k;
+}
+
+void FaultTolerantController::set_known_faults(FaultSet faults) {
+  faults_ = faults;
+  allocation_ = allocation_matrix(*model_, faults);
+  const Eigen::Vector2d previous = kinematics_.drive_axis;
+  kinematics_ = drive_kinematics(*model_, faults);
+  if (kinematics_.drive_axis != previous) direction_sign_ = 1.0;  // (the pivot rule below may reverse it)
+  if (!kinematics_.reversible) direction_sign_ = kinematics_.preferred_sign;
+  const Eigen::Vector2d& drive = kinematics_.drive_axis;
+  const Eigen::Vector2d& lateral = kinematics_.turn_lateral_mps_per_radps;
   // Top speed along the drive direction and top yaw rate, from steady state: F = D_b ξ.
   const double tau_max = model_->parameters().max_wheel_torque_Nm;
   const auto top = [&](const BodyVector& unit_twist) {
     const double peak = (allocation_ * (model_->body_damping_matrix() * unit_twist)).cwiseAbs().maxCoeff();
     return peak > 0.0 ? tau_max / peak : 0.0;
   };
-  speed_cap_mps_ = std::min(params_.max_speed_mps, params_.speed_margin * top(BodyVector(drive_.x(), drive_.y(), 0.0)));
-  yaw_cap_radps_ = std::min(params_.max_yaw_rate_radps,
-                            params_.speed_margin * top(BodyVector(turn_lateral_.x(), turn_lateral_.y(), 1.0)));
+  speed_cap_mps_ = std::min(params_.max_speed_mps, params_.speed_margin * top(BodyVector(drive.x(), drive.y(), 0.0)));
+  yaw_cap_radps_ = std::min(params_.max_yaw_rate_radps, params_.speed_margin * top(BodyVector(lateral.x(), lateral.y(), 1.0)));
 }
 
 BodyVector FaultTolerantController::safe_twist(const RobotState& state, const BodyVector& desired,
@@ -120,7 +139,7 @@ BodyVector FaultTolerantController::safe_twist(const RobotState& state, const Bo
   // wheels really produce for the candidate (e.g. an S4 robot skids sideways as it turns).
   const BodyVector current = to_vector(state.twist);
   const auto predicted_clearance = [&](const BodyVector& candidate) {
-    const BodyVector twist = 0.5 * (current + realizable_ * candidate);
+    const BodyVector twist = 0.5 * (current + kinematics_.realizable * candidate);
     Pose2 p = state.pose;
     constexpr int kSteps = 5;
     const double dt = kLookAheadTime_s / kSteps;
@@ -145,11 +164,11 @@ BodyVector FaultTolerantController::safe_twist(const RobotState& state, const Bo
     std::vector<BodyVector> moves;
     for (const double sv : {-1.0, 1.0}) {
       for (const double sw : {-1.0, 0.0, 1.0}) {
-        moves.emplace_back(sv * v * drive.x() + sw * w * turn_lateral_.x(), sv * v * drive.y() + sw * w * turn_lateral_.y(), sw * w);
+        moves.emplace_back(sv * v * drive.x() + sw * w * kinematics_.turn_lateral_mps_per_radps.x(), sv * v * drive.y() + sw * w * kinematics_.turn_lateral_mps_per_radps.y(), sw * w);
       }
       const BodyVector sideways(sv * v * side.x(), sv * v * side.y(), 0.0);
-      if ((realizable_ * sideways - sideways).norm() < 1e-6 * v) moves.push_back(sideways);
-      moves.emplace_back(sv * w * turn_lateral_.x(), sv * w * turn_lateral_.y(), sv * w);
+      if ((kinematics_.realizable * sideways - sideways).norm() < 1e-6 * v) moves.push_back(sideways);
+      moves.emplace_back(sv * w * kinematics_.turn_lateral_mps_per_radps.x(), sv * w * kinematics_.turn_lateral_mps_per_radps.y(), sv * w);
     }
     BodyVector best = BodyVector::Zero();
     double best_clearance = clearance;
@@ -167,7 +186,7 @@ BodyVector FaultTolerantController::safe_twist(const RobotState& state, const Bo
     return escape();
   }
   for (const BodyVector& c : {desired, BodyVector(0.5 * desired.x(), 0.5 * desired.y(), desired.z()),
-                              BodyVector(desired.z() * turn_lateral_.x(), desired.z() * turn_lateral_.y(), desired.z())}) {
+                              BodyVector(desired.z() * kinematics_.turn_lateral_mps_per_radps.x(), desired.z() * kinematics_.turn_lateral_mps_per_radps.y(), desired.z())}) {
     if (safe(c)) return c;
   }
   escape_steps_ = kEscapeSteps;
@@ -182,12 +201,12 @@ ControlCommand FaultTolerantController::compute(const RobotState& state, const E
   const double goal_bearing_body = wrap_angle(std::atan2(to_goal.y(), to_goal.x()) - state.pose.theta_rad);
   // Drive forward or backward along the drive axis: reverse only when the goal lies well
   // behind and no obstacle is near (reversing while avoiding one makes the robot dither).
-  const double axis_angle = std::atan2(drive_.y(), drive_.x());
+  const double axis_angle = std::atan2(kinematics_.drive_axis.y(), kinematics_.drive_axis.x());
   const double current_error = wrap_angle(goal_bearing_body - axis_angle - (direction_sign_ > 0 ? 0.0 : std::numbers::pi));
-  if (!fixed_direction_ && std::abs(current_error) > kReverseAngle_rad && nearest.distance_m > params_.influence_range_m) {
+  if (kinematics_.reversible && std::abs(current_error) > kReverseAngle_rad && nearest.distance_m > params_.influence_range_m) {
     direction_sign_ = -direction_sign_;
   }
-  const Eigen::Vector2d d = direction_sign_ * drive_;
+  const Eigen::Vector2d d = direction_sign_ * kinematics_.drive_axis;
   const double drive_angle = std::atan2(d.y(), d.x());
   cmd.angle_to_goal_rad = wrap_angle(goal_bearing_body - drive_angle);
 
@@ -232,19 +251,102 @@ ControlCommand FaultTolerantController::compute(const RobotState& state, const E
       (cmd.mu == 0.0 && std::abs(cmd.angle_to_goal_rad) > kAlignAngle_rad) ? 0.0 : 1.0;
   const double speed = speed_cap_mps_ * goal_factor * turn_factor * obstacle_factor * align_factor;
   const double yaw_rate = steering * yaw_cap_radps_;
-  cmd.desired_twist = BodyVector(speed * d.x() + yaw_rate * turn_lateral_.x(), speed * d.y() + yaw_rate * turn_lateral_.y(),
+  cmd.desired_twist = BodyVector(speed * d.x() + yaw_rate * kinematics_.turn_lateral_mps_per_radps.x(), speed * d.y() + yaw_rate * kinematics_.turn_lateral_mps_per_radps.y(),
                                  yaw_rate);
   if (cmd.mu > 0.0 && nearest.distance_m < kLookAheadRange_m) {
     cmd.desired_twist = safe_twist(state, cmd.desired_twist, d, nearest.distance_m);
   }
 
-  // Twist loop: friction and rotating-frame feed-forward plus a proportional term.
+  apply_twist_loop(state, cmd);
+  return cmd;
+}
+
+void FaultTolerantController::apply_twist_loop(const RobotState& state, ControlCommand& cmd) const {
+  // Friction and rotating-frame feed-forward plus a proportional term.
   const BodyVector twist = to_vector(state.twist);
   const double m = model_->parameters().mass_kg;
   const BodyVector coriolis(-m * twist.z() * twist.y(), m * twist.z() * twist.x(), 0.0);
   const BodyVector force = model_->body_damping_matrix() * cmd.desired_twist + coriolis +
                            model_->body_mass_matrix() * (params_.twist_gain_per_s * (cmd.desired_twist - twist));
   cmd.torques_Nm = saturate_uniformly(allocation_ * force, model_->parameters().max_wheel_torque_Nm);
+}
+
+Eigen::Vector2d world_point(const Pose2& pose, const Eigen::Vector2d& body_point_m) {
+  const double c = std::cos(pose.theta_rad);
+  const double s = std::sin(pose.theta_rad);
+  return {pose.x_m + c * body_point_m.x() - s * body_point_m.y(), pose.y_m + s * body_point_m.x() + c * body_point_m.y()};
+}
+
+Pose2 pose_with_point_at(const Eigen::Vector2d& point, double heading_rad, const Eigen::Vector2d& body_point_m) {
+  const Eigen::Vector2d offset = world_point({0.0, 0.0, heading_rad}, body_point_m);
+  return {point.x() - offset.x(), point.y() - offset.y(), heading_rad};
+}
+
+SegmentDrive segment_drive(const DriveKinematics& kinematics, double heading_rad, const Eigen::Vector2d& from,
+                           const Eigen::Vector2d& to) {
+  const Eigen::Vector2d step = to - from;
+  const double direction = std::atan2(step.y(), step.x());
+  const auto heading_for = [&](double sign) { return wrap_angle(direction - kinematics.drive_angle_rad(sign)); };
+  SegmentDrive best{kinematics.preferred_sign, heading_for(kinematics.preferred_sign)};
+  if (kinematics.reversible) {
+    const SegmentDrive other{-best.sign, heading_for(-best.sign)};
+    if (std::abs(wrap_angle(other.heading_rad - heading_rad)) < std::abs(wrap_angle(best.heading_rad - heading_rad))) {
+      best = other;
+    }
+  }
+  return best;
+}
+
+ControlCommand FaultTolerantController::follow_segment(const RobotState& state, const Eigen::Vector2d& from,
+                                                       const Eigen::Vector2d& to, double sign, double look_ahead_m) {
+  ControlCommand cmd;
+  const Eigen::Vector2d pivot = world_point(state.pose, kinematics_.pivot_m);
+  const Eigen::Vector2d segment = to - from;
+  const double length = segment.norm();
+  const Eigen::Vector2d along = length > 1e-9 ? Eigen::Vector2d(segment / length) : Eigen::Vector2d::UnitX();
+  const double s = std::clamp((pivot - from).dot(along), 0.0, length);
+  const double left = length - s;
+  // Aim at a point ahead on the segment's line (pure pursuit), also past its end: aiming at the
+  // end itself, the bearing would swing as the pivot closes in, and with it the heading.
+  const Eigen::Vector2d aim = from + along * (s + look_ahead_m);
+  const Eigen::Vector2d to_aim = aim - pivot;
+  const double drive_angle = kinematics_.drive_angle_rad(sign);
+  cmd.distance_to_goal_m = (to - pivot).norm();
+  const double bearing = to_aim.norm() > 1e-6 ? std::atan2(to_aim.y(), to_aim.x()) : std::atan2(along.y(), along.x());
+  cmd.angle_to_goal_rad = wrap_angle(bearing - state.pose.theta_rad - drive_angle);
+  // The Run-To-Goal rule base steers; "distance" is the look-ahead, so it steers as it does far
+  // from the goal.
+  const std::array<double, 2> rtg_in{cmd.angle_to_goal_rad, std::max(cmd.distance_to_goal_m, look_ahead_m)};
+  cmd.attraction = rules_->run_to_goal.evaluate(rtg_in);
+  const double steering = std::clamp(cmd.attraction, -1.0, 1.0);
+  // Speed: stop at the segment's end (v² = 2 a d with a gentle a), and slow while steering.
+  constexpr double kStopDeceleration_mps2 = 0.3;
+  const double stop_speed = std::sqrt(2.0 * kStopDeceleration_mps2 * std::max(0.0, left));
+  const double turn_factor = std::max(0.1, 1.0 - 1.5 * std::abs(cmd.angle_to_goal_rad));
+  const double speed = std::min(speed_cap_mps_, stop_speed) * turn_factor;
+  const double yaw_rate = steering * yaw_cap_radps_;
+  const Eigen::Vector2d d = sign * kinematics_.drive_axis;
+  const Eigen::Vector2d& lateral = kinematics_.turn_lateral_mps_per_radps;
+  cmd.desired_twist = BodyVector(speed * d.x() + yaw_rate * lateral.x(), speed * d.y() + yaw_rate * lateral.y(), yaw_rate);
+  apply_twist_loop(state, cmd);
+  return cmd;
+}
+
+ControlCommand FaultTolerantController::turn_to(const RobotState& state, double heading_rad) {
+  ControlCommand cmd;
+  const double error = wrap_angle(heading_rad - state.pose.theta_rad);
+  cmd.angle_to_goal_rad = error;
+  // Proportional with the rate capped; the gain brakes the turn before the heading is reached.
+  constexpr double kHeadingGain_per_s = 2.0;
+  // S3/S4 turn about their pivot only in steady state: while the yaw rate changes, their healthy
+  // wheels turn them about another point and the pivot drifts (~5 cm per quarter turn at full
+  // rate). A slower turn keeps that drift to a centimetre or two.
+  constexpr double kOffsetPivotYawRate_radps = 0.25;
+  const double cap = kinematics_.pivot_m.norm() > 1e-3 ? std::min(yaw_cap_radps_, kOffsetPivotYawRate_radps) : yaw_cap_radps_;
+  const double yaw_rate = std::clamp(kHeadingGain_per_s * error, -cap, cap);
+  const Eigen::Vector2d& lateral = kinematics_.turn_lateral_mps_per_radps;
+  cmd.desired_twist = BodyVector(yaw_rate * lateral.x(), yaw_rate * lateral.y(), yaw_rate);
+  apply_twist_loop(state, cmd);
   return cmd;
 }
 

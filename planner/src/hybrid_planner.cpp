@@ -5,6 +5,7 @@
 #include <ompl/base/spaces/SE2StateSpace.h>
 #include <ompl/geometric/PathSimplifier.h>
 #include <ompl/geometric/planners/rrt/RRTConnect.h>
+#include <ompl/util/RandomNumbers.h>
 
 #include <algorithm>
 #include <chrono>
@@ -61,9 +62,140 @@ class MarginValidityChecker : public ob::StateValidityChecker {
   double margin_m_;
 };
 
+// Turning about a body point: the pose sequence, checked chord by chord. A chord of angle δ
+// strays at most |p| δ²/8 from the arc, which the margin absorbs.
+bool turn_is_clear(const CollisionWorld& world, const Eigen::Vector2d& pivot_world, const Eigen::Vector2d& pivot_body,
+                   double from_rad, double to_rad, double margin_m) {
+  const double turn = wrap_angle(to_rad - from_rad);
+  constexpr double kChord_rad = 0.1;
+  const int chords = std::max(1, static_cast<int>(std::ceil(std::abs(turn) / kChord_rad)));
+  const double delta = turn / chords;
+  const double sagitta = pivot_body.norm() * delta * delta / 8.0;
+  Pose2 previous = pose_with_point_at(pivot_world, from_rad, pivot_body);
+  for (int k = 1; k <= chords; ++k) {
+    const Pose2 next = pose_with_point_at(pivot_world, from_rad + k * delta, pivot_body);
+    if (!check_motion(world, previous, next, margin_m + sagitta).free) return false;
+    previous = next;
+  }
+  return true;
+}
+
+// Driving the pivot straight from `from` to `to` facing `heading_rad` first: the turn there,
+// then the straight drive. Returns the heading it drives with, or nothing when not clear.
+std::optional<double> drive_is_clear(const CollisionWorld& world, const DriveKinematics& k, const Eigen::Vector2d& from,
+                                     double heading_rad, const Eigen::Vector2d& to, double margin_m) {
+  const SegmentDrive drive = segment_drive(k, heading_rad, from, to);
+  if (!turn_is_clear(world, from, k.pivot_m, heading_rad, drive.heading_rad, margin_m)) return std::nullopt;
+  if (!check_motion(world, pose_with_point_at(from, drive.heading_rad, k.pivot_m),
+                    pose_with_point_at(to, drive.heading_rad, k.pivot_m), margin_m)
+           .free) {
+    return std::nullopt;
+  }
+  return drive.heading_rad;
+}
+
+// A rapidly-exploring random tree for the pivot, whose steering is the follower's own motion
+// (turn about the pivot, then drive straight): each node keeps the heading the robot arrives
+// with, so every edge is checked from the heading it really starts at. OMPL's geometric
+// planners join states by interpolation and check pairs of states, which cannot express that
+// the turn at a vertex depends on the way the robot came in; in a 2 m maze an S3 robot (pivot
+// 0.67 m off centre) found no RRTConnect route in 5 s this way.
+struct TreeNode {
+  Eigen::Vector2d pivot;
+  double heading_rad;
+  int parent;
+};
+
+std::optional<std::vector<Pose2>> plan_drivable(const CollisionWorld& world, const DriveKinematics& k, const Pose2& start,
+                                                const Eigen::Vector2d& goal, double tolerance_m, double margin_m,
+                                                double time_s) {
+  const auto deadline = std::chrono::steady_clock::now() + std::chrono::duration<double>(time_s);
+  const Bounds2& bounds = world.bounds();
+  const double extent = std::hypot(bounds.x_max_m - bounds.x_min_m, bounds.y_max_m - bounds.y_min_m);
+  const double range = std::clamp(0.1 * extent, 1.0, 5.0);
+  const auto at_goal = [&](const Eigen::Vector2d& q, double heading) {
+    const Pose2 p = pose_with_point_at(q, heading, k.pivot_m);
+    return std::hypot(p.x_m - goal.x(), p.y_m - goal.y()) <= tolerance_m;
+  };
+  std::vector<TreeNode> tree{{world_point(start, k.pivot_m), start.theta_rad, -1}};
+  ompl::RNG rng;
+  int reached = -1;
+  if (at_goal(tree[0].pivot, tree[0].heading_rad)) reached = 0;
+  while (reached < 0 && std::chrono::steady_clock::now() < deadline) {
+    const bool toward_goal = rng.uniform01() < 0.1;
+    Eigen::Vector2d sample = toward_goal ? goal
+                                         : Eigen::Vector2d(rng.uniformReal(bounds.x_min_m, bounds.x_max_m),
+                                                           rng.uniformReal(bounds.y_min_m, bounds.y_max_m));
+    std::size_t nearest = 0;
+    double best = std::numeric_limits<double>::infinity();
+    for (std::size_t i = 0; i < tree.size(); ++i) {
+      const double d = (tree[i].pivot - sample).squaredNorm();
+      if (d < best) {
+        best = d;
+        nearest = i;
+      }
+    }
+    if (toward_goal) {
+      // Where the pivot must stop for the centre to be at the goal depends on the heading it
+      // arrives with, which depends on where it stops: a few fixed-point steps settle it.
+      const TreeNode& from = tree[nearest];
+      for (int it = 0; it < 5; ++it) {
+        const double heading = segment_drive(k, from.heading_rad, from.pivot, sample).heading_rad;
+        sample = goal + world_point({0.0, 0.0, heading}, k.pivot_m);
+      }
+    }
+    // Extend toward the sample in hops of at most `range` until it is reached or blocked (as
+    // RRT-Connect does): only the first hop turns, so corridors are explored quickly.
+    for (int hop = 0; hop < 1000 && reached < 0; ++hop) {
+      const TreeNode from = tree[nearest];
+      const double gap = (sample - from.pivot).norm();
+      if (gap < 1e-3) break;
+      const Eigen::Vector2d target = gap > range ? Eigen::Vector2d(from.pivot + (sample - from.pivot) * (range / gap)) : sample;
+      const auto heading = drive_is_clear(world, k, from.pivot, from.heading_rad, target, margin_m);
+      if (!heading) break;
+      tree.push_back({target, *heading, static_cast<int>(nearest)});
+      nearest = tree.size() - 1;
+      if (at_goal(target, *heading)) reached = static_cast<int>(nearest);
+      if (gap <= range) break;
+    }
+  }
+  if (reached < 0) return std::nullopt;
+  std::vector<TreeNode> path;
+  for (int i = reached; i >= 0; i = tree[static_cast<std::size_t>(i)].parent) path.push_back(tree[static_cast<std::size_t>(i)]);
+  std::reverse(path.begin(), path.end());
+  // Shortcut: from each kept vertex, drive straight to the farthest later vertex that can be
+  // reached, provided the turn there toward the one after still fits with the new heading.
+  std::vector<TreeNode> kept{path.front()};
+  std::size_t i = 0;
+  while (i + 1 < path.size()) {
+    std::size_t next = i + 1;
+    double next_heading = path[i + 1].heading_rad;
+    for (std::size_t j = path.size() - 1; j > i + 1; --j) {
+      const auto heading = drive_is_clear(world, k, kept.back().pivot, kept.back().heading_rad, path[j].pivot, margin_m);
+      if (!heading) continue;
+      if (j + 1 < path.size() && !drive_is_clear(world, k, path[j].pivot, *heading, path[j + 1].pivot, margin_m)) continue;
+      if (j + 1 == path.size() && !at_goal(path[j].pivot, *heading)) continue;
+      next = j;
+      next_heading = *heading;
+      break;
+    }
+    if (next == i + 1) {
+      // The tree's own edge, but from the heading the robot now arrives with.
+      const auto heading = drive_is_clear(world, k, kept.back().pivot, kept.back().heading_rad, path[next].pivot, margin_m);
+      if (!heading) return std::nullopt;  // cannot happen: the tree edge started with this heading
+      next_heading = *heading;
+    }
+    kept.push_back({path[next].pivot, next_heading, -1});
+    i = next;
+  }
+  std::vector<Pose2> route;
+  for (const TreeNode& n : kept) route.push_back(pose_with_point_at(n.pivot, n.heading_rad, k.pivot_m));
+  return route;
+}
+
 std::optional<std::vector<Pose2>> plan_with_margin(const CollisionWorld& world, const Pose2& start,
-                                                             const Eigen::Vector2d& goal, double tolerance_m,
-                                                             double margin_m, double time_s) {
+                                                   const Eigen::Vector2d& goal, double tolerance_m, double margin_m,
+                                                   double time_s) {
   auto space = std::make_shared<ob::SE2StateSpace>();
   ob::RealVectorBounds b(2);
   const Bounds2& bounds = world.bounds();
@@ -72,9 +204,9 @@ std::optional<std::vector<Pose2>> plan_with_margin(const CollisionWorld& world, 
   space->setBounds(b);
   og::SimpleSetup setup(space);
   const ob::SpaceInformationPtr& si = setup.getSpaceInformation();
+  si->setStateValidityChecker(std::make_shared<MarginValidityChecker>(si, world, margin_m));
   // The world outlives the setup (both live in this call), so a non-owning pointer is enough.
   const std::shared_ptr<const CollisionWorld> borrowed(&world, [](const CollisionWorld*) {});
-  si->setStateValidityChecker(std::make_shared<MarginValidityChecker>(si, world, margin_m));
   si->setMotionValidator(std::make_shared<ClearanceMotionValidator>(si, borrowed, std::max(margin_m, 1e-4)));
   ob::ScopedState<ob::SE2StateSpace> s(space);
   s->setXY(start.x_m, start.y_m);
@@ -92,18 +224,30 @@ std::optional<std::vector<Pose2>> plan_with_margin(const CollisionWorld& world, 
 }  // namespace
 
 std::optional<std::vector<Pose2>> plan_route(const CollisionWorld& world, const Pose2& start,
-                                                      const Eigen::Vector2d& goal, double tolerance_m, double clearance_m,
-                                                      double time_s) {
+                                             const Eigen::Vector2d& goal, double tolerance_m, double clearance_m,
+                                             double time_s, const DriveKinematics* kinematics) {
   // No margin beyond what the start and the roomiest goal heading have: they must be valid.
   double goal_room = 0.0;
   for (int k = 0; k < 36; ++k) goal_room = std::max(goal_room, world.clearance({goal.x(), goal.y(), k * std::numbers::pi / 18}));
   const double room = std::min(world.clearance(start), goal_room);
   double margin = std::min(clearance_m, 0.9 * room);
-  for (int attempt = 0; attempt < 3; ++attempt) {
-    if (auto route = plan_with_margin(world, start, goal, tolerance_m, margin, time_s)) return route;
-    margin = attempt == 0 ? 0.5 * margin : 0.0;
+  if (kinematics == nullptr) {
+    for (int attempt = 0; attempt < 3; ++attempt) {
+      if (auto route = plan_with_margin(world, start, goal, tolerance_m, margin, time_s)) return route;
+      margin = attempt == 0 ? 0.5 * margin : 0.0;
+    }
+    return std::nullopt;
   }
-  return std::nullopt;
+  // A tracked route is followed to a few centimetres, so the margin halves down to 3 cm
+  // (a 1.5 m door leaves a diagonally driving omniRob 8 cm a side) but never to contact.
+  constexpr double kSmallestMargin_m = 0.03;
+  for (;;) {
+    // The last try gets longer: where only a tight route exists, finding it is slower.
+    const double budget_s = margin <= kSmallestMargin_m ? 4.0 * time_s : time_s;
+    if (auto route = plan_drivable(world, *kinematics, start, goal, tolerance_m, margin, budget_s)) return route;
+    if (margin <= kSmallestMargin_m) return std::nullopt;
+    margin = std::max(kSmallestMargin_m, 0.5 * margin);
+  }
 }
 
 namespace {
@@ -168,8 +312,9 @@ HybridRunResult run_hybrid(const MecanumModel& model, const CollisionWorld& worl
   for (int attempt = 0;; ++attempt) {
     const FaultSet now = faults_at(initial, schedule, elapsed);
     const auto planning_start = std::chrono::steady_clock::now();
+    const DriveKinematics kinematics = route_drive_kinematics(model, now);
     auto route = plan_route(world, current.pose, mission.goal, options.goal_tolerance_m, route_clearance_m(now, hybrid),
-                            hybrid.route_time_s);
+                            hybrid.route_time_s, hybrid.track_route ? &kinematics : nullptr);
     out.planning_time_s += std::chrono::duration<double>(std::chrono::steady_clock::now() - planning_start).count();
     if (!route) {
       total.outcome = Outcome::stuck;
@@ -187,6 +332,7 @@ HybridRunResult run_hybrid(const MecanumModel& model, const CollisionWorld& worl
     o.stuck_time_s = hybrid.stuck_time_s;
     o.max_time_s = options.max_time_s - elapsed;
     o.seed = options.seed + static_cast<std::uint64_t>(attempt);
+    if (hybrid.track_route) o.tracked_route = TrackedRoute{*route, now};
     std::vector<FaultEvent> later;
     for (const auto& e : schedule) {
       if (e.time_s > elapsed) later.push_back({e.time_s - elapsed, e.wheels});
@@ -199,8 +345,14 @@ HybridRunResult run_hybrid(const MecanumModel& model, const CollisionWorld& worl
     total.outcome = r.outcome;
     total.reached = r.reached;
     total.message = r.reached ? fmt::format("reached the goal at t = {:.2f} s", total.time_to_goal_s) : r.message;
-    if (r.outcome != Outcome::stuck || attempt >= hybrid.max_replans || o.max_time_s <= o.control_period_s) break;
-    ++out.replans;
+    if (r.outcome != Outcome::stuck || o.max_time_s <= o.control_period_s) break;
+    // A new fault re-plans for the wheels left (at most 4 times); being stuck uses up a re-plan.
+    if (!r.route_invalidated) {
+      if (out.replans >= hybrid.max_replans) break;
+      ++out.replans;
+    } else {
+      ++out.fault_replans;
+    }
   }
   if (out.replans > 0) total.message += fmt::format(" (after {} re-plan{})", out.replans, out.replans == 1 ? "" : "s");
   total.time_s = elapsed;

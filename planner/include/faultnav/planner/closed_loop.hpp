@@ -5,6 +5,7 @@
 
 #include <cstdint>
 #include <functional>
+#include <optional>
 #include <string>
 #include <vector>
 
@@ -16,6 +17,17 @@ namespace faultnav {
 
 enum class Outcome { reached, collision, out_of_bounds, stuck, timeout, uncontrollable, cancelled };
 [[nodiscard]] std::string_view to_string(Outcome outcome);
+
+//! A route for the robot to track instead of steering to via points (the hybrid planner's
+//! routes for a known fault set): poses joined the way DriveKinematics drives — turn about the
+//! pivot, drive straight, turn — as plan_route checks them.
+struct TrackedRoute {
+  std::vector<Pose2> poses;          //!< the first is where the robot starts
+  FaultSet faults;                   //!< the fault set the route was planned for
+  double look_ahead_m = 0.4;         //!< pure-pursuit distance along the segment
+  double heading_tolerance_rad = 0.03;
+  double arrival_tolerance_m = 0.03;
+};
 
 struct RunOptions {
   ControllerParameters controller;
@@ -31,6 +43,9 @@ struct RunOptions {
   Twist2 start_twist;                //!< the robot's body twist at the start (at rest by default)
   double via_radius_m = 1.0;         //!< a via point counts as passed within this distance
   bool record_trajectory = true;
+  //! When set, the robot tracks it (via points are ignored). The run ends `stuck` with
+  //! RunResult::route_invalidated when the FDI reports a fault the route was not planned for.
+  std::optional<TrackedRoute> tracked_route;
   //! Polled every control period; true ends the run as `cancelled` (an OMPL termination
   //! condition, a GUI's stop button). Empty: never.
   std::function<bool()> stop_requested;
@@ -71,6 +86,7 @@ struct RunResult {
   double wall_time_s = 0.0;
   FdiReport fdi;
   RobotState final_state;            //!< where the run ended (after the last recorded sample)
+  bool route_invalidated = false;    //!< a new fault made the tracked route undrivable
   std::vector<TrajectorySample> trajectory;
 };
 

@@ -47,6 +47,48 @@ struct FuzzyRuleBases {
   static FuzzyRuleBases load(const std::filesystem::path& directory);
 };
 
+//! How the controller drives a robot whose healthy wheels are those outside a fault set: it
+//! translates along one body axis and turns about one body point (the pivot, which stays still
+//! while it turns). That makes every controllable fault set a unicycle at the pivot, which is
+//! what the hybrid planner's routes are checked for.
+struct DriveKinematics {
+  Eigen::Vector2d drive_axis = Eigen::Vector2d::UnitX();  //!< body-frame unit vector
+  //! Body velocity per rad/s of turn the healthy wheels make with it (S3/S4 turn with a
+  //! sideways velocity; zero for S1, S2, S5, which turn on the spot).
+  Eigen::Vector2d turn_lateral_mps_per_radps = Eigen::Vector2d::Zero();
+  Eigen::Vector2d pivot_m = Eigen::Vector2d::Zero();  //!< body-frame turning point
+  //! False for S3/S4: the robot keeps the drive sign `preferred_sign` (pivot trailing).
+  bool reversible = true;
+  double preferred_sign = 1.0;
+  //! Steady twist the healthy wheels make when asked for ξ: D_b⁻¹ J⁺ᵀ Γ D_b ξ.
+  Eigen::Matrix3d realizable = Eigen::Matrix3d::Identity();
+  //! The drive axis with a sign, as an angle from body x.
+  [[nodiscard]] double drive_angle_rad(double sign) const;
+};
+
+//! The drive kinematics of a fault set (Γ from allocation_matrix, the axis from analyze()).
+[[nodiscard]] DriveKinematics drive_kinematics(const MecanumModel& model, FaultSet faults);
+//! As a route tracker drives: it controls the pivot itself, which moves like a unicycle either
+//! way, so S3/S4 may reverse too (in a 2 m maze an S3 robot that may not reverse cannot leave
+//! a dead end: turning about a pivot 0.67 m off centre sweeps a 2.4 m circle).
+[[nodiscard]] DriveKinematics route_drive_kinematics(const MecanumModel& model, FaultSet faults);
+
+//! How a route follower drives its pivot straight from `from` to `to` when it faces
+//! `heading_rad` there: the drive sign (the one needing the shorter turn, where the robot may
+//! reverse) and the body heading that puts the signed drive axis along the segment.
+struct SegmentDrive {
+  double sign = 1.0;
+  double heading_rad = 0.0;
+};
+[[nodiscard]] SegmentDrive segment_drive(const DriveKinematics& kinematics, double heading_rad,
+                                         const Eigen::Vector2d& from, const Eigen::Vector2d& to);
+
+//! World position of a body-frame point (e.g. the pivot) at a pose.
+[[nodiscard]] Eigen::Vector2d world_point(const Pose2& pose, const Eigen::Vector2d& body_point_m);
+//! The pose whose body-frame point `body_point_m` lies at `point` with heading `heading_rad`.
+[[nodiscard]] Pose2 pose_with_point_at(const Eigen::Vector2d& point, double heading_rad,
+                                       const Eigen::Vector2d& body_point_m);
+
 //! What one control step decided, for logs and plots.
 struct ControlCommand {
   WheelVector torques_Nm = WheelVector::Zero();
@@ -69,9 +111,20 @@ class FaultTolerantController {
   void set_known_faults(FaultSet faults);
   [[nodiscard]] FaultSet known_faults() const { return faults_; }
   //! Body-frame drive direction currently in use.
-  [[nodiscard]] Eigen::Vector2d drive_direction() const { return direction_sign_ * drive_; }
+  [[nodiscard]] Eigen::Vector2d drive_direction() const { return direction_sign_ * kinematics_.drive_axis; }
   [[nodiscard]] ControlCommand compute(const RobotState& state, const Eigen::Vector2d& goal,
                                        const NearestObstacle& nearest);
+  [[nodiscard]] const DriveKinematics& kinematics() const { return kinematics_; }
+
+  //! Route following (hybrid planner), for a route checked for these kinematics: the pivot
+  //! moves along the segment `from`→`to` with the drive axis signed by `sign`, steered by the
+  //! Run-To-Goal rule base toward a point `look_ahead_m` ahead on the segment. It slows to
+  //! stop at `to`. The obstacle controller stays off: the route already keeps the clearance,
+  //! and its repulsion would push the robot off it where the margin is a few centimetres.
+  [[nodiscard]] ControlCommand follow_segment(const RobotState& state, const Eigen::Vector2d& from,
+                                              const Eigen::Vector2d& to, double sign, double look_ahead_m);
+  //! Turns about the pivot to `heading_rad` (the shorter way).
+  [[nodiscard]] ControlCommand turn_to(const RobotState& state, double heading_rad);
 
  private:
   const MecanumModel* model_;
@@ -79,18 +132,17 @@ class FaultTolerantController {
   const CollisionWorld* world_;
   [[nodiscard]] BodyVector safe_twist(const RobotState& state, const BodyVector& desired, const Eigen::Vector2d& drive,
                                       double clearance);
+  // The twist loop: desired twist → allocated, saturated wheel torques.
+  void apply_twist_loop(const RobotState& state, ControlCommand& cmd) const;
   ControllerParameters params_;
   FaultSet faults_;
   Eigen::Matrix<double, 4, 3> allocation_ = Eigen::Matrix<double, 4, 3>::Zero();
-  Eigen::Matrix3d realizable_ = Eigen::Matrix3d::Identity();
-  Eigen::Vector2d turn_lateral_ = Eigen::Vector2d::Zero();  // body velocity per rad/s of turn
-  Eigen::Vector2d drive_ = Eigen::Vector2d::UnitX();
+  DriveKinematics kinematics_;
   double direction_sign_ = 1.0;
   double speed_cap_mps_ = 0.0;
   double yaw_cap_radps_ = 0.0;
   double avoid_side_ = 0.0;  // −1 right, +1 left, 0 none: kept while an obstacle is ahead
   int escape_steps_ = 0;     // control periods left in an escape manoeuvre
-  bool fixed_direction_ = false;  // S3/S4: the drive sign that trails the pivot is kept
 };
 
 }  // namespace faultnav

@@ -21,7 +21,7 @@
 namespace faultnav {
 
 struct HybridOptions {
-  double route_time_s = 1.0;                 //!< planning time per (re)plan
+  double route_time_s = 2.0;                 //!< planning time per (re)plan
   int max_replans = 6;                       //!< re-plans after the first route
   double full_mobility_clearance_m = 0.3;    //!< route margin for S1/S2
   double reduced_mobility_clearance_m = 0.6; //!< route margin for S3/S4/S5
@@ -29,6 +29,9 @@ struct HybridOptions {
   double via_spacing_m = 1.5;                //!< route segments are split into via points this far apart
   double via_radius_m = 0.8;                 //!< a via point counts as passed within this distance
   double influence_range_m = 1.0;            //!< d_o while following a route that already keeps clearance
+  //! Plan routes for the fault set's drive kinematics and track them (turn, drive straight,
+  //! turn); false: route any SE(2) way and steer the fuzzy controller to via points on it.
+  bool track_route = true;
 };
 
 //! Throws faultnav::Error naming the field.
@@ -41,13 +44,18 @@ void validate(const HybridOptions& options, std::string_view source);
 //! `start` to within `tolerance_m` of `goal`, keeping at least `clearance_m` from every obstacle
 //! and the boundary (tried with half, then no margin if none is found in `time_s`). Empty when
 //! there is none.
+//! With `kinematics`, consecutive poses are joined the way a route follower with those drive
+//! kinematics moves (turn about the pivot, drive straight along the drive axis, turn), and
+//! every such motion is checked; without, by straight SE(2) motions.
 [[nodiscard]] std::optional<std::vector<Pose2>> plan_route(const CollisionWorld& world, const Pose2& start,
-                                                                     const Eigen::Vector2d& goal, double tolerance_m,
-                                                                     double clearance_m, double time_s);
+                                                            const Eigen::Vector2d& goal, double tolerance_m,
+                                                            double clearance_m, double time_s,
+                                                            const DriveKinematics* kinematics = nullptr);
 
 struct HybridRunResult {
   RunResult run;                 //!< the whole drive, segments joined (times continue)
-  int replans = 0;
+  int replans = 0;               //!< after getting stuck
+  int fault_replans = 0;         //!< after the FDI reported a new fault
   double planning_time_s = 0.0;  //!< wall time spent planning routes
   std::vector<std::vector<Pose2>> routes;  //!< every route planned, in order
 };
