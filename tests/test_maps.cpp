@@ -108,6 +108,95 @@ TEST(Hybrid, GetsOutOfTrapsThePaperControllerIsStuckIn) {
   }
 }
 
+TEST(Hybrid, DriveKinematicsTurnAboutAStillPivotAndDriveAlongARealizableAxis) {
+  const LoadedMap m = load("paper");
+  for (const FaultSet faults : all_fault_sets()) {
+    if (!analyze(m.model, faults).controllable) continue;
+    SCOPED_TRACE(faults.to_string());
+    const DriveKinematics k = drive_kinematics(m.model, faults);
+    // Driving along the axis is a motion the healthy wheels make in steady state.
+    const BodyVector drive(k.drive_axis.x(), k.drive_axis.y(), 0.0);
+    EXPECT_LT((k.realizable * drive - drive).norm(), 1e-9);
+    // Turning: the realizable twist with ω = 1 leaves the pivot still.
+    const BodyVector turn = k.realizable * BodyVector(k.turn_lateral_mps_per_radps.x(), k.turn_lateral_mps_per_radps.y(), 1.0);
+    const Eigen::Vector2d pivot_velocity = turn.head<2>() + turn.z() * Eigen::Vector2d(-k.pivot_m.y(), k.pivot_m.x());
+    EXPECT_LT(pivot_velocity.norm(), 1e-9);
+    const PaperState state = classify(faults);
+    if (state == PaperState::S3 || state == PaperState::S4) {
+      EXPECT_GT(k.pivot_m.norm(), 0.1);
+      EXPECT_LT(std::abs(k.pivot_m.dot(Eigen::Vector2d(-k.drive_axis.y(), k.drive_axis.x()))), 1e-9);  // on the axis
+      EXPECT_FALSE(k.reversible);
+      EXPECT_TRUE(route_drive_kinematics(m.model, faults).reversible);
+    } else {
+      EXPECT_EQ(k.pivot_m.norm(), 0.0);
+    }
+  }
+}
+
+// A wall with a 1.5 m door between start and goal: a diagonally driving (S5) omniRob sweeps
+// 1.34 m, so it passes only straight through the middle, with its body at 45°.
+CollisionWorld door_world(const RobotParameters& robot) {
+  std::vector<Obstacle> walls;
+  walls.push_back({"lower", BoxObstacle{5.0, 1.125, 0.3, 2.25, 0.0, 0.0, 1.0}});
+  walls.push_back({"upper", BoxObstacle{5.0, 4.875, 0.3, 2.25, 0.0, 0.0, 1.0}});
+  return CollisionWorld(Bounds2{0.0, 0.0, 10.0, 6.0}, std::move(walls), Footprint{robot.footprint_length_m, robot.footprint_width_m});
+}
+
+TEST(Hybrid, TrackedRoutesAreDrivableTheWayTheFollowerDrives) {
+  const LoadedMap m = load("paper");
+  const CollisionWorld world = door_world(m.model.parameters());
+  const Pose2 start{2.0, 3.0, 0.0};
+  const Eigen::Vector2d goal(8.0, 3.0);
+  for (const char* text : {"none", "13", "24", "12", "14"}) {
+    SCOPED_TRACE(text);
+    const DriveKinematics k = route_drive_kinematics(m.model, FaultSet::parse(text));
+    // 6 cm: what the door leaves the S5 robot (a larger margin would only be given up after
+    // the planning time runs out).
+    const auto route = plan_route(world, start, goal, 0.3, 0.06, 10.0, &k);
+    ASSERT_TRUE(route.has_value());
+    // Re-check independently: turn about the pivot chord by chord, then drive straight with the
+    // heading the next pose records.
+    for (std::size_t i = 1; i < route->size(); ++i) {
+      const Pose2& a = (*route)[i - 1];
+      const Pose2& b = (*route)[i];
+      const Eigen::Vector2d qa = world_point(a, k.pivot_m);
+      const Eigen::Vector2d qb = world_point(b, k.pivot_m);
+      const SegmentDrive d = segment_drive(k, a.theta_rad, qa, qb);
+      EXPECT_NEAR(wrap_angle(d.heading_rad - b.theta_rad), 0.0, 1e-9) << "pose " << i << " has the heading it arrives with";
+      const double turn = wrap_angle(d.heading_rad - a.theta_rad);
+      for (int c = 0; c < 64; ++c) {
+        const Pose2 p0 = pose_with_point_at(qa, a.theta_rad + turn * c / 64.0, k.pivot_m);
+        const Pose2 p1 = pose_with_point_at(qa, a.theta_rad + turn * (c + 1) / 64.0, k.pivot_m);
+        ASSERT_TRUE(check_motion(world, p0, p1).free) << "turn before segment " << i;
+      }
+      ASSERT_TRUE(check_motion(world, pose_with_point_at(qa, d.heading_rad, k.pivot_m), b).free) << "segment " << i;
+    }
+    EXPECT_LE(std::hypot(route->back().x_m - goal.x(), route->back().y_m - goal.y()), 0.3);
+  }
+}
+
+TEST(Hybrid, DiagonalRobotTracksItsRouteThroughADoor) {
+  // The case that failed before routes were planned for the drive kinematics: S5 at a 1.5 m door.
+  const LoadedMap m = load("paper");
+  const CollisionWorld world = door_world(m.model.parameters());
+  Mission mission;
+  mission.name = "door";
+  mission.start = {2.0, 3.0, 0.0};
+  mission.goal = Eigen::Vector2d(8.0, 3.0);
+  RunOptions o;
+  o.max_time_s = 120.0;
+  HybridOptions h;
+  h.route_time_s = 10.0;
+  h.full_mobility_clearance_m = h.reduced_mobility_clearance_m = 0.06;  // as above
+  for (const char* text : {"13", "12"}) {
+    SCOPED_TRACE(text);
+    const HybridRunResult r = run_hybrid(m.model, world, rules(), mission, FaultSet::parse(text), {}, o, h);
+    EXPECT_EQ(r.run.outcome, Outcome::reached) << r.run.message;
+    EXPECT_EQ(r.run.collisions, 0);
+    for (const auto& s : r.run.trajectory) ASSERT_TRUE(world.is_valid(s.state.pose)) << "t = " << s.time_s;
+  }
+}
+
 TEST(Hybrid, MidRunFaultIsHandledAcrossLegs) {
   const LoadedMap m = load("u_trap");
   RunOptions o;

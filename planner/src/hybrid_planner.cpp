@@ -108,7 +108,7 @@ struct TreeNode {
 
 std::optional<std::vector<Pose2>> plan_drivable(const CollisionWorld& world, const DriveKinematics& k, const Pose2& start,
                                                 const Eigen::Vector2d& goal, double tolerance_m, double margin_m,
-                                                double time_s) {
+                                                double time_s, const std::vector<Eigen::Vector2d>& seeds) {
   const auto deadline = std::chrono::steady_clock::now() + std::chrono::duration<double>(time_s);
   const Bounds2& bounds = world.bounds();
   const double extent = std::hypot(bounds.x_max_m - bounds.x_min_m, bounds.y_max_m - bounds.y_min_m);
@@ -122,10 +122,14 @@ std::optional<std::vector<Pose2>> plan_drivable(const CollisionWorld& world, con
   int reached = -1;
   if (at_goal(tree[0].pivot, tree[0].heading_rad)) reached = 0;
   while (reached < 0 && std::chrono::steady_clock::now() < deadline) {
-    const bool toward_goal = rng.uniform01() < 0.1;
+    const double draw = rng.uniform01();
+    const bool toward_goal = draw < 0.1;
     Eigen::Vector2d sample = toward_goal ? goal
                                          : Eigen::Vector2d(rng.uniformReal(bounds.x_min_m, bounds.x_max_m),
                                                            rng.uniformReal(bounds.y_min_m, bounds.y_max_m));
+    if (!toward_goal && draw < 0.4 && !seeds.empty()) {
+      sample = seeds[static_cast<std::size_t>(rng.uniformInt(0, static_cast<int>(seeds.size()) - 1))];
+    }
     std::size_t nearest = 0;
     double best = std::numeric_limits<double>::infinity();
     for (std::size_t i = 0; i < tree.size(); ++i) {
@@ -164,7 +168,9 @@ std::optional<std::vector<Pose2>> plan_drivable(const CollisionWorld& world, con
   for (int i = reached; i >= 0; i = tree[static_cast<std::size_t>(i)].parent) path.push_back(tree[static_cast<std::size_t>(i)]);
   std::reverse(path.begin(), path.end());
   // Shortcut: from each kept vertex, drive straight to the farthest later vertex that can be
-  // reached, provided the turn there toward the one after still fits with the new heading.
+  // reached, provided the robot, arriving with the new heading, can still drive the tree's next
+  // edge and arrives at its end as the tree did (so every later tree edge stays valid, and the
+  // last vertex still puts the centre at the goal).
   std::vector<TreeNode> kept{path.front()};
   std::size_t i = 0;
   while (i + 1 < path.size()) {
@@ -173,7 +179,10 @@ std::optional<std::vector<Pose2>> plan_drivable(const CollisionWorld& world, con
     for (std::size_t j = path.size() - 1; j > i + 1; --j) {
       const auto heading = drive_is_clear(world, k, kept.back().pivot, kept.back().heading_rad, path[j].pivot, margin_m);
       if (!heading) continue;
-      if (j + 1 < path.size() && !drive_is_clear(world, k, path[j].pivot, *heading, path[j + 1].pivot, margin_m)) continue;
+      if (j + 1 < path.size()) {
+        const auto after = drive_is_clear(world, k, path[j].pivot, *heading, path[j + 1].pivot, margin_m);
+        if (!after || std::abs(wrap_angle(*after - path[j + 1].heading_rad)) > 1e-9) continue;
+      }
       if (j + 1 == path.size() && !at_goal(path[j].pivot, *heading)) continue;
       next = j;
       next_heading = *heading;
@@ -182,7 +191,8 @@ std::optional<std::vector<Pose2>> plan_drivable(const CollisionWorld& world, con
     if (next == i + 1) {
       // The tree's own edge, but from the heading the robot now arrives with.
       const auto heading = drive_is_clear(world, k, kept.back().pivot, kept.back().heading_rad, path[next].pivot, margin_m);
-      if (!heading) return std::nullopt;  // cannot happen: the tree edge started with this heading
+      // By the rule above the robot arrives at i as the tree did, so this is the tree's edge.
+      if (!heading) return std::nullopt;
       next_heading = *heading;
     }
     kept.push_back({path[next].pivot, next_heading, -1});
@@ -223,6 +233,71 @@ std::optional<std::vector<Pose2>> plan_with_margin(const CollisionWorld& world, 
 
 }  // namespace
 
+// Where a drivable route must thread through: along a route that may take any heading (found
+// quickly, by RRTConnect), the tight spots — where the robot driving along it would keep less
+// than `margin_m` + 0.3 m — are searched for the line (direction within ±20°, offset within
+// ±0.5 m, then refined to 1° and 2 cm) that keeps the most clearance over ±0.4 m of its length. Points on that line before,
+// in and after the spot make samples; the smallest such clearance is the bottleneck, which
+// tells which margin is worth trying at all.
+struct Passages {
+  std::vector<Eigen::Vector2d> seeds;
+  double bottleneck_m = std::numeric_limits<double>::infinity();
+};
+
+Passages find_passages(const CollisionWorld& world, const DriveKinematics& k, const std::vector<Pose2>& free_route,
+                       double margin_m) {
+  const auto aligned_clearance = [&](const Eigen::Vector2d& q, double direction) {
+    double best = 0.0;
+    for (const double sign : {1.0, -1.0}) {
+      if (!k.reversible && sign != k.preferred_sign) continue;
+      best = std::max(best, world.clearance(pose_with_point_at(q, wrap_angle(direction - k.drive_angle_rad(sign)), k.pivot_m)));
+    }
+    return best;
+  };
+  Passages out;
+  constexpr double kSpacing_m = 0.5;
+  constexpr double kDegree_rad = std::numbers::pi / 180.0;
+  for (std::size_t i = 1; i < free_route.size(); ++i) {
+    const Eigen::Vector2d a(free_route[i - 1].x_m, free_route[i - 1].y_m);
+    const Eigen::Vector2d b(free_route[i].x_m, free_route[i].y_m);
+    const double length = (b - a).norm();
+    if (length < 1e-6) continue;
+    const double route_direction = std::atan2(b.y() - a.y(), b.x() - a.x());
+    for (double s = 0.0; s < length; s += kSpacing_m) {
+      const Eigen::Vector2d c = a + (b - a) * (s / length);
+      if (aligned_clearance(c, route_direction) >= margin_m + 0.3) continue;
+      double best = -1.0;
+      Eigen::Vector2d best_point = c;
+      double best_direction = route_direction;
+      const auto search = [&](Eigen::Vector2d centre, double direction, double turn_step, double offset_step) {
+        for (int turn = -4; turn <= 4; ++turn) {
+          const double d = direction + turn * turn_step;
+          const Eigen::Vector2d normal(-std::sin(d), std::cos(d));
+          const Eigen::Vector2d along(std::cos(d), std::sin(d));
+          for (int offset = -5; offset <= 5; ++offset) {
+            const Eigen::Vector2d q = centre + offset * offset_step * normal;
+            // The line, not the point: a spot next to a door must find the line through it.
+            double v = std::numeric_limits<double>::infinity();
+            for (int t = -2; t <= 2 && v > best; ++t) v = std::min(v, aligned_clearance(q + 0.2 * t * along, d));
+            if (v > best) {
+              best = v;
+              best_point = q;
+              best_direction = d;
+            }
+          }
+        }
+      };
+      search(c, route_direction, 5.0 * kDegree_rad, 0.1);
+      search(best_point, best_direction, 1.0 * kDegree_rad, 0.02);
+      out.bottleneck_m = std::min(out.bottleneck_m, best);
+      if (best < margin_m) continue;
+      const Eigen::Vector2d along(std::cos(best_direction), std::sin(best_direction));
+      for (const double t : {-1.0, 0.0, 1.0}) out.seeds.push_back(best_point + t * along);
+    }
+  }
+  return out;
+}
+
 std::optional<std::vector<Pose2>> plan_route(const CollisionWorld& world, const Pose2& start,
                                              const Eigen::Vector2d& goal, double tolerance_m, double clearance_m,
                                              double time_s, const DriveKinematics* kinematics) {
@@ -244,7 +319,26 @@ std::optional<std::vector<Pose2>> plan_route(const CollisionWorld& world, const 
   for (;;) {
     // The last try gets longer: where only a tight route exists, finding it is slower.
     const double budget_s = margin <= kSmallestMargin_m ? 4.0 * time_s : time_s;
-    if (auto route = plan_drivable(world, *kinematics, start, goal, tolerance_m, margin, budget_s)) return route;
+    // A route that may take any heading comes first: it is a relaxation (where there is none at
+    // this margin, there is no drivable one either, and the margin shrinks at once), RRTConnect
+    // finds it in milliseconds, and its tight spots say where the drivable route must thread
+    // through and which margin they leave room for.
+    if (const auto free_route = plan_with_margin(world, start, goal, tolerance_m, margin, 0.25 * budget_s)) {
+      const Passages passages = find_passages(world, *kinematics, *free_route, margin);
+      if (passages.bottleneck_m >= margin) {
+        if (auto route = plan_drivable(world, *kinematics, start, goal, tolerance_m, margin, 0.75 * budget_s, passages.seeds)) {
+          return route;
+        }
+      } else if (margin > kSmallestMargin_m) {
+        // Too tight somewhere on the way: skip straight to a margin the bottleneck leaves room
+        // for (with room to hit the line: the search is on a grid).
+        margin = std::max(kSmallestMargin_m, std::min(0.5 * margin, 0.6 * passages.bottleneck_m));
+        continue;
+      } else if (auto route = plan_drivable(world, *kinematics, start, goal, tolerance_m, margin, 0.75 * budget_s,
+                                            passages.seeds)) {
+        return route;  // the bottleneck is an estimate on a grid: try anyway at the last margin
+      }
+    }
     if (margin <= kSmallestMargin_m) return std::nullopt;
     margin = std::max(kSmallestMargin_m, 0.5 * margin);
   }

@@ -1,16 +1,21 @@
 #pragma once
-//! Global guidance for the fuzzy controller: a geometric route (OMPL RRTConnect on SE(2) with
-//! faultnav's checkers, then shortcut) turned into via points that the controller follows, and
-//! re-planned from where the robot is when it gets stuck. The paper's reactive controller only
-//! sees the nearest obstacle, so it is trapped by U-shaped walls, mazes and passages off the
-//! straight line; the route removes those local minima and the controller keeps doing what it
-//! does well: avoiding the walls and coping with the failed wheels.
+//! Global guidance for the fuzzy controller: a route planned for what the faulty robot can still
+//! drive, tracked segment by segment, and re-planned from where the robot is when it gets stuck
+//! or the FDI reports a new fault. The paper's reactive controller only sees the nearest
+//! obstacle, so it is trapped by U-shaped walls, mazes and passages off the straight line; the
+//! route removes those local minima.
 //!
-//! Fault-aware: the route keeps a clearance chosen for what the robot can still drive. With
-//! all wheels or three (S1/S2) it turns on the spot, so a small margin suffices; with two
-//! (S3/S4 pivot about a point on an axis, S5 translates along one diagonal only) it needs room
-//! to re-orient, so the route keeps more clearance (falling back to less when no such route
-//! exists in the time given).
+//! Fault-aware: every controllable fault set drives like a unicycle at its pivot
+//! (DriveKinematics): S1/S2 along body x, S3 along body y, S5 along one body diagonal, turning on
+//! the spot or, for S3/S4, about a point 0.67 m off centre. So a route is a chain of "turn about
+//! the pivot, then drive straight" motions, each checked with the footprint at the heading the
+//! robot will really have: an S5 robot passes a 1.5 m door only straight through its middle with
+//! its body at 45°. Routes come from a pivot RRT seeded at the tight spots of an any-heading
+//! RRTConnect route (see plan_route), keep a margin that starts with the fault set's clearance
+//! and shrinks to what the tightest passage leaves (never below 3 cm), and are tracked by a
+//! turn/drive state machine whose driving is steered by the Run-To-Goal rule base (pure pursuit
+//! along the segment). With `track_route = false` the earlier scheme is kept for comparison:
+//! an any-heading route split into via points that the fuzzy controller steers to.
 
 #include <cstdint>
 #include <optional>
@@ -21,13 +26,13 @@
 namespace faultnav {
 
 struct HybridOptions {
-  double route_time_s = 2.0;                 //!< planning time per (re)plan
+  double route_time_s = 2.0;                 //!< planning time per margin tried (see plan_route)
   int max_replans = 6;                       //!< re-plans after the first route
   double full_mobility_clearance_m = 0.3;    //!< route margin for S1/S2
   double reduced_mobility_clearance_m = 0.6; //!< route margin for S3/S4/S5
   double stuck_time_s = 15.0;                //!< shorter than the pure controller's: re-plan early
-  double via_spacing_m = 1.5;                //!< route segments are split into via points this far apart
-  double via_radius_m = 0.8;                 //!< a via point counts as passed within this distance
+  double via_spacing_m = 1.5;                //!< (track_route = false) via points this far apart on the route
+  double via_radius_m = 0.8;                 //!< (track_route = false) a via point counts as passed within this
   double influence_range_m = 1.0;            //!< d_o while following a route that already keeps clearance
   //! Plan routes for the fault set's drive kinematics and track them (turn, drive straight,
   //! turn); false: route any SE(2) way and steer the fuzzy controller to via points on it.
@@ -42,11 +47,15 @@ void validate(const HybridOptions& options, std::string_view source);
 
 //! A collision-free route for the footprint (poses with the headings it was checked with) from
 //! `start` to within `tolerance_m` of `goal`, keeping at least `clearance_m` from every obstacle
-//! and the boundary (tried with half, then no margin if none is found in `time_s`). Empty when
-//! there is none.
-//! With `kinematics`, consecutive poses are joined the way a route follower with those drive
-//! kinematics moves (turn about the pivot, drive straight along the drive axis, turn), and
-//! every such motion is checked; without, by straight SE(2) motions.
+//! and the boundary. Empty when none is found.
+//! Without `kinematics`: RRTConnect on SE(2) (straight SE(2) motions), tried with half, then no
+//! margin if none is found in `time_s`.
+//! With `kinematics`: consecutive poses are joined the way a route follower moves (turn about the
+//! pivot from the pose's heading, drive the pivot straight with the drive axis along the way;
+//! each pose records the heading the robot arrives with). Per margin (halving, or jumping to
+//! what the tightest passage leaves, down to 3 cm): an any-heading RRTConnect route (none: next
+//! margin), its tight spots searched for the line through them, then a pivot RRT whose samples
+//! include points on those lines (`time_s` per margin, 4× at the last).
 [[nodiscard]] std::optional<std::vector<Pose2>> plan_route(const CollisionWorld& world, const Pose2& start,
                                                             const Eigen::Vector2d& goal, double tolerance_m,
                                                             double clearance_m, double time_s,
