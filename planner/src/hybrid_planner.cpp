@@ -323,10 +323,10 @@ std::optional<std::vector<Pose2>> plan_route(const CollisionWorld& world, const 
     // this margin, there is no drivable one either, and the margin shrinks at once), RRTConnect
     // finds it in milliseconds, and its tight spots say where the drivable route must thread
     // through and which margin they leave room for.
-    if (const auto free_route = plan_with_margin(world, start, goal, tolerance_m, margin, 0.25 * budget_s)) {
+    if (const auto free_route = plan_with_margin(world, start, goal, tolerance_m, margin, 0.1 * budget_s)) {
       const Passages passages = find_passages(world, *kinematics, *free_route, margin);
       if (passages.bottleneck_m >= margin) {
-        if (auto route = plan_drivable(world, *kinematics, start, goal, tolerance_m, margin, 0.75 * budget_s, passages.seeds)) {
+        if (auto route = plan_drivable(world, *kinematics, start, goal, tolerance_m, margin, 0.9 * budget_s, passages.seeds)) {
           return route;
         }
       } else if (margin > kSmallestMargin_m) {
@@ -334,7 +334,7 @@ std::optional<std::vector<Pose2>> plan_route(const CollisionWorld& world, const 
         // for (with room to hit the line: the search is on a grid).
         margin = std::max(kSmallestMargin_m, std::min(0.5 * margin, 0.6 * passages.bottleneck_m));
         continue;
-      } else if (auto route = plan_drivable(world, *kinematics, start, goal, tolerance_m, margin, 0.75 * budget_s,
+      } else if (auto route = plan_drivable(world, *kinematics, start, goal, tolerance_m, margin, 0.9 * budget_s,
                                             passages.seeds)) {
         return route;  // the bottleneck is an estimate on a grid: try anyway at the last margin
       }
