@@ -117,6 +117,33 @@ std::optional<std::vector<Pose2>> plan_drivable(const CollisionWorld& world, con
     const Pose2 p = pose_with_point_at(q, heading, k.pivot_m);
     return std::hypot(p.x_m - goal.x(), p.y_m - goal.y()) <= tolerance_m;
   };
+  // Where the pivot must stop for the centre to be at the goal depends on the heading it
+  // arrives with, which depends on where it stops: a few fixed-point steps settle it.
+  const auto goal_pivot_from = [&](const TreeNode& from) {
+    Eigen::Vector2d target = goal;
+    for (int it = 0; it < 5; ++it) {
+      const double heading = segment_drive(k, from.heading_rad, from.pivot, target).heading_rad;
+      target = goal + world_point({0.0, 0.0, heading}, k.pivot_m);
+    }
+    return target;
+  };
+  // Approach lines: the directions from which the robot, driving in, fits at the goal with the
+  // margin (near a wall only some do); points on them are samples too.
+  std::vector<Eigen::Vector2d> samples = seeds;
+  for (int i = 0; i < 16; ++i) {
+    const double direction = i * std::numbers::pi / 8.0;
+    const Eigen::Vector2d along(std::cos(direction), std::sin(direction));
+    for (const double sign : {1.0, -1.0}) {
+      const double heading = wrap_angle(direction - k.drive_angle_rad(sign));
+      const Eigen::Vector2d q = goal + world_point({0.0, 0.0, heading}, k.pivot_m);
+      if (check_motion(world, pose_with_point_at(q - along, heading, k.pivot_m), pose_with_point_at(q, heading, k.pivot_m),
+                       margin_m)
+              .free) {
+        samples.push_back(q - along);
+        samples.push_back(q - 2.5 * along);
+      }
+    }
+  }
   std::vector<TreeNode> tree{{world_point(start, k.pivot_m), start.theta_rad, -1}};
   ompl::RNG rng;
   int reached = -1;
@@ -127,8 +154,8 @@ std::optional<std::vector<Pose2>> plan_drivable(const CollisionWorld& world, con
     Eigen::Vector2d sample = toward_goal ? goal
                                          : Eigen::Vector2d(rng.uniformReal(bounds.x_min_m, bounds.x_max_m),
                                                            rng.uniformReal(bounds.y_min_m, bounds.y_max_m));
-    if (!toward_goal && draw < 0.4 && !seeds.empty()) {
-      sample = seeds[static_cast<std::size_t>(rng.uniformInt(0, static_cast<int>(seeds.size()) - 1))];
+    if (!toward_goal && draw < 0.4 && !samples.empty()) {
+      sample = samples[static_cast<std::size_t>(rng.uniformInt(0, static_cast<int>(samples.size()) - 1))];
     }
     std::size_t nearest = 0;
     double best = std::numeric_limits<double>::infinity();
@@ -139,15 +166,7 @@ std::optional<std::vector<Pose2>> plan_drivable(const CollisionWorld& world, con
         nearest = i;
       }
     }
-    if (toward_goal) {
-      // Where the pivot must stop for the centre to be at the goal depends on the heading it
-      // arrives with, which depends on where it stops: a few fixed-point steps settle it.
-      const TreeNode& from = tree[nearest];
-      for (int it = 0; it < 5; ++it) {
-        const double heading = segment_drive(k, from.heading_rad, from.pivot, sample).heading_rad;
-        sample = goal + world_point({0.0, 0.0, heading}, k.pivot_m);
-      }
-    }
+    if (toward_goal) sample = goal_pivot_from(tree[nearest]);
     // Extend toward the sample in hops of at most `range` until it is reached or blocked (as
     // RRT-Connect does): only the first hop turns, so corridors are explored quickly.
     for (int hop = 0; hop < 1000 && reached < 0; ++hop) {
@@ -161,6 +180,16 @@ std::optional<std::vector<Pose2>> plan_drivable(const CollisionWorld& world, con
       nearest = tree.size() - 1;
       if (at_goal(target, *heading)) reached = static_cast<int>(nearest);
       if (gap <= range) break;
+    }
+    // From the newest node, try the goal straight away (open maps need no more).
+    if (reached < 0 && nearest + 1 == tree.size() && tree.size() > 1) {
+      const TreeNode from = tree[nearest];
+      const Eigen::Vector2d target = goal_pivot_from(from);
+      if (const auto heading = drive_is_clear(world, k, from.pivot, from.heading_rad, target, margin_m);
+          heading && at_goal(target, *heading)) {
+        tree.push_back({target, *heading, static_cast<int>(nearest)});
+        reached = static_cast<int>(tree.size()) - 1;
+      }
     }
   }
   if (reached < 0) return std::nullopt;
@@ -232,6 +261,23 @@ std::optional<std::vector<Pose2>> plan_with_margin(const CollisionWorld& world, 
 }
 
 }  // namespace
+
+// The any-heading route itself, driven vertex to vertex by a robot that turns on the spot
+// (pivot at the centre): often drivable as it is, and then no tree is needed.
+std::optional<std::vector<Pose2>> drive_as_is(const CollisionWorld& world, const DriveKinematics& k, const Pose2& start,
+                                              const std::vector<Pose2>& free_route, double margin_m) {
+  if (k.pivot_m.norm() > 0.0 || free_route.size() < 2) return std::nullopt;
+  std::vector<Pose2> route{start};
+  for (std::size_t i = 1; i < free_route.size(); ++i) {
+    const Eigen::Vector2d from(route.back().x_m, route.back().y_m);
+    const Eigen::Vector2d to(free_route[i].x_m, free_route[i].y_m);
+    if ((to - from).norm() < 1e-6) continue;
+    const auto heading = drive_is_clear(world, k, from, route.back().theta_rad, to, margin_m);
+    if (!heading) return std::nullopt;
+    route.push_back({to.x(), to.y(), *heading});
+  }
+  return route;
+}
 
 // Where a drivable route must thread through: along a route that may take any heading (found
 // quickly, by RRTConnect), the tight spots — where the robot driving along it would keep less
@@ -316,6 +362,7 @@ std::optional<std::vector<Pose2>> plan_route(const CollisionWorld& world, const 
   // A tracked route is followed to a few centimetres, so the margin halves down to 3 cm
   // (a 1.5 m door leaves a diagonally driving omniRob 8 cm a side) but never to contact.
   constexpr double kSmallestMargin_m = 0.03;
+  std::optional<std::vector<Pose2>> free_route;
   for (;;) {
     // The last try gets longer: where only a tight route exists, finding it is slower.
     const double budget_s = margin <= kSmallestMargin_m ? 4.0 * time_s : time_s;
@@ -323,7 +370,10 @@ std::optional<std::vector<Pose2>> plan_route(const CollisionWorld& world, const 
     // this margin, there is no drivable one either, and the margin shrinks at once), RRTConnect
     // finds it in milliseconds, and its tight spots say where the drivable route must thread
     // through and which margin they leave room for.
-    if (const auto free_route = plan_with_margin(world, start, goal, tolerance_m, margin, 0.1 * budget_s)) {
+    // A route found at a larger margin keeps any smaller one too, so it is planned once.
+    if (!free_route) free_route = plan_with_margin(world, start, goal, tolerance_m, margin, 0.05 * budget_s);
+    if (free_route) {
+      if (auto route = drive_as_is(world, *kinematics, start, *free_route, margin)) return route;
       const Passages passages = find_passages(world, *kinematics, *free_route, margin);
       if (passages.bottleneck_m >= margin) {
         if (auto route = plan_drivable(world, *kinematics, start, goal, tolerance_m, margin, 0.9 * budget_s, passages.seeds)) {
