@@ -28,8 +28,8 @@ echo
 echo "== beyond the paper: the harder maps, the paper's reactive controller against route guidance"
 maps=(maps/u_trap.yaml maps/maze.yaml maps/narrow_passage.yaml maps/goal_near_wall.yaml maps/forest.yaml maps/office.yaml maps/warehouse.yaml)
 "$faultnav" verify "${maps[@]}" --planner fuzzy --faults none,1 --jobs 2 --junit "$out/harder_fuzzy.xml" | tail -1
-"$faultnav" verify "${maps[@]}" --planner hybrid --faults none,1 --jobs 2 --junit "$out/harder_hybrid.xml" | tail -1
-"$faultnav" run maps/maze.yaml --planner hybrid --out "$out/maze_hybrid"
+"$faultnav" verify "${maps[@]}" --planner hybrid --faults all --jobs 2 --junit "$out/harder_hybrid.xml" | tail -1
+"$faultnav" run maps/maze.yaml --planner hybrid --faults 24 --out "$out/maze_hybrid"
 echo
 echo "demo: wrote $out/harder_{fuzzy,hybrid}.xml and $out/maze_hybrid"
 echo "demo: wrote $out/paper (summary.md, summary.csv, paths.png/svg, errors.png/svg, one folder per fault set)"
