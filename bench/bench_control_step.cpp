@@ -131,17 +131,35 @@ void BM_WarehouseRoute(benchmark::State& state) {
 }
 BENCHMARK(BM_WarehouseRoute)->Unit(benchmark::kMillisecond);
 
+// The route the hybrid planner tracks: planned for the drive kinematics of the fault set
+// (argument: the FaultSet mask; 0 none, 10 = wheels 2+4).
+void BM_WarehouseDrivableRoute(benchmark::State& state) {
+  ompl::msg::setLogLevel(ompl::msg::LOG_WARN);
+  const Warehouse w;
+  const Mission& m = w.scenario.missions[0];
+  const FaultSet faults = FaultSet::from_mask(static_cast<std::uint8_t>(state.range(0)));
+  const DriveKinematics k = route_drive_kinematics(w.model, faults);
+  const HybridOptions h;
+  for (auto _ : state) benchmark::DoNotOptimize(plan_route(w.world, m.start, m.goal, 0.5, route_clearance_m(faults, h), 10.0, &k));
+}
+BENCHMARK(BM_WarehouseDrivableRoute)->Arg(0)->Arg(10)->Unit(benchmark::kMillisecond);
+
 void BM_WarehouseHybridDrive(benchmark::State& state) {
   ompl::msg::setLogLevel(ompl::msg::LOG_WARN);
   const Warehouse w;
   RunOptions options;
   options.max_time_s = 3000;
   options.record_trajectory = false;
+  const FaultSet faults = FaultSet::from_mask(static_cast<std::uint8_t>(state.range(0)));
+  double simulated_s = 0.0;
   for (auto _ : state) {
-    benchmark::DoNotOptimize(run_hybrid(w.model, w.world, w.rules, w.scenario.missions[0], {}, {}, options));
+    const HybridRunResult r = run_hybrid(w.model, w.world, w.rules, w.scenario.missions[0], faults, {}, options);
+    simulated_s = r.run.time_s;
+    benchmark::DoNotOptimize(r);
   }
+  state.counters["simulated_s"] = simulated_s;
 }
-BENCHMARK(BM_WarehouseHybridDrive)->Unit(benchmark::kMillisecond);
+BENCHMARK(BM_WarehouseHybridDrive)->Arg(0)->Arg(10)->Unit(benchmark::kMillisecond);
 
 }  // namespace
 

@@ -98,8 +98,9 @@ std::optional<double> drive_is_clear(const CollisionWorld& world, const DriveKin
 // (turn about the pivot, then drive straight): each node keeps the heading the robot arrives
 // with, so every edge is checked from the heading it really starts at. OMPL's geometric
 // planners join states by interpolation and check pairs of states, which cannot express that
-// the turn at a vertex depends on the way the robot came in; in a 2 m maze an S3 robot (pivot
-// 0.67 m off centre) found no RRTConnect route in 5 s this way.
+// the turn at a vertex depends on the way the robot came in. A first version (RRTConnect on SE(2)
+// with a turn-drive-turn motion validator, random headings at every state) found an S3 robot's
+// route through the 2 m maze only after several 5 s attempts; this tree finds one in seconds.
 struct TreeNode {
   Eigen::Vector2d pivot;
   double heading_rad;
