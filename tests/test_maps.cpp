@@ -197,6 +197,33 @@ TEST(Hybrid, DiagonalRobotTracksItsRouteThroughADoor) {
   }
 }
 
+TEST(Hybrid, NewFaultBeforeADoorBrakesAndReplansForTheWheelsLeft) {
+  const LoadedMap m = load("paper");
+  const CollisionWorld world = door_world(m.model.parameters());
+  Mission mission;
+  mission.name = "door";
+  mission.start = {2.0, 3.0, 0.0};
+  mission.goal = Eigen::Vector2d(8.0, 3.0);
+  RunOptions o;
+  o.max_time_s = 120.0;
+  HybridOptions h;
+  h.route_time_s = 10.0;
+  h.full_mobility_clearance_m = h.reduced_mobility_clearance_m = 0.06;  // what the door leaves S5
+  for (const char* text : {"13", "12"}) {
+    SCOPED_TRACE(text);
+    // Driving at speed toward the door when the pair fails: the S1 route's heading does not fit
+    // the door for the wheels left, so the robot must stop and get a route for them.
+    const std::vector<FaultEvent> schedule{{2.0, FaultSet::parse(text)}};
+    const HybridRunResult r = run_hybrid(m.model, world, rules(), mission, FaultSet{}, schedule, o, h);
+    EXPECT_EQ(r.run.outcome, Outcome::reached) << r.run.message;
+    EXPECT_EQ(r.run.collisions, 0);
+    EXPECT_GE(r.fault_replans, 1);
+    EXPECT_EQ(r.replans, 0);  // a fault re-plan is not a stuck re-plan
+    EXPECT_EQ(r.routes.size(), static_cast<std::size_t>(1 + r.fault_replans));
+    for (const auto& s : r.run.trajectory) ASSERT_TRUE(world.is_valid(s.state.pose)) << "t = " << s.time_s;
+  }
+}
+
 TEST(Hybrid, MidRunFaultIsHandledAcrossLegs) {
   const LoadedMap m = load("u_trap");
   RunOptions o;

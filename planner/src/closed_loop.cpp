@@ -37,6 +37,9 @@ void validate(const RunOptions& o, std::string_view source) {
   positive(o.stuck_progress_m, "stuck_progress_m");
   positive(o.goal_tolerance_m, "goal_tolerance_m");
   positive(o.via_radius_m, "via_radius_m");
+  if (!std::isfinite(o.clock_start_s) || o.clock_start_s < 0.0) {
+    throw Error(fmt::format("{}: field 'clock_start_s' must be finite and >= 0, got {}", source, o.clock_start_s));
+  }
   if (o.integration_step_s > o.control_period_s) {
     throw Error(fmt::format("{}: integration_step_s ({}) must not exceed control_period_s ({})", source,
                             o.integration_step_s, o.control_period_s));
@@ -75,6 +78,7 @@ RunResult run_closed_loop(const MecanumModel& model, const CollisionWorld& world
   const double h = options.control_period_s / substeps;
 
   RobotState state{mission.start, options.start_twist};
+  const double t0 = options.clock_start_s;  // messages only: result times stay the run's own
   const double footprint_radius_m = 0.5 * std::hypot(world.footprint().length_m, world.footprint().width_m);
   double best_goal_distance = std::numeric_limits<double>::infinity();
   double best_time = 0.0;
@@ -101,7 +105,8 @@ RunResult run_closed_loop(const MecanumModel& model, const CollisionWorld& world
       route.push_back(to);
     }
   }
-  enum class Phase { turn_to_segment, drive, turn_at_vertex, done };
+  enum class Phase { turn_to_segment, drive, turn_at_vertex, brake, done };
+  double brake_start_s = 0.0;
   Phase phase = tracked != nullptr && !segment_drives.empty() ? Phase::turn_to_segment : Phase::done;
   std::size_t segment = 0;
   route.push_back(mission.goal);
@@ -120,7 +125,7 @@ RunResult run_closed_loop(const MecanumModel& model, const CollisionWorld& world
     if (goal_distance <= options.goal_tolerance_m) {
       result.reached = true;
       result.time_to_goal_s = t;
-      finish(Outcome::reached, fmt::format("reached the goal at t = {:.2f} s", t));
+      finish(Outcome::reached, fmt::format("reached the goal at t = {:.2f} s", t0 + t));
       break;
     }
     const Eigen::Vector2d reference = tracked != nullptr ? world_point(state.pose, route_kinematics.pivot_m) : position;
@@ -135,7 +140,7 @@ RunResult run_closed_loop(const MecanumModel& model, const CollisionWorld& world
       best_time = t;
     }
     if (options.stop_requested && options.stop_requested()) {
-      finish(Outcome::cancelled, fmt::format("stopped by the caller at t = {:.2f} s at ({:.2f}, {:.2f})", t, state.pose.x_m,
+      finish(Outcome::cancelled, fmt::format("stopped by the caller at t = {:.2f} s at ({:.2f}, {:.2f})", t0 + t, state.pose.x_m,
                                              state.pose.y_m));
       break;
     }
@@ -145,19 +150,33 @@ RunResult run_closed_loop(const MecanumModel& model, const CollisionWorld& world
       break;
     }
     if (t >= options.max_time_s) {
-      finish(Outcome::timeout, fmt::format("time-out after {:.0f} s at ({:.2f}, {:.2f})", t, state.pose.x_m, state.pose.y_m));
+      finish(Outcome::timeout, fmt::format("time-out after {:.0f} s at ({:.2f}, {:.2f})", t0 + t, state.pose.x_m, state.pose.y_m));
       break;
     }
 
-    if (tracked != nullptr && phase != Phase::done && (controller.known_faults().mask() & ~tracked->faults.mask()) != 0) {
-      result.route_invalidated = true;
-      finish(Outcome::stuck, fmt::format("the FDI reported faults {} at t = {:.2f} s: the route for {} no longer fits",
-                                         controller.known_faults().to_string(), t, tracked->faults.to_string()));
-      break;
+    // A wheel the route was not planned for: brake with the wheels left, then hand back for a new
+    // route from where the robot stands (planned from rest, it is tracked from rest).
+    if (tracked != nullptr && phase != Phase::done && phase != Phase::brake &&
+        (controller.known_faults().mask() & ~tracked->faults.mask()) != 0) {
+      phase = Phase::brake;
+      brake_start_s = t;
+    }
+    if (phase == Phase::brake) {
+      constexpr double kRestSpeed_mps = 0.01;
+      constexpr double kRestYawRate_radps = 0.01;
+      constexpr double kLongestBrake_s = 10.0;
+      const bool at_rest = std::hypot(state.twist.vx_mps, state.twist.vy_mps) < kRestSpeed_mps &&
+                           std::abs(state.twist.omega_radps) < kRestYawRate_radps;
+      if (at_rest || t - brake_start_s > kLongestBrake_s) {
+        result.route_invalidated = true;
+        finish(Outcome::stuck, fmt::format("the FDI reported faults {} at t = {:.2f} s: the route for {} no longer fits",
+                                           controller.known_faults().to_string(), t0 + brake_start_s, tracked->faults.to_string()));
+        break;
+      }
     }
     ControlCommand cmd;
     // Advance the tracking state machine as far as the robot already is.
-    for (bool advanced = true; advanced && tracked != nullptr && phase != Phase::done;) {
+    for (bool advanced = true; advanced && tracked != nullptr && phase != Phase::done && phase != Phase::brake;) {
       advanced = false;
       const SegmentDrive& drive = segment_drives[segment];
       if (phase == Phase::turn_to_segment &&
@@ -189,6 +208,7 @@ RunResult run_closed_loop(const MecanumModel& model, const CollisionWorld& world
             route[segment], segment_drives[segment].sign, tracked->look_ahead_m);
         break;
       case Phase::turn_at_vertex: cmd = controller.turn_to(state, tracked->poses[segment + 1].theta_rad); break;
+      case Phase::brake: cmd = controller.hold(state); break;
       case Phase::done: cmd = controller.compute(state, route[target], nearest); break;
     }
     const WheelVector wheel_speeds = model.inverse_jacobian() * to_vector(state.twist);
@@ -220,7 +240,7 @@ RunResult run_closed_loop(const MecanumModel& model, const CollisionWorld& world
       }
       if (!world.inside_bounds(state.pose)) {
         ++result.boundary_violations;
-        finish(Outcome::out_of_bounds, fmt::format("left the bounds at t = {:.2f} s at ({:.2f}, {:.2f})", t + (k + 1) * h,
+        finish(Outcome::out_of_bounds, fmt::format("left the bounds at t = {:.2f} s at ({:.2f}, {:.2f})", t0 + t + (k + 1) * h,
                                                    state.pose.x_m, state.pose.y_m));
         done = true;
         break;
@@ -235,7 +255,7 @@ RunResult run_closed_loop(const MecanumModel& model, const CollisionWorld& world
         const auto hit = world.nearest_obstacle(state.pose);
         const std::string name =
             hit.obstacle_index >= 0 ? world.obstacles()[static_cast<std::size_t>(hit.obstacle_index)].name : "an obstacle";
-        finish(Outcome::collision, fmt::format("hit {} at t = {:.2f} s at ({:.2f}, {:.2f})", name, t + (k + 1) * h,
+        finish(Outcome::collision, fmt::format("hit {} at t = {:.2f} s at ({:.2f}, {:.2f})", name, t0 + t + (k + 1) * h,
                                                state.pose.x_m, state.pose.y_m));
         done = true;
         break;

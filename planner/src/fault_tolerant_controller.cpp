@@ -332,6 +332,12 @@ ControlCommand FaultTolerantController::follow_segment(const RobotState& state, 
   return cmd;
 }
 
+ControlCommand FaultTolerantController::hold(const RobotState& state) const {
+  ControlCommand cmd;
+  apply_twist_loop(state, cmd);
+  return cmd;
+}
+
 ControlCommand FaultTolerantController::turn_to(const RobotState& state, double heading_rad) {
   ControlCommand cmd;
   const double error = wrap_angle(heading_rad - state.pose.theta_rad);

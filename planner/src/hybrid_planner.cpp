@@ -474,6 +474,7 @@ HybridRunResult run_hybrid(const MecanumModel& model, const CollisionWorld& worl
     o.via_radius_m = hybrid.via_radius_m;
     o.controller.influence_range_m = std::min(o.controller.influence_range_m, hybrid.influence_range_m);
     o.start_twist = current.twist;
+    o.clock_start_s = options.clock_start_s + elapsed;
     o.stuck_time_s = hybrid.stuck_time_s;
     o.max_time_s = options.max_time_s - elapsed;
     o.seed = options.seed + static_cast<std::uint64_t>(attempt);

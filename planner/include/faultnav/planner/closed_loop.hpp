@@ -41,6 +41,7 @@ struct RunOptions {
   double stuck_progress_m = 0.5;     //!< stuck_progress_m within stuck_time_s
   double goal_tolerance_m = 0.5;
   Twist2 start_twist;                //!< the robot's body twist at the start (at rest by default)
+  double clock_start_s = 0.0;        //!< simulated time of the start, for the times in messages (a leg of a longer drive)
   double via_radius_m = 1.0;         //!< a via point counts as passed within this distance
   bool record_trajectory = true;
   //! When set, the robot tracks it (via points are ignored). The run ends `stuck` with

@@ -125,6 +125,8 @@ class FaultTolerantController {
                                               const Eigen::Vector2d& to, double sign, double look_ahead_m);
   //! Turns about the pivot to `heading_rad` (the shorter way).
   [[nodiscard]] ControlCommand turn_to(const RobotState& state, double heading_rad);
+  //! Brakes toward rest with the wheels it knows to be healthy.
+  [[nodiscard]] ControlCommand hold(const RobotState& state) const;
 
  private:
   const MecanumModel* model_;
