@@ -39,7 +39,8 @@ void BM_ControlStep(benchmark::State& state) {
   const Paper p;
   // Replay the states of a real run so the step sees free space, walls and turns.
   RunOptions options;
-  const RunResult run = run_closed_loop(p.model, p.world, p.rules, p.scenario.missions[0], FaultSet::parse(state.range(0) ? "24" : "none"), {}, options);
+  const RunResult run = run_closed_loop(p.model, p.world, p.rules, p.scenario.missions[0],
+                                        FaultSet::parse(state.range(0) ? "24" : "none"), {}, options);
   FaultTolerantController controller(p.model, p.rules, options.controller, &p.world);
   controller.set_known_faults(FaultSet::parse(state.range(0) ? "24" : "none"));
   const Eigen::Vector2d goal = p.scenario.missions[0].goal;
@@ -86,7 +87,8 @@ void BM_FuzzyControlPlannerSolve(benchmark::State& state) {
   auto model = std::make_shared<const MecanumModel>(p.model);
   auto world = std::make_shared<const CollisionWorld>(make_collision_world(p.scenario, p.robot));
   auto rules = std::make_shared<const FuzzyRuleBases>(p.rules);
-  auto setup = make_control_setup(model, world, p.scenario.missions[0], FaultSet::parse(state.range(0) ? "24" : "none"), 0.5);
+  auto setup =
+      make_control_setup(model, world, p.scenario.missions[0], FaultSet::parse(state.range(0) ? "24" : "none"), 0.5);
   auto planner = std::make_shared<FuzzyControlPlanner>(setup->getSpaceInformation(), model, world, rules);
   setup->setPlanner(planner);
   setup->setup();
@@ -140,7 +142,8 @@ void BM_WarehouseDrivableRoute(benchmark::State& state) {
   const FaultSet faults = FaultSet::from_mask(static_cast<std::uint8_t>(state.range(0)));
   const DriveKinematics k = route_drive_kinematics(w.model, faults);
   const HybridOptions h;
-  for (auto _ : state) benchmark::DoNotOptimize(plan_route(w.world, m.start, m.goal, 0.5, route_clearance_m(faults, h), 10.0, &k));
+  for (auto _ : state)
+    benchmark::DoNotOptimize(plan_route(w.world, m.start, m.goal, 0.5, route_clearance_m(faults, h), 10.0, &k));
 }
 BENCHMARK(BM_WarehouseDrivableRoute)->Arg(0)->Arg(10)->Unit(benchmark::kMillisecond);
 

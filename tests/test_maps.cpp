@@ -41,7 +41,8 @@ const FuzzyRuleBases& rules() {
   return r;
 }
 
-const std::vector<std::string> kMaps{"paper", "u_trap", "maze", "narrow_passage", "goal_near_wall", "forest", "warehouse", "office"};
+const std::vector<std::string> kMaps{"paper",          "u_trap", "maze",      "narrow_passage",
+                                     "goal_near_wall", "forest", "warehouse", "office"};
 
 TEST(Maps, EveryMissionHasACollisionFreePath) {
   for (const auto& name : kMaps) {
@@ -58,7 +59,8 @@ TEST(Maps, EveryMissionHasACollisionFreePath) {
       ASSERT_TRUE(check_motion(m.world, (*route)[i - 1], (*route)[i]).free) << "segment " << i;
       previous = (*route)[i];
     }
-    EXPECT_LE(std::hypot(previous.x_m - mission.goal.x(), previous.y_m - mission.goal.y()), m.scenario.goal_tolerance_m);
+    EXPECT_LE(std::hypot(previous.x_m - mission.goal.x(), previous.y_m - mission.goal.y()),
+              m.scenario.goal_tolerance_m);
   }
 }
 
@@ -76,7 +78,8 @@ TEST(Hybrid, RouteClearanceFollowsTheFaultSet) {
   const HybridOptions o;
   EXPECT_EQ(route_clearance_m(FaultSet{}, o), o.full_mobility_clearance_m);
   EXPECT_EQ(route_clearance_m(FaultSet::parse("3"), o), o.full_mobility_clearance_m);
-  for (const char* s : {"12", "23", "13"}) EXPECT_EQ(route_clearance_m(FaultSet::parse(s), o), o.reduced_mobility_clearance_m);
+  for (const char* s : {"12", "23", "13"})
+    EXPECT_EQ(route_clearance_m(FaultSet::parse(s), o), o.reduced_mobility_clearance_m);
 }
 
 TEST(Hybrid, GetsOutOfTrapsThePaperControllerIsStuckIn) {
@@ -90,7 +93,8 @@ TEST(Hybrid, GetsOutOfTrapsThePaperControllerIsStuckIn) {
     const LoadedMap m = load(c.map);
     RunOptions o;
     o.goal_tolerance_m = m.scenario.goal_tolerance_m;
-    const RunResult fuzzy = run_closed_loop(m.model, m.world, rules(), m.scenario.missions[0], FaultSet::parse(c.faults), {}, o);
+    const RunResult fuzzy =
+        run_closed_loop(m.model, m.world, rules(), m.scenario.missions[0], FaultSet::parse(c.faults), {}, o);
     // Detect, don't hang: the trap ends as stuck, long before the time-out.
     EXPECT_EQ(fuzzy.outcome, Outcome::stuck) << fuzzy.message;
     EXPECT_LT(fuzzy.time_s, o.max_time_s / 2);
@@ -118,7 +122,8 @@ TEST(Hybrid, DriveKinematicsTurnAboutAStillPivotAndDriveAlongARealizableAxis) {
     const BodyVector drive(k.drive_axis.x(), k.drive_axis.y(), 0.0);
     EXPECT_LT((k.realizable * drive - drive).norm(), 1e-9);
     // Turning: the realizable twist with ω = 1 leaves the pivot still.
-    const BodyVector turn = k.realizable * BodyVector(k.turn_lateral_mps_per_radps.x(), k.turn_lateral_mps_per_radps.y(), 1.0);
+    const BodyVector turn =
+        k.realizable * BodyVector(k.turn_lateral_mps_per_radps.x(), k.turn_lateral_mps_per_radps.y(), 1.0);
     const Eigen::Vector2d pivot_velocity = turn.head<2>() + turn.z() * Eigen::Vector2d(-k.pivot_m.y(), k.pivot_m.x());
     EXPECT_LT(pivot_velocity.norm(), 1e-9);
     const PaperState state = classify(faults);
@@ -139,7 +144,8 @@ CollisionWorld door_world(const RobotParameters& robot) {
   std::vector<Obstacle> walls;
   walls.push_back({"lower", BoxObstacle{5.0, 1.125, 0.3, 2.25, 0.0, 0.0, 1.0}});
   walls.push_back({"upper", BoxObstacle{5.0, 4.875, 0.3, 2.25, 0.0, 0.0, 1.0}});
-  return CollisionWorld(Bounds2{0.0, 0.0, 10.0, 6.0}, std::move(walls), Footprint{robot.footprint_length_m, robot.footprint_width_m});
+  return CollisionWorld(Bounds2{0.0, 0.0, 10.0, 6.0}, std::move(walls),
+                        Footprint{robot.footprint_length_m, robot.footprint_width_m});
 }
 
 TEST(Hybrid, TrackedRoutesAreDrivableTheWayTheFollowerDrives) {
@@ -162,7 +168,8 @@ TEST(Hybrid, TrackedRoutesAreDrivableTheWayTheFollowerDrives) {
       const Eigen::Vector2d qa = world_point(a, k.pivot_m);
       const Eigen::Vector2d qb = world_point(b, k.pivot_m);
       const SegmentDrive d = segment_drive(k, a.theta_rad, qa, qb);
-      EXPECT_NEAR(wrap_angle(d.heading_rad - b.theta_rad), 0.0, 1e-9) << "pose " << i << " has the heading it arrives with";
+      EXPECT_NEAR(wrap_angle(d.heading_rad - b.theta_rad), 0.0, 1e-9)
+          << "pose " << i << " has the heading it arrives with";
       const double turn = wrap_angle(d.heading_rad - a.theta_rad);
       for (int c = 0; c < 64; ++c) {
         const Pose2 p0 = pose_with_point_at(qa, a.theta_rad + turn * c / 64.0, k.pivot_m);
@@ -242,7 +249,8 @@ TEST(Hybrid, AsAnOmplPlannerItSolvesTheControlProblem) {
   auto world = std::make_shared<const CollisionWorld>(make_collision_world(m.scenario, m.model.parameters()));
   auto rule_bases = std::make_shared<const FuzzyRuleBases>(rules());
   auto setup = make_control_setup(model, world, m.scenario.missions[0], FaultSet::parse("13"), 0.5);
-  auto planner = std::make_shared<FuzzyControlPlanner>(setup->getSpaceInformation(), model, world, rule_bases, "hybrid");
+  auto planner =
+      std::make_shared<FuzzyControlPlanner>(setup->getSpaceInformation(), model, world, rule_bases, "hybrid");
   planner->params().setParam("hybrid", "1");
   EXPECT_TRUE(planner->hybrid());
   setup->setPlanner(planner);

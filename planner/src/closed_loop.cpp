@@ -28,7 +28,8 @@ void validate(const RunOptions& o, std::string_view source) {
   validate(o.controller, source);
   validate(o.fdi, source);
   const auto positive = [&](double v, const char* field) {
-    if (!std::isfinite(v) || v <= 0.0) throw Error(fmt::format("{}: field '{}' must be a finite positive number, got {}", source, field, v));
+    if (!std::isfinite(v) || v <= 0.0)
+      throw Error(fmt::format("{}: field '{}' must be a finite positive number, got {}", source, field, v));
   };
   positive(o.control_period_s, "control_period_s");
   positive(o.integration_step_s, "integration_step_s");
@@ -44,7 +45,8 @@ void validate(const RunOptions& o, std::string_view source) {
     throw Error(fmt::format("{}: integration_step_s ({}) must not exceed control_period_s ({})", source,
                             o.integration_step_s, o.control_period_s));
   }
-  if (o.max_time_s / o.control_period_s > 1e8) throw Error(fmt::format("{}: max_time_s / control_period_s is over 1e8 steps", source));
+  if (o.max_time_s / o.control_period_s > 1e8)
+    throw Error(fmt::format("{}: max_time_s / control_period_s is over 1e8 steps", source));
 }
 
 RunResult run_closed_loop(const MecanumModel& model, const CollisionWorld& world, const FuzzyRuleBases& rules,
@@ -60,10 +62,10 @@ RunResult run_closed_loop(const MecanumModel& model, const CollisionWorld& world
   const FaultAnalysis analysis = analyze(model, final_faults);
   if (!analysis.controllable) {
     result.outcome = Outcome::uncontrollable;
-    result.message = fmt::format("fault set {} ({}, {}) leaves {} healthy wheel(s): the robot is not controllable, so "
-                                 "the run is refused",
-                                 final_faults.to_string(), to_string(result.state), describe(result.state),
-                                 4 - final_faults.count());
+    result.message = fmt::format(
+        "fault set {} ({}, {}) leaves {} healthy wheel(s): the robot is not controllable, so "
+        "the run is refused",
+        final_faults.to_string(), to_string(result.state), describe(result.state), 4 - final_faults.count());
     return result;
   }
   if (model.max_stable_step_s() < options.integration_step_s) {
@@ -74,7 +76,8 @@ RunResult run_closed_loop(const MecanumModel& model, const CollisionWorld& world
   FaultTolerantController controller(model, rules, options.controller, &world);
   MotorSensorSimulator sensors(options.fdi, options.seed);
   FaultDetector detector(options.fdi);
-  const int substeps = std::max(1, static_cast<int>(std::ceil(options.control_period_s / options.integration_step_s - 1e-9)));
+  const int substeps =
+      std::max(1, static_cast<int>(std::ceil(options.control_period_s / options.integration_step_s - 1e-9)));
   const double h = options.control_period_s / substeps;
 
   RobotState state{mission.start, options.start_twist};
@@ -111,7 +114,8 @@ RunResult run_closed_loop(const MecanumModel& model, const CollisionWorld& world
   std::size_t segment = 0;
   route.push_back(mission.goal);
   std::vector<double> remaining_after(route.size(), 0.0);
-  for (std::size_t i = route.size() - 1; i-- > 0;) remaining_after[i] = remaining_after[i + 1] + (route[i + 1] - route[i]).norm();
+  for (std::size_t i = route.size() - 1; i-- > 0;)
+    remaining_after[i] = remaining_after[i + 1] + (route[i + 1] - route[i]).norm();
   std::size_t target = 0;
   double t = 0.0;
   bool done = false;
@@ -140,17 +144,19 @@ RunResult run_closed_loop(const MecanumModel& model, const CollisionWorld& world
       best_time = t;
     }
     if (options.stop_requested && options.stop_requested()) {
-      finish(Outcome::cancelled, fmt::format("stopped by the caller at t = {:.2f} s at ({:.2f}, {:.2f})", t0 + t, state.pose.x_m,
-                                             state.pose.y_m));
+      finish(Outcome::cancelled, fmt::format("stopped by the caller at t = {:.2f} s at ({:.2f}, {:.2f})", t0 + t,
+                                             state.pose.x_m, state.pose.y_m));
       break;
     }
     if (t - best_time > options.stuck_time_s) {
-      finish(Outcome::stuck, fmt::format("no progress toward the goal for {:.0f} s, at ({:.2f}, {:.2f}), {:.2f} m from it",
-                                         options.stuck_time_s, state.pose.x_m, state.pose.y_m, goal_distance));
+      finish(Outcome::stuck,
+             fmt::format("no progress toward the goal for {:.0f} s, at ({:.2f}, {:.2f}), {:.2f} m from it",
+                         options.stuck_time_s, state.pose.x_m, state.pose.y_m, goal_distance));
       break;
     }
     if (t >= options.max_time_s) {
-      finish(Outcome::timeout, fmt::format("time-out after {:.0f} s at ({:.2f}, {:.2f})", t0 + t, state.pose.x_m, state.pose.y_m));
+      finish(Outcome::timeout,
+             fmt::format("time-out after {:.0f} s at ({:.2f}, {:.2f})", t0 + t, state.pose.x_m, state.pose.y_m));
       break;
     }
 
@@ -169,8 +175,9 @@ RunResult run_closed_loop(const MecanumModel& model, const CollisionWorld& world
                            std::abs(state.twist.omega_radps) < kRestYawRate_radps;
       if (at_rest || t - brake_start_s > kLongestBrake_s) {
         result.route_invalidated = true;
-        finish(Outcome::stuck, fmt::format("the FDI reported faults {} at t = {:.2f} s: the route for {} no longer fits",
-                                           controller.known_faults().to_string(), t0 + brake_start_s, tracked->faults.to_string()));
+        finish(Outcome::stuck,
+               fmt::format("the FDI reported faults {} at t = {:.2f} s: the route for {} no longer fits",
+                           controller.known_faults().to_string(), t0 + brake_start_s, tracked->faults.to_string()));
         break;
       }
     }
@@ -184,7 +191,8 @@ RunResult run_closed_loop(const MecanumModel& model, const CollisionWorld& world
         phase = Phase::drive;
         advanced = true;
       } else if (phase == Phase::drive) {
-        const Eigen::Vector2d from = segment == 0 ? world_point(tracked->poses[0], route_kinematics.pivot_m) : route[segment - 1];
+        const Eigen::Vector2d from =
+            segment == 0 ? world_point(tracked->poses[0], route_kinematics.pivot_m) : route[segment - 1];
         const Eigen::Vector2d along = route[segment] - from;
         const double length = along.norm();
         const double left = length > 1e-9 ? length - (reference - from).dot(along / length) : 0.0;
@@ -240,8 +248,8 @@ RunResult run_closed_loop(const MecanumModel& model, const CollisionWorld& world
       }
       if (!world.inside_bounds(state.pose)) {
         ++result.boundary_violations;
-        finish(Outcome::out_of_bounds, fmt::format("left the bounds at t = {:.2f} s at ({:.2f}, {:.2f})", t0 + t + (k + 1) * h,
-                                                   state.pose.x_m, state.pose.y_m));
+        finish(Outcome::out_of_bounds, fmt::format("left the bounds at t = {:.2f} s at ({:.2f}, {:.2f})",
+                                                   t0 + t + (k + 1) * h, state.pose.x_m, state.pose.y_m));
         done = true;
         break;
       }
@@ -253,8 +261,9 @@ RunResult run_closed_loop(const MecanumModel& model, const CollisionWorld& world
       if ((nearest.in_collision || moved >= obstacle_clearance) && world.collides_with_obstacle(state.pose)) {
         ++result.collisions;
         const auto hit = world.nearest_obstacle(state.pose);
-        const std::string name =
-            hit.obstacle_index >= 0 ? world.obstacles()[static_cast<std::size_t>(hit.obstacle_index)].name : "an obstacle";
+        const std::string name = hit.obstacle_index >= 0
+                                     ? world.obstacles()[static_cast<std::size_t>(hit.obstacle_index)].name
+                                     : "an obstacle";
         finish(Outcome::collision, fmt::format("hit {} at t = {:.2f} s at ({:.2f}, {:.2f})", name, t0 + t + (k + 1) * h,
                                                state.pose.x_m, state.pose.y_m));
         done = true;

@@ -11,22 +11,23 @@
 
 namespace faultnav {
 namespace {
-constexpr double kReverseAngle_rad = 2.6;   // ~150°
+constexpr double kReverseAngle_rad = 2.6;    // ~150°
 constexpr double kApproachGain_per_s = 0.6;  // speed toward an obstacle ahead per metre of gap
 constexpr double kStopMargin_m = 0.08;
-constexpr double kLookAheadRange_m = 0.6;    // check commands by look-ahead within this clearance
+constexpr double kLookAheadRange_m = 0.6;  // check commands by look-ahead within this clearance
 constexpr double kLookAheadTime_s = 0.5;
-constexpr double kFrontalAngle_rad = 1.2;    // obstacle "in front" of the drive direction: ±70°
+constexpr double kFrontalAngle_rad = 1.2;  // obstacle "in front" of the drive direction: ±70°
 constexpr double kFrontalRange_m = 1.0;
-constexpr double kFrontalMinimum = 0.7;      // |u_rep| at least this for an obstacle in front
-constexpr int kEscapeSteps = 60;             // control periods an escape lasts
-constexpr double kAlignAngle_rad = 0.6;      // turn before driving when the goal is this far off
-constexpr double kEscapeSpeed = 0.4;         // fraction of the top speed and yaw rate
+constexpr double kFrontalMinimum = 0.7;  // |u_rep| at least this for an obstacle in front
+constexpr int kEscapeSteps = 60;         // control periods an escape lasts
+constexpr double kAlignAngle_rad = 0.6;  // turn before driving when the goal is this far off
+constexpr double kEscapeSpeed = 0.4;     // fraction of the top speed and yaw rate
 }  // namespace
 
 void validate(const ControllerParameters& p, std::string_view source) {
   const auto positive = [&](double v, const char* field) {
-    if (!std::isfinite(v) || v <= 0.0) throw Error(fmt::format("{}: field '{}' must be a finite positive number, got {}", source, field, v));
+    if (!std::isfinite(v) || v <= 0.0)
+      throw Error(fmt::format("{}: field '{}' must be a finite positive number, got {}", source, field, v));
   };
   positive(p.influence_range_m, "influence_range_m");
   if (!std::isfinite(p.repulsion_gain) || p.repulsion_gain < 0.0) {
@@ -45,12 +46,14 @@ FuzzyRuleBases FuzzyRuleBases::load(const std::filesystem::path& directory) {
   const auto oa_path = directory / "obstacle_avoidance.fis";
   FuzzyRuleBases rules{SugenoEngine(load_fis(rtg_path)), SugenoEngine(load_fis(oa_path))};
   if (rules.run_to_goal.system().inputs.size() != 2 || rules.run_to_goal.system().outputs.size() != 1) {
-    throw Error(fmt::format("{}: Run-To-Goal needs 2 inputs (angle, distance to goal) and 1 output", rtg_path.string()));
+    throw Error(
+        fmt::format("{}: Run-To-Goal needs 2 inputs (angle, distance to goal) and 1 output", rtg_path.string()));
   }
   if (rules.obstacle_avoidance.system().inputs.size() != 3 || rules.obstacle_avoidance.system().outputs.size() != 1) {
-    throw Error(fmt::format("{}: obstacle avoidance needs 3 inputs (angle to goal, distance and angle to obstacle) and "
-                            "1 output",
-                            oa_path.string()));
+    throw Error(
+        fmt::format("{}: obstacle avoidance needs 3 inputs (angle to goal, distance and angle to obstacle) and "
+                    "1 output",
+                    oa_path.string()));
   }
   return rules;
 }
@@ -78,7 +81,7 @@ DriveKinematics drive_kinematics(const MecanumModel& model, FaultSet faults) {
   } else if (analysis.can_translate_diagonal_neg) {
     k.drive_axis = Eigen::Vector2d(1, -1).normalized();
   }
-  const Eigen::Matrix3d damping = model.body_damping_matrix();
+  const Eigen::Matrix3d& damping = model.body_damping_matrix();
   k.realizable = damping.inverse() * model.force_map() * allocation_matrix(model, faults) * damping;
   // The turn the healthy wheels can make: the realizable twist with ω = 1 and nothing along
   // the drive direction. For S1, S2, S5 it is a pure rotation; for S3 and S4 it carries a
@@ -127,7 +130,8 @@ void FaultTolerantController::set_known_faults(FaultSet faults) {
     return peak > 0.0 ? tau_max / peak : 0.0;
   };
   speed_cap_mps_ = std::min(params_.max_speed_mps, params_.speed_margin * top(BodyVector(drive.x(), drive.y(), 0.0)));
-  yaw_cap_radps_ = std::min(params_.max_yaw_rate_radps, params_.speed_margin * top(BodyVector(lateral.x(), lateral.y(), 1.0)));
+  yaw_cap_radps_ =
+      std::min(params_.max_yaw_rate_radps, params_.speed_margin * top(BodyVector(lateral.x(), lateral.y(), 1.0)));
 }
 
 BodyVector FaultTolerantController::safe_twist(const RobotState& state, const BodyVector& desired,
@@ -164,11 +168,13 @@ BodyVector FaultTolerantController::safe_twist(const RobotState& state, const Bo
     std::vector<BodyVector> moves;
     for (const double sv : {-1.0, 1.0}) {
       for (const double sw : {-1.0, 0.0, 1.0}) {
-        moves.emplace_back(sv * v * drive.x() + sw * w * kinematics_.turn_lateral_mps_per_radps.x(), sv * v * drive.y() + sw * w * kinematics_.turn_lateral_mps_per_radps.y(), sw * w);
+        moves.emplace_back(sv * v * drive.x() + sw * w * kinematics_.turn_lateral_mps_per_radps.x(),
+                           sv * v * drive.y() + sw * w * kinematics_.turn_lateral_mps_per_radps.y(), sw * w);
       }
       const BodyVector sideways(sv * v * side.x(), sv * v * side.y(), 0.0);
       if ((kinematics_.realizable * sideways - sideways).norm() < 1e-6 * v) moves.push_back(sideways);
-      moves.emplace_back(sv * w * kinematics_.turn_lateral_mps_per_radps.x(), sv * w * kinematics_.turn_lateral_mps_per_radps.y(), sv * w);
+      moves.emplace_back(sv * w * kinematics_.turn_lateral_mps_per_radps.x(),
+                         sv * w * kinematics_.turn_lateral_mps_per_radps.y(), sv * w);
     }
     BodyVector best = BodyVector::Zero();
     double best_clearance = clearance;
@@ -186,7 +192,8 @@ BodyVector FaultTolerantController::safe_twist(const RobotState& state, const Bo
     return escape();
   }
   for (const BodyVector& c : {desired, BodyVector(0.5 * desired.x(), 0.5 * desired.y(), desired.z()),
-                              BodyVector(desired.z() * kinematics_.turn_lateral_mps_per_radps.x(), desired.z() * kinematics_.turn_lateral_mps_per_radps.y(), desired.z())}) {
+                              BodyVector(desired.z() * kinematics_.turn_lateral_mps_per_radps.x(),
+                                         desired.z() * kinematics_.turn_lateral_mps_per_radps.y(), desired.z())}) {
     if (safe(c)) return c;
   }
   escape_steps_ = kEscapeSteps;
@@ -202,8 +209,10 @@ ControlCommand FaultTolerantController::compute(const RobotState& state, const E
   // Drive forward or backward along the drive axis: reverse only when the goal lies well
   // behind and no obstacle is near (reversing while avoiding one makes the robot dither).
   const double axis_angle = std::atan2(kinematics_.drive_axis.y(), kinematics_.drive_axis.x());
-  const double current_error = wrap_angle(goal_bearing_body - axis_angle - (direction_sign_ > 0 ? 0.0 : std::numbers::pi));
-  if (kinematics_.reversible && std::abs(current_error) > kReverseAngle_rad && nearest.distance_m > params_.influence_range_m) {
+  const double current_error =
+      wrap_angle(goal_bearing_body - axis_angle - (direction_sign_ > 0 ? 0.0 : std::numbers::pi));
+  if (kinematics_.reversible && std::abs(current_error) > kReverseAngle_rad &&
+      nearest.distance_m > params_.influence_range_m) {
     direction_sign_ = -direction_sign_;
   }
   const Eigen::Vector2d d = direction_sign_ * kinematics_.drive_axis;
@@ -247,12 +256,11 @@ ControlCommand FaultTolerantController::compute(const RobotState& state, const E
   // As the paper's flow chart starts: face the goal first (turn on the spot, or about the
   // point the healthy wheels turn around) when it lies well off the drive direction and no
   // obstacle is near; after a fault switches the drive direction this re-aligns too.
-  const double align_factor =
-      (cmd.mu == 0.0 && std::abs(cmd.angle_to_goal_rad) > kAlignAngle_rad) ? 0.0 : 1.0;
+  const double align_factor = (cmd.mu == 0.0 && std::abs(cmd.angle_to_goal_rad) > kAlignAngle_rad) ? 0.0 : 1.0;
   const double speed = speed_cap_mps_ * goal_factor * turn_factor * obstacle_factor * align_factor;
   const double yaw_rate = steering * yaw_cap_radps_;
-  cmd.desired_twist = BodyVector(speed * d.x() + yaw_rate * kinematics_.turn_lateral_mps_per_radps.x(), speed * d.y() + yaw_rate * kinematics_.turn_lateral_mps_per_radps.y(),
-                                 yaw_rate);
+  cmd.desired_twist = BodyVector(speed * d.x() + yaw_rate * kinematics_.turn_lateral_mps_per_radps.x(),
+                                 speed * d.y() + yaw_rate * kinematics_.turn_lateral_mps_per_radps.y(), yaw_rate);
   if (cmd.mu > 0.0 && nearest.distance_m < kLookAheadRange_m) {
     cmd.desired_twist = safe_twist(state, cmd.desired_twist, d, nearest.distance_m);
   }
@@ -274,7 +282,8 @@ void FaultTolerantController::apply_twist_loop(const RobotState& state, ControlC
 Eigen::Vector2d world_point(const Pose2& pose, const Eigen::Vector2d& body_point_m) {
   const double c = std::cos(pose.theta_rad);
   const double s = std::sin(pose.theta_rad);
-  return {pose.x_m + c * body_point_m.x() - s * body_point_m.y(), pose.y_m + s * body_point_m.x() + c * body_point_m.y()};
+  return {pose.x_m + c * body_point_m.x() - s * body_point_m.y(),
+          pose.y_m + s * body_point_m.x() + c * body_point_m.y()};
 }
 
 Pose2 pose_with_point_at(const Eigen::Vector2d& point, double heading_rad, const Eigen::Vector2d& body_point_m) {
@@ -327,7 +336,8 @@ ControlCommand FaultTolerantController::follow_segment(const RobotState& state, 
   const double yaw_rate = steering * yaw_cap_radps_;
   const Eigen::Vector2d d = sign * kinematics_.drive_axis;
   const Eigen::Vector2d& lateral = kinematics_.turn_lateral_mps_per_radps;
-  cmd.desired_twist = BodyVector(speed * d.x() + yaw_rate * lateral.x(), speed * d.y() + yaw_rate * lateral.y(), yaw_rate);
+  cmd.desired_twist =
+      BodyVector(speed * d.x() + yaw_rate * lateral.x(), speed * d.y() + yaw_rate * lateral.y(), yaw_rate);
   apply_twist_loop(state, cmd);
   return cmd;
 }
@@ -348,7 +358,8 @@ ControlCommand FaultTolerantController::turn_to(const RobotState& state, double 
   // wheels turn them about another point and the pivot drifts (~5 cm per quarter turn at full
   // rate). A slower turn keeps that drift to a centimetre or two.
   constexpr double kOffsetPivotYawRate_radps = 0.25;
-  const double cap = kinematics_.pivot_m.norm() > 1e-3 ? std::min(yaw_cap_radps_, kOffsetPivotYawRate_radps) : yaw_cap_radps_;
+  const double cap =
+      kinematics_.pivot_m.norm() > 1e-3 ? std::min(yaw_cap_radps_, kOffsetPivotYawRate_radps) : yaw_cap_radps_;
   const double yaw_rate = std::clamp(kHeadingGain_per_s * error, -cap, cap);
   const Eigen::Vector2d& lateral = kinematics_.turn_lateral_mps_per_radps;
   cmd.desired_twist = BodyVector(yaw_rate * lateral.x(), yaw_rate * lateral.y(), yaw_rate);

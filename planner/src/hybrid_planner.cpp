@@ -38,7 +38,8 @@ void validate(const HybridOptions& o, std::string_view source) {
   if (!std::isfinite(o.reduced_mobility_clearance_m) || o.reduced_mobility_clearance_m < 0.0) {
     throw Error(fmt::format("{}: field 'reduced_mobility_clearance_m' must be >= 0", source));
   }
-  if (o.max_replans < 0 || o.max_replans > 1000) throw Error(fmt::format("{}: field 'max_replans' must be in 0..1000", source));
+  if (o.max_replans < 0 || o.max_replans > 1000)
+    throw Error(fmt::format("{}: field 'max_replans' must be in 0..1000", source));
 }
 
 double route_clearance_m(FaultSet faults, const HybridOptions& options) {
@@ -107,9 +108,10 @@ struct TreeNode {
   int parent;
 };
 
-std::optional<std::vector<Pose2>> plan_drivable(const CollisionWorld& world, const DriveKinematics& k, const Pose2& start,
-                                                const Eigen::Vector2d& goal, double tolerance_m, double margin_m,
-                                                double time_s, const std::vector<Eigen::Vector2d>& seeds) {
+std::optional<std::vector<Pose2>> plan_drivable(const CollisionWorld& world, const DriveKinematics& k,
+                                                const Pose2& start, const Eigen::Vector2d& goal, double tolerance_m,
+                                                double margin_m, double time_s,
+                                                const std::vector<Eigen::Vector2d>& seeds) {
   const auto deadline = std::chrono::steady_clock::now() + std::chrono::duration<double>(time_s);
   const Bounds2& bounds = world.bounds();
   const double extent = std::hypot(bounds.x_max_m - bounds.x_min_m, bounds.y_max_m - bounds.y_min_m);
@@ -137,8 +139,8 @@ std::optional<std::vector<Pose2>> plan_drivable(const CollisionWorld& world, con
     for (const double sign : {1.0, -1.0}) {
       const double heading = wrap_angle(direction - k.drive_angle_rad(sign));
       const Eigen::Vector2d q = goal + world_point({0.0, 0.0, heading}, k.pivot_m);
-      if (check_motion(world, pose_with_point_at(q - along, heading, k.pivot_m), pose_with_point_at(q, heading, k.pivot_m),
-                       margin_m)
+      if (check_motion(world, pose_with_point_at(q - along, heading, k.pivot_m),
+                       pose_with_point_at(q, heading, k.pivot_m), margin_m)
               .free) {
         samples.push_back(q - along);
         samples.push_back(q - 2.5 * along);
@@ -174,7 +176,8 @@ std::optional<std::vector<Pose2>> plan_drivable(const CollisionWorld& world, con
       const TreeNode from = tree[nearest];
       const double gap = (sample - from.pivot).norm();
       if (gap < 1e-3) break;
-      const Eigen::Vector2d target = gap > range ? Eigen::Vector2d(from.pivot + (sample - from.pivot) * (range / gap)) : sample;
+      const Eigen::Vector2d target =
+          gap > range ? Eigen::Vector2d(from.pivot + (sample - from.pivot) * (range / gap)) : sample;
       const auto heading = drive_is_clear(world, k, from.pivot, from.heading_rad, target, margin_m);
       if (!heading) break;
       tree.push_back({target, *heading, static_cast<int>(nearest)});
@@ -195,7 +198,8 @@ std::optional<std::vector<Pose2>> plan_drivable(const CollisionWorld& world, con
   }
   if (reached < 0) return std::nullopt;
   std::vector<TreeNode> path;
-  for (int i = reached; i >= 0; i = tree[static_cast<std::size_t>(i)].parent) path.push_back(tree[static_cast<std::size_t>(i)]);
+  for (int i = reached; i >= 0; i = tree[static_cast<std::size_t>(i)].parent)
+    path.push_back(tree[static_cast<std::size_t>(i)]);
   std::reverse(path.begin(), path.end());
   // Shortcut: from each kept vertex, drive straight to the farthest later vertex that can be
   // reached, provided the robot, arriving with the new heading, can still drive the tree's next
@@ -207,7 +211,8 @@ std::optional<std::vector<Pose2>> plan_drivable(const CollisionWorld& world, con
     std::size_t next = i + 1;
     double next_heading = path[i + 1].heading_rad;
     for (std::size_t j = path.size() - 1; j > i + 1; --j) {
-      const auto heading = drive_is_clear(world, k, kept.back().pivot, kept.back().heading_rad, path[j].pivot, margin_m);
+      const auto heading =
+          drive_is_clear(world, k, kept.back().pivot, kept.back().heading_rad, path[j].pivot, margin_m);
       if (!heading) continue;
       if (j + 1 < path.size()) {
         const auto after = drive_is_clear(world, k, path[j].pivot, *heading, path[j + 1].pivot, margin_m);
@@ -220,7 +225,8 @@ std::optional<std::vector<Pose2>> plan_drivable(const CollisionWorld& world, con
     }
     if (next == i + 1) {
       // The tree's own edge, but from the heading the robot now arrives with.
-      const auto heading = drive_is_clear(world, k, kept.back().pivot, kept.back().heading_rad, path[next].pivot, margin_m);
+      const auto heading =
+          drive_is_clear(world, k, kept.back().pivot, kept.back().heading_rad, path[next].pivot, margin_m);
       // By the rule above the robot arrives at i as the tree did, so this is the tree's edge.
       if (!heading) return std::nullopt;
       next_heading = *heading;
@@ -229,6 +235,7 @@ std::optional<std::vector<Pose2>> plan_drivable(const CollisionWorld& world, con
     i = next;
   }
   std::vector<Pose2> route;
+  route.reserve(kept.size());
   for (const TreeNode& n : kept) route.push_back(pose_with_point_at(n.pivot, n.heading_rad, k.pivot_m));
   return route;
 }
@@ -283,9 +290,9 @@ std::optional<std::vector<Pose2>> drive_as_is(const CollisionWorld& world, const
 // Where a drivable route must thread through: along a route that may take any heading (found
 // quickly, by RRTConnect), the tight spots — where the robot driving along it would keep less
 // than `margin_m` + 0.3 m — are searched for the line (direction within ±20°, offset within
-// ±0.5 m, then refined to 1° and 2 cm) that keeps the most clearance over ±0.4 m of its length. Points on that line before,
-// in and after the spot make samples; the smallest such clearance is the bottleneck, which
-// tells which margin is worth trying at all.
+// ±0.5 m, then refined to 1° and 2 cm) that keeps the most clearance over ±0.4 m of its length. Points on that line
+// before, in and after the spot make samples; the smallest such clearance is the bottleneck, which tells which margin
+// is worth trying at all.
 struct Passages {
   std::vector<Eigen::Vector2d> seeds;
   double bottleneck_m = std::numeric_limits<double>::infinity();
@@ -297,7 +304,8 @@ Passages find_passages(const CollisionWorld& world, const DriveKinematics& k, co
     double best = 0.0;
     for (const double sign : {1.0, -1.0}) {
       if (!k.reversible && sign != k.preferred_sign) continue;
-      best = std::max(best, world.clearance(pose_with_point_at(q, wrap_angle(direction - k.drive_angle_rad(sign)), k.pivot_m)));
+      best = std::max(
+          best, world.clearance(pose_with_point_at(q, wrap_angle(direction - k.drive_angle_rad(sign)), k.pivot_m)));
     }
     return best;
   };
@@ -316,7 +324,10 @@ Passages find_passages(const CollisionWorld& world, const DriveKinematics& k, co
       double best = -1.0;
       Eigen::Vector2d best_point = c;
       double best_direction = route_direction;
-      const auto search = [&](Eigen::Vector2d centre, double direction, double turn_step, double offset_step) {
+      // `centre` by value: the refinement passes best_point, which the search overwrites.
+      const auto search = [&](Eigen::Vector2d centre, double direction,
+                              double turn_step,  // NOLINT(performance-unnecessary-value-param)
+                              double offset_step) {
         for (int turn = -4; turn <= 4; ++turn) {
           const double d = direction + turn * turn_step;
           const Eigen::Vector2d normal(-std::sin(d), std::cos(d));
@@ -350,7 +361,8 @@ std::optional<std::vector<Pose2>> plan_route(const CollisionWorld& world, const 
                                              double time_s, const DriveKinematics* kinematics) {
   // No margin beyond what the start and the roomiest goal heading have: they must be valid.
   double goal_room = 0.0;
-  for (int k = 0; k < 36; ++k) goal_room = std::max(goal_room, world.clearance({goal.x(), goal.y(), k * std::numbers::pi / 18}));
+  for (int k = 0; k < 36; ++k)
+    goal_room = std::max(goal_room, world.clearance({goal.x(), goal.y(), k * std::numbers::pi / 18}));
   const double room = std::min(world.clearance(start), goal_room);
   double margin = std::min(clearance_m, 0.9 * room);
   if (kinematics == nullptr) {
@@ -377,7 +389,8 @@ std::optional<std::vector<Pose2>> plan_route(const CollisionWorld& world, const 
       if (auto route = drive_as_is(world, *kinematics, start, *free_route, margin)) return route;
       const Passages passages = find_passages(world, *kinematics, *free_route, margin);
       if (passages.bottleneck_m >= margin) {
-        if (auto route = plan_drivable(world, *kinematics, start, goal, tolerance_m, margin, 0.9 * budget_s, passages.seeds)) {
+        if (auto route =
+                plan_drivable(world, *kinematics, start, goal, tolerance_m, margin, 0.9 * budget_s, passages.seeds)) {
           return route;
         }
       } else if (margin > kSmallestMargin_m) {

@@ -22,9 +22,9 @@ enum class Outcome { reached, collision, out_of_bounds, stuck, timeout, uncontro
 //! routes for a known fault set): poses joined the way DriveKinematics drives — turn about the
 //! pivot, drive straight, turn — as plan_route checks them.
 struct TrackedRoute {
-  std::vector<Pose2> poses;          //!< the first is where the robot starts
-  FaultSet faults;                   //!< the fault set the route was planned for
-  double look_ahead_m = 0.4;         //!< pure-pursuit distance along the segment
+  std::vector<Pose2> poses;   //!< the first is where the robot starts
+  FaultSet faults;            //!< the fault set the route was planned for
+  double look_ahead_m = 0.4;  //!< pure-pursuit distance along the segment
   double heading_tolerance_rad = 0.03;
   double arrival_tolerance_m = 0.03;
 };
@@ -32,17 +32,17 @@ struct TrackedRoute {
 struct RunOptions {
   ControllerParameters controller;
   FdiParameters fdi;
-  bool use_fdi = true;               //!< false: the controller knows the faults at once
-  std::uint64_t seed = 1;            //!< sensor noise
+  bool use_fdi = true;     //!< false: the controller knows the faults at once
+  std::uint64_t seed = 1;  //!< sensor noise
   double control_period_s = 0.02;
   double integration_step_s = 0.01;  //!< ≤ control_period_s; the period is split evenly
   double max_time_s = 600.0;
-  double stuck_time_s = 30.0;        //!< stuck: the goal distance has not improved by
-  double stuck_progress_m = 0.5;     //!< stuck_progress_m within stuck_time_s
+  double stuck_time_s = 30.0;     //!< stuck: the goal distance has not improved by
+  double stuck_progress_m = 0.5;  //!< stuck_progress_m within stuck_time_s
   double goal_tolerance_m = 0.5;
-  Twist2 start_twist;                //!< the robot's body twist at the start (at rest by default)
-  double clock_start_s = 0.0;        //!< simulated time of the start, for the times in messages (a leg of a longer drive)
-  double via_radius_m = 1.0;         //!< a via point counts as passed within this distance
+  Twist2 start_twist;          //!< the robot's body twist at the start (at rest by default)
+  double clock_start_s = 0.0;  //!< simulated time of the start, for the times in messages (a leg of a longer drive)
+  double via_radius_m = 1.0;   //!< a via point counts as passed within this distance
   bool record_trajectory = true;
   //! When set, the robot tracks it (via points are ignored). The run ends `stuck` with
   //! RunResult::route_invalidated when the FDI reports a fault the route was not planned for.
@@ -66,28 +66,28 @@ struct TrajectorySample {
   double goal_distance_m = 0.0;
   double attraction = 0.0;
   double repulsion = 0.0;
-  std::uint8_t actual_faults = 0;    //!< FaultSet mask
-  std::uint8_t known_faults = 0;     //!< what the FDI has reported
+  std::uint8_t actual_faults = 0;  //!< FaultSet mask
+  std::uint8_t known_faults = 0;   //!< what the FDI has reported
 };
 
 struct RunResult {
   Outcome outcome = Outcome::timeout;
-  std::string message;               //!< why it ended, and where
+  std::string message;  //!< why it ended, and where
   bool reached = false;
-  PaperState state = PaperState::S1; //!< of the faults at the end
-  FaultSet faults;                   //!< actual faults at the end
+  PaperState state = PaperState::S1;  //!< of the faults at the end
+  FaultSet faults;                    //!< actual faults at the end
   int collisions = 0;
   int boundary_violations = 0;
   double path_length_m = 0.0;
   double min_clearance_m = 0.0;
-  double time_s = 0.0;               //!< simulated time at the end
-  double time_to_goal_s = -1.0;      //!< −1 when not reached
-  double control_effort_N2m2s = 0.0; //!< ∫ Σ τ_i² dt
-  long steps = 0;                    //!< control periods
+  double time_s = 0.0;                //!< simulated time at the end
+  double time_to_goal_s = -1.0;       //!< −1 when not reached
+  double control_effort_N2m2s = 0.0;  //!< ∫ Σ τ_i² dt
+  long steps = 0;                     //!< control periods
   double wall_time_s = 0.0;
   FdiReport fdi;
-  RobotState final_state;            //!< where the run ended (after the last recorded sample)
-  bool route_invalidated = false;    //!< a new fault made the tracked route undrivable
+  RobotState final_state;          //!< where the run ended (after the last recorded sample)
+  bool route_invalidated = false;  //!< a new fault made the tracked route undrivable
   std::vector<TrajectorySample> trajectory;
 };
 

@@ -27,13 +27,13 @@
 namespace faultnav {
 
 struct ControllerParameters {
-  double influence_range_m = 1.5;         //!< d_o: the obstacle controller acts within it
-  double repulsion_gain = 1.0;            //!< α
-  double max_speed_mps = 0.8;             //!< capped further by what the healthy wheels allow
-  double max_yaw_rate_radps = 0.8;        //!< ω at steering command ±1
-  double goal_slow_radius_m = 2.0;        //!< speed falls linearly inside it
-  double twist_gain_per_s = 4.0;          //!< K of the twist loop
-  double speed_margin = 0.8;              //!< fraction of the fault set's top speed used
+  double influence_range_m = 1.5;   //!< d_o: the obstacle controller acts within it
+  double repulsion_gain = 1.0;      //!< α
+  double max_speed_mps = 0.8;       //!< capped further by what the healthy wheels allow
+  double max_yaw_rate_radps = 0.8;  //!< ω at steering command ±1
+  double goal_slow_radius_m = 2.0;  //!< speed falls linearly inside it
+  double twist_gain_per_s = 4.0;    //!< K of the twist loop
+  double speed_margin = 0.8;        //!< fraction of the fault set's top speed used
 };
 
 //! Throws faultnav::Error naming the field when a parameter is NaN, negative or zero.
@@ -93,11 +93,11 @@ struct SegmentDrive {
 struct ControlCommand {
   WheelVector torques_Nm = WheelVector::Zero();
   BodyVector desired_twist = BodyVector::Zero();
-  double angle_to_goal_rad = 0.0;   //!< from the drive direction
+  double angle_to_goal_rad = 0.0;  //!< from the drive direction
   double distance_to_goal_m = 0.0;
-  double attraction = 0.0;          //!< u_att
-  double repulsion = 0.0;           //!< u_rep (0 outside d_o)
-  double mu = 0.0;                  //!< α or 0
+  double attraction = 0.0;  //!< u_att
+  double repulsion = 0.0;   //!< u_rep (0 outside d_o)
+  double mu = 0.0;          //!< α or 0
 };
 
 class FaultTolerantController {

@@ -26,14 +26,14 @@
 namespace faultnav {
 
 struct HybridOptions {
-  double route_time_s = 2.0;                 //!< planning time per margin tried (see plan_route)
-  int max_replans = 6;                       //!< re-plans after the first route
-  double full_mobility_clearance_m = 0.3;    //!< route margin for S1/S2
-  double reduced_mobility_clearance_m = 0.6; //!< route margin for S3/S4/S5
-  double stuck_time_s = 15.0;                //!< shorter than the pure controller's: re-plan early
-  double via_spacing_m = 1.5;                //!< (track_route = false) via points this far apart on the route
-  double via_radius_m = 0.8;                 //!< (track_route = false) a via point counts as passed within this
-  double influence_range_m = 1.0;            //!< d_o while following a route that already keeps clearance
+  double route_time_s = 2.0;                  //!< planning time per margin tried (see plan_route)
+  int max_replans = 6;                        //!< re-plans after the first route
+  double full_mobility_clearance_m = 0.3;     //!< route margin for S1/S2
+  double reduced_mobility_clearance_m = 0.6;  //!< route margin for S3/S4/S5
+  double stuck_time_s = 15.0;                 //!< shorter than the pure controller's: re-plan early
+  double via_spacing_m = 1.5;                 //!< (track_route = false) via points this far apart on the route
+  double via_radius_m = 0.8;                  //!< (track_route = false) a via point counts as passed within this
+  double influence_range_m = 1.0;             //!< d_o while following a route that already keeps clearance
   //! Plan routes for the fault set's drive kinematics and track them (turn, drive straight,
   //! turn); false: route any SE(2) way and steer the fuzzy controller to via points on it.
   bool track_route = true;
@@ -57,15 +57,15 @@ void validate(const HybridOptions& options, std::string_view source);
 //! margin), its tight spots searched for the line through them, then a pivot RRT whose samples
 //! include points on those lines (`time_s` per margin, 4× at the last).
 [[nodiscard]] std::optional<std::vector<Pose2>> plan_route(const CollisionWorld& world, const Pose2& start,
-                                                            const Eigen::Vector2d& goal, double tolerance_m,
-                                                            double clearance_m, double time_s,
-                                                            const DriveKinematics* kinematics = nullptr);
+                                                           const Eigen::Vector2d& goal, double tolerance_m,
+                                                           double clearance_m, double time_s,
+                                                           const DriveKinematics* kinematics = nullptr);
 
 struct HybridRunResult {
-  RunResult run;                 //!< the whole drive, segments joined (times continue)
-  int replans = 0;               //!< after getting stuck
-  int fault_replans = 0;         //!< after the FDI reported a new fault
-  double planning_time_s = 0.0;  //!< wall time spent planning routes
+  RunResult run;                           //!< the whole drive, segments joined (times continue)
+  int replans = 0;                         //!< after getting stuck
+  int fault_replans = 0;                   //!< after the FDI reported a new fault
+  double planning_time_s = 0.0;            //!< wall time spent planning routes
   std::vector<std::vector<Pose2>> routes;  //!< every route planned, in order
 };
 
