@@ -374,17 +374,21 @@ std::optional<std::vector<Pose2>> plan_route(const CollisionWorld& world, const 
   }
   // A tracked route is followed to a few centimetres, so the margin halves down to 3 cm
   // (a 1.5 m door leaves a diagonally driving omniRob 8 cm a side) but never to contact.
-  constexpr double kSmallestMargin_m = 0.03;
+  // S3/S4 track their offset pivot less tightly (it drifts a little in every turn): 5 cm.
+  const double smallest_margin_m = kinematics->pivot_m.norm() > 1e-3 ? 0.05 : 0.03;
   std::optional<std::vector<Pose2>> free_route;
   for (;;) {
     // The last try gets longer: where only a tight route exists, finding it is slower.
-    const double budget_s = margin <= kSmallestMargin_m ? 4.0 * time_s : time_s;
+    const double budget_s = margin <= smallest_margin_m ? 4.0 * time_s : time_s;
     // A route that may take any heading comes first: it is a relaxation (where there is none at
     // this margin, there is no drivable one either, and the margin shrinks at once), RRTConnect
     // finds it in milliseconds, and its tight spots say where the drivable route must thread
     // through and which margin they leave room for.
     // A route found at a larger margin keeps any smaller one too, so it is planned once.
-    if (!free_route) free_route = plan_with_margin(world, start, goal, tolerance_m, margin, 0.05 * budget_s);
+    // Only a short try before the last margin: where RRTConnect needs longer, the passage is
+    // tight for this margin anyway, and a smaller one finds it sooner.
+    const double free_budget_s = margin <= smallest_margin_m ? 0.25 * budget_s : 0.02 * budget_s;
+    if (!free_route) free_route = plan_with_margin(world, start, goal, tolerance_m, margin, free_budget_s);
     if (free_route) {
       if (auto route = drive_as_is(world, *kinematics, start, *free_route, margin)) return route;
       const Passages passages = find_passages(world, *kinematics, *free_route, margin);
@@ -393,18 +397,18 @@ std::optional<std::vector<Pose2>> plan_route(const CollisionWorld& world, const 
                 plan_drivable(world, *kinematics, start, goal, tolerance_m, margin, 0.9 * budget_s, passages.seeds)) {
           return route;
         }
-      } else if (margin > kSmallestMargin_m) {
+      } else if (margin > smallest_margin_m) {
         // Too tight somewhere on the way: skip straight to a margin the bottleneck leaves room
         // for (with room to hit the line: the search is on a grid).
-        margin = std::max(kSmallestMargin_m, std::min(0.5 * margin, 0.6 * passages.bottleneck_m));
+        margin = std::max(smallest_margin_m, std::min(0.5 * margin, 0.6 * passages.bottleneck_m));
         continue;
       } else if (auto route = plan_drivable(world, *kinematics, start, goal, tolerance_m, margin, 0.9 * budget_s,
                                             passages.seeds)) {
         return route;  // the bottleneck is an estimate on a grid: try anyway at the last margin
       }
     }
-    if (margin <= kSmallestMargin_m) return std::nullopt;
-    margin = std::max(kSmallestMargin_m, 0.5 * margin);
+    if (margin <= smallest_margin_m) return std::nullopt;
+    margin = std::max(smallest_margin_m, 0.5 * margin);
   }
 }
 
