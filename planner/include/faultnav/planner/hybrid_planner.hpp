@@ -12,7 +12,7 @@
 //! robot will really have: an S5 robot passes a 1.5 m door only straight through its middle with
 //! its body at 45°. Routes come from a pivot RRT seeded at the tight spots of an any-heading
 //! RRTConnect route (see plan_route), keep a margin that starts with the fault set's clearance
-//! and shrinks to what the tightest passage leaves (never below 3 cm), and are tracked by a
+//! and shrinks to what the tightest passage leaves (never below 3 cm, 5 cm for S3/S4), and are tracked by a
 //! turn/drive state machine whose driving is steered by the Run-To-Goal rule base (pure pursuit
 //! along the segment). With `track_route = false` the earlier scheme is kept for comparison:
 //! an any-heading route split into via points that the fuzzy controller steers to.
@@ -53,7 +53,7 @@ void validate(const HybridOptions& options, std::string_view source);
 //! With `kinematics`: consecutive poses are joined the way a route follower moves (turn about the
 //! pivot from the pose's heading, drive the pivot straight with the drive axis along the way;
 //! each pose records the heading the robot arrives with). Per margin (halving, or jumping to
-//! what the tightest passage leaves, down to 3 cm): an any-heading RRTConnect route (none: next
+//! what the tightest passage leaves, down to 3 cm, 5 cm for S3/S4): an any-heading RRTConnect route (none: next
 //! margin), its tight spots searched for the line through them, then a pivot RRT whose samples
 //! include points on those lines (`time_s` per margin, 4× at the last).
 [[nodiscard]] std::optional<std::vector<Pose2>> plan_route(const CollisionWorld& world, const Pose2& start,
