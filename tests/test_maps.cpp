@@ -182,22 +182,30 @@ TEST(Hybrid, TrackedRoutesAreDrivableTheWayTheFollowerDrives) {
   }
 }
 
+// Through door_world from one side to the other.
+struct DoorMission {
+  Mission mission;
+  RunOptions options;
+  HybridOptions hybrid;
+  DoorMission() {
+    mission.name = "door";
+    mission.start = {2.0, 3.0, 0.0};
+    mission.goal = Eigen::Vector2d(8.0, 3.0);
+    options.max_time_s = 120.0;
+    hybrid.route_time_s = 10.0;
+    hybrid.full_mobility_clearance_m = hybrid.reduced_mobility_clearance_m = 0.06;  // what the door leaves S5
+  }
+};
+
 TEST(Hybrid, DiagonalRobotTracksItsRouteThroughADoor) {
   // The case that failed before routes were planned for the drive kinematics: S5 at a 1.5 m door.
   const LoadedMap m = load("paper");
   const CollisionWorld world = door_world(m.model.parameters());
-  Mission mission;
-  mission.name = "door";
-  mission.start = {2.0, 3.0, 0.0};
-  mission.goal = Eigen::Vector2d(8.0, 3.0);
-  RunOptions o;
-  o.max_time_s = 120.0;
-  HybridOptions h;
-  h.route_time_s = 10.0;
-  h.full_mobility_clearance_m = h.reduced_mobility_clearance_m = 0.06;  // as above
+  const DoorMission d;
   for (const char* text : {"13", "12"}) {
     SCOPED_TRACE(text);
-    const HybridRunResult r = run_hybrid(m.model, world, rules(), mission, FaultSet::parse(text), {}, o, h);
+    const HybridRunResult r =
+        run_hybrid(m.model, world, rules(), d.mission, FaultSet::parse(text), {}, d.options, d.hybrid);
     EXPECT_EQ(r.run.outcome, Outcome::reached) << r.run.message;
     EXPECT_EQ(r.run.collisions, 0);
     for (const auto& s : r.run.trajectory) ASSERT_TRUE(world.is_valid(s.state.pose)) << "t = " << s.time_s;
@@ -207,21 +215,13 @@ TEST(Hybrid, DiagonalRobotTracksItsRouteThroughADoor) {
 TEST(Hybrid, NewFaultBeforeADoorBrakesAndReplansForTheWheelsLeft) {
   const LoadedMap m = load("paper");
   const CollisionWorld world = door_world(m.model.parameters());
-  Mission mission;
-  mission.name = "door";
-  mission.start = {2.0, 3.0, 0.0};
-  mission.goal = Eigen::Vector2d(8.0, 3.0);
-  RunOptions o;
-  o.max_time_s = 120.0;
-  HybridOptions h;
-  h.route_time_s = 10.0;
-  h.full_mobility_clearance_m = h.reduced_mobility_clearance_m = 0.06;  // what the door leaves S5
+  const DoorMission d;
   for (const char* text : {"13", "12"}) {
     SCOPED_TRACE(text);
     // Driving at speed toward the door when the pair fails: the S1 route's heading does not fit
     // the door for the wheels left, so the robot must stop and get a route for them.
     const std::vector<FaultEvent> schedule{{2.0, FaultSet::parse(text)}};
-    const HybridRunResult r = run_hybrid(m.model, world, rules(), mission, FaultSet{}, schedule, o, h);
+    const HybridRunResult r = run_hybrid(m.model, world, rules(), d.mission, FaultSet{}, schedule, d.options, d.hybrid);
     EXPECT_EQ(r.run.outcome, Outcome::reached) << r.run.message;
     EXPECT_EQ(r.run.collisions, 0);
     EXPECT_GE(r.fault_replans, 1);
