@@ -112,6 +112,10 @@ RunResult run_closed_loop(const MecanumModel& model, const CollisionWorld& world
   double brake_start_s = 0.0;
   Phase phase = tracked != nullptr && !segment_drives.empty() ? Phase::turn_to_segment : Phase::done;
   std::size_t segment = 0;
+  // Where segment i starts: the route's first pivot point, then the previous segment's end.
+  const auto segment_start = [&](std::size_t i) {
+    return i == 0 ? world_point(tracked->poses[0], route_kinematics.pivot_m) : route[i - 1];
+  };
   route.push_back(mission.goal);
   std::vector<double> remaining_after(route.size(), 0.0);
   for (std::size_t i = route.size() - 1; i-- > 0;)
@@ -191,8 +195,7 @@ RunResult run_closed_loop(const MecanumModel& model, const CollisionWorld& world
         phase = Phase::drive;
         advanced = true;
       } else if (phase == Phase::drive) {
-        const Eigen::Vector2d from =
-            segment == 0 ? world_point(tracked->poses[0], route_kinematics.pivot_m) : route[segment - 1];
+        const Eigen::Vector2d from = segment_start(segment);
         const Eigen::Vector2d along = route[segment] - from;
         const double length = along.norm();
         const double left = length > 1e-9 ? length - (reference - from).dot(along / length) : 0.0;
@@ -211,9 +214,8 @@ RunResult run_closed_loop(const MecanumModel& model, const CollisionWorld& world
     switch (phase) {
       case Phase::turn_to_segment: cmd = controller.turn_to(state, segment_drives[segment].heading_rad); break;
       case Phase::drive:
-        cmd = controller.follow_segment(
-            state, segment == 0 ? world_point(tracked->poses[0], route_kinematics.pivot_m) : route[segment - 1],
-            route[segment], segment_drives[segment].sign, tracked->look_ahead_m);
+        cmd = controller.follow_segment(state, segment_start(segment), route[segment], segment_drives[segment].sign,
+                                        tracked->look_ahead_m);
         break;
       case Phase::turn_at_vertex: cmd = controller.turn_to(state, tracked->poses[segment + 1].theta_rad); break;
       case Phase::brake: cmd = controller.hold(state); break;

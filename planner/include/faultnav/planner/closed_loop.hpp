@@ -44,8 +44,9 @@ struct RunOptions {
   double clock_start_s = 0.0;  //!< simulated time of the start, for the times in messages (a leg of a longer drive)
   double via_radius_m = 1.0;   //!< a via point counts as passed within this distance
   bool record_trajectory = true;
-  //! When set, the robot tracks it (via points are ignored). The run ends `stuck` with
-  //! RunResult::route_invalidated when the FDI reports a fault the route was not planned for.
+  //! When set, the robot tracks it (via points are ignored). When the FDI reports a fault the
+  //! route was not planned for, the robot brakes to rest (at most 10 s) and the run ends `stuck`
+  //! with RunResult::route_invalidated, for a new route from there.
   std::optional<TrackedRoute> tracked_route;
   //! Polled every control period; true ends the run as `cancelled` (an OMPL termination
   //! condition, a GUI's stop button). Empty: never.
