@@ -4,6 +4,7 @@
 
 #include <gtest/gtest.h>
 
+#include <algorithm>
 #include <chrono>
 
 #include <ompl/util/RandomNumbers.h>
@@ -182,8 +183,11 @@ TEST(Hybrid, TrackedRoutesAreDrivableTheWayTheFollowerDrives) {
   }
 }
 
-// Through door_world from one side to the other.
+// Through door_world from one side to the other, checking what every door run must show:
+// the goal reached with no contact, every recorded pose valid.
 struct DoorMission {
+  LoadedMap map = load("paper");
+  CollisionWorld world = door_world(map.model.parameters());
   Mission mission;
   RunOptions options;
   HybridOptions hybrid;
@@ -195,39 +199,36 @@ struct DoorMission {
     hybrid.route_time_s = 10.0;
     hybrid.full_mobility_clearance_m = hybrid.reduced_mobility_clearance_m = 0.06;  // what the door leaves S5
   }
+  HybridRunResult drive(FaultSet initial, const std::vector<FaultEvent>& schedule) const {
+    HybridRunResult r = run_hybrid(map.model, world, rules(), mission, initial, schedule, options, hybrid);
+    EXPECT_EQ(r.run.outcome, Outcome::reached) << r.run.message;
+    EXPECT_EQ(r.run.collisions, 0);
+    const auto invalid = std::count_if(r.run.trajectory.begin(), r.run.trajectory.end(),
+                                       [&](const TrajectorySample& s) { return !world.is_valid(s.state.pose); });
+    EXPECT_EQ(invalid, 0) << "recorded poses in contact";
+    return r;
+  }
 };
 
 TEST(Hybrid, DiagonalRobotTracksItsRouteThroughADoor) {
   // The case that failed before routes were planned for the drive kinematics: S5 at a 1.5 m door.
-  const LoadedMap m = load("paper");
-  const CollisionWorld world = door_world(m.model.parameters());
-  const DoorMission d;
+  const DoorMission door;
   for (const char* text : {"13", "12"}) {
     SCOPED_TRACE(text);
-    const HybridRunResult r =
-        run_hybrid(m.model, world, rules(), d.mission, FaultSet::parse(text), {}, d.options, d.hybrid);
-    EXPECT_EQ(r.run.outcome, Outcome::reached) << r.run.message;
-    EXPECT_EQ(r.run.collisions, 0);
-    for (const auto& s : r.run.trajectory) ASSERT_TRUE(world.is_valid(s.state.pose)) << "t = " << s.time_s;
+    (void)door.drive(FaultSet::parse(text), {});
   }
 }
 
 TEST(Hybrid, NewFaultBeforeADoorBrakesAndReplansForTheWheelsLeft) {
-  const LoadedMap m = load("paper");
-  const CollisionWorld world = door_world(m.model.parameters());
-  const DoorMission d;
+  // Driving at speed toward the door when the pair fails: the S1 route's heading does not fit
+  // the door for the wheels left, so the robot must stop and get a route for them.
+  const DoorMission door;
   for (const char* text : {"13", "12"}) {
     SCOPED_TRACE(text);
-    // Driving at speed toward the door when the pair fails: the S1 route's heading does not fit
-    // the door for the wheels left, so the robot must stop and get a route for them.
-    const std::vector<FaultEvent> schedule{{2.0, FaultSet::parse(text)}};
-    const HybridRunResult r = run_hybrid(m.model, world, rules(), d.mission, FaultSet{}, schedule, d.options, d.hybrid);
-    EXPECT_EQ(r.run.outcome, Outcome::reached) << r.run.message;
-    EXPECT_EQ(r.run.collisions, 0);
+    const HybridRunResult r = door.drive(FaultSet{}, {{2.0, FaultSet::parse(text)}});
     EXPECT_GE(r.fault_replans, 1);
     EXPECT_EQ(r.replans, 0);  // a fault re-plan is not a stuck re-plan
     EXPECT_EQ(r.routes.size(), static_cast<std::size_t>(1 + r.fault_replans));
-    for (const auto& s : r.run.trajectory) ASSERT_TRUE(world.is_valid(s.state.pose)) << "t = " << s.time_s;
   }
 }
 
