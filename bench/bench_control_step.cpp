@@ -7,6 +7,7 @@
 
 #include <random>
 
+#include "faultnav/collision/clearance_grid.hpp"
 #include "faultnav/planner/closed_loop.hpp"
 #include "faultnav/planner/fuzzy_planner.hpp"
 #include "faultnav/planner/hybrid_planner.hpp"
@@ -146,6 +147,31 @@ void BM_WarehouseDrivableRoute(benchmark::State& state) {
     benchmark::DoNotOptimize(plan_route(w.world, m.start, m.goal, 0.5, route_clearance_m(faults, h), 10.0, &k));
 }
 BENCHMARK(BM_WarehouseDrivableRoute)->Arg(0)->Arg(10)->Unit(benchmark::kMillisecond);
+
+// The clearance grid the drivable route starts from (built once per plan_route call).
+void BM_WarehouseClearanceGrid(benchmark::State& state) {
+  const Warehouse w;
+  for (auto _ : state) benchmark::DoNotOptimize(ClearanceGrid(w.world, 0.44));
+}
+BENCHMARK(BM_WarehouseClearanceGrid)->Unit(benchmark::kMillisecond);
+
+// The office (three rooms joined by 1.5 m doors): where a route keeps the doors' few
+// centimetres, the margin search is most of the planning time.
+struct Office : LoadedScene {
+  Office() : LoadedScene("office.yaml") {}
+};
+
+void BM_OfficeDrivableRoute(benchmark::State& state) {
+  ompl::msg::setLogLevel(ompl::msg::LOG_WARN);
+  const Office o;
+  const Mission& m = o.scenario.missions[0];
+  const FaultSet faults = FaultSet::from_mask(static_cast<std::uint8_t>(state.range(0)));
+  const DriveKinematics k = route_drive_kinematics(o.model, faults);
+  const HybridOptions h;
+  for (auto _ : state)
+    benchmark::DoNotOptimize(plan_route(o.world, m.start, m.goal, 0.5, route_clearance_m(faults, h), 2.0, &k));
+}
+BENCHMARK(BM_OfficeDrivableRoute)->Arg(0)->Arg(10)->Unit(benchmark::kMillisecond);
 
 void BM_WarehouseHybridDrive(benchmark::State& state) {
   ompl::msg::setLogLevel(ompl::msg::LOG_WARN);

@@ -8,6 +8,7 @@ faultnav_add_module(collision SOURCES
   src/mesh_loader.cpp
   src/planar_distance.cpp
   src/collision_world.cpp
+  src/clearance_grid.cpp
   src/occupancy_grid.cpp
   src/scenario.cpp
   src/ompl_validity.cpp)

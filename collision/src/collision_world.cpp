@@ -225,6 +225,13 @@ const std::vector<Obstacle>& CollisionWorld::obstacles() const { return impl_->o
 const Footprint& CollisionWorld::footprint() const { return impl_->footprint; }
 std::size_t CollisionWorld::triangle_count() const { return impl_->triangles; }
 
+std::vector<std::span<const Eigen::Vector2d>> CollisionWorld::ground_polygons() const {
+  std::vector<std::span<const Eigen::Vector2d>> out;
+  out.reserve(impl_->parts.size());
+  for (const PlanarPart& part : impl_->parts) out.push_back(part.polygon());
+  return out;
+}
+
 std::array<Eigen::Vector2d, 4> CollisionWorld::footprint_corners(const Pose2& pose) const {
   BoxObstacle box;
   box.center_x_m = pose.x_m;

@@ -10,9 +10,12 @@
 #include <algorithm>
 #include <chrono>
 #include <cmath>
+#include <cstdint>
 #include <limits>
 #include <numbers>
+#include <queue>
 
+#include "faultnav/collision/clearance_grid.hpp"
 #include "faultnav/planner/ompl_problem.hpp"
 #include "faultnav/robot/error.hpp"
 
@@ -268,6 +271,158 @@ std::optional<std::vector<Pose2>> plan_with_margin(const CollisionWorld& world, 
   return route;
 }
 
+// About 100 000 cells (milliseconds to build and search), never finer than 5 cm.
+double guide_resolution_m(const Bounds2& bounds) {
+  return std::max(0.05, std::sqrt(bounds.width_m() * bounds.height_m() / 1e5));
+}
+
+// The shortest way for the robot's centre through cells whose clearance leaves room for the
+// footprint's half width plus `margin_m` (less the grid's error: so where this finds nothing,
+// no pose sequence keeps the margin), weighted to keep away from walls up to `preferred_m`
+// (the circumradius plus the margin, where any heading fits, plus 0.5 m), then straightened:
+// a vertex is skipped where the straight line keeps what the path kept, or `preferred_m`.
+// A grid search is complete and takes milliseconds where a sampling planner needs long to find
+// a door with centimetres to spare (on the office, RRTConnect found none in 40 ms at 0.3 m and
+// 0.15 m margins that the doors leave room for), and it can tell that there is no route.
+std::optional<std::vector<Pose2>> guide_route(const CollisionWorld& world, const ClearanceGrid& grid,
+                                              const DriveKinematics& k, const Pose2& start,
+                                              const Eigen::Vector2d& goal, double margin_m) {
+  const Footprint& footprint = world.footprint();
+  const double needed_m = 0.5 * std::min(footprint.length_m, footprint.width_m) + margin_m - 2.0 * grid.error_bound_m();
+  const double turn_room_m = 0.5 * std::hypot(footprint.length_m, footprint.width_m) + margin_m + grid.error_bound_m();
+  const double preferred_m = turn_room_m + 0.5;
+  // Driving along a line, the footprint sweeps a band this wide either side of it (the half
+  // extent across the drive axis); the line's sampled clearance errs by up to the grid's error
+  // plus a quarter cell between samples.
+  const double band_error_m = grid.error_bound_m() + 0.25 * grid.resolution_m();
+  const double band_m = 0.5 * (footprint.length_m * std::abs(k.drive_axis.y()) + footprint.width_m * std::abs(k.drive_axis.x())) +
+                        margin_m + band_error_m;
+  // The footprint driven along a line with its drive axis (for a pivot off centre, the centre's
+  // line stands in for the pivot's: this is a guide).
+  const auto line_is_clear = [&](const Eigen::Vector2d& a, const Eigen::Vector2d& b) {
+    const double heading = wrap_angle(std::atan2(b.y() - a.y(), b.x() - a.x()) - k.drive_angle_rad(1.0));
+    return check_motion(world, {a.x(), a.y(), heading}, {b.x(), b.y(), heading}, margin_m).free;
+  };
+  const auto [start_column, start_row] = grid.cell({start.x_m, start.y_m});
+  const auto [goal_column, goal_row] = grid.cell(goal);
+  const std::size_t source = grid.index(start_column, start_row);
+  const std::size_t target = grid.index(goal_column, goal_row);
+  // A*: octile distance is admissible (the cost factor is at least 1).
+  const double h = grid.resolution_m();
+  const auto heuristic = [&](int column, int row) {
+    const double dx = std::abs(column - goal_column);
+    const double dy = std::abs(row - goal_row);
+    return h * (std::max(dx, dy) + (std::numbers::sqrt2 - 1.0) * std::min(dx, dy));
+  };
+  const int columns = grid.columns();
+  const std::size_t cells = static_cast<std::size_t>(columns) * static_cast<std::size_t>(grid.rows());
+  // Per cell: the cost of a metre there (< 0: closed to the centre). The start and goal poses
+  // are valid at this margin (plan_route sees to it), so their cells are open whatever the
+  // grid's rounding says.
+  std::vector<float> factor(cells);
+  for (std::size_t i = 0; i < cells; ++i) {
+    const double c = grid.clearance_m(i);
+    factor[i] = c < needed_m ? -1.0F : static_cast<float>(1.0 + 3.0 * std::max(0.0, preferred_m - c) / preferred_m);
+  }
+  factor[source] = factor[target] = static_cast<float>(1.0 + 3.0 * std::max(0.0, preferred_m - needed_m) / preferred_m);
+  std::vector<double> cost(cells, std::numeric_limits<double>::infinity());
+  std::vector<std::uint32_t> parent(cells, std::numeric_limits<std::uint32_t>::max());
+  std::vector<std::uint8_t> closed(cells, 0);
+  using Entry = std::pair<double, std::uint32_t>;
+  std::priority_queue<Entry, std::vector<Entry>, std::greater<>> open;
+  cost[source] = 0.0;
+  open.emplace(heuristic(start_column, start_row), static_cast<std::uint32_t>(source));
+  bool found = false;
+  while (!open.empty()) {
+    const std::size_t cell = open.top().second;
+    open.pop();
+    if (closed[cell] != 0) continue;  // a stale entry
+    closed[cell] = 1;
+    if (cell == target) {
+      found = true;
+      break;
+    }
+    const int column = static_cast<int>(cell % static_cast<std::size_t>(columns));
+    const int row = static_cast<int>(cell / static_cast<std::size_t>(columns));
+    for (int dr = -1; dr <= 1; ++dr) {
+      for (int dc = -1; dc <= 1; ++dc) {
+        const int c = column + dc;
+        const int r = row + dr;
+        if ((dr == 0 && dc == 0) || c < 0 || r < 0 || c >= columns || r >= grid.rows()) continue;
+        const std::size_t next = grid.index(c, r);
+        if (closed[next] != 0 || factor[next] < 0.0F) continue;
+        const double step = (dr != 0 && dc != 0 ? std::numbers::sqrt2 : 1.0) * h;
+        const double g = cost[cell] + step * 0.5 * (factor[cell] + factor[next]);
+        if (g < cost[next]) {
+          cost[next] = g;
+          parent[next] = static_cast<std::uint32_t>(cell);
+          open.emplace(g + heuristic(c, r), static_cast<std::uint32_t>(next));
+        }
+      }
+    }
+  }
+  if (!found) return std::nullopt;
+  std::vector<std::size_t> path;
+  for (std::size_t cell = target; cell != source; cell = parent[cell]) path.push_back(cell);
+  path.push_back(source);
+  std::reverse(path.begin(), path.end());
+  const auto point_of = [&](std::size_t i) -> Eigen::Vector2d {
+    if (i == 0) return {start.x_m, start.y_m};
+    if (i + 1 == path.size()) return goal;
+    return grid.centre(static_cast<int>(path[i] % static_cast<std::size_t>(grid.columns())),
+                       static_cast<int>(path[i] / static_cast<std::size_t>(grid.columns())));
+  };
+  // The least clearance along the straight line from a to b, sampled at half a cell.
+  const auto line_clearance = [&](const Eigen::Vector2d& a, const Eigen::Vector2d& b) {
+    const int samples = std::max(1, static_cast<int>(std::ceil((b - a).norm() / (0.5 * h))));
+    double least = std::numeric_limits<double>::infinity();
+    for (int k = 0; k <= samples; ++k) {
+      const auto [c, r] = grid.cell(a + (b - a) * (static_cast<double>(k) / samples));
+      least = std::min(least, grid.clearance_m(c, r));
+    }
+    return least;
+  };
+  std::vector<Eigen::Vector2d> kept{point_of(0)};
+  for (std::size_t i = 0; i + 1 < path.size();) {
+    // The farthest vertex in sight, but where the robot must turn there, the farthest one with
+    // room to turn on the spot (a turn at a door's edge would sweep the footprint into it).
+    std::size_t farthest = i + 1;
+    std::size_t turnable = grid.clearance_m(path[i + 1]) >= turn_room_m ? i + 1 : 0;
+    double kept_clearance = grid.clearance_m(path[i + 1]);
+    for (std::size_t j = i + 2; j < path.size(); ++j) {
+      kept_clearance = std::min(kept_clearance, static_cast<double>(grid.clearance_m(path[j])));
+      const double wanted = std::max(band_m, std::min(preferred_m, kept_clearance - h));
+      const double line_m = line_clearance(kept.back(), point_of(j));
+      // Within the grid's error of the band (a door with centimetres to spare): the footprint
+      // itself decides.
+      if (line_m < wanted && !(line_m >= band_m - 2.0 * band_error_m && line_is_clear(kept.back(), point_of(j)))) break;
+      farthest = j;
+      if (grid.clearance_m(path[j]) >= turn_room_m) turnable = j;
+    }
+    const std::size_t next = farthest + 1 == path.size() || turnable == 0 ? farthest : turnable;
+    kept.push_back(point_of(next));
+    i = next;
+  }
+  // Cell-by-cell steps through a passage are one line.
+  std::vector<Eigen::Vector2d> merged{kept.front()};
+  for (std::size_t i = 1; i < kept.size(); ++i) {
+    if (merged.size() >= 2 && i + 1 < kept.size()) {
+      const Eigen::Vector2d u = kept[i] - merged.back();
+      const Eigen::Vector2d w = kept[i + 1] - kept[i];
+      if (std::abs(u.x() * w.y() - u.y() * w.x()) < 1e-9 * u.norm() * w.norm() && u.dot(w) > 0.0) continue;
+    }
+    merged.push_back(kept[i]);
+  }
+  kept = std::move(merged);
+  std::vector<Pose2> route;
+  route.reserve(kept.size());
+  for (std::size_t i = 0; i < kept.size(); ++i) {
+    const Eigen::Vector2d towards = i + 1 < kept.size() ? Eigen::Vector2d(kept[i + 1] - kept[i]) : Eigen::Vector2d(kept[i] - kept[i - 1]);
+    route.push_back({kept[i].x(), kept[i].y(), i == 0 ? start.theta_rad : std::atan2(towards.y(), towards.x())});
+  }
+  return route;
+}
+
 }  // namespace
 
 // The any-heading route itself, driven vertex to vertex by a robot that turns on the spot
@@ -376,19 +531,17 @@ std::optional<std::vector<Pose2>> plan_route(const CollisionWorld& world, const 
   // (a 1.5 m door leaves a diagonally driving omniRob 8 cm a side) but never to contact.
   // S3/S4 track their offset pivot less tightly (it drifts a little in every turn): 5 cm.
   const double smallest_margin_m = kinematics->pivot_m.norm() > 1e-3 ? 0.05 : 0.03;
+  const ClearanceGrid grid(world, guide_resolution_m(world.bounds()));
   std::optional<std::vector<Pose2>> free_route;
   for (;;) {
     // The last try gets longer: where only a tight route exists, finding it is slower.
     const double budget_s = margin <= smallest_margin_m ? 4.0 * time_s : time_s;
-    // A route that may take any heading comes first: it is a relaxation (where there is none at
-    // this margin, there is no drivable one either, and the margin shrinks at once), RRTConnect
-    // finds it in milliseconds, and its tight spots say where the drivable route must thread
-    // through and which margin they leave room for.
+    // A guide route on the clearance grid comes first: it is a relaxation (where there is none
+    // at this margin, there is no drivable one either, and the margin shrinks at once), it takes
+    // milliseconds, and its tight spots say where the drivable route must thread through and
+    // which margin they leave room for.
     // A route found at a larger margin keeps any smaller one too, so it is planned once.
-    // Only a short try before the last margin: where RRTConnect needs longer, the passage is
-    // tight for this margin anyway, and a smaller one finds it sooner.
-    const double free_budget_s = margin <= smallest_margin_m ? 0.25 * budget_s : 0.02 * budget_s;
-    if (!free_route) free_route = plan_with_margin(world, start, goal, tolerance_m, margin, free_budget_s);
+    if (!free_route) free_route = guide_route(world, grid, *kinematics, start, goal, margin);
     if (free_route) {
       if (auto route = drive_as_is(world, *kinematics, start, *free_route, margin)) return route;
       const Passages passages = find_passages(world, *kinematics, *free_route, margin);

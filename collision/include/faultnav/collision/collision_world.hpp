@@ -6,6 +6,7 @@
 //! height or z offset blocks it and distances are planar.
 
 #include <memory>
+#include <span>
 #include <vector>
 
 #include <Eigen/Core>
@@ -66,6 +67,9 @@ class CollisionWorld {
   [[nodiscard]] const std::vector<Obstacle>& obstacles() const;
   [[nodiscard]] const Footprint& footprint() const;
   [[nodiscard]] std::size_t triangle_count() const;
+  //! Every obstacle's ground shadow as convex polygons (1 to 4 vertices; a vertical face is a
+  //! segment), the pieces the distance queries use. The spans live as long as the world.
+  [[nodiscard]] std::vector<std::span<const Eigen::Vector2d>> ground_polygons() const;
 
   //! Footprint corners at a pose, counter-clockwise from front-left… world frame.
   [[nodiscard]] std::array<Eigen::Vector2d, 4> footprint_corners(const Pose2& pose) const;

@@ -1,0 +1,53 @@
+#pragma once
+//! Point clearance on a grid (a Euclidean distance field): for each cell centre, the distance to
+//! the nearest obstacle or the workspace boundary. Built in time linear in the cell count (the
+//! obstacles' ground polygons are rasterised, then the exact distance transform of Felzenszwalb
+//! and Huttenlocher runs over the cells) and read in O(1), so a planner can search it for
+//! corridors and doors before it checks any footprint. The footprint contains the disc of its
+//! half width, so a pose keeping `m` from every obstacle needs a centre clearance of at least
+//! half width + m: a grid search is a cheap relaxation of the footprint's.
+
+#include <array>
+#include <vector>
+
+#include <Eigen/Core>
+
+#include "faultnav/collision/collision_world.hpp"
+
+namespace faultnav {
+
+class ClearanceGrid {
+ public:
+  //! Cells of `resolution_m` over the world's bounds; throws faultnav::Error unless it is finite
+  //! and positive and the grid has at most 2^26 cells.
+  ClearanceGrid(const CollisionWorld& world, double resolution_m);
+
+  [[nodiscard]] double resolution_m() const { return resolution_m_; }
+  [[nodiscard]] int columns() const { return columns_; }
+  [[nodiscard]] int rows() const { return rows_; }
+  //! |clearance_m(cell) − exact clearance of its centre| ≤ this: resolution / √2 (an obstacle
+  //! marks every cell it touches, and a cell's centre is that far from its corners).
+  [[nodiscard]] double error_bound_m() const { return 0.7071067811865476 * resolution_m_; }
+  //! Distance from the centre of cell (column, row) to the nearest obstacle or the boundary
+  //! (0 on cells an obstacle touches).
+  [[nodiscard]] double clearance_m(int column, int row) const {
+    return clearance_m_[static_cast<std::size_t>(row) * static_cast<std::size_t>(columns_) +
+                        static_cast<std::size_t>(column)];
+  }
+  [[nodiscard]] double clearance_m(std::size_t index) const { return clearance_m_[index]; }
+  [[nodiscard]] Eigen::Vector2d centre(int column, int row) const;
+  //! The cell holding a point, clamped to the grid.
+  [[nodiscard]] std::array<int, 2> cell(const Eigen::Vector2d& point) const;
+  [[nodiscard]] std::size_t index(int column, int row) const {
+    return static_cast<std::size_t>(row) * static_cast<std::size_t>(columns_) + static_cast<std::size_t>(column);
+  }
+
+ private:
+  Bounds2 bounds_;
+  double resolution_m_ = 0.0;
+  int columns_ = 0;
+  int rows_ = 0;
+  std::vector<float> clearance_m_;
+};
+
+}  // namespace faultnav

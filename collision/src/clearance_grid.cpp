@@ -1,0 +1,156 @@
+#include "faultnav/collision/clearance_grid.hpp"
+
+#include <fmt/format.h>
+
+#include <algorithm>
+#include <cmath>
+#include <limits>
+
+#include "faultnav/robot/error.hpp"
+
+namespace faultnav {
+namespace {
+
+// Whether a convex polygon (1 to 4 vertices) touches the closed square [lo, hi]: separating
+// axes are the square's two and the polygon's edge normals.
+bool touches_square(std::span<const Eigen::Vector2d> polygon, const Eigen::Vector2d& lo, const Eigen::Vector2d& hi) {
+  Eigen::Vector2d p_lo = polygon[0];
+  Eigen::Vector2d p_hi = polygon[0];
+  for (const auto& v : polygon) {
+    p_lo = p_lo.cwiseMin(v);
+    p_hi = p_hi.cwiseMax(v);
+  }
+  if (p_hi.x() < lo.x() || p_lo.x() > hi.x() || p_hi.y() < lo.y() || p_lo.y() > hi.y()) return false;
+  const std::size_t n = polygon.size();
+  if (n < 2) return true;
+  const std::array<Eigen::Vector2d, 4> square{lo, Eigen::Vector2d(hi.x(), lo.y()), hi, Eigen::Vector2d(lo.x(), hi.y())};
+  for (std::size_t i = 0; i < (n == 2 ? 1 : n); ++i) {
+    const Eigen::Vector2d edge = polygon[(i + 1) % n] - polygon[i];
+    const Eigen::Vector2d normal(-edge.y(), edge.x());
+    double a_lo = std::numeric_limits<double>::infinity();
+    double a_hi = -a_lo;
+    for (const auto& v : polygon) {
+      a_lo = std::min(a_lo, normal.dot(v));
+      a_hi = std::max(a_hi, normal.dot(v));
+    }
+    double b_lo = std::numeric_limits<double>::infinity();
+    double b_hi = -b_lo;
+    for (const auto& v : square) {
+      b_lo = std::min(b_lo, normal.dot(v));
+      b_hi = std::max(b_hi, normal.dot(v));
+    }
+    if (a_hi < b_lo || b_hi < a_lo) return false;
+  }
+  return true;
+}
+
+// Felzenszwalb & Huttenlocher's 1-D squared distance transform (lower envelope of parabolas),
+// in place over `count` values `stride` apart; `v`, `z` and `out` are scratch of size count(+1).
+void distance_transform_1d(float* f, std::size_t count, std::size_t stride, std::vector<int>& v, std::vector<float>& z,
+                           std::vector<float>& out) {
+  constexpr float kInf = std::numeric_limits<float>::infinity();
+  int k = -1;
+  for (int q = 0; q < static_cast<int>(count); ++q) {
+    const float fq = f[static_cast<std::size_t>(q) * stride];
+    if (!std::isfinite(fq)) continue;
+    float s = 0.0F;
+    while (k >= 0) {
+      const int p = v[static_cast<std::size_t>(k)];
+      const float fp = f[static_cast<std::size_t>(p) * stride];
+      s = ((fq + static_cast<float>(q) * static_cast<float>(q)) - (fp + static_cast<float>(p) * static_cast<float>(p))) /
+          (2.0F * static_cast<float>(q - p));
+      if (s > z[static_cast<std::size_t>(k)]) break;
+      --k;
+    }
+    ++k;
+    v[static_cast<std::size_t>(k)] = q;
+    z[static_cast<std::size_t>(k)] = k == 0 ? -kInf : s;
+    z[static_cast<std::size_t>(k) + 1] = kInf;
+  }
+  if (k < 0) return;  // nothing finite in this line: it stays infinite
+  int j = 0;
+  for (int q = 0; q < static_cast<int>(count); ++q) {
+    while (z[static_cast<std::size_t>(j) + 1] < static_cast<float>(q)) ++j;
+    const int p = v[static_cast<std::size_t>(j)];
+    const float d = static_cast<float>(q - p);
+    out[static_cast<std::size_t>(q)] = d * d + f[static_cast<std::size_t>(p) * stride];
+  }
+  for (std::size_t q = 0; q < count; ++q) f[q * stride] = out[q];
+}
+
+}  // namespace
+
+ClearanceGrid::ClearanceGrid(const CollisionWorld& world, double resolution_m)
+    : bounds_(world.bounds()), resolution_m_(resolution_m) {
+  if (!std::isfinite(resolution_m) || resolution_m <= 0.0) {
+    throw Error(fmt::format("clearance grid: resolution must be a finite positive number, got {}", resolution_m));
+  }
+  const double columns = std::ceil(bounds_.width_m() / resolution_m);
+  const double rows = std::ceil(bounds_.height_m() / resolution_m);
+  if (!(columns * rows <= static_cast<double>(1 << 26))) {
+    throw Error(fmt::format("clearance grid: {} x {} cells at {} m is too many", columns, rows, resolution_m));
+  }
+  columns_ = std::max(1, static_cast<int>(columns));
+  rows_ = std::max(1, static_cast<int>(rows));
+  constexpr float kInf = std::numeric_limits<float>::infinity();
+  clearance_m_.assign(static_cast<std::size_t>(columns_) * static_cast<std::size_t>(rows_), kInf);
+  // Every cell an obstacle's ground polygon touches is an obstacle cell (distance 0).
+  const auto clamp_column = [&](double x) {
+    return std::clamp(static_cast<int>(std::floor((x - bounds_.x_min_m) / resolution_m_)), 0, columns_ - 1);
+  };
+  const auto clamp_row = [&](double y) {
+    return std::clamp(static_cast<int>(std::floor((y - bounds_.y_min_m) / resolution_m_)), 0, rows_ - 1);
+  };
+  for (const auto polygon : world.ground_polygons()) {
+    if (polygon.empty()) continue;
+    Eigen::Vector2d lo = polygon[0];
+    Eigen::Vector2d hi = polygon[0];
+    for (const auto& v : polygon) {
+      lo = lo.cwiseMin(v);
+      hi = hi.cwiseMax(v);
+    }
+    if (hi.x() < bounds_.x_min_m || lo.x() > bounds_.x_max_m || hi.y() < bounds_.y_min_m || lo.y() > bounds_.y_max_m)
+      continue;
+    for (int row = clamp_row(lo.y()); row <= clamp_row(hi.y()); ++row) {
+      for (int column = clamp_column(lo.x()); column <= clamp_column(hi.x()); ++column) {
+        const Eigen::Vector2d cell_lo(bounds_.x_min_m + column * resolution_m_, bounds_.y_min_m + row * resolution_m_);
+        if (touches_square(polygon, cell_lo, cell_lo + Eigen::Vector2d::Constant(resolution_m_))) {
+          clearance_m_[index(column, row)] = 0.0F;
+        }
+      }
+    }
+  }
+  // Squared distances in cells: columns, then rows.
+  const std::size_t longest = static_cast<std::size_t>(std::max(columns_, rows_));
+  std::vector<int> v(longest);
+  std::vector<float> z(longest + 1);
+  std::vector<float> out(longest);
+  for (int column = 0; column < columns_; ++column) {
+    distance_transform_1d(clearance_m_.data() + column, static_cast<std::size_t>(rows_),
+                          static_cast<std::size_t>(columns_), v, z, out);
+  }
+  for (int row = 0; row < rows_; ++row) {
+    distance_transform_1d(clearance_m_.data() + index(0, row), static_cast<std::size_t>(columns_), 1, v, z, out);
+  }
+  for (int row = 0; row < rows_; ++row) {
+    for (int column = 0; column < columns_; ++column) {
+      const Eigen::Vector2d c = centre(column, row);
+      const double to_boundary = std::min({c.x() - bounds_.x_min_m, bounds_.x_max_m - c.x(), c.y() - bounds_.y_min_m,
+                                           bounds_.y_max_m - c.y()});
+      float& value = clearance_m_[index(column, row)];
+      value = static_cast<float>(std::max(0.0, std::min(std::sqrt(static_cast<double>(value)) * resolution_m_,
+                                                        to_boundary)));
+    }
+  }
+}
+
+Eigen::Vector2d ClearanceGrid::centre(int column, int row) const {
+  return {bounds_.x_min_m + (column + 0.5) * resolution_m_, bounds_.y_min_m + (row + 0.5) * resolution_m_};
+}
+
+std::array<int, 2> ClearanceGrid::cell(const Eigen::Vector2d& point) const {
+  return {std::clamp(static_cast<int>(std::floor((point.x() - bounds_.x_min_m) / resolution_m_)), 0, columns_ - 1),
+          std::clamp(static_cast<int>(std::floor((point.y() - bounds_.y_min_m) / resolution_m_)), 0, rows_ - 1)};
+}
+
+}  // namespace faultnav
