@@ -151,7 +151,9 @@ BENCHMARK(BM_WarehouseDrivableRoute)->Arg(0)->Arg(10)->Unit(benchmark::kMillisec
 // The clearance grid the drivable route starts from (built once per plan_route call).
 void BM_WarehouseClearanceGrid(benchmark::State& state) {
   const Warehouse w;
-  for (auto _ : state) benchmark::DoNotOptimize(ClearanceGrid(w.world, 0.44));
+  const double resolution_m = guide_grid_resolution_m(w.world.bounds());
+  for (auto _ : state) benchmark::DoNotOptimize(ClearanceGrid(w.world, resolution_m));
+  state.counters["resolution_m"] = resolution_m;
 }
 BENCHMARK(BM_WarehouseClearanceGrid)->Unit(benchmark::kMillisecond);
 

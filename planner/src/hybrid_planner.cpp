@@ -45,6 +45,11 @@ void validate(const HybridOptions& o, std::string_view source) {
     throw Error(fmt::format("{}: field 'max_replans' must be in 0..1000", source));
 }
 
+// About 100 000 cells (milliseconds to build and search), never finer than 5 cm.
+double guide_grid_resolution_m(const Bounds2& bounds) {
+  return std::max(0.05, std::sqrt(bounds.width_m() * bounds.height_m() / 1e5));
+}
+
 double route_clearance_m(FaultSet faults, const HybridOptions& options) {
   return faults.count() >= 2 ? options.reduced_mobility_clearance_m : options.full_mobility_clearance_m;
 }
@@ -269,11 +274,6 @@ std::optional<std::vector<Pose2>> plan_with_margin(const CollisionWorld& world, 
   std::vector<Pose2> route;
   for (const ob::State* state : setup.getSolutionPath().getStates()) route.push_back(pose_of(*space, state));
   return route;
-}
-
-// About 100 000 cells (milliseconds to build and search), never finer than 5 cm.
-double guide_resolution_m(const Bounds2& bounds) {
-  return std::max(0.05, std::sqrt(bounds.width_m() * bounds.height_m() / 1e5));
 }
 
 // The shortest way for the robot's centre through cells whose clearance leaves room for the
@@ -531,7 +531,7 @@ std::optional<std::vector<Pose2>> plan_route(const CollisionWorld& world, const 
   // (a 1.5 m door leaves a diagonally driving omniRob 8 cm a side) but never to contact.
   // S3/S4 track their offset pivot less tightly (it drifts a little in every turn): 5 cm.
   const double smallest_margin_m = kinematics->pivot_m.norm() > 1e-3 ? 0.05 : 0.03;
-  const ClearanceGrid grid(world, guide_resolution_m(world.bounds()));
+  const ClearanceGrid grid(world, guide_grid_resolution_m(world.bounds()));
   std::optional<std::vector<Pose2>> free_route;
   for (;;) {
     // The last try gets longer: where only a tight route exists, finding it is slower.

@@ -45,6 +45,10 @@ void validate(const HybridOptions& options, std::string_view source);
 //! The clearance the route keeps for a fault set (see the file comment).
 [[nodiscard]] double route_clearance_m(FaultSet faults, const HybridOptions& options);
 
+//! The cell size of the clearance grid plan_route searches for a guide route: about 100 000
+//! cells over the bounds, never finer than 5 cm.
+[[nodiscard]] double guide_grid_resolution_m(const Bounds2& bounds);
+
 //! A collision-free route for the footprint (poses with the headings it was checked with) from
 //! `start` to within `tolerance_m` of `goal`, keeping at least `clearance_m` from every obstacle
 //! and the boundary. Empty when none is found.
