@@ -25,7 +25,7 @@ faultnav_add_test(test_robot
   LIBS faultnav::robot)
 
 faultnav_add_test(test_collision
-  SOURCES test_collision_world.cpp test_loaders.cpp test_ompl_validity.cpp
+  SOURCES test_collision_world.cpp test_clearance_grid.cpp test_loaders.cpp test_ompl_validity.cpp
   LIBS faultnav::collision)
 
 # fuzzylite is GPL: the reference in tests and benchmarks only, never linked into the library.

@@ -149,6 +149,28 @@ CollisionWorld door_world(const RobotParameters& robot) {
                         Footprint{robot.footprint_length_m, robot.footprint_width_m});
 }
 
+// Re-checks a tracked route independently: at every pose, a turn about the pivot (in 64 chords)
+// to the heading of the next pose, then a straight drive, each keeping `clearance_m`.
+void expect_drivable(const CollisionWorld& world, const DriveKinematics& k, const std::vector<Pose2>& route,
+                     double clearance_m) {
+  for (std::size_t i = 1; i < route.size(); ++i) {
+    const Pose2& a = route[i - 1];
+    const Pose2& b = route[i];
+    const Eigen::Vector2d qa = world_point(a, k.pivot_m);
+    const Eigen::Vector2d qb = world_point(b, k.pivot_m);
+    const SegmentDrive d = segment_drive(k, a.theta_rad, qa, qb);
+    EXPECT_NEAR(wrap_angle(d.heading_rad - b.theta_rad), 0.0, 1e-9) << "pose " << i << " has the heading it arrives with";
+    const double turn = wrap_angle(d.heading_rad - a.theta_rad);
+    for (int c = 0; c < 64; ++c) {
+      const Pose2 p0 = pose_with_point_at(qa, a.theta_rad + turn * c / 64.0, k.pivot_m);
+      const Pose2 p1 = pose_with_point_at(qa, a.theta_rad + turn * (c + 1) / 64.0, k.pivot_m);
+      ASSERT_TRUE(check_motion(world, p0, p1, clearance_m).free) << "turn before segment " << i;
+    }
+    ASSERT_TRUE(check_motion(world, pose_with_point_at(qa, d.heading_rad, k.pivot_m), b, clearance_m).free)
+        << "segment " << i;
+  }
+}
+
 TEST(Hybrid, TrackedRoutesAreDrivableTheWayTheFollowerDrives) {
   const LoadedMap m = load("paper");
   const CollisionWorld world = door_world(m.model.parameters());
@@ -161,25 +183,43 @@ TEST(Hybrid, TrackedRoutesAreDrivableTheWayTheFollowerDrives) {
     // the planning time runs out).
     const auto route = plan_route(world, start, goal, 0.3, 0.06, 10.0, &k);
     ASSERT_TRUE(route.has_value());
-    // Re-check independently: turn about the pivot chord by chord, then drive straight with the
-    // heading the next pose records.
-    for (std::size_t i = 1; i < route->size(); ++i) {
-      const Pose2& a = (*route)[i - 1];
-      const Pose2& b = (*route)[i];
-      const Eigen::Vector2d qa = world_point(a, k.pivot_m);
-      const Eigen::Vector2d qb = world_point(b, k.pivot_m);
-      const SegmentDrive d = segment_drive(k, a.theta_rad, qa, qb);
-      EXPECT_NEAR(wrap_angle(d.heading_rad - b.theta_rad), 0.0, 1e-9)
-          << "pose " << i << " has the heading it arrives with";
-      const double turn = wrap_angle(d.heading_rad - a.theta_rad);
-      for (int c = 0; c < 64; ++c) {
-        const Pose2 p0 = pose_with_point_at(qa, a.theta_rad + turn * c / 64.0, k.pivot_m);
-        const Pose2 p1 = pose_with_point_at(qa, a.theta_rad + turn * (c + 1) / 64.0, k.pivot_m);
-        ASSERT_TRUE(check_motion(world, p0, p1).free) << "turn before segment " << i;
-      }
-      ASSERT_TRUE(check_motion(world, pose_with_point_at(qa, d.heading_rad, k.pivot_m), b).free) << "segment " << i;
-    }
+    expect_drivable(world, k, *route, 1e-4);
     EXPECT_LE(std::hypot(route->back().x_m - goal.x(), route->back().y_m - goal.y()), 0.3);
+  }
+}
+
+// The office's doors leave a robot driving straight through 0.36 m a side: the route keeps the
+// full 0.3 m margin wanted with no fault (RRTConnect, given 40 ms per margin, settled for 7.5 cm),
+// and every two-wheel set still gets through with what the doors leave it.
+TEST(Hybrid, OfficeRoutesKeepTheMarginTheDoorsLeaveRoomFor) {
+  const LoadedMap m = load("office");
+  const Mission& mission = m.scenario.missions.at(0);
+  const HybridOptions options;
+  for (const char* text : {"none", "1", "24", "12", "14"}) {
+    SCOPED_TRACE(text);
+    const FaultSet faults = FaultSet::parse(text);
+    const DriveKinematics k = route_drive_kinematics(m.model, faults);
+    const auto route = plan_route(m.world, mission.start, mission.goal, m.scenario.goal_tolerance_m,
+                                  route_clearance_m(faults, options), options.route_time_s, &k);
+    ASSERT_TRUE(route.has_value());
+    const bool drives_straight = faults.count() < 2;
+    expect_drivable(m.world, k, *route, drives_straight ? 0.3 - 1e-6 : 0.03 - 1e-6);
+  }
+}
+
+// A door narrower than the robot: no fault set gets through, and the planner says so.
+TEST(Hybrid, NoRouteThroughADoorNarrowerThanTheRobot) {
+  const LoadedMap m = load("paper");
+  std::vector<Obstacle> walls;
+  walls.push_back({"lower", BoxObstacle{5.0, 1.35, 0.3, 2.7, 0.0, 0.0, 1.0}});
+  walls.push_back({"upper", BoxObstacle{5.0, 4.65, 0.3, 2.7, 0.0, 0.0, 1.0}});  // a 0.6 m door
+  const RobotParameters& robot = m.model.parameters();
+  const CollisionWorld world(Bounds2{0.0, 0.0, 10.0, 6.0}, std::move(walls),
+                             Footprint{robot.footprint_length_m, robot.footprint_width_m});
+  for (const char* text : {"none", "24", "12"}) {
+    SCOPED_TRACE(text);
+    const DriveKinematics k = route_drive_kinematics(m.model, FaultSet::parse(text));
+    EXPECT_FALSE(plan_route(world, {2.0, 3.0, 0.0}, {8.0, 3.0}, 0.3, 0.3, 0.2, &k).has_value());
   }
 }
 

@@ -286,7 +286,8 @@ std::optional<std::vector<Pose2>> plan_with_margin(const CollisionWorld& world, 
 // 0.15 m margins that the doors leave room for), and it can tell that there is no route.
 std::optional<std::vector<Pose2>> guide_route(const CollisionWorld& world, const ClearanceGrid& grid,
                                               const DriveKinematics& k, const Pose2& start,
-                                              const Eigen::Vector2d& goal, double margin_m) {
+                                              const Eigen::Vector2d& goal, double arrive_within_m,
+                                              double margin_m) {
   const Footprint& footprint = world.footprint();
   const double needed_m = 0.5 * std::min(footprint.length_m, footprint.width_m) + margin_m - 2.0 * grid.error_bound_m();
   const double turn_room_m = 0.5 * std::hypot(footprint.length_m, footprint.width_m) + margin_m + grid.error_bound_m();
@@ -312,7 +313,8 @@ std::optional<std::vector<Pose2>> guide_route(const CollisionWorld& world, const
   const auto heuristic = [&](int column, int row) {
     const double dx = std::abs(column - goal_column);
     const double dy = std::abs(row - goal_row);
-    return h * (std::max(dx, dy) + (std::numbers::sqrt2 - 1.0) * std::min(dx, dy));
+    return std::max(0.0, h * (std::max(dx, dy) + (std::numbers::sqrt2 - 1.0) * std::min(dx, dy) - 1.0) -
+                             arrive_within_m);
   };
   const int columns = grid.columns();
   const std::size_t cells = static_cast<std::size_t>(columns) * static_cast<std::size_t>(grid.rows());
@@ -332,18 +334,20 @@ std::optional<std::vector<Pose2>> guide_route(const CollisionWorld& world, const
   std::priority_queue<Entry, std::vector<Entry>, std::greater<>> open;
   cost[source] = 0.0;
   open.emplace(heuristic(start_column, start_row), static_cast<std::uint32_t>(source));
-  bool found = false;
+  // Anywhere near enough the goal ends the route: next to a wall, the goal itself may leave
+  // less room than the tolerance allows.
+  std::optional<std::size_t> reached;
   while (!open.empty()) {
     const std::size_t cell = open.top().second;
     open.pop();
     if (closed[cell] != 0) continue;  // a stale entry
     closed[cell] = 1;
-    if (cell == target) {
-      found = true;
-      break;
-    }
     const int column = static_cast<int>(cell % static_cast<std::size_t>(columns));
     const int row = static_cast<int>(cell / static_cast<std::size_t>(columns));
+    if (cell == target || (grid.centre(column, row) - goal).norm() <= arrive_within_m) {
+      reached = cell;
+      break;
+    }
     for (int dr = -1; dr <= 1; ++dr) {
       for (int dc = -1; dc <= 1; ++dc) {
         const int c = column + dc;
@@ -361,14 +365,14 @@ std::optional<std::vector<Pose2>> guide_route(const CollisionWorld& world, const
       }
     }
   }
-  if (!found) return std::nullopt;
+  if (!reached) return std::nullopt;
   std::vector<std::size_t> path;
-  for (std::size_t cell = target; cell != source; cell = parent[cell]) path.push_back(cell);
+  for (std::size_t cell = *reached; cell != source; cell = parent[cell]) path.push_back(cell);
   path.push_back(source);
   std::reverse(path.begin(), path.end());
   const auto point_of = [&](std::size_t i) -> Eigen::Vector2d {
     if (i == 0) return {start.x_m, start.y_m};
-    if (i + 1 == path.size()) return goal;
+    if (i + 1 == path.size() && path[i] == target) return goal;
     return grid.centre(static_cast<int>(path[i] % static_cast<std::size_t>(grid.columns())),
                        static_cast<int>(path[i] / static_cast<std::size_t>(grid.columns())));
   };
@@ -531,6 +535,13 @@ std::optional<std::vector<Pose2>> plan_route(const CollisionWorld& world, const 
   // (a 1.5 m door leaves a diagonally driving omniRob 8 cm a side) but never to contact.
   // S3/S4 track their offset pivot less tightly (it drifts a little in every turn): 5 cm.
   const double smallest_margin_m = kinematics->pivot_m.norm() > 1e-3 ? 0.05 : 0.03;
+  // Open ground: straight to the goal, or to the near edge of its tolerance.
+  const Eigen::Vector2d start_xy(start.x_m, start.y_m);
+  if ((goal - start_xy).norm() > tolerance_m) {
+    for (const Eigen::Vector2d& end : {goal, Eigen::Vector2d(goal + (start_xy - goal).normalized() * 0.5 * tolerance_m)}) {
+      if (auto route = drive_as_is(world, *kinematics, start, {start, {end.x(), end.y(), 0.0}}, margin)) return route;
+    }
+  }
   const ClearanceGrid grid(world, guide_grid_resolution_m(world.bounds()));
   std::optional<std::vector<Pose2>> free_route;
   for (;;) {
@@ -541,7 +552,7 @@ std::optional<std::vector<Pose2>> plan_route(const CollisionWorld& world, const 
     // milliseconds, and its tight spots say where the drivable route must thread through and
     // which margin they leave room for.
     // A route found at a larger margin keeps any smaller one too, so it is planned once.
-    if (!free_route) free_route = guide_route(world, grid, *kinematics, start, goal, margin);
+    if (!free_route) free_route = guide_route(world, grid, *kinematics, start, goal, 0.5 * tolerance_m, margin);
     if (free_route) {
       if (auto route = drive_as_is(world, *kinematics, start, *free_route, margin)) return route;
       const Passages passages = find_passages(world, *kinematics, *free_route, margin);
