@@ -8,12 +8,13 @@
 #include <ompl/util/RandomNumbers.h>
 
 #include <algorithm>
+#include <array>
+#include <bit>
 #include <chrono>
 #include <cmath>
 #include <cstdint>
 #include <limits>
 #include <numbers>
-#include <queue>
 
 #include "faultnav/collision/clearance_grid.hpp"
 #include "faultnav/planner/ompl_problem.hpp"
@@ -276,6 +277,41 @@ std::optional<std::vector<Pose2>> plan_with_margin(const CollisionWorld& world, 
   return route;
 }
 
+// A monotone priority queue (a radix heap): with a consistent heuristic, A* never pushes a key
+// below the last one popped, and then pushing and popping cost O(1) amortised (bucket by the
+// highest bit in which a key differs from the last popped) instead of a binary heap's
+// O(log n) with cache misses; the guide search on the office took 8.6 ms with std::priority_queue.
+class RadixHeap {
+ public:
+  [[nodiscard]] bool empty() const { return size_ == 0; }
+  void push(std::uint64_t key, std::uint32_t value) {
+    key = std::max(key, last_);  // rounding of the quantised keys only
+    buckets_[bucket(key)].emplace_back(key, value);
+    ++size_;
+  }
+  std::uint32_t pop() {
+    if (buckets_[0].empty()) {
+      std::size_t i = 1;
+      while (buckets_[i].empty()) ++i;
+      last_ = std::min_element(buckets_[i].begin(), buckets_[i].end())->first;
+      for (const auto& entry : buckets_[i]) buckets_[bucket(entry.first)].push_back(entry);
+      buckets_[i].clear();
+    }
+    const std::uint32_t value = buckets_[0].back().second;
+    buckets_[0].pop_back();
+    --size_;
+    return value;
+  }
+
+ private:
+  [[nodiscard]] std::size_t bucket(std::uint64_t key) const {
+    return key == last_ ? 0 : static_cast<std::size_t>(64 - std::countl_zero(key ^ last_));
+  }
+  std::array<std::vector<std::pair<std::uint64_t, std::uint32_t>>, 65> buckets_;
+  std::uint64_t last_ = 0;
+  std::size_t size_ = 0;
+};
+
 // The shortest way for the robot's centre through cells whose clearance leaves room for the
 // footprint's half width plus `margin_m` (less the grid's error: so where this finds nothing,
 // no pose sequence keeps the margin), weighted to keep away from walls up to `preferred_m`
@@ -330,16 +366,17 @@ std::optional<std::vector<Pose2>> guide_route(const CollisionWorld& world, const
   std::vector<double> cost(cells, std::numeric_limits<double>::infinity());
   std::vector<std::uint32_t> parent(cells, std::numeric_limits<std::uint32_t>::max());
   std::vector<std::uint8_t> closed(cells, 0);
-  using Entry = std::pair<double, std::uint32_t>;
-  std::priority_queue<Entry, std::vector<Entry>, std::greater<>> open;
+  // Keys: f in units of 1/4096 of a cell.
+  const double key_per_m = 4096.0 / h;
+  const auto key = [&](double f) { return static_cast<std::uint64_t>(f * key_per_m); };
+  RadixHeap open;
   cost[source] = 0.0;
-  open.emplace(heuristic(start_column, start_row), static_cast<std::uint32_t>(source));
+  open.push(key(heuristic(start_column, start_row)), static_cast<std::uint32_t>(source));
   // Anywhere near enough the goal ends the route: next to a wall, the goal itself may leave
   // less room than the tolerance allows.
   std::optional<std::size_t> reached;
   while (!open.empty()) {
-    const std::size_t cell = open.top().second;
-    open.pop();
+    const std::size_t cell = open.pop();
     if (closed[cell] != 0) continue;  // a stale entry
     closed[cell] = 1;
     const int column = static_cast<int>(cell % static_cast<std::size_t>(columns));
@@ -360,7 +397,7 @@ std::optional<std::vector<Pose2>> guide_route(const CollisionWorld& world, const
         if (g < cost[next]) {
           cost[next] = g;
           parent[next] = static_cast<std::uint32_t>(cell);
-          open.emplace(g + heuristic(c, r), static_cast<std::uint32_t>(next));
+          open.push(key(g + heuristic(c, r)), static_cast<std::uint32_t>(next));
         }
       }
     }

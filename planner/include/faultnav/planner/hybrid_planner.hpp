@@ -10,8 +10,8 @@
 //! the spot or, for S3/S4, about a point 0.67 m off centre. So a route is a chain of "turn about
 //! the pivot, then drive straight" motions, each checked with the footprint at the heading the
 //! robot will really have: an S5 robot passes a 1.5 m door only straight through its middle with
-//! its body at 45°. Routes come from a pivot RRT seeded at the tight spots of an any-heading
-//! RRTConnect route (see plan_route), keep a margin that starts with the fault set's clearance
+//! its body at 45°. Routes come from a guide route on a clearance grid, driven as it is where it
+//! fits, else from a pivot RRT seeded at its tight spots (see plan_route), keep a margin that starts with the fault set's clearance
 //! and shrinks to what the tightest passage leaves (never below 3 cm, 5 cm for S3/S4), and are tracked by a
 //! turn/drive state machine whose driving is steered by the Run-To-Goal rule base (pure pursuit
 //! along the segment). With `track_route = false` the earlier scheme is kept for comparison:
@@ -56,10 +56,13 @@ void validate(const HybridOptions& options, std::string_view source);
 //! margin if none is found in `time_s`.
 //! With `kinematics`: consecutive poses are joined the way a route follower moves (turn about the
 //! pivot from the pose's heading, drive the pivot straight with the drive axis along the way;
-//! each pose records the heading the robot arrives with). Per margin (halving, or jumping to
-//! what the tightest passage leaves, down to 3 cm, 5 cm for S3/S4): an any-heading RRTConnect route (none: next
-//! margin), its tight spots searched for the line through them, then a pivot RRT whose samples
-//! include points on those lines (`time_s` per margin, 4× at the last).
+//! each pose records the heading the robot arrives with). First the straight drive to the goal.
+//! Then, per margin (halving, or jumping to what the tightest passage leaves, down to 3 cm, 5 cm
+//! for S3/S4): a guide route for the centre on a ClearanceGrid (A* through cells with room for
+//! the half width plus the margin, kept off walls, straightened; none: no route at this margin,
+//! next margin), driven as it is when it fits; else its tight spots searched for the line through
+//! them, then a pivot RRT whose samples include points on those lines (`time_s` per margin, 4×
+//! at the last).
 [[nodiscard]] std::optional<std::vector<Pose2>> plan_route(const CollisionWorld& world, const Pose2& start,
                                                            const Eigen::Vector2d& goal, double tolerance_m,
                                                            double clearance_m, double time_s,
