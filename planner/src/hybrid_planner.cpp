@@ -156,7 +156,16 @@ std::optional<std::vector<Pose2>> plan_drivable(const CollisionWorld& world, con
       }
     }
   }
-  std::vector<TreeNode> tree{{world_point(start, k.pivot_m), start.theta_rad, -1}};
+  // Escape lines: where the robot has no room to turn (an offset pivot sweeps a 2.4 m circle),
+  // it can only drive along its drive axis, which random samples never hit exactly.
+  const Eigen::Vector2d start_pivot = world_point(start, k.pivot_m);
+  for (const double sign : {1.0, -1.0}) {
+    if (!k.reversible && sign != k.preferred_sign) continue;
+    const double direction = start.theta_rad + k.drive_angle_rad(sign);
+    for (const double distance_m : {0.5, 1.0, 2.0, 4.0})
+      samples.push_back(start_pivot + distance_m * Eigen::Vector2d(std::cos(direction), std::sin(direction)));
+  }
+  std::vector<TreeNode> tree{{start_pivot, start.theta_rad, -1}};
   ompl::RNG rng;
   int reached = -1;
   if (at_goal(tree[0].pivot, tree[0].heading_rad)) reached = 0;
@@ -487,7 +496,7 @@ std::optional<std::vector<Pose2>> drive_as_is(const CollisionWorld& world, const
 // quickly, by RRTConnect), the tight spots — where the robot driving along it would keep less
 // than `margin_m` + 0.3 m — are searched for the line (direction within ±20°, offset within
 // ±0.5 m, then refined to 1° and 2 cm) that keeps the most clearance over ±0.4 m of its length. Points on that line
-// before, in and after the spot make samples; the smallest such clearance is the bottleneck, which tells which margin
+// before, in and after the spot, up to where the robot can turn onto it, make samples; the smallest such clearance is the bottleneck, which tells which margin
 // is worth trying at all.
 struct Passages {
   std::vector<Eigen::Vector2d> seeds;
@@ -505,6 +514,9 @@ Passages find_passages(const CollisionWorld& world, const DriveKinematics& k, co
     }
     return best;
   };
+  double turn_radius_m = 0.0;
+  for (const auto& corner : world.footprint_corners({0.0, 0.0, 0.0}))
+    turn_radius_m = std::max(turn_radius_m, (corner - k.pivot_m).norm());
   Passages out;
   constexpr double kSpacing_m = 0.5;
   constexpr double kDegree_rad = std::numbers::pi / 180.0;
@@ -546,7 +558,13 @@ Passages find_passages(const CollisionWorld& world, const DriveKinematics& k, co
       out.bottleneck_m = std::min(out.bottleneck_m, best);
       if (best < margin_m) continue;
       const Eigen::Vector2d along(std::cos(best_direction), std::sin(best_direction));
+      // Also where the robot has room to turn onto the line: its footprint's farthest corner
+      // from the pivot (1.18 m for S3/S4, whose pivot is off centre) plus some.
       for (const double t : {-1.0, 0.0, 1.0}) out.seeds.push_back(best_point + t * along);
+      for (const double t : {turn_radius_m + 0.3, turn_radius_m + 1.0}) {
+        out.seeds.push_back(best_point + t * along);
+        out.seeds.push_back(best_point - t * along);
+      }
     }
   }
   return out;
