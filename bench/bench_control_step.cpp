@@ -148,10 +148,10 @@ void BM_WarehouseDrivableRoute(benchmark::State& state) {
 }
 BENCHMARK(BM_WarehouseDrivableRoute)->Arg(0)->Arg(10)->Unit(benchmark::kMillisecond);
 
-// The clearance grid the drivable route starts from (built once per plan_route call).
+// The clearance grid the drivable route starts from (built once per world, on first use).
 void BM_WarehouseClearanceGrid(benchmark::State& state) {
   const Warehouse w;
-  const double resolution_m = guide_grid_resolution_m(w.world.bounds());
+  const double resolution_m = ClearanceGrid::default_resolution_m(w.world.bounds());
   for (auto _ : state) benchmark::DoNotOptimize(ClearanceGrid(w.world, resolution_m));
   state.counters["resolution_m"] = resolution_m;
 }

@@ -144,6 +144,10 @@ ClearanceGrid::ClearanceGrid(const CollisionWorld& world, double resolution_m)
   }
 }
 
+double ClearanceGrid::default_resolution_m(const Bounds2& bounds) {
+  return std::max(0.05, std::sqrt(bounds.width_m() * bounds.height_m() / 1e5));
+}
+
 Eigen::Vector2d ClearanceGrid::centre(int column, int row) const {
   return {bounds_.x_min_m + (column + 0.5) * resolution_m_, bounds_.y_min_m + (row + 0.5) * resolution_m_};
 }

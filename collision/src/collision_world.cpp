@@ -12,9 +12,11 @@
 #include <cmath>
 #include <cstdint>
 #include <limits>
+#include <mutex>
 #include <numbers>
 #include <set>
 
+#include "faultnav/collision/clearance_grid.hpp"
 #include "faultnav/collision/planar_distance.hpp"
 #include "faultnav/robot/error.hpp"
 #include "faultnav/robot/mecanum_kinematics.hpp"
@@ -96,6 +98,8 @@ struct CollisionWorld::Impl {
   fcl::DynamicAABBTreeCollisionManagerd distance_manager;
   std::shared_ptr<fcl::Boxd> robot_solid;
   std::size_t triangles = 0;
+  mutable std::once_flag grid_once;
+  mutable std::unique_ptr<ClearanceGrid> grid;
 
   // The robot box spans z [−0.5, 1.5] around obstacles normalised to [0, 1].
   [[nodiscard]] fcl::CollisionObjectd robot_at(const Pose2& pose) const {
@@ -224,6 +228,13 @@ const Bounds2& CollisionWorld::bounds() const { return impl_->bounds; }
 const std::vector<Obstacle>& CollisionWorld::obstacles() const { return impl_->obstacles; }
 const Footprint& CollisionWorld::footprint() const { return impl_->footprint; }
 std::size_t CollisionWorld::triangle_count() const { return impl_->triangles; }
+
+const ClearanceGrid& CollisionWorld::clearance_grid() const {
+  std::call_once(impl_->grid_once, [this] {
+    impl_->grid = std::make_unique<ClearanceGrid>(*this, ClearanceGrid::default_resolution_m(impl_->bounds));
+  });
+  return *impl_->grid;
+}
 
 std::vector<std::span<const Eigen::Vector2d>> CollisionWorld::ground_polygons() const {
   std::vector<std::span<const Eigen::Vector2d>> out;

@@ -13,6 +13,7 @@
 #include <cmath>
 #include <numbers>
 
+#include "faultnav/collision/clearance_grid.hpp"
 #include "faultnav/planner/ompl_problem.hpp"
 #include "faultnav/robot/error.hpp"
 
@@ -143,6 +144,11 @@ ob::PlannerStatus FuzzyPlanner::solve(const ob::PlannerTerminationCondition& ptc
       return add_solution(last_run_, false, std::hypot(last.x_m - goal_position.x(), last.y_m - goal_position.y()));
     }
   }
+}
+
+void FuzzyPlanner::setup() {
+  ob::Planner::setup();
+  if (hybrid_) (void)world_->clearance_grid();
 }
 
 ob::PlannerStatus FuzzyPlanner::add_solution(const RunResult& run, bool exact, double distance_to_goal) {

@@ -46,11 +46,6 @@ void validate(const HybridOptions& o, std::string_view source) {
     throw Error(fmt::format("{}: field 'max_replans' must be in 0..1000", source));
 }
 
-// About 100 000 cells (milliseconds to build and search), never finer than 5 cm.
-double guide_grid_resolution_m(const Bounds2& bounds) {
-  return std::max(0.05, std::sqrt(bounds.width_m() * bounds.height_m() / 1e5));
-}
-
 double route_clearance_m(FaultSet faults, const HybridOptions& options) {
   return faults.count() >= 2 ? options.reduced_mobility_clearance_m : options.full_mobility_clearance_m;
 }
@@ -363,23 +358,21 @@ std::optional<std::vector<Pose2>> guide_route(const CollisionWorld& world, const
   };
   const int columns = grid.columns();
   const std::size_t cells = static_cast<std::size_t>(columns) * static_cast<std::size_t>(grid.rows());
-  // Per cell: the cost of a metre there (< 0: closed to the centre). The start and goal poses
-  // are valid at this margin (plan_route sees to it), so their cells are open whatever the
-  // grid's rounding says.
-  std::vector<float> factor(cells);
-  for (std::size_t i = 0; i < cells; ++i) {
-    const double c = grid.clearance_m(i);
-    factor[i] = c < needed_m ? -1.0F : static_cast<float>(1.0 + 3.0 * std::max(0.0, preferred_m - c) / preferred_m);
-  }
-  factor[source] = factor[target] = static_cast<float>(1.0 + 3.0 * std::max(0.0, preferred_m - needed_m) / preferred_m);
-  std::vector<double> cost(cells, std::numeric_limits<double>::infinity());
-  std::vector<std::uint32_t> parent(cells, std::numeric_limits<std::uint32_t>::max());
+  // The cost of a metre in a cell (< 0: closed to the centre). The start and goal poses are
+  // valid at this margin (plan_route sees to it), so their cells are open whatever the grid's
+  // rounding says.
+  const auto factor = [&](std::size_t cell) {
+    const double c = cell == source || cell == target ? std::max(needed_m, grid.clearance_m(cell)) : grid.clearance_m(cell);
+    return c < needed_m ? -1.0 : 1.0 + 3.0 * std::max(0.0, preferred_m - c) / preferred_m;
+  };
+  std::vector<float> cost(cells, std::numeric_limits<float>::infinity());
+  std::vector<std::uint32_t> parent(cells);
   std::vector<std::uint8_t> closed(cells, 0);
   // Keys: f in units of 1/4096 of a cell.
   const double key_per_m = 4096.0 / h;
   const auto key = [&](double f) { return static_cast<std::uint64_t>(f * key_per_m); };
   RadixHeap open;
-  cost[source] = 0.0;
+  cost[source] = 0.0F;
   open.push(key(heuristic(start_column, start_row)), static_cast<std::uint32_t>(source));
   // Anywhere near enough the goal ends the route: next to a wall, the goal itself may leave
   // less room than the tolerance allows.
@@ -390,6 +383,7 @@ std::optional<std::vector<Pose2>> guide_route(const CollisionWorld& world, const
     closed[cell] = 1;
     const int column = static_cast<int>(cell % static_cast<std::size_t>(columns));
     const int row = static_cast<int>(cell / static_cast<std::size_t>(columns));
+    const double cell_factor = factor(cell);
     if (cell == target || (grid.centre(column, row) - goal).norm() <= arrive_within_m) {
       reached = cell;
       break;
@@ -400,11 +394,13 @@ std::optional<std::vector<Pose2>> guide_route(const CollisionWorld& world, const
         const int r = row + dr;
         if ((dr == 0 && dc == 0) || c < 0 || r < 0 || c >= columns || r >= grid.rows()) continue;
         const std::size_t next = grid.index(c, r);
-        if (closed[next] != 0 || factor[next] < 0.0F) continue;
+        if (closed[next] != 0) continue;
+        const double next_factor = factor(next);
+        if (next_factor < 0.0) continue;
         const double step = (dr != 0 && dc != 0 ? std::numbers::sqrt2 : 1.0) * h;
-        const double g = cost[cell] + step * 0.5 * (factor[cell] + factor[next]);
+        const double g = cost[cell] + step * 0.5 * (cell_factor + next_factor);
         if (g < cost[next]) {
-          cost[next] = g;
+          cost[next] = static_cast<float>(g);
           parent[next] = static_cast<std::uint32_t>(cell);
           open.push(key(g + heuristic(c, r)), static_cast<std::uint32_t>(next));
         }
@@ -597,7 +593,7 @@ std::optional<std::vector<Pose2>> plan_route(const CollisionWorld& world, const 
       if (auto route = drive_as_is(world, *kinematics, start, {start, {end.x(), end.y(), 0.0}}, margin)) return route;
     }
   }
-  const ClearanceGrid grid(world, guide_grid_resolution_m(world.bounds()));
+  const ClearanceGrid& grid = world.clearance_grid();
   std::optional<std::vector<Pose2>> free_route;
   for (;;) {
     // The last try gets longer: where only a tight route exists, finding it is slower.

@@ -21,6 +21,9 @@ class ClearanceGrid {
   //! Cells of `resolution_m` over the world's bounds; throws faultnav::Error unless it is finite
   //! and positive and the grid has at most 2^26 cells.
   ClearanceGrid(const CollisionWorld& world, double resolution_m);
+  //! About 100 000 cells over the bounds (milliseconds to build and to search), never finer
+  //! than 5 cm: CollisionWorld::clearance_grid() uses it.
+  [[nodiscard]] static double default_resolution_m(const Bounds2& bounds);
 
   [[nodiscard]] double resolution_m() const { return resolution_m_; }
   [[nodiscard]] int columns() const { return columns_; }

@@ -37,6 +37,7 @@ struct NearestObstacle {
 };
 
 class CollisionWorld;
+class ClearanceGrid;
 
 //! Pose on the straight motion from a to b: position linear, heading along the shorter turn.
 [[nodiscard]] Pose2 interpolate(const Pose2& a, const Pose2& b, double t);
@@ -70,6 +71,10 @@ class CollisionWorld {
   //! Every obstacle's ground shadow as convex polygons (1 to 4 vertices; a vertical face is a
   //! segment), the pieces the distance queries use. The spans live as long as the world.
   [[nodiscard]] std::vector<std::span<const Eigen::Vector2d>> ground_polygons() const;
+  //! The point-clearance grid of this world at ClearanceGrid::default_resolution_m, built on
+  //! first use (a few milliseconds; thread-safe) and kept, as the FCL trees are: planners that
+  //! plan again and again on one map pay for it once.
+  [[nodiscard]] const ClearanceGrid& clearance_grid() const;
 
   //! Footprint corners at a pose, counter-clockwise from front-left… world frame.
   [[nodiscard]] std::array<Eigen::Vector2d, 4> footprint_corners(const Pose2& pose) const;

@@ -34,6 +34,9 @@ class FuzzyPlanner : public ompl::base::Planner {
   FuzzyPlanner(const FuzzyPlanner&) = delete;
   FuzzyPlanner& operator=(const FuzzyPlanner&) = delete;
 
+  //! With `hybrid`, also builds the map's clearance grid (CollisionWorld::clearance_grid()),
+  //! which every later route on this map reuses, as OMPL's roadmap planners keep their roadmap.
+  void setup() override;
   ompl::base::PlannerStatus solve(const ompl::base::PlannerTerminationCondition& ptc) override;
   void clear() override;
   void getPlannerData(ompl::base::PlannerData& data) const override;

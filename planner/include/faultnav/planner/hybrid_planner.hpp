@@ -45,10 +45,6 @@ void validate(const HybridOptions& options, std::string_view source);
 //! The clearance the route keeps for a fault set (see the file comment).
 [[nodiscard]] double route_clearance_m(FaultSet faults, const HybridOptions& options);
 
-//! The cell size of the clearance grid plan_route searches for a guide route: about 100 000
-//! cells over the bounds, never finer than 5 cm.
-[[nodiscard]] double guide_grid_resolution_m(const Bounds2& bounds);
-
 //! A collision-free route for the footprint (poses with the headings it was checked with) from
 //! `start` to within `tolerance_m` of `goal`, keeping at least `clearance_m` from every obstacle
 //! and the boundary. Empty when none is found.
@@ -58,7 +54,7 @@ void validate(const HybridOptions& options, std::string_view source);
 //! pivot from the pose's heading, drive the pivot straight with the drive axis along the way;
 //! each pose records the heading the robot arrives with). First the straight drive to the goal.
 //! Then, per margin (halving, or jumping to what the tightest passage leaves, down to 3 cm, 5 cm
-//! for S3/S4): a guide route for the centre on a ClearanceGrid (A* through cells with room for
+//! for S3/S4): a guide route for the centre on world.clearance_grid() (A* through cells with room for
 //! the half width plus the margin, kept off walls, straightened; none: no route at this margin,
 //! next margin), driven as it is when it fits; else its tight spots searched for the line through
 //! them, then a pivot RRT whose samples include points on those lines (`time_s` per margin, 4×
