@@ -175,6 +175,22 @@ void BM_OfficeDrivableRoute(benchmark::State& state) {
 }
 BENCHMARK(BM_OfficeDrivableRoute)->Arg(0)->Arg(10)->Unit(benchmark::kMillisecond);
 
+// A small map where the kinodynamic planners are quick (50–100 ms): the goal 0.2 m from a wall.
+struct GoalNearWall : LoadedScene {
+  GoalNearWall() : LoadedScene("goal_near_wall.yaml") {}
+};
+
+void BM_GoalNearWallHybridDrive(benchmark::State& state) {
+  ompl::msg::setLogLevel(ompl::msg::LOG_WARN);
+  const GoalNearWall g;
+  RunOptions options;
+  options.record_trajectory = false;
+  const FaultSet faults = FaultSet::from_mask(static_cast<std::uint8_t>(state.range(0)));
+  for (auto _ : state)
+    benchmark::DoNotOptimize(run_hybrid(g.model, g.world, g.rules, g.scenario.missions[0], faults, {}, options));
+}
+BENCHMARK(BM_GoalNearWallHybridDrive)->Arg(0)->Arg(10)->Unit(benchmark::kMillisecond);
+
 void BM_WarehouseHybridDrive(benchmark::State& state) {
   ompl::msg::setLogLevel(ompl::msg::LOG_WARN);
   const Warehouse w;

@@ -88,5 +88,14 @@ TEST(ClearanceGrid, RefusesABadResolution) {
   EXPECT_DOUBLE_EQ(grid.clearance_m(4, 5), 4.5);
 }
 
+TEST(ClearanceGrid, TheWorldBuildsItsGridOnceAtTheDefaultResolution) {
+  const CollisionWorld world({0, 0, 300, 100}, {}, Footprint{});
+  const ClearanceGrid& grid = world.clearance_grid();
+  EXPECT_EQ(&grid, &world.clearance_grid());
+  EXPECT_DOUBLE_EQ(grid.resolution_m(), std::sqrt(300.0 * 100.0 / 1e5));
+  EXPECT_NEAR(static_cast<double>(grid.columns()) * grid.rows(), 1e5, 1e3);
+  EXPECT_DOUBLE_EQ(ClearanceGrid::default_resolution_m({0, 0, 5, 5}), 0.05);  // never finer than 5 cm
+}
+
 }  // namespace
 }  // namespace faultnav

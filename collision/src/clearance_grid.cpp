@@ -148,13 +148,4 @@ double ClearanceGrid::default_resolution_m(const Bounds2& bounds) {
   return std::max(0.05, std::sqrt(bounds.width_m() * bounds.height_m() / 1e5));
 }
 
-Eigen::Vector2d ClearanceGrid::centre(int column, int row) const {
-  return {bounds_.x_min_m + (column + 0.5) * resolution_m_, bounds_.y_min_m + (row + 0.5) * resolution_m_};
-}
-
-std::array<int, 2> ClearanceGrid::cell(const Eigen::Vector2d& point) const {
-  return {std::clamp(static_cast<int>(std::floor((point.x() - bounds_.x_min_m) / resolution_m_)), 0, columns_ - 1),
-          std::clamp(static_cast<int>(std::floor((point.y() - bounds_.y_min_m) / resolution_m_)), 0, rows_ - 1)};
-}
-
 }  // namespace faultnav

@@ -7,7 +7,9 @@
 //! half width, so a pose keeping `m` from every obstacle needs a centre clearance of at least
 //! half width + m: a grid search is a cheap relaxation of the footprint's.
 
+#include <algorithm>
 #include <array>
+#include <cmath>
 #include <vector>
 
 #include <Eigen/Core>
@@ -38,9 +40,14 @@ class ClearanceGrid {
                         static_cast<std::size_t>(column)];
   }
   [[nodiscard]] double clearance_m(std::size_t index) const { return clearance_m_[index]; }
-  [[nodiscard]] Eigen::Vector2d centre(int column, int row) const;
-  //! The cell holding a point, clamped to the grid.
-  [[nodiscard]] std::array<int, 2> cell(const Eigen::Vector2d& point) const;
+  [[nodiscard]] Eigen::Vector2d centre(int column, int row) const {
+    return {bounds_.x_min_m + (column + 0.5) * resolution_m_, bounds_.y_min_m + (row + 0.5) * resolution_m_};
+  }
+  //! The cell holding a point, clamped to the grid (inline: searches call it per sample).
+  [[nodiscard]] std::array<int, 2> cell(const Eigen::Vector2d& point) const {
+    return {std::clamp(static_cast<int>(std::floor((point.x() - bounds_.x_min_m) / resolution_m_)), 0, columns_ - 1),
+            std::clamp(static_cast<int>(std::floor((point.y() - bounds_.y_min_m) / resolution_m_)), 0, rows_ - 1)};
+  }
   [[nodiscard]] std::size_t index(int column, int row) const {
     return static_cast<std::size_t>(row) * static_cast<std::size_t>(columns_) + static_cast<std::size_t>(column);
   }
