@@ -135,16 +135,22 @@ void BM_WarehouseRoute(benchmark::State& state) {
 BENCHMARK(BM_WarehouseRoute)->Unit(benchmark::kMillisecond);
 
 // The route the hybrid planner tracks: planned for the drive kinematics of the fault set
-// (argument: the FaultSet mask; 0 none, 10 = wheels 2+4).
-void BM_WarehouseDrivableRoute(benchmark::State& state) {
+// (argument: the FaultSet mask; 0 none, 10 = wheels 2+4). The world's clearance grid is built
+// in the first iteration and reused, as on any map planned on more than once.
+void drivable_route(benchmark::State& state, const LoadedScene& scene, double route_time_s) {
   ompl::msg::setLogLevel(ompl::msg::LOG_WARN);
-  const Warehouse w;
-  const Mission& m = w.scenario.missions[0];
+  const Mission& m = scene.scenario.missions[0];
   const FaultSet faults = FaultSet::from_mask(static_cast<std::uint8_t>(state.range(0)));
-  const DriveKinematics k = route_drive_kinematics(w.model, faults);
+  const DriveKinematics k = route_drive_kinematics(scene.model, faults);
   const HybridOptions h;
-  for (auto _ : state)
-    benchmark::DoNotOptimize(plan_route(w.world, m.start, m.goal, 0.5, route_clearance_m(faults, h), 10.0, &k));
+  for (auto _ : state) {
+    benchmark::DoNotOptimize(
+        plan_route(scene.world, m.start, m.goal, 0.5, route_clearance_m(faults, h), route_time_s, &k));
+  }
+}
+
+void BM_WarehouseDrivableRoute(benchmark::State& state) {
+  drivable_route(state, Warehouse(), 10.0);
 }
 BENCHMARK(BM_WarehouseDrivableRoute)->Arg(0)->Arg(10)->Unit(benchmark::kMillisecond);
 
@@ -164,14 +170,7 @@ struct Office : LoadedScene {
 };
 
 void BM_OfficeDrivableRoute(benchmark::State& state) {
-  ompl::msg::setLogLevel(ompl::msg::LOG_WARN);
-  const Office o;
-  const Mission& m = o.scenario.missions[0];
-  const FaultSet faults = FaultSet::from_mask(static_cast<std::uint8_t>(state.range(0)));
-  const DriveKinematics k = route_drive_kinematics(o.model, faults);
-  const HybridOptions h;
-  for (auto _ : state)
-    benchmark::DoNotOptimize(plan_route(o.world, m.start, m.goal, 0.5, route_clearance_m(faults, h), 2.0, &k));
+  drivable_route(state, Office(), 2.0);
 }
 BENCHMARK(BM_OfficeDrivableRoute)->Arg(0)->Arg(10)->Unit(benchmark::kMillisecond);
 

@@ -14,8 +14,8 @@ namespace {
 // The exact clearance of a point: 0 inside an obstacle, else the distance to the nearest
 // obstacle polygon or the boundary (the analytic reference, not the world's queries).
 double point_clearance(const Eigen::Vector2d& p, const Bounds2& bounds, const std::vector<test::Polygon>& polygons) {
-  double best = std::min({p.x() - bounds.x_min_m, bounds.x_max_m - p.x(), p.y() - bounds.y_min_m,
-                          bounds.y_max_m - p.y()});
+  double best =
+      std::min({p.x() - bounds.x_min_m, bounds.x_max_m - p.x(), p.y() - bounds.y_min_m, bounds.y_max_m - p.y()});
   for (const auto& polygon : polygons) {
     if (test::overlap({p}, polygon)) return 0.0;
     best = std::min(best, test::distance({p}, polygon).distance);
@@ -73,8 +73,7 @@ TEST(ClearanceGrid, AThinWallIsNeverMissed) {
     const auto [column, r] = grid.cell({2.03, (row + 0.5) * 0.25});
     EXPECT_EQ(grid.clearance_m(column, r), 0.0) << "row " << row;
   }
-  EXPECT_NEAR(grid.clearance_m(grid.cell({4.0, 5.0})[0], grid.cell({4.0, 5.0})[1]), 4.125 - 2.03,
-              grid.error_bound_m());
+  EXPECT_NEAR(grid.clearance_m(grid.cell({4.0, 5.0})[0], grid.cell({4.0, 5.0})[1]), 4.125 - 2.03, grid.error_bound_m());
 }
 
 TEST(ClearanceGrid, RefusesABadResolution) {

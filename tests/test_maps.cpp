@@ -159,7 +159,8 @@ void expect_drivable(const CollisionWorld& world, const DriveKinematics& k, cons
     const Eigen::Vector2d qa = world_point(a, k.pivot_m);
     const Eigen::Vector2d qb = world_point(b, k.pivot_m);
     const SegmentDrive d = segment_drive(k, a.theta_rad, qa, qb);
-    EXPECT_NEAR(wrap_angle(d.heading_rad - b.theta_rad), 0.0, 1e-9) << "pose " << i << " has the heading it arrives with";
+    EXPECT_NEAR(wrap_angle(d.heading_rad - b.theta_rad), 0.0, 1e-9)
+        << "pose " << i << " has the heading it arrives with";
     const double turn = wrap_angle(d.heading_rad - a.theta_rad);
     for (int c = 0; c < 64; ++c) {
       const Pose2 p0 = pose_with_point_at(qa, a.theta_rad + turn * c / 64.0, k.pivot_m);

@@ -57,7 +57,8 @@ void distance_transform_1d(float* f, std::size_t count, std::size_t stride, std:
     while (k >= 0) {
       const int p = v[static_cast<std::size_t>(k)];
       const float fp = f[static_cast<std::size_t>(p) * stride];
-      s = ((fq + static_cast<float>(q) * static_cast<float>(q)) - (fp + static_cast<float>(p) * static_cast<float>(p))) /
+      s = ((fq + static_cast<float>(q) * static_cast<float>(q)) -
+           (fp + static_cast<float>(p) * static_cast<float>(p))) /
           (2.0F * static_cast<float>(q - p));
       if (s > z[static_cast<std::size_t>(k)]) break;
       --k;
@@ -135,11 +136,11 @@ ClearanceGrid::ClearanceGrid(const CollisionWorld& world, double resolution_m)
   for (int row = 0; row < rows_; ++row) {
     for (int column = 0; column < columns_; ++column) {
       const Eigen::Vector2d c = centre(column, row);
-      const double to_boundary = std::min({c.x() - bounds_.x_min_m, bounds_.x_max_m - c.x(), c.y() - bounds_.y_min_m,
-                                           bounds_.y_max_m - c.y()});
+      const double to_boundary = std::min(
+          {c.x() - bounds_.x_min_m, bounds_.x_max_m - c.x(), c.y() - bounds_.y_min_m, bounds_.y_max_m - c.y()});
       float& value = clearance_m_[index(column, row)];
-      value = static_cast<float>(std::max(0.0, std::min(std::sqrt(static_cast<double>(value)) * resolution_m_,
-                                                        to_boundary)));
+      value = static_cast<float>(
+          std::max(0.0, std::min(std::sqrt(static_cast<double>(value)) * resolution_m_, to_boundary)));
     }
   }
 }

@@ -319,15 +319,16 @@ class RadixHeap {
 // The shortest way for the robot's centre through cells whose clearance leaves room for the
 // footprint's half width plus `margin_m` (less the grid's error: so where this finds nothing,
 // no pose sequence keeps the margin), weighted to keep away from walls up to `preferred_m`
-// (the circumradius plus the margin, where any heading fits, plus 0.5 m), then straightened:
-// a vertex is skipped where the straight line keeps what the path kept, or `preferred_m`.
+// (the circumradius plus the margin, where any heading fits, plus 0.5 m), ending within
+// `arrive_within_m` of the goal. Then straightened: a vertex is skipped where the straight line
+// keeps what the path kept (up to `preferred_m`) and at least the band the footprint sweeps
+// driving along it, and a kept vertex, where the robot will turn, is one with room to turn.
 // A grid search is complete and takes milliseconds where a sampling planner needs long to find
 // a door with centimetres to spare (on the office, RRTConnect found none in 40 ms at 0.3 m and
 // 0.15 m margins that the doors leave room for), and it can tell that there is no route.
 std::optional<std::vector<Pose2>> guide_route(const CollisionWorld& world, const ClearanceGrid& grid,
-                                              const DriveKinematics& k, const Pose2& start,
-                                              const Eigen::Vector2d& goal, double arrive_within_m,
-                                              double margin_m) {
+                                              const DriveKinematics& k, const Pose2& start, const Eigen::Vector2d& goal,
+                                              double arrive_within_m, double margin_m) {
   const Footprint& footprint = world.footprint();
   const double needed_m = 0.5 * std::min(footprint.length_m, footprint.width_m) + margin_m - 2.0 * grid.error_bound_m();
   const double turn_room_m = 0.5 * std::hypot(footprint.length_m, footprint.width_m) + margin_m + grid.error_bound_m();
@@ -336,8 +337,9 @@ std::optional<std::vector<Pose2>> guide_route(const CollisionWorld& world, const
   // extent across the drive axis); the line's sampled clearance errs by up to the grid's error
   // plus a quarter cell between samples.
   const double band_error_m = grid.error_bound_m() + 0.25 * grid.resolution_m();
-  const double band_m = 0.5 * (footprint.length_m * std::abs(k.drive_axis.y()) + footprint.width_m * std::abs(k.drive_axis.x())) +
-                        margin_m + band_error_m;
+  const double band_m =
+      0.5 * (footprint.length_m * std::abs(k.drive_axis.y()) + footprint.width_m * std::abs(k.drive_axis.x())) +
+      margin_m + band_error_m;
   // The footprint driven along a line with its drive axis (for a pivot off centre, the centre's
   // line stands in for the pivot's: this is a guide).
   const auto line_is_clear = [&](const Eigen::Vector2d& a, const Eigen::Vector2d& b) {
@@ -353,8 +355,8 @@ std::optional<std::vector<Pose2>> guide_route(const CollisionWorld& world, const
   const auto heuristic = [&](int column, int row) {
     const double dx = std::abs(column - goal_column);
     const double dy = std::abs(row - goal_row);
-    return std::max(0.0, h * (std::max(dx, dy) + (std::numbers::sqrt2 - 1.0) * std::min(dx, dy) - 1.0) -
-                             arrive_within_m);
+    return std::max(0.0,
+                    h * (std::max(dx, dy) + (std::numbers::sqrt2 - 1.0) * std::min(dx, dy) - 1.0) - arrive_within_m);
   };
   const int columns = grid.columns();
   const std::size_t cells = static_cast<std::size_t>(columns) * static_cast<std::size_t>(grid.rows());
@@ -362,7 +364,8 @@ std::optional<std::vector<Pose2>> guide_route(const CollisionWorld& world, const
   // valid at this margin (plan_route sees to it), so their cells are open whatever the grid's
   // rounding says.
   const auto factor = [&](std::size_t cell) {
-    const double c = cell == source || cell == target ? std::max(needed_m, grid.clearance_m(cell)) : grid.clearance_m(cell);
+    const double c =
+        cell == source || cell == target ? std::max(needed_m, grid.clearance_m(cell)) : grid.clearance_m(cell);
     return c < needed_m ? -1.0 : 1.0 + 3.0 * std::max(0.0, preferred_m - c) / preferred_m;
   };
   std::vector<float> cost(cells, std::numeric_limits<float>::infinity());
@@ -463,7 +466,8 @@ std::optional<std::vector<Pose2>> guide_route(const CollisionWorld& world, const
   std::vector<Pose2> route;
   route.reserve(kept.size());
   for (std::size_t i = 0; i < kept.size(); ++i) {
-    const Eigen::Vector2d towards = i + 1 < kept.size() ? Eigen::Vector2d(kept[i + 1] - kept[i]) : Eigen::Vector2d(kept[i] - kept[i - 1]);
+    const Eigen::Vector2d towards =
+        i + 1 < kept.size() ? Eigen::Vector2d(kept[i + 1] - kept[i]) : Eigen::Vector2d(kept[i] - kept[i - 1]);
     route.push_back({kept[i].x(), kept[i].y(), i == 0 ? start.theta_rad : std::atan2(towards.y(), towards.x())});
   }
   return route;
@@ -492,8 +496,8 @@ std::optional<std::vector<Pose2>> drive_as_is(const CollisionWorld& world, const
 // quickly, by RRTConnect), the tight spots — where the robot driving along it would keep less
 // than `margin_m` + 0.3 m — are searched for the line (direction within ±20°, offset within
 // ±0.5 m, then refined to 1° and 2 cm) that keeps the most clearance over ±0.4 m of its length. Points on that line
-// before, in and after the spot, up to where the robot can turn onto it, make samples; the smallest such clearance is the bottleneck, which tells which margin
-// is worth trying at all.
+// before, in and after the spot, up to where the robot can turn onto it, make samples; the smallest such clearance is
+// the bottleneck, which tells which margin is worth trying at all.
 struct Passages {
   std::vector<Eigen::Vector2d> seeds;
   double bottleneck_m = std::numeric_limits<double>::infinity();
@@ -589,7 +593,8 @@ std::optional<std::vector<Pose2>> plan_route(const CollisionWorld& world, const 
   // Open ground: straight to the goal, or to the near edge of its tolerance.
   const Eigen::Vector2d start_xy(start.x_m, start.y_m);
   if ((goal - start_xy).norm() > tolerance_m) {
-    for (const Eigen::Vector2d& end : {goal, Eigen::Vector2d(goal + (start_xy - goal).normalized() * 0.5 * tolerance_m)}) {
+    for (const Eigen::Vector2d& end :
+         {goal, Eigen::Vector2d(goal + (start_xy - goal).normalized() * 0.5 * tolerance_m)}) {
       if (auto route = drive_as_is(world, *kinematics, start, {start, {end.x(), end.y(), 0.0}}, margin)) return route;
     }
   }

@@ -11,11 +11,12 @@
 //! the pivot, then drive straight" motions, each checked with the footprint at the heading the
 //! robot will really have: an S5 robot passes a 1.5 m door only straight through its middle with
 //! its body at 45°. Routes come from a guide route on a clearance grid, driven as it is where it
-//! fits, else from a pivot RRT seeded at its tight spots (see plan_route), keep a margin that starts with the fault set's clearance
-//! and shrinks to what the tightest passage leaves (never below 3 cm, 5 cm for S3/S4), and are tracked by a
-//! turn/drive state machine whose driving is steered by the Run-To-Goal rule base (pure pursuit
-//! along the segment). With `track_route = false` the earlier scheme is kept for comparison:
-//! an any-heading route split into via points that the fuzzy controller steers to.
+//! fits, else from a pivot RRT seeded at its tight spots (see plan_route). They keep a margin
+//! that starts with the fault set's clearance and shrinks to what the tightest passage leaves
+//! (never below 3 cm, 5 cm for S3/S4), and are tracked by a turn/drive state machine whose
+//! driving is steered by the Run-To-Goal rule base (pure pursuit along the segment). With
+//! `track_route = false` the earlier scheme is kept for comparison: an any-heading route split
+//! into via points that the fuzzy controller steers to.
 
 #include <cstdint>
 #include <optional>
