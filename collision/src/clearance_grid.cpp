@@ -46,20 +46,19 @@ bool touches_square(std::span<const Eigen::Vector2d> polygon, const Eigen::Vecto
 
 // Felzenszwalb & Huttenlocher's 1-D squared distance transform (lower envelope of parabolas),
 // in place over `count` values `stride` apart; `v`, `z` and `out` are scratch of size count(+1).
-void distance_transform_1d(float* f, std::size_t count, std::size_t stride, std::vector<int>& v, std::vector<float>& z,
+// The envelope is computed in double: q² exceeds float's exact integers on long grids.
+void distance_transform_1d(float* f, std::size_t count, std::size_t stride, std::vector<int>& v, std::vector<double>& z,
                            std::vector<float>& out) {
-  constexpr float kInf = std::numeric_limits<float>::infinity();
+  constexpr double kInf = std::numeric_limits<double>::infinity();
+  const auto at = [&](int q) { return static_cast<double>(f[static_cast<std::size_t>(q) * stride]); };
   int k = -1;
   for (int q = 0; q < static_cast<int>(count); ++q) {
-    const float fq = f[static_cast<std::size_t>(q) * stride];
+    const double fq = at(q);
     if (!std::isfinite(fq)) continue;
-    float s = 0.0F;
+    double s = 0.0;
     while (k >= 0) {
       const int p = v[static_cast<std::size_t>(k)];
-      const float fp = f[static_cast<std::size_t>(p) * stride];
-      s = ((fq + static_cast<float>(q) * static_cast<float>(q)) -
-           (fp + static_cast<float>(p) * static_cast<float>(p))) /
-          (2.0F * static_cast<float>(q - p));
+      s = ((fq + static_cast<double>(q) * q) - (at(p) + static_cast<double>(p) * p)) / (2.0 * (q - p));
       if (s > z[static_cast<std::size_t>(k)]) break;
       --k;
     }
@@ -71,10 +70,10 @@ void distance_transform_1d(float* f, std::size_t count, std::size_t stride, std:
   if (k < 0) return;  // nothing finite in this line: it stays infinite
   int j = 0;
   for (int q = 0; q < static_cast<int>(count); ++q) {
-    while (z[static_cast<std::size_t>(j) + 1] < static_cast<float>(q)) ++j;
+    while (z[static_cast<std::size_t>(j) + 1] < q) ++j;
     const int p = v[static_cast<std::size_t>(j)];
-    const float d = static_cast<float>(q - p);
-    out[static_cast<std::size_t>(q)] = d * d + f[static_cast<std::size_t>(p) * stride];
+    const double d = q - p;
+    out[static_cast<std::size_t>(q)] = static_cast<float>(d * d + at(p));
   }
   for (std::size_t q = 0; q < count; ++q) f[q * stride] = out[q];
 }
@@ -124,7 +123,7 @@ ClearanceGrid::ClearanceGrid(const CollisionWorld& world, double resolution_m)
   // Squared distances in cells: columns, then rows.
   const std::size_t longest = static_cast<std::size_t>(std::max(columns_, rows_));
   std::vector<int> v(longest);
-  std::vector<float> z(longest + 1);
+  std::vector<double> z(longest + 1);
   std::vector<float> out(longest);
   for (int column = 0; column < columns_; ++column) {
     distance_transform_1d(clearance_m_.data() + column, static_cast<std::size_t>(rows_),
