@@ -81,7 +81,8 @@ void BM_WholeRunRecorded(benchmark::State& state) {
 BENCHMARK(BM_WholeRunRecorded)->Unit(benchmark::kMillisecond);
 
 // The OMPL planner as the benchmark times it: solve() on the kinodynamic problem, including
-// the replay of the torques into a PathControl. Arg: 0 no fault, 1 wheels 2+4 failed.
+// the replay of the torques into a PathControl. Args: 0 no fault, 1 wheels 2+4 failed; then 0
+// the clearance grid stands in for the exact obstacle query beyond d_o (the default), 1 exact.
 void BM_FuzzyControlPlannerSolve(benchmark::State& state) {
   ompl::msg::setLogLevel(ompl::msg::LOG_WARN);
   const Paper p;
@@ -91,15 +92,17 @@ void BM_FuzzyControlPlannerSolve(benchmark::State& state) {
   auto setup =
       make_control_setup(model, world, p.scenario.missions[0], FaultSet::parse(state.range(0) ? "24" : "none"), 0.5);
   auto planner = std::make_shared<FuzzyControlPlanner>(setup->getSpaceInformation(), model, world, rules);
+  planner->run_options().exact_obstacle_distance = state.range(1) != 0;
   setup->setPlanner(planner);
   setup->setup();
   for (auto _ : state) {
     setup->clear();
     benchmark::DoNotOptimize(planner->solve(ompl::base::timedPlannerTerminationCondition(10.0)));
   }
-  state.SetLabel(state.range(0) ? "faults 24" : "no fault");
+  state.SetLabel(std::string(state.range(0) ? "faults 24" : "no fault") +
+                 (state.range(1) ? ", exact query" : ", grid"));
 }
-BENCHMARK(BM_FuzzyControlPlannerSolve)->Arg(0)->Arg(1)->Unit(benchmark::kMillisecond);
+BENCHMARK(BM_FuzzyControlPlannerSolve)->ArgsProduct({{0, 1}, {0, 1}})->Unit(benchmark::kMillisecond);
 
 // Scale: the 220 m x 220 m warehouse with 5 000 obstacles. Loading (YAML + the FCL world),
 // one nearest-obstacle query, one route (RRTConnect + shortcut, as the hybrid planner plans

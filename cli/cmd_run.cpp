@@ -43,6 +43,7 @@ RunOptions RunCommandOptions::run_options(const Scenario& scenario) const {
   o.goal_tolerance_m = scenario.goal_tolerance_m;
   o.controller.influence_range_m = influence_range_m;
   o.controller.repulsion_gain = repulsion_gain;
+  o.exact_obstacle_distance = true;  // the trajectory CSV and plots show the exact distance
   validate(o, "command line");
   return o;
 }

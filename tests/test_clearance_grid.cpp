@@ -61,6 +61,50 @@ TEST(ClearanceGrid, IsWithinItsErrorBoundOfTheExactPointClearance) {
   }
 }
 
+TEST(ClearanceGrid, BoundsTheFootprintClearanceFromBelowWithinItsSlack) {
+  test::Random rnd(12);
+  std::vector<Obstacle> obstacles;
+  for (int i = 0; i < 25; ++i) {
+    BoxObstacle b;
+    b.center_x_m = rnd.uniform(2, 28);
+    b.center_y_m = rnd.uniform(2, 18);
+    b.length_m = rnd.uniform(0.02, 3);
+    b.width_m = rnd.uniform(0.02, 2);
+    b.yaw_rad = rnd.uniform(-3.2, 3.2);
+    obstacles.push_back({"box" + std::to_string(i), b});
+  }
+  // The omniRob's footprint and a wide one (discs along body y).
+  for (const Footprint footprint : {Footprint{1.2, 0.7}, Footprint{0.5, 1.6}}) {
+    const CollisionWorld world({0, 0, 30, 20}, obstacles, footprint);
+    for (const double resolution : {0.05, 0.2}) {
+      SCOPED_TRACE(::testing::Message() << footprint.length_m << " x " << footprint.width_m << " at " << resolution);
+      const ClearanceGrid grid(world, resolution);
+      int invalid = 0;
+      int positive = 0;
+      for (int n = 0; n < 4000; ++n) {
+        const Pose2 pose{rnd.uniform(-0.5, 30.5), rnd.uniform(-0.5, 20.5), rnd.uniform(-3.2, 3.2)};
+        const double bound = grid.footprint_clearance_lower_bound_m(pose);
+        const NearestObstacle exact = world.nearest(pose);
+        ASSERT_GE(bound, 0.0);
+        if (exact.in_collision) {
+          ++invalid;
+          ASSERT_EQ(bound, 0.0) << pose.x_m << ", " << pose.y_m << ", " << pose.theta_rad;
+          continue;
+        }
+        ASSERT_LE(bound, exact.distance_m + 1e-9) << pose.x_m << ", " << pose.y_m << ", " << pose.theta_rad;
+        ASSERT_GE(bound, exact.distance_m - grid.footprint_bound_slack_m() - 1e-5)
+            << pose.x_m << ", " << pose.y_m << ", " << pose.theta_rad;
+        if (bound > 0.0) ++positive;
+      }
+      EXPECT_GT(invalid, 100);
+      EXPECT_GT(positive, 1000);
+    }
+  }
+  const CollisionWorld omnirob({0, 0, 30, 20}, obstacles, Footprint{1.2, 0.7});
+  EXPECT_NEAR(ClearanceGrid(omnirob, 0.1).footprint_bound_slack_m(),
+              0.5 * std::hypot(0.6, 0.7) - 0.3 + 0.2 * std::sqrt(2.0), 1e-12);
+}
+
 TEST(ClearanceGrid, AThinWallIsNeverMissed) {
   // A mesh wall seen edge-on is a segment on the ground: no cell centre lies inside it.
   TriangleMesh wall;

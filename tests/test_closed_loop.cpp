@@ -1,5 +1,7 @@
 #include <gtest/gtest.h>
 
+#include <cmath>
+
 #include "faultnav/planner/closed_loop.hpp"
 #include "faultnav/planner/fis_io.hpp"
 #include "faultnav/robot/error.hpp"
@@ -48,6 +50,46 @@ TEST(ClosedLoop, EveryControllableSetReachesTheGoalSafely) {
       EXPECT_EQ(r.fdi.false_alarms, 0);
       EXPECT_LE(r.path_length_m, 1.5 * 36.13);  // shortest collision-free path: 36.13 m
     }
+  }
+}
+
+TEST(ClosedLoop, TheClearanceGridShortcutDrivesExactlyAsTheExactQuery) {
+  // Beyond d_o the controller reads only "beyond d_o", so replacing the exact query there by the
+  // grid's lower bound must leave every state, torque and the least clearance as they were.
+  const auto& m = paper();
+  for (const char* faults : {"none", "1", "24"}) {
+    SCOPED_TRACE(faults);
+    RunOptions o;
+    o.goal_tolerance_m = m.scenario.goal_tolerance_m;
+    o.exact_obstacle_distance = true;
+    const RunResult exact =
+        run_closed_loop(m.model, m.world, m.rules, m.scenario.missions[0], FaultSet::parse(faults), {}, o);
+    o.exact_obstacle_distance = false;
+    const RunResult fast =
+        run_closed_loop(m.model, m.world, m.rules, m.scenario.missions[0], FaultSet::parse(faults), {}, o);
+    ASSERT_EQ(exact.outcome, Outcome::reached);
+    ASSERT_EQ(fast.outcome, exact.outcome);
+    ASSERT_EQ(fast.trajectory.size(), exact.trajectory.size());
+    std::size_t skipped = 0;
+    for (std::size_t i = 0; i < exact.trajectory.size(); ++i) {
+      const auto& a = exact.trajectory[i];
+      const auto& b = fast.trajectory[i];
+      ASSERT_EQ(a.state.pose.x_m, b.state.pose.x_m) << "t = " << a.time_s;
+      ASSERT_EQ(a.state.pose.y_m, b.state.pose.y_m) << "t = " << a.time_s;
+      ASSERT_EQ(a.state.pose.theta_rad, b.state.pose.theta_rad) << "t = " << a.time_s;
+      ASSERT_EQ(a.applied_Nm, b.applied_Nm) << "t = " << a.time_s;
+      if (std::isnan(b.obstacle_bearing_rad)) {
+        ++skipped;
+        EXPECT_GT(b.obstacle_distance_m, o.controller.influence_range_m);
+        EXPECT_LE(b.obstacle_distance_m, a.obstacle_distance_m);
+      } else {
+        EXPECT_EQ(b.obstacle_distance_m, a.obstacle_distance_m);
+      }
+    }
+    EXPECT_EQ(fast.min_clearance_m, exact.min_clearance_m);  // the robot passes within d_o
+    EXPECT_EQ(fast.path_length_m, exact.path_length_m);
+    // The shortcut must really be taken on this open map, or it is not tested.
+    EXPECT_GT(static_cast<double>(skipped), 0.3 * static_cast<double>(exact.trajectory.size()));
   }
 }
 

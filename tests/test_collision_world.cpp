@@ -168,5 +168,47 @@ TEST(PlanarDistance, HandComputedCases) {
   EXPECT_FALSE(rectangle_polygon_overlap(r, near_miss));
 }
 
+TEST(PlanarDistance, TheOnePassSeparationAgreesWithTheReference) {
+  test::Random rnd(5);
+  int overlaps = 0;
+  for (int n = 0; n < 2000; ++n) {
+    BoxObstacle footprint;
+    footprint.center_x_m = rnd.uniform(-2, 2);
+    footprint.center_y_m = rnd.uniform(-2, 2);
+    footprint.length_m = rnd.uniform(0.2, 2);
+    footprint.width_m = rnd.uniform(0.2, 2);
+    footprint.yaw_rad = rnd.uniform(-4, 4);
+    const PlanarRectangle r{{footprint.center_x_m, footprint.center_y_m}, footprint.yaw_rad,
+                            0.5 * footprint.length_m, 0.5 * footprint.width_m};
+    BoxObstacle box;
+    box.center_x_m = rnd.uniform(-3, 3);
+    box.center_y_m = rnd.uniform(-3, 3);
+    box.length_m = rnd.uniform(0.01, 2);
+    box.width_m = rnd.uniform(0.01, 2);
+    box.yaw_rad = rnd.uniform(-4, 4);
+    const auto c = corners(box);
+    const std::size_t count = static_cast<std::size_t>(rnd.integer(2, 4));  // a segment, a triangle, a box
+    const std::span<const Eigen::Vector2d> polygon(c.data(), count);
+    const test::Polygon reference_polygon(c.begin(), c.begin() + static_cast<std::ptrdiff_t>(count));
+    const auto fc = corners(footprint);
+    const test::Polygon reference_rectangle(fc.begin(), fc.end());
+    const PlanarSeparation one_pass = rectangle_polygon_separation(RectangleFrame(r), polygon);
+    const bool reference_overlap = test::overlap(reference_rectangle, reference_polygon);
+    const double reference_distance = test::distance(reference_rectangle, reference_polygon).distance;
+    if (std::abs(reference_distance) < 1e-9) continue;  // touching: either answer is right
+    ASSERT_EQ(one_pass.overlap, reference_overlap) << n;
+    ASSERT_EQ(one_pass.overlap, rectangle_polygon_overlap(r, polygon)) << n;
+    if (one_pass.overlap) {
+      ++overlaps;
+      continue;
+    }
+    ASSERT_NEAR(one_pass.distance.distance_m, reference_distance, 1e-9) << n;
+    ASSERT_NEAR((one_pass.distance.on_polygon - one_pass.distance.on_rectangle).norm(), reference_distance, 1e-9) << n;
+    ASSERT_EQ(one_pass.distance.distance_m, rectangle_polygon_distance(r, polygon).distance_m) << n;
+  }
+  EXPECT_GT(overlaps, 100);
+  EXPECT_LT(overlaps, 1900);
+}
+
 }  // namespace
 }  // namespace faultnav

@@ -85,6 +85,18 @@ ClearanceGrid::ClearanceGrid(const CollisionWorld& world, double resolution_m)
   if (!std::isfinite(resolution_m) || resolution_m <= 0.0) {
     throw Error(fmt::format("clearance grid: resolution must be a finite positive number, got {}", resolution_m));
   }
+  // Discs about as wide as the footprint, along its longer side: a 1.2 m x 0.7 m footprint
+  // takes two of radius 0.46 m, where one would need its 0.69 m circumradius.
+  const Footprint& footprint = world.footprint();
+  const double long_m = std::max(footprint.length_m, footprint.width_m);
+  const double short_m = std::min(footprint.length_m, footprint.width_m);
+  const int discs = std::max(1, static_cast<int>(std::ceil(long_m / short_m - 1e-9)));
+  const double piece_m = long_m / discs;
+  disc_radius_m_ = 0.5 * std::hypot(piece_m, short_m);
+  disc_depth_m_ = 0.5 * std::min(piece_m, short_m);
+  const Eigen::Vector2d along =
+      footprint.length_m >= footprint.width_m ? Eigen::Vector2d::UnitX() : Eigen::Vector2d::UnitY();
+  for (int i = 0; i < discs; ++i) disc_centres_m_.push_back((-0.5 * long_m + (i + 0.5) * piece_m) * along);
   const double columns = std::ceil(bounds_.width_m() / resolution_m);
   const double rows = std::ceil(bounds_.height_m() / resolution_m);
   if (!(columns * rows <= static_cast<double>(1 << 26))) {
@@ -142,6 +154,26 @@ ClearanceGrid::ClearanceGrid(const CollisionWorld& world, double resolution_m)
           std::max(0.0, std::min(std::sqrt(static_cast<double>(value)) * resolution_m_, to_boundary)));
     }
   }
+}
+
+double ClearanceGrid::point_clearance_lower_bound_m(const Eigen::Vector2d& point) const {
+  const double column = std::floor((point.x() - bounds_.x_min_m) / resolution_m_);
+  const double row = std::floor((point.y() - bounds_.y_min_m) / resolution_m_);
+  if (!(column >= 0.0 && column < columns_ && row >= 0.0 && row < rows_)) return 0.0;
+  const double value = clearance_m(static_cast<int>(column), static_cast<int>(row));
+  // float storage: its rounding (2^-24 relative) is covered by the last term.
+  return value - 2.0 * error_bound_m() - 1e-6 * (1.0 + value);
+}
+
+double ClearanceGrid::footprint_clearance_lower_bound_m(const Pose2& pose) const {
+  const double c = std::cos(pose.theta_rad);
+  const double s = std::sin(pose.theta_rad);
+  double bound = std::numeric_limits<double>::infinity();
+  for (const Eigen::Vector2d& body : disc_centres_m_) {
+    const Eigen::Vector2d centre(pose.x_m + c * body.x() - s * body.y(), pose.y_m + s * body.x() + c * body.y());
+    bound = std::min(bound, point_clearance_lower_bound_m(centre) - disc_radius_m_);
+  }
+  return std::max(0.0, bound);
 }
 
 double ClearanceGrid::default_resolution_m(const Bounds2& bounds) {

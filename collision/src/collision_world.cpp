@@ -41,9 +41,34 @@ struct PlanarPart {
   [[nodiscard]] std::span<const Eigen::Vector2d> polygon() const { return {vertices.data(), count}; }
 };
 
+// The robot as the broadphase sees it: its box, with the exact AABB of the rotated footprint.
+// FCL's own computeAABB bounds a rotated box by the cube of its 3-D half diagonal (1.2 m for the
+// omniRob against at most 0.69 m), which leaves the distance query's pruning needlessly weak.
+class RobotObject : public fcl::CollisionObjectd {
+ public:
+  RobotObject(const std::shared_ptr<fcl::Boxd>& box, const Pose2& pose, double cos_yaw, double sin_yaw)
+      : fcl::CollisionObjectd(box, transform(pose, cos_yaw, sin_yaw)) {
+    const double hl = 0.5 * box->side.x();
+    const double hw = 0.5 * box->side.y();
+    const double ex = std::abs(cos_yaw) * hl + std::abs(sin_yaw) * hw;
+    const double ey = std::abs(sin_yaw) * hl + std::abs(cos_yaw) * hw;
+    const double hz = 0.5 * box->side.z();
+    aabb = fcl::AABBd(fcl::Vector3d(pose.x_m - ex, pose.y_m - ey, 0.5 - hz),
+                      fcl::Vector3d(pose.x_m + ex, pose.y_m + ey, 0.5 + hz));
+  }
+
+ private:
+  static fcl::Transform3d transform(const Pose2& pose, double c, double s) {
+    fcl::Transform3d tf = fcl::Transform3d::Identity();
+    tf.translation() = fcl::Vector3d(pose.x_m, pose.y_m, 0.5);
+    tf.linear() << c, -s, 0.0, s, c, 0.0, 0.0, 0.0, 1.0;
+    return tf;
+  }
+};
+
 struct DistanceQuery {
   const fcl::CollisionObjectd* robot = nullptr;
-  PlanarRectangle footprint;
+  const RectangleFrame* footprint = nullptr;
   const std::vector<PlanarPart>* parts = nullptr;
   PlanarDistance best{std::numeric_limits<double>::infinity(), {}, {}};
   int nearest_obstacle = -1;
@@ -55,14 +80,16 @@ bool distance_callback(fcl::CollisionObjectd* a, fcl::CollisionObjectd* b, void*
   auto* query = static_cast<DistanceQuery*>(data);
   const fcl::CollisionObjectd* other = a == query->robot ? b : a;
   const auto& part = (*query->parts)[reinterpret_cast<std::uintptr_t>(other->getUserData())];
-  if (rectangle_polygon_overlap(query->footprint, part.polygon())) {
-    query->best = {0.0, query->footprint.center, query->footprint.center};
+  const PlanarSeparation separation = rectangle_polygon_separation(*query->footprint, part.polygon());
+  if (separation.overlap) {
+    const Eigen::Vector2d& centre = query->footprint->rectangle().center;
+    query->best = {0.0, centre, centre};
     query->nearest_obstacle = part.obstacle;
     query->in_contact = true;
     dist = 0.0;
     return true;
   }
-  const PlanarDistance d = rectangle_polygon_distance(query->footprint, part.polygon());
+  const PlanarDistance& d = separation.distance;
   if (d.distance_m < query->best.distance_m) {
     query->best = d;
     query->nearest_obstacle = part.obstacle;
@@ -102,13 +129,13 @@ struct CollisionWorld::Impl {
   mutable std::unique_ptr<ClearanceGrid> grid;
 
   // The robot box spans z [−0.5, 1.5] around obstacles normalised to [0, 1].
-  [[nodiscard]] fcl::CollisionObjectd robot_at(const Pose2& pose) const {
-    fcl::CollisionObjectd robot(robot_solid, planar_transform(pose.x_m, pose.y_m, 0.5, pose.theta_rad));
-    robot.computeAABB();
-    return robot;
+  [[nodiscard]] RobotObject robot_at(const Pose2& pose, double cos_yaw, double sin_yaw) const {
+    return {robot_solid, pose, cos_yaw, sin_yaw};
   }
-  [[nodiscard]] PlanarRectangle rectangle_at(const Pose2& pose) const {
-    return {Eigen::Vector2d(pose.x_m, pose.y_m), pose.theta_rad, 0.5 * footprint.length_m, 0.5 * footprint.width_m};
+  [[nodiscard]] RectangleFrame frame_at(const Pose2& pose, double cos_yaw, double sin_yaw) const {
+    return {{Eigen::Vector2d(pose.x_m, pose.y_m), pose.theta_rad, 0.5 * footprint.length_m, 0.5 * footprint.width_m},
+            cos_yaw,
+            sin_yaw};
   }
 };
 
@@ -262,7 +289,7 @@ bool CollisionWorld::inside_bounds(const Pose2& pose) const {
 
 bool CollisionWorld::collides_with_obstacle(const Pose2& pose) const {
   if (impl_->contact_objects.empty()) return false;
-  fcl::CollisionObjectd robot = impl_->robot_at(pose);
+  RobotObject robot = impl_->robot_at(pose, std::cos(pose.theta_rad), std::sin(pose.theta_rad));
   fcl::DefaultCollisionData<double> data;
   try {
     impl_->contact_manager.collide(&robot, &data, fcl::DefaultCollisionFunction<double>);
@@ -284,10 +311,13 @@ NearestObstacle CollisionWorld::nearest_obstacle(const Pose2& pose) const {
   if (impl_->parts.empty()) return out;
   // Contact and distance come from the same planar parts (overlap by separating axes), so
   // they always agree; FCL's own distance would report −1 without points in contact.
-  fcl::CollisionObjectd robot = impl_->robot_at(pose);
+  const double c = std::cos(pose.theta_rad);
+  const double s = std::sin(pose.theta_rad);
+  RobotObject robot = impl_->robot_at(pose, c, s);
+  const RectangleFrame footprint = impl_->frame_at(pose, c, s);
   DistanceQuery query;
   query.robot = &robot;
-  query.footprint = impl_->rectangle_at(pose);
+  query.footprint = &footprint;
   query.parts = &impl_->parts;
   impl_->distance_manager.distance(&robot, &query, distance_callback);
   if (query.in_contact) {

@@ -1,8 +1,10 @@
 #include "faultnav/collision/planar_distance.hpp"
 
 #include <algorithm>
+#include <array>
 #include <cmath>
 #include <limits>
+#include <vector>
 
 namespace faultnav {
 namespace {
@@ -15,32 +17,51 @@ Eigen::Vector2d closest_on_segment(const Eigen::Vector2d& p, const Eigen::Vector
   return a + t * ab;
 }
 
-}  // namespace
+// The polygon in the rectangle's frame, where the rectangle is [−hl, hl] × [−hw, hw]. Scratch per
+// thread: the hot loop's queries allocate nothing.
+std::span<const Eigen::Vector2d> to_local(const RectangleFrame& frame, std::span<const Eigen::Vector2d> polygon) {
+  thread_local std::vector<Eigen::Vector2d> local;
+  local.resize(polygon.size());
+  for (std::size_t i = 0; i < polygon.size(); ++i) local[i] = frame.to_local(polygon[i]);
+  return local;
+}
 
-PlanarDistance rectangle_polygon_distance(const PlanarRectangle& r, std::span<const Eigen::Vector2d> polygon) {
-  const double c = std::cos(r.yaw_rad);
-  const double s = std::sin(r.yaw_rad);
-  const auto to_local = [&](const Eigen::Vector2d& p) {
-    const Eigen::Vector2d d = p - r.center;
-    return Eigen::Vector2d(c * d.x() + s * d.y(), -s * d.x() + c * d.y());
+// Separating axes: the rectangle's two and the polygon's edge normals.
+bool overlap_local(const PlanarRectangle& r, std::span<const Eigen::Vector2d> local) {
+  const auto separated_on = [&](const Eigen::Vector2d& axis) {
+    double lo = std::numeric_limits<double>::infinity();
+    double hi = -lo;
+    for (const auto& p : local) {
+      lo = std::min(lo, axis.dot(p));
+      hi = std::max(hi, axis.dot(p));
+    }
+    const double extent = std::abs(axis.x()) * r.half_length_m + std::abs(axis.y()) * r.half_width_m;
+    return lo > extent || hi < -extent;
   };
-  const auto to_world = [&](const Eigen::Vector2d& p) {
-    return Eigen::Vector2d(r.center.x() + c * p.x() - s * p.y(), r.center.y() + s * p.x() + c * p.y());
-  };
+  if (separated_on({1, 0}) || separated_on({0, 1})) return false;
+  const std::size_t n = local.size();
+  for (std::size_t e = 0; e < n; ++e) {
+    const Eigen::Vector2d edge = local[(e + 1) % n] - local[e];
+    if (edge.squaredNorm() == 0.0) continue;
+    if (separated_on({-edge.y(), edge.x()})) return false;
+  }
+  return true;
+}
+
+// For disjoint convex shapes the minimum is between a vertex of one and an edge of the other.
+PlanarDistance distance_local(const RectangleFrame& frame, std::span<const Eigen::Vector2d> local) {
+  const PlanarRectangle& r = frame.rectangle();
   PlanarDistance best;
   double best2 = std::numeric_limits<double>::infinity();
   // Polygon vertices against the rectangle: clamp in the rectangle's frame.
-  thread_local std::vector<Eigen::Vector2d> local;
-  local.resize(polygon.size());
-  for (std::size_t i = 0; i < polygon.size(); ++i) {
-    local[i] = to_local(polygon[i]);
-    const Eigen::Vector2d q(std::clamp(local[i].x(), -r.half_length_m, r.half_length_m),
-                            std::clamp(local[i].y(), -r.half_width_m, r.half_width_m));
-    const double d2 = (q - local[i]).squaredNorm();
+  for (const auto& p : local) {
+    const Eigen::Vector2d q(std::clamp(p.x(), -r.half_length_m, r.half_length_m),
+                            std::clamp(p.y(), -r.half_width_m, r.half_width_m));
+    const double d2 = (q - p).squaredNorm();
     if (d2 < best2) {
       best2 = d2;
       best.on_rectangle = q;
-      best.on_polygon = local[i];
+      best.on_polygon = p;
     }
   }
   // Rectangle corners against the polygon's edges.
@@ -64,38 +85,29 @@ PlanarDistance rectangle_polygon_distance(const PlanarRectangle& r, std::span<co
     }
   }
   best.distance_m = std::sqrt(best2);
-  best.on_rectangle = to_world(best.on_rectangle);
-  best.on_polygon = to_world(best.on_polygon);
+  best.on_rectangle = frame.to_world(best.on_rectangle);
+  best.on_polygon = frame.to_world(best.on_polygon);
   return best;
 }
 
+}  // namespace
+
+PlanarDistance rectangle_polygon_distance(const PlanarRectangle& r, std::span<const Eigen::Vector2d> polygon) {
+  const RectangleFrame frame(r);
+  return distance_local(frame, to_local(frame, polygon));
+}
+
 bool rectangle_polygon_overlap(const PlanarRectangle& r, std::span<const Eigen::Vector2d> polygon) {
-  const double c = std::cos(r.yaw_rad);
-  const double s = std::sin(r.yaw_rad);
-  std::vector<Eigen::Vector2d> local;
-  local.reserve(polygon.size());
-  for (const auto& p : polygon) {
-    const Eigen::Vector2d d = p - r.center;
-    local.emplace_back(c * d.x() + s * d.y(), -s * d.x() + c * d.y());
-  }
-  const auto separated_on = [&](const Eigen::Vector2d& axis) {
-    double lo = std::numeric_limits<double>::infinity();
-    double hi = -lo;
-    for (const auto& p : local) {
-      lo = std::min(lo, axis.dot(p));
-      hi = std::max(hi, axis.dot(p));
-    }
-    const double extent = std::abs(axis.x()) * r.half_length_m + std::abs(axis.y()) * r.half_width_m;
-    return lo > extent || hi < -extent;
-  };
-  if (separated_on({1, 0}) || separated_on({0, 1})) return false;
-  const std::size_t n = local.size();
-  for (std::size_t e = 0; e < n; ++e) {
-    const Eigen::Vector2d edge = local[(e + 1) % n] - local[e];
-    if (edge.squaredNorm() == 0.0) continue;
-    if (separated_on({-edge.y(), edge.x()})) return false;
-  }
-  return true;
+  const RectangleFrame frame(r);
+  return overlap_local(r, to_local(frame, polygon));
+}
+
+PlanarSeparation rectangle_polygon_separation(const RectangleFrame& frame, std::span<const Eigen::Vector2d> polygon) {
+  const auto local = to_local(frame, polygon);
+  PlanarSeparation out;
+  out.overlap = overlap_local(frame.rectangle(), local);
+  if (!out.overlap) out.distance = distance_local(frame, local);
+  return out;
 }
 
 }  // namespace faultnav

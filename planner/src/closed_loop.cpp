@@ -7,6 +7,7 @@
 #include <limits>
 #include <vector>
 
+#include "faultnav/collision/clearance_grid.hpp"
 #include "faultnav/robot/error.hpp"
 
 namespace faultnav {
@@ -83,6 +84,8 @@ RunResult run_closed_loop(const MecanumModel& model, const CollisionWorld& world
   RobotState state{mission.start, options.start_twist};
   const double t0 = options.clock_start_s;  // messages only: result times stay the run's own
   const double footprint_radius_m = 0.5 * std::hypot(world.footprint().length_m, world.footprint().width_m);
+  // Far from every obstacle the exact query is skipped (see RunOptions::exact_obstacle_distance).
+  const ClearanceGrid* grid = options.exact_obstacle_distance ? nullptr : &world.clearance_grid();
   double best_goal_distance = std::numeric_limits<double>::infinity();
   double best_time = 0.0;
   result.min_clearance_m = std::numeric_limits<double>::infinity();
@@ -126,7 +129,14 @@ RunResult run_closed_loop(const MecanumModel& model, const CollisionWorld& world
   while (!done) {
     const FaultSet actual = faults_at(initial, schedule, t);
     if (!options.use_fdi) controller.set_known_faults(actual);
-    const NearestObstacle nearest = world.nearest(state.pose);
+    NearestObstacle nearest;
+    const double clearance_bound_m = grid != nullptr ? grid->footprint_clearance_lower_bound_m(state.pose) : 0.0;
+    if (clearance_bound_m > options.controller.influence_range_m) {
+      nearest.distance_m = clearance_bound_m;
+      nearest.bearing_rad = std::numeric_limits<double>::quiet_NaN();
+    } else {
+      nearest = world.nearest(state.pose);
+    }
     result.min_clearance_m = std::min(result.min_clearance_m, nearest.distance_m);
     const Eigen::Vector2d position(state.pose.x_m, state.pose.y_m);
     const double goal_distance = (mission.goal - position).norm();

@@ -148,7 +148,9 @@ ob::PlannerStatus FuzzyPlanner::solve(const ob::PlannerTerminationCondition& ptc
 
 void FuzzyPlanner::setup() {
   ob::Planner::setup();
-  if (hybrid_) (void)world_->clearance_grid();
+  // Built once per map, as the FCL trees are: the closed loop reads it every period and the
+  // hybrid's guide route searches it.
+  (void)world_->clearance_grid();
 }
 
 ob::PlannerStatus FuzzyPlanner::add_solution(const RunResult& run, bool exact, double distance_to_goal) {
@@ -204,24 +206,27 @@ ob::PlannerStatus FuzzyControlPlanner::add_solution(const RunResult& run, bool e
   // failed wheels at zero (PathControl::check() recomputes them; tested). So the path is
   // built from them directly instead of integrating the whole drive a second time.
   auto path = std::make_shared<oc::PathControl>(si_);
-  ob::State* state = si_->allocState();
-  oc::Control* control = csi->allocControl();
-  set_robot_state(state, run.trajectory.front().state);
-  path->append(state);
   // A run that ended by touching something keeps only the motions before the contact.
   const bool touched = run.outcome == Outcome::collision || run.outcome == Outcome::out_of_bounds;
   const std::size_t controls = touched ? run.trajectory.size() - 1 : run.trajectory.size();
+  path->getStates().reserve(controls + 1);
+  path->getControls().reserve(controls);
+  path->getControlDurations().reserve(controls);
+  ob::State* state = si_->allocState();
+  set_robot_state(state, run.trajectory.front().state);
+  path->getStates().push_back(state);
   for (std::size_t i = 0; i < controls; ++i) {
+    oc::Control* control = csi->allocControl();
     auto* u = control->as<oc::RealVectorControlSpace::ControlType>();
     for (int w = 0; w < 4; ++w) u->values[w] = run.trajectory[i].applied_Nm[w];
-    set_robot_state(state, i + 1 < run.trajectory.size() ? run.trajectory[i + 1].state : run.final_state);
-    path->getControls().push_back(csi->cloneControl(control));
+    path->getControls().push_back(control);
     path->getControlDurations().push_back(steps * step_s);
-    path->getStates().push_back(si_->cloneState(state));
+    state = si_->allocState();
+    set_robot_state(state, i + 1 < run.trajectory.size() ? run.trajectory[i + 1].state : run.final_state);
+    path->getStates().push_back(state);
   }
-  csi->freeControl(control);
+  // The path owns every state and control now; `state` is its last.
   const double final_distance = pdef_->getGoal()->isSatisfied(state) ? 0.0 : distance_to_goal;
-  si_->freeState(state);
   if (exact && final_distance > 0.0) exact = false;
   ob::PlannerSolution solution(path);
   solution.setPlannerName(getName());

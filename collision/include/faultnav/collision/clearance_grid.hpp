@@ -51,6 +51,22 @@ class ClearanceGrid {
   [[nodiscard]] std::size_t index(int column, int row) const {
     return static_cast<std::size_t>(row) * static_cast<std::size_t>(columns_) + static_cast<std::size_t>(column);
   }
+  //! A lower bound on the exact clearance of any point in the cell holding `point`, i.e. its
+  //! grid value less twice error_bound_m() (the value's error, then the point's offset from the
+  //! centre); 0 outside the grid.
+  [[nodiscard]] double point_clearance_lower_bound_m(const Eigen::Vector2d& point) const;
+  //! A lower bound on CollisionWorld::nearest(pose).distance_m, the world's footprint to every
+  //! obstacle and the boundary, in O(1): the footprint is covered by a row of discs along its
+  //! longer side, and a point's clearance less a disc's radius bounds the disc's. 0 where the
+  //! footprint may touch an obstacle or leave the bounds. It is at most
+  //! footprint_bound_slack_m() below the exact value.
+  [[nodiscard]] double footprint_clearance_lower_bound_m(const Pose2& pose) const;
+  //! How far footprint_clearance_lower_bound_m() may fall below the exact clearance: a disc's
+  //! radius less the depth of its centre inside the footprint, plus 4·error_bound_m() (the
+  //! value's error, the cell centre's offset, twice). 0.16 m + 4·error for the omniRob.
+  [[nodiscard]] double footprint_bound_slack_m() const {
+    return disc_radius_m_ - disc_depth_m_ + 4.0 * error_bound_m();
+  }
 
  private:
   Bounds2 bounds_;
@@ -58,6 +74,9 @@ class ClearanceGrid {
   int columns_ = 0;
   int rows_ = 0;
   std::vector<float> clearance_m_;
+  std::vector<Eigen::Vector2d> disc_centres_m_;  //!< body frame: the footprint's covering discs
+  double disc_radius_m_ = 0.0;
+  double disc_depth_m_ = 0.0;  //!< distance from each disc centre to the footprint's outline
 };
 
 }  // namespace faultnav

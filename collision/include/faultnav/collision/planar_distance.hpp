@@ -6,8 +6,10 @@
 //! (fcl#508), and its exact mesh–mesh distance costs 30–60 µs a query on the paper map
 //! against about 1 µs here (bench_collision). FCL's broadphase still culls the candidates.
 
-#include <Eigen/Core>
+#include <cmath>
 #include <span>
+
+#include <Eigen/Core>
 
 namespace faultnav {
 
@@ -33,5 +35,38 @@ struct PlanarDistance {
 
 //! Whether a rectangle and a convex polygon overlap (separating axis test; touching counts).
 [[nodiscard]] bool rectangle_polygon_overlap(const PlanarRectangle& rectangle, std::span<const Eigen::Vector2d> polygon);
+
+//! A rectangle with its rotation evaluated once, for many polygons against one footprint (the
+//! nearest-obstacle query tests each candidate the broadphase leaves).
+class RectangleFrame {
+ public:
+  explicit RectangleFrame(const PlanarRectangle& rectangle)
+      : RectangleFrame(rectangle, std::cos(rectangle.yaw_rad), std::sin(rectangle.yaw_rad)) {}
+  //! With cos and sin of the yaw already at hand.
+  RectangleFrame(const PlanarRectangle& rectangle, double cos_yaw, double sin_yaw)
+      : rectangle_(rectangle), cos_(cos_yaw), sin_(sin_yaw) {}
+  [[nodiscard]] const PlanarRectangle& rectangle() const { return rectangle_; }
+  [[nodiscard]] Eigen::Vector2d to_local(const Eigen::Vector2d& p) const {
+    const Eigen::Vector2d d = p - rectangle_.center;
+    return {cos_ * d.x() + sin_ * d.y(), -sin_ * d.x() + cos_ * d.y()};
+  }
+  [[nodiscard]] Eigen::Vector2d to_world(const Eigen::Vector2d& p) const {
+    return {rectangle_.center.x() + cos_ * p.x() - sin_ * p.y(), rectangle_.center.y() + sin_ * p.x() + cos_ * p.y()};
+  }
+
+ private:
+  PlanarRectangle rectangle_;
+  double cos_;
+  double sin_;
+};
+
+//! Overlap, or else the distance: rectangle_polygon_overlap and rectangle_polygon_distance in one
+//! pass over the polygon. `distance` is meaningful only without overlap.
+struct PlanarSeparation {
+  bool overlap = false;
+  PlanarDistance distance;
+};
+[[nodiscard]] PlanarSeparation rectangle_polygon_separation(const RectangleFrame& frame,
+                                                            std::span<const Eigen::Vector2d> polygon);
 
 }  // namespace faultnav

@@ -44,6 +44,11 @@ struct RunOptions {
   double clock_start_s = 0.0;  //!< simulated time of the start, for the times in messages (a leg of a longer drive)
   double via_radius_m = 1.0;   //!< a via point counts as passed within this distance
   bool record_trajectory = true;
+  //! false: where the world's clearance grid bounds the footprint's clearance above d_o, that
+  //! bound stands in for the exact nearest-obstacle query (the controller reads no more than
+  //! "beyond d_o" there, so the drive is the same, in about a third less time); the trajectory
+  //! then holds the bound and a NaN bearing at those periods. true: the exact query every period.
+  bool exact_obstacle_distance = false;
   //! When set, the robot tracks it (via points are ignored). When the FDI reports a fault the
   //! route was not planned for, the robot brakes to rest (at most 10 s) and the run ends `stuck`
   //! with RunResult::route_invalidated, for a new route from there.
@@ -80,6 +85,8 @@ struct RunResult {
   int collisions = 0;
   int boundary_violations = 0;
   double path_length_m = 0.0;
+  //! Least footprint clearance over the control periods: exact when it is within d_o; beyond,
+  //! unless exact_obstacle_distance, a lower bound (the robot never came within d_o).
   double min_clearance_m = 0.0;
   double time_s = 0.0;                //!< simulated time at the end
   double time_to_goal_s = -1.0;       //!< −1 when not reached

@@ -112,6 +112,9 @@ class FaultTolerantController {
   [[nodiscard]] FaultSet known_faults() const { return faults_; }
   //! Body-frame drive direction currently in use.
   [[nodiscard]] Eigen::Vector2d drive_direction() const { return direction_sign_ * kinematics_.drive_axis; }
+  //! One period of the paper's controller. Of an obstacle farther than influence_range_m (d_o)
+  //! only that it is farther is read, not its distance or bearing: the closed loop passes a
+  //! lower bound there instead of an exact query.
   [[nodiscard]] ControlCommand compute(const RobotState& state, const Eigen::Vector2d& goal,
                                        const NearestObstacle& nearest);
   [[nodiscard]] const DriveKinematics& kinematics() const { return kinematics_; }
