@@ -3,10 +3,14 @@
 // overlap by separating axes and distance by vertex–edge projections.
 
 #include <Eigen/Core>
+#include <algorithm>
 #include <array>
 #include <cmath>
 #include <limits>
 #include <vector>
+
+#include "faultnav/collision/geometry.hpp"
+#include "test_support.hpp"
 
 namespace faultnav::test {
 
@@ -57,6 +61,23 @@ inline PlanarDistance distance(const Polygon& p, const Polygon& q) {
   scan(p, q, true);
   scan(q, p, false);
   return best;
+}
+
+// Where the random boxes of a property test may lie, and how large and turned they may be.
+struct BoxRanges {
+  double x_lo_m = 2, x_hi_m = 28, y_lo_m = 2, y_hi_m = 18;
+  double length_lo_m = 0.1, length_hi_m = 4, width_lo_m = 0.1, width_hi_m = 2;
+  double yaw_limit_rad = 3.2;
+};
+
+inline BoxObstacle random_box(Random& rnd, const BoxRanges& r = {}) {
+  BoxObstacle b;
+  b.center_x_m = rnd.uniform(r.x_lo_m, r.x_hi_m);
+  b.center_y_m = rnd.uniform(r.y_lo_m, r.y_hi_m);
+  b.length_m = rnd.uniform(r.length_lo_m, r.length_hi_m);
+  b.width_m = rnd.uniform(r.width_lo_m, r.width_hi_m);
+  b.yaw_rad = rnd.uniform(-r.yaw_limit_rad, r.yaw_limit_rad);
+  return b;
 }
 
 }  // namespace faultnav::test

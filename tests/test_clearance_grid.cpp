@@ -29,12 +29,8 @@ TEST(ClearanceGrid, IsWithinItsErrorBoundOfTheExactPointClearance) {
   std::vector<Obstacle> obstacles;
   std::vector<test::Polygon> polygons;
   for (int i = 0; i < 40; ++i) {
-    BoxObstacle b;
-    b.center_x_m = rnd.uniform(2, 28);
-    b.center_y_m = rnd.uniform(2, 18);
-    b.length_m = rnd.uniform(0.02, 3);  // down to walls far thinner than a cell
-    b.width_m = rnd.uniform(0.02, 2);
-    b.yaw_rad = rnd.uniform(-3.2, 3.2);
+    // Down to walls far thinner than a cell.
+    const BoxObstacle b = test::random_box(rnd, {.length_lo_m = 0.02, .length_hi_m = 3, .width_lo_m = 0.02});
     obstacles.push_back({"box" + std::to_string(i), b});
     const auto c = corners(b);
     polygons.emplace_back(c.begin(), c.end());
@@ -65,13 +61,8 @@ TEST(ClearanceGrid, BoundsTheFootprintClearanceFromBelowWithinItsSlack) {
   test::Random rnd(12);
   std::vector<Obstacle> obstacles;
   for (int i = 0; i < 25; ++i) {
-    BoxObstacle b;
-    b.center_x_m = rnd.uniform(2, 28);
-    b.center_y_m = rnd.uniform(2, 18);
-    b.length_m = rnd.uniform(0.02, 3);
-    b.width_m = rnd.uniform(0.02, 2);
-    b.yaw_rad = rnd.uniform(-3.2, 3.2);
-    obstacles.push_back({"box" + std::to_string(i), b});
+    obstacles.push_back(
+        {"box" + std::to_string(i), test::random_box(rnd, {.length_lo_m = 0.02, .length_hi_m = 3, .width_lo_m = 0.02})});
   }
   // The omniRob's footprint and a wide one (discs along body y).
   for (const Footprint footprint : {Footprint{1.2, 0.7}, Footprint{0.5, 1.6}}) {

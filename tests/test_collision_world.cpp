@@ -23,12 +23,7 @@ struct RandomBoxWorld {
 RandomBoxWorld make_world(test::Random& rnd, int count) {
   RandomBoxWorld w;
   for (int i = 0; i < count; ++i) {
-    BoxObstacle b;
-    b.center_x_m = rnd.uniform(2, 28);
-    b.center_y_m = rnd.uniform(2, 18);
-    b.length_m = rnd.uniform(0.1, 4);
-    b.width_m = rnd.uniform(0.1, 2);
-    b.yaw_rad = rnd.uniform(-3.2, 3.2);
+    BoxObstacle b = test::random_box(rnd);
     b.z_min_m = rnd.uniform(-1, 3);  // any height or z offset must block the robot
     b.height_m = rnd.uniform(0.05, 3);
     w.obstacles.push_back({"box" + std::to_string(i), b});
@@ -172,21 +167,10 @@ TEST(PlanarDistance, TheOnePassSeparationAgreesWithTheReference) {
   test::Random rnd(5);
   int overlaps = 0;
   for (int n = 0; n < 2000; ++n) {
-    BoxObstacle footprint;
-    footprint.center_x_m = rnd.uniform(-2, 2);
-    footprint.center_y_m = rnd.uniform(-2, 2);
-    footprint.length_m = rnd.uniform(0.2, 2);
-    footprint.width_m = rnd.uniform(0.2, 2);
-    footprint.yaw_rad = rnd.uniform(-4, 4);
+    const BoxObstacle footprint = test::random_box(rnd, {-2, 2, -2, 2, 0.2, 2, 0.2, 2, 4});
     const PlanarRectangle r{{footprint.center_x_m, footprint.center_y_m}, footprint.yaw_rad,
                             0.5 * footprint.length_m, 0.5 * footprint.width_m};
-    BoxObstacle box;
-    box.center_x_m = rnd.uniform(-3, 3);
-    box.center_y_m = rnd.uniform(-3, 3);
-    box.length_m = rnd.uniform(0.01, 2);
-    box.width_m = rnd.uniform(0.01, 2);
-    box.yaw_rad = rnd.uniform(-4, 4);
-    const auto c = corners(box);
+    const auto c = corners(test::random_box(rnd, {-3, 3, -3, 3, 0.01, 2, 0.01, 2, 4}));
     const std::size_t count = static_cast<std::size_t>(rnd.integer(2, 4));  // a segment, a triangle, a box
     const std::span<const Eigen::Vector2d> polygon(c.data(), count);
     const test::Polygon reference_polygon(c.begin(), c.begin() + static_cast<std::ptrdiff_t>(count));
