@@ -46,6 +46,9 @@ TEST(FuzzyPlanner, GeometricProblemGivesAValidExactPath) {
   planner->params().setParam("faults", "24");
   EXPECT_EQ(planner->faults(), FaultSet::parse("24"));
   EXPECT_EQ(planner->params().getParam("faults")->getValue(), "24");
+  EXPECT_FALSE(planner->run_options().exact_obstacle_distance);
+  planner->params().setParam("exact_obstacle_distance", "1");
+  EXPECT_TRUE(planner->run_options().exact_obstacle_distance);
   setup->setPlanner(planner);
   ASSERT_EQ(setup->solve(10.0), ob::PlannerStatus::EXACT_SOLUTION);
   auto& path = setup->getSolutionPath();

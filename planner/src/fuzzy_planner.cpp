@@ -60,7 +60,11 @@ FuzzyPlanner::FuzzyPlanner(const ob::SpaceInformationPtr& si, std::shared_ptr<co
   params_.declareParam<double>(
       "stuck_time", [this](double v) { options_.stuck_time_s = v; }, [this] { return options_.stuck_time_s; });
   params_.declareParam<bool>("hybrid", [this](bool v) { hybrid_ = v; }, [this] { return hybrid_; });
+  params_.declareParam<bool>(
+      "exact_obstacle_distance", [this](bool v) { options_.exact_obstacle_distance = v; },
+      [this] { return options_.exact_obstacle_distance; });
   params_["hybrid"].setRangeSuggestion("0,1");
+  params_["exact_obstacle_distance"].setRangeSuggestion("0,1");
   params_["influence_range"].setRangeSuggestion("0.5:0.1:5.0");
   params_["repulsion_gain"].setRangeSuggestion("0.0:0.1:3.0");
   params_["control_period"].setRangeSuggestion("0.005:0.005:0.1");
