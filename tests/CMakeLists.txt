@@ -1,4 +1,5 @@
 find_package(GTest REQUIRED)
+find_package(Threads REQUIRED)
 include(GoogleTest)
 
 # One test binary per module. Tests are labelled "unit", or "sanitize" in an instrumented
@@ -26,7 +27,7 @@ faultnav_add_test(test_robot
 
 faultnav_add_test(test_collision
   SOURCES test_collision_world.cpp test_clearance_grid.cpp test_loaders.cpp test_ompl_validity.cpp
-  LIBS faultnav::collision)
+  LIBS faultnav::collision Threads::Threads)
 
 # fuzzylite is GPL: the reference in tests and benchmarks only, never linked into the library.
 find_package(PkgConfig REQUIRED)

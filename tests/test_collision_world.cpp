@@ -1,10 +1,14 @@
 #include <gtest/gtest.h>
 
 #include <numbers>
+#include <thread>
 
+#include "faultnav/collision/clearance_grid.hpp"
 #include "faultnav/collision/collision_world.hpp"
+#include "faultnav/collision/scenario.hpp"
 #include "faultnav/collision/planar_distance.hpp"
 #include "faultnav/robot/error.hpp"
+#include "faultnav/robot/robot_parameters.hpp"
 #include "faultnav/robot/mecanum_kinematics.hpp"
 #include "planar_reference.hpp"
 #include "test_support.hpp"
@@ -99,6 +103,48 @@ TEST(CollisionWorld, AgreesWithAnalyticBoxWorlds) {
   }
   EXPECT_GE(checked_collision, test::case_count(10000) * 9 / 10);
   EXPECT_GE(checked_distance, test::case_count(10000) / 4);
+}
+
+TEST(CollisionWorld, ConcurrentQueriesOnOneWorldAgreeWithSequentialOnes) {
+  // OMPL's parallel planners share one validity checker, so one world answers many threads at
+  // once: meshes (FCL's BVH contact test), the distance broadphase, and the lazily built grid.
+  const Scenario scenario = load_scenario(test::source_path("maps/paper.yaml"));
+  const CollisionWorld world = make_collision_world(scenario, load_robot_parameters(scenario.robot_file));
+  test::Random rnd(3);
+  std::vector<Pose2> poses;
+  for (int n = 0; n < 3000; ++n) poses.push_back({rnd.uniform(-1, 46), rnd.uniform(-1, 46), rnd.uniform(-4, 4)});
+  struct Answer {
+    double distance_m = 0.0;
+    double bearing_rad = 0.0;
+    bool valid = false;
+    double grid_bound_m = 0.0;
+    bool operator==(const Answer&) const = default;
+  };
+  const auto answer = [&](const Pose2& pose) {
+    const NearestObstacle nearest = world.nearest(pose);
+    return Answer{nearest.distance_m, nearest.bearing_rad, world.is_valid(pose),
+                  world.clearance_grid().footprint_clearance_lower_bound_m(pose)};
+  };
+  constexpr int kThreads = 4;
+  std::vector<std::vector<Answer>> answers(kThreads);
+  {
+    std::vector<std::jthread> threads;
+    for (int k = 0; k < kThreads; ++k) {
+      threads.emplace_back([&, k] {
+        for (std::size_t i = 0; i < poses.size(); ++i) answers[k].push_back(answer(poses[(i + 977 * k) % poses.size()]));
+      });
+    }
+  }
+  int valid = 0;
+  for (std::size_t i = 0; i < poses.size(); ++i) {
+    const Answer expected = answer(poses[i]);
+    valid += expected.valid ? 1 : 0;
+    for (int k = 0; k < kThreads; ++k) {
+      ASSERT_EQ(answers[k][(i + poses.size() - (977 * k) % poses.size()) % poses.size()], expected) << "pose " << i;
+    }
+  }
+  EXPECT_GT(valid, 1000);
+  EXPECT_LT(valid, 2990);
 }
 
 TEST(CollisionWorld, BearingSignConvention) {

@@ -41,21 +41,34 @@ struct PlanarPart {
   [[nodiscard]] std::span<const Eigen::Vector2d> polygon() const { return {vertices.data(), count}; }
 };
 
-// The robot as the broadphase sees it: its box, with the exact AABB of the rotated footprint.
-// FCL's own computeAABB bounds a rotated box by the cube of its 3-D half diagonal (1.2 m for the
-// omniRob against at most 0.69 m), which leaves the distance query's pruning needlessly weak.
-class RobotObject : public fcl::CollisionObjectd {
+// The robot's box for one query. It is the query's own: FCL's CollisionObject constructor
+// writes the geometry's local AABB, so one box shared by every query would be written by every
+// thread that queries the world at once. Held by an owner-less shared_ptr (no allocation, no
+// reference count); it is a base so that it is built before the object that points to it.
+struct RobotBox {
+  explicit RobotBox(const fcl::Vector3d& sides) : box(sides) {}
+  fcl::Boxd box;
+};
+
+// The robot as the broadphase sees it, with the exact AABB of the rotated footprint. FCL's own
+// computeAABB bounds a rotated box by the cube of its 3-D half diagonal (1.2 m for the omniRob
+// against at most 0.69 m), which leaves the distance query's pruning needlessly weak.
+class RobotObject : private RobotBox, public fcl::CollisionObjectd {
  public:
-  RobotObject(const std::shared_ptr<fcl::Boxd>& box, const Pose2& pose, double cos_yaw, double sin_yaw)
-      : fcl::CollisionObjectd(box, transform(pose, cos_yaw, sin_yaw)) {
-    const double hl = 0.5 * box->side.x();
-    const double hw = 0.5 * box->side.y();
+  RobotObject(const fcl::Vector3d& sides, const Pose2& pose, double cos_yaw, double sin_yaw)
+      : RobotBox(sides),
+        fcl::CollisionObjectd(std::shared_ptr<fcl::Boxd>(std::shared_ptr<void>(), &box),
+                              transform(pose, cos_yaw, sin_yaw)) {
+    const double hl = 0.5 * sides.x();
+    const double hw = 0.5 * sides.y();
     const double ex = std::abs(cos_yaw) * hl + std::abs(sin_yaw) * hw;
     const double ey = std::abs(sin_yaw) * hl + std::abs(cos_yaw) * hw;
-    const double hz = 0.5 * box->side.z();
+    const double hz = 0.5 * sides.z();
     aabb = fcl::AABBd(fcl::Vector3d(pose.x_m - ex, pose.y_m - ey, 0.5 - hz),
                       fcl::Vector3d(pose.x_m + ex, pose.y_m + ey, 0.5 + hz));
   }
+  RobotObject(const RobotObject&) = delete;  // the object points into itself
+  RobotObject& operator=(const RobotObject&) = delete;
 
  private:
   static fcl::Transform3d transform(const Pose2& pose, double c, double s) {
@@ -123,14 +136,14 @@ struct CollisionWorld::Impl {
   std::vector<PlanarPart> parts;
   std::vector<std::unique_ptr<fcl::CollisionObjectd>> part_objects;
   fcl::DynamicAABBTreeCollisionManagerd distance_manager;
-  std::shared_ptr<fcl::Boxd> robot_solid;
+  fcl::Vector3d robot_sides = fcl::Vector3d::Zero();
   std::size_t triangles = 0;
   mutable std::once_flag grid_once;
   mutable std::unique_ptr<ClearanceGrid> grid;
 
   // The robot box spans z [−0.5, 1.5] around obstacles normalised to [0, 1].
   [[nodiscard]] RobotObject robot_at(const Pose2& pose, double cos_yaw, double sin_yaw) const {
-    return {robot_solid, pose, cos_yaw, sin_yaw};
+    return {robot_sides, pose, cos_yaw, sin_yaw};
   }
   [[nodiscard]] RectangleFrame frame_at(const Pose2& pose, double cos_yaw, double sin_yaw) const {
     return {{Eigen::Vector2d(pose.x_m, pose.y_m), pose.theta_rad, 0.5 * footprint.length_m, 0.5 * footprint.width_m},
@@ -234,7 +247,7 @@ CollisionWorld::CollisionWorld(Bounds2 bounds, std::vector<Obstacle> obstacles, 
     tag(*object, p);
     impl_->part_objects.push_back(std::move(object));
   }
-  impl_->robot_solid = std::make_shared<fcl::Boxd>(footprint.length_m, footprint.width_m, 2.0);
+  impl_->robot_sides = fcl::Vector3d(footprint.length_m, footprint.width_m, 2.0);
   const auto register_all = [](auto& manager, auto& objects) {
     std::vector<fcl::CollisionObjectd*> raw;
     raw.reserve(objects.size());

@@ -54,6 +54,8 @@ struct MotionCheck {
 [[nodiscard]] MotionCheck check_motion(const CollisionWorld& world, const Pose2& a, const Pose2& b,
                                        double min_clearance_m = 1e-4);
 
+//! Every const query may run on many threads at once (OMPL's parallel planners share one
+//! validity checker): nothing a query touches is written, and the clearance grid is built once.
 class CollisionWorld {
  public:
   //! Builds the FCL models; throws faultnav::Error on empty bounds or an empty mesh.
