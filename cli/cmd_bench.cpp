@@ -128,13 +128,19 @@ struct Unit {
   std::size_t number = 0;  //!< across the whole sweep: the seed and the shard key
 };
 
-double median(std::vector<double> v) {
+// The q-quantile of the finite values, interpolated between order statistics (as numpy's and
+// R's default): q = 0.5 is the median. NaN when there are none.
+double quantile(std::vector<double> v, double q) {
   v.erase(std::remove_if(v.begin(), v.end(), [](double x) { return !std::isfinite(x); }), v.end());
   if (v.empty()) return std::nan("");
   std::sort(v.begin(), v.end());
-  const std::size_t n = v.size();
-  return n % 2 == 1 ? v[n / 2] : 0.5 * (v[n / 2 - 1] + v[n / 2]);
+  const double at = q * static_cast<double>(v.size() - 1);
+  const auto below = static_cast<std::size_t>(std::floor(at));
+  const std::size_t above = std::min(below + 1, v.size() - 1);
+  return v[below] + (at - static_cast<double>(below)) * (v[above] - v[below]);
 }
+
+double median(const std::vector<double>& v) { return quantile(v, 0.5); }
 
 double number(const RunProperties& run, const std::string& key) {
   const auto it = run.find(key);
@@ -179,10 +185,11 @@ int write_results(const std::filesystem::path& out) {
 
   std::string md = "| experiment | faults | planner | runs | solved | executes under faults | median time [s] | "
                    "median time, solved [s] | median path [m] | median min clearance [m] | median effort [N²m²s] | "
-                   "median time to goal [s] | collisions |\n|---|---|---|---:|---:|---:|---:|---:|---:|---:|---:|---:|---:|\n";
+                   "median time to goal [s] | collisions | time, solved: quartiles [s] |\n"
+                   "|---|---|---|---:|---:|---:|---:|---:|---:|---:|---:|---:|---:|---:|\n";
   std::string csv = "experiment,map,faults,state,planner,log_name,runs,solved,executes_under_faults,median_time_s,"
                     "median_solved_time_s,median_path_length_m,median_min_clearance_m,median_control_effort,"
-                    "median_time_to_goal_s,collisions\n";
+                    "median_time_to_goal_s,collisions,q25_solved_time_s,q75_solved_time_s\n";
   nlohmann::json summary = nlohmann::json::array();
   std::vector<std::string> planner_order;
   std::map<std::pair<std::string, std::string>, std::array<double, 3>> plotted;  // (faults, planner) → success, time, length
@@ -220,15 +227,19 @@ int write_results(const std::filesystem::path& out) {
       total_runs += p.runs.size();
       const double n = static_cast<double>(p.runs.size());
       const double success = n > 0 ? solved / n : std::nan("");
-      md += fmt::format("| {} | {} | {} | {} | {:.0f} % | {:.0f} % | {} | {} | {} | {} | {} | {} | {} |\n", name, faults, p.planner,
-                        p.runs.size(), 100 * success, n > 0 ? 100 * executes / n : 0.0, cell(median(time)),
+      // How far the median can move between runs: the spread of the solved runs' times.
+      const double q25 = quantile(solved_time, 0.25);
+      const double q75 = quantile(solved_time, 0.75);
+      md += fmt::format("| {} | {} | {} | {} | {:.0f} % | {:.0f} % | {} | {} | {} | {} | {} | {} | {} | {} |\n", name, faults,
+                        p.planner, p.runs.size(), 100 * success, n > 0 ? 100 * executes / n : 0.0, cell(median(time)),
                         cell(median(solved_time)), cell(median(length), "{:.1f}"), cell(median(clearance), "{:.2f}"),
-                        cell(median(effort), "{:.0f}"), cell(median(to_goal), "{:.1f}"), collisions);
-      csv += fmt::format("{},{},{},{},{},{},{},{},{},{},{},{},{},{},{},{}\n", name, e.parameters.at("map TEXT"), faults,
+                        cell(median(effort), "{:.0f}"), cell(median(to_goal), "{:.1f}"), collisions,
+                        std::isfinite(q25) ? fmt::format("{:.3g}–{:.3g}", q25, q75) : "-");
+      csv += fmt::format("{},{},{},{},{},{},{},{},{},{},{},{},{},{},{},{},{},{}\n", name, e.parameters.at("map TEXT"), faults,
                          e.parameters.at("paper state TEXT"), p.planner, p.name, p.runs.size(), solved, executes,
                          cell(median(time), "{:.6g}"), cell(median(solved_time), "{:.6g}"), cell(median(length), "{:.6g}"),
                          cell(median(clearance), "{:.6g}"), cell(median(effort), "{:.6g}"), cell(median(to_goal), "{:.6g}"),
-                         collisions);
+                         collisions, cell(q25, "{:.6g}"), cell(q75, "{:.6g}"));
       const auto json_number = [](double v) { return std::isfinite(v) ? nlohmann::json(v) : nlohmann::json(); };
       summary.push_back({{"experiment", name}, {"map", e.parameters.at("map TEXT")}, {"faults", faults},
                          {"state", e.parameters.at("paper state TEXT")}, {"planner", p.planner}, {"log_name", p.name},
@@ -238,7 +249,8 @@ int write_results(const std::filesystem::path& out) {
                          {"median_path_length_m", json_number(median(length))},
                          {"median_min_clearance_m", json_number(median(clearance))},
                          {"median_control_effort", json_number(median(effort))},
-                         {"median_time_to_goal_s", json_number(median(to_goal))}, {"collisions", collisions}});
+                         {"median_time_to_goal_s", json_number(median(to_goal))}, {"collisions", collisions},
+                         {"q25_solved_time_s", json_number(q25)}, {"q75_solved_time_s", json_number(q75)}});
       plotted[{label, p.planner}] = {100 * success, median(solved_time), median(length)};
     }
   }

@@ -264,6 +264,14 @@ TEST(Cli, BenchWritesOmplLogsAndShardsMergeToTheSameRuns) {
     if (row.at("planner") == "fuzzy") {
       EXPECT_EQ(row.at("solved"), 2) << row.dump();
     }
+    if (row.at("solved") == 2) {  // two solved runs: the quartiles lie a quarter in from each
+      const double q25 = row.at("q25_solved_time_s");
+      const double q75 = row.at("q75_solved_time_s");
+      const double median = row.at("median_solved_time_s");
+      EXPECT_LE(q25, median) << row.dump();
+      EXPECT_LE(median, q75) << row.dump();
+      EXPECT_NEAR(median - q25, q75 - median, 1e-9 * (1 + median)) << row.dump();
+    }
     EXPECT_EQ(row.at("collisions"), 0) << row.dump();
   }
 
