@@ -6,6 +6,9 @@ option(FAULTNAV_BUILD_BENCHMARKS "Build the Google Benchmark binaries" ${PROJECT
 option(FAULTNAV_BUILD_CLI "Build the faultnav command-line tool" ${PROJECT_IS_TOP_LEVEL})
 option(FAULTNAV_SANITIZE "Build with -fsanitize=address,undefined" OFF)
 option(FAULTNAV_BUILD_FUZZERS "Build the libFuzzer targets in fuzz/ (clang)" OFF)
+# Shared by default: a shared library keeps its private dependencies (FCL, assimp, cairo,
+# yaml-cpp) out of what find_package(faultnav) asks of a consumer.
+option(BUILD_SHARED_LIBS "Build the faultnav libraries as shared libraries" ON)
 
 include(GNUInstallDirs)
 include(CMakePackageConfigHelpers)
@@ -17,14 +20,17 @@ find_package(yaml-cpp REQUIRED)
 find_package(fmt REQUIRED)
 include(FaultnavOmpl)
 
-add_subdirectory(robot)
-add_subdirectory(collision)
-add_subdirectory(planner)
+# Modules in dependency order: each links only those before it.
+set(FAULTNAV_MODULES robot collision scene fuzzy planner ompl)
+foreach(module IN LISTS FAULTNAV_MODULES)
+  add_subdirectory(${module})
+endforeach()
 
 # Umbrella target over every module.
 add_library(faultnav INTERFACE)
 add_library(faultnav::faultnav ALIAS faultnav)
-target_link_libraries(faultnav INTERFACE faultnav::robot faultnav::collision faultnav::planner)
+target_link_libraries(faultnav INTERFACE faultnav::robot faultnav::collision faultnav::scene faultnav::fuzzy
+                                         faultnav::planner faultnav::ompl)
 
 if(FAULTNAV_BUILD_CLI)
   add_subdirectory(cli)
@@ -47,6 +53,11 @@ endif()
 install(TARGETS faultnav EXPORT faultnavTargets)
 install(EXPORT faultnavTargets NAMESPACE faultnav:: DESTINATION ${CMAKE_INSTALL_LIBDIR}/cmake/faultnav)
 set(FAULTNAV_INSTALL_DATA_DIR ${CMAKE_INSTALL_DATADIR}/faultnav)
+if(BUILD_SHARED_LIBS)
+  set(FAULTNAV_SHARED_LIBS ON)
+else()
+  set(FAULTNAV_SHARED_LIBS OFF)
+endif()
 configure_package_config_file(cmake/faultnav-config.cmake.in
   ${CMAKE_CURRENT_BINARY_DIR}/faultnav-config.cmake
   INSTALL_DESTINATION ${CMAKE_INSTALL_LIBDIR}/cmake/faultnav

@@ -23,14 +23,17 @@ test: build
 	ctest --test-dir $(BUILD_DIR) --output-on-failure --no-tests=error -j$(JOBS)
 	$(MAKE) --no-print-directory consumer
 
-# Builds tests/consumer against an installed faultnav: proves find_package(faultnav) works.
+# Builds tests/consumer (every component, OMPL included) and tests/consumer_core (robot,
+# collision and scene, no OMPL) against an installed faultnav: proves find_package works.
 consumer:
-	rm -rf $(BUILD_DIR)/stage $(BUILD_DIR)/consumer
+	rm -rf $(BUILD_DIR)/stage $(BUILD_DIR)/consumer $(BUILD_DIR)/consumer_core
 	cmake --install $(BUILD_DIR) --prefix $(CURDIR)/$(BUILD_DIR)/stage > /dev/null
-	cmake -S tests/consumer -B $(BUILD_DIR)/consumer -DCMAKE_BUILD_TYPE=Release \
-	  -DCMAKE_PREFIX_PATH=$(CURDIR)/$(BUILD_DIR)/stage
-	cmake --build $(BUILD_DIR)/consumer -j$(JOBS)
-	$(BUILD_DIR)/consumer/faultnav_consumer
+	for c in consumer consumer_core; do \
+	  cmake -S tests/$$c -B $(BUILD_DIR)/$$c -DCMAKE_BUILD_TYPE=Release \
+	    -DCMAKE_PREFIX_PATH=$(CURDIR)/$(BUILD_DIR)/stage > /dev/null && \
+	  cmake --build $(BUILD_DIR)/$$c -j$(JOBS) > /dev/null && \
+	  $(BUILD_DIR)/$$c/faultnav_$$c || exit 1; \
+	done
 
 demo: build
 	bash scripts/demo.sh $(BUILD_DIR)/cli/faultnav $(DEMO_OUT)

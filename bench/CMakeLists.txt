@@ -8,11 +8,11 @@ function(faultnav_add_benchmark name)
   target_link_libraries(${name} PRIVATE ${ARG_LIBS} benchmark::benchmark)
 endfunction()
 
-faultnav_add_benchmark(bench_collision SOURCES bench_collision.cpp LIBS faultnav::collision)
+faultnav_add_benchmark(bench_collision SOURCES bench_collision.cpp LIBS faultnav::scene)
 
 # fuzzylite (GPL) is the reference here only.
 find_package(PkgConfig REQUIRED)
 pkg_check_modules(FUZZYLITE REQUIRED IMPORTED_TARGET fuzzylite)
-faultnav_add_benchmark(bench_fuzzy SOURCES bench_fuzzy.cpp LIBS faultnav::planner PkgConfig::FUZZYLITE)
-faultnav_add_benchmark(bench_control_step SOURCES bench_control_step.cpp LIBS faultnav::planner)
-faultnav_add_benchmark(shortest_path SOURCES shortest_path.cpp LIBS faultnav::collision)
+faultnav_add_benchmark(bench_fuzzy SOURCES bench_fuzzy.cpp LIBS faultnav::fuzzy PkgConfig::FUZZYLITE)
+faultnav_add_benchmark(bench_control_step SOURCES bench_control_step.cpp LIBS faultnav::ompl)
+faultnav_add_benchmark(shortest_path SOURCES shortest_path.cpp LIBS faultnav::ompl)

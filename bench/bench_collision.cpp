@@ -7,7 +7,7 @@
 #include <random>
 
 #include "faultnav/collision/collision_world.hpp"
-#include "faultnav/collision/scenario.hpp"
+#include "faultnav/scene/scenario.hpp"
 
 namespace {
 

@@ -8,10 +8,10 @@
 #include <random>
 
 #include "faultnav/collision/clearance_grid.hpp"
+#include "faultnav/ompl/fuzzy_planner.hpp"
+#include "faultnav/ompl/hybrid_planner.hpp"
+#include "faultnav/ompl/ompl_problem.hpp"
 #include "faultnav/planner/closed_loop.hpp"
-#include "faultnav/planner/fuzzy_planner.hpp"
-#include "faultnav/planner/hybrid_planner.hpp"
-#include "faultnav/planner/ompl_problem.hpp"
 
 namespace {
 

@@ -7,17 +7,20 @@
 #include <memory>
 #include <random>
 
-#include "faultnav/planner/fis_io.hpp"
+#include "faultnav/fuzzy/fis_io.hpp"
 
 namespace {
 
-std::string rules(const char* name) { return std::string(FAULTNAV_SOURCE_DIR) + "/planner/rules/" + name; }
+std::string rules(const char* name) {
+  return std::string(FAULTNAV_SOURCE_DIR) + "/planner/rules/" + name;
+}
 
 std::vector<std::vector<double>> random_inputs(const faultnav::SugenoSystem& s) {
   std::mt19937_64 rng(99);
   std::vector<std::vector<double>> rows(1024);
   for (auto& row : rows) {
-    for (const auto& in : s.inputs) row.push_back(std::uniform_real_distribution<double>(in.range_min, in.range_max)(rng));
+    for (const auto& in : s.inputs)
+      row.push_back(std::uniform_real_distribution<double>(in.range_min, in.range_max)(rng));
   }
   return rows;
 }
@@ -44,8 +47,10 @@ void fuzzylite_engine(benchmark::State& state, const char* file) {
 
 BENCHMARK_CAPTURE(faultnav_engine, run_to_goal_36_rules, "run_to_goal.fis")->Unit(benchmark::kNanosecond);
 BENCHMARK_CAPTURE(fuzzylite_engine, run_to_goal_36_rules, "run_to_goal.fis")->Unit(benchmark::kNanosecond);
-BENCHMARK_CAPTURE(faultnav_engine, obstacle_avoidance_324_rules, "obstacle_avoidance.fis")->Unit(benchmark::kNanosecond);
-BENCHMARK_CAPTURE(fuzzylite_engine, obstacle_avoidance_324_rules, "obstacle_avoidance.fis")->Unit(benchmark::kNanosecond);
+BENCHMARK_CAPTURE(faultnav_engine, obstacle_avoidance_324_rules, "obstacle_avoidance.fis")
+    ->Unit(benchmark::kNanosecond);
+BENCHMARK_CAPTURE(fuzzylite_engine, obstacle_avoidance_324_rules, "obstacle_avoidance.fis")
+    ->Unit(benchmark::kNanosecond);
 
 }  // namespace
 

@@ -13,8 +13,8 @@
 #include <cstdio>
 #include <iostream>
 
-#include "faultnav/collision/ompl_validity.hpp"
-#include "faultnav/collision/scenario.hpp"
+#include "faultnav/ompl/ompl_validity.hpp"
+#include "faultnav/scene/scenario.hpp"
 
 namespace ob = ompl::base;
 namespace og = ompl::geometric;

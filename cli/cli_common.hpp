@@ -5,13 +5,13 @@
 #include <functional>
 #include <string>
 
-#include "faultnav/collision/scenario.hpp"
 #include "faultnav/robot/robot_parameters.hpp"
+#include "faultnav/scene/scenario.hpp"
 
 namespace CLI {
 class App;
 class Validator;
-}
+}  // namespace CLI
 
 namespace faultnav::cli {
 

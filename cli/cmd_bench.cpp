@@ -7,10 +7,10 @@
 // DIR/units/EXPERIMENT.runR.json. Logs, summary and plots are built from the unit files, so
 // merged shards give exactly the runs one unsharded invocation gives.
 
-#include <CLI/CLI.hpp>
 #include <fmt/format.h>
 #include <sys/wait.h>
 #include <unistd.h>
+#include <CLI/CLI.hpp>
 
 #include <ompl/util/Console.h>
 #include <ompl/util/RandomNumbers.h>
@@ -24,7 +24,7 @@
 #include <sstream>
 
 #include "commands.hpp"
-#include "faultnav/planner/planner_benchmark.hpp"
+#include "faultnav/ompl/planner_benchmark.hpp"
 #include "faultnav/robot/error.hpp"
 #include "faultnav/robot/text_input.hpp"
 #include "plot.hpp"
@@ -56,7 +56,10 @@ struct BenchMergeOptions {
 nlohmann::json to_json(const ExperimentRecord& e) {
   nlohmann::json planners = nlohmann::json::array();
   for (const auto& p : e.planners) {
-    planners.push_back({{"name", p.name}, {"planner", p.planner}, {"common", p.common}, {"runs", p.runs},
+    planners.push_back({{"name", p.name},
+                        {"planner", p.planner},
+                        {"common", p.common},
+                        {"runs", p.runs},
                         {"run_indices", p.run_indices}});
   }
   return {{"name", e.name},
@@ -140,7 +143,9 @@ double quantile(std::vector<double> v, double q) {
   return v[below] + (at - static_cast<double>(below)) * (v[above] - v[below]);
 }
 
-double median(const std::vector<double>& v) { return quantile(v, 0.5); }
+double median(const std::vector<double>& v) {
+  return quantile(v, 0.5);
+}
 
 double number(const RunProperties& run, const std::string& key) {
   const auto it = run.find(key);
@@ -149,7 +154,9 @@ double number(const RunProperties& run, const std::string& key) {
   return v ? *v : std::nan("");
 }
 
-std::string cell(double v, const char* format = "{:.3g}") { return std::isfinite(v) ? fmt::format(fmt::runtime(format), v) : "-"; }
+std::string cell(double v, const char* format = "{:.3g}") {
+  return std::isfinite(v) ? fmt::format(fmt::runtime(format), v) : "-";
+}
 
 // Logs, summary (Markdown, CSV, JSON) and plots from every unit file under out/units.
 int write_results(const std::filesystem::path& out) {
@@ -183,16 +190,19 @@ int write_results(const std::filesystem::path& out) {
     return std::make_pair(ea.at("map TEXT"), a) < std::make_pair(eb.at("map TEXT"), b);
   });
 
-  std::string md = "| experiment | faults | planner | runs | solved | executes under faults | median time [s] | "
-                   "median time, solved [s] | median path [m] | median min clearance [m] | median effort [N²m²s] | "
-                   "median time to goal [s] | collisions | time, solved: quartiles [s] |\n"
-                   "|---|---|---|---:|---:|---:|---:|---:|---:|---:|---:|---:|---:|---:|\n";
-  std::string csv = "experiment,map,faults,state,planner,log_name,runs,solved,executes_under_faults,median_time_s,"
-                    "median_solved_time_s,median_path_length_m,median_min_clearance_m,median_control_effort,"
-                    "median_time_to_goal_s,collisions,q25_solved_time_s,q75_solved_time_s\n";
+  std::string md =
+      "| experiment | faults | planner | runs | solved | executes under faults | median time [s] | "
+      "median time, solved [s] | median path [m] | median min clearance [m] | median effort [N²m²s] | "
+      "median time to goal [s] | collisions | time, solved: quartiles [s] |\n"
+      "|---|---|---|---:|---:|---:|---:|---:|---:|---:|---:|---:|---:|---:|\n";
+  std::string csv =
+      "experiment,map,faults,state,planner,log_name,runs,solved,executes_under_faults,median_time_s,"
+      "median_solved_time_s,median_path_length_m,median_min_clearance_m,median_control_effort,"
+      "median_time_to_goal_s,collisions,q25_solved_time_s,q75_solved_time_s\n";
   nlohmann::json summary = nlohmann::json::array();
   std::vector<std::string> planner_order;
-  std::map<std::pair<std::string, std::string>, std::array<double, 3>> plotted;  // (faults, planner) → success, time, length
+  std::map<std::pair<std::string, std::string>, std::array<double, 3>>
+      plotted;  // (faults, planner) → success, time, length
   std::vector<std::string> fault_labels;
   std::size_t total_runs = 0;
   for (const auto& name : order) {
@@ -204,12 +214,14 @@ int write_results(const std::filesystem::path& out) {
     const std::string label = fmt::format("{} {}", e.parameters.at("map TEXT"), faults);
     if (std::find(fault_labels.begin(), fault_labels.end(), label) == fault_labels.end()) fault_labels.push_back(label);
     for (const auto& p : e.planners) {
-      if (std::find(planner_order.begin(), planner_order.end(), p.planner) == planner_order.end()) planner_order.push_back(p.planner);
+      if (std::find(planner_order.begin(), planner_order.end(), p.planner) == planner_order.end())
+        planner_order.push_back(p.planner);
       int solved = 0, executes = 0, collisions = 0;
       std::vector<double> time, solved_time, length, clearance, effort, to_goal;
       for (const auto& run : p.runs) {
         const bool exact = number(run, "solved BOOLEAN") == 1.0;
-        const int hits = static_cast<int>(std::isfinite(number(run, "collisions INTEGER")) ? number(run, "collisions INTEGER") : 0);
+        const int hits =
+            static_cast<int>(std::isfinite(number(run, "collisions INTEGER")) ? number(run, "collisions INTEGER") : 0);
         collisions += hits;
         time.push_back(number(run, "time REAL"));
         if (exact && hits == 0) {
@@ -230,27 +242,38 @@ int write_results(const std::filesystem::path& out) {
       // How far the median can move between runs: the spread of the solved runs' times.
       const double q25 = quantile(solved_time, 0.25);
       const double q75 = quantile(solved_time, 0.75);
-      md += fmt::format("| {} | {} | {} | {} | {:.0f} % | {:.0f} % | {} | {} | {} | {} | {} | {} | {} | {} |\n", name, faults,
-                        p.planner, p.runs.size(), 100 * success, n > 0 ? 100 * executes / n : 0.0, cell(median(time)),
-                        cell(median(solved_time)), cell(median(length), "{:.1f}"), cell(median(clearance), "{:.2f}"),
-                        cell(median(effort), "{:.0f}"), cell(median(to_goal), "{:.1f}"), collisions,
+      md += fmt::format("| {} | {} | {} | {} | {:.0f} % | {:.0f} % | {} | {} | {} | {} | {} | {} | {} | {} |\n", name,
+                        faults, p.planner, p.runs.size(), 100 * success, n > 0 ? 100 * executes / n : 0.0,
+                        cell(median(time)), cell(median(solved_time)), cell(median(length), "{:.1f}"),
+                        cell(median(clearance), "{:.2f}"), cell(median(effort), "{:.0f}"),
+                        cell(median(to_goal), "{:.1f}"), collisions,
                         std::isfinite(q25) ? fmt::format("{:.3g}–{:.3g}", q25, q75) : "-");
-      csv += fmt::format("{},{},{},{},{},{},{},{},{},{},{},{},{},{},{},{},{},{}\n", name, e.parameters.at("map TEXT"), faults,
-                         e.parameters.at("paper state TEXT"), p.planner, p.name, p.runs.size(), solved, executes,
-                         cell(median(time), "{:.6g}"), cell(median(solved_time), "{:.6g}"), cell(median(length), "{:.6g}"),
-                         cell(median(clearance), "{:.6g}"), cell(median(effort), "{:.6g}"), cell(median(to_goal), "{:.6g}"),
-                         collisions, cell(q25, "{:.6g}"), cell(q75, "{:.6g}"));
+      csv +=
+          fmt::format("{},{},{},{},{},{},{},{},{},{},{},{},{},{},{},{},{},{}\n", name, e.parameters.at("map TEXT"),
+                      faults, e.parameters.at("paper state TEXT"), p.planner, p.name, p.runs.size(), solved, executes,
+                      cell(median(time), "{:.6g}"), cell(median(solved_time), "{:.6g}"), cell(median(length), "{:.6g}"),
+                      cell(median(clearance), "{:.6g}"), cell(median(effort), "{:.6g}"),
+                      cell(median(to_goal), "{:.6g}"), collisions, cell(q25, "{:.6g}"), cell(q75, "{:.6g}"));
       const auto json_number = [](double v) { return std::isfinite(v) ? nlohmann::json(v) : nlohmann::json(); };
-      summary.push_back({{"experiment", name}, {"map", e.parameters.at("map TEXT")}, {"faults", faults},
-                         {"state", e.parameters.at("paper state TEXT")}, {"planner", p.planner}, {"log_name", p.name},
-                         {"runs", p.runs.size()}, {"solved", solved}, {"executes_under_faults", executes},
-                         {"success_rate", json_number(success)}, {"median_time_s", json_number(median(time))},
+      summary.push_back({{"experiment", name},
+                         {"map", e.parameters.at("map TEXT")},
+                         {"faults", faults},
+                         {"state", e.parameters.at("paper state TEXT")},
+                         {"planner", p.planner},
+                         {"log_name", p.name},
+                         {"runs", p.runs.size()},
+                         {"solved", solved},
+                         {"executes_under_faults", executes},
+                         {"success_rate", json_number(success)},
+                         {"median_time_s", json_number(median(time))},
                          {"median_solved_time_s", json_number(median(solved_time))},
                          {"median_path_length_m", json_number(median(length))},
                          {"median_min_clearance_m", json_number(median(clearance))},
                          {"median_control_effort", json_number(median(effort))},
-                         {"median_time_to_goal_s", json_number(median(to_goal))}, {"collisions", collisions},
-                         {"q25_solved_time_s", json_number(q25)}, {"q75_solved_time_s", json_number(q75)}});
+                         {"median_time_to_goal_s", json_number(median(to_goal))},
+                         {"collisions", collisions},
+                         {"q25_solved_time_s", json_number(q25)},
+                         {"q75_solved_time_s", json_number(q75)}});
       plotted[{label, p.planner}] = {100 * success, median(solved_time), median(length)};
     }
   }
@@ -272,9 +295,10 @@ int write_results(const std::filesystem::path& out) {
   }
   for (const char* ext : {".png", ".svg"}) write_bar_charts(out / (std::string("summary") + ext), charts);
   std::cout << md;
-  std::cerr << fmt::format("{} experiments, {} runs: {}/*.log (ompl_benchmark_statistics {}/*.log -d {}/bench.db), summary.md, "
-                           "summary.csv, summary.json, summary.png, summary.svg\n",
-                           order.size(), total_runs, out.string(), out.string(), out.string());
+  std::cerr << fmt::format(
+      "{} experiments, {} runs: {}/*.log (ompl_benchmark_statistics {}/*.log -d {}/bench.db), summary.md, "
+      "summary.csv, summary.json, summary.png, summary.svg\n",
+      order.size(), total_runs, out.string(), out.string(), out.string());
   return kExitOk;
 }
 
@@ -304,14 +328,18 @@ int run_bench(const BenchOptions& options) {
     auto world = std::make_shared<const CollisionWorld>(std::move(loaded.world));
     for (const FaultSet set : sets) {
       if (!analyze(*model, set).controllable) {
-        throw Error(fmt::format("--faults: {} ({}) is not controllable; benchmark controllable sets only", set.to_string(),
-                                to_string(classify(set))));
+        throw Error(fmt::format("--faults: {} ({}) is not controllable; benchmark controllable sets only",
+                                set.to_string(), to_string(classify(set))));
       }
       Experiment e;
-      e.problem = {loaded.scenario.name, model,
-                   world,                   rules,
-                   loaded.scenario.missions[0], set,
-                   loaded.scenario.goal_tolerance_m, loaded.scenario.time_limit_s > 0.0 ? loaded.scenario.time_limit_s : 600.0};
+      e.problem = {loaded.scenario.name,
+                   model,
+                   world,
+                   rules,
+                   loaded.scenario.missions[0],
+                   set,
+                   loaded.scenario.goal_tolerance_m,
+                   loaded.scenario.time_limit_s > 0.0 ? loaded.scenario.time_limit_s : 600.0};
       e.name = experiment_name(loaded.scenario.name, set);
       experiments.push_back(std::move(e));
     }
@@ -326,9 +354,9 @@ int run_bench(const BenchOptions& options) {
   const std::filesystem::path out = options.out_dir;
   std::filesystem::remove_all(out / "units");
   std::filesystem::create_directories(out / "units");
-  std::cerr << fmt::format("bench: {} experiments x {} runs x {} planners, shard {}/{}: {} units, {} jobs, {} s per planner run\n",
-                           experiments.size(), options.runs, planners.size(), shard, shards, units.size(), options.jobs,
-                           options.time_s);
+  std::cerr << fmt::format(
+      "bench: {} experiments x {} runs x {} planners, shard {}/{}: {} units, {} jobs, {} s per planner run\n",
+      experiments.size(), options.runs, planners.size(), shard, shards, units.size(), options.jobs, options.time_s);
 
   // One process per unit, at most `jobs` at a time.
   std::map<pid_t, std::size_t> running;
@@ -369,8 +397,10 @@ int run_bench(const BenchOptions& options) {
           ompl::msg::setLogLevel(ompl::msg::LOG_NONE);
           ompl::RNG::setSeed(static_cast<std::uint_fast32_t>(options.seed * 1000003ULL + u.number + 1));
           const Experiment& e = experiments[u.experiment];
-          const ExperimentRecord record = run_benchmark_experiment(e.problem, planners, options.time_s, u.run, options.memory_mb);
-          write_file_atomically(out / "units" / fmt::format("{}.run{:05d}.json", e.name, u.run), to_json(record).dump() + "\n");
+          const ExperimentRecord record =
+              run_benchmark_experiment(e.problem, planners, options.time_s, u.run, options.memory_mb);
+          write_file_atomically(out / "units" / fmt::format("{}.run{:05d}.json", e.name, u.run),
+                                to_json(record).dump() + "\n");
         } catch (const std::exception& ex) {
           std::cerr << "\nfaultnav: bench worker: " << ex.what() << "\n";
           code = 2;
@@ -383,7 +413,8 @@ int run_bench(const BenchOptions& options) {
     wait_one();
   }
   std::cerr << "\n";
-  if (failed > 0) throw Error(fmt::format("bench: {} of {} units failed (first: {})", failed, units.size(), first_failure));
+  if (failed > 0)
+    throw Error(fmt::format("bench: {} of {} units failed (first: {})", failed, units.size(), first_failure));
   return write_results(out);
 }
 
@@ -394,7 +425,8 @@ int run_bench_merge(const BenchMergeOptions& options) {
   for (const auto& input : options.inputs) {
     const std::filesystem::path units = std::filesystem::path(input) / "units";
     std::error_code ec;
-    if (!std::filesystem::is_directory(units, ec)) throw Error(fmt::format("{}: not a bench output (no units/ directory)", input));
+    if (!std::filesystem::is_directory(units, ec))
+      throw Error(fmt::format("{}: not a bench output (no units/ directory)", input));
     for (const auto& entry : std::filesystem::directory_iterator(units)) {
       if (entry.path().extension() != ".json") continue;
       const auto target = out / "units" / entry.path().filename();
@@ -418,17 +450,22 @@ void add_bench_commands(CLI::App& app, CommandRunner& runner) {
   CLI::App* bench = app.add_subcommand(
       "bench", "Benchmark the fuzzy planner against OMPL's geometric and kinodynamic planners under wheel faults");
   bench->add_option("MAP", options->maps, "Maps (scene YAML, ROS map YAML, mesh with its start/goal)")->required();
-  bench->add_option("--planners", options->planners, "Comma-separated: fuzzy, hybrid, RRTConnect, RRTstar, PRMstar, BITstar, "
-                                                     "KPIECE1, RRT, EST, PRM, cRRT, cKPIECE1, cSST, cEST, cPDST")
+  bench
+      ->add_option("--planners", options->planners,
+                   "Comma-separated: fuzzy, hybrid, RRTConnect, RRTstar, PRMstar, BITstar, "
+                   "KPIECE1, RRT, EST, PRM, cRRT, cKPIECE1, cSST, cEST, cPDST")
       ->capture_default_str();
-  bench->add_option("--faults", options->faults, "Fault sets: all (the 11 controllable) or none,1,24,...")->capture_default_str();
+  bench->add_option("--faults", options->faults, "Fault sets: all (the 11 controllable) or none,1,24,...")
+      ->capture_default_str();
   bench->add_option("--runs", options->runs, "Runs per planner and experiment")->capture_default_str();
   bench->add_option("--time", options->time_s, "Time limit per planner run [s]")->capture_default_str();
   bench->add_option("--memory", options->memory_mb, "Memory limit per planner run [MB]")->capture_default_str();
   bench->add_option("--jobs", options->jobs, "Worker processes")->capture_default_str();
   bench->add_option("--out", options->out_dir, "Output directory (its units/ is replaced)")->capture_default_str();
-  bench->add_option("--shard", options->shard, "Run shard k of n (k/n) of the units; join with bench-merge")->capture_default_str();
-  bench->add_option("--seed", options->seed, "Base seed; unit u uses a seed derived from it and u")->check(non_negative_integer());
+  bench->add_option("--shard", options->shard, "Run shard k of n (k/n) of the units; join with bench-merge")
+      ->capture_default_str();
+  bench->add_option("--seed", options->seed, "Base seed; unit u uses a seed derived from it and u")
+      ->check(non_negative_integer());
   bench->callback([options, &runner] { runner = [options] { return run_bench(*options); }; });
 
   auto merge = std::make_shared<BenchMergeOptions>();

@@ -1,8 +1,8 @@
 // `faultnav fdi-sweep`: false alarms per hour and detection latency of the residual FDI over a
 // grid of sensor noise, threshold r* and debounce, to choose defaults by measurement.
 
-#include <CLI/CLI.hpp>
 #include <fmt/format.h>
+#include <CLI/CLI.hpp>
 
 #include <algorithm>
 #include <cmath>
@@ -48,16 +48,21 @@ double median(std::vector<double> v) {
   return n % 2 == 1 ? v[n / 2] : 0.5 * (v[n / 2 - 1] + v[n / 2]);
 }
 
-double maximum(const std::vector<double>& v) { return v.empty() ? std::nan("") : *std::max_element(v.begin(), v.end()); }
+double maximum(const std::vector<double>& v) {
+  return v.empty() ? std::nan("") : *std::max_element(v.begin(), v.end());
+}
 
-std::string ms(double seconds) { return std::isnan(seconds) ? "-" : fmt::format("{:.0f}", 1000 * seconds); }
+std::string ms(double seconds) {
+  return std::isnan(seconds) ? "-" : fmt::format("{:.0f}", 1000 * seconds);
+}
 
 int run_fdi_sweep(const FdiSweepOptions& options) {
   if (options.jobs < 1 || options.jobs > 256) throw Error("--jobs: must be in 1..256");
   if (!(options.hours > 0.0) || options.hours > 1e4) throw Error("--hours: must be in (0, 10000]");
   const LoadedMap loaded = load_map(options.map);
   if (loaded.scenario.missions.empty()) {
-    throw Error(fmt::format("{}: the map has no start and goal (give --start and --goal)", loaded.scenario.source.string()));
+    throw Error(
+        fmt::format("{}: the map has no start and goal (give --start and --goal)", loaded.scenario.source.string()));
   }
   const auto noise = parse_number_list(options.noise, "--noise");
   const auto thresholds = parse_number_list(options.thresholds, "--thresholds");
@@ -71,7 +76,6 @@ int run_fdi_sweep(const FdiSweepOptions& options) {
     for (double r : thresholds) {
       for (double d : debounce) {
         SweepPoint p;
-        p.fdi.torque_constant_NmA = loaded.robot.torque_constant_NmA;
         p.fdi.torque_noise_std_Nm = sigma;
         p.fdi.current_noise_std_A = sigma;
         p.fdi.residual_threshold_Nm = r;
@@ -91,8 +95,10 @@ int run_fdi_sweep(const FdiSweepOptions& options) {
   base.seed = options.seed;
   run_parallel(points.size(), options.jobs, "FDI configurations", [&](std::size_t i) {
     SweepPoint& p = points[i];
-    p.expected_per_hour = expected_false_alarms_per_hour(p.fdi, base.control_period_s);
-    p.simulated = simulate_false_alarms(p.fdi, base.control_period_s, options.hours, options.seed + i);
+    p.expected_per_hour =
+        expected_false_alarms_per_hour(p.fdi, loaded.robot.torque_constant_NmA, base.control_period_s);
+    p.simulated = simulate_false_alarms(p.fdi, loaded.robot.torque_constant_NmA, base.control_period_s, options.hours,
+                                        options.seed + i);
     // Latency in the closed loop: each wheel fails alone at each time, with the commands the
     // controller really sends then (a wheel commanded below r* is not seen until it is).
     RunOptions o = base;
@@ -117,15 +123,18 @@ int run_fdi_sweep(const FdiSweepOptions& options) {
   });
 
   nlohmann::json all = nlohmann::json::array();
-  std::string csv = "noise_std,residual_std_Nm,threshold_Nm,debounce_samples,simulated_hours,false_alarms,false_alarms_per_hour,"
-                    "expected_false_alarms_per_hour,median_latency_s,max_latency_s,missed,runs,reached,closed_loop_false_alarms\n";
-  std::string table = "| σ [N·m, A] | r* [N·m] | debounce | false alarms / h (simulated) | expected / h | latency median / max [ms] | missed | reached |\n"
-                      "|---:|---:|---:|---:|---:|---:|---:|---:|\n";
+  std::string csv =
+      "noise_std,residual_std_Nm,threshold_Nm,debounce_samples,simulated_hours,false_alarms,false_alarms_per_hour,"
+      "expected_false_alarms_per_hour,median_latency_s,max_latency_s,missed,runs,reached,closed_loop_false_alarms\n";
+  std::string table =
+      "| σ [N·m, A] | r* [N·m] | debounce | false alarms / h (simulated) | expected / h | latency median / max [ms] | "
+      "missed | reached |\n"
+      "|---:|---:|---:|---:|---:|---:|---:|---:|\n";
   for (const auto& p : points) {
     const double med = median(p.latencies_s);
     const double worst = maximum(p.latencies_s);
     all.push_back({{"noise_std", p.fdi.torque_noise_std_Nm},
-                   {"residual_std_Nm", residual_noise_std_Nm(p.fdi)},
+                   {"residual_std_Nm", residual_noise_std_Nm(p.fdi, loaded.robot.torque_constant_NmA)},
                    {"threshold_Nm", p.fdi.residual_threshold_Nm},
                    {"debounce_samples", p.fdi.debounce_samples},
                    {"simulated_hours", p.simulated.hours},
@@ -139,13 +148,14 @@ int run_fdi_sweep(const FdiSweepOptions& options) {
                    {"reached", p.reached},
                    {"closed_loop_false_alarms", p.closed_loop_false_alarms}});
     csv += fmt::format("{},{:.6g},{},{},{},{},{:.6g},{:.6g},{},{},{},{},{},{}\n", p.fdi.torque_noise_std_Nm,
-                       residual_noise_std_Nm(p.fdi), p.fdi.residual_threshold_Nm, p.fdi.debounce_samples, p.simulated.hours,
-                       p.simulated.false_alarms, p.simulated.per_hour(), p.expected_per_hour,
-                       std::isnan(med) ? "" : fmt::format("{:.4f}", med), std::isnan(worst) ? "" : fmt::format("{:.4f}", worst),
-                       p.missed, p.runs, p.reached, p.closed_loop_false_alarms);
+                       residual_noise_std_Nm(p.fdi, loaded.robot.torque_constant_NmA), p.fdi.residual_threshold_Nm,
+                       p.fdi.debounce_samples, p.simulated.hours, p.simulated.false_alarms, p.simulated.per_hour(),
+                       p.expected_per_hour, std::isnan(med) ? "" : fmt::format("{:.4f}", med),
+                       std::isnan(worst) ? "" : fmt::format("{:.4f}", worst), p.missed, p.runs, p.reached,
+                       p.closed_loop_false_alarms);
     table += fmt::format("| {} | {} | {} | {:.3g} | {:.2g} | {} / {} | {} | {}/{} |\n", p.fdi.torque_noise_std_Nm,
-                         p.fdi.residual_threshold_Nm, p.fdi.debounce_samples, p.simulated.per_hour(), p.expected_per_hour,
-                         ms(med), ms(worst), p.missed, p.reached, p.runs);
+                         p.fdi.residual_threshold_Nm, p.fdi.debounce_samples, p.simulated.per_hour(),
+                         p.expected_per_hour, ms(med), ms(worst), p.missed, p.reached, p.runs);
   }
   if (!options.out_dir.empty()) {
     const std::filesystem::path out = options.out_dir;
@@ -158,10 +168,14 @@ int run_fdi_sweep(const FdiSweepOptions& options) {
     std::vector<Chart> alarms;
     std::vector<Chart> latency;
     for (double d : debounce) {
-      Chart a{fmt::format("false alarms, debounce {} (log10 per hour, expected; floor -6)", d), "threshold r* [N m]",
-              "log10 alarms/h", {}};
-      Chart l{fmt::format("detection latency, debounce {} (median of single-wheel faults)", d), "threshold r* [N m]",
-              "latency [ms]", {}};
+      Chart a{fmt::format("false alarms, debounce {} (log10 per hour, expected; floor -6)", d),
+              "threshold r* [N m]",
+              "log10 alarms/h",
+              {}};
+      Chart l{fmt::format("detection latency, debounce {} (median of single-wheel faults)", d),
+              "threshold r* [N m]",
+              "latency [ms]",
+              {}};
       for (double sigma : noise) {
         Series sa{fmt::format("sigma {}", sigma), {}, {}};
         Series sl{fmt::format("sigma {}", sigma), {}, {}};
@@ -201,13 +215,15 @@ void add_fdi_commands(CLI::App& app, CommandRunner& runner) {
   CLI::App* sweep = app.add_subcommand(
       "fdi-sweep", "Sweep sensor noise, threshold r* and debounce: false alarms per hour and detection latency");
   options->map.add_to(*sweep, false);
-  sweep->add_option("--noise", options->noise, "Sensor noise σ levels (torque σ [N·m] = current σ [A]), comma separated")
+  sweep
+      ->add_option("--noise", options->noise, "Sensor noise σ levels (torque σ [N·m] = current σ [A]), comma separated")
       ->capture_default_str();
   sweep->add_option("--thresholds", options->thresholds, "Residual thresholds r* [N·m]")->capture_default_str();
   sweep->add_option("--debounce", options->debounce, "Debounce lengths [samples]")->capture_default_str();
   sweep->add_option("--fault-times", options->fault_times, "Times [s] at which each wheel fails in the latency runs")
       ->capture_default_str();
-  sweep->add_option("--hours", options->hours, "Hours of healthy driving simulated per configuration")->capture_default_str();
+  sweep->add_option("--hours", options->hours, "Hours of healthy driving simulated per configuration")
+      ->capture_default_str();
   sweep->add_option("--jobs", options->jobs, "Configurations run in parallel")->capture_default_str();
   sweep->add_option("--seed", options->seed, "Noise seed")->check(non_negative_integer());
   sweep->add_option("--out", options->out_dir, "Write fdi_sweep.{csv,json,md} and PNG/SVG plots into this directory");

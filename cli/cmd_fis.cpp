@@ -1,8 +1,8 @@
 // `faultnav fis eval FILE.fis`: evaluates a MATLAB .fis file like evalfis, rows from stdin.
 // `faultnav fis show FILE.fis`: prints the system as faultnav reads (and would write) it.
 
-#include <CLI/CLI.hpp>
 #include <fmt/format.h>
+#include <CLI/CLI.hpp>
 
 #include <iostream>
 #include <memory>
@@ -10,7 +10,7 @@
 
 #include "cli_common.hpp"
 #include "commands.hpp"
-#include "faultnav/planner/fis_io.hpp"
+#include "faultnav/fuzzy/fis_io.hpp"
 #include "faultnav/robot/error.hpp"
 
 namespace faultnav::cli {
@@ -34,7 +34,8 @@ int run_eval(const FisOptions& options) {
     std::string item;
     while (in >> item) items.push_back(item);
     if (items.empty()) continue;
-    if (items.size() != n) throw Error(fmt::format("stdin:{}: expected {} input values, got {}", number, n, items.size()));
+    if (items.size() != n)
+      throw Error(fmt::format("stdin:{}: expected {} input values, got {}", number, n, items.size()));
     for (std::size_t i = 0; i < n; ++i) x[i] = parse_numbers(items[i], fmt::format("stdin:{}", number), 1, 1)[0];
     engine.evaluate(x, y);
     std::string out;
@@ -55,7 +56,8 @@ void add_fis_commands(CLI::App& app, CommandRunner& runner) {
   auto* fis = app.add_subcommand("fis", "MATLAB .fis files: evaluate or print");
   fis->require_subcommand(1);
   auto eval_options = std::make_shared<FisOptions>();
-  auto* eval = fis->add_subcommand("eval", "Read rows of inputs from stdin, print one row of outputs each (%.17g), like evalfis");
+  auto* eval = fis->add_subcommand(
+      "eval", "Read rows of inputs from stdin, print one row of outputs each (%.17g), like evalfis");
   eval->add_option("FILE", eval_options->file, "The .fis file")->required();
   eval->callback([&runner, eval_options] { runner = [eval_options] { return run_eval(*eval_options); }; });
   auto show_options = std::make_shared<FisOptions>();

@@ -1,15 +1,15 @@
 // `faultnav run` (one mission under a fault set) and `faultnav sweep` (many fault sets, with a
 // summary table and combined plots).
 
-#include <CLI/CLI.hpp>
 #include <fmt/format.h>
+#include <CLI/CLI.hpp>
 
 #include <iostream>
 #include <memory>
 #include <sstream>
 
 #include "commands.hpp"
-#include "faultnav/planner/hybrid_planner.hpp"
+#include "faultnav/ompl/hybrid_planner.hpp"
 #include "faultnav/robot/error.hpp"
 #include "plot.hpp"
 #include "run_support.hpp"
@@ -21,7 +21,9 @@ void RunCommandOptions::add_to(CLI::App& command) {
   command.add_option("--faults", faults, "Failed wheels from the start, as digits (24) or none (default: the map's)");
   command.add_option("--fault-at", fault_at, "T:W fails wheels W at time T s, e.g. 12.5:1 (repeatable)");
   command.add_option("--out", out_dir, "Write trajectory CSV, plots (PNG+SVG) and result.json into this directory");
-  command.add_option("--planner", planner, "fuzzy: the paper's controller; hybrid: a global route as via points, re-planned when stuck")
+  command
+      .add_option("--planner", planner,
+                  "fuzzy: the paper's controller; hybrid: a global route as via points, re-planned when stuck")
       ->check(CLI::IsMember({"fuzzy", "hybrid"}));
   command.add_option("--rules", rules_dir, "Directory with run_to_goal.fis and obstacle_avoidance.fis");
   command.add_option("--seed", seed, "Sensor-noise seed")->check(non_negative_integer());
@@ -59,8 +61,8 @@ FaultEvent parse_fault_at(const std::string& text) {
 }
 
 RunResult drive(const std::string& planner, const MecanumModel& model, const CollisionWorld& world,
-               const FuzzyRuleBases& rules, const Mission& mission, FaultSet initial,
-               const std::vector<FaultEvent>& schedule, const RunOptions& options) {
+                const FuzzyRuleBases& rules, const Mission& mission, FaultSet initial,
+                const std::vector<FaultEvent>& schedule, const RunOptions& options) {
   if (planner == "hybrid") return run_hybrid(model, world, rules, mission, initial, schedule, options).run;
   if (planner != "fuzzy") throw Error(fmt::format("--planner: '{}' is not fuzzy or hybrid", planner));
   return run_closed_loop(model, world, rules, mission, initial, schedule, options);
@@ -70,7 +72,8 @@ FuzzyRuleBases load_rules(const std::string& rules_dir) {
   return FuzzyRuleBases::load(rules_dir.empty() ? find_data_file("planner/rules") : std::filesystem::path(rules_dir));
 }
 
-nlohmann::json result_json(const RunResult& r, const Mission& mission, FaultSet initial, const std::vector<FaultEvent>& schedule) {
+nlohmann::json result_json(const RunResult& r, const Mission& mission, FaultSet initial,
+                           const std::vector<FaultEvent>& schedule) {
   nlohmann::json events = nlohmann::json::array();
   for (const auto& e : schedule) events.push_back({{"time_s", e.time_s}, {"wheels", e.wheels.wheels()}});
   nlohmann::json detections = nlohmann::json::array();
@@ -110,14 +113,14 @@ std::string trajectory_csv(const RunResult& r) {
          "cmd1_Nm,cmd2_Nm,cmd3_Nm,cmd4_Nm,goal_distance_m,obstacle_distance_m,obstacle_bearing_rad,"
          "attraction,repulsion,actual_faults,known_faults\n";
   for (const auto& s : r.trajectory) {
-    out << fmt::format("{:.3f},{:.6f},{:.6f},{:.6f},{:.6f},{:.6f},{:.6f},{:.6f},{:.6f},{:.6f},{:.6f},{:.6f},{:.6f},{:.6f},{:.6f},"
-                       "{:.6f},{:.6f},{:.6f},{:.6f},{:.6f},{},{}\n",
-                       s.time_s, s.state.pose.x_m, s.state.pose.y_m, s.state.pose.theta_rad, s.state.twist.vx_mps,
-                       s.state.twist.vy_mps, s.state.twist.omega_radps, s.applied_Nm[0], s.applied_Nm[1], s.applied_Nm[2],
-                       s.applied_Nm[3], s.commanded_Nm[0], s.commanded_Nm[1], s.commanded_Nm[2], s.commanded_Nm[3],
-                       s.goal_distance_m, std::isfinite(s.obstacle_distance_m) ? s.obstacle_distance_m : -1.0,
-                       s.obstacle_bearing_rad, s.attraction, s.repulsion, FaultSet::from_mask(s.actual_faults).to_string(),
-                       FaultSet::from_mask(s.known_faults).to_string());
+    out << fmt::format(
+        "{:.3f},{:.6f},{:.6f},{:.6f},{:.6f},{:.6f},{:.6f},{:.6f},{:.6f},{:.6f},{:.6f},{:.6f},{:.6f},{:.6f},{:.6f},"
+        "{:.6f},{:.6f},{:.6f},{:.6f},{:.6f},{},{}\n",
+        s.time_s, s.state.pose.x_m, s.state.pose.y_m, s.state.pose.theta_rad, s.state.twist.vx_mps,
+        s.state.twist.vy_mps, s.state.twist.omega_radps, s.applied_Nm[0], s.applied_Nm[1], s.applied_Nm[2],
+        s.applied_Nm[3], s.commanded_Nm[0], s.commanded_Nm[1], s.commanded_Nm[2], s.commanded_Nm[3], s.goal_distance_m,
+        std::isfinite(s.obstacle_distance_m) ? s.obstacle_distance_m : -1.0, s.obstacle_bearing_rad, s.attraction,
+        s.repulsion, FaultSet::from_mask(s.actual_faults).to_string(), FaultSet::from_mask(s.known_faults).to_string());
   }
   return out.str();
 }
@@ -144,11 +147,13 @@ void write_run_files(const std::filesystem::path& dir, const std::string& title,
       wheel[w].y.push_back(s.applied_Nm[w]);
     }
   }
-  for (int w = 0; w < 4; ++w) torques.push_back({fmt::format("{}: torque of motor {}", title, w + 1), "time [s]", "torque [N m]", {wheel[w]}});
+  for (int w = 0; w < 4; ++w)
+    torques.push_back({fmt::format("{}: torque of motor {}", title, w + 1), "time [s]", "torque [N m]", {wheel[w]}});
   for (const char* ext : {".png", ".svg"}) {
     write_map_plot(dir / (std::string("path") + ext), title, world, {path}, mission.start, mission.goal);
     write_charts(dir / (std::string("torques") + ext), torques, 900, 200);
-    write_charts(dir / (std::string("error") + ext), {{title + ": position error", "time [s]", "distance to goal [m]", {error}}});
+    write_charts(dir / (std::string("error") + ext),
+                 {{title + ": position error", "time [s]", "distance to goal [m]", {error}}});
   }
 }
 
@@ -157,9 +162,11 @@ namespace {
 int run_one(const RunCommandOptions& options) {
   const LoadedMap loaded = load_map(options.map);
   if (loaded.scenario.missions.empty()) {
-    throw Error(fmt::format("{}: the map has no start and goal (give --start and --goal)", loaded.scenario.source.string()));
+    throw Error(
+        fmt::format("{}: the map has no start and goal (give --start and --goal)", loaded.scenario.source.string()));
   }
-  const FaultSet initial = options.faults.empty() ? loaded.scenario.initial_faults : FaultSet::parse(options.faults, "--faults");
+  const FaultSet initial =
+      options.faults.empty() ? loaded.scenario.initial_faults : FaultSet::parse(options.faults, "--faults");
   std::vector<FaultEvent> schedule = loaded.scenario.fault_schedule;
   for (const auto& text : options.fault_at) schedule.push_back(parse_fault_at(text));
   const RunOptions run_options = options.run_options(loaded.scenario);
@@ -169,19 +176,22 @@ int run_one(const RunCommandOptions& options) {
   const RunResult result = drive(options.planner, model, loaded.world, rules, mission, initial, schedule, run_options);
   const nlohmann::json summary = result_json(result, mission, initial, schedule);
   if (!options.out_dir.empty() && result.outcome != Outcome::uncontrollable) {
-    const std::string title = fmt::format("{} - faults {} ({})", loaded.scenario.name, result.faults.to_string(), to_string(result.state));
+    const std::string title =
+        fmt::format("{} - faults {} ({})", loaded.scenario.name, result.faults.to_string(), to_string(result.state));
     write_run_files(options.out_dir, title, loaded.world, mission, result, summary);
   }
   if (options.json) {
     std::cout << summary.dump(2) << "\n";
   } else {
-    std::cout << fmt::format("{}: faults {} ({}): {} - {}\n  path {:.2f} m, min clearance {:.3f} m, {} steps, {:.3f} s wall\n",
-                             loaded.scenario.name, result.faults.to_string(), to_string(result.state), to_string(result.outcome),
-                             result.message, result.path_length_m, result.min_clearance_m, result.steps, result.wall_time_s);
+    std::cout << fmt::format(
+        "{}: faults {} ({}): {} - {}\n  path {:.2f} m, min clearance {:.3f} m, {} steps, {:.3f} s wall\n",
+        loaded.scenario.name, result.faults.to_string(), to_string(result.state), to_string(result.outcome),
+        result.message, result.path_length_m, result.min_clearance_m, result.steps, result.wall_time_s);
     for (const auto& d : result.fdi.detections) {
-      std::cout << (d.latency_s() ? fmt::format("  FDI: wheel {} failed at {:.2f} s, detected after {:.0f} ms\n", d.wheel,
-                                                d.fault_time_s, 1000 * *d.latency_s())
-                                  : fmt::format("  FDI: wheel {} failed at {:.2f} s, not detected\n", d.wheel, d.fault_time_s));
+      std::cout << (d.latency_s()
+                        ? fmt::format("  FDI: wheel {} failed at {:.2f} s, detected after {:.0f} ms\n", d.wheel,
+                                      d.fault_time_s, 1000 * *d.latency_s())
+                        : fmt::format("  FDI: wheel {} failed at {:.2f} s, not detected\n", d.wheel, d.fault_time_s));
     }
     if (result.fdi.false_alarms > 0) std::cout << fmt::format("  FDI: {} false alarm(s)\n", result.fdi.false_alarms);
   }
@@ -199,7 +209,8 @@ struct SweepOptions {
 std::vector<FaultSet> parse_fault_list(const std::string& text) {
   if (text == "all") {  // the 11 controllable sets, in the paper's order of states
     std::vector<FaultSet> sets;
-    for (const char* s : {"none", "1", "2", "3", "4", "12", "34", "23", "14", "13", "24"}) sets.push_back(FaultSet::parse(s));
+    for (const char* s : {"none", "1", "2", "3", "4", "12", "34", "23", "14", "13", "24"})
+      sets.push_back(FaultSet::parse(s));
     return sets;
   }
   std::vector<FaultSet> sets;
@@ -220,7 +231,8 @@ namespace {
 int run_sweep(const SweepOptions& options) {
   const LoadedMap loaded = load_map(options.run.map);
   if (loaded.scenario.missions.empty()) {
-    throw Error(fmt::format("{}: the map has no start and goal (give --start and --goal)", loaded.scenario.source.string()));
+    throw Error(
+        fmt::format("{}: the map has no start and goal (give --start and --goal)", loaded.scenario.source.string()));
   }
   const auto sets = parse_fault_list(options.fault_list);
   std::vector<FaultEvent> schedule;
@@ -233,9 +245,12 @@ int run_sweep(const SweepOptions& options) {
   nlohmann::json all = nlohmann::json::array();
   std::vector<Series> paths;
   std::vector<Series> errors;
-  std::string table = "| faults | state | outcome | path [m] | min clearance [m] | time to goal [s] | FDI latency [ms] |\n"
-                      "|---|---|---|---:|---:|---:|---:|\n";
-  std::string csv = "faults,state,outcome,reached,path_length_m,min_clearance_m,time_to_goal_s,max_fdi_latency_s,collisions,boundary_violations\n";
+  std::string table =
+      "| faults | state | outcome | path [m] | min clearance [m] | time to goal [s] | FDI latency [ms] |\n"
+      "|---|---|---|---:|---:|---:|---:|\n";
+  std::string csv =
+      "faults,state,outcome,reached,path_length_m,min_clearance_m,time_to_goal_s,max_fdi_latency_s,collisions,boundary_"
+      "violations\n";
   bool every_reached = true;
   for (std::size_t k = 0; k < sets.size(); ++k) {
     const FaultSet set = sets[k];
@@ -246,7 +261,8 @@ int run_sweep(const SweepOptions& options) {
     for (const auto& d : r.fdi.detections) latency = std::max(latency, d.latency_s().value_or(0.0));
     every_reached = every_reached && r.reached;
     if (!out.empty() && r.outcome != Outcome::uncontrollable) {
-      const std::string title = fmt::format("{} - faults {} ({})", loaded.scenario.name, r.faults.to_string(), to_string(r.state));
+      const std::string title =
+          fmt::format("{} - faults {} ({})", loaded.scenario.name, r.faults.to_string(), to_string(r.state));
       write_run_files(out / fmt::format("faults_{}", set.to_string()), title, loaded.world, mission, r, j);
       Series p{set.to_string(), {}, {}};
       Series e{set.to_string(), {}, {}};
@@ -262,9 +278,10 @@ int run_sweep(const SweepOptions& options) {
     const std::string time_to_goal = r.reached ? fmt::format("{:.1f}", r.time_to_goal_s) : "-";
     table += fmt::format("| {} | {} | {} | {:.2f} | {:.3f} | {} | {:.0f} |\n", set.to_string(), to_string(r.state),
                          to_string(r.outcome), r.path_length_m, r.min_clearance_m, time_to_goal, 1000 * latency);
-    csv += fmt::format("{},{},{},{},{:.4f},{:.4f},{},{:.4f},{},{}\n", set.to_string(), to_string(r.state), to_string(r.outcome),
-                       r.reached, r.path_length_m, r.min_clearance_m, r.reached ? fmt::format("{:.3f}", r.time_to_goal_s) : "",
-                       latency, r.collisions, r.boundary_violations);
+    csv += fmt::format("{},{},{},{},{:.4f},{:.4f},{},{:.4f},{},{}\n", set.to_string(), to_string(r.state),
+                       to_string(r.outcome), r.reached, r.path_length_m, r.min_clearance_m,
+                       r.reached ? fmt::format("{:.3f}", r.time_to_goal_s) : "", latency, r.collisions,
+                       r.boundary_violations);
     all.push_back(j);
   }
   std::cerr << "\n";
@@ -273,10 +290,10 @@ int run_sweep(const SweepOptions& options) {
     write_file_atomically(out / "summary.csv", csv);
     write_file_atomically(out / "summary.json", all.dump(2) + "\n");
     for (const char* ext : {".png", ".svg"}) {
-      write_map_plot(out / (std::string("paths") + ext), loaded.scenario.name + ": paths per fault set", loaded.world, paths,
-                     mission.start, mission.goal);
-      write_charts(out / (std::string("errors") + ext),
-                   {{loaded.scenario.name + ": position error per fault set", "time [s]", "distance to goal [m]", errors}});
+      write_map_plot(out / (std::string("paths") + ext), loaded.scenario.name + ": paths per fault set", loaded.world,
+                     paths, mission.start, mission.goal);
+      write_charts(out / (std::string("errors") + ext), {{loaded.scenario.name + ": position error per fault set",
+                                                          "time [s]", "distance to goal [m]", errors}});
     }
   }
   if (options.run.json) {
@@ -296,7 +313,8 @@ void add_run_commands(CLI::App& app, CommandRunner& runner) {
   run->callback([&runner, options] { runner = [options] { return run_one(*options); }; });
 
   auto sweep_options = std::make_shared<SweepOptions>();
-  auto* sweep = app.add_subcommand("sweep", "Run one map under many fault sets: summary table (Markdown, CSV) and plots");
+  auto* sweep =
+      app.add_subcommand("sweep", "Run one map under many fault sets: summary table (Markdown, CSV) and plots");
   sweep_options->run.add_to(*sweep);
   // Here --faults is a list: all (the 11 controllable sets) or none,1,24,...
   sweep->get_option("--faults")->description("Fault sets: all (the 11 controllable) or a list such as none,1,24");

@@ -2,8 +2,8 @@
 // Shared by `run` and `sweep`: options, the result as JSON, and the files a run writes.
 
 #include <filesystem>
-#include <optional>
 #include <nlohmann/json.hpp>
+#include <optional>
 #include <string>
 #include <vector>
 
@@ -40,7 +40,7 @@ struct RunCommandOptions {
 [[nodiscard]] FaultEvent parse_fault_at(const std::string& text);
 [[nodiscard]] FuzzyRuleBases load_rules(const std::string& rules_dir);
 //! Drives a mission with the named planner: "fuzzy" (the paper's controller alone) or
-//! "hybrid" (route guidance, faultnav/planner/hybrid_planner.hpp).
+//! "hybrid" (route guidance, faultnav/ompl/hybrid_planner.hpp).
 [[nodiscard]] RunResult drive(const std::string& planner, const MecanumModel& model, const CollisionWorld& world,
                               const FuzzyRuleBases& rules, const Mission& mission, FaultSet initial,
                               const std::vector<FaultEvent>& schedule, const RunOptions& options);

@@ -20,7 +20,10 @@ function(faultnav_add_module name)
   cmake_parse_arguments(ARG "" "" "SOURCES" ${ARGN})
   add_library(faultnav_${name} ${ARG_SOURCES})
   add_library(faultnav::${name} ALIAS faultnav_${name})
-  set_target_properties(faultnav_${name} PROPERTIES EXPORT_NAME ${name} POSITION_INDEPENDENT_CODE ON)
+  # $ORIGIN: an installed module finds the modules it links beside itself, wherever the
+  # prefix is (an executable's RUNPATH covers its direct dependencies only).
+  set_target_properties(faultnav_${name} PROPERTIES EXPORT_NAME ${name} POSITION_INDEPENDENT_CODE ON
+                                                    INSTALL_RPATH "$ORIGIN")
   target_include_directories(faultnav_${name} PUBLIC
     $<BUILD_INTERFACE:${CMAKE_CURRENT_SOURCE_DIR}/include>
     $<INSTALL_INTERFACE:${CMAKE_INSTALL_INCLUDEDIR}>)

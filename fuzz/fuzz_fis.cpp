@@ -4,7 +4,7 @@
 #include <string_view>
 #include <vector>
 
-#include "faultnav/planner/fis_io.hpp"
+#include "faultnav/fuzzy/fis_io.hpp"
 #include "faultnav/robot/error.hpp"
 
 extern "C" int LLVMFuzzerTestOneInput(const std::uint8_t* data, std::size_t size) {

@@ -9,8 +9,8 @@
 #include <fstream>
 #include <string>
 
-#include "faultnav/collision/occupancy_grid.hpp"
 #include "faultnav/robot/error.hpp"
+#include "faultnav/scene/occupancy_grid.hpp"
 
 extern "C" int LLVMFuzzerTestOneInput(const std::uint8_t* data, std::size_t size) {
   static const std::filesystem::path dir = [] {

@@ -7,8 +7,8 @@
 #include <fstream>
 #include <string>
 
-#include "faultnav/collision/scenario.hpp"
 #include "faultnav/robot/error.hpp"
+#include "faultnav/scene/scenario.hpp"
 
 extern "C" int LLVMFuzzerTestOneInput(const std::uint8_t* data, std::size_t size) {
   static const std::filesystem::path dir = [] {

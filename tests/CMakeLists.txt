@@ -26,15 +26,17 @@ faultnav_add_test(test_robot
   LIBS faultnav::robot)
 
 faultnav_add_test(test_collision
-  SOURCES test_collision_world.cpp test_clearance_grid.cpp test_loaders.cpp test_ompl_validity.cpp
-  LIBS faultnav::collision Threads::Threads)
+  SOURCES test_collision_world.cpp test_clearance_grid.cpp test_loaders.cpp
+  LIBS faultnav::scene Threads::Threads)
 
 # fuzzylite is GPL: the reference in tests and benchmarks only, never linked into the library.
 find_package(PkgConfig REQUIRED)
 pkg_check_modules(FUZZYLITE REQUIRED IMPORTED_TARGET fuzzylite)
-faultnav_add_test(test_planner
-  SOURCES test_fuzzy.cpp test_closed_loop.cpp test_ompl_planners.cpp test_maps.cpp
-  LIBS faultnav::planner PkgConfig::FUZZYLITE)
+faultnav_add_test(test_fuzzy SOURCES test_fuzzy.cpp LIBS faultnav::fuzzy PkgConfig::FUZZYLITE)
+faultnav_add_test(test_planner SOURCES test_closed_loop.cpp LIBS faultnav::planner)
+faultnav_add_test(test_ompl
+  SOURCES test_ompl_validity.cpp test_ompl_planners.cpp test_maps.cpp
+  LIBS faultnav::ompl)
 
 if(FAULTNAV_BUILD_CLI)
   find_package(nlohmann_json 3 REQUIRED)

@@ -2,8 +2,8 @@
 
 #include <cmath>
 
+#include "faultnav/fuzzy/fis_io.hpp"
 #include "faultnav/planner/closed_loop.hpp"
-#include "faultnav/planner/fis_io.hpp"
 #include "faultnav/robot/error.hpp"
 #include "test_support.hpp"
 
@@ -51,6 +51,24 @@ TEST(ClosedLoop, EveryControllableSetReachesTheGoalSafely) {
       EXPECT_LE(r.path_length_m, 1.5 * 36.13);  // shortest collision-free path: 36.13 m
     }
   }
+}
+
+// The FDI reads the robot's torque constant K (eq. 7), not a copy of its own: with K = 20 N·m/A
+// the current sensor's 0.2 A of noise is 4 N·m of residual, far above r* = 1.5 N·m, so a
+// healthy run raises false alarms; with the omniRob's K = 0.5 it raises none.
+TEST(ClosedLoop, TheFdiUsesTheRobotsTorqueConstant) {
+  const auto& m = paper();
+  RobotParameters strong = m.robot;
+  strong.torque_constant_NmA = 20.0;
+  const MecanumModel model(strong);
+  RunOptions o;
+  o.goal_tolerance_m = m.scenario.goal_tolerance_m;
+  o.max_time_s = 5.0;
+  o.record_trajectory = false;
+  const RunResult high_k = run_closed_loop(model, m.world, m.rules, m.scenario.missions[0], FaultSet{}, {}, o);
+  EXPECT_GT(high_k.fdi.false_alarms, 0);
+  const RunResult omnirob = run_closed_loop(m.model, m.world, m.rules, m.scenario.missions[0], FaultSet{}, {}, o);
+  EXPECT_EQ(omnirob.fdi.false_alarms, 0);
 }
 
 TEST(ClosedLoop, TheClearanceGridShortcutDrivesExactlyAsTheExactQuery) {
@@ -195,23 +213,34 @@ TEST(RuleBases, EverySampleRowOfThePaperTablesIsARule) {
     }
     return false;
   };
-  const std::vector<std::array<std::string, 3>> table1{
-      {"HighRight", "VeryClose", "VeryLargeRight"}, {"Right", "VeryClose", "VeryLargeRight"},
-      {"QuitRight", "VeryClose", "VeryLargeRight"}, {"CloseRight", "VeryClose", "VeryLargeRight"},
-      {"HighRight", "Close", "VeryLargeRight"},     {"Right", "Close", "LargeRight"},
-      {"QuitRight", "Close", "Right"},              {"CloseRight", "Far", "SmallRight"},
-      {"Forward", "Far", "Forward"},                {"Forward", "VeryClose", "Forward"},
-      {"Left", "VeryFar", "SmallLeft"},             {"Left", "VeryClose", "VeryLargeLeft"}};
+  const std::vector<std::array<std::string, 3>> table1{{"HighRight", "VeryClose", "VeryLargeRight"},
+                                                       {"Right", "VeryClose", "VeryLargeRight"},
+                                                       {"QuitRight", "VeryClose", "VeryLargeRight"},
+                                                       {"CloseRight", "VeryClose", "VeryLargeRight"},
+                                                       {"HighRight", "Close", "VeryLargeRight"},
+                                                       {"Right", "Close", "LargeRight"},
+                                                       {"QuitRight", "Close", "Right"},
+                                                       {"CloseRight", "Far", "SmallRight"},
+                                                       {"Forward", "Far", "Forward"},
+                                                       {"Forward", "VeryClose", "Forward"},
+                                                       {"Left", "VeryFar", "SmallLeft"},
+                                                       {"Left", "VeryClose", "VeryLargeLeft"}};
   for (const auto& row : table1) EXPECT_TRUE(has_rule(rtg, {row[0], row[1]}, row[2])) << row[0] << " " << row[1];
   // Table 2's "HighRight" output is VeryLargeRight.
-  const std::vector<std::array<std::string, 4>> table2{
-      {"HighRight", "VeryClose", "HighRight", "VeryLargeLeft"}, {"Right", "VeryClose", "Right", "VeryLargeLeft"},
-      {"QuitRight", "VeryClose", "CloseRight", "VeryLargeLeft"}, {"CloseRight", "VeryClose", "Forward", "VeryLargeRight"},
-      {"HighRight", "Close", "HighRight", "VeryLargeLeft"},      {"Right", "Close", "Left", "LargeRight"},
-      {"QuitRight", "Close", "CloseLeft", "Right"},              {"CloseRight", "Far", "Forward", "SmallRight"},
-      {"Forward", "Far", "CloseRight", "SmallLeft"},             {"Forward", "VeryClose", "Left", "VeryLargeRight"},
-      {"Left", "VeryFar", "Right", "SmallLeft"},                 {"Left", "VeryClose", "Right", "VeryLargeLeft"}};
-  for (const auto& row : table2) EXPECT_TRUE(has_rule(oa, {row[0], row[1], row[2]}, row[3])) << row[0] << " " << row[1] << " " << row[2];
+  const std::vector<std::array<std::string, 4>> table2{{"HighRight", "VeryClose", "HighRight", "VeryLargeLeft"},
+                                                       {"Right", "VeryClose", "Right", "VeryLargeLeft"},
+                                                       {"QuitRight", "VeryClose", "CloseRight", "VeryLargeLeft"},
+                                                       {"CloseRight", "VeryClose", "Forward", "VeryLargeRight"},
+                                                       {"HighRight", "Close", "HighRight", "VeryLargeLeft"},
+                                                       {"Right", "Close", "Left", "LargeRight"},
+                                                       {"QuitRight", "Close", "CloseLeft", "Right"},
+                                                       {"CloseRight", "Far", "Forward", "SmallRight"},
+                                                       {"Forward", "Far", "CloseRight", "SmallLeft"},
+                                                       {"Forward", "VeryClose", "Left", "VeryLargeRight"},
+                                                       {"Left", "VeryFar", "Right", "SmallLeft"},
+                                                       {"Left", "VeryClose", "Right", "VeryLargeLeft"}};
+  for (const auto& row : table2)
+    EXPECT_TRUE(has_rule(oa, {row[0], row[1], row[2]}, row[3])) << row[0] << " " << row[1] << " " << row[2];
   // Inputs in the paper's column order.
   EXPECT_EQ(rtg.inputs[0].name, "AngleToGoal");
   EXPECT_EQ(rtg.inputs[1].name, "DistanceToGoal");

@@ -5,18 +5,20 @@
 
 #include "faultnav/collision/clearance_grid.hpp"
 #include "faultnav/collision/collision_world.hpp"
-#include "faultnav/collision/scenario.hpp"
 #include "faultnav/collision/planar_distance.hpp"
 #include "faultnav/robot/error.hpp"
-#include "faultnav/robot/robot_parameters.hpp"
 #include "faultnav/robot/mecanum_kinematics.hpp"
+#include "faultnav/robot/robot_parameters.hpp"
+#include "faultnav/scene/scenario.hpp"
 #include "planar_reference.hpp"
 #include "test_support.hpp"
 
 namespace faultnav {
 namespace {
 
-test::Polygon polygon(const std::array<Eigen::Vector2d, 4>& c) { return {c.begin(), c.end()}; }
+test::Polygon polygon(const std::array<Eigen::Vector2d, 4>& c) {
+  return {c.begin(), c.end()};
+}
 
 struct RandomBoxWorld {
   Bounds2 bounds{0, 0, 30, 20};
@@ -131,7 +133,8 @@ TEST(CollisionWorld, ConcurrentQueriesOnOneWorldAgreeWithSequentialOnes) {
     std::vector<std::jthread> threads;
     for (int k = 0; k < kThreads; ++k) {
       threads.emplace_back([&, k] {
-        for (std::size_t i = 0; i < poses.size(); ++i) answers[k].push_back(answer(poses[(i + 977 * k) % poses.size()]));
+        for (std::size_t i = 0; i < poses.size(); ++i)
+          answers[k].push_back(answer(poses[(i + 977 * k) % poses.size()]));
       });
     }
   }
@@ -214,8 +217,10 @@ TEST(PlanarDistance, TheOnePassSeparationAgreesWithTheReference) {
   int overlaps = 0;
   for (int n = 0; n < 2000; ++n) {
     const BoxObstacle footprint = test::random_box(rnd, {-2, 2, -2, 2, 0.2, 2, 0.2, 2, 4});
-    const PlanarRectangle r{{footprint.center_x_m, footprint.center_y_m}, footprint.yaw_rad,
-                            0.5 * footprint.length_m, 0.5 * footprint.width_m};
+    const PlanarRectangle r{{footprint.center_x_m, footprint.center_y_m},
+                            footprint.yaw_rad,
+                            0.5 * footprint.length_m,
+                            0.5 * footprint.width_m};
     const auto c = corners(test::random_box(rnd, {-3, 3, -3, 3, 0.01, 2, 0.01, 2, 4}));
     const std::size_t count = static_cast<std::size_t>(rnd.integer(2, 4));  // a segment, a triangle, a box
     const std::span<const Eigen::Vector2d> polygon(c.data(), count);

@@ -8,7 +8,7 @@
 #include <limits>
 #include <memory>
 
-#include "faultnav/planner/fis_io.hpp"
+#include "faultnav/fuzzy/fis_io.hpp"
 #include "faultnav/robot/error.hpp"
 #include "test_support.hpp"
 
@@ -25,7 +25,8 @@ struct Reference {
     for (std::size_t i = 0; i < x.size(); ++i) engine->getInputVariable(i)->setValue(x[i]);
     engine->process();
     std::vector<double> y;
-    for (std::size_t o = 0; o < engine->numberOfOutputVariables(); ++o) y.push_back(engine->getOutputVariable(o)->getValue());
+    for (std::size_t o = 0; o < engine->numberOfOutputVariables(); ++o)
+      y.push_back(engine->getOutputVariable(o)->getValue());
     return y;
   }
 };
@@ -52,7 +53,9 @@ void compare_with_fuzzylite(const std::string& path, int cases) {
   EXPECT_GT(compared, cases / 2);
 }
 
-TEST(Sugeno, RunToGoalMatchesFuzzylite) { compare_with_fuzzylite(test::source_path("planner/rules/run_to_goal.fis"), test::case_count(100000)); }
+TEST(Sugeno, RunToGoalMatchesFuzzylite) {
+  compare_with_fuzzylite(test::source_path("planner/rules/run_to_goal.fis"), test::case_count(100000));
+}
 TEST(Sugeno, ObstacleAvoidanceMatchesFuzzylite) {
   compare_with_fuzzylite(test::source_path("planner/rules/obstacle_avoidance.fis"), test::case_count(100000));
 }
@@ -107,7 +110,8 @@ MF1='k':'constant',[3]
 }
 
 TEST(Fis, RoundTripIsExact) {
-  for (const char* f : {"planner/rules/run_to_goal.fis", "planner/rules/obstacle_avoidance.fis", "tests/data/all_terms.fis"}) {
+  for (const char* f :
+       {"planner/rules/run_to_goal.fis", "planner/rules/obstacle_avoidance.fis", "tests/data/all_terms.fis"}) {
     const auto a = load_fis(test::source_path(f));
     const auto text = format_fis(a);
     const auto b = parse_fis(text, "round trip");

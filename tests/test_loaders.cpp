@@ -1,10 +1,10 @@
 #include <gtest/gtest.h>
 
 #include "faultnav/collision/collision_world.hpp"
-#include "faultnav/collision/mesh_loader.hpp"
-#include "faultnav/collision/occupancy_grid.hpp"
-#include "faultnav/collision/scenario.hpp"
 #include "faultnav/robot/error.hpp"
+#include "faultnav/scene/mesh_loader.hpp"
+#include "faultnav/scene/occupancy_grid.hpp"
+#include "faultnav/scene/scenario.hpp"
 #include "test_support.hpp"
 
 #include <cmath>
@@ -68,25 +68,25 @@ TEST(MeshLoader, SketchUpColladaWithNestedNodesAndInches) {
   const auto path = test::source_path("tests/data/nested_inches.dae");
   const double inch = 0.0254;
   const auto imported = extent(load_mesh(path));
-  EXPECT_NEAR(imported.lo.x(), 80 * inch, 1e-6);  // assimp stores floats
+  EXPECT_NEAR(imported.lo.x(), 80 * inch, 1e-6);   // assimp stores floats
   EXPECT_NEAR(imported.hi.x(), 120 * inch, 1e-6);  // assimp stores floats
-  EXPECT_NEAR(imported.lo.y(), 0, 1e-6);  // assimp stores floats
-  EXPECT_NEAR(imported.hi.y(), 10 * inch, 1e-6);  // assimp stores floats
+  EXPECT_NEAR(imported.lo.y(), 0, 1e-6);           // assimp stores floats
+  EXPECT_NEAR(imported.hi.y(), 10 * inch, 1e-6);   // assimp stores floats
   // up_axis: y restores the file's own Z_UP plan: x ∈ [80, 120], y ∈ [40, 60], z ∈ [0, 10] in.
   MeshPlacement up_y;
   up_y.up_axis = 'y';
   const auto plan = extent(load_mesh(path, up_y));
-  EXPECT_NEAR(plan.lo.x(), 80 * inch, 1e-6);  // assimp stores floats
+  EXPECT_NEAR(plan.lo.x(), 80 * inch, 1e-6);   // assimp stores floats
   EXPECT_NEAR(plan.hi.x(), 120 * inch, 1e-6);  // assimp stores floats
-  EXPECT_NEAR(plan.lo.y(), 40 * inch, 1e-6);  // assimp stores floats
-  EXPECT_NEAR(plan.hi.y(), 60 * inch, 1e-6);  // assimp stores floats
-  EXPECT_NEAR(plan.lo.z(), 0, 1e-6);  // assimp stores floats
-  EXPECT_NEAR(plan.hi.z(), 10 * inch, 1e-6);  // assimp stores floats
+  EXPECT_NEAR(plan.lo.y(), 40 * inch, 1e-6);   // assimp stores floats
+  EXPECT_NEAR(plan.hi.y(), 60 * inch, 1e-6);   // assimp stores floats
+  EXPECT_NEAR(plan.lo.z(), 0, 1e-6);           // assimp stores floats
+  EXPECT_NEAR(plan.hi.z(), 10 * inch, 1e-6);   // assimp stores floats
 }
 
 TEST(MeshLoader, BadMeshesNameTheFile) {
-  for (const char* name : {"tests/data/empty.stl", "tests/data/garbage.stl", "tests/data/degenerate.stl",
-                           "tests/data/no_such_mesh.stl"}) {
+  for (const char* name :
+       {"tests/data/empty.stl", "tests/data/garbage.stl", "tests/data/degenerate.stl", "tests/data/no_such_mesh.stl"}) {
     const auto path = test::source_path(name);
     const auto message = error_of([&] { (void)load_mesh(path); });
     EXPECT_NE(message.find(path), std::string::npos) << name << ": " << message;
@@ -187,14 +187,16 @@ TEST(Scenario, BadScenesNameFileAndField) {
     });
   };
   const std::string base = "bounds: [0, 0, 20, 20]\n";
-  EXPECT_NE(scene_error(base + "start: [5, 5, 0]\ngoal: [15, 15]\nobstacles:\n  - box: {center: [5, 5], size: [2, 2]}\n")
-                .find("'start'"),
-            std::string::npos);
+  EXPECT_NE(
+      scene_error(base + "start: [5, 5, 0]\ngoal: [15, 15]\nobstacles:\n  - box: {center: [5, 5], size: [2, 2]}\n")
+          .find("'start'"),
+      std::string::npos);
   EXPECT_NE(scene_error(base + "start: [5, 5, 0]\ngoal: [25, 15]\n").find("'goal'"), std::string::npos);
   EXPECT_NE(scene_error(base + "start: [0.1, 5, 0]\ngoal: [15, 15]\n").find("outside the bounds"), std::string::npos);
-  EXPECT_NE(scene_error(base + "start: [5, 5, 0]\ngoal: [15, 15]\nobstacles:\n  - box: {center: [15, 15], size: [3, 3]}\n")
-                .find("'goal'"),
-            std::string::npos);
+  EXPECT_NE(
+      scene_error(base + "start: [5, 5, 0]\ngoal: [15, 15]\nobstacles:\n  - box: {center: [15, 15], size: [3, 3]}\n")
+          .find("'goal'"),
+      std::string::npos);
   EXPECT_NE(scene_error(base + "start: [5, .nan, 0]\ngoal: [15, 15]\n").find("'start[1]'"), std::string::npos);
   EXPECT_NE(scene_error(base + "start: [5, 5]\ngoal: [15, 15]\nfaults: \"15\"\n").find("wheel 5"), std::string::npos);
   EXPECT_NE(scene_error(base + "stat: [5, 5]\n").find("'stat'"), std::string::npos);
@@ -216,7 +218,8 @@ TEST(FuzzRegressions, CrashingInputsNowGiveClearErrors) {
   // Found by fuzz/fuzz_scene in session 2: a fault_schedule entry without wheels (the new
   // list form of faults asked an undefined node for its type).
   const auto schedule = test::source_path("tests/data/fuzz_scene_crash_2.yaml");
-  EXPECT_NE(error_of([&] { (void)load_scenario(schedule); }).find("'fault_schedule[0].wheels' is missing"), std::string::npos)
+  EXPECT_NE(error_of([&] { (void)load_scenario(schedule); }).find("'fault_schedule[0].wheels' is missing"),
+            std::string::npos)
       << error_of([&] { (void)load_scenario(schedule); });
   // Found by fuzz/fuzz_scene in session 2: a fault_schedule entry that is a scalar (yaml-cpp
   // throws BadSubscript on scalar["time_s"]); missions had the same hole.

@@ -9,9 +9,9 @@
 
 #include <ompl/util/RandomNumbers.h>
 
-#include "faultnav/planner/fuzzy_planner.hpp"
-#include "faultnav/planner/hybrid_planner.hpp"
-#include "faultnav/planner/ompl_problem.hpp"
+#include "faultnav/ompl/fuzzy_planner.hpp"
+#include "faultnav/ompl/hybrid_planner.hpp"
+#include "faultnav/ompl/ompl_problem.hpp"
 #include "test_support.hpp"
 
 namespace faultnav {

@@ -10,11 +10,11 @@
 #include <ompl/geometric/PathGeometric.h>
 #include <ompl/geometric/planners/informedtrees/BITstar.h>
 
-#include <chrono>
 #include <ompl/util/Console.h>
+#include <chrono>
 
-#include "faultnav/planner/fuzzy_planner.hpp"
-#include "faultnav/planner/ompl_problem.hpp"
+#include "faultnav/ompl/fuzzy_planner.hpp"
+#include "faultnav/ompl/ompl_problem.hpp"
 #include "test_support.hpp"
 
 namespace faultnav {

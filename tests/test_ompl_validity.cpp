@@ -3,7 +3,7 @@
 #include <ompl/base/ScopedState.h>
 #include <ompl/base/spaces/SE2StateSpace.h>
 
-#include "faultnav/collision/ompl_validity.hpp"
+#include "faultnav/ompl/ompl_validity.hpp"
 #include "test_support.hpp"
 
 namespace faultnav {

@@ -75,8 +75,10 @@ RunResult run_closed_loop(const MecanumModel& model, const CollisionWorld& world
   }
 
   FaultTolerantController controller(model, rules, options.controller, &world);
-  MotorSensorSimulator sensors(options.fdi, options.seed);
-  FaultDetector detector(options.fdi);
+  // One torque constant: the robot's, for the simulated motors and the residual alike.
+  const double torque_constant_NmA = model.parameters().torque_constant_NmA;
+  MotorSensorSimulator sensors(options.fdi, torque_constant_NmA, options.seed);
+  FaultDetector detector(options.fdi, torque_constant_NmA);
   const int substeps =
       std::max(1, static_cast<int>(std::ceil(options.control_period_s / options.integration_step_s - 1e-9)));
   const double h = options.control_period_s / substeps;

@@ -16,7 +16,6 @@ void validate(const FdiParameters& p, std::string_view source) {
                               allow_zero ? "non-negative" : "positive", v));
     }
   };
-  check(p.torque_constant_NmA, "torque_constant_NmA", false);
   check(p.torque_noise_std_Nm, "torque_noise_std_Nm", true);
   check(p.current_noise_std_A, "current_noise_std_A", true);
   check(p.residual_threshold_Nm, "residual_threshold_Nm", false);
@@ -25,9 +24,19 @@ void validate(const FdiParameters& p, std::string_view source) {
   }
 }
 
-MotorSensorSimulator::MotorSensorSimulator(FdiParameters params, std::uint64_t seed)
-    : params_(params), rng_(seed) {
+namespace {
+void require_torque_constant(double torque_constant_NmA) {
+  if (!std::isfinite(torque_constant_NmA) || torque_constant_NmA <= 0.0) {
+    throw Error(fmt::format("fault detection: the robot's torque_constant_NmA must be a finite positive number, got {}",
+                            torque_constant_NmA));
+  }
+}
+}  // namespace
+
+MotorSensorSimulator::MotorSensorSimulator(FdiParameters params, double torque_constant_NmA, std::uint64_t seed)
+    : params_(params), torque_constant_NmA_(torque_constant_NmA), rng_(seed) {
   validate(params_, "fault detection parameters");
+  require_torque_constant(torque_constant_NmA_);
 }
 
 MotorMeasurement MotorSensorSimulator::measure(const WheelVector& commanded_Nm, FaultSet actual_faults) {
@@ -35,19 +44,21 @@ MotorMeasurement MotorSensorSimulator::measure(const WheelVector& commanded_Nm, 
   for (int i = 0; i < 4; ++i) {
     // The motor draws the current of its command; a failed wheel receives no torque.
     const double wheel_torque = actual_faults.failed(i + 1) ? 0.0 : commanded_Nm[i];
-    const double current = commanded_Nm[i] / params_.torque_constant_NmA;
+    const double current = commanded_Nm[i] / torque_constant_NmA_;
     sample.torque_Nm[i] = wheel_torque + params_.torque_noise_std_Nm * unit_normal_(rng_);
     sample.current_A[i] = current + params_.current_noise_std_A * unit_normal_(rng_);
   }
   return sample;
 }
 
-FaultDetector::FaultDetector(FdiParameters params) : params_(params) {
+FaultDetector::FaultDetector(FdiParameters params, double torque_constant_NmA)
+    : params_(params), torque_constant_NmA_(torque_constant_NmA) {
   validate(params_, "fault detection parameters");
+  require_torque_constant(torque_constant_NmA_);
 }
 
 FaultSet FaultDetector::update(const MotorMeasurement& sample, double time_s) {
-  residual_ = sample.torque_Nm - params_.torque_constant_NmA * sample.current_A;
+  residual_ = sample.torque_Nm - torque_constant_NmA_ * sample.current_A;
   std::uint8_t newly = 0;
   for (int i = 0; i < 4; ++i) {
     over_count_[i] = std::abs(residual_[i]) >= params_.residual_threshold_Nm ? over_count_[i] + 1 : 0;
@@ -60,7 +71,9 @@ FaultSet FaultDetector::update(const MotorMeasurement& sample, double time_s) {
   return detected_;
 }
 
-std::optional<double> FaultDetector::detection_time_s(int wheel) const { return detected_at_.at(wheel - 1); }
+std::optional<double> FaultDetector::detection_time_s(int wheel) const {
+  return detected_at_.at(wheel - 1);
+}
 
 FaultSet faults_at(FaultSet initial, const std::vector<FaultEvent>& events, double time_s) {
   FaultSet active = initial;
@@ -98,16 +111,17 @@ FdiReport make_fdi_report(const FaultDetector& detector, FaultSet initial, const
   return report;
 }
 
-double residual_noise_std_Nm(const FdiParameters& params) {
-  return std::hypot(params.torque_noise_std_Nm, params.torque_constant_NmA * params.current_noise_std_A);
+double residual_noise_std_Nm(const FdiParameters& params, double torque_constant_NmA) {
+  return std::hypot(params.torque_noise_std_Nm, torque_constant_NmA * params.current_noise_std_A);
 }
 
-double expected_false_alarms_per_hour(const FdiParameters& params, double sample_period_s) {
+double expected_false_alarms_per_hour(const FdiParameters& params, double torque_constant_NmA, double sample_period_s) {
   validate(params, "fault detection parameters");
+  require_torque_constant(torque_constant_NmA);
   if (!(sample_period_s > 0.0) || !std::isfinite(sample_period_s)) {
     throw Error(fmt::format("sample period must be a finite positive number, got {}", sample_period_s));
   }
-  const double sigma = residual_noise_std_Nm(params);
+  const double sigma = residual_noise_std_Nm(params, torque_constant_NmA);
   const double p = sigma > 0.0 ? std::erfc(params.residual_threshold_Nm / (sigma * std::numbers::sqrt2)) : 0.0;
   // A run starts at a sample over r* that follows one under it; it alarms if the next
   // debounce − 1 samples are over too.
@@ -115,12 +129,12 @@ double expected_false_alarms_per_hour(const FdiParameters& params, double sample
   return 4.0 * runs_per_sample * 3600.0 / sample_period_s;
 }
 
-FalseAlarmMeasurement simulate_false_alarms(const FdiParameters& params, double sample_period_s, double hours,
-                                            std::uint64_t seed) {
+FalseAlarmMeasurement simulate_false_alarms(const FdiParameters& params, double torque_constant_NmA,
+                                            double sample_period_s, double hours, std::uint64_t seed) {
   if (!(hours > 0.0) || !std::isfinite(hours)) throw Error(fmt::format("hours must be positive, got {}", hours));
-  (void)expected_false_alarms_per_hour(params, sample_period_s);  // validates
-  MotorSensorSimulator sensors(params, seed);
-  FaultDetector detector(params);
+  (void)expected_false_alarms_per_hour(params, torque_constant_NmA, sample_period_s);  // validates
+  MotorSensorSimulator sensors(params, torque_constant_NmA, seed);
+  FaultDetector detector(params, torque_constant_NmA);
   FalseAlarmMeasurement m{hours, 0};
   const auto samples = static_cast<long>(std::ceil(hours * 3600.0 / sample_period_s));
   // The command does not change a healthy residual; a varying one exercises the sign logic.
@@ -129,7 +143,7 @@ FalseAlarmMeasurement simulate_false_alarms(const FdiParameters& params, double 
     if (k % 500 == 0) command = -command;
     if (!detector.update(sensors.measure(command, FaultSet{}), k * sample_period_s).empty()) {
       m.false_alarms += static_cast<long>(detector.detected().count());
-      detector = FaultDetector(params);
+      detector = FaultDetector(params, torque_constant_NmA);
     }
   }
   return m;

@@ -1,12 +1,12 @@
 // Uses the installed library as a planning stack would: the fault model finds the paper's 11
 // controllable sets, and faultnav's planner solves the shipped paper map inside OMPL with
 // wheels 2 and 4 failed. Exits 0 when both hold.
-#include <faultnav/planner/fuzzy_planner.hpp>
-#include <faultnav/planner/ompl_problem.hpp>
+#include <ompl/util/Console.h>
+#include <faultnav/ompl/fuzzy_planner.hpp>
+#include <faultnav/ompl/ompl_problem.hpp>
 #include <faultnav/robot/fault_set.hpp>
 #include <faultnav/robot/mecanum_dynamics.hpp>
 #include <iostream>
-#include <ompl/util/Console.h>
 
 int main() {
   const faultnav::MecanumModel model{faultnav::RobotParameters{}};
@@ -17,9 +17,12 @@ int main() {
   ompl::msg::setLogLevel(ompl::msg::LOG_WARN);
   const std::string data = FAULTNAV_DATA_DIR;
   const auto scenario = faultnav::load_scenario(data + "/maps/paper.yaml");
-  const auto robot = std::make_shared<const faultnav::MecanumModel>(faultnav::load_robot_parameters(scenario.robot_file));
-  const auto world = std::make_shared<const faultnav::CollisionWorld>(faultnav::make_collision_world(scenario, robot->parameters()));
-  const auto rules = std::make_shared<const faultnav::FuzzyRuleBases>(faultnav::FuzzyRuleBases::load(data + "/planner/rules"));
+  const auto robot =
+      std::make_shared<const faultnav::MecanumModel>(faultnav::load_robot_parameters(scenario.robot_file));
+  const auto world =
+      std::make_shared<const faultnav::CollisionWorld>(faultnav::make_collision_world(scenario, robot->parameters()));
+  const auto rules =
+      std::make_shared<const faultnav::FuzzyRuleBases>(faultnav::FuzzyRuleBases::load(data + "/planner/rules"));
   auto setup = faultnav::make_control_setup(robot, world, scenario.missions[0], faultnav::FaultSet::parse("24"), 0.5);
   setup->setPlanner(std::make_shared<faultnav::FuzzyControlPlanner>(setup->getSpaceInformation(), robot, world, rules));
   const auto status = setup->solve(5.0);

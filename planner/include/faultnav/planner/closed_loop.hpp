@@ -9,9 +9,9 @@
 #include <string>
 #include <vector>
 
-#include "faultnav/collision/scenario.hpp"
 #include "faultnav/planner/fault_tolerant_controller.hpp"
 #include "faultnav/robot/fault_detection.hpp"
+#include "faultnav/scene/scenario.hpp"
 
 namespace faultnav {
 

@@ -17,12 +17,13 @@
 
 namespace faultnav {
 
+//! The FDI's own settings. The motor torque constant K of eq. (7) is the robot's
+//! (RobotParameters::torque_constant_NmA) and is passed beside these, so there is one K.
 struct FdiParameters {
-  double torque_constant_NmA = 0.5;     //!< K
-  double torque_noise_std_Nm = 0.2;     //!< σ of the torque sensor
-  double current_noise_std_A = 0.2;     //!< σ of the current sensor
-  double residual_threshold_Nm = 1.5;   //!< r*
-  int debounce_samples = 3;             //!< consecutive samples over r* before reporting
+  double torque_noise_std_Nm = 0.2;    //!< σ of the torque sensor
+  double current_noise_std_A = 0.2;    //!< σ of the current sensor
+  double residual_threshold_Nm = 1.5;  //!< r*
+  int debounce_samples = 3;            //!< consecutive samples over r* before reporting
 };
 
 //! Throws faultnav::Error naming `source` on a bad field.
@@ -30,19 +31,20 @@ void validate(const FdiParameters& params, std::string_view source);
 
 //! One sample of the motor sensors.
 struct MotorMeasurement {
-  WheelVector torque_Nm = WheelVector::Zero();   //!< τ_m, torque measured at the wheel
-  WheelVector current_A = WheelVector::Zero();   //!< i, motor current
+  WheelVector torque_Nm = WheelVector::Zero();  //!< τ_m, torque measured at the wheel
+  WheelVector current_A = WheelVector::Zero();  //!< i, motor current
 };
 
 //! Simulates the sensors with Gaussian noise; seeded, so runs repeat.
 class MotorSensorSimulator {
  public:
-  MotorSensorSimulator(FdiParameters params, std::uint64_t seed);
+  MotorSensorSimulator(FdiParameters params, double torque_constant_NmA, std::uint64_t seed);
   //! `commanded` is what the controller sends, `actual_faults` the wheels that really failed.
   [[nodiscard]] MotorMeasurement measure(const WheelVector& commanded_Nm, FaultSet actual_faults);
 
  private:
   FdiParameters params_;
+  double torque_constant_NmA_;
   std::mt19937_64 rng_;
   std::normal_distribution<double> unit_normal_{0.0, 1.0};
 };
@@ -50,7 +52,7 @@ class MotorSensorSimulator {
 //! The residual test with debounce; latches: a wheel once reported stays faulty.
 class FaultDetector {
  public:
-  explicit FaultDetector(FdiParameters params);
+  FaultDetector(FdiParameters params, double torque_constant_NmA);
   //! Feeds one sample; returns the set reported so far.
   FaultSet update(const MotorMeasurement& sample, double time_s);
   [[nodiscard]] FaultSet detected() const { return detected_; }
@@ -60,6 +62,7 @@ class FaultDetector {
 
  private:
   FdiParameters params_;
+  double torque_constant_NmA_;
   FaultSet detected_;
   WheelVector residual_ = WheelVector::Zero();
   std::array<int, 4> over_count_{};
@@ -80,7 +83,7 @@ struct FdiReport {
   struct Detection {
     int wheel = 0;
     double fault_time_s = 0.0;
-    std::optional<double> detection_time_s;   //!< empty: missed
+    std::optional<double> detection_time_s;  //!< empty: missed
     [[nodiscard]] std::optional<double> latency_s() const;
   };
   std::vector<Detection> detections;  //!< one per wheel that actually failed
@@ -89,11 +92,12 @@ struct FdiReport {
 
 //! σ of a healthy wheel's residual r = τ_m − K i: √(σ_τ² + K² σ_i²) (it does not depend on
 //! the command, so false alarms depend on the noise alone).
-[[nodiscard]] double residual_noise_std_Nm(const FdiParameters& params);
+[[nodiscard]] double residual_noise_std_Nm(const FdiParameters& params, double torque_constant_NmA);
 
 //! Expected false alarms per hour of driving, 4 wheels sampled every `sample_period_s`: the
 //! rate of runs of `debounce_samples` samples with |r| ≥ r*, p = erfc(r* / (σ_r √2)).
-[[nodiscard]] double expected_false_alarms_per_hour(const FdiParameters& params, double sample_period_s);
+[[nodiscard]] double expected_false_alarms_per_hour(const FdiParameters& params, double torque_constant_NmA,
+                                                    double sample_period_s);
 
 struct FalseAlarmMeasurement {
   double hours = 0.0;
@@ -103,8 +107,8 @@ struct FalseAlarmMeasurement {
 
 //! Simulates `hours` of healthy noisy driving through MotorSensorSimulator and FaultDetector
 //! (the detector latches, so it is restarted after each alarm), seeded.
-[[nodiscard]] FalseAlarmMeasurement simulate_false_alarms(const FdiParameters& params, double sample_period_s,
-                                                          double hours, std::uint64_t seed);
+[[nodiscard]] FalseAlarmMeasurement simulate_false_alarms(const FdiParameters& params, double torque_constant_NmA,
+                                                          double sample_period_s, double hours, std::uint64_t seed);
 
 //! Builds the report from the detector's state and the true fault history.
 [[nodiscard]] FdiReport make_fdi_report(const FaultDetector& detector, FaultSet initial,

@@ -8,8 +8,8 @@
 namespace faultnav {
 
 struct OccupancyGridMap {
-  Bounds2 extent;                    //!< the grid's area in the world
-  std::vector<Obstacle> obstacles;   //!< occupied cells merged into rectangles
+  Bounds2 extent;                   //!< the grid's area in the world
+  std::vector<Obstacle> obstacles;  //!< occupied cells merged into rectangles
   int width_cells = 0;
   int height_cells = 0;
   double resolution_m = 0.0;

@@ -1,9 +1,9 @@
-#include "faultnav/collision/mesh_loader.hpp"
+#include "faultnav/scene/mesh_loader.hpp"
 
-#include <assimp/Importer.hpp>
 #include <assimp/postprocess.h>
 #include <assimp/scene.h>
 #include <fmt/format.h>
+#include <assimp/Importer.hpp>
 
 #include <Eigen/Geometry>
 #include <cmath>
@@ -36,9 +36,8 @@ TriangleMesh load_mesh(const std::filesystem::path& path, const MeshPlacement& p
   // Keep only triangles: points and lines carry no area to collide with.
   importer.SetPropertyInteger(AI_CONFIG_PP_SBP_REMOVE, aiPrimitiveType_POINT | aiPrimitiveType_LINE);
   importer.SetPropertyBool(AI_CONFIG_PP_FD_REMOVE, true);
-  const aiScene* scene = importer.ReadFile(
-      source, aiProcess_Triangulate | aiProcess_JoinIdenticalVertices | aiProcess_SortByPType |
-                  aiProcess_FindDegenerates);
+  const aiScene* scene = importer.ReadFile(source, aiProcess_Triangulate | aiProcess_JoinIdenticalVertices |
+                                                       aiProcess_SortByPType | aiProcess_FindDegenerates);
   if (scene == nullptr || (scene->mFlags & AI_SCENE_FLAGS_INCOMPLETE) != 0 || scene->mRootNode == nullptr) {
     throw Error(fmt::format("{}: cannot read mesh: {}", source, importer.GetErrorString()));
   }
@@ -81,7 +80,8 @@ TriangleMesh load_mesh(const std::filesystem::path& path, const MeshPlacement& p
   }
   const Eigen::Vector3d extent = hi - lo;
   if (std::max(extent.x(), extent.y()) <= 1e-9) {
-    throw Error(fmt::format("{}: mesh is degenerate: it has no extent in the ground plane (is up_axis right?)", source));
+    throw Error(
+        fmt::format("{}: mesh is degenerate: it has no extent in the ground plane (is up_axis right?)", source));
   }
   return mesh;
 }

@@ -1,4 +1,4 @@
-#include "faultnav/planner/fuzzy_planner.hpp"
+#include "faultnav/ompl/fuzzy_planner.hpp"
 
 #include <fmt/format.h>
 
@@ -14,7 +14,7 @@
 #include <numbers>
 
 #include "faultnav/collision/clearance_grid.hpp"
-#include "faultnav/planner/ompl_problem.hpp"
+#include "faultnav/ompl/ompl_problem.hpp"
 #include "faultnav/robot/error.hpp"
 
 namespace faultnav {
@@ -51,15 +51,19 @@ FuzzyPlanner::FuzzyPlanner(const ob::SpaceInformationPtr& si, std::shared_ptr<co
       "repulsion_gain", [this](double v) { options_.controller.repulsion_gain = v; },
       [this] { return options_.controller.repulsion_gain; });
   params_.declareParam<double>(
-      "control_period", [this](double v) { options_.control_period_s = v; }, [this] { return options_.control_period_s; });
-  params_.declareParam<bool>("use_fdi", [this](bool v) { options_.use_fdi = v; }, [this] { return options_.use_fdi; });
+      "control_period", [this](double v) { options_.control_period_s = v; },
+      [this] { return options_.control_period_s; });
+  params_.declareParam<bool>(
+      "use_fdi", [this](bool v) { options_.use_fdi = v; }, [this] { return options_.use_fdi; });
   params_.declareParam<unsigned int>(
-      "seed", [this](unsigned int v) { options_.seed = v; }, [this] { return static_cast<unsigned int>(options_.seed); });
+      "seed", [this](unsigned int v) { options_.seed = v; },
+      [this] { return static_cast<unsigned int>(options_.seed); });
   params_.declareParam<double>(
       "max_time", [this](double v) { options_.max_time_s = v; }, [this] { return options_.max_time_s; });
   params_.declareParam<double>(
       "stuck_time", [this](double v) { options_.stuck_time_s = v; }, [this] { return options_.stuck_time_s; });
-  params_.declareParam<bool>("hybrid", [this](bool v) { hybrid_ = v; }, [this] { return hybrid_; });
+  params_.declareParam<bool>(
+      "hybrid", [this](bool v) { hybrid_ = v; }, [this] { return hybrid_; });
   params_.declareParam<bool>(
       "exact_obstacle_distance", [this](bool v) { options_.exact_obstacle_distance = v; },
       [this] { return options_.exact_obstacle_distance; });
@@ -138,10 +142,8 @@ ob::PlannerStatus FuzzyPlanner::solve(const ob::PlannerTerminationCondition& ptc
     case Outcome::uncontrollable:
       OMPL_ERROR("%s: %s", getName().c_str(), last_run_.message.c_str());
       return ob::PlannerStatus::ABORT;
-    case Outcome::cancelled:
-      return ob::PlannerStatus::TIMEOUT;
-    case Outcome::reached:
-      return add_solution(last_run_, true, 0.0);
+    case Outcome::cancelled: return ob::PlannerStatus::TIMEOUT;
+    case Outcome::reached: return add_solution(last_run_, true, 0.0);
     default: {
       const auto& last = last_run_.trajectory.empty() ? Pose2{} : last_run_.trajectory.back().state.pose;
       OMPL_INFORM("%s: %s", getName().c_str(), last_run_.message.c_str());
@@ -265,6 +267,8 @@ void FuzzyPlanner::free_data_states() const {
   data_states_.clear();
 }
 
-FuzzyPlanner::~FuzzyPlanner() { free_data_states(); }
+FuzzyPlanner::~FuzzyPlanner() {
+  free_data_states();
+}
 
 }  // namespace faultnav

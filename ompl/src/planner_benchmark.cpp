@@ -1,4 +1,4 @@
-#include "faultnav/planner/planner_benchmark.hpp"
+#include "faultnav/ompl/planner_benchmark.hpp"
 
 #include <fmt/format.h>
 
@@ -28,8 +28,8 @@
 #include <limits>
 #include <sstream>
 
-#include "faultnav/planner/fuzzy_planner.hpp"
-#include "faultnav/planner/ompl_problem.hpp"
+#include "faultnav/ompl/fuzzy_planner.hpp"
+#include "faultnav/ompl/ompl_problem.hpp"
 #include "faultnav/robot/error.hpp"
 
 namespace faultnav {
@@ -39,9 +39,9 @@ namespace oc = ompl::control;
 namespace og = ompl::geometric;
 
 const std::vector<std::string>& benchmark_planner_names() {
-  static const std::vector<std::string> names{"fuzzy",  "hybrid", "RRTConnect", "RRTstar",  "PRMstar", "BITstar", "KPIECE1",
-                                              "RRT",    "EST",        "PRM",      "cRRT",    "cKPIECE1", "cSST",
-                                              "cEST",   "cPDST"};
+  static const std::vector<std::string> names{"fuzzy",   "hybrid",   "RRTConnect", "RRTstar", "PRMstar",
+                                              "BITstar", "KPIECE1",  "RRT",        "EST",     "PRM",
+                                              "cRRT",    "cKPIECE1", "cSST",       "cEST",    "cPDST"};
   return names;
 }
 
@@ -61,7 +61,9 @@ std::size_t ExperimentRecord::run_count() const {
 
 namespace {
 
-std::string real(double v) { return std::isfinite(v) ? fmt::format("{:.9g}", v) : std::string("nan"); }
+std::string real(double v) {
+  return std::isfinite(v) ? fmt::format("{:.9g}", v) : std::string("nan");
+}
 
 // (A named helper: GCC 12 warns falsely (-Wrestrict, bug 105329) on map[key] = "literal".)
 void set_property(RunProperties& run, const std::string& key, bool value) {
@@ -97,9 +99,11 @@ ob::PlannerPtr make_control_planner(const std::string& name, const oc::SpaceInfo
   if (name == "cSST") p = std::make_shared<oc::SST>(si);
   if (name == "cEST") p = std::make_shared<oc::EST>(si);
   if (name == "cPDST") p = std::make_shared<oc::PDST>(si);
-  if (!p) throw Error(fmt::format("unknown planner '{}' (known: fuzzy, hybrid, RRTConnect, RRTstar, PRMstar, BITstar, KPIECE1, "
-                                  "RRT, EST, PRM, cRRT, cKPIECE1, cSST, cEST, cPDST)",
-                                  name));
+  if (!p)
+    throw Error(
+        fmt::format("unknown planner '{}' (known: fuzzy, hybrid, RRTConnect, RRTstar, PRMstar, BITstar, KPIECE1, "
+                    "RRT, EST, PRM, cRRT, cKPIECE1, cSST, cEST, cPDST)",
+                    name));
   p->setName(name);
   return p;
 }
@@ -189,7 +193,8 @@ ExperimentRecord run_benchmark_experiment(const BenchmarkProblem& problem, const
   if (!geometric_names.empty()) {
     auto setup = make_geometric_setup(problem.world, problem.mission, problem.goal_tolerance_m);
     ompl::tools::Benchmark benchmark(*setup, record.name);
-    for (const auto& name : geometric_names) benchmark.addPlanner(make_geometric_planner(name, setup->getSpaceInformation()));
+    for (const auto& name : geometric_names)
+      benchmark.addPlanner(make_geometric_planner(name, setup->getSpaceInformation()));
     benchmark.setPostRunEvent([&](const ob::PlannerPtr&, ompl::tools::Benchmark::RunProperties& run) {
       set_property(run, "executes under faults BOOLEAN", false);
       if (!setup->haveSolutionPath()) return;
@@ -218,9 +223,11 @@ ExperimentRecord run_benchmark_experiment(const BenchmarkProblem& problem, const
   }
 
   if (!control_names.empty()) {
-    auto setup = make_control_setup(problem.model, problem.world, problem.mission, problem.faults, problem.goal_tolerance_m);
+    auto setup =
+        make_control_setup(problem.model, problem.world, problem.mission, problem.faults, problem.goal_tolerance_m);
     ompl::tools::Benchmark benchmark(*setup, record.name);
-    for (const auto& name : control_names) benchmark.addPlanner(make_control_planner(name, setup->getSpaceInformation(), problem));
+    for (const auto& name : control_names)
+      benchmark.addPlanner(make_control_planner(name, setup->getSpaceInformation(), problem));
     benchmark.setPostRunEvent([&](const ob::PlannerPtr&, ompl::tools::Benchmark::RunProperties& run) {
       set_property(run, "executes under faults BOOLEAN", false);
       if (!setup->haveSolutionPath()) return;
@@ -272,7 +279,8 @@ void merge_experiment(ExperimentRecord& into, const ExperimentRecord& more) {
   for (auto& p : into.planners) {
     std::vector<std::size_t> order(p.runs.size());
     for (std::size_t i = 0; i < order.size(); ++i) order[i] = i;
-    std::stable_sort(order.begin(), order.end(), [&](std::size_t a, std::size_t b) { return p.run_indices[a] < p.run_indices[b]; });
+    std::stable_sort(order.begin(), order.end(),
+                     [&](std::size_t a, std::size_t b) { return p.run_indices[a] < p.run_indices[b]; });
     std::vector<RunProperties> runs;
     std::vector<int> indices;
     for (const std::size_t i : order) {

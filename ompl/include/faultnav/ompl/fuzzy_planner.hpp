@@ -20,8 +20,8 @@
 
 #include <ompl/base/Planner.h>
 
+#include "faultnav/ompl/hybrid_planner.hpp"
 #include "faultnav/planner/closed_loop.hpp"
-#include "faultnav/planner/hybrid_planner.hpp"
 
 namespace faultnav {
 

@@ -1,4 +1,4 @@
-#include "faultnav/collision/occupancy_grid.hpp"
+#include "faultnav/scene/occupancy_grid.hpp"
 
 #include <cairo.h>
 
@@ -129,19 +129,23 @@ OccupancyGridMap load_occupancy_grid(const std::filesystem::path& yaml_path, dou
   const std::string image_name = file.text(root["image"], "image");
   const double resolution = file.positive(root["resolution"], "resolution");
   const auto origin = file.numbers(root["origin"], "origin", 3, 3);
-  const double occupied_thresh = root["occupied_thresh"] ? file.number(root["occupied_thresh"], "occupied_thresh") : 0.65;
+  const double occupied_thresh =
+      root["occupied_thresh"] ? file.number(root["occupied_thresh"], "occupied_thresh") : 0.65;
   const bool negate = root["negate"] ? file.number(root["negate"], "negate") != 0.0 : false;
   const std::string mode = root["mode"] ? file.text(root["mode"], "mode") : "trinary";
-  if (occupied_thresh < 0.0 || occupied_thresh > 1.0) file.fail(root["occupied_thresh"], "occupied_thresh", "must be in [0, 1]");
+  if (occupied_thresh < 0.0 || occupied_thresh > 1.0)
+    file.fail(root["occupied_thresh"], "occupied_thresh", "must be in [0, 1]");
   // free_thresh only separates free from unknown (both drivable here) but a value above
   // occupied_thresh means the thresholds were swapped.
   if (root["free_thresh"]) {
     const double free_thresh = file.number(root["free_thresh"], "free_thresh");
     if (free_thresh < 0.0 || free_thresh > occupied_thresh) {
-      file.fail(root["free_thresh"], "free_thresh", fmt::format("must be in [0, occupied_thresh = {}], got {}", occupied_thresh, free_thresh));
+      file.fail(root["free_thresh"], "free_thresh",
+                fmt::format("must be in [0, occupied_thresh = {}], got {}", occupied_thresh, free_thresh));
     }
   }
-  if (mode != "trinary" && mode != "scale" && mode != "raw") file.fail(root["mode"], "mode", "must be trinary, scale or raw");
+  if (mode != "trinary" && mode != "scale" && mode != "raw")
+    file.fail(root["mode"], "mode", "must be trinary, scale or raw");
 
   std::filesystem::path image_path = image_name;
   if (image_path.is_relative()) image_path = yaml_path.parent_path() / image_path;
@@ -157,7 +161,8 @@ OccupancyGridMap load_occupancy_grid(const std::filesystem::path& yaml_path, dou
   map.height_cells = image.height;
   map.resolution_m = resolution;
   const auto occupied = [&](int col, int row_from_bottom) {
-    const unsigned char v = image.pixels[static_cast<std::size_t>(image.height - 1 - row_from_bottom) * image.width + col];
+    const unsigned char v =
+        image.pixels[static_cast<std::size_t>(image.height - 1 - row_from_bottom) * image.width + col];
     if (mode == "raw") return v != 255 && v / 100.0 > occupied_thresh;  // raw: percent, 255 unknown
     const double p = negate ? v / 255.0 : (255.0 - v) / 255.0;
     return p > occupied_thresh;

@@ -1,4 +1,4 @@
-#include "faultnav/planner/sugeno.hpp"
+#include "faultnav/fuzzy/sugeno.hpp"
 
 #include <fmt/format.h>
 
@@ -16,8 +16,8 @@ void validate_terms(const FuzzyInput& input, std::string_view source) {
   for (const auto& mf : input.terms) {
     const auto where = fmt::format("{}: input '{}' term '{}'", source, input.name, mf.name);
     if (mf.params.size() != parameter_count(mf.kind)) {
-      throw Error(fmt::format("{}: {} needs {} parameters, got {}", where, to_string(mf.kind),
-                              parameter_count(mf.kind), mf.params.size()));
+      throw Error(fmt::format("{}: {} needs {} parameters, got {}", where, to_string(mf.kind), parameter_count(mf.kind),
+                              mf.params.size()));
     }
     for (const double v : mf.params) {
       if (!std::isfinite(v)) throw Error(fmt::format("{}: parameters must be finite", where));
@@ -35,7 +35,9 @@ void validate_terms(const FuzzyInput& input, std::string_view source) {
       case MembershipKind::pimf: ok = p[0] < p[1] && p[2] < p[3]; break;
       default: break;
     }
-    if (!ok) throw Error(fmt::format("{}: parameters {} are not ordered/valid for {}", where, fmt::join(p, " "), to_string(mf.kind)));
+    if (!ok)
+      throw Error(
+          fmt::format("{}: parameters {} are not ordered/valid for {}", where, fmt::join(p, " "), to_string(mf.kind)));
   }
 }
 
@@ -62,7 +64,8 @@ void validate(const SugenoSystem& s, std::string_view source) {
                                 t.linear ? "linear" : "constant", want, t.coefficients.size()));
       }
       for (const double v : t.coefficients) {
-        if (!std::isfinite(v)) throw Error(fmt::format("{}: output '{}' term '{}' has a non-finite parameter", source, out.name, t.name));
+        if (!std::isfinite(v))
+          throw Error(fmt::format("{}: output '{}' term '{}' has a non-finite parameter", source, out.name, t.name));
       }
     }
   }
@@ -112,11 +115,13 @@ SugenoEngine::SugenoEngine(SugenoSystem system) : system_(std::move(system)) {
   for (std::size_t i = 0; i < n; ++i) {
     SortedSupports ss;
     ss.usable = true;
-    for (std::size_t t = term_offset_[i]; t < term_offset_[i + 1]; ++t) ss.usable = ss.usable && terms_[t].piecewise_linear;
+    for (std::size_t t = term_offset_[i]; t < term_offset_[i + 1]; ++t)
+      ss.usable = ss.usable && terms_[t].piecewise_linear;
     if (ss.usable) {
       for (std::size_t t = 0; t < term_offset_[i + 1] - term_offset_[i]; ++t) ss.order.push_back(t);
       const auto* base = &terms_[term_offset_[i]];
-      std::sort(ss.order.begin(), ss.order.end(), [base](std::size_t a, std::size_t b) { return base[a].p[0] < base[b].p[0]; });
+      std::sort(ss.order.begin(), ss.order.end(),
+                [base](std::size_t a, std::size_t b) { return base[a].p[0] < base[b].p[0]; });
       for (const std::size_t t : ss.order) {
         ss.starts.push_back(base[t].p[0]);
         ss.ends.push_back(base[t].p[3]);
@@ -130,7 +135,8 @@ SugenoEngine::SugenoEngine(SugenoSystem system) : system_(std::move(system)) {
     first_output_term.push_back(output_terms_.size());
     for (const auto& t : out.terms) {
       output_terms_.push_back({t.linear, t.coefficients.back(), linear_coefficients_.size()});
-      if (t.linear) linear_coefficients_.insert(linear_coefficients_.end(), t.coefficients.begin(), t.coefficients.end());
+      if (t.linear)
+        linear_coefficients_.insert(linear_coefficients_.end(), t.coefficients.begin(), t.coefficients.end());
     }
   }
   for (const auto& rule : system_.rules) {
@@ -198,8 +204,8 @@ void SugenoEngine::evaluate(std::span<const double> raw_inputs, std::span<double
   const std::size_t n = system_.inputs.size();
   const std::size_t m = system_.outputs.size();
   if (raw_inputs.size() != n || outputs.size() != m) {
-    throw Error(fmt::format("{}: expected {} inputs and {} outputs, got {} and {}", system_.name, n, m, raw_inputs.size(),
-                            outputs.size()));
+    throw Error(fmt::format("{}: expected {} inputs and {} outputs, got {} and {}", system_.name, n, m,
+                            raw_inputs.size(), outputs.size()));
   }
   // Stack scratch for systems of ordinary size; a per-thread heap scratch beyond.
   constexpr std::size_t kInputs = 16;

@@ -1,4 +1,4 @@
-#include "faultnav/collision/ompl_validity.hpp"
+#include "faultnav/ompl/ompl_validity.hpp"
 
 #include <ompl/base/spaces/SE2StateSpace.h>
 
@@ -42,9 +42,7 @@ double SE2ValidityChecker::clearance(const ob::State* state) const {
 
 ClearanceMotionValidator::ClearanceMotionValidator(const ob::SpaceInformationPtr& si,
                                                    std::shared_ptr<const CollisionWorld> world, double min_clearance_m)
-    : ob::MotionValidator(si),
-      world_(std::move(world)),
-      min_clearance_m_(min_clearance_m) {}
+    : ob::MotionValidator(si), world_(std::move(world)), min_clearance_m_(min_clearance_m) {}
 
 bool ClearanceMotionValidator::checkMotion(const ob::State* s1, const ob::State* s2) const {
   std::pair<ob::State*, double> unused{nullptr, 0.0};

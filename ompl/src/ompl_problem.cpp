@@ -1,4 +1,4 @@
-#include "faultnav/planner/ompl_problem.hpp"
+#include "faultnav/ompl/ompl_problem.hpp"
 
 #include <fmt/format.h>
 
@@ -47,7 +47,9 @@ void PositionGoal::sampleGoal(ob::State* state) const {
 
 // Finite on purpose: planners such as BIT* add every goal sample they may ask for at setup,
 // and 36 headings are plenty of goal states for a position goal.
-unsigned int PositionGoal::maxSampleCount() const { return 36; }
+unsigned int PositionGoal::maxSampleCount() const {
+  return 36;
+}
 
 PlanarProjection::PlanarProjection(const ob::StateSpace* space, const Bounds2& bounds, double cell_size_m)
     : ob::ProjectionEvaluator(space), cell_size_m_(cell_size_m) {
@@ -57,7 +59,9 @@ PlanarProjection::PlanarProjection(const ob::StateSpace* space, const Bounds2& b
   setBounds(b);
 }
 
-void PlanarProjection::defaultCellSizes() { cellSizes_ = {cell_size_m_, cell_size_m_}; }
+void PlanarProjection::defaultCellSizes() {
+  cellSizes_ = {cell_size_m_, cell_size_m_};
+}
 
 void PlanarProjection::project(const ob::State* state, Eigen::Ref<Eigen::VectorXd> projection) const {
   const Pose2 p = pose_of(*space_, state);
@@ -83,9 +87,13 @@ void set_robot_state(ob::State* state, const RobotState& robot) {
   twist->values[2] = robot.twist.omega_radps;
 }
 
-WheelTorquePropagator::WheelTorquePropagator(const oc::SpaceInformationPtr& si, std::shared_ptr<const MecanumModel> model,
-                                             FaultSet faults, double max_integration_step_s)
-    : oc::StatePropagator(si), model_(std::move(model)), faults_(faults), max_integration_step_s_(max_integration_step_s) {
+WheelTorquePropagator::WheelTorquePropagator(const oc::SpaceInformationPtr& si,
+                                             std::shared_ptr<const MecanumModel> model, FaultSet faults,
+                                             double max_integration_step_s)
+    : oc::StatePropagator(si),
+      model_(std::move(model)),
+      faults_(faults),
+      max_integration_step_s_(max_integration_step_s) {
   if (!(max_integration_step_s_ > 0.0) || max_integration_step_s_ > model_->max_stable_step_s()) {
     throw Error(fmt::format("propagator: integration step {} s is outside (0, {:.4g}] s", max_integration_step_s_,
                             model_->max_stable_step_s()));
@@ -160,7 +168,8 @@ std::shared_ptr<ompl::geometric::SimpleSetup> make_geometric_setup(std::shared_p
 std::shared_ptr<ompl::control::SimpleSetup> make_control_setup(std::shared_ptr<const MecanumModel> model,
                                                                std::shared_ptr<const CollisionWorld> world,
                                                                const Mission& mission, FaultSet faults,
-                                                               double goal_tolerance_m, const KinodynamicSettings& settings) {
+                                                               double goal_tolerance_m,
+                                                               const KinodynamicSettings& settings) {
   const RobotParameters& p = model->parameters();
   const double top_speed_mps = p.max_wheel_torque_Nm * p.wheel_radius_m / p.wheel_friction_Nms;
   auto pose_space = planar_space(world->bounds());

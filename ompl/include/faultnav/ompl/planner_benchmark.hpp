@@ -53,7 +53,7 @@ struct ExperimentRecord {
   std::string name;
   std::string host;
   std::string cpu_info;
-  std::string start_time;           //!< ISO 8601
+  std::string start_time;  //!< ISO 8601
   std::string setup_info;
   std::string ompl_version;
   std::uint64_t seed = 0;
@@ -62,7 +62,7 @@ struct ExperimentRecord {
   double total_duration_s = 0.0;
   std::map<std::string, std::string> parameters;  //!< experiment properties: "map TEXT" = …
   std::vector<PlannerRuns> planners;
-  [[nodiscard]] std::size_t run_count() const;    //!< runs per planner (the largest)
+  [[nodiscard]] std::size_t run_count() const;  //!< runs per planner (the largest)
 };
 
 //! Runs every planner once (`run_index` is recorded with the runs) for at most `time_limit_s`

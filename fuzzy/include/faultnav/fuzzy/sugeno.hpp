@@ -17,7 +17,7 @@
 #include <string>
 #include <vector>
 
-#include "faultnav/planner/membership.hpp"
+#include "faultnav/fuzzy/membership.hpp"
 
 namespace faultnav {
 
@@ -46,7 +46,7 @@ struct FuzzyRule {
   std::vector<int> antecedents;  //!< per input: term index 1…n, 0 = don't care, −k = NOT term k
   std::vector<int> consequents;  //!< per output: term index 1…n, 0 = none (MATLAB's 1-based)
   double weight = 1.0;
-  bool use_or = false;           //!< connection: false = AND (1), true = OR (2)
+  bool use_or = false;  //!< connection: false = AND (1), true = OR (2)
 };
 
 enum class AndMethod { min, prod };
@@ -82,12 +82,12 @@ class SugenoEngine {
 
  private:
   SugenoSystem system_;
-  std::vector<std::size_t> radix_;            // per input: number of terms + 1 (0 = don't care)
+  std::vector<std::size_t> radix_;  // per input: number of terms + 1 (0 = don't care)
   std::vector<std::size_t> stride_;
-  std::vector<std::size_t> bucket_start_;     // CSR over tuples
+  std::vector<std::size_t> bucket_start_;  // CSR over tuples
   std::vector<std::size_t> bucket_rules_;
   std::vector<std::size_t> scanned_rules_;
-  std::vector<bool> dont_care_used_;          // per input: some indexed rule ignores it
+  std::vector<bool> dont_care_used_;  // per input: some indexed rule ignores it
   // Flat copies for the hot path (no pointer chasing through nested vectors).
   struct CompiledTerm {
     MembershipKind kind;
@@ -102,10 +102,10 @@ class SugenoEngine {
     std::size_t coefficients = 0;  // offset into linear_coefficients_
   };
   std::vector<CompiledTerm> terms_;
-  std::vector<std::size_t> term_offset_;      // per input, into terms_ (n + 1)
+  std::vector<std::size_t> term_offset_;  // per input, into terms_ (n + 1)
   std::vector<CompiledOutputTerm> output_terms_;
   std::vector<double> linear_coefficients_;
-  std::vector<int> consequent_;               // rule × output → index into output_terms_, −1 = none
+  std::vector<int> consequent_;  // rule × output → index into output_terms_, −1 = none
   std::vector<double> rule_weight_;
   // Inputs whose terms are all trimf/trapmf with supports ordered alike at both ends: the
   // firing terms are a contiguous run found by binary search, so others are not evaluated.

@@ -1,4 +1,4 @@
-#include "faultnav/planner/membership.hpp"
+#include "faultnav/fuzzy/membership.hpp"
 
 #include <fmt/format.h>
 
@@ -10,11 +10,13 @@
 namespace faultnav {
 namespace {
 
-constexpr std::array<std::string_view, 11> kNames{"trimf", "trapmf", "gaussmf", "gauss2mf", "gbellmf", "sigmf",
-                                                  "dsigmf", "psigmf", "smf", "zmf", "pimf"};
+constexpr std::array<std::string_view, 11> kNames{"trimf",  "trapmf", "gaussmf", "gauss2mf", "gbellmf", "sigmf",
+                                                  "dsigmf", "psigmf", "smf",     "zmf",      "pimf"};
 constexpr std::array<std::size_t, 11> kParamCounts{3, 4, 2, 4, 3, 2, 4, 4, 2, 2, 4};
 
-double sigmoid(double x, double slope, double inflection) { return 1.0 / (1.0 + std::exp(-slope * (x - inflection))); }
+double sigmoid(double x, double slope, double inflection) {
+  return 1.0 / (1.0 + std::exp(-slope * (x - inflection)));
+}
 
 double s_shape(double x, double a, double b) {
   if (x <= a) return 0.0;
@@ -42,20 +44,27 @@ double z_shape(double x, double a, double b) {
 
 }  // namespace
 
-std::string_view to_string(MembershipKind kind) { return kNames.at(static_cast<std::size_t>(kind)); }
+std::string_view to_string(MembershipKind kind) {
+  return kNames.at(static_cast<std::size_t>(kind));
+}
 
 MembershipKind parse_membership_kind(std::string_view name, std::string_view where) {
   for (std::size_t i = 0; i < kNames.size(); ++i) {
     if (kNames[i] == name) return static_cast<MembershipKind>(i);
   }
-  throw Error(fmt::format("{}: unknown membership function '{}' (supported: trimf, trapmf, gaussmf, gauss2mf, "
-                          "gbellmf, sigmf, dsigmf, psigmf, smf, zmf, pimf)",
-                          where, name));
+  throw Error(
+      fmt::format("{}: unknown membership function '{}' (supported: trimf, trapmf, gaussmf, gauss2mf, "
+                  "gbellmf, sigmf, dsigmf, psigmf, smf, zmf, pimf)",
+                  where, name));
 }
 
-std::size_t parameter_count(MembershipKind kind) { return kParamCounts.at(static_cast<std::size_t>(kind)); }
+std::size_t parameter_count(MembershipKind kind) {
+  return kParamCounts.at(static_cast<std::size_t>(kind));
+}
 
-double MembershipFunction::operator()(double x) const { return evaluate_membership(kind, params.data(), x); }
+double MembershipFunction::operator()(double x) const {
+  return evaluate_membership(kind, params.data(), x);
+}
 
 double evaluate_membership(MembershipKind kind, const double* p, double x) {
   switch (kind) {

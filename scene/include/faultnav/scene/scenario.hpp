@@ -45,14 +45,14 @@ struct Mission {
 };
 
 struct Scenario {
-  std::filesystem::path source;       //!< the file it was read from
+  std::filesystem::path source;  //!< the file it was read from
   std::string name;
   Bounds2 bounds;
   std::vector<Obstacle> obstacles;
-  std::vector<Mission> missions;      //!< missions[0] is start → goal
-  std::filesystem::path robot_file;   //!< empty: the shipped default robot
+  std::vector<Mission> missions;     //!< missions[0] is start → goal
+  std::filesystem::path robot_file;  //!< empty: the shipped default robot
   double goal_tolerance_m = 0.5;
-  double time_limit_s = 0.0;          //!< simulated time a run may take; 0: the tool's default
+  double time_limit_s = 0.0;  //!< simulated time a run may take; 0: the tool's default
   FaultSet initial_faults;
   std::vector<FaultEvent> fault_schedule;
 };

@@ -5,16 +5,16 @@
 
 #include <memory>
 
-#include <ompl/base/goals/GoalSampleableRegion.h>
 #include <ompl/base/ProjectionEvaluator.h>
+#include <ompl/base/goals/GoalSampleableRegion.h>
 #include <ompl/control/SimpleSetup.h>
 #include <ompl/control/StatePropagator.h>
 #include <ompl/geometric/SimpleSetup.h>
 
-#include "faultnav/collision/ompl_validity.hpp"
-#include "faultnav/collision/scenario.hpp"
+#include "faultnav/ompl/ompl_validity.hpp"
 #include "faultnav/robot/fault_set.hpp"
 #include "faultnav/robot/mecanum_dynamics.hpp"
+#include "faultnav/scene/scenario.hpp"
 
 namespace faultnav {
 

@@ -1,4 +1,4 @@
-#include "faultnav/planner/hybrid_planner.hpp"
+#include "faultnav/ompl/hybrid_planner.hpp"
 
 #include <fmt/format.h>
 
@@ -17,7 +17,7 @@
 #include <numbers>
 
 #include "faultnav/collision/clearance_grid.hpp"
-#include "faultnav/planner/ompl_problem.hpp"
+#include "faultnav/ompl/ompl_problem.hpp"
 #include "faultnav/robot/error.hpp"
 
 namespace faultnav {
@@ -473,8 +473,6 @@ std::optional<std::vector<Pose2>> guide_route(const CollisionWorld& world, const
   return route;
 }
 
-}  // namespace
-
 // The any-heading route itself, driven vertex to vertex by a robot that turns on the spot
 // (pivot at the centre): often drivable as it is, and then no tree is needed.
 std::optional<std::vector<Pose2>> drive_as_is(const CollisionWorld& world, const DriveKinematics& k, const Pose2& start,
@@ -569,6 +567,8 @@ Passages find_passages(const CollisionWorld& world, const DriveKinematics& k, co
   }
   return out;
 }
+
+}  // namespace
 
 std::optional<std::vector<Pose2>> plan_route(const CollisionWorld& world, const Pose2& start,
                                              const Eigen::Vector2d& goal, double tolerance_m, double clearance_m,

@@ -1,4 +1,4 @@
-#include "faultnav/planner/fis_io.hpp"
+#include "faultnav/fuzzy/fis_io.hpp"
 
 #include <fmt/format.h>
 #include <fmt/ranges.h>
@@ -58,7 +58,8 @@ class FisParser {
       }
       const auto eq = t.find('=');
       if (eq == std::string::npos) fail(number, fmt::format("expected key=value, got '{}'", t));
-      current->entries.emplace_back(trim(std::string_view(t).substr(0, eq)), Line{trim(std::string_view(t).substr(eq + 1)), number});
+      current->entries.emplace_back(trim(std::string_view(t).substr(0, eq)),
+                                    Line{trim(std::string_view(t).substr(eq + 1)), number});
     }
   }
 
@@ -87,7 +88,8 @@ class FisParser {
 
   std::string quoted(const Line& v, const std::string& key) const {
     const std::string& t = v.text;
-    if (t.size() < 2 || t.front() != '\'' || t.back() != '\'') fail(v.number, fmt::format("{} must be a quoted string", key));
+    if (t.size() < 2 || t.front() != '\'' || t.back() != '\'')
+      fail(v.number, fmt::format("{} must be a quoted string", key));
     return t.substr(1, t.size() - 2);
   }
 
@@ -181,7 +183,8 @@ SugenoSystem parse_fis(std::string_view text, std::string_view source) {
   // A method with two spellings: true for the first, false for the second, else an error.
   const auto either = [&](const char* key, const char* first, const char* second, const char* fallback) {
     const auto [value, line] = method(key, fallback);
-    if (value != first && value != second) p.fail(line, fmt::format("{} '{}' is not {} or {}", key, value, first, second));
+    if (value != first && value != second)
+      p.fail(line, fmt::format("{} '{}' is not {} or {}", key, value, first, second));
     return value == first;
   };
   s.and_method = either("AndMethod", "min", "prod", "prod") ? AndMethod::min : AndMethod::prod;
@@ -205,7 +208,8 @@ SugenoSystem parse_fis(std::string_view text, std::string_view source) {
       f.kind = parse_membership_kind(mf.type, fmt::format("{}:{}", p.source(), v.number));
       f.params = mf.params;
       if (f.params.size() != parameter_count(f.kind)) {
-        p.fail(v.number, fmt::format("{} '{}' needs {} parameters, got {}", mf.type, mf.name, parameter_count(f.kind), f.params.size()));
+        p.fail(v.number, fmt::format("{} '{}' needs {} parameters, got {}", mf.type, mf.name, parameter_count(f.kind),
+                                     f.params.size()));
       }
       in.terms.push_back(f);
     }
@@ -227,7 +231,8 @@ SugenoSystem parse_fis(std::string_view text, std::string_view source) {
       const bool linear = mf.type == "linear";
       const std::size_t want = linear ? static_cast<std::size_t>(num_inputs) + 1 : 1;
       if (mf.params.size() != want) {
-        p.fail(v.number, fmt::format("{} term '{}' needs {} parameters, got {}", mf.type, mf.name, want, mf.params.size()));
+        p.fail(v.number,
+               fmt::format("{} term '{}' needs {} parameters, got {}", mf.type, mf.name, want, mf.params.size()));
       }
       out.terms.push_back({mf.name, linear, mf.params});
     }
@@ -241,7 +246,8 @@ SugenoSystem parse_fis(std::string_view text, std::string_view source) {
     const auto open = t.find('(', comma == std::string::npos ? 0 : comma);
     const auto close = t.find(')', open == std::string::npos ? 0 : open);
     const auto colon = t.find(':', close == std::string::npos ? 0 : close);
-    if (comma == std::string::npos || open == std::string::npos || close == std::string::npos || colon == std::string::npos) {
+    if (comma == std::string::npos || open == std::string::npos || close == std::string::npos ||
+        colon == std::string::npos) {
       p.fail(line.number, fmt::format("rule '{}' must look like 'a1 a2, c1 (weight) : connection'", t));
     }
     const auto ints = [&](const std::string& part, const char* what) {
@@ -285,8 +291,8 @@ std::string format_fis(const SugenoSystem& s) {
   const auto num = [](double v) { return fmt::format("{:.17g}", v); };
   const auto vec = [](const std::vector<double>& v) { return fmt::format("[{:.17g}]", fmt::join(v, " ")); };
   std::string out;
-  out += fmt::format("[System]\nName='{}'\nType='sugeno'\nVersion=2.0\nNumInputs={}\nNumOutputs={}\nNumRules={}\n", s.name,
-                     s.inputs.size(), s.outputs.size(), s.rules.size());
+  out += fmt::format("[System]\nName='{}'\nType='sugeno'\nVersion=2.0\nNumInputs={}\nNumOutputs={}\nNumRules={}\n",
+                     s.name, s.inputs.size(), s.outputs.size(), s.rules.size());
   out += fmt::format("AndMethod='{}'\nOrMethod='{}'\nImpMethod='{}'\nAggMethod='{}'\nDefuzzMethod='{}'\n",
                      s.and_method == AndMethod::min ? "min" : "prod", s.or_method == OrMethod::max ? "max" : "probor",
                      s.imp_method, s.agg_method, s.defuzz_method == DefuzzMethod::wtaver ? "wtaver" : "wtsum");
@@ -295,7 +301,8 @@ std::string format_fis(const SugenoSystem& s) {
     out += fmt::format("\n[Input{}]\nName='{}'\nRange=[{} {}]\nNumMFs={}\n", i + 1, in.name, num(in.range_min),
                        num(in.range_max), in.terms.size());
     for (std::size_t k = 0; k < in.terms.size(); ++k) {
-      out += fmt::format("MF{}='{}':'{}',{}\n", k + 1, in.terms[k].name, to_string(in.terms[k].kind), vec(in.terms[k].params));
+      out += fmt::format("MF{}='{}':'{}',{}\n", k + 1, in.terms[k].name, to_string(in.terms[k].kind),
+                         vec(in.terms[k].params));
     }
   }
   for (std::size_t o = 0; o < s.outputs.size(); ++o) {

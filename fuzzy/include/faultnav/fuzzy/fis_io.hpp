@@ -5,7 +5,7 @@
 #include <string>
 #include <string_view>
 
-#include "faultnav/planner/sugeno.hpp"
+#include "faultnav/fuzzy/sugeno.hpp"
 
 namespace faultnav {
 

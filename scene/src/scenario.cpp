@@ -1,12 +1,12 @@
-#include "faultnav/collision/scenario.hpp"
+#include "faultnav/scene/scenario.hpp"
 
 #include <cmath>
 #include <limits>
 #include <numbers>
 #include <set>
 
-#include "faultnav/collision/mesh_loader.hpp"
-#include "faultnav/collision/occupancy_grid.hpp"
+#include "faultnav/scene/mesh_loader.hpp"
+#include "faultnav/scene/occupancy_grid.hpp"
 #include "yaml_fields.hpp"
 
 namespace faultnav {
@@ -71,7 +71,8 @@ void read_obstacle(const YamlFile& f, const std::filesystem::path& path, const Y
                    std::vector<Obstacle>& out) {
   const std::string field = fmt::format("obstacles[{}]", index);
   if (!node.IsMap()) f.fail(node, field, "must be a mapping with one of mesh, box, occupancy_grid");
-  static const std::set<std::string> known{"mesh", "box", "occupancy_grid", "pose", "scale", "up_axis", "name", "z_m", "height"};
+  static const std::set<std::string> known{"mesh", "box", "occupancy_grid", "pose", "scale", "up_axis",
+                                           "name", "z_m", "height"};
   for (const auto& kv : node) {
     const auto key = f.key(kv.first, field);
     if (!known.contains(key)) f.fail(kv.first, fmt::format("{}.{}", field, key), "is not a known obstacle field");
@@ -135,8 +136,9 @@ Scenario load_scene_yaml(const std::filesystem::path& path, const YAML::Node& ro
   Scenario s;
   s.source = path;
   s.name = path.stem().string();
-  static const std::set<std::string> known{"name", "robot", "bounds", "start", "goal", "goal_tolerance_m", "time_limit_s", "obstacles",
-                                           "faults", "fault_schedule", "missions", "description"};
+  static const std::set<std::string> known{
+      "name",         "robot",     "bounds", "start",          "goal",     "goal_tolerance_m",
+      "time_limit_s", "obstacles", "faults", "fault_schedule", "missions", "description"};
   for (const auto& kv : root) {
     const auto key = f.key(kv.first, "scene");
     if (!known.contains(key)) f.fail(kv.first, key, "is not a known scene field");
@@ -147,7 +149,8 @@ Scenario load_scene_yaml(const std::filesystem::path& path, const YAML::Node& ro
   if (root["time_limit_s"]) s.time_limit_s = f.positive(root["time_limit_s"], "time_limit_s");
   if (root["obstacles"]) {
     if (!root["obstacles"].IsSequence()) f.fail(root["obstacles"], "obstacles", "must be a list");
-    for (std::size_t i = 0; i < root["obstacles"].size(); ++i) read_obstacle(f, path, root["obstacles"][i], i, s.obstacles);
+    for (std::size_t i = 0; i < root["obstacles"].size(); ++i)
+      read_obstacle(f, path, root["obstacles"][i], i, s.obstacles);
   }
   if (root["bounds"]) {
     const auto b = f.numbers(root["bounds"], "bounds", 4, 4);
@@ -236,7 +239,8 @@ Scenario load_scenario(const std::filesystem::path& path, const ScenarioOverride
 }
 
 CollisionWorld make_collision_world(const Scenario& scenario, const RobotParameters& robot) {
-  return CollisionWorld(scenario.bounds, scenario.obstacles, Footprint{robot.footprint_length_m, robot.footprint_width_m});
+  return CollisionWorld(scenario.bounds, scenario.obstacles,
+                        Footprint{robot.footprint_length_m, robot.footprint_width_m});
 }
 
 void validate_missions(const Scenario& scenario, const CollisionWorld& world) {
@@ -251,11 +255,12 @@ void validate_missions(const Scenario& scenario, const CollisionWorld& world) {
                               m.start.x_m, m.start.y_m, m.start.theta_rad));
     }
     if (world.collides_with_obstacle(m.start)) {
-      throw Error(fmt::format("{}: field '{}start': ({}, {}) is inside an obstacle", where, prefix, m.start.x_m,
-                              m.start.y_m));
+      throw Error(
+          fmt::format("{}: field '{}start': ({}, {}) is inside an obstacle", where, prefix, m.start.x_m, m.start.y_m));
     }
     if (!world.bounds().contains(m.goal.x(), m.goal.y())) {
-      throw Error(fmt::format("{}: field '{}goal': ({}, {}) is outside the bounds", where, prefix, m.goal.x(), m.goal.y()));
+      throw Error(
+          fmt::format("{}: field '{}goal': ({}, {}) is outside the bounds", where, prefix, m.goal.x(), m.goal.y()));
     }
     bool fits = false;
     for (int k = 0; k < 36 && !fits; ++k) fits = world.is_valid({m.goal.x(), m.goal.y(), k * std::numbers::pi / 18});

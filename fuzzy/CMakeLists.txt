@@ -1,0 +1,6 @@
+# The Sugeno engine and MATLAB .fis I/O, free of the controller that uses them.
+faultnav_add_module(fuzzy SOURCES
+  src/membership.cpp
+  src/sugeno.cpp
+  src/fis_io.cpp)
+target_link_libraries(faultnav_fuzzy PUBLIC faultnav::robot PRIVATE fmt::fmt)

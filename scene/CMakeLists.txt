@@ -1,0 +1,13 @@
+# World files (scene YAML, meshes through assimp, ROS map_server grids) read into obstacles,
+# missions and a collision world. The file-format libraries stay private.
+find_package(assimp REQUIRED)
+find_package(PkgConfig REQUIRED)
+pkg_check_modules(CAIRO REQUIRED IMPORTED_TARGET cairo)
+
+faultnav_add_module(scene SOURCES
+  src/mesh_loader.cpp
+  src/occupancy_grid.cpp
+  src/scenario.cpp)
+target_link_libraries(faultnav_scene
+  PUBLIC faultnav::collision
+  PRIVATE assimp::assimp PkgConfig::CAIRO yaml-cpp fmt::fmt)
