@@ -71,6 +71,11 @@ void MapOptions::add_to(CLI::App& command, bool map_required) {
   command.add_option("--start", start, "Start pose x,y,theta [m, m, rad] (required for a bare mesh)");
   command.add_option("--goal", goal, "Goal x,y [m] (required for a bare mesh)");
   command.add_option("--bounds", bounds, "Workspace x_min,y_min,x_max,y_max [m] (default: the map's, or the mesh extent + 1 m)");
+  command.add_option("--min-obstacle-height", min_obstacle_height,
+                     "Bottom of the height band [m]: what lies at or below it is ground (default: the map's, else 0.05)");
+  command.add_option("--max-obstacle-height", max_obstacle_height,
+                     "Top of the height band [m]: what lies at or above it can be driven under (default: the map's, "
+                     "else the robot's footprint_height_m)");
   command.add_option("--robot", robot_file, "Robot parameter YAML (default: the map's, else the shipped omniRob)");
 }
 
@@ -88,6 +93,14 @@ ScenarioOverrides MapOptions::overrides() const {
     const auto v = parse_numbers(bounds, "--bounds", 4, 4);
     if (!(v[2] > v[0] && v[3] > v[1])) throw Error("--bounds: need x_min < x_max and y_min < y_max");
     o.bounds = Bounds2{v[0], v[1], v[2], v[3]};
+  }
+  if (!min_obstacle_height.empty()) {
+    o.min_obstacle_height_m = parse_numbers(min_obstacle_height, "--min-obstacle-height", 1, 1)[0];
+    if (*o.min_obstacle_height_m < 0.0) throw Error("--min-obstacle-height: must be >= 0");
+  }
+  if (!max_obstacle_height.empty()) {
+    o.max_obstacle_height_m = parse_numbers(max_obstacle_height, "--max-obstacle-height", 1, 1)[0];
+    if (*o.max_obstacle_height_m <= 0.0) throw Error("--max-obstacle-height: must be > 0");
   }
   return o;
 }

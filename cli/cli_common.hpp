@@ -38,6 +38,8 @@ struct MapOptions {
   std::string start;
   std::string goal;
   std::string bounds;
+  std::string min_obstacle_height;
+  std::string max_obstacle_height;
   std::string robot_file;
   void add_to(CLI::App& command, bool map_required = true);
   [[nodiscard]] ScenarioOverrides overrides() const;

@@ -3,6 +3,7 @@
 #include <CLI/CLI.hpp>
 #include <fmt/format.h>
 
+#include <algorithm>
 #include <iostream>
 #include <memory>
 #include <numbers>
@@ -26,7 +27,31 @@ double goal_clearance(const CollisionWorld& world, const Eigen::Vector2d& goal) 
 struct CheckOptions {
   MapOptions map;
   bool json = false;
+  bool verbose = false;
 };
+
+nlohmann::json counts_json(const BandCounts& c) {
+  return {{"kept", c.kept}, {"dropped_ground", c.dropped_ground}, {"dropped_overhead", c.dropped_overhead}};
+}
+
+// What the height band kept of each source file (meshes by file, boxes together), in order.
+nlohmann::json sources_json(const Scenario& s, const CollisionWorld& world) {
+  std::vector<std::pair<std::string, BandCounts>> sources;
+  for (std::size_t i = 0; i < s.obstacles.size(); ++i) {
+    const auto* mesh = std::get_if<TriangleMesh>(&s.obstacles[i].shape);
+    const std::string source = mesh != nullptr ? mesh->source : "(boxes)";
+    auto it = std::find_if(sources.begin(), sources.end(), [&](const auto& e) { return e.first == source; });
+    if (it == sources.end()) it = sources.insert(sources.end(), {source, BandCounts{}});
+    it->second += world.band_counts()[i];
+  }
+  nlohmann::json out = nlohmann::json::array();
+  for (const auto& [source, counts] : sources) {
+    nlohmann::json entry = counts_json(counts);
+    entry["source"] = source;
+    out.push_back(entry);
+  }
+  return out;
+}
 
 int run_check(const CheckOptions& options) {
   const LoadedMap loaded = load_map(options.map);
@@ -41,16 +66,24 @@ int run_check(const CheckOptions& options) {
   j["robot"] = loaded.robot.name;
   j["footprint_m"] = {loaded.robot.footprint_length_m, loaded.robot.footprint_width_m};
   j["faults"] = s.initial_faults.to_string();
+  j["band_m"] = {world.band().min_obstacle_height_m, world.band().max_obstacle_height_m};
   nlohmann::json obstacles = nlohmann::json::array();
-  for (const auto& o : s.obstacles) {
+  BandCounts total;
+  for (std::size_t i = 0; i < s.obstacles.size(); ++i) {
+    const Obstacle& o = s.obstacles[i];
     const auto* mesh = std::get_if<TriangleMesh>(&o.shape);
-    obstacles.push_back({{"name", o.name},
-                         {"kind", mesh != nullptr ? "mesh" : "box"},
-                         {"triangles", mesh != nullptr ? mesh->triangles.size() : 0},
-                         {"source", mesh != nullptr ? mesh->source : ""},
-                         {"extent", bounds_json(planar_extent(o))}});
+    nlohmann::json entry = counts_json(world.band_counts()[i]);
+    entry.update({{"name", o.name},
+                  {"kind", mesh != nullptr ? "mesh" : "box"},
+                  {"triangles", mesh != nullptr ? mesh->triangles.size() : 0},
+                  {"source", mesh != nullptr ? mesh->source : ""},
+                  {"extent", bounds_json(planar_extent(o))}});
+    obstacles.push_back(entry);
+    total += world.band_counts()[i];
   }
   j["obstacles"] = obstacles;
+  j["sources"] = sources_json(s, world);
+  j.update(counts_json(total));
   nlohmann::json missions = nlohmann::json::array();
   for (const auto& m : s.missions) {
     missions.push_back({{"name", m.name},
@@ -72,8 +105,15 @@ int run_check(const CheckOptions& options) {
                            s.bounds.y_max_m);
   std::cout << fmt::format("  robot       {}, footprint {} x {} m\n", loaded.robot.name, loaded.robot.footprint_length_m,
                            loaded.robot.footprint_width_m);
+  std::cout << fmt::format("  band        {:g} .. {:g} m (kept: reaches into it)\n", world.band().min_obstacle_height_m,
+                           world.band().max_obstacle_height_m);
+  for (const auto& src : j["sources"]) {
+    std::cout << fmt::format("  source      {}: {} kept, {} dropped as ground, {} dropped as overhead\n",
+                             src["source"].get<std::string>(), src["kept"].get<std::size_t>(),
+                             src["dropped_ground"].get<std::size_t>(), src["dropped_overhead"].get<std::size_t>());
+  }
   std::cout << fmt::format("  obstacles   {} ({} mesh triangles)\n", s.obstacles.size(), world.triangle_count());
-  const std::size_t shown = std::min<std::size_t>(s.obstacles.size(), 20);
+  const std::size_t shown = options.verbose ? s.obstacles.size() : std::min<std::size_t>(s.obstacles.size(), 20);
   for (std::size_t i = 0; i < shown; ++i) {
     const auto& o = obstacles[i];
     std::cout << fmt::format("    {:<16} {:<4} {:>6} triangles  x [{:.3f}, {:.3f}]  y [{:.3f}, {:.3f}]\n",
@@ -81,7 +121,9 @@ int run_check(const CheckOptions& options) {
                              o["extent"][0].get<double>(), o["extent"][2].get<double>(), o["extent"][1].get<double>(),
                              o["extent"][3].get<double>());
   }
-  if (shown < s.obstacles.size()) std::cout << fmt::format("    ... and {} more\n", s.obstacles.size() - shown);
+  if (shown < s.obstacles.size()) {
+    std::cout << fmt::format("    ... and {} more (--verbose lists them all)\n", s.obstacles.size() - shown);
+  }
   for (const auto& m : missions) {
     std::cout << fmt::format("  mission {:<8} start ({}, {}, {:.4g} rad) clearance {:.3f} m; goal ({}, {}) clearance {:.3f} m\n",
                              m["name"].get<std::string>(), m["start"][0].get<double>(), m["start"][1].get<double>(),
@@ -143,6 +185,7 @@ void add_map_commands(CLI::App& app, CommandRunner& runner) {
   auto* check = app.add_subcommand("check", "Load and validate a map: obstacles, triangles, bounds, start/goal clearance");
   check_options->map.add_to(*check);
   check->add_flag("--json", check_options->json, "Print JSON");
+  check->add_flag("--verbose", check_options->verbose, "List every obstacle (default: the first 20)");
   check->callback([&runner, check_options] { runner = [check_options] { return run_check(*check_options); }; });
 
   auto query_options = std::make_shared<QueryOptions>();

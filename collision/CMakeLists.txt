@@ -1,9 +1,13 @@
 # Planar geometry and the FCL world: no file formats (scene/) and no OMPL (ompl/).
 find_package(fcl 0.7 REQUIRED)
+# Clipper 6.4 (Boost licence): exact integer polygon union for the height-band slices.
+find_package(PkgConfig REQUIRED)
+pkg_check_modules(POLYCLIPPING REQUIRED IMPORTED_TARGET polyclipping)
 
 faultnav_add_module(collision SOURCES
   src/geometry.cpp
   src/planar_distance.cpp
   src/collision_world.cpp
-  src/clearance_grid.cpp)
-target_link_libraries(faultnav_collision PUBLIC faultnav::robot PRIVATE fcl fmt::fmt)
+  src/clearance_grid.cpp
+  src/height_band.cpp)
+target_link_libraries(faultnav_collision PUBLIC faultnav::robot PRIVATE fcl PkgConfig::POLYCLIPPING fmt::fmt)

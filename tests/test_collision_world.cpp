@@ -30,10 +30,13 @@ RandomBoxWorld make_world(test::Random& rnd, int count) {
   RandomBoxWorld w;
   for (int i = 0; i < count; ++i) {
     BoxObstacle b = test::random_box(rnd);
-    b.z_min_m = rnd.uniform(-1, 3);  // any height or z offset must block the robot
+    b.z_min_m = rnd.uniform(-1, 1.5);
     b.height_m = rnd.uniform(0.05, 3);
     w.obstacles.push_back({"box" + std::to_string(i), b});
-    w.polygons.push_back(polygon(corners(b)));
+    // The default band (0.05 m, 0.6 m): a box blocks when it reaches into it, at any height.
+    const HeightBand band;
+    const bool in_band = b.z_min_m < band.max_obstacle_height_m && b.z_min_m + b.height_m > band.min_obstacle_height_m;
+    w.polygons.push_back(in_band ? polygon(corners(b)) : test::Polygon{});  // empty: not an obstacle
   }
   return w;
 }
@@ -57,6 +60,7 @@ TEST(CollisionWorld, AgreesWithAnalyticBoxWorlds) {
       int best_index = -1;
       double second = std::numeric_limits<double>::infinity();
       for (std::size_t i = 0; i < w.polygons.size(); ++i) {
+        if (w.polygons[i].empty()) continue;
         if (test::overlap(robot, w.polygons[i])) {
           overlaps = true;
           continue;
@@ -81,6 +85,10 @@ TEST(CollisionWorld, AgreesWithAnalyticBoxWorlds) {
         continue;
       }
       const auto got = world.nearest_obstacle(pose);
+      if (std::isinf(best.distance)) {  // every box out of the band
+        ASSERT_TRUE(std::isinf(got.distance_m));
+        continue;
+      }
       ASSERT_NEAR(got.distance_m, best.distance, 1e-6);
       ++checked_distance;
       if (second - best.distance > 1e-6 && best.distance > 1e-3) {

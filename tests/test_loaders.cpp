@@ -108,9 +108,10 @@ TEST(MeshLoader, NonManifoldOpenMeshIsAValidWall) {
   const CollisionWorld world(Bounds2{-10, -10, 10, 10}, {Obstacle{"fins", std::move(mesh)}}, Footprint{1.2, 0.7});
   EXPECT_FALSE(world.is_valid({0.5, 0.5, 0}));
   EXPECT_FALSE(world.is_valid({1.0, -0.2, 0}));  // across the x-axis fin
-  // Footprint corner (4.4, 4.65) to the nearest fin point (0, 2).
+  // Read through the default band (0.05 m, 0.6 m): a fin spans 2 (1 − z) m at height z, so the
+  // one toward +y reaches (0, 1.9). Footprint corner (4.4, 4.65) to that point:
   const auto n = world.nearest_obstacle({5, 5, 0});
-  EXPECT_NEAR(n.distance_m, std::hypot(4.4, 2.65), 1e-9);
+  EXPECT_NEAR(n.distance_m, std::hypot(4.4, 4.65 - 1.9), 1e-9);
 }
 
 TEST(OccupancyGrid, PgmAndPngAgree) {

@@ -2,10 +2,7 @@
 
 #include <fcl/broadphase/broadphase_dynamic_AABB_tree.h>
 #include <fcl/broadphase/default_broadphase_callbacks.h>
-#include <fcl/geometry/bvh/BVH_model.h>
 #include <fcl/geometry/shape/box.h>
-#include <fcl/narrowphase/collision.h>
-#include <fcl/narrowphase/distance.h>
 #include <fmt/format.h>
 
 #include <algorithm>
@@ -14,9 +11,9 @@
 #include <limits>
 #include <mutex>
 #include <numbers>
-#include <set>
 
 #include "faultnav/collision/clearance_grid.hpp"
+#include "faultnav/collision/height_band.hpp"
 #include "faultnav/collision/planar_distance.hpp"
 #include "faultnav/robot/error.hpp"
 #include "faultnav/robot/mecanum_kinematics.hpp"
@@ -33,9 +30,9 @@ fcl::Transform3d planar_transform(double x, double y, double z, double yaw) {
   return tf;
 }
 
-// One convex planar piece of an obstacle: a box's rectangle or a mesh triangle's shadow.
+// One convex planar piece of an obstacle as sliced through the height band (height_band.hpp).
 struct PlanarPart {
-  std::array<Eigen::Vector2d, 4> vertices;
+  std::array<Eigen::Vector2d, kMaxPieceVertices> vertices;
   std::uint8_t count = 0;
   int obstacle = 0;
   [[nodiscard]] std::span<const Eigen::Vector2d> polygon() const { return {vertices.data(), count}; }
@@ -111,6 +108,22 @@ bool distance_callback(fcl::CollisionObjectd* a, fcl::CollisionObjectd* b, void*
   return dist <= 0.0;
 }
 
+struct ContactQuery {
+  const fcl::CollisionObjectd* robot = nullptr;
+  const RectangleFrame* footprint = nullptr;
+  const std::vector<PlanarPart>* parts = nullptr;
+  bool contact = false;
+};
+
+// Broadphase callback for contact: the exact planar overlap test on one candidate part.
+bool contact_callback(fcl::CollisionObjectd* a, fcl::CollisionObjectd* b, void* data) {
+  auto* query = static_cast<ContactQuery*>(data);
+  const fcl::CollisionObjectd* other = a == query->robot ? b : a;
+  const auto& part = (*query->parts)[reinterpret_cast<std::uintptr_t>(other->getUserData())];
+  query->contact = rectangle_polygon_separation(*query->footprint, part.polygon()).overlap;
+  return query->contact;
+}
+
 std::shared_ptr<fcl::Boxd> aabb_box(const PlanarPart& part, fcl::Transform3d& at) {
   Eigen::Vector2d lo = part.vertices[0];
   Eigen::Vector2d hi = lo;
@@ -129,10 +142,10 @@ struct CollisionWorld::Impl {
   Bounds2 bounds;
   std::vector<Obstacle> obstacles;
   Footprint footprint;
-  // Contact: FCL's exact primitives (its box–box test is SAT based) and BVH meshes.
-  std::vector<std::unique_ptr<fcl::CollisionObjectd>> contact_objects;
-  fcl::DynamicAABBTreeCollisionManagerd contact_manager;
-  // Distance: every obstacle as convex planar parts, culled by FCL's AABB tree.
+  HeightBand band;
+  std::vector<BandCounts> band_counts;  // per obstacle
+  // Contact and distance: every obstacle as convex planar parts (its slice through the band),
+  // culled by FCL's AABB tree and tested exactly in the plane.
   std::vector<PlanarPart> parts;
   std::vector<std::unique_ptr<fcl::CollisionObjectd>> part_objects;
   fcl::DynamicAABBTreeCollisionManagerd distance_manager;
@@ -152,111 +165,77 @@ struct CollisionWorld::Impl {
   }
 };
 
-CollisionWorld::CollisionWorld(Bounds2 bounds, std::vector<Obstacle> obstacles, Footprint footprint)
-    : impl_(std::make_unique<Impl>()) {
+namespace {
+
+void require_plausible(const Bounds2& bounds, const Footprint& footprint) {
   if (!(bounds.x_max_m > bounds.x_min_m && bounds.y_max_m > bounds.y_min_m) || !std::isfinite(bounds.width_m()) ||
       !std::isfinite(bounds.height_m())) {
     throw Error(fmt::format("bounds: [{}, {}, {}, {}] is not a non-empty finite rectangle", bounds.x_min_m,
                             bounds.y_min_m, bounds.x_max_m, bounds.y_max_m));
   }
   if (!(footprint.length_m > 0 && footprint.width_m > 0)) throw Error("footprint: length and width must be > 0");
+}
+
+// The band an obstacle is read through: the world's, with the obstacle's own limits.
+HeightBand band_of(const Obstacle& obstacle, const HeightBand& world_band) {
+  HeightBand band = world_band;
+  if (obstacle.min_obstacle_height_m) band.min_obstacle_height_m = *obstacle.min_obstacle_height_m;
+  if (obstacle.max_obstacle_height_m) band.max_obstacle_height_m = *obstacle.max_obstacle_height_m;
+  validate(band, fmt::format("obstacle '{}'", obstacle.name));
+  return band;
+}
+
+SlicedObstacle slice(const Obstacle& obstacle, const HeightBand& band) {
+  if (const auto* box = std::get_if<BoxObstacle>(&obstacle.shape)) {
+    if (!(box->length_m > 0 && box->width_m > 0 && box->height_m > 0)) {
+      throw Error(fmt::format("obstacle '{}': box sizes must be > 0", obstacle.name));
+    }
+    return slice_box(*box, band);
+  }
+  const auto& mesh = std::get<TriangleMesh>(obstacle.shape);
+  if (mesh.triangles.empty()) throw Error(fmt::format("{}: mesh has no triangles", mesh.source));
+  return slice_mesh(mesh, band);
+}
+
+}  // namespace
+
+CollisionWorld::CollisionWorld(Bounds2 bounds, std::vector<Obstacle> obstacles, Footprint footprint, HeightBand band)
+    : impl_(std::make_unique<Impl>()) {
+  require_plausible(bounds, footprint);
+  validate(band, "height band");
   impl_->bounds = bounds;
   impl_->footprint = footprint;
-  // Planar semantics: every obstacle gets the vertical extent [0, 1] (x and y kept, z mapped
-  // affinely) and the robot box spans [−0.5, 1.5], so any wall blocks it whatever its height.
-  const auto tag = [](fcl::CollisionObjectd& object, std::size_t index) {
-    object.setUserData(reinterpret_cast<void*>(static_cast<std::uintptr_t>(index)));
-    object.computeAABB();
-  };
+  impl_->band = band;
   for (std::size_t i = 0; i < obstacles.size(); ++i) {
-    std::shared_ptr<fcl::CollisionGeometryd> solid;
-    fcl::Transform3d tf = fcl::Transform3d::Identity();
-    if (const auto* box = std::get_if<BoxObstacle>(&obstacles[i].shape)) {
-      if (!(box->length_m > 0 && box->width_m > 0 && box->height_m > 0)) {
-        throw Error(fmt::format("obstacle '{}': box sizes must be > 0", obstacles[i].name));
+    const SlicedObstacle sliced = slice(obstacles[i], band_of(obstacles[i], band));
+    impl_->band_counts.push_back(sliced.counts);
+    if (const auto* mesh = std::get_if<TriangleMesh>(&obstacles[i].shape)) impl_->triangles += mesh->triangles.size();
+    for (const PlanarPiece& piece : sliced.pieces) {
+      if (piece.size() > kMaxPieceVertices) {
+        throw Error(fmt::format("obstacle '{}': a sliced piece has {} vertices (at most {})", obstacles[i].name,
+                                piece.size(), kMaxPieceVertices));
       }
-      solid = std::make_shared<fcl::Boxd>(box->length_m, box->width_m, 1.0);
-      tf = planar_transform(box->center_x_m, box->center_y_m, 0.5, box->yaw_rad);
       PlanarPart part;
-      const auto c = corners(*box);
-      std::copy(c.begin(), c.end(), part.vertices.begin());
-      part.count = 4;
+      std::copy(piece.begin(), piece.end(), part.vertices.begin());
+      part.count = static_cast<std::uint8_t>(piece.size());
       part.obstacle = static_cast<int>(i);
       impl_->parts.push_back(part);
-    } else {
-      const auto& mesh = std::get<TriangleMesh>(obstacles[i].shape);
-      if (mesh.triangles.empty()) throw Error(fmt::format("{}: mesh has no triangles", mesh.source));
-      double z_lo = std::numeric_limits<double>::infinity();
-      double z_hi = -z_lo;
-      for (const auto& v : mesh.vertices) {
-        z_lo = std::min(z_lo, v.z());
-        z_hi = std::max(z_hi, v.z());
-      }
-      const double z_span = z_hi - z_lo;
-      std::vector<fcl::Vector3d> vertices;
-      vertices.reserve(mesh.vertices.size());
-      for (const auto& v : mesh.vertices) vertices.emplace_back(v.x(), v.y(), z_span > 0 ? (v.z() - z_lo) / z_span : 0.5);
-      std::vector<fcl::Triangle> tris;
-      tris.reserve(mesh.triangles.size());
-      std::set<std::vector<std::pair<double, double>>> seen;
-      for (const auto& t : mesh.triangles) {
-        tris.emplace_back(t[0], t[1], t[2]);
-        // The triangle's shadow on the ground: a triangle, or a segment for a vertical face.
-        PlanarPart part;
-        part.obstacle = static_cast<int>(i);
-        for (const int k : t) {
-          const Eigen::Vector2d p = mesh.vertices.at(static_cast<std::size_t>(k)).head<2>();
-          bool repeated = false;
-          for (int j = 0; j < part.count; ++j) repeated = repeated || (part.vertices[j] - p).squaredNorm() < 1e-24;
-          if (!repeated) part.vertices[part.count++] = p;
-        }
-        if (part.count == 3) {
-          const Eigen::Vector2d u = part.vertices[1] - part.vertices[0];
-          const Eigen::Vector2d w = part.vertices[2] - part.vertices[0];
-          if (std::abs(u.x() * w.y() - u.y() * w.x()) < 1e-18) {  // collinear: keep the two ends
-            const Eigen::Vector2d d = u.squaredNorm() > w.squaredNorm() ? u : w;
-            std::array<Eigen::Vector2d, 3> pts{part.vertices[0], part.vertices[1], part.vertices[2]};
-            std::sort(pts.begin(), pts.end(), [&d](const auto& a, const auto& b) { return a.dot(d) < b.dot(d); });
-            part.vertices[0] = pts[0];
-            part.vertices[1] = pts[2];
-            part.count = 2;
-          }
-        }
-        // Top and bottom faces, and both halves of a side face, cast the same shadow.
-        auto key = std::vector<std::pair<double, double>>();
-        for (const auto& v : part.polygon()) key.emplace_back(v.x(), v.y());
-        std::sort(key.begin(), key.end());
-        if (seen.insert(key).second) impl_->parts.push_back(part);
-      }
-      auto model = std::make_shared<fcl::BVHModel<fcl::OBBRSSd>>();
-      model->beginModel();
-      model->addSubModel(vertices, tris);
-      model->endModel();
-      model->computeLocalAABB();
-      impl_->triangles += mesh.triangles.size();
-      solid = model;
     }
-    auto object = std::make_unique<fcl::CollisionObjectd>(solid, tf);
-    tag(*object, i);
-    impl_->contact_objects.push_back(std::move(object));
   }
   for (std::size_t p = 0; p < impl_->parts.size(); ++p) {
     fcl::Transform3d at;
     auto box = aabb_box(impl_->parts[p], at);
     auto object = std::make_unique<fcl::CollisionObjectd>(box, at);
-    tag(*object, p);
+    object->setUserData(reinterpret_cast<void*>(static_cast<std::uintptr_t>(p)));
+    object->computeAABB();
     impl_->part_objects.push_back(std::move(object));
   }
   impl_->robot_sides = fcl::Vector3d(footprint.length_m, footprint.width_m, 2.0);
-  const auto register_all = [](auto& manager, auto& objects) {
-    std::vector<fcl::CollisionObjectd*> raw;
-    raw.reserve(objects.size());
-    for (auto& o : objects) raw.push_back(o.get());
-    manager.registerObjects(raw);
-    manager.setup();
-  };
-  register_all(impl_->contact_manager, impl_->contact_objects);
-  register_all(impl_->distance_manager, impl_->part_objects);
+  std::vector<fcl::CollisionObjectd*> raw;
+  raw.reserve(impl_->part_objects.size());
+  for (auto& o : impl_->part_objects) raw.push_back(o.get());
+  impl_->distance_manager.registerObjects(raw);
+  impl_->distance_manager.setup();
   impl_->obstacles = std::move(obstacles);
 }
 
@@ -268,6 +247,8 @@ const Bounds2& CollisionWorld::bounds() const { return impl_->bounds; }
 const std::vector<Obstacle>& CollisionWorld::obstacles() const { return impl_->obstacles; }
 const Footprint& CollisionWorld::footprint() const { return impl_->footprint; }
 std::size_t CollisionWorld::triangle_count() const { return impl_->triangles; }
+const HeightBand& CollisionWorld::band() const { return impl_->band; }
+const std::vector<BandCounts>& CollisionWorld::band_counts() const { return impl_->band_counts; }
 
 const ClearanceGrid& CollisionWorld::clearance_grid() const {
   std::call_once(impl_->grid_once, [this] {
@@ -301,15 +282,14 @@ bool CollisionWorld::inside_bounds(const Pose2& pose) const {
 }
 
 bool CollisionWorld::collides_with_obstacle(const Pose2& pose) const {
-  if (impl_->contact_objects.empty()) return false;
-  RobotObject robot = impl_->robot_at(pose, std::cos(pose.theta_rad), std::sin(pose.theta_rad));
-  fcl::DefaultCollisionData<double> data;
-  try {
-    impl_->contact_manager.collide(&robot, &data, fcl::DefaultCollisionFunction<double>);
-  } catch (const std::exception&) {
-    return true;  // a solver failure counts as contact: never report false clearance
-  }
-  return data.result.isCollision();
+  if (impl_->parts.empty()) return false;
+  const double c = std::cos(pose.theta_rad);
+  const double s = std::sin(pose.theta_rad);
+  RobotObject robot = impl_->robot_at(pose, c, s);
+  const RectangleFrame footprint = impl_->frame_at(pose, c, s);
+  ContactQuery query{&robot, &footprint, &impl_->parts};
+  impl_->distance_manager.collide(&robot, &query, contact_callback);
+  return query.contact;
 }
 
 bool CollisionWorld::is_valid(const Pose2& pose) const {

@@ -1,9 +1,25 @@
 #include "faultnav/collision/geometry.hpp"
 
+#include <fmt/format.h>
+
 #include <cmath>
 #include <limits>
 
+#include "faultnav/robot/error.hpp"
+
 namespace faultnav {
+
+void validate(const HeightBand& band, std::string_view source) {
+  const double lo = band.min_obstacle_height_m;
+  const double hi = band.max_obstacle_height_m;
+  if (!std::isfinite(lo) || lo < 0.0) {
+    throw Error(fmt::format("{}: field 'min_obstacle_height_m' must be a finite number >= 0, got {}", source, lo));
+  }
+  if (!std::isfinite(hi) || hi <= lo) {
+    throw Error(fmt::format("{}: field 'max_obstacle_height_m' must be finite and above min_obstacle_height_m ({}), got {}",
+                            source, lo, hi));
+  }
+}
 
 std::array<Eigen::Vector2d, 4> corners(const BoxObstacle& box) {
   const double c = std::cos(box.yaw_rad);

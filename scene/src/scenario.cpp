@@ -67,12 +67,16 @@ FaultSet read_faults(const YamlFile& f, const YAML::Node& node, const std::strin
                                           : fmt::format("{}: field '{}'", f.source(), field));
 }
 
+void read_obstacle_shape(const YamlFile& f, const std::filesystem::path& path, const YAML::Node& node,
+                         const std::string& field, const std::string& name, std::vector<Obstacle>& out);
+
 void read_obstacle(const YamlFile& f, const std::filesystem::path& path, const YAML::Node& node, std::size_t index,
                    std::vector<Obstacle>& out) {
   const std::string field = fmt::format("obstacles[{}]", index);
   if (!node.IsMap()) f.fail(node, field, "must be a mapping with one of mesh, box, occupancy_grid");
-  static const std::set<std::string> known{"mesh", "box", "occupancy_grid", "pose", "scale", "up_axis",
-                                           "name", "z_m", "height"};
+  static const std::set<std::string> known{"mesh",  "box", "occupancy_grid", "pose",
+                                           "scale", "up_axis", "name", "z_m", "height",
+                                           "min_obstacle_height_m", "max_obstacle_height_m"};
   for (const auto& kv : node) {
     const auto key = f.key(kv.first, field);
     if (!known.contains(key)) f.fail(kv.first, fmt::format("{}.{}", field, key), "is not a known obstacle field");
@@ -80,6 +84,20 @@ void read_obstacle(const YamlFile& f, const std::filesystem::path& path, const Y
   const int kinds = (node["mesh"] ? 1 : 0) + (node["box"] ? 1 : 0) + (node["occupancy_grid"] ? 1 : 0);
   if (kinds != 1) f.fail(node, field, "must have exactly one of mesh, box, occupancy_grid");
   const std::string name = node["name"] ? f.text(node["name"], field + ".name") : field;
+  const std::size_t first_new = out.size();
+  read_obstacle_shape(f, path, node, field, name, out);
+  for (std::size_t k = first_new; k < out.size(); ++k) {
+    if (node["min_obstacle_height_m"]) {
+      out[k].min_obstacle_height_m = f.non_negative(node["min_obstacle_height_m"], field + ".min_obstacle_height_m");
+    }
+    if (node["max_obstacle_height_m"]) {
+      out[k].max_obstacle_height_m = f.positive(node["max_obstacle_height_m"], field + ".max_obstacle_height_m");
+    }
+  }
+}
+
+void read_obstacle_shape(const YamlFile& f, const std::filesystem::path& path, const YAML::Node& node,
+                         const std::string& field, const std::string& name, std::vector<Obstacle>& out) {
   if (node["mesh"]) {
     MeshPlacement placement;
     if (node["pose"]) {
@@ -138,7 +156,8 @@ Scenario load_scene_yaml(const std::filesystem::path& path, const YAML::Node& ro
   s.name = path.stem().string();
   static const std::set<std::string> known{
       "name",         "robot",     "bounds", "start",          "goal",     "goal_tolerance_m",
-      "time_limit_s", "obstacles", "faults", "fault_schedule", "missions", "description"};
+      "time_limit_s", "obstacles", "faults", "fault_schedule", "missions", "description",
+      "min_obstacle_height_m", "max_obstacle_height_m"};
   for (const auto& kv : root) {
     const auto key = f.key(kv.first, "scene");
     if (!known.contains(key)) f.fail(kv.first, key, "is not a known scene field");
@@ -147,6 +166,12 @@ Scenario load_scene_yaml(const std::filesystem::path& path, const YAML::Node& ro
   if (root["robot"]) s.robot_file = resolve(path, f.text(root["robot"], "robot"));
   if (root["goal_tolerance_m"]) s.goal_tolerance_m = f.positive(root["goal_tolerance_m"], "goal_tolerance_m");
   if (root["time_limit_s"]) s.time_limit_s = f.positive(root["time_limit_s"], "time_limit_s");
+  if (root["min_obstacle_height_m"]) {
+    s.min_obstacle_height_m = f.non_negative(root["min_obstacle_height_m"], "min_obstacle_height_m");
+  }
+  if (root["max_obstacle_height_m"]) {
+    s.max_obstacle_height_m = f.positive(root["max_obstacle_height_m"], "max_obstacle_height_m");
+  }
   if (root["obstacles"]) {
     if (!root["obstacles"].IsSequence()) f.fail(root["obstacles"], "obstacles", "must be a list");
     for (std::size_t i = 0; i < root["obstacles"].size(); ++i)
@@ -224,6 +249,8 @@ Scenario load_scenario(const std::filesystem::path& path, const ScenarioOverride
     s.bounds = with_margin(extent_of(s.obstacles), 1.0);
   }
   if (overrides.bounds) s.bounds = *overrides.bounds;
+  if (overrides.min_obstacle_height_m) s.min_obstacle_height_m = overrides.min_obstacle_height_m;
+  if (overrides.max_obstacle_height_m) s.max_obstacle_height_m = overrides.max_obstacle_height_m;
   if (overrides.start || overrides.goal) {
     if (s.missions.empty()) {
       if (!overrides.start || !overrides.goal) {
@@ -238,9 +265,17 @@ Scenario load_scenario(const std::filesystem::path& path, const ScenarioOverride
   return s;
 }
 
+HeightBand height_band(const Scenario& scenario, const RobotParameters& robot) {
+  HeightBand band;
+  band.min_obstacle_height_m = scenario.min_obstacle_height_m.value_or(band.min_obstacle_height_m);
+  band.max_obstacle_height_m = scenario.max_obstacle_height_m.value_or(robot.footprint_height_m);
+  validate(band, scenario.source.string());
+  return band;
+}
+
 CollisionWorld make_collision_world(const Scenario& scenario, const RobotParameters& robot) {
-  return CollisionWorld(scenario.bounds, scenario.obstacles,
-                        Footprint{robot.footprint_length_m, robot.footprint_width_m});
+  return CollisionWorld(scenario.bounds, scenario.obstacles, Footprint{robot.footprint_length_m, robot.footprint_width_m},
+                        height_band(scenario, robot));
 }
 
 void validate_missions(const Scenario& scenario, const CollisionWorld& world) {

@@ -58,6 +58,12 @@ class YamlFile {
     return v;
   }
 
+  [[nodiscard]] double non_negative(const YAML::Node& node, std::string_view field) const {
+    const double v = number(node, field);
+    if (v < 0.0) fail(node, field, fmt::format("must be >= 0, got {}", v));
+    return v;
+  }
+
   [[nodiscard]] std::vector<double> numbers(const YAML::Node& node, std::string_view field, std::size_t min_count,
                                             std::size_t max_count) const {
     if (!node.IsDefined()) fail(node, field, "is missing (a list of numbers)");

@@ -1,9 +1,10 @@
 #pragma once
-//! Planar collision and nearest-obstacle queries for a rectangular robot footprint among
-//! vertical walls, backed by FCL (BVH meshes, boxes, a dynamic AABB-tree broadphase).
+//! Planar collision and nearest-obstacle queries for a rectangular robot footprint, backed by
+//! FCL's dynamic AABB-tree broadphase and an exact planar narrowphase.
 //!
-//! Planar semantics: the footprint is an FCL box taller than every obstacle, so a wall of any
-//! height or z offset blocks it and distances are planar.
+//! 3-D obstacles are read through the robot's height band (HeightBand, height_band.hpp): what
+//! reaches into the band blocks with its exact outline there, floors below it and lintels or
+//! table tops above it do not. Distances are planar.
 
 #include <memory>
 #include <span>
@@ -12,6 +13,7 @@
 #include <Eigen/Core>
 
 #include "faultnav/collision/geometry.hpp"
+#include "faultnav/collision/height_band.hpp"
 #include "faultnav/robot/pose.hpp"
 
 namespace faultnav {
@@ -58,8 +60,9 @@ struct MotionCheck {
 //! validity checker): nothing a query touches is written, and the clearance grid is built once.
 class CollisionWorld {
  public:
-  //! Builds the FCL models; throws faultnav::Error on empty bounds or an empty mesh.
-  CollisionWorld(Bounds2 bounds, std::vector<Obstacle> obstacles, Footprint footprint);
+  //! Slices every obstacle through `band` (or its own limits) and builds the broadphase; throws
+  //! faultnav::Error on empty bounds, an empty mesh or a bad band.
+  CollisionWorld(Bounds2 bounds, std::vector<Obstacle> obstacles, Footprint footprint, HeightBand band = {});
   ~CollisionWorld();
   CollisionWorld(CollisionWorld&&) noexcept;
   CollisionWorld& operator=(CollisionWorld&&) noexcept;
@@ -70,8 +73,13 @@ class CollisionWorld {
   [[nodiscard]] const std::vector<Obstacle>& obstacles() const;
   [[nodiscard]] const Footprint& footprint() const;
   [[nodiscard]] std::size_t triangle_count() const;
-  //! Every obstacle's ground shadow as convex polygons (1 to 4 vertices; a vertical face is a
-  //! segment), the pieces the distance queries use. The spans live as long as the world.
+  //! The band obstacles are read through unless they set their own limits.
+  [[nodiscard]] const HeightBand& band() const;
+  //! Per obstacle (as obstacles()): triangles (a box counts as one) kept, dropped as ground and
+  //! dropped as overhead.
+  [[nodiscard]] const std::vector<BandCounts>& band_counts() const;
+  //! Every obstacle's slice through the band as convex polygons (1 to kMaxPieceVertices vertices;
+  //! a vertical face is a segment), the pieces the queries use. The spans live as long as the world.
   [[nodiscard]] std::vector<std::span<const Eigen::Vector2d>> ground_polygons() const;
   //! The point-clearance grid of this world at ClearanceGrid::default_resolution_m, built on
   //! first use (a few milliseconds; thread-safe) and kept, as the FCL trees are: planners that

@@ -4,7 +4,9 @@
 
 #include <array>
 #include <filesystem>
+#include <optional>
 #include <string>
+#include <utility>
 #include <variant>
 #include <vector>
 
@@ -43,10 +45,27 @@ struct BoxObstacle {
   double height_m = 1.0;
 };
 
+//! The open band of world z in which an obstacle blocks the robot (the names Nav2's costmap
+//! uses): a solid blocks only where it reaches into (min, max). Below is ground, above is
+//! overhead (a table top or lintel whose underside is at or above max can be driven under).
+struct HeightBand {
+  double min_obstacle_height_m = 0.05;
+  double max_obstacle_height_m = 0.6;  //!< by default the robot's footprint_height_m
+};
+
+//! Throws faultnav::Error naming `source` unless 0 <= min < max, both finite.
+void validate(const HeightBand& band, std::string_view source);
+
 //! One obstacle of a scene, resolved to geometry.
 struct Obstacle {
+  Obstacle() = default;
+  Obstacle(std::string obstacle_name, std::variant<BoxObstacle, TriangleMesh> obstacle_shape)
+      : name(std::move(obstacle_name)), shape(std::move(obstacle_shape)) {}
   std::string name;
   std::variant<BoxObstacle, TriangleMesh> shape;
+  //! This obstacle's own band limits; unset: the world's.
+  std::optional<double> min_obstacle_height_m;
+  std::optional<double> max_obstacle_height_m;
 };
 
 //! Planar axis-aligned extent of an obstacle (used for bounds inference and plotting).

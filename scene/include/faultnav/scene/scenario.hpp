@@ -8,11 +8,14 @@
 //! start: [10, 10, 0.0]                   # x, y [m], heading [rad]
 //! goal: [35, 35]                         # x, y [m]
 //! goal_tolerance_m: 0.5
+//! min_obstacle_height_m: 0.05           # optional height band [m]: what reaches into
+//! max_obstacle_height_m: 0.6            #   (min, max) blocks; default max: robot height
 //! obstacles:
 //!   - mesh: ../meshes/paper_wall_1.stl   # any file assimp reads
 //!     pose: [0, 0, 0]                    # x, y, yaw [m, m, rad]; optional z_m
 //!     scale: 1.0                         # or [sx, sy, sz]
 //!     up_axis: z                         # x, y or z
+//!     max_obstacle_height_m: 2.0         # optional: this obstacle's own band limit
 //!   - box: {center: [20, 5], size: [4, 0.3], yaw: 0.0, height: 1.0}
 //!   - occupancy_grid: ros_map.yaml        # ROS map_server map
 //! faults: "24"                           # optional: wheels failed from the start
@@ -55,6 +58,10 @@ struct Scenario {
   double time_limit_s = 0.0;  //!< simulated time a run may take; 0: the tool's default
   FaultSet initial_faults;
   std::vector<FaultEvent> fault_schedule;
+  //! The height band obstacles are read through (unset: 0.05 m and the robot's
+  //! footprint_height_m); an obstacle's own limits win.
+  std::optional<double> min_obstacle_height_m;
+  std::optional<double> max_obstacle_height_m;
 };
 
 //! Values given on the command line for a bare mesh file (or to override a scene's).
@@ -62,13 +69,19 @@ struct ScenarioOverrides {
   std::optional<Pose2> start;
   std::optional<Eigen::Vector2d> goal;
   std::optional<Bounds2> bounds;
+  std::optional<double> min_obstacle_height_m;  //!< the scene's band limits (obstacles' own still win)
+  std::optional<double> max_obstacle_height_m;
 };
 
 //! Loads a scene YAML, a ROS map_server YAML, or a bare mesh file (bounds inferred from the
 //! mesh with a margin when absent). Throws faultnav::Error naming the file and field.
 [[nodiscard]] Scenario load_scenario(const std::filesystem::path& path, const ScenarioOverrides& overrides = {});
 
-//! Builds the collision world of a scenario for a robot.
+//! The band a scenario's obstacles are read through for a robot: the scene's limits, else
+//! 0.05 m and the robot's footprint_height_m.
+[[nodiscard]] HeightBand height_band(const Scenario& scenario, const RobotParameters& robot);
+
+//! Builds the collision world of a scenario for a robot, through height_band(scenario, robot).
 [[nodiscard]] CollisionWorld make_collision_world(const Scenario& scenario, const RobotParameters& robot);
 
 //! Throws faultnav::Error naming the file and field when a mission's start is out of bounds
