@@ -5,11 +5,11 @@
 
 #include <atomic>
 #include <cmath>
+#include <cstdlib>
+#include <fstream>
 #include <iostream>
 #include <mutex>
 #include <thread>
-#include <cstdlib>
-#include <fstream>
 #include <vector>
 
 #include <CLI/CLI.hpp>
@@ -58,21 +58,25 @@ std::vector<double> parse_numbers(const std::string& text, std::string_view flag
     pos = comma + 1;
   }
   if (values.size() < min_count || values.size() > max_count) {
-    throw Error(fmt::format("{}: expected {} numbers, got {}", flag,
-                            min_count == max_count ? fmt::format("{}", min_count) : fmt::format("{} to {}", min_count, max_count),
-                            values.size()));
+    throw Error(fmt::format(
+        "{}: expected {} numbers, got {}", flag,
+        min_count == max_count ? fmt::format("{}", min_count) : fmt::format("{} to {}", min_count, max_count),
+        values.size()));
   }
   return values;
 }
 
 void MapOptions::add_to(CLI::App& command, bool map_required) {
-  auto* map = command.add_option("MAP", map_file, "Scene YAML, ROS map_server YAML, or a mesh file (STL, OBJ, DAE, ...)");
+  auto* map =
+      command.add_option("MAP", map_file, "Scene YAML, ROS map_server YAML, or a mesh file (STL, OBJ, DAE, ...)");
   if (map_required) map->required();
   command.add_option("--start", start, "Start pose x,y,theta [m, m, rad] (required for a bare mesh)");
   command.add_option("--goal", goal, "Goal x,y [m] (required for a bare mesh)");
-  command.add_option("--bounds", bounds, "Workspace x_min,y_min,x_max,y_max [m] (default: the map's, or the mesh extent + 1 m)");
-  command.add_option("--min-obstacle-height", min_obstacle_height,
-                     "Bottom of the height band [m]: what lies at or below it is ground (default: the map's, else 0.05)");
+  command.add_option("--bounds", bounds,
+                     "Workspace x_min,y_min,x_max,y_max [m] (default: the map's, or the mesh extent + 1 m)");
+  command.add_option(
+      "--min-obstacle-height", min_obstacle_height,
+      "Bottom of the height band [m]: what lies at or below it is ground (default: the map's, else 0.05)");
   command.add_option("--max-obstacle-height", max_obstacle_height,
                      "Top of the height band [m]: what lies at or above it can be driven under (default: the map's, "
                      "else the robot's footprint_height_m)");
@@ -107,7 +111,7 @@ ScenarioOverrides MapOptions::overrides() const {
 
 LoadedMap load_map(const MapOptions& options) {
   Scenario scenario = load_scenario(options.map_file, options.overrides());
-  RobotParameters robot = !options.robot_file.empty()        ? load_robot_parameters(options.robot_file)
+  RobotParameters robot = !options.robot_file.empty()    ? load_robot_parameters(options.robot_file)
                           : !scenario.robot_file.empty() ? load_robot_parameters(scenario.robot_file)
                                                          : robot_from_option("");
   CollisionWorld world = make_collision_world(scenario, robot);

@@ -1,13 +1,13 @@
 // `faultnav check` and `faultnav query`: map validation and single-pose geometry queries.
 
-#include <CLI/CLI.hpp>
 #include <fmt/format.h>
+#include <CLI/CLI.hpp>
 
 #include <algorithm>
 #include <iostream>
 #include <memory>
-#include <numbers>
 #include <nlohmann/json.hpp>
+#include <numbers>
 
 #include "cli_common.hpp"
 #include "commands.hpp"
@@ -15,7 +15,9 @@
 namespace faultnav::cli {
 namespace {
 
-nlohmann::json bounds_json(const Bounds2& b) { return {b.x_min_m, b.y_min_m, b.x_max_m, b.y_max_m}; }
+nlohmann::json bounds_json(const Bounds2& b) {
+  return {b.x_min_m, b.y_min_m, b.x_max_m, b.y_max_m};
+}
 
 // Best clearance the footprint can have at a goal point over 36 headings.
 double goal_clearance(const CollisionWorld& world, const Eigen::Vector2d& goal) {
@@ -101,10 +103,10 @@ int run_check(const CheckOptions& options) {
     return kExitOk;
   }
   std::cout << fmt::format("map {} ({})\n", s.source.string(), s.name);
-  std::cout << fmt::format("  bounds      [{}, {}] .. [{}, {}] m\n", s.bounds.x_min_m, s.bounds.y_min_m, s.bounds.x_max_m,
-                           s.bounds.y_max_m);
-  std::cout << fmt::format("  robot       {}, footprint {} x {} m\n", loaded.robot.name, loaded.robot.footprint_length_m,
-                           loaded.robot.footprint_width_m);
+  std::cout << fmt::format("  bounds      [{}, {}] .. [{}, {}] m\n", s.bounds.x_min_m, s.bounds.y_min_m,
+                           s.bounds.x_max_m, s.bounds.y_max_m);
+  std::cout << fmt::format("  robot       {}, footprint {} x {} m\n", loaded.robot.name,
+                           loaded.robot.footprint_length_m, loaded.robot.footprint_width_m);
   std::cout << fmt::format("  band        {:g} .. {:g} m (kept: reaches into it)\n", world.band().min_obstacle_height_m,
                            world.band().max_obstacle_height_m);
   for (const auto& src : j["sources"]) {
@@ -117,18 +119,19 @@ int run_check(const CheckOptions& options) {
   for (std::size_t i = 0; i < shown; ++i) {
     const auto& o = obstacles[i];
     std::cout << fmt::format("    {:<16} {:<4} {:>6} triangles  x [{:.3f}, {:.3f}]  y [{:.3f}, {:.3f}]\n",
-                             o["name"].get<std::string>(), o["kind"].get<std::string>(), o["triangles"].get<std::size_t>(),
-                             o["extent"][0].get<double>(), o["extent"][2].get<double>(), o["extent"][1].get<double>(),
-                             o["extent"][3].get<double>());
+                             o["name"].get<std::string>(), o["kind"].get<std::string>(),
+                             o["triangles"].get<std::size_t>(), o["extent"][0].get<double>(),
+                             o["extent"][2].get<double>(), o["extent"][1].get<double>(), o["extent"][3].get<double>());
   }
   if (shown < s.obstacles.size()) {
     std::cout << fmt::format("    ... and {} more (--verbose lists them all)\n", s.obstacles.size() - shown);
   }
   for (const auto& m : missions) {
-    std::cout << fmt::format("  mission {:<8} start ({}, {}, {:.4g} rad) clearance {:.3f} m; goal ({}, {}) clearance {:.3f} m\n",
-                             m["name"].get<std::string>(), m["start"][0].get<double>(), m["start"][1].get<double>(),
-                             m["start"][2].get<double>(), m["start_clearance_m"].get<double>(), m["goal"][0].get<double>(),
-                             m["goal"][1].get<double>(), m["goal_clearance_m"].get<double>());
+    std::cout << fmt::format(
+        "  mission {:<8} start ({}, {}, {:.4g} rad) clearance {:.3f} m; goal ({}, {}) clearance {:.3f} m\n",
+        m["name"].get<std::string>(), m["start"][0].get<double>(), m["start"][1].get<double>(),
+        m["start"][2].get<double>(), m["start_clearance_m"].get<double>(), m["goal"][0].get<double>(),
+        m["goal"][1].get<double>(), m["goal_clearance_m"].get<double>());
   }
   if (s.missions.empty()) std::cout << "  missions    none (give --start and --goal)\n";
   std::cout << fmt::format("  faults      {}{}\n", s.initial_faults.to_string(),
@@ -150,7 +153,8 @@ int run_query(const QueryOptions& options) {
   const CollisionWorld& world = loaded.world;
   const NearestObstacle nearest = world.nearest(pose);
   const std::string obstacle =
-      nearest.is_boundary() ? "boundary" : loaded.scenario.obstacles.at(static_cast<std::size_t>(nearest.obstacle_index)).name;
+      nearest.is_boundary() ? "boundary"
+                            : loaded.scenario.obstacles.at(static_cast<std::size_t>(nearest.obstacle_index)).name;
   const bool valid = world.is_valid(pose);
   nlohmann::json j = {
       {"pose", {pose.x_m, pose.y_m, pose.theta_rad}},
@@ -171,9 +175,9 @@ int run_query(const QueryOptions& options) {
     std::cout << fmt::format(
         "pose ({}, {}, {} rad): {}\n  nearest {}: distance {:.6f} m, bearing {:.4f} rad ({:.2f} deg, + = left)\n"
         "  nearest points: robot ({:.4f}, {:.4f}), obstacle ({:.4f}, {:.4f})\n",
-        pose.x_m, pose.y_m, pose.theta_rad, valid ? "valid" : "INVALID", obstacle, nearest.distance_m, nearest.bearing_rad,
-        nearest.bearing_rad * 180.0 / std::numbers::pi, nearest.point_on_robot.x(), nearest.point_on_robot.y(),
-        nearest.point_on_obstacle.x(), nearest.point_on_obstacle.y());
+        pose.x_m, pose.y_m, pose.theta_rad, valid ? "valid" : "INVALID", obstacle, nearest.distance_m,
+        nearest.bearing_rad, nearest.bearing_rad * 180.0 / std::numbers::pi, nearest.point_on_robot.x(),
+        nearest.point_on_robot.y(), nearest.point_on_obstacle.x(), nearest.point_on_obstacle.y());
   }
   return kExitOk;
 }
@@ -182,7 +186,8 @@ int run_query(const QueryOptions& options) {
 
 void add_map_commands(CLI::App& app, CommandRunner& runner) {
   auto check_options = std::make_shared<CheckOptions>();
-  auto* check = app.add_subcommand("check", "Load and validate a map: obstacles, triangles, bounds, start/goal clearance");
+  auto* check =
+      app.add_subcommand("check", "Load and validate a map: obstacles, triangles, bounds, start/goal clearance");
   check_options->map.add_to(*check);
   check->add_flag("--json", check_options->json, "Print JSON");
   check->add_flag("--verbose", check_options->verbose, "List every obstacle (default: the first 20)");

@@ -306,3 +306,34 @@ TEST(Cli, HelpOnEverySubcommand) {
 }
 
 }  // namespace
+
+// The new-user world as one OBJ: a floor quad, a wall and a beam 2 m up.
+TEST(Cli, HeightBandReadsARealWorld) {
+  const auto path = (std::filesystem::temp_directory_path() / "faultnav_room.obj").string();
+  std::ofstream(path) << "v -9 -9 0\nv 9 -9 0\nv 9 9 0\nv -9 9 0\nf 1 2 3\nf 1 3 4\n"
+                         "v 2 -6 0\nv 2 6 0\nv 2 6 2.5\nv 2 -6 2.5\nf 5 6 7\nf 5 7 8\n"
+                         "v -9 0 2\nv 9 0 2\nv 9 0.3 2\nv -9 0.3 2\nf 9 10 11\nf 9 11 12\n";
+  const auto query = run("query " + path + " --pose -4,0,0 --json");
+  ASSERT_EQ(query.exit_code, 0) << query.out;
+  EXPECT_TRUE(nlohmann::json::parse(query.out).at("valid").get<bool>());
+  const auto blocked = run("query " + path + " --pose 2.3,0,0 --json");
+  ASSERT_EQ(blocked.exit_code, 0) << blocked.out;
+  EXPECT_FALSE(nlohmann::json::parse(blocked.out).at("valid").get<bool>());
+  const auto tall = run("query " + path + " --pose -4,0.1,0 --json --max-obstacle-height 2.2");
+  ASSERT_EQ(tall.exit_code, 0) << tall.out;
+  EXPECT_FALSE(nlohmann::json::parse(tall.out).at("valid").get<bool>());
+  const auto check = run("check " + path + " --json");
+  ASSERT_EQ(check.exit_code, 0) << check.out;
+  const auto j = nlohmann::json::parse(check.out);
+  EXPECT_EQ(j.at("kept").get<int>(), 2);
+  EXPECT_EQ(j.at("dropped_ground").get<int>(), 2);
+  EXPECT_EQ(j.at("dropped_overhead").get<int>(), 2);
+  EXPECT_EQ(j.at("sources").size(), 1U);
+  const auto run_ok = run("run " + path + " --start -6,-4,0 --goal -6,4 --json --out " +
+                          (std::filesystem::temp_directory_path() / "faultnav_room_run").string());
+  EXPECT_EQ(run_ok.exit_code, 0) << run_ok.out;
+  const auto bad = run("query " + path + " --pose 0,0,0 --max-obstacle-height 0.01");
+  EXPECT_EQ(bad.exit_code, 2) << bad.out;
+  EXPECT_NE(bad.out.find("max_obstacle_height_m"), std::string::npos) << bad.out;
+  std::filesystem::remove(path);
+}

@@ -243,12 +243,24 @@ CollisionWorld::~CollisionWorld() = default;
 CollisionWorld::CollisionWorld(CollisionWorld&&) noexcept = default;
 CollisionWorld& CollisionWorld::operator=(CollisionWorld&&) noexcept = default;
 
-const Bounds2& CollisionWorld::bounds() const { return impl_->bounds; }
-const std::vector<Obstacle>& CollisionWorld::obstacles() const { return impl_->obstacles; }
-const Footprint& CollisionWorld::footprint() const { return impl_->footprint; }
-std::size_t CollisionWorld::triangle_count() const { return impl_->triangles; }
-const HeightBand& CollisionWorld::band() const { return impl_->band; }
-const std::vector<BandCounts>& CollisionWorld::band_counts() const { return impl_->band_counts; }
+const Bounds2& CollisionWorld::bounds() const {
+  return impl_->bounds;
+}
+const std::vector<Obstacle>& CollisionWorld::obstacles() const {
+  return impl_->obstacles;
+}
+const Footprint& CollisionWorld::footprint() const {
+  return impl_->footprint;
+}
+std::size_t CollisionWorld::triangle_count() const {
+  return impl_->triangles;
+}
+const HeightBand& CollisionWorld::band() const {
+  return impl_->band;
+}
+const std::vector<BandCounts>& CollisionWorld::band_counts() const {
+  return impl_->band_counts;
+}
 
 const ClearanceGrid& CollisionWorld::clearance_grid() const {
   std::call_once(impl_->grid_once, [this] {
@@ -361,7 +373,9 @@ NearestObstacle CollisionWorld::nearest(const Pose2& pose) const {
   return obstacle.distance_m <= boundary.distance_m ? obstacle : boundary;
 }
 
-double CollisionWorld::clearance(const Pose2& pose) const { return nearest(pose).distance_m; }
+double CollisionWorld::clearance(const Pose2& pose) const {
+  return nearest(pose).distance_m;
+}
 
 Pose2 interpolate(const Pose2& a, const Pose2& b, double t) {
   return {a.x_m + t * (b.x_m - a.x_m), a.y_m + t * (b.y_m - a.y_m),
@@ -371,7 +385,8 @@ Pose2 interpolate(const Pose2& a, const Pose2& b, double t) {
 MotionCheck check_motion(const CollisionWorld& world, const Pose2& a, const Pose2& b, double min_clearance_m) {
   const double circumradius = 0.5 * std::hypot(world.footprint().length_m, world.footprint().width_m);
   // Upper bound on how far any footprint point moves per unit of the motion parameter.
-  const double sweep = std::hypot(b.x_m - a.x_m, b.y_m - a.y_m) + circumradius * std::abs(wrap_angle(b.theta_rad - a.theta_rad));
+  const double sweep =
+      std::hypot(b.x_m - a.x_m, b.y_m - a.y_m) + circumradius * std::abs(wrap_angle(b.theta_rad - a.theta_rad));
   MotionCheck result;
   double t = 0.0;
   while (true) {

@@ -16,8 +16,9 @@ void validate(const HeightBand& band, std::string_view source) {
     throw Error(fmt::format("{}: field 'min_obstacle_height_m' must be a finite number >= 0, got {}", source, lo));
   }
   if (!std::isfinite(hi) || hi <= lo) {
-    throw Error(fmt::format("{}: field 'max_obstacle_height_m' must be finite and above min_obstacle_height_m ({}), got {}",
-                            source, lo, hi));
+    throw Error(
+        fmt::format("{}: field 'max_obstacle_height_m' must be finite and above min_obstacle_height_m ({}), got {}",
+                    source, lo, hi));
   }
 }
 

@@ -89,7 +89,8 @@ PlanarPiece shadow(const std::vector<Vec3>& polygon) {
   PlanarPiece out;
   for (const Vec3& v : polygon) {
     const Vec2 p = v.head<2>();
-    const bool repeated = std::any_of(out.begin(), out.end(), [&p](const Vec2& q) { return (q - p).squaredNorm() < 1e-24; });
+    const bool repeated =
+        std::any_of(out.begin(), out.end(), [&p](const Vec2& q) { return (q - p).squaredNorm() < 1e-24; });
     if (!repeated) out.push_back(p);
   }
   if (out.size() < 3 || std::abs(doubled_area(out)) >= kSegmentArea2_m2) return out;
@@ -156,7 +157,8 @@ MeshTopology topology_of(const TriangleMesh& mesh) {
   std::vector<int> id_of(mesh.vertices.size());
   for (std::size_t i = 0; i < mesh.vertices.size(); ++i) {
     const Vec3& v = mesh.vertices[i];
-    const auto [it, inserted] = ids.try_emplace({v.x(), v.y(), v.z() == 0.0 ? 0.0 : v.z()}, static_cast<int>(t.points.size()));
+    const auto [it, inserted] =
+        ids.try_emplace({v.x(), v.y(), v.z() == 0.0 ? 0.0 : v.z()}, static_cast<int>(t.points.size()));
     if (inserted) t.points.push_back(v);
     id_of[i] = it->second;
   }
@@ -194,7 +196,8 @@ MeshTopology topology_of(const TriangleMesh& mesh) {
     t.shell[static_cast<std::size_t>(k)] = it->second;
   }
   for (const auto& [key, use] : edges) {
-    if (use.count % 2 != 0) t.shell_closed[static_cast<std::size_t>(t.shell[static_cast<std::size_t>(use.triangle)])] = false;
+    if (use.count % 2 != 0)
+      t.shell_closed[static_cast<std::size_t>(t.shell[static_cast<std::size_t>(use.triangle)])] = false;
   }
   return t;
 }
@@ -204,8 +207,9 @@ double cut_height(const MeshTopology& t, double edge, double toward) {
   const double step = 0.25 * std::min(1e-6, std::abs(toward - edge));
   double c = edge + (toward > edge ? step : -step);
   for (int attempt = 0; attempt < 8; ++attempt) {
-    const bool on_vertex = std::any_of(t.points.begin(), t.points.end(),
-                                       [c](const Vec3& v) { return std::abs(v.z() - c) <= 1e-12 * std::max(1.0, std::abs(c)); });
+    const bool on_vertex = std::any_of(t.points.begin(), t.points.end(), [c](const Vec3& v) {
+      return std::abs(v.z() - c) <= 1e-12 * std::max(1.0, std::abs(c));
+    });
     if (!on_vertex) break;
     c += (toward > edge ? step : -step) / 7.0;
   }

@@ -74,9 +74,17 @@ void read_obstacle(const YamlFile& f, const std::filesystem::path& path, const Y
                    std::vector<Obstacle>& out) {
   const std::string field = fmt::format("obstacles[{}]", index);
   if (!node.IsMap()) f.fail(node, field, "must be a mapping with one of mesh, box, occupancy_grid");
-  static const std::set<std::string> known{"mesh",  "box", "occupancy_grid", "pose",
-                                           "scale", "up_axis", "name", "z_m", "height",
-                                           "min_obstacle_height_m", "max_obstacle_height_m"};
+  static const std::set<std::string> known{"mesh",
+                                           "box",
+                                           "occupancy_grid",
+                                           "pose",
+                                           "scale",
+                                           "up_axis",
+                                           "name",
+                                           "z_m",
+                                           "height",
+                                           "min_obstacle_height_m",
+                                           "max_obstacle_height_m"};
   for (const auto& kv : node) {
     const auto key = f.key(kv.first, field);
     if (!known.contains(key)) f.fail(kv.first, fmt::format("{}.{}", field, key), "is not a known obstacle field");
@@ -154,10 +162,20 @@ Scenario load_scene_yaml(const std::filesystem::path& path, const YAML::Node& ro
   Scenario s;
   s.source = path;
   s.name = path.stem().string();
-  static const std::set<std::string> known{
-      "name",         "robot",     "bounds", "start",          "goal",     "goal_tolerance_m",
-      "time_limit_s", "obstacles", "faults", "fault_schedule", "missions", "description",
-      "min_obstacle_height_m", "max_obstacle_height_m"};
+  static const std::set<std::string> known{"name",
+                                           "robot",
+                                           "bounds",
+                                           "start",
+                                           "goal",
+                                           "goal_tolerance_m",
+                                           "time_limit_s",
+                                           "obstacles",
+                                           "faults",
+                                           "fault_schedule",
+                                           "missions",
+                                           "description",
+                                           "min_obstacle_height_m",
+                                           "max_obstacle_height_m"};
   for (const auto& kv : root) {
     const auto key = f.key(kv.first, "scene");
     if (!known.contains(key)) f.fail(kv.first, key, "is not a known scene field");
@@ -274,8 +292,8 @@ HeightBand height_band(const Scenario& scenario, const RobotParameters& robot) {
 }
 
 CollisionWorld make_collision_world(const Scenario& scenario, const RobotParameters& robot) {
-  return CollisionWorld(scenario.bounds, scenario.obstacles, Footprint{robot.footprint_length_m, robot.footprint_width_m},
-                        height_band(scenario, robot));
+  return CollisionWorld(scenario.bounds, scenario.obstacles,
+                        Footprint{robot.footprint_length_m, robot.footprint_width_m}, height_band(scenario, robot));
 }
 
 void validate_missions(const Scenario& scenario, const CollisionWorld& world) {

@@ -1,0 +1,275 @@
+// The height-band slicer against analytic references: what a ground robot meets of 3-D solids.
+
+#include <gtest/gtest.h>
+
+#include <Eigen/Geometry>
+#include <algorithm>
+#include <cmath>
+#include <numbers>
+
+#include "faultnav/collision/collision_world.hpp"
+#include "faultnav/collision/height_band.hpp"
+#include "faultnav/robot/error.hpp"
+#include "faultnav/scene/scenario.hpp"
+#include "planar_reference.hpp"
+#include "test_support.hpp"
+
+namespace faultnav {
+namespace {
+
+const Footprint kFootprint{1.2, 0.7};
+const Bounds2 kBounds{-10, -10, 10, 10};
+
+// A closed box mesh (12 triangles) with corners lo..hi, turned by `rotation` about `pivot`.
+TriangleMesh box_mesh(const Eigen::Vector3d& lo, const Eigen::Vector3d& hi,
+                      const Eigen::Matrix3d& rotation = Eigen::Matrix3d::Identity(),
+                      const Eigen::Vector3d& pivot = Eigen::Vector3d::Zero()) {
+  TriangleMesh m;
+  for (int k = 0; k < 8; ++k) {
+    const Eigen::Vector3d c((k & 1) ? hi.x() : lo.x(), (k & 2) ? hi.y() : lo.y(), (k & 4) ? hi.z() : lo.z());
+    m.vertices.push_back(pivot + rotation * (c - pivot));
+  }
+  m.triangles = {{0, 2, 1}, {1, 2, 3}, {4, 5, 6}, {5, 7, 6}, {0, 1, 4}, {1, 5, 4},
+                 {2, 6, 3}, {3, 6, 7}, {0, 4, 2}, {2, 4, 6}, {1, 3, 5}, {3, 7, 5}};
+  m.source = "box";
+  return m;
+}
+
+// A closed prism over a regular n-gon of radius r, from z0 to z1.
+TriangleMesh cylinder_mesh(double r, double z0, double z1, int n, test::Polygon& outline) {
+  TriangleMesh m;
+  outline.clear();
+  for (int k = 0; k < n; ++k) {
+    const double a = 2 * std::numbers::pi * k / n;
+    outline.emplace_back(r * std::cos(a), r * std::sin(a));
+    m.vertices.emplace_back(r * std::cos(a), r * std::sin(a), z0);
+    m.vertices.emplace_back(r * std::cos(a), r * std::sin(a), z1);
+  }
+  m.vertices.emplace_back(0, 0, z0);
+  m.vertices.emplace_back(0, 0, z1);
+  const int bottom = 2 * n;
+  const int top = 2 * n + 1;
+  for (int k = 0; k < n; ++k) {
+    const int a = 2 * k;
+    const int b = 2 * ((k + 1) % n);
+    m.triangles.push_back({a, b, a + 1});
+    m.triangles.push_back({b, b + 1, a + 1});
+    m.triangles.push_back({bottom, b, a});
+    m.triangles.push_back({top, a + 1, b + 1});
+  }
+  m.source = "cylinder";
+  return m;
+}
+
+test::Polygon rectangle(double x0, double y0, double x1, double y1) {
+  return {{x0, y0}, {x1, y0}, {x1, y1}, {x0, y1}};
+}
+
+// Compares the world with reference polygons (the exact projection of what lies in the band)
+// at random poses: overlap, and distance to 1e-9 m.
+void expect_matches(const CollisionWorld& world, const std::vector<test::Polygon>& reference, int poses = 3000) {
+  test::Random rnd(7);
+  int compared = 0;
+  for (int k = 0; k < poses; ++k) {
+    const Pose2 pose{rnd.uniform(-8, 8), rnd.uniform(-8, 8), rnd.uniform(-4, 4)};
+    const auto corners = world.footprint_corners(pose);
+    const test::Polygon robot(corners.begin(), corners.end());
+    bool overlaps = false;
+    double best = std::numeric_limits<double>::infinity();
+    for (const auto& poly : reference) {
+      if (test::overlap(robot, poly))
+        overlaps = true;
+      else
+        best = std::min(best, test::distance(robot, poly).distance);
+    }
+    if (!overlaps && best < 1e-7) continue;  // touching: either answer is right
+    ASSERT_EQ(world.collides_with_obstacle(pose), overlaps) << pose.x_m << ", " << pose.y_m << ", " << pose.theta_rad;
+    const auto nearest = world.nearest_obstacle(pose);
+    ASSERT_EQ(nearest.in_collision, overlaps);
+    if (!overlaps) {
+      if (std::isinf(best)) {
+        ASSERT_TRUE(std::isinf(nearest.distance_m));
+      } else {
+        ASSERT_NEAR(nearest.distance_m, best, 1e-9) << pose.x_m << ", " << pose.y_m << ", " << pose.theta_rad;
+      }
+      ++compared;
+    }
+  }
+  EXPECT_GT(compared, poses / 4);
+}
+
+CollisionWorld world_of(std::vector<Obstacle> obstacles, HeightBand band = {}) {
+  return CollisionWorld(kBounds, std::move(obstacles), kFootprint, band);
+}
+
+TEST(HeightBand, WallCrossingTheBandBlocksWithItsOutline) {
+  const auto world = world_of({{"wall", box_mesh({-3, 1, 0}, {4, 1.3, 1.0})}});
+  EXPECT_EQ(world.band_counts()[0], (BandCounts{8, 2, 2}));
+  expect_matches(world, {rectangle(-3, 1, 4, 1.3)});
+}
+
+TEST(HeightBand, FootprintInsideAThickColumnIsInCollision) {
+  // The column spans the whole band: only its vertical sides reach into it, and its filled
+  // cross-section makes a footprint well inside it a collision.
+  const auto world = world_of({{"column", box_mesh({-3, -3, -1}, {3, 3, 2})}});
+  EXPECT_TRUE(world.collides_with_obstacle({0, 0, 0.3}));
+  EXPECT_TRUE(world.nearest({0, 0, 0.3}).in_collision);
+  EXPECT_FALSE(world.is_valid({0, 0, 0.3}));
+  expect_matches(world, {rectangle(-3, -3, 3, 3)});
+}
+
+TEST(HeightBand, CylinderIsItsPolygonalCrossSection) {
+  test::Polygon outline;
+  const auto world = world_of({{"cylinder", cylinder_mesh(2.5, -0.5, 3.0, 48, outline)}});
+  EXPECT_TRUE(world.collides_with_obstacle({0.2, -0.1, 1.0}));
+  expect_matches(world, {outline});
+}
+
+TEST(HeightBand, FloorAndBeamAreNotObstacles) {
+  // The new-user world: one mesh with an open floor quad and a wall, a floor slab, and a
+  // beam 2 m up. (A mesh that is flat as a whole is a planar drawing and blocks: see below.)
+  TriangleMesh room = box_mesh({2, -6, 0}, {2.2, 6, 2.5});
+  const int base = static_cast<int>(room.vertices.size());
+  for (const auto& v : {Eigen::Vector3d(-9, -9, 0.02), {9, -9, 0.02}, {9, 9, 0.02}, {-9, 9, 0.02}}) {
+    room.vertices.push_back(v);
+  }
+  room.triangles.push_back({base, base + 1, base + 2});
+  room.triangles.push_back({base, base + 2, base + 3});
+  const auto world = world_of({{"slab", box_mesh({-9, -9, -0.2}, {9, 9, 0.0})},
+                               {"room", room},
+                               {"beam", box_mesh({-9, -0.2, 2.0}, {9, 0.2, 2.3})}});
+  EXPECT_EQ(world.band_counts()[0].dropped_ground, 12U);
+  EXPECT_EQ(world.band_counts()[1], (BandCounts{8, 4, 2}));  // the quad and the wall's bottom are ground
+  EXPECT_EQ(world.band_counts()[2].dropped_overhead, 12U);
+  EXPECT_TRUE(world.is_valid({-4, 0, 0}));  // under the beam, on the floor
+  expect_matches(world, {rectangle(2, -6, 2.2, 6)});
+  // Raise the band's top into the beam and it blocks.
+  const auto tall = world_of({{"beam", box_mesh({-9, -0.2, 2.0}, {9, 0.2, 2.3})}}, {0.05, 2.1});
+  EXPECT_FALSE(tall.is_valid({-4, 0, 0}));
+}
+
+TEST(HeightBand, ShortRobotPassesUnderATableATallOneDoesNot) {
+  std::vector<Obstacle> table{{"top", box_mesh({-1, -1, 0.7}, {1, 1, 0.75})}};
+  std::vector<test::Polygon> legs;
+  for (const double x : {-1.0, 0.95}) {
+    for (const double y : {-1.0, 0.95}) {
+      table.push_back({"leg", box_mesh({x, y, 0}, {x + 0.05, y + 0.05, 0.7})});
+      legs.push_back(rectangle(x, y, x + 0.05, y + 0.05));
+    }
+  }
+  const auto short_robot = world_of(table, {0.05, 0.6});
+  EXPECT_TRUE(short_robot.is_valid({0, 0, 0}));
+  expect_matches(short_robot, legs);
+  const auto tall_robot = world_of(table, {0.05, 0.9});
+  EXPECT_FALSE(tall_robot.is_valid({0, 0, 0}));
+}
+
+// A box turned 30° about x crosses both band edges with sloped faces: its shadow within the band
+// is x in [x0, x1] times the y-range of (turned square ∩ slab) in the y–z plane, computed here
+// from the square's vertices and its edges' crossings of the two planes.
+TEST(HeightBand, TiltedBoxCrossingTheBandEdges) {
+  const double angle = std::numbers::pi / 6;
+  const Eigen::Matrix3d turn = Eigen::AngleAxisd(angle, Eigen::Vector3d::UnitX()).toRotationMatrix();
+  const Eigen::Vector3d pivot(0, 0, 0.3);
+  const auto mesh = box_mesh({-2, -0.5, -0.2}, {3, 0.5, 0.8}, turn, pivot);
+  const HeightBand band{0.05, 0.6};
+  std::vector<Eigen::Vector2d> square;  // (y, z), in order around the square
+  for (const auto& [y, z] : {std::pair{-0.5, -0.2}, {0.5, -0.2}, {0.5, 0.8}, {-0.5, 0.8}}) {
+    const Eigen::Vector3d p = pivot + turn * (Eigen::Vector3d(0, y, z) - pivot);
+    square.emplace_back(p.y(), p.z());
+  }
+  double y_lo = std::numeric_limits<double>::infinity();
+  double y_hi = -y_lo;
+  for (std::size_t i = 0; i < 4; ++i) {
+    const Eigen::Vector2d a = square[i];
+    const Eigen::Vector2d b = square[(i + 1) % 4];
+    if (a.y() >= band.min_obstacle_height_m && a.y() <= band.max_obstacle_height_m) {
+      y_lo = std::min(y_lo, a.x());
+      y_hi = std::max(y_hi, a.x());
+    }
+    for (const double plane : {band.min_obstacle_height_m, band.max_obstacle_height_m}) {
+      if ((a.y() - plane) * (b.y() - plane) < 0) {
+        const double y = a.x() + (plane - a.y()) / (b.y() - a.y()) * (b.x() - a.x());
+        y_lo = std::min(y_lo, y);
+        y_hi = std::max(y_hi, y);
+      }
+    }
+  }
+  const auto world = world_of({{"tilted", mesh}}, band);
+  expect_matches(world, {rectangle(-2, y_lo, 3, y_hi)});
+}
+
+TEST(HeightBand, FlatDrawingBlocksWhateverTheBand) {
+  TriangleMesh drawing;  // a wall drawn as a flat rectangle at z = 0
+  drawing.vertices = {{-1, 2, 0}, {5, 2, 0}, {5, 2.4, 0}, {-1, 2.4, 0}};
+  drawing.triangles = {{0, 1, 2}, {0, 2, 3}};
+  drawing.source = "drawing";
+  const auto world = world_of({{"drawing", drawing}});
+  EXPECT_EQ(world.band_counts()[0].kept, 2U);
+  expect_matches(world, {rectangle(-1, 2, 5, 2.4)});
+}
+
+TEST(HeightBand, ObstacleLimitsOverrideTheWorldBand) {
+  Obstacle beam{"beam", box_mesh({-9, -0.2, 2.0}, {9, 0.2, 2.3})};
+  beam.max_obstacle_height_m = 2.5;
+  const auto world = world_of({beam});
+  EXPECT_FALSE(world.is_valid({0, 0, 0}));
+  Obstacle bad = beam;
+  bad.min_obstacle_height_m = 3.0;
+  EXPECT_THROW((void)world_of({bad}), Error);
+  EXPECT_THROW((void)world_of({}, {0.5, 0.5}), Error);
+  EXPECT_THROW((void)world_of({}, {std::nan(""), 0.5}), Error);
+}
+
+// The paper's extruded walls sliced through the band give what their full outlines gave: the
+// convex hull of each wall's vertices (the walls are boxes), distances to 1e-9 m.
+TEST(HeightBand, PaperMapWallsAreTheirOutlines) {
+  const Scenario scenario = load_scenario(test::source_path("maps/paper.yaml"));
+  const RobotParameters robot = load_robot_parameters(scenario.robot_file);
+  const CollisionWorld world = make_collision_world(scenario, robot);
+  std::vector<test::Polygon> hulls;
+  for (const Obstacle& o : scenario.obstacles) {
+    std::vector<Eigen::Vector2d> points;
+    for (const auto& v : std::get<TriangleMesh>(o.shape).vertices) points.push_back(v.head<2>());
+    std::sort(points.begin(), points.end(),
+              [](const auto& a, const auto& b) { return a.x() < b.x() || (a.x() == b.x() && a.y() < b.y()); });
+    const auto cross = [](const Eigen::Vector2d& o2, const Eigen::Vector2d& a, const Eigen::Vector2d& b) {
+      return (a - o2).x() * (b - o2).y() - (a - o2).y() * (b - o2).x();
+    };
+    test::Polygon hull;  // Andrew's monotone chain, counter-clockwise
+    for (int pass = 0; pass < 2; ++pass) {
+      const std::size_t start = hull.size();
+      for (const auto& p : points) {
+        while (hull.size() >= start + 2 && cross(hull[hull.size() - 2], hull.back(), p) <= 0) hull.pop_back();
+        hull.push_back(p);
+      }
+      hull.pop_back();
+      std::reverse(points.begin(), points.end());
+    }
+    hulls.push_back(hull);
+  }
+  test::Random rnd(11);
+  int compared = 0;
+  for (int k = 0; k < 4000; ++k) {
+    const Pose2 pose{rnd.uniform(0, 45), rnd.uniform(0, 45), rnd.uniform(-4, 4)};
+    const auto c = world.footprint_corners(pose);
+    const test::Polygon robot_polygon(c.begin(), c.end());
+    bool overlaps = false;
+    double best = std::numeric_limits<double>::infinity();
+    for (const auto& h : hulls) {
+      if (test::overlap(robot_polygon, h))
+        overlaps = true;
+      else
+        best = std::min(best, test::distance(robot_polygon, h).distance);
+    }
+    ASSERT_EQ(world.collides_with_obstacle(pose), overlaps);
+    if (!overlaps) {
+      ASSERT_NEAR(world.nearest_obstacle(pose).distance_m, best, 1e-9);
+      ++compared;
+    }
+  }
+  EXPECT_GT(compared, 3000);
+}
+
+}  // namespace
+}  // namespace faultnav
