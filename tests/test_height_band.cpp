@@ -67,11 +67,13 @@ test::Polygon rectangle(double x0, double y0, double x1, double y1) {
 
 // Compares the world with reference polygons (the exact projection of what lies in the band)
 // at random poses: overlap, and distance to 1e-9 m.
-void expect_matches(const CollisionWorld& world, const std::vector<test::Polygon>& reference, int poses = 3000) {
+void expect_matches(const CollisionWorld& world, const std::vector<test::Polygon>& reference,
+                    const Bounds2& sampled = {-8, -8, 8, 8}, int poses = 3000) {
   test::Random rnd(7);
   int compared = 0;
   for (int k = 0; k < poses; ++k) {
-    const Pose2 pose{rnd.uniform(-8, 8), rnd.uniform(-8, 8), rnd.uniform(-4, 4)};
+    const Pose2 pose{rnd.uniform(sampled.x_min_m, sampled.x_max_m), rnd.uniform(sampled.y_min_m, sampled.y_max_m),
+                     rnd.uniform(-4, 4)};
     const auto corners = world.footprint_corners(pose);
     const test::Polygon robot(corners.begin(), corners.end());
     bool overlaps = false;
@@ -248,27 +250,7 @@ TEST(HeightBand, PaperMapWallsAreTheirOutlines) {
     }
     hulls.push_back(hull);
   }
-  test::Random rnd(11);
-  int compared = 0;
-  for (int k = 0; k < 4000; ++k) {
-    const Pose2 pose{rnd.uniform(0, 45), rnd.uniform(0, 45), rnd.uniform(-4, 4)};
-    const auto c = world.footprint_corners(pose);
-    const test::Polygon robot_polygon(c.begin(), c.end());
-    bool overlaps = false;
-    double best = std::numeric_limits<double>::infinity();
-    for (const auto& h : hulls) {
-      if (test::overlap(robot_polygon, h))
-        overlaps = true;
-      else
-        best = std::min(best, test::distance(robot_polygon, h).distance);
-    }
-    ASSERT_EQ(world.collides_with_obstacle(pose), overlaps);
-    if (!overlaps) {
-      ASSERT_NEAR(world.nearest_obstacle(pose).distance_m, best, 1e-9);
-      ++compared;
-    }
-  }
-  EXPECT_GT(compared, 3000);
+  expect_matches(world, hulls, {0, 0, 45, 45}, 4000);
 }
 
 }  // namespace
