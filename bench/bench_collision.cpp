@@ -60,6 +60,60 @@ void BM_Collides(benchmark::State& state) {
 }
 BENCHMARK(BM_Collides)->Arg(10)->Arg(10000)->Unit(benchmark::kMicrosecond);
 
+// A closed box mesh (12 triangles) over a box obstacle's rectangle, from z0 to z1.
+TriangleMesh box_mesh(const BoxObstacle& b, double z0, double z1) {
+  TriangleMesh m;
+  for (const double z : {z0, z1}) {
+    for (const auto& c : corners(b)) m.vertices.emplace_back(c.x(), c.y(), z);
+  }
+  m.triangles = {{0, 1, 2}, {0, 2, 3}, {4, 6, 5}, {4, 7, 6}, {0, 4, 1}, {1, 4, 5},
+                 {1, 5, 2}, {2, 5, 6}, {2, 6, 3}, {3, 6, 7}, {3, 7, 0}, {0, 7, 4}};
+  m.source = "box";
+  return m;
+}
+
+// The same random box field with every box a closed 2 m mesh read through the height band:
+// the sliced geometry is the boxes' rectangles, so this compares with BM_NearestObstacle.
+void BM_SlicedMeshNearest(benchmark::State& state) {
+  const auto boxes = make_field(static_cast<int>(state.range(0)));
+  std::vector<Obstacle> meshes;
+  for (const Obstacle& o : boxes.world->obstacles()) meshes.push_back({"mesh", box_mesh(std::get<BoxObstacle>(o.shape), 0.0, 2.0)});
+  const CollisionWorld world(boxes.world->bounds(), std::move(meshes), boxes.world->footprint());
+  std::size_t i = 0;
+  for (auto _ : state) benchmark::DoNotOptimize(world.nearest(boxes.poses[i++ & 511]));
+  state.counters["obstacles"] = static_cast<double>(state.range(0));
+}
+BENCHMARK(BM_SlicedMeshNearest)->Arg(10)->Arg(100)->Arg(1000)->Arg(10000)->Unit(benchmark::kMicrosecond);
+
+// Slicing and building a world from one mesh of about 10^6 triangles: 83 334 closed boxes with
+// random heights (a third below the band, a third across it, a third above).
+void BM_SliceMillionTriangleMesh(benchmark::State& state) {
+  std::mt19937_64 rng(3);
+  std::uniform_real_distribution<double> pos(0.0, 1000.0);
+  std::uniform_real_distribution<double> size(0.3, 2.0);
+  std::uniform_real_distribution<double> base(-1.0, 2.0);
+  TriangleMesh mesh;
+  mesh.source = "million";
+  for (int k = 0; k < 83334; ++k) {
+    BoxObstacle b;
+    b.center_x_m = pos(rng);
+    b.center_y_m = pos(rng);
+    b.length_m = size(rng);
+    b.width_m = size(rng);
+    const double z0 = base(rng);
+    const TriangleMesh box = box_mesh(b, z0, z0 + 0.5);
+    const int offset = static_cast<int>(mesh.vertices.size());
+    mesh.vertices.insert(mesh.vertices.end(), box.vertices.begin(), box.vertices.end());
+    for (const auto& t : box.triangles) mesh.triangles.push_back({t[0] + offset, t[1] + offset, t[2] + offset});
+  }
+  for (auto _ : state) {
+    const CollisionWorld world({-1, -1, 1001, 1001}, {{"million", mesh}}, Footprint{1.2, 0.7});
+    benchmark::DoNotOptimize(world.ground_polygons().size());
+  }
+  state.counters["triangles"] = static_cast<double>(mesh.triangles.size());
+}
+BENCHMARK(BM_SliceMillionTriangleMesh)->Unit(benchmark::kMillisecond)->Iterations(2);
+
 // The paper map: four wall meshes of 12 triangles each.
 void BM_PaperMapNearest(benchmark::State& state) {
   const auto scenario = load_scenario(std::string(FAULTNAV_SOURCE_DIR) + "/maps/paper.yaml");

@@ -70,6 +70,11 @@ void MapOptions::add_to(CLI::App& command, bool map_required) {
   auto* map =
       command.add_option("MAP", map_file, "Scene YAML, ROS map_server YAML, or a mesh file (STL, OBJ, DAE, ...)");
   if (map_required) map->required();
+  add_map_flags(command);
+  command.add_option("--robot", robot_file, "Robot parameter YAML (default: the map's, else the shipped omniRob)");
+}
+
+void MapOptions::add_map_flags(CLI::App& command) {
   command.add_option("--start", start, "Start pose x,y,theta [m, m, rad] (required for a bare mesh)");
   command.add_option("--goal", goal, "Goal x,y [m] (required for a bare mesh)");
   command.add_option("--bounds", bounds,
@@ -80,7 +85,11 @@ void MapOptions::add_to(CLI::App& command, bool map_required) {
   command.add_option("--max-obstacle-height", max_obstacle_height,
                      "Top of the height band [m]: what lies at or above it can be driven under (default: the map's, "
                      "else the robot's footprint_height_m)");
-  command.add_option("--robot", robot_file, "Robot parameter YAML (default: the map's, else the shipped omniRob)");
+  command.add_option("--model-path", model_paths, "SDF: a directory of models for model:// URIs (repeatable)");
+  command.add_option("--exclude-model", exclude_models,
+                     "SDF: leave this model out, e.g. the robot itself (repeatable)");
+  command.add_flag("--skip-missing-models", skip_missing_models,
+                   "SDF: an <include> that does not resolve is a warning, not an error");
 }
 
 ScenarioOverrides MapOptions::overrides() const {
@@ -106,11 +115,19 @@ ScenarioOverrides MapOptions::overrides() const {
     o.max_obstacle_height_m = parse_numbers(max_obstacle_height, "--max-obstacle-height", 1, 1)[0];
     if (*o.max_obstacle_height_m <= 0.0) throw Error("--max-obstacle-height: must be > 0");
   }
+  for (const auto& dir : model_paths) {
+    std::error_code ec;
+    if (!std::filesystem::is_directory(dir, ec)) throw Error(fmt::format("--model-path: '{}' is not a directory", dir));
+    o.sdf.model_paths.emplace_back(dir);
+  }
+  o.sdf.exclude_models = exclude_models;
+  o.sdf.skip_missing_models = skip_missing_models;
   return o;
 }
 
 LoadedMap load_map(const MapOptions& options) {
   Scenario scenario = load_scenario(options.map_file, options.overrides());
+  for (const auto& warning : scenario.warnings) std::cerr << "faultnav: warning: " << warning << "\n";
   RobotParameters robot = !options.robot_file.empty()    ? load_robot_parameters(options.robot_file)
                           : !scenario.robot_file.empty() ? load_robot_parameters(scenario.robot_file)
                                                          : robot_from_option("");

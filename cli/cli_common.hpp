@@ -4,6 +4,7 @@
 #include <filesystem>
 #include <functional>
 #include <string>
+#include <vector>
 
 #include "faultnav/robot/robot_parameters.hpp"
 #include "faultnav/scene/scenario.hpp"
@@ -40,8 +41,14 @@ struct MapOptions {
   std::string bounds;
   std::string min_obstacle_height;
   std::string max_obstacle_height;
+  std::vector<std::string> model_paths;
+  std::vector<std::string> exclude_models;
+  bool skip_missing_models = false;
   std::string robot_file;
   void add_to(CLI::App& command, bool map_required = true);
+  //! The flags that place or read a map (--start, --goal, --bounds, the band, SDF model paths),
+  //! for commands with their own MAP and --robot arguments.
+  void add_map_flags(CLI::App& command);
   [[nodiscard]] ScenarioOverrides overrides() const;
 };
 

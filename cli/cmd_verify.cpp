@@ -2,16 +2,16 @@
 // trajectory re-checked for collisions independently of the controller; a terminal table,
 // JUnit XML and JSON. Exit 0 when every case passes, 1 when any fails, 2 on bad input.
 
-#include <CLI/CLI.hpp>
 #include <fmt/format.h>
+#include <CLI/CLI.hpp>
 
 #include <atomic>
-#include <cmath>
 #include <chrono>
+#include <cmath>
 #include <iostream>
 #include <memory>
-#include <optional>
 #include <mutex>
+#include <optional>
 #include <thread>
 
 #include "commands.hpp"
@@ -23,6 +23,7 @@ namespace {
 
 struct VerifyOptions {
   std::vector<std::string> maps;
+  MapOptions map_flags;  // --start/--goal/--bounds, band and SDF flags, for every MAP
   std::string faults = "all";
   std::string planner = "fuzzy";
   std::string junit;
@@ -38,7 +39,7 @@ struct VerifyCase {
   std::size_t map = 0;
   std::size_t mission = 0;
   FaultSet faults;
-  std::string invalid;        // why the mission itself is invalid, if it is
+  std::string invalid;  // why the mission itself is invalid, if it is
   // results
   bool passed = false;
   std::string outcome;
@@ -79,9 +80,10 @@ std::string independent_collision_check(const CollisionWorld& world, const RunRe
     const auto& a = r.trajectory[i - 1];
     const auto& b = r.trajectory[i];
     if (!check_motion(world, a.state.pose, b.state.pose, 1e-6).free) {
-      return fmt::format("independent check: the footprint touches an obstacle or the boundary between t = {:.2f} s and "
-                         "{:.2f} s near ({:.2f}, {:.2f})",
-                         a.time_s, b.time_s, b.state.pose.x_m, b.state.pose.y_m);
+      return fmt::format(
+          "independent check: the footprint touches an obstacle or the boundary between t = {:.2f} s and "
+          "{:.2f} s near ({:.2f}, {:.2f})",
+          a.time_s, b.time_s, b.state.pose.x_m, b.state.pose.y_m);
     }
   }
   return "";
@@ -99,8 +101,9 @@ int run_verify(const VerifyOptions& options) {
   std::vector<VerifyCase> cases;
   for (std::size_t m = 0; m < options.maps.size(); ++m) {
     LoadedVerifyMap loaded;
-    loaded.scenario = load_scenario(options.maps[m]);  // malformed input: exit 2
-    loaded.robot = !options.robot_file.empty()            ? load_robot_parameters(options.robot_file)
+    loaded.scenario = load_scenario(options.maps[m], options.map_flags.overrides());  // malformed input: exit 2
+    for (const auto& warning : loaded.scenario.warnings) std::cerr << "faultnav: warning: " << warning << "\n";
+    loaded.robot = !options.robot_file.empty()           ? load_robot_parameters(options.robot_file)
                    : !loaded.scenario.robot_file.empty() ? load_robot_parameters(loaded.scenario.robot_file)
                                                          : robot_from_option("");
     loaded.model = std::make_unique<MecanumModel>(loaded.robot);
@@ -140,12 +143,13 @@ int run_verify(const VerifyOptions& options) {
     } else {
       RunOptions o;
       o.seed = options.seed;
-      o.max_time_s = options.max_time_s                 ? *options.max_time_s
+      o.max_time_s = options.max_time_s                ? *options.max_time_s
                      : map.scenario.time_limit_s > 0.0 ? map.scenario.time_limit_s
                                                        : 600.0;
       o.goal_tolerance_m = map.scenario.goal_tolerance_m;
       const Mission& mission = map.scenario.missions[c.mission];
-      const RunResult r = drive(options.planner, *map.model, *map.world, rules, mission, c.faults, map.scenario.fault_schedule, o);
+      const RunResult r =
+          drive(options.planner, *map.model, *map.world, rules, mission, c.faults, map.scenario.fault_schedule, o);
       c.outcome = std::string(to_string(r.outcome));
       c.message = r.message;
       c.path_length_m = r.path_length_m;
@@ -179,9 +183,10 @@ int run_verify(const VerifyOptions& options) {
                    {"wall_time_s", c.wall_time_s}});
   }
   if (!options.junit.empty()) {
-    std::string xml = fmt::format("<?xml version=\"1.0\" encoding=\"UTF-8\"?>\n<testsuites name=\"faultnav verify\" tests=\"{}\" "
-                                  "failures=\"{}\" errors=\"0\" time=\"{:.3f}\">\n",
-                                  cases.size(), failures, total_time);
+    std::string xml = fmt::format(
+        "<?xml version=\"1.0\" encoding=\"UTF-8\"?>\n<testsuites name=\"faultnav verify\" tests=\"{}\" "
+        "failures=\"{}\" errors=\"0\" time=\"{:.3f}\">\n",
+        cases.size(), failures, total_time);
     for (std::size_t m = 0; m < maps.size(); ++m) {
       std::size_t tests = 0, failed = 0;
       double time = 0.0;
@@ -191,18 +196,20 @@ int run_verify(const VerifyOptions& options) {
         failed += c.passed ? 0 : 1;
         time += c.wall_time_s;
       }
-      xml += fmt::format("  <testsuite name=\"{}\" tests=\"{}\" failures=\"{}\" errors=\"0\" time=\"{:.3f}\" file=\"{}\">\n",
-                         xml_escape(maps[m].scenario.name), tests, failed, time, xml_escape(maps[m].scenario.source.string()));
+      xml += fmt::format(
+          "  <testsuite name=\"{}\" tests=\"{}\" failures=\"{}\" errors=\"0\" time=\"{:.3f}\" file=\"{}\">\n",
+          xml_escape(maps[m].scenario.name), tests, failed, time, xml_escape(maps[m].scenario.source.string()));
       for (const auto& c : cases) {
         if (c.map != m) continue;
         const std::string mission = maps[m].scenario.missions[c.mission].name;
         xml += fmt::format("    <testcase classname=\"{}.{}\" name=\"faults {} ({})\" time=\"{:.3f}\"",
-                           xml_escape(maps[m].scenario.name), xml_escape(mission), c.faults.to_string(), c.state, c.wall_time_s);
+                           xml_escape(maps[m].scenario.name), xml_escape(mission), c.faults.to_string(), c.state,
+                           c.wall_time_s);
         if (c.passed) {
           xml += "/>\n";
         } else {
-          xml += fmt::format(">\n      <failure type=\"{}\" message=\"{}: {}\">{}</failure>\n    </testcase>\n", c.outcome,
-                             c.outcome, xml_escape(c.message), xml_escape(c.message));
+          xml += fmt::format(">\n      <failure type=\"{}\" message=\"{}: {}\">{}</failure>\n    </testcase>\n",
+                             c.outcome, c.outcome, xml_escape(c.message), xml_escape(c.message));
         }
       }
       xml += "  </testsuite>\n";
@@ -213,13 +220,13 @@ int run_verify(const VerifyOptions& options) {
   if (options.json) {
     std::cout << all.dump(2) << "\n";
   } else {
-    std::cout << fmt::format("{:<12} {:<10} {:<7} {:<5} {:<15} {:>9} {:>10} {:>8}  {}\n", "map", "mission", "faults", "state",
-                             "outcome", "path [m]", "clear [m]", "time [s]", "result");
+    std::cout << fmt::format("{:<12} {:<10} {:<7} {:<5} {:<15} {:>9} {:>10} {:>8}  {}\n", "map", "mission", "faults",
+                             "state", "outcome", "path [m]", "clear [m]", "time [s]", "result");
     for (const auto& c : cases) {
-      std::cout << fmt::format("{:<12} {:<10} {:<7} {:<5} {:<15} {:>9.2f} {:>10.3f} {:>8.3f}  {}\n", maps[c.map].scenario.name,
-                               maps[c.map].scenario.missions[c.mission].name, c.faults.to_string(), c.state, c.outcome,
-                               c.path_length_m, c.min_clearance_m, c.wall_time_s,
-                               c.passed ? "PASS" : "FAIL: " + c.message);
+      std::cout << fmt::format("{:<12} {:<10} {:<7} {:<5} {:<15} {:>9.2f} {:>10.3f} {:>8.3f}  {}\n",
+                               maps[c.map].scenario.name, maps[c.map].scenario.missions[c.mission].name,
+                               c.faults.to_string(), c.state, c.outcome, c.path_length_m, c.min_clearance_m,
+                               c.wall_time_s, c.passed ? "PASS" : "FAIL: " + c.message);
     }
     std::cout << fmt::format("{} passed, {} failed\n", cases.size() - failures, failures);
   }
@@ -230,9 +237,15 @@ int run_verify(const VerifyOptions& options) {
 
 void add_verify_commands(CLI::App& app, CommandRunner& runner) {
   auto options = std::make_shared<VerifyOptions>();
-  auto* verify = app.add_subcommand("verify", "CI check: every map x mission x fault set reaches its goal with no collision");
-  verify->add_option("MAP", options->maps, "Scene YAML files (several allowed)")->required();
-  verify->add_option("--faults", options->faults, "all (the 11 controllable sets) or a list such as none,1,24 (S6 sets fail)");
+  auto* verify =
+      app.add_subcommand("verify", "CI check: every map x mission x fault set reaches its goal with no collision");
+  verify
+      ->add_option("MAP", options->maps,
+                   "Maps (several allowed): scene YAML, ROS map_server YAML, Gazebo SDF world or mesh file")
+      ->required();
+  options->map_flags.add_map_flags(*verify);
+  verify->add_option("--faults", options->faults,
+                     "all (the 11 controllable sets) or a list such as none,1,24 (S6 sets fail)");
   verify->add_option("--planner", options->planner, "fuzzy (the paper's controller) or hybrid (route guidance)")
       ->check(CLI::IsMember({"fuzzy", "hybrid"}));
   verify->add_option("--junit", options->junit, "Write JUnit XML here (one testcase per map x mission x fault set)");
@@ -240,7 +253,8 @@ void add_verify_commands(CLI::App& app, CommandRunner& runner) {
   verify->add_option("--robot", options->robot_file, "Robot parameter YAML (default: each map's)");
   verify->add_option("--rules", options->rules_dir, "Directory with the .fis rule bases");
   verify->add_option("--seed", options->seed, "Sensor-noise seed")->check(non_negative_integer());
-  verify->add_option("--max-time", options->max_time_s, "Time-out per case [s] (default: the map's time_limit_s, else 600)");
+  verify->add_option("--max-time", options->max_time_s,
+                     "Time-out per case [s] (default: the map's time_limit_s, else 600)");
   verify->add_flag("--json", options->json, "Print JSON instead of the table");
   verify->callback([&runner, options] { runner = [options] { return run_verify(*options); }; });
 }

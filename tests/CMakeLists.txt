@@ -27,6 +27,7 @@ faultnav_add_test(test_robot
 
 faultnav_add_test(test_collision
   SOURCES test_collision_world.cpp test_clearance_grid.cpp test_loaders.cpp test_height_band.cpp
+          test_sdf_world.cpp
   LIBS faultnav::scene Threads::Threads)
 
 # fuzzylite is GPL: the reference in tests and benchmarks only, never linked into the library.

@@ -53,11 +53,12 @@ TriangleMesh load_mesh(const std::filesystem::path& path, const MeshPlacement& p
     const aiMatrix4x4 transform = parent * node->mTransformation;
     for (unsigned m = 0; m < node->mNumMeshes; ++m) {
       const aiMesh* part = scene->mMeshes[node->mMeshes[m]];
+      if (!placement.submesh.empty() && placement.submesh != part->mName.C_Str()) continue;
       const int base = static_cast<int>(mesh.vertices.size());
       for (unsigned v = 0; v < part->mNumVertices; ++v) {
         const aiVector3D p = transform * part->mVertices[v];
         const Eigen::Vector3d local(p.x, p.y, p.z);
-        mesh.vertices.push_back(yaw * (placement.scale.cwiseProduct(up * local)) + offset);
+        mesh.vertices.push_back(yaw * (placement.rotation * placement.scale.cwiseProduct(up * local)) + offset);
       }
       for (unsigned f = 0; f < part->mNumFaces; ++f) {
         const aiFace& face = part->mFaces[f];
@@ -70,6 +71,9 @@ TriangleMesh load_mesh(const std::filesystem::path& path, const MeshPlacement& p
   };
   visit(scene->mRootNode, aiMatrix4x4());
 
+  if (!placement.submesh.empty() && mesh.triangles.empty()) {
+    throw Error(fmt::format("{}: no submesh named '{}'", source, placement.submesh));
+  }
   if (mesh.triangles.empty()) throw Error(fmt::format("{}: mesh has no (non-degenerate) triangles", source));
   Eigen::Vector3d lo = Eigen::Vector3d::Constant(INFINITY);
   Eigen::Vector3d hi = Eigen::Vector3d::Constant(-INFINITY);

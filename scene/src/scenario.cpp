@@ -5,6 +5,8 @@
 #include <numbers>
 #include <set>
 
+#include <Eigen/Geometry>
+
 #include "faultnav/scene/mesh_loader.hpp"
 #include "faultnav/scene/occupancy_grid.hpp"
 #include "yaml_fields.hpp"
@@ -67,13 +69,21 @@ FaultSet read_faults(const YamlFile& f, const YAML::Node& node, const std::strin
                                           : fmt::format("{}: field '{}'", f.source(), field));
 }
 
-void read_obstacle_shape(const YamlFile& f, const std::filesystem::path& path, const YAML::Node& node,
-                         const std::string& field, const std::string& name, std::vector<Obstacle>& out);
+struct ObstacleContext {
+  const YamlFile& f;
+  const std::filesystem::path& path;
+  const SdfOptions& sdf;
+  std::vector<std::string>& warnings;
+};
 
-void read_obstacle(const YamlFile& f, const std::filesystem::path& path, const YAML::Node& node, std::size_t index,
+void read_obstacle_shape(const ObstacleContext& context, const YAML::Node& node, const std::string& field,
+                         const std::string& name, std::vector<Obstacle>& out);
+
+void read_obstacle(const ObstacleContext& context, const YAML::Node& node, std::size_t index,
                    std::vector<Obstacle>& out) {
+  const YamlFile& f = context.f;
   const std::string field = fmt::format("obstacles[{}]", index);
-  if (!node.IsMap()) f.fail(node, field, "must be a mapping with one of mesh, box, occupancy_grid");
+  if (!node.IsMap()) f.fail(node, field, "must be a mapping with one of mesh, box, occupancy_grid, sdf");
   static const std::set<std::string> known{"mesh",
                                            "box",
                                            "occupancy_grid",
@@ -89,11 +99,12 @@ void read_obstacle(const YamlFile& f, const std::filesystem::path& path, const Y
     const auto key = f.key(kv.first, field);
     if (!known.contains(key)) f.fail(kv.first, fmt::format("{}.{}", field, key), "is not a known obstacle field");
   }
-  const int kinds = (node["mesh"] ? 1 : 0) + (node["box"] ? 1 : 0) + (node["occupancy_grid"] ? 1 : 0);
-  if (kinds != 1) f.fail(node, field, "must have exactly one of mesh, box, occupancy_grid");
+  const int kinds =
+      (node["mesh"] ? 1 : 0) + (node["box"] ? 1 : 0) + (node["occupancy_grid"] ? 1 : 0) + (node["sdf"] ? 1 : 0);
+  if (kinds != 1) f.fail(node, field, "must have exactly one of mesh, box, occupancy_grid, sdf");
   const std::string name = node["name"] ? f.text(node["name"], field + ".name") : field;
   const std::size_t first_new = out.size();
-  read_obstacle_shape(f, path, node, field, name, out);
+  read_obstacle_shape(context, node, field, name, out);
   for (std::size_t k = first_new; k < out.size(); ++k) {
     if (node["min_obstacle_height_m"]) {
       out[k].min_obstacle_height_m = f.non_negative(node["min_obstacle_height_m"], field + ".min_obstacle_height_m");
@@ -104,9 +115,41 @@ void read_obstacle(const YamlFile& f, const std::filesystem::path& path, const Y
   }
 }
 
-void read_obstacle_shape(const YamlFile& f, const std::filesystem::path& path, const YAML::Node& node,
-                         const std::string& field, const std::string& name, std::vector<Obstacle>& out) {
-  if (node["mesh"]) {
+// An SDF world's obstacles placed by a planar pose (x, y, yaw).
+void read_sdf_entry(const ObstacleContext& context, const YAML::Node& node, const std::string& field,
+                    std::vector<Obstacle>& out) {
+  const YamlFile& f = context.f;
+  Eigen::Isometry3d placement = Eigen::Isometry3d::Identity();
+  if (node["pose"]) {
+    const auto pose = f.numbers(node["pose"], field + ".pose", 2, 3);
+    placement.translation() = Eigen::Vector3d(pose[0], pose[1], 0.0);
+    placement.linear() =
+        Eigen::AngleAxisd(pose.size() == 3 ? pose[2] : 0.0, Eigen::Vector3d::UnitZ()).toRotationMatrix();
+  }
+  for (const auto& key : {"scale", "up_axis", "z_m", "height"}) {
+    if (node[key]) f.fail(node[key], fmt::format("{}.{}", field, key), "does not apply to an sdf entry");
+  }
+  const auto sdf_path = resolve(context.path, f.text(node["sdf"], field + ".sdf"));
+  SdfWorld world;
+  try {
+    world = load_sdf_world(sdf_path, context.sdf);
+  } catch (const Error& e) {
+    throw Error(fmt::format("{}: field '{}.sdf': {}", f.source(), field, e.what()));
+  }
+  for (Obstacle& o : world.obstacles) {
+    for (auto& v : std::get<TriangleMesh>(o.shape).vertices) v = placement * v;
+    out.push_back(std::move(o));
+  }
+  context.warnings.insert(context.warnings.end(), world.warnings.begin(), world.warnings.end());
+}
+
+void read_obstacle_shape(const ObstacleContext& context, const YAML::Node& node, const std::string& field,
+                         const std::string& name, std::vector<Obstacle>& out) {
+  const YamlFile& f = context.f;
+  const std::filesystem::path& path = context.path;
+  if (node["sdf"]) {
+    read_sdf_entry(context, node, field, out);
+  } else if (node["mesh"]) {
     MeshPlacement placement;
     if (node["pose"]) {
       const auto pose = f.numbers(node["pose"], field + ".pose", 2, 3);
@@ -158,7 +201,8 @@ void read_obstacle_shape(const YamlFile& f, const std::filesystem::path& path, c
   }
 }
 
-Scenario load_scene_yaml(const std::filesystem::path& path, const YAML::Node& root, const YamlFile& f) {
+Scenario load_scene_yaml(const std::filesystem::path& path, const YAML::Node& root, const YamlFile& f,
+                         const SdfOptions& sdf) {
   Scenario s;
   s.source = path;
   s.name = path.stem().string();
@@ -192,8 +236,9 @@ Scenario load_scene_yaml(const std::filesystem::path& path, const YAML::Node& ro
   }
   if (root["obstacles"]) {
     if (!root["obstacles"].IsSequence()) f.fail(root["obstacles"], "obstacles", "must be a list");
+    const ObstacleContext context{f, path, sdf, s.warnings};
     for (std::size_t i = 0; i < root["obstacles"].size(); ++i)
-      read_obstacle(f, path, root["obstacles"][i], i, s.obstacles);
+      read_obstacle(context, root["obstacles"][i], i, s.obstacles);
   }
   if (root["bounds"]) {
     const auto b = f.numbers(root["bounds"], "bounds", 4, 4);
@@ -258,8 +303,18 @@ Scenario load_scenario(const std::filesystem::path& path, const ScenarioOverride
       s.bounds = grid.extent;
       s.obstacles = std::move(grid.obstacles);
     } else {
-      s = load_scene_yaml(path, root, f);
+      s = load_scene_yaml(path, root, f, overrides.sdf);
     }
+  } else if (is_sdf_file(path)) {
+    SdfOptions sdf = overrides.sdf;
+    if (overrides.min_obstacle_height_m) sdf.min_obstacle_height_m = *overrides.min_obstacle_height_m;
+    SdfWorld world = load_sdf_world(path, sdf);
+    if (world.obstacles.empty()) throw Error(fmt::format("{}: the world has no collision geometry", path.string()));
+    s.source = path;
+    s.name = path.stem().string();
+    s.obstacles = std::move(world.obstacles);
+    s.warnings = std::move(world.warnings);
+    s.bounds = with_margin(extent_of(s.obstacles), 1.0);
   } else {  // a bare mesh file
     s.source = path;
     s.name = path.stem().string();

@@ -2,6 +2,9 @@
 //! Loads any mesh file assimp reads (STL, OBJ, PLY, COLLADA, …) as world-frame triangles.
 
 #include <filesystem>
+#include <string>
+
+#include <Eigen/Core>
 
 #include "faultnav/collision/geometry.hpp"
 
@@ -17,6 +20,10 @@ struct MeshPlacement {
   //! Which axis of the imported scene points up: 'z' (default, as OMPL.app reads planar
   //! scenes), 'y' or 'x'; the mesh is rotated so that this axis becomes world z.
   char up_axis = 'z';
+  //! Applied after up-axis and scale, before yaw and offset (a full 3-D pose, as SDF gives it).
+  Eigen::Matrix3d rotation = Eigen::Matrix3d::Identity();
+  //! Non-empty: only assimp meshes of this name (SDF's <submesh><name>); an error when none is.
+  std::string submesh;
 };
 
 //! Imports with assimp's default conventions (every node transform and the COLLADA unit

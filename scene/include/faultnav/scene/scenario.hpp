@@ -18,6 +18,8 @@
 //!     max_obstacle_height_m: 2.0         # optional: this obstacle's own band limit
 //!   - box: {center: [20, 5], size: [4, 0.3], yaw: 0.0, height: 1.0}
 //!   - occupancy_grid: ros_map.yaml        # ROS map_server map
+//!   - sdf: house.world                    # a Gazebo world's collisions
+//!     pose: [0, 0, 0]                     # x, y, yaw placing it
 //! faults: "24"                           # optional: wheels failed from the start
 //! fault_schedule:                        # optional: wheels that fail during the run
 //!   - {time_s: 12.5, wheels: "1"}
@@ -35,6 +37,7 @@
 #include "faultnav/robot/fault_detection.hpp"
 #include "faultnav/robot/fault_set.hpp"
 #include "faultnav/robot/robot_parameters.hpp"
+#include "faultnav/scene/sdf_world.hpp"
 
 namespace faultnav {
 
@@ -62,6 +65,7 @@ struct Scenario {
   //! footprint_height_m); an obstacle's own limits win.
   std::optional<double> min_obstacle_height_m;
   std::optional<double> max_obstacle_height_m;
+  std::vector<std::string> warnings;  //!< what loading passed over (skipped SDF includes)
 };
 
 //! Values given on the command line for a bare mesh file (or to override a scene's).
@@ -71,10 +75,12 @@ struct ScenarioOverrides {
   std::optional<Bounds2> bounds;
   std::optional<double> min_obstacle_height_m;  //!< the scene's band limits (obstacles' own still win)
   std::optional<double> max_obstacle_height_m;
+  SdfOptions sdf;  //!< model paths, excluded models, missing includes (SDF worlds and `sdf:` entries)
 };
 
-//! Loads a scene YAML, a ROS map_server YAML, or a bare mesh file (bounds inferred from the
-//! mesh with a margin when absent). Throws faultnav::Error naming the file and field.
+//! Loads a scene YAML, a ROS map_server YAML, a Gazebo SDF world (.world, .sdf) or a bare mesh
+//! file (bounds inferred from the obstacles with a margin when absent). Throws faultnav::Error naming the file and
+//! field.
 [[nodiscard]] Scenario load_scenario(const std::filesystem::path& path, const ScenarioOverrides& overrides = {});
 
 //! The band a scenario's obstacles are read through for a robot: the scene's limits, else
