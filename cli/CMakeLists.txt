@@ -1,7 +1,7 @@
 find_package(CLI11 CONFIG REQUIRED)
 find_package(nlohmann_json 3 REQUIRED)
 
-add_executable(faultnav_cli main.cpp cli_common.cpp cmd_faults.cpp cmd_map.cpp cmd_run.cpp cmd_fis.cpp cmd_verify.cpp cmd_fdi.cpp cmd_bench.cpp plot.cpp)
+add_executable(faultnav_cli main.cpp cli_common.cpp cmd_faults.cpp cmd_map.cpp cmd_run.cpp cmd_fis.cpp cmd_verify.cpp cmd_fdi.cpp cmd_bench.cpp cmd_export.cpp plot.cpp)
 set_target_properties(faultnav_cli PROPERTIES OUTPUT_NAME faultnav)
 faultnav_apply_build_options(faultnav_cli)
 target_compile_definitions(faultnav_cli PRIVATE FAULTNAV_SOURCE_DIR="${PROJECT_SOURCE_DIR}")

@@ -28,6 +28,7 @@ int main(int argc, char** argv) {
   add_verify_commands(app, runner);
   add_fdi_commands(app, runner);
   add_bench_commands(app, runner);
+  add_export_commands(app, runner);
   try {
     app.parse(argc, argv);
   } catch (const CLI::CallForHelp& e) {

@@ -17,17 +17,17 @@ namespace faultnav::cli {
 namespace {
 
 constexpr std::array<std::array<double, 3>, 12> kPalette{{{0.12, 0.47, 0.71},
-                                                         {0.84, 0.15, 0.16},
-                                                         {0.17, 0.63, 0.17},
-                                                         {1.00, 0.50, 0.05},
-                                                         {0.58, 0.40, 0.74},
-                                                         {0.55, 0.34, 0.29},
-                                                         {0.89, 0.47, 0.76},
-                                                         {0.50, 0.50, 0.50},
-                                                         {0.74, 0.74, 0.13},
-                                                         {0.09, 0.75, 0.81},
-                                                         {0.00, 0.00, 0.00},
-                                                         {0.60, 0.80, 0.20}}};
+                                                          {0.84, 0.15, 0.16},
+                                                          {0.17, 0.63, 0.17},
+                                                          {1.00, 0.50, 0.05},
+                                                          {0.58, 0.40, 0.74},
+                                                          {0.55, 0.34, 0.29},
+                                                          {0.89, 0.47, 0.76},
+                                                          {0.50, 0.50, 0.50},
+                                                          {0.74, 0.74, 0.13},
+                                                          {0.09, 0.75, 0.81},
+                                                          {0.00, 0.00, 0.00},
+                                                          {0.60, 0.80, 0.20}}};
 
 // Renders with `draw` into a PNG or SVG surface at a temporary path, then renames.
 void render(const std::filesystem::path& path, double width, double height, const std::function<void(cairo_t*)>& draw) {
@@ -72,7 +72,8 @@ double nice_step(double span) {
   return 10.0 * magnitude;
 }
 
-void text(cairo_t* cr, double x, double y, const std::string& s, double size, double align_x = 0.0, bool vertical = false) {
+void text(cairo_t* cr, double x, double y, const std::string& s, double size, double align_x = 0.0,
+          bool vertical = false) {
   cairo_set_font_size(cr, size);
   cairo_text_extents_t e;
   cairo_text_extents(cr, s.c_str(), &e);
@@ -102,8 +103,10 @@ void axes(cairo_t* cr, const Frame& f, const std::string& title, const std::stri
   cairo_set_source_rgb(cr, 0.2, 0.2, 0.2);
   cairo_rectangle(cr, f.left, f.top, f.width, f.height);
   cairo_stroke(cr);
-  for (double x = std::ceil(f.x0 / xs) * xs; x_ticks && x <= f.x1 + 1e-9; x += xs) text(cr, f.px(x), f.top + f.height + 14, fmt::format("{:g}", x), 10, 0.5);
-  for (double y = std::ceil(f.y0 / ys) * ys; y <= f.y1 + 1e-9; y += ys) text(cr, f.left - 6, f.py(y) + 3, fmt::format("{:g}", y), 10, 1.0);
+  for (double x = std::ceil(f.x0 / xs) * xs; x_ticks && x <= f.x1 + 1e-9; x += xs)
+    text(cr, f.px(x), f.top + f.height + 14, fmt::format("{:g}", x), 10, 0.5);
+  for (double y = std::ceil(f.y0 / ys) * ys; y <= f.y1 + 1e-9; y += ys)
+    text(cr, f.left - 6, f.py(y) + 3, fmt::format("{:g}", y), 10, 1.0);
   text(cr, f.left + f.width / 2, f.top - 8, title, 13, 0.5);
   text(cr, f.left + f.width / 2, f.top + f.height + 30, xl, 11, 0.5);
   text(cr, f.left - 42, f.top + f.height / 2, yl, 11, 0.5, true);
@@ -140,7 +143,8 @@ void legend(cairo_t* cr, const Frame& f, const std::vector<Series>& series, bool
 
 }  // namespace
 
-void write_charts(const std::filesystem::path& path, const std::vector<Chart>& charts, double width_px, double chart_height_px) {
+void write_charts(const std::filesystem::path& path, const std::vector<Chart>& charts, double width_px,
+                  double chart_height_px) {
   const double height = chart_height_px * static_cast<double>(charts.size());
   render(path, width_px, height, [&](cairo_t* cr) {
     for (std::size_t k = 0; k < charts.size(); ++k) {
@@ -187,8 +191,9 @@ void write_bar_charts(const std::filesystem::path& path, const std::vector<BarCh
       if (chart.log_y) y0 = std::floor(y0), y1 = std::ceil(y1);
       if (!(y1 > y0)) y1 = y0 + 1;
       const std::size_t groups = std::max<std::size_t>(1, chart.categories.size());
-      const Frame f{70, k * chart_height_px + 30, width_px - 250, chart_height_px - 80, 0.0, static_cast<double>(groups),
-                    y0, y1 + 0.05 * (y1 - y0)};
+      const Frame f{
+          70, k * chart_height_px + 30, width_px - 250, chart_height_px - 80, 0.0, static_cast<double>(groups),
+          y0, y1 + 0.05 * (y1 - y0)};
       // Axes without x ticks: the categories label the groups.
       axes(cr, f, chart.title, "", chart.log_y ? "log10 " + chart.y_label : chart.y_label, false);
       const double group_px = f.width / static_cast<double>(groups);
@@ -196,7 +201,8 @@ void write_bar_charts(const std::filesystem::path& path, const std::vector<BarCh
       for (std::size_t g = 0; g < chart.categories.size(); ++g) {
         cairo_set_source_rgb(cr, 0.1, 0.1, 0.1);
         // Two staggered rows, so long labels of neighbouring groups do not overlap.
-        text(cr, f.left + (g + 0.5) * group_px, f.top + f.height + (g % 2 == 0 ? 14 : 27), chart.categories[g], 10, 0.5);
+        text(cr, f.left + (g + 0.5) * group_px, f.top + f.height + (g % 2 == 0 ? 14 : 27), chart.categories[g], 10,
+             0.5);
         for (std::size_t i = 0; i < chart.series.size(); ++i) {
           const double x = f.left + g * group_px + 0.1 * group_px + i * bar_px;
           const double v = g < chart.series[i].y.size() ? value(chart.series[i].y[g]) : std::nan("");
@@ -229,28 +235,16 @@ void write_map_plot(const std::filesystem::path& path, const std::string& title,
   render(path, width, height, [&](cairo_t* cr) {
     const Frame f{70, 40, side, side * aspect, b.x_min_m, b.x_max_m, b.y_min_m, b.y_max_m};
     axes(cr, f, title, "x [m]", "y [m]");
-    // Obstacles: boxes as rectangles, meshes as their triangles' shadows (each filled on its
-    // own: faces of opposite orientation would cancel under one fill rule).
+    // Obstacles as the robot meets them: their slices through the height band, each piece filled
+    // on its own (a vertical sheet is a segment and shows as a line).
     cairo_set_source_rgb(cr, 0.35, 0.35, 0.38);
     cairo_set_line_width(cr, 0.8);
-    const auto shade = [&](const auto& points) {
-      cairo_move_to(cr, f.px(points[0].x()), f.py(points[0].y()));
-      for (std::size_t i = 1; i < points.size(); ++i) cairo_line_to(cr, f.px(points[i].x()), f.py(points[i].y()));
+    for (const auto& piece : world.ground_polygons()) {
+      cairo_move_to(cr, f.px(piece[0].x()), f.py(piece[0].y()));
+      for (std::size_t i = 1; i < piece.size(); ++i) cairo_line_to(cr, f.px(piece[i].x()), f.py(piece[i].y()));
       cairo_close_path(cr);
       cairo_fill_preserve(cr);
       cairo_stroke(cr);
-    };
-    for (const auto& o : world.obstacles()) {
-      if (const auto* box = std::get_if<BoxObstacle>(&o.shape)) {
-        shade(corners(*box));
-      } else {
-        const auto& mesh = std::get<TriangleMesh>(o.shape);
-        for (const auto& t : mesh.triangles) {
-          std::array<Eigen::Vector2d, 3> tri;
-          for (int i = 0; i < 3; ++i) tri[static_cast<std::size_t>(i)] = mesh.vertices[static_cast<std::size_t>(t[i])].head<2>();
-          shade(tri);
-        }
-      }
     }
     for (std::size_t i = 0; i < paths.size(); ++i) polyline(cr, f, paths[i], i, 1.8);
     // Start (with its footprint) and goal.
@@ -267,6 +261,38 @@ void write_map_plot(const std::filesystem::path& path, const std::string& title,
     text(cr, f.px(start.x_m) + 8, f.py(start.y_m) + 14, "start", 11);
     text(cr, f.px(goal.x()) + 8, f.py(goal.y()) - 8, "goal", 11);
     legend(cr, f, paths, true);
+  });
+}
+
+void write_occupancy_plot(const std::filesystem::path& path, const std::string& title, const CollisionWorld& world,
+                          const std::vector<bool>& occupied, int width_cells, int height_cells) {
+  const Bounds2& b = world.bounds();
+  const double side = 720;
+  const double aspect = b.height_m() / b.width_m();
+  render(path, side + 110, side * aspect + 90, [&](cairo_t* cr) {
+    const Frame f{70, 40, side, side * aspect, b.x_min_m, b.x_max_m, b.y_min_m, b.y_max_m};
+    axes(cr, f, title, "x [m]", "y [m]");
+    const double cell_w = b.width_m() / width_cells;
+    const double cell_h = b.height_m() / height_cells;
+    cairo_set_source_rgb(cr, 0.55, 0.55, 0.6);
+    for (int r = 0; r < height_cells; ++r) {
+      for (int c = 0; c < width_cells; ++c) {
+        if (!occupied[static_cast<std::size_t>(r) * width_cells + c]) continue;
+        const double x = b.x_min_m + c * cell_w;
+        const double y = b.y_min_m + r * cell_h;
+        cairo_rectangle(cr, f.px(x), f.py(y + cell_h), f.px(x + cell_w) - f.px(x), f.py(y) - f.py(y + cell_h));
+      }
+    }
+    cairo_fill(cr);
+    // The exact slices over the cells: every piece must lie inside occupied cells.
+    cairo_set_source_rgb(cr, 0.8, 0.1, 0.1);
+    cairo_set_line_width(cr, 1.0);
+    for (const auto& piece : world.ground_polygons()) {
+      cairo_move_to(cr, f.px(piece[0].x()), f.py(piece[0].y()));
+      for (std::size_t i = 1; i < piece.size(); ++i) cairo_line_to(cr, f.px(piece[i].x()), f.py(piece[i].y()));
+      cairo_close_path(cr);
+      cairo_stroke(cr);
+    }
   });
 }
 

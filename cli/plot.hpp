@@ -45,4 +45,9 @@ void write_bar_charts(const std::filesystem::path& path, const std::vector<BarCh
 void write_map_plot(const std::filesystem::path& path, const std::string& title, const CollisionWorld& world,
                     const std::vector<Series>& paths, const Pose2& start, const Eigen::Vector2d& goal);
 
+//! An occupancy grid (row 0 at the bottom) over the world's bounds, with the world's slices
+//! outlined on top.
+void write_occupancy_plot(const std::filesystem::path& path, const std::string& title, const CollisionWorld& world,
+                          const std::vector<bool>& occupied, int width_cells, int height_cells);
+
 }  // namespace faultnav::cli

@@ -3,12 +3,14 @@
 #include <gtest/gtest.h>
 
 #include "cli_runner.hpp"
+#include "faultnav/scene/scenario.hpp"
+#include "test_support.hpp"
 
 #include <array>
+#include <cstdio>
 #include <filesystem>
 #include <fstream>
 #include <iterator>
-#include <cstdio>
 #include <nlohmann/json.hpp>
 #include <sstream>
 #include <string>
@@ -18,7 +20,9 @@ namespace {
 
 using faultnav::test::CommandResult;
 using faultnav::test::shell;
-CommandResult run(const std::string& args) { return faultnav::test::run_cli(args); }
+CommandResult run(const std::string& args) {
+  return faultnav::test::run_cli(args);
+}
 
 TEST(Cli, FaultsJsonListsAllSixteenSets) {
   const auto r = run("faults --json");
@@ -63,7 +67,9 @@ TEST(Cli, UsageErrorsExitTwo) {
   EXPECT_NE(missing.out.find("/nonexistent.yaml"), std::string::npos);
 }
 
-std::string source(const std::string& relative) { return std::string(FAULTNAV_SOURCE_DIR) + "/" + relative; }
+std::string source(const std::string& relative) {
+  return std::string(FAULTNAV_SOURCE_DIR) + "/" + relative;
+}
 
 TEST(Cli, CheckPaperMap) {
   const auto r = run("check " + source("maps/paper.yaml") + " --json");
@@ -96,7 +102,8 @@ TEST(Cli, BareMeshNeedsStartAndGoal) {
   const auto mesh = source("tests/data/box.obj");
   EXPECT_EQ(run("check " + mesh).exit_code, 0);  // geometry only
   EXPECT_EQ(run("check " + mesh + " --start -1,3.5,0 --goal 3.5,0 --bounds -2,-2,5,5").exit_code, 0);
-  EXPECT_EQ(run("check " + mesh + " --start 1,2,0 --goal 3.5,0 --bounds -2,-2,5,5").exit_code, 2);  // start inside the box
+  EXPECT_EQ(run("check " + mesh + " --start 1,2,0 --goal 3.5,0 --bounds -2,-2,5,5").exit_code,
+            2);  // start inside the box
   EXPECT_EQ(run("check " + mesh + " --start 1,x,0 --goal 2.5,0").exit_code, 2);
 }
 
@@ -114,14 +121,15 @@ TEST(Cli, RunWritesResultFilesAndJson) {
   const auto r = run("run " + source("maps/paper.yaml") + " --faults 1 --json --out " + dir.string());
   ASSERT_EQ(r.exit_code, 0) << r.out;
   const auto j = nlohmann::json::parse(r.out);
-  for (const char* field : {"outcome", "reached", "collisions", "boundary_violations", "path_length_m", "min_clearance_m",
-                            "time_to_goal_s", "steps", "wall_time_s", "state", "faults"}) {
+  for (const char* field : {"outcome", "reached", "collisions", "boundary_violations", "path_length_m",
+                            "min_clearance_m", "time_to_goal_s", "steps", "wall_time_s", "state", "faults"}) {
     EXPECT_TRUE(j.contains(field)) << field;
   }
   EXPECT_EQ(j.at("outcome"), "reached");
   EXPECT_EQ(j.at("state"), "S2");
   EXPECT_EQ(j.at("faults"), nlohmann::json({1}));
-  for (const char* file : {"trajectory.csv", "result.json", "path.png", "path.svg", "torques.png", "torques.svg", "error.png", "error.svg"}) {
+  for (const char* file : {"trajectory.csv", "result.json", "path.png", "path.svg", "torques.png", "torques.svg",
+                           "error.png", "error.svg"}) {
     EXPECT_TRUE(std::filesystem::file_size(dir / file) > 100) << file;
   }
   for (const auto& entry : std::filesystem::directory_iterator(dir)) {
@@ -144,7 +152,8 @@ TEST(Cli, RunExitCodes) {
 }
 
 TEST(Cli, FisEvalPrintsFullPrecisionRows) {
-  const auto r = run("fis eval " + source("planner/rules/run_to_goal.fis") + " < " + source("tests/data/rtg_inputs.txt"));
+  const auto r =
+      run("fis eval " + source("planner/rules/run_to_goal.fis") + " < " + source("tests/data/rtg_inputs.txt"));
   ASSERT_EQ(r.exit_code, 0) << r.out;
   // Hand-checked rows: goal straight ahead → Forward (0); angle −1 rad = QuitRight at 2 m
   // (half VeryClose, half Close: 0.5·VeryLargeRight(−1) + 0.5·Right(−0.5) = −0.75); HighLeft far.
@@ -161,7 +170,8 @@ std::size_t count(const std::string& text, const std::string& what) {
 TEST(Cli, VerifyPassingCasesWriteJunit) {
   const auto xml_path = std::filesystem::temp_directory_path() / "faultnav_verify_pass.xml";
   std::filesystem::remove(xml_path);
-  const auto r = run("verify " + source("maps/paper.yaml") + " --faults none,1,12 --jobs 2 --junit " + xml_path.string());
+  const auto r =
+      run("verify " + source("maps/paper.yaml") + " --faults none,1,12 --jobs 2 --junit " + xml_path.string());
   ASSERT_EQ(r.exit_code, 0) << r.out;
   EXPECT_NE(r.out.find("3 passed, 0 failed"), std::string::npos);
   std::ifstream in(xml_path);
@@ -219,7 +229,8 @@ TEST(Cli, FdiSweepReportsFalseAlarmsAndLatency) {
   EXPECT_EQ(j[3].at("runs").get<int>(), 4);
   EXPECT_EQ(j[3].at("missed").get<int>(), 0);
   EXPECT_LT(j[3].at("max_latency_s").get<double>(), 0.1);
-  for (const char* file : {"fdi_sweep.csv", "fdi_sweep.json", "fdi_sweep.md", "fdi_false_alarms.png", "fdi_latency.svg"}) {
+  for (const char* file :
+       {"fdi_sweep.csv", "fdi_sweep.json", "fdi_sweep.md", "fdi_false_alarms.png", "fdi_latency.svg"}) {
     EXPECT_TRUE(std::filesystem::exists(dir / file)) << file;
   }
   EXPECT_EQ(run("fdi-sweep --debounce 0").exit_code, 2);
@@ -244,7 +255,8 @@ std::vector<std::string> run_count_lines(const std::string& log) {
 TEST(Cli, BenchWritesOmplLogsAndShardsMergeToTheSameRuns) {
   const auto base = std::filesystem::temp_directory_path() / "faultnav_cli_bench";
   std::filesystem::remove_all(base);
-  const std::string common = "bench " + source("maps/paper.yaml") + " --planners fuzzy,RRTConnect,cRRT --faults none,24 --runs 2 --time 1 ";
+  const std::string common =
+      "bench " + source("maps/paper.yaml") + " --planners fuzzy,RRTConnect,cRRT --faults none,24 --runs 2 --time 1 ";
   const auto whole = run(common + "--jobs 2 --out " + (base / "whole").string());
   ASSERT_EQ(whole.exit_code, 0) << whole.out;
   for (const char* file : {"paper_faults_none.log", "paper_faults_24.log", "summary.md", "summary.csv", "summary.json",
@@ -277,27 +289,36 @@ TEST(Cli, BenchWritesOmplLogsAndShardsMergeToTheSameRuns) {
 
   ASSERT_EQ(run(common + "--shard 1/2 --out " + (base / "s1").string()).exit_code, 0);
   ASSERT_EQ(run(common + "--shard 2/2 --out " + (base / "s2").string()).exit_code, 0);
-  const auto merged = run("bench-merge " + (base / "s1").string() + " " + (base / "s2").string() + " --out " + (base / "merged").string());
+  const auto merged = run("bench-merge " + (base / "s1").string() + " " + (base / "s2").string() + " --out " +
+                          (base / "merged").string());
   ASSERT_EQ(merged.exit_code, 0) << merged.out;
   for (const char* file : {"paper_faults_none.log", "paper_faults_24.log"}) {
-    EXPECT_EQ(run_count_lines(read_text(base / "merged" / file)), run_count_lines(read_text(base / "whole" / file))) << file;
+    EXPECT_EQ(run_count_lines(read_text(base / "merged" / file)), run_count_lines(read_text(base / "whole" / file)))
+        << file;
   }
   // Merging a shard twice is refused.
-  EXPECT_EQ(run("bench-merge " + (base / "s1").string() + " " + (base / "s1").string() + " --out " + (base / "twice").string()).exit_code, 2);
+  EXPECT_EQ(run("bench-merge " + (base / "s1").string() + " " + (base / "s1").string() + " --out " +
+                (base / "twice").string())
+                .exit_code,
+            2);
 
   // Planner Arena's importer accepts the logs, with every planner in the runs table.
-  if (std::system("command -v ompl_benchmark_statistics > /dev/null 2>&1") != 0) GTEST_SKIP() << "ompl-demos not installed";
+  if (std::system("command -v ompl_benchmark_statistics > /dev/null 2>&1") != 0)
+    GTEST_SKIP() << "ompl-demos not installed";
   const auto db = base / "whole" / "bench.db";
   ASSERT_EQ(shell("ompl_benchmark_statistics " + (base / "whole").string() + "/*.log -d " + db.string()).exit_code, 0);
-  const auto planners = shell("python3 -c \"import sqlite3; c = sqlite3.connect('" + db.string() +
-                            "'); print(sorted(r[0] for r in c.execute('select distinct p.name from runs r join plannerConfigs p "
-                            "on r.plannerid = p.id'))); print(c.execute('select count(*) from runs').fetchone()[0])\"");
-  EXPECT_NE(planners.out.find("['control_cRRT', 'control_fuzzy', 'geometric_RRTConnect']"), std::string::npos) << planners.out;
+  const auto planners =
+      shell("python3 -c \"import sqlite3; c = sqlite3.connect('" + db.string() +
+            "'); print(sorted(r[0] for r in c.execute('select distinct p.name from runs r join plannerConfigs p "
+            "on r.plannerid = p.id'))); print(c.execute('select count(*) from runs').fetchone()[0])\"");
+  EXPECT_NE(planners.out.find("['control_cRRT', 'control_fuzzy', 'geometric_RRTConnect']"), std::string::npos)
+      << planners.out;
   EXPECT_NE(planners.out.find("\n12\n"), std::string::npos) << planners.out;  // 2 experiments x 3 planners x 2 runs
 }
 
 TEST(Cli, HelpOnEverySubcommand) {
-  for (const char* sub : {"faults", "robot", "check", "query", "run", "sweep", "fis eval", "verify", "fdi-sweep", "bench", "bench-merge"}) {
+  for (const char* sub : {"faults", "robot", "check", "query", "run", "sweep", "fis eval", "verify", "fdi-sweep",
+                          "bench", "bench-merge"}) {
     const auto r = run(std::string(sub) + " --help");
     EXPECT_EQ(r.exit_code, 0) << sub;
     EXPECT_NE(r.out.find("--help"), std::string::npos) << sub;
@@ -336,4 +357,40 @@ TEST(Cli, HeightBandReadsARealWorld) {
   EXPECT_EQ(bad.exit_code, 2) << bad.out;
   EXPECT_NE(bad.out.find("max_obstacle_height_m"), std::string::npos) << bad.out;
   std::filesystem::remove(path);
+}
+
+// export-map writes a map_server map that loads back, is conservative (valid there ⇒ valid in
+// the world), and agrees wherever the footprint is more than one cell from a wall.
+TEST(Cli, ExportMapRoundTrips) {
+  const auto dir = std::filesystem::temp_directory_path() / "faultnav_export_test";
+  std::filesystem::remove_all(dir);
+  const double resolution = 0.1;
+  const auto r =
+      run("export-map " + faultnav::test::source_path("maps/paper.yaml") + " --resolution 0.1 --out " + dir.string());
+  ASSERT_EQ(r.exit_code, 0) << r.out;
+  for (const char* f : {"map.pgm", "map.yaml", "map.png"}) EXPECT_TRUE(std::filesystem::exists(dir / f)) << f;
+  const auto robot = faultnav::load_robot_parameters(faultnav::test::source_path("robot/kuka_omnirob.yaml"));
+  const auto original_scene = faultnav::load_scenario(faultnav::test::source_path("maps/paper.yaml"));
+  const auto original = faultnav::make_collision_world(original_scene, robot);
+  const auto exported = faultnav::make_collision_world(faultnav::load_scenario(dir / "map.yaml"), robot);
+  EXPECT_NEAR(exported.bounds().x_max_m, 45.0, 1e-9);
+  faultnav::test::Random rnd(3);
+  int compared = 0;
+  for (int k = 0; k < 3000; ++k) {
+    const faultnav::Pose2 pose{rnd.uniform(0, 45), rnd.uniform(0, 45), rnd.uniform(-4, 4)};
+    const bool exported_valid = exported.is_valid(pose);
+    if (exported_valid) {
+      EXPECT_TRUE(original.is_valid(pose)) << pose.x_m << ", " << pose.y_m;
+    }
+    if (original.clearance(pose) > std::sqrt(2.0) * resolution) {
+      EXPECT_TRUE(exported_valid) << pose.x_m << ", " << pose.y_m;
+      ++compared;
+    }
+  }
+  EXPECT_GT(compared, 2000);
+  EXPECT_EQ(
+      run("export-map " + faultnav::test::source_path("maps/paper.yaml") + " --resolution -1 --out " + dir.string())
+          .exit_code,
+      2);
+  std::filesystem::remove_all(dir);
 }
