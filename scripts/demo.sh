@@ -31,7 +31,15 @@ maps=(maps/u_trap.yaml maps/maze.yaml maps/narrow_passage.yaml maps/goal_near_wa
 "$faultnav" verify "${maps[@]}" --planner hybrid --faults all --jobs 2 --junit "$out/harder_hybrid.xml" | tail -1
 "$faultnav" run maps/maze.yaml --planner hybrid --faults 24 --out "$out/maze_hybrid"
 echo
-echo "demo: wrote $out/harder_{fuzzy,hybrid}.xml and $out/maze_hybrid"
+echo "== real worlds: a Gazebo house and a COLLADA building read through the robot's height band"
+"$faultnav" check maps/house.yaml
+"$faultnav" export-map maps/house.yaml --resolution 0.05 --out "$out/house_map"
+"$faultnav" run maps/house.yaml --planner hybrid --faults 24 --out "$out/house_hybrid"
+echo "-- with the band's top above the lintels (2.0 m) the doors are closed:"
+"$faultnav" verify maps/house.yaml --planner hybrid --faults none --max-obstacle-height 2.1 | tail -1
+"$faultnav" verify maps/building.yaml --planner hybrid --faults all --jobs 2 | tail -1
+echo
+echo "demo: wrote $out/harder_{fuzzy,hybrid}.xml, $out/maze_hybrid, $out/house_map and $out/house_hybrid"
 echo "demo: wrote $out/paper (summary.md, summary.csv, paths.png/svg, errors.png/svg, one folder per fault set)"
 # The sweep exits 1 when some fault set did not reach the goal; the summary says which.
 [[ $sweep_status -le 1 ]]

@@ -42,8 +42,8 @@ const FuzzyRuleBases& rules() {
   return r;
 }
 
-const std::vector<std::string> kMaps{"paper",          "u_trap", "maze",      "narrow_passage",
-                                     "goal_near_wall", "forest", "warehouse", "office"};
+const std::vector<std::string> kMaps{"paper",  "u_trap",    "maze",   "narrow_passage", "goal_near_wall",
+                                     "forest", "warehouse", "office", "house",          "building"};
 
 TEST(Maps, EveryMissionHasACollisionFreePath) {
   for (const auto& name : kMaps) {
@@ -89,7 +89,7 @@ TEST(Hybrid, GetsOutOfTrapsThePaperControllerIsStuckIn) {
     const char* faults;
   };
   for (const Case c : {Case{"u_trap", "none"}, Case{"u_trap", "24"}, Case{"narrow_passage", "14"}, Case{"maze", "2"},
-                       Case{"office", "3"}}) {
+                       Case{"office", "3"}, Case{"house", "24"}, Case{"building", "1"}}) {
     SCOPED_TRACE(std::string(c.map) + " faults " + c.faults);
     const LoadedMap m = load(c.map);
     RunOptions o;

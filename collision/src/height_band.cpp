@@ -216,15 +216,16 @@ double cut_height(const MeshTopology& t, double edge, double toward) {
   return c;
 }
 
-// The closed shells' cross-section at height c, as Clipper paths (even-odd filled): every
-// triangle crossing c gives a segment between points on two of its edges, keyed by the edge so
-// that neighbours share them exactly, and the segments are walked into closed loops.
-cl::Paths shell_cross_section(const MeshTopology& t, double c, SnapTable& snap) {
+// One closed shell's cross-section at height c, as Clipper paths (even-odd filled: the shell's
+// own parity; shells that overlap each other are unioned afterwards): every triangle crossing c
+// gives a segment between points on two of its edges, keyed by the edge so that neighbours share
+// them exactly, and the segments are walked into closed loops.
+cl::Paths shell_cross_section(const MeshTopology& t, const std::vector<std::size_t>& shell_triangles, double c,
+                              SnapTable& snap) {
   std::unordered_map<std::uint64_t, Vec2> point_on_edge;
   std::unordered_multimap<std::uint64_t, std::size_t> segments_at;
   std::vector<std::array<std::uint64_t, 2>> segments;
-  for (std::size_t k = 0; k < t.corners.size(); ++k) {
-    if (!t.shell_closed[static_cast<std::size_t>(t.shell[k])]) continue;
+  for (const std::size_t k : shell_triangles) {
     std::array<std::uint64_t, 2> ends{};
     int found = 0;
     for (int e = 0; e < 3; ++e) {
@@ -302,8 +303,9 @@ PlanarPiece restored(const cl::Path& path, const SnapTable& snap) {
 }
 
 // Convex pieces of one polygon with holes: itself when it is convex and small, else its
-// horizontal strips between consecutive vertex heights (inside a strip with no vertex the
-// polygon's boundary is a set of non-crossing segments, so each piece is a trapezoid).
+// horizontal strips between consecutive vertex heights. No vertex lies strictly inside a strip,
+// so the edges that cross its middle line span it and do not cross each other there: sorted by
+// x, consecutive pairs bound the trapezoids inside (even-odd, as the union's rings are disjoint).
 void convex_pieces(const cl::Paths& polygon_with_holes, const SnapTable& snap, std::vector<PlanarPiece>& out) {
   if (polygon_with_holes.size() == 1 && polygon_with_holes[0].size() <= kMaxPieceVertices) {
     PlanarPiece piece = restored(polygon_with_holes[0], snap);
@@ -312,29 +314,53 @@ void convex_pieces(const cl::Paths& polygon_with_holes, const SnapTable& snap, s
       return;
     }
   }
+  struct Edge {
+    cl::IntPoint a, b;
+  };
+  std::vector<Edge> edges;
   std::vector<cl::cInt> ys;
-  cl::cInt x_min = 0;
-  cl::cInt x_max = 0;
-  bool first = true;
+  std::unordered_map<cl::cInt, double> exact_y;  // the strip lines at the vertices' own heights
   for (const cl::Path& ring : polygon_with_holes) {
-    for (const cl::IntPoint& q : ring) {
-      ys.push_back(q.Y);
-      x_min = first ? q.X : std::min(x_min, q.X);
-      x_max = first ? q.X : std::max(x_max, q.X);
-      first = false;
+    for (std::size_t i = 0; i < ring.size(); ++i) {
+      edges.push_back({ring[i], ring[(i + 1) % ring.size()]});
+      ys.push_back(ring[i].Y);
+      exact_y.emplace(ring[i].Y, snap.restore(ring[i]).y());
     }
   }
   std::sort(ys.begin(), ys.end());
   ys.erase(std::unique(ys.begin(), ys.end()), ys.end());
+  // x of an edge at height y, from its exact end points.
+  const auto x_at = [&snap, &exact_y](const Edge& e, cl::cInt y) {
+    if (y == e.a.Y) return snap.restore(e.a).x();
+    if (y == e.b.Y) return snap.restore(e.b).x();
+    const Vec2 a = snap.restore(e.a);
+    const Vec2 b = snap.restore(e.b);
+    const double t = (exact_y.at(y) - a.y()) / (b.y() - a.y());
+    return a.x() + t * (b.x() - a.x());
+  };
   for (std::size_t k = 0; k + 1 < ys.size(); ++k) {
-    const cl::Path strip{{x_min - 1, ys[k]}, {x_max + 1, ys[k]}, {x_max + 1, ys[k + 1]}, {x_min - 1, ys[k + 1]}};
-    cl::Clipper clipper;
-    clipper.StrictlySimple(true);
-    clipper.AddPaths(polygon_with_holes, cl::ptSubject, true);
-    clipper.AddPath(strip, cl::ptClip, true);
-    cl::Paths trapezoids;
-    clipper.Execute(cl::ctIntersection, trapezoids, cl::pftNonZero, cl::pftNonZero);
-    for (const cl::Path& t : trapezoids) out.push_back(restored(t, snap));
+    const cl::cInt y0 = ys[k];
+    const cl::cInt y1 = ys[k + 1];
+    std::vector<std::pair<double, const Edge*>> crossing;  // by x at the middle line
+    for (const Edge& e : edges) {
+      if (std::min(e.a.Y, e.b.Y) <= y0 && std::max(e.a.Y, e.b.Y) >= y1) {
+        crossing.emplace_back(0.5 * (x_at(e, y0) + x_at(e, y1)), &e);
+      }
+    }
+    std::sort(crossing.begin(), crossing.end(), [](const auto& l, const auto& r) { return l.first < r.first; });
+    const double y0_m = exact_y.at(y0);
+    const double y1_m = exact_y.at(y1);
+    for (std::size_t i = 0; i + 1 < crossing.size(); i += 2) {
+      const Edge& left = *crossing[i].second;
+      const Edge& right = *crossing[i + 1].second;
+      PlanarPiece trapezoid;
+      for (const Vec2& p : {Vec2(x_at(left, y0), y0_m), Vec2(x_at(right, y0), y0_m), Vec2(x_at(right, y1), y1_m),
+                            Vec2(x_at(left, y1), y1_m)}) {
+        if (trapezoid.empty() || (trapezoid.back() - p).squaredNorm() > 0.0) trapezoid.push_back(p);
+      }
+      if (trapezoid.size() > 1 && (trapezoid.front() - trapezoid.back()).squaredNorm() == 0.0) trapezoid.pop_back();
+      if (trapezoid.size() >= 3) out.push_back(std::move(trapezoid));
+    }
   }
 }
 
@@ -350,12 +376,20 @@ void collect_polygons(const cl::PolyNode& node, const SnapTable& snap, std::vect
 // The filled cross-sections of the closed shells just inside both band edges, as convex pieces.
 void fill_closed_shells(const MeshTopology& t, const HeightBand& band, std::vector<PlanarPiece>& out) {
   if (std::none_of(t.shell_closed.begin(), t.shell_closed.end(), [](bool closed) { return closed; })) return;
+  std::vector<std::vector<std::size_t>> triangles_of(t.shell_closed.size());
+  for (std::size_t k = 0; k < t.corners.size(); ++k) {
+    const auto shell = static_cast<std::size_t>(t.shell[k]);
+    if (t.shell_closed[shell]) triangles_of[shell].push_back(k);
+  }
   SnapTable snap;
   cl::Paths sections;
   for (const double c : {cut_height(t, band.min_obstacle_height_m, band.max_obstacle_height_m),
                          cut_height(t, band.max_obstacle_height_m, band.min_obstacle_height_m)}) {
-    const cl::Paths section = shell_cross_section(t, c, snap);
-    sections.insert(sections.end(), section.begin(), section.end());
+    for (const auto& shell_triangles : triangles_of) {
+      if (shell_triangles.empty()) continue;
+      const cl::Paths section = shell_cross_section(t, shell_triangles, c, snap);
+      sections.insert(sections.end(), section.begin(), section.end());
+    }
   }
   if (sections.empty()) return;
   cl::Clipper clipper;

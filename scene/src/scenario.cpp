@@ -84,17 +84,9 @@ void read_obstacle(const ObstacleContext& context, const YAML::Node& node, std::
   const YamlFile& f = context.f;
   const std::string field = fmt::format("obstacles[{}]", index);
   if (!node.IsMap()) f.fail(node, field, "must be a mapping with one of mesh, box, occupancy_grid, sdf");
-  static const std::set<std::string> known{"mesh",
-                                           "box",
-                                           "occupancy_grid",
-                                           "pose",
-                                           "scale",
-                                           "up_axis",
-                                           "name",
-                                           "z_m",
-                                           "height",
-                                           "min_obstacle_height_m",
-                                           "max_obstacle_height_m"};
+  static const std::set<std::string> known{
+      "mesh", "box", "occupancy_grid", "sdf", "pose", "scale", "up_axis", "name", "z_m", "height",
+      "min_obstacle_height_m", "max_obstacle_height_m", "model_paths", "exclude_models"};
   for (const auto& kv : node) {
     const auto key = f.key(kv.first, field);
     if (!known.contains(key)) f.fail(kv.first, fmt::format("{}.{}", field, key), "is not a known obstacle field");
@@ -130,9 +122,23 @@ void read_sdf_entry(const ObstacleContext& context, const YAML::Node& node, cons
     if (node[key]) f.fail(node[key], fmt::format("{}.{}", field, key), "does not apply to an sdf entry");
   }
   const auto sdf_path = resolve(context.path, f.text(node["sdf"], field + ".sdf"));
+  SdfOptions options = context.sdf;
+  for (const char* key : {"model_paths", "exclude_models"}) {
+    const YAML::Node list = node[key];
+    if (!list) continue;
+    if (!list.IsSequence()) f.fail(list, fmt::format("{}.{}", field, key), "must be a list");
+    for (std::size_t i = 0; i < list.size(); ++i) {
+      const std::string item = f.text(list[i], fmt::format("{}.{}[{}]", field, key, i));
+      if (std::string(key) == "model_paths") {
+        options.model_paths.push_back(resolve(context.path, item));
+      } else {
+        options.exclude_models.push_back(item);
+      }
+    }
+  }
   SdfWorld world;
   try {
-    world = load_sdf_world(sdf_path, context.sdf);
+    world = load_sdf_world(sdf_path, options);
   } catch (const Error& e) {
     throw Error(fmt::format("{}: field '{}.sdf': {}", f.source(), field, e.what()));
   }
