@@ -120,6 +120,20 @@ TEST(HeightBand, FootprintInsideAThickColumnIsInCollision) {
   expect_matches(world, {rectangle(-3, -3, 3, 3)});
 }
 
+// Two closed boxes that overlap, in one mesh (a building's walls meeting at a corner): each
+// shell is filled on its own, so the overlap is filled too (one even-odd fill over both would
+// cancel it).
+TEST(HeightBand, OverlappingShellsInOneMeshAreUnioned) {
+  TriangleMesh walls = box_mesh({-4, -1, 0}, {4, 1, 2});
+  const TriangleMesh other = box_mesh({-1, -4, 0}, {1, 4, 2});
+  const int base = static_cast<int>(walls.vertices.size());
+  walls.vertices.insert(walls.vertices.end(), other.vertices.begin(), other.vertices.end());
+  for (const auto& t : other.triangles) walls.triangles.push_back({t[0] + base, t[1] + base, t[2] + base});
+  const auto world = world_of({{"cross", walls}}, {0.05, 0.6});
+  EXPECT_TRUE(world.collides_with_obstacle({0, 0, 0.0}));  // well inside the overlap
+  expect_matches(world, {rectangle(-4, -1, 4, 1), rectangle(-1, -4, 1, 4)});
+}
+
 TEST(HeightBand, CylinderIsItsPolygonalCrossSection) {
   test::Polygon outline;
   const auto world = world_of({{"cylinder", cylinder_mesh(2.5, -0.5, 3.0, 48, outline)}});
