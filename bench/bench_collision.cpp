@@ -4,9 +4,13 @@
 
 #include <benchmark/benchmark.h>
 
+#include <cstdint>
+#include <filesystem>
+#include <fstream>
 #include <random>
 
 #include "faultnav/collision/collision_world.hpp"
+#include "faultnav/scene/mesh_loader.hpp"
 #include "faultnav/scene/scenario.hpp"
 
 namespace {
@@ -77,7 +81,8 @@ TriangleMesh box_mesh(const BoxObstacle& b, double z0, double z1) {
 void BM_SlicedMeshNearest(benchmark::State& state) {
   const auto boxes = make_field(static_cast<int>(state.range(0)));
   std::vector<Obstacle> meshes;
-  for (const Obstacle& o : boxes.world->obstacles()) meshes.push_back({"mesh", box_mesh(std::get<BoxObstacle>(o.shape), 0.0, 2.0)});
+  for (const Obstacle& o : boxes.world->obstacles())
+    meshes.push_back({"mesh", box_mesh(std::get<BoxObstacle>(o.shape), 0.0, 2.0)});
   const CollisionWorld world(boxes.world->bounds(), std::move(meshes), boxes.world->footprint());
   std::size_t i = 0;
   for (auto _ : state) benchmark::DoNotOptimize(world.nearest(boxes.poses[i++ & 511]));
@@ -85,9 +90,9 @@ void BM_SlicedMeshNearest(benchmark::State& state) {
 }
 BENCHMARK(BM_SlicedMeshNearest)->Arg(10)->Arg(100)->Arg(1000)->Arg(10000)->Unit(benchmark::kMicrosecond);
 
-// Slicing and building a world from one mesh of about 10^6 triangles: 83 334 closed boxes with
-// random heights (a third below the band, a third across it, a third above).
-void BM_SliceMillionTriangleMesh(benchmark::State& state) {
+// One mesh of about 10^6 triangles: 83 334 closed boxes with random heights (a third below the
+// band, a third across it, a third above).
+TriangleMesh million_triangle_mesh() {
   std::mt19937_64 rng(3);
   std::uniform_real_distribution<double> pos(0.0, 1000.0);
   std::uniform_real_distribution<double> size(0.3, 2.0);
@@ -106,6 +111,12 @@ void BM_SliceMillionTriangleMesh(benchmark::State& state) {
     mesh.vertices.insert(mesh.vertices.end(), box.vertices.begin(), box.vertices.end());
     for (const auto& t : box.triangles) mesh.triangles.push_back({t[0] + offset, t[1] + offset, t[2] + offset});
   }
+  return mesh;
+}
+
+// Slicing it and building the world's broadphase.
+void BM_SliceMillionTriangleMesh(benchmark::State& state) {
+  const TriangleMesh mesh = million_triangle_mesh();
   for (auto _ : state) {
     const CollisionWorld world({-1, -1, 1001, 1001}, {{"million", mesh}}, Footprint{1.2, 0.7});
     benchmark::DoNotOptimize(world.ground_polygons().size());
@@ -113,6 +124,35 @@ void BM_SliceMillionTriangleMesh(benchmark::State& state) {
   state.counters["triangles"] = static_cast<double>(mesh.triangles.size());
 }
 BENCHMARK(BM_SliceMillionTriangleMesh)->Unit(benchmark::kMillisecond)->Iterations(2);
+
+// The same mesh from a binary STL file: assimp's import, then slicing and the world.
+void BM_LoadAndSliceMillionTriangleStl(benchmark::State& state) {
+  const TriangleMesh mesh = million_triangle_mesh();
+  const auto path = std::filesystem::temp_directory_path() / "faultnav_bench_million.stl";
+  {
+    std::ofstream out(path, std::ios::binary);
+    const std::string header(80, ' ');
+    out.write(header.data(), 80);
+    const auto count = static_cast<std::uint32_t>(mesh.triangles.size());
+    out.write(reinterpret_cast<const char*>(&count), 4);
+    for (const auto& t : mesh.triangles) {
+      float record[12] = {0, 0, 0};
+      for (int k = 0; k < 3; ++k) {
+        for (int c = 0; c < 3; ++c)
+          record[3 + 3 * k + c] = static_cast<float>(mesh.vertices[static_cast<std::size_t>(t[k])][c]);
+      }
+      out.write(reinterpret_cast<const char*>(record), sizeof record);
+      const std::uint16_t attributes = 0;
+      out.write(reinterpret_cast<const char*>(&attributes), 2);
+    }
+  }
+  for (auto _ : state) {
+    const CollisionWorld world({-1, -1, 1001, 1001}, {{"million", load_mesh(path)}}, Footprint{1.2, 0.7});
+    benchmark::DoNotOptimize(world.ground_polygons().size());
+  }
+  std::filesystem::remove(path);
+}
+BENCHMARK(BM_LoadAndSliceMillionTriangleStl)->Unit(benchmark::kMillisecond)->Iterations(2);
 
 // The paper map: four wall meshes of 12 triangles each.
 void BM_PaperMapNearest(benchmark::State& state) {

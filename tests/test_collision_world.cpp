@@ -255,3 +255,24 @@ TEST(PlanarDistance, TheOnePassSeparationAgreesWithTheReference) {
 
 }  // namespace
 }  // namespace faultnav
+
+namespace faultnav {
+namespace {
+TEST(CollisionWorld, NonFinitePosesAreNowhere) {
+  const CollisionWorld world({0, 0, 10, 10}, {{"wall", BoxObstacle{5, 5, 1, 1, 0, 0, 1}}}, {1.2, 0.7});
+  const double nan = std::nan("");
+  const double inf = std::numeric_limits<double>::infinity();
+  for (const Pose2 p : {Pose2{nan, 1, 0}, Pose2{1, nan, 0}, Pose2{2, 2, nan}, Pose2{inf, 2, 0}}) {
+    EXPECT_FALSE(world.is_valid(p));
+    EXPECT_FALSE(world.inside_bounds(p));
+    EXPECT_TRUE(world.collides_with_obstacle(p));
+    EXPECT_TRUE(world.nearest(p).in_collision);
+    EXPECT_TRUE(world.nearest_obstacle(p).in_collision);
+    EXPECT_EQ(world.clearance(p), 0.0);
+    EXPECT_FALSE(check_motion(world, {2, 2, 0}, p).free);
+    EXPECT_FALSE(check_motion(world, p, {2, 2, 0}).free);
+  }
+  EXPECT_TRUE(check_motion(world, {2, 2, 0}, {2, 3, 0}).free);
+}
+}  // namespace
+}  // namespace faultnav

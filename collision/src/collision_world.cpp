@@ -276,6 +276,22 @@ std::vector<std::span<const Eigen::Vector2d>> CollisionWorld::ground_polygons() 
   return out;
 }
 
+namespace {
+bool is_finite_pose(const Pose2& pose) {
+  return std::isfinite(pose.x_m) && std::isfinite(pose.y_m) && std::isfinite(pose.theta_rad);
+}
+
+// A pose with a NaN or infinite coordinate is nowhere: in collision, at distance 0.
+NearestObstacle nowhere(const Pose2& pose) {
+  NearestObstacle out;
+  out.in_collision = true;
+  out.distance_m = 0.0;
+  out.point_on_robot = Eigen::Vector2d(pose.x_m, pose.y_m);
+  out.point_on_obstacle = out.point_on_robot;
+  return out;
+}
+}  // namespace
+
 std::array<Eigen::Vector2d, 4> CollisionWorld::footprint_corners(const Pose2& pose) const {
   BoxObstacle box;
   box.center_x_m = pose.x_m;
@@ -287,6 +303,7 @@ std::array<Eigen::Vector2d, 4> CollisionWorld::footprint_corners(const Pose2& po
 }
 
 bool CollisionWorld::inside_bounds(const Pose2& pose) const {
+  if (!is_finite_pose(pose)) return false;
   for (const auto& p : footprint_corners(pose)) {
     if (!impl_->bounds.contains(p.x(), p.y())) return false;
   }
@@ -294,6 +311,7 @@ bool CollisionWorld::inside_bounds(const Pose2& pose) const {
 }
 
 bool CollisionWorld::collides_with_obstacle(const Pose2& pose) const {
+  if (!is_finite_pose(pose)) return true;
   if (impl_->parts.empty()) return false;
   const double c = std::cos(pose.theta_rad);
   const double s = std::sin(pose.theta_rad);
@@ -305,11 +323,11 @@ bool CollisionWorld::collides_with_obstacle(const Pose2& pose) const {
 }
 
 bool CollisionWorld::is_valid(const Pose2& pose) const {
-  return std::isfinite(pose.x_m) && std::isfinite(pose.y_m) && std::isfinite(pose.theta_rad) && inside_bounds(pose) &&
-         !collides_with_obstacle(pose);
+  return is_finite_pose(pose) && inside_bounds(pose) && !collides_with_obstacle(pose);
 }
 
 NearestObstacle CollisionWorld::nearest_obstacle(const Pose2& pose) const {
+  if (!is_finite_pose(pose)) return nowhere(pose);
   NearestObstacle out;
   out.distance_m = kInfinity;
   out.point_on_robot = Eigen::Vector2d(pose.x_m, pose.y_m);
@@ -343,6 +361,7 @@ NearestObstacle CollisionWorld::nearest_obstacle(const Pose2& pose) const {
 }
 
 NearestObstacle CollisionWorld::nearest(const Pose2& pose) const {
+  if (!is_finite_pose(pose)) return nowhere(pose);
   // The boundary: the nearest point of a convex footprint to a bounding line is a corner.
   NearestObstacle boundary;
   boundary.distance_m = kInfinity;
@@ -383,6 +402,7 @@ Pose2 interpolate(const Pose2& a, const Pose2& b, double t) {
 }
 
 MotionCheck check_motion(const CollisionWorld& world, const Pose2& a, const Pose2& b, double min_clearance_m) {
+  if (!is_finite_pose(a) || !is_finite_pose(b) || !std::isfinite(min_clearance_m)) return {};  // not free
   const double circumradius = 0.5 * std::hypot(world.footprint().length_m, world.footprint().width_m);
   // Upper bound on how far any footprint point moves per unit of the motion parameter.
   const double sweep =

@@ -56,6 +56,10 @@ struct MotionCheck {
 [[nodiscard]] MotionCheck check_motion(const CollisionWorld& world, const Pose2& a, const Pose2& b,
                                        double min_clearance_m = 1e-4);
 
+//! A pose with a NaN or infinite coordinate is nowhere: outside the bounds, in collision, at
+//! distance 0 (nearest, nearest_obstacle, clearance), never valid; check_motion to or from one
+//! is not free.
+//!
 //! Every const query may run on many threads at once (OMPL's parallel planners share one
 //! validity checker): nothing a query touches is written, and the clearance grid is built once.
 class CollisionWorld {
