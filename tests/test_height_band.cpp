@@ -215,6 +215,17 @@ TEST(HeightBand, TiltedBoxCrossingTheBandEdges) {
   expect_matches(world, {rectangle(-2, y_lo, 3, y_hi)});
 }
 
+// A wall exported as a double-sided quad: every edge is shared by two triangles, but it encloses
+// no volume, so it is a sheet that blocks along its segment.
+TEST(HeightBand, DoubleSidedSheetIsAWall) {
+  TriangleMesh sheet;
+  sheet.vertices = {{-3, 1, 0}, {3, 1, 0}, {3, 1, 2}, {-3, 1, 2}};
+  sheet.triangles = {{0, 1, 2}, {0, 2, 3}, {0, 2, 1}, {0, 3, 2}};
+  sheet.source = "sheet";
+  const auto world = world_of({{"sheet", sheet}});
+  expect_matches(world, {test::Polygon{{-3, 1}, {3, 1}}});
+}
+
 TEST(HeightBand, FlatDrawingBlocksWhateverTheBand) {
   TriangleMesh drawing;  // a wall drawn as a flat rectangle at z = 0
   drawing.vertices = {{-1, 2, 0}, {5, 2, 0}, {5, 2.4, 0}, {-1, 2.4, 0}};

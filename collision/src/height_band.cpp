@@ -2,12 +2,15 @@
 
 #include <polyclipping/clipper.hpp>
 
+#include <Eigen/Geometry>
+
 #include <algorithm>
 #include <array>
 #include <cmath>
 #include <cstdint>
 #include <cstring>
 #include <numeric>
+#include <optional>
 #include <set>
 #include <unordered_map>
 #include <utility>
@@ -30,8 +33,7 @@ namespace cl = ClipperLib;
 // Clipper's integer grid: 2^30 steps per metre keeps ±1e6 m scenes far inside its 62-bit range
 // and rounds a new vertex by at most 5e-10 m.
 constexpr double kClipperScale = 1073741824.0;
-// Below this doubled area a projected piece is a segment (the threshold the planar world has
-// always used for a vertical face).
+// Below this doubled area (or 1e-12 of its squared length) a projected piece is a segment.
 constexpr double kSegmentArea2_m2 = 1e-18;
 
 cl::IntPoint to_clipper(const Vec2& p) {
@@ -93,7 +95,13 @@ PlanarPiece shadow(const std::vector<Vec3>& polygon) {
         std::any_of(out.begin(), out.end(), [&p](const Vec2& q) { return (q - p).squaredNorm() < 1e-24; });
     if (!repeated) out.push_back(p);
   }
-  if (out.size() < 3 || std::abs(doubled_area(out)) >= kSegmentArea2_m2) return out;
+  // A vertical face clipped to the band gets points interpolated along its slanted diagonal:
+  // off its line by rounding only. Thinner than 1e-12 of its length, a shadow is its segment.
+  double longest2 = 0.0;
+  for (const Vec2& p : out) {
+    for (const Vec2& q : out) longest2 = std::max(longest2, (p - q).squaredNorm());
+  }
+  if (out.size() < 3 || std::abs(doubled_area(out)) >= std::max(kSegmentArea2_m2, 1e-12 * longest2)) return out;
   // Collinear: keep the two ends.
   std::size_t best_i = 0;
   std::size_t best_j = 1;
@@ -131,6 +139,7 @@ struct MeshTopology {
   std::vector<Vec3> points;                 // per vertex id
   std::vector<int> shell;                   // per triangle: its shell (connected by shared edges)
   std::vector<bool> shell_closed;           // per shell: every edge on an even number of triangles
+  std::vector<bool> shell_solid;            // per shell: closed and enclosing a volume
 };
 
 struct Vec3Hash {
@@ -199,6 +208,17 @@ MeshTopology topology_of(const TriangleMesh& mesh) {
     if (use.count % 2 != 0)
       t.shell_closed[static_cast<std::size_t>(t.shell[static_cast<std::size_t>(use.triangle)])] = false;
   }
+  // A closed shell with no volume (a double-sided sheet) is a surface, not a solid.
+  std::vector<double> volume(t.shell_closed.size(), 0.0);
+  const Vec3 origin = t.points.empty() ? Vec3::Zero() : t.points[0];
+  for (std::size_t k = 0; k < t.corners.size(); ++k) {
+    const Vec3 a = t.points[static_cast<std::size_t>(t.corners[k][0])] - origin;
+    const Vec3 b = t.points[static_cast<std::size_t>(t.corners[k][1])] - origin;
+    const Vec3 c = t.points[static_cast<std::size_t>(t.corners[k][2])] - origin;
+    volume[static_cast<std::size_t>(t.shell[k])] += a.dot(b.cross(c)) / 6.0;
+  }
+  t.shell_solid.resize(volume.size());
+  for (std::size_t i = 0; i < volume.size(); ++i) t.shell_solid[i] = t.shell_closed[i] && std::abs(volume[i]) > 1e-12;
   return t;
 }
 
@@ -274,6 +294,10 @@ cl::Paths shell_cross_section(const MeshTopology& t, const std::vector<std::size
     }
     if (loop.size() >= 3) loops.push_back(std::move(loop));
   }
+  // A plane cuts a side face's two triangles at its diagonal too: that point lies on the
+  // straight side up to rounding, and would make every cross-section a polygon of many
+  // near-collinear vertices. Within a grid step (1.3e-9 m) they are dropped.
+  cl::CleanPolygons(loops);
   cl::Clipper clipper;
   clipper.AddPaths(loops, cl::ptSubject, true);
   cl::Paths filled;
@@ -375,11 +399,11 @@ void collect_polygons(const cl::PolyNode& node, const SnapTable& snap, std::vect
 
 // The filled cross-sections of the closed shells just inside both band edges, as convex pieces.
 void fill_closed_shells(const MeshTopology& t, const HeightBand& band, std::vector<PlanarPiece>& out) {
-  if (std::none_of(t.shell_closed.begin(), t.shell_closed.end(), [](bool closed) { return closed; })) return;
+  if (std::none_of(t.shell_solid.begin(), t.shell_solid.end(), [](bool solid) { return solid; })) return;
   std::vector<std::vector<std::size_t>> triangles_of(t.shell_closed.size());
   for (std::size_t k = 0; k < t.corners.size(); ++k) {
     const auto shell = static_cast<std::size_t>(t.shell[k]);
-    if (t.shell_closed[shell]) triangles_of[shell].push_back(k);
+    if (t.shell_solid[shell]) triangles_of[shell].push_back(k);
   }
   SnapTable snap;
   cl::Paths sections;
@@ -425,23 +449,30 @@ SlicedObstacle slice_mesh(const TriangleMesh& mesh, const HeightBand& band) {
   const double hi = band.max_obstacle_height_m;
   SlicedObstacle out;
   PieceSet seen;
-  for (const auto& tri : mesh.triangles) {
+  std::optional<MeshTopology> topology;
+  for (std::size_t k = 0; k < mesh.triangles.size(); ++k) {
     std::vector<Vec3> corners;
-    for (const int k : tri) corners.push_back(mesh.vertices.at(static_cast<std::size_t>(k)));
+    for (const int v : mesh.triangles[k]) corners.push_back(mesh.vertices.at(static_cast<std::size_t>(v)));
     const auto [low, high] = std::minmax({corners[0].z(), corners[1].z(), corners[2].z()});
     if (high <= lo) {
       ++out.counts.dropped_ground;
-    } else if (low >= hi) {
-      ++out.counts.dropped_overhead;
-    } else {
-      ++out.counts.kept;
-      const PlanarPiece piece = shadow(clip_half_space(clip_half_space(corners, lo, 1.0), hi, -1.0));
-      if (!piece.empty()) seen.add(piece, out.pieces);
+      continue;
     }
+    if (low >= hi) {
+      ++out.counts.dropped_overhead;
+      continue;
+    }
+    ++out.counts.kept;
+    if (!topology) topology = topology_of(mesh);
+    PlanarPiece piece = shadow(clip_half_space(clip_half_space(corners, lo, 1.0), hi, -1.0));
+    // A solid's vertical faces stand on the rim of its area pieces and cross-sections, which
+    // already contain them: leaving them out keeps the broadphase lean.
+    const bool solid = topology->shell_solid[static_cast<std::size_t>(topology->shell[k])];
+    if (!piece.empty() && !(solid && piece.size() <= 2)) seen.add(std::move(piece), out.pieces);
   }
-  if (out.counts.kept > 0 || (z_lo < lo && z_hi > hi)) {
+  if (topology) {
     std::vector<PlanarPiece> fill;
-    fill_closed_shells(topology_of(mesh), band, fill);
+    fill_closed_shells(*topology, band, fill);
     for (PlanarPiece& piece : fill) seen.add(std::move(piece), out.pieces);
   }
   return out;
