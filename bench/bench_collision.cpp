@@ -79,14 +79,16 @@ TriangleMesh box_mesh(const BoxObstacle& b, double z0, double z1) {
 // The same random box field with every box a closed 2 m mesh read through the height band:
 // the sliced geometry is the boxes' rectangles, so this compares with BM_NearestObstacle.
 void BM_SlicedMeshNearest(benchmark::State& state) {
-  const auto boxes = make_field(static_cast<int>(state.range(0)));
+  auto boxes = make_field(static_cast<int>(state.range(0)));
   std::vector<Obstacle> meshes;
   for (const Obstacle& o : boxes.world->obstacles())
     meshes.push_back({"mesh", box_mesh(std::get<BoxObstacle>(o.shape), 0.0, 2.0)});
   const CollisionWorld world(boxes.world->bounds(), std::move(meshes), boxes.world->footprint());
+  boxes.world.reset();  // one world in memory, as in BM_NearestObstacle
   std::size_t i = 0;
   for (auto _ : state) benchmark::DoNotOptimize(world.nearest(boxes.poses[i++ & 511]));
   state.counters["obstacles"] = static_cast<double>(state.range(0));
+  state.counters["pieces"] = static_cast<double>(world.ground_polygons().size());
 }
 BENCHMARK(BM_SlicedMeshNearest)->Arg(10)->Arg(100)->Arg(1000)->Arg(10000)->Unit(benchmark::kMicrosecond);
 

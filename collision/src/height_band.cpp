@@ -62,11 +62,12 @@ class SnapTable {
   std::unordered_map<std::pair<cl::cInt, cl::cInt>, Vec2, Hash> table_;
 };
 
+// Relative to the first vertex: far from the origin, absolute coordinates would cancel.
 double doubled_area(const PlanarPiece& polygon) {
   double a = 0.0;
-  for (std::size_t i = 0; i < polygon.size(); ++i) {
-    const Vec2& p = polygon[i];
-    const Vec2& q = polygon[(i + 1) % polygon.size()];
+  for (std::size_t i = 1; i + 1 < polygon.size(); ++i) {
+    const Vec2 p = polygon[i] - polygon[0];
+    const Vec2 q = polygon[i + 1] - polygon[0];
     a += p.x() * q.y() - p.y() * q.x();
   }
   return a;
@@ -389,9 +390,19 @@ void convex_pieces(const cl::Paths& polygon_with_holes, const SnapTable& snap, s
 }
 
 void collect_polygons(const cl::PolyNode& node, const SnapTable& snap, std::vector<PlanarPiece>& out) {
+  // The union may still join the two cross-sections' copies of a side through a vertex off it
+  // by a grid step: such vertices go too (within 4 steps, 4e-9 m).
+  const auto clean = [](const cl::Path& ring) {
+    cl::Path out;
+    cl::CleanPolygon(ring, out, 4.0);
+    return out;
+  };
   for (const cl::PolyNode* outer : node.Childs) {
-    cl::Paths polygon{outer->Contour};
-    for (const cl::PolyNode* hole : outer->Childs) polygon.push_back(hole->Contour);
+    cl::Paths polygon{clean(outer->Contour)};
+    for (const cl::PolyNode* hole : outer->Childs) polygon.push_back(clean(hole->Contour));
+    polygon.erase(std::remove_if(polygon.begin(), polygon.end(), [](const cl::Path& r) { return r.size() < 3; }),
+                  polygon.end());
+    if (polygon.empty()) continue;
     convex_pieces(polygon, snap, out);
     for (const cl::PolyNode* hole : outer->Childs) collect_polygons(*hole, snap, out);  // islands
   }
