@@ -301,6 +301,11 @@ SdfWorld load_sdf_world(const std::filesystem::path& path, const SdfOptions& opt
       reader.out.warnings.push_back(describe(e));
       continue;
     }
+    if (e.Code() == sdf::ErrorCode::FILE_READ) {
+      // SDFormat prints the XML parser's own line to its console and returns only this.
+      throw Error(fmt::format("{}: not a readable SDF file (malformed XML, or no <sdf> element): {}", path.string(),
+                              e.Message()));
+    }
     throw Error(fmt::format("{}: {}", path.string(), describe(e)));
   }
   const Eigen::Isometry3d world = Eigen::Isometry3d::Identity();
