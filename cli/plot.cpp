@@ -225,6 +225,20 @@ void write_bar_charts(const std::filesystem::path& path, const std::vector<BarCh
   });
 }
 
+namespace {
+// The world's slices through the height band, each piece on its own (a vertical sheet is a
+// segment and shows as a line), filled or outlined, in the current colour.
+void draw_slices(cairo_t* cr, const Frame& f, const CollisionWorld& world, bool fill) {
+  for (const auto& piece : world.ground_polygons()) {
+    cairo_move_to(cr, f.px(piece[0].x()), f.py(piece[0].y()));
+    for (std::size_t i = 1; i < piece.size(); ++i) cairo_line_to(cr, f.px(piece[i].x()), f.py(piece[i].y()));
+    cairo_close_path(cr);
+    if (fill) cairo_fill_preserve(cr);
+    cairo_stroke(cr);
+  }
+}
+}  // namespace
+
 void write_map_plot(const std::filesystem::path& path, const std::string& title, const CollisionWorld& world,
                     const std::vector<Series>& paths, const Pose2& start, const Eigen::Vector2d& goal) {
   const Bounds2& b = world.bounds();
@@ -239,13 +253,7 @@ void write_map_plot(const std::filesystem::path& path, const std::string& title,
     // on its own (a vertical sheet is a segment and shows as a line).
     cairo_set_source_rgb(cr, 0.35, 0.35, 0.38);
     cairo_set_line_width(cr, 0.8);
-    for (const auto& piece : world.ground_polygons()) {
-      cairo_move_to(cr, f.px(piece[0].x()), f.py(piece[0].y()));
-      for (std::size_t i = 1; i < piece.size(); ++i) cairo_line_to(cr, f.px(piece[i].x()), f.py(piece[i].y()));
-      cairo_close_path(cr);
-      cairo_fill_preserve(cr);
-      cairo_stroke(cr);
-    }
+    draw_slices(cr, f, world, true);
     for (std::size_t i = 0; i < paths.size(); ++i) polyline(cr, f, paths[i], i, 1.8);
     // Start (with its footprint) and goal.
     cairo_set_source_rgb(cr, 0.1, 0.6, 0.1);
@@ -287,12 +295,7 @@ void write_occupancy_plot(const std::filesystem::path& path, const std::string& 
     // The exact slices over the cells: every piece must lie inside occupied cells.
     cairo_set_source_rgb(cr, 0.8, 0.1, 0.1);
     cairo_set_line_width(cr, 1.0);
-    for (const auto& piece : world.ground_polygons()) {
-      cairo_move_to(cr, f.px(piece[0].x()), f.py(piece[0].y()));
-      for (std::size_t i = 1; i < piece.size(); ++i) cairo_line_to(cr, f.px(piece[i].x()), f.py(piece[i].y()));
-      cairo_close_path(cr);
-      cairo_stroke(cr);
-    }
+    draw_slices(cr, f, world, false);
   });
 }
 
