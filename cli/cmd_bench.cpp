@@ -37,6 +37,7 @@ const char* const kDefaultPlanners = "fuzzy,RRTConnect,RRTstar,PRMstar,BITstar,K
 
 struct BenchOptions {
   std::vector<std::string> maps;
+  MapOptions map_flags;  // --start/--goal/--bounds, band and SDF flags, for every MAP
   std::string planners = kDefaultPlanners;
   std::string faults = "all";
   int runs = 10;
@@ -320,7 +321,7 @@ int run_bench(const BenchOptions& options) {
   const auto rules = std::make_shared<const FuzzyRuleBases>(load_rules(""));
   std::vector<Experiment> experiments;
   for (const auto& map_file : options.maps) {
-    MapOptions map_options;
+    MapOptions map_options = options.map_flags;
     map_options.map_file = map_file;
     LoadedMap loaded = load_map(map_options);
     if (loaded.scenario.missions.empty()) throw Error(fmt::format("{}: the map has no start and goal", map_file));
@@ -449,7 +450,9 @@ void add_bench_commands(CLI::App& app, CommandRunner& runner) {
   auto options = std::make_shared<BenchOptions>();
   CLI::App* bench = app.add_subcommand(
       "bench", "Benchmark the fuzzy planner against OMPL's geometric and kinodynamic planners under wheel faults");
-  bench->add_option("MAP", options->maps, "Maps (scene YAML, ROS map YAML, mesh with its start/goal)")->required();
+  bench->add_option("MAP", options->maps, "Maps (scene YAML, ROS map YAML, Gazebo SDF world, mesh with its start/goal)")
+      ->required();
+  options->map_flags.add_map_flags(*bench);
   bench
       ->add_option("--planners", options->planners,
                    "Comma-separated: fuzzy, hybrid, RRTConnect, RRTstar, PRMstar, BITstar, "

@@ -394,3 +394,21 @@ TEST(Cli, ExportMapRoundTrips) {
       2);
   std::filesystem::remove_all(dir);
 }
+
+// bench reads its maps with the same flags as every MAP command: raised into the building's
+// lintel (underside 2.1 m), the band closes the door and no planner solves.
+TEST(Cli, BenchTakesTheMapFlags) {
+  const auto dir = std::filesystem::temp_directory_path() / "faultnav_bench_band";
+  const std::string common = "bench " + faultnav::test::source_path("maps/building.yaml") +
+                             " --planners hybrid --faults none --runs 1 --time 5 --out " + dir.string();
+  const auto open = run(common);
+  ASSERT_EQ(open.exit_code, 0) << open.out;
+  const auto summary = [&] {
+    return nlohmann::json::parse(faultnav::test::read_file((dir / "summary.json").string()));
+  };
+  EXPECT_EQ(summary().at(0).at("solved").get<int>(), 1) << summary().dump();
+  const auto closed = run(common + " --max-obstacle-height 2.5");
+  ASSERT_EQ(closed.exit_code, 0) << closed.out;
+  EXPECT_EQ(summary().at(0).at("solved").get<int>(), 0) << summary().dump();
+  std::filesystem::remove_all(dir);
+}
