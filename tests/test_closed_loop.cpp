@@ -171,12 +171,37 @@ TEST(ClosedLoop, WithoutFdiTheControllerKnowsAtOnce) {
   EXPECT_EQ(r.trajectory.front().known_faults, FaultSet::parse("1").mask());
 }
 
+// The plant zeroes a failed wheel's torque anyway, so what counts is what the controller
+// commands: nothing to a wheel once it knows the wheel failed (at once without the FDI, after
+// the detection with it).
 TEST(ClosedLoop, FailedWheelsGetNoTorque) {
-  const auto r = paper().run(FaultSet::parse("24"));
-  for (const auto& s : r.trajectory) {
-    EXPECT_EQ(s.applied_Nm[1], 0.0);
-    EXPECT_EQ(s.applied_Nm[3], 0.0);
-    EXPECT_LE(s.applied_Nm.cwiseAbs().maxCoeff(), paper().robot.max_wheel_torque_Nm);
+  const auto& m = paper();
+  for (const bool use_fdi : {false, true}) {
+    SCOPED_TRACE(use_fdi ? "with the FDI" : "faults known");
+    RunOptions o;
+    o.goal_tolerance_m = m.scenario.goal_tolerance_m;
+    o.use_fdi = use_fdi;
+    const auto r = run_closed_loop(m.model, m.world, m.rules, m.scenario.missions[0], FaultSet::parse("24"), {}, o);
+    ASSERT_EQ(r.outcome, Outcome::reached) << r.message;
+    std::size_t known = 0;
+    // A sample's known_faults include what the FDI reported after measuring that period's
+    // command, so a command follows the known faults of the sample before it.
+    FaultSet reported = use_fdi ? FaultSet{} : FaultSet::parse("24");
+    for (const auto& s : r.trajectory) {
+      EXPECT_EQ(s.applied_Nm[1], 0.0);
+      EXPECT_EQ(s.applied_Nm[3], 0.0);
+      EXPECT_LE(s.applied_Nm.cwiseAbs().maxCoeff(), m.robot.max_wheel_torque_Nm);
+      if (reported.failed(2)) {
+        EXPECT_EQ(s.commanded_Nm[1], 0.0) << "t = " << s.time_s;
+      }
+      if (reported.failed(4)) {
+        EXPECT_EQ(s.commanded_Nm[3], 0.0) << "t = " << s.time_s;
+      }
+      if (reported.failed(2) && reported.failed(4)) ++known;
+      reported = FaultSet::from_mask(s.known_faults);
+    }
+    // Known from the start without the FDI; within a few control periods with it.
+    EXPECT_GE(known + (use_fdi ? 10 : 0), r.trajectory.size());
   }
 }
 

@@ -134,10 +134,12 @@ TEST(KinodynamicProblem, PropagatorMatchesTheClosedLoopAndOmplPathsCheck) {
   // A kinodynamic peer on the same problem: whatever it returns is consistent with the model.
   auto rrt = std::make_shared<oc::RRT>(si);
   setup->setPlanner(rrt);
+  // OMPL's control RRT returns its best branch when time runs out, so there is always a path
+  // to check.
   const auto status = setup->solve(0.5);
-  if (status == ob::PlannerStatus::EXACT_SOLUTION || status == ob::PlannerStatus::APPROXIMATE_SOLUTION) {
-    EXPECT_TRUE(setup->getSolutionPath().check());
-  }
+  ASSERT_TRUE(status == ob::PlannerStatus::EXACT_SOLUTION || status == ob::PlannerStatus::APPROXIMATE_SOLUTION)
+      << status.asString();
+  EXPECT_TRUE(setup->getSolutionPath().check());
 }
 
 // BIT* adds every goal sample the goal allows at setup: a position goal must offer a finite
