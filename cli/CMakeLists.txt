@@ -1,16 +1,22 @@
 find_package(CLI11 CONFIG REQUIRED)
 find_package(nlohmann_json 3 REQUIRED)
-
-add_executable(faultnav_cli main.cpp cli_common.cpp cmd_faults.cpp cmd_map.cpp cmd_run.cpp cmd_fis.cpp cmd_verify.cpp cmd_fdi.cpp cmd_bench.cpp cmd_export.cpp plot.cpp)
-set_target_properties(faultnav_cli PROPERTIES OUTPUT_NAME faultnav)
-faultnav_apply_build_options(faultnav_cli)
-target_compile_definitions(faultnav_cli PRIVATE FAULTNAV_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
-target_link_libraries(faultnav_cli PRIVATE faultnav::faultnav fmt::fmt nlohmann_json::nlohmann_json)
-target_link_libraries(faultnav_cli PRIVATE CLI11::CLI11)
-set_target_properties(faultnav_cli PROPERTIES INSTALL_RPATH "$ORIGIN/../${CMAKE_INSTALL_LIBDIR}")
-install(TARGETS faultnav_cli RUNTIME DESTINATION ${CMAKE_INSTALL_BINDIR})
 find_package(PkgConfig REQUIRED)
 pkg_check_modules(CAIRO REQUIRED IMPORTED_TARGET cairo)
-target_link_libraries(faultnav_cli PRIVATE PkgConfig::CAIRO)
 find_package(Threads REQUIRED)
-target_link_libraries(faultnav_cli PRIVATE Threads::Threads)
+
+# The commands as a library (internal, not installed): the faultnav executable and the Python
+# module run the same code.
+add_library(faultnav_app STATIC cli_common.cpp cmd_faults.cpp cmd_map.cpp cmd_run.cpp cmd_fis.cpp cmd_verify.cpp
+                                cmd_fdi.cpp cmd_bench.cpp cmd_export.cpp plot.cpp)
+set_target_properties(faultnav_app PROPERTIES POSITION_INDEPENDENT_CODE ON)
+faultnav_apply_build_options(faultnav_app)
+target_include_directories(faultnav_app PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})
+target_link_libraries(faultnav_app PUBLIC faultnav::faultnav fmt::fmt nlohmann_json::nlohmann_json CLI11::CLI11
+                                   PRIVATE PkgConfig::CAIRO Threads::Threads)
+
+add_executable(faultnav_cli main.cpp)
+set_target_properties(faultnav_cli PROPERTIES OUTPUT_NAME faultnav)
+faultnav_apply_build_options(faultnav_cli)
+target_link_libraries(faultnav_cli PRIVATE faultnav_app)
+set_target_properties(faultnav_cli PROPERTIES INSTALL_RPATH "$ORIGIN/../${CMAKE_INSTALL_LIBDIR}")
+install(TARGETS faultnav_cli RUNTIME DESTINATION ${CMAKE_INSTALL_BINDIR})

@@ -3,6 +3,7 @@
 #include <fmt/format.h>
 #include <unistd.h>
 
+#include <algorithm>
 #include <atomic>
 #include <cmath>
 #include <cstdlib>
@@ -18,30 +19,8 @@
 #include "faultnav/robot/text_input.hpp"
 
 namespace faultnav::cli {
-namespace {
-std::filesystem::path executable_dir() {
-  std::error_code ec;
-  const auto exe = std::filesystem::read_symlink("/proc/self/exe", ec);
-  return ec ? std::filesystem::path{} : exe.parent_path();
-}
-}  // namespace
-
-std::filesystem::path find_data_file(const std::filesystem::path& relative) {
-  std::vector<std::filesystem::path> roots;
-  if (const char* env = std::getenv("FAULTNAV_DATA_DIR"); env != nullptr && *env != '\0') roots.emplace_back(env);
-  if (const auto dir = executable_dir(); !dir.empty()) roots.push_back(dir / ".." / "share" / "faultnav");
-  roots.emplace_back(FAULTNAV_SOURCE_DIR);
-  for (const auto& root : roots) {
-    const auto candidate = root / relative;
-    if (std::filesystem::exists(candidate)) return candidate.lexically_normal();
-  }
-  throw Error(fmt::format("{}: shipped data file not found (set FAULTNAV_DATA_DIR to the faultnav share directory)",
-                          relative.string()));
-}
-
 RobotParameters robot_from_option(const std::string& robot_file) {
-  return load_robot_parameters(robot_file.empty() ? find_data_file("robot/kuka_omnirob.yaml")
-                                                  : std::filesystem::path(robot_file));
+  return robot_file.empty() ? load_robot_parameters() : load_robot_parameters(robot_file);
 }
 
 std::vector<double> parse_numbers(const std::string& text, std::string_view flag, std::size_t min_count,
@@ -156,22 +135,43 @@ void write_file_atomically(const std::filesystem::path& path, const std::string&
   }
 }
 
-void run_parallel(std::size_t count, int jobs, const std::string& label, const std::function<void(std::size_t)>& task) {
+Progress::Progress(std::size_t total, std::string label, bool quiet)
+    : total_(total), label_(std::move(label)), quiet_(quiet), terminal_(::isatty(STDERR_FILENO) == 1) {}
+
+void Progress::finished(const std::string& what) {
+  ++done_;
+  if (quiet_) return;
+  if (terminal_) {
+    constexpr std::size_t kWidth = 30;
+    const std::size_t filled = kWidth * done_ / std::max<std::size_t>(1, total_);
+    std::cerr << fmt::format("\r[{}{}] {}/{} {}: {:<40}", std::string(filled, '#'), std::string(kWidth - filled, '.'),
+                             done_, total_, label_, what)
+              << std::flush;
+  } else {
+    std::cerr << fmt::format("[{}/{}] {}: {}\n", done_, total_, label_, what) << std::flush;
+  }
+}
+
+void Progress::close() {
+  if (!quiet_ && terminal_ && done_ > 0) std::cerr << "\n";
+}
+
+void run_parallel(std::size_t count, int jobs, Progress& progress, const std::function<std::string(std::size_t)>& name,
+                  const std::function<void(std::size_t)>& task) {
   std::atomic<std::size_t> next{0};
-  std::atomic<std::size_t> done{0};
-  std::mutex progress;
+  std::mutex progress_mutex;
   const auto worker = [&] {
     for (std::size_t i = next++; i < count; i = next++) {
       task(i);
-      const std::lock_guard lock(progress);
-      std::cerr << fmt::format("\r[{}/{}] {}", ++done, count, label) << std::flush;
+      const std::lock_guard lock(progress_mutex);
+      progress.finished(name(i));
     }
   };
   std::vector<std::thread> threads;
   for (int j = 1; j < jobs; ++j) threads.emplace_back(worker);
   worker();
   for (auto& t : threads) t.join();
-  std::cerr << "\n";
+  progress.close();
 }
 
 std::vector<double> parse_number_list(const std::string& text, std::string_view flag) {

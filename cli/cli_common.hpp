@@ -6,6 +6,7 @@
 #include <string>
 #include <vector>
 
+#include "faultnav/robot/data_dir.hpp"
 #include "faultnav/robot/robot_parameters.hpp"
 #include "faultnav/scene/scenario.hpp"
 
@@ -20,10 +21,6 @@ namespace faultnav::cli {
 inline constexpr int kExitOk = 0;
 inline constexpr int kExitFailed = 1;
 inline constexpr int kExitBadInput = 2;
-
-//! Finds a data file shipped with faultnav (robot/…, maps/…): $FAULTNAV_DATA_DIR, the
-//! install share dir next to the binary, then the source tree it was built from.
-[[nodiscard]] std::filesystem::path find_data_file(const std::filesystem::path& relative);
 
 //! The robot parameters named by --robot, or the shipped default.
 [[nodiscard]] RobotParameters robot_from_option(const std::string& robot_file);
@@ -62,9 +59,29 @@ struct LoadedMap {
 //! Loads the map, its robot (--robot, the map's, or the shipped default) and builds the world.
 [[nodiscard]] LoadedMap load_map(const MapOptions& options);
 
-//! Runs task(i) for i in [0, count) on `jobs` threads, with a "[done/count] label" progress
-//! line on stderr. Tasks must not throw.
-void run_parallel(std::size_t count, int jobs, const std::string& label, const std::function<void(std::size_t)>& task);
+//! Progress of a sweep on stderr. On a terminal: one line redrawn in place (a bar). Otherwise
+//! (a log file, CI, Slurm): one plain line per finished item, never a carriage return.
+//! Quiet: nothing. Not thread-safe; callers serialise.
+class Progress {
+ public:
+  Progress(std::size_t total, std::string label, bool quiet);
+  //! Item `what` finished (e.g. "paper 24 run 3").
+  void finished(const std::string& what);
+  //! Ends the redrawn line (terminal only).
+  void close();
+
+ private:
+  std::size_t total_;
+  std::size_t done_ = 0;
+  std::string label_;
+  bool quiet_;
+  bool terminal_;
+};
+
+//! Runs task(i) for i in [0, count) on `jobs` threads, reporting progress (see Progress) with
+//! the item's name from name(i). Tasks must not throw.
+void run_parallel(std::size_t count, int jobs, Progress& progress, const std::function<std::string(std::size_t)>& name,
+                  const std::function<void(std::size_t)>& task);
 
 //! Parses "a,b,c" into numbers; throws faultnav::Error naming `flag`.
 [[nodiscard]] std::vector<double> parse_number_list(const std::string& text, std::string_view flag);

@@ -23,6 +23,7 @@
 #include <nlohmann/json.hpp>
 #include <sstream>
 
+#include "bench.hpp"
 #include "commands.hpp"
 #include "faultnav/ompl/planner_benchmark.hpp"
 #include "faultnav/robot/error.hpp"
@@ -32,22 +33,6 @@
 
 namespace faultnav::cli {
 namespace {
-
-const char* const kDefaultPlanners = "fuzzy,RRTConnect,RRTstar,PRMstar,BITstar,KPIECE1,cRRT,cKPIECE1,cSST,cEST,cPDST";
-
-struct BenchOptions {
-  std::vector<std::string> maps;
-  MapOptions map_flags;  // --start/--goal/--bounds, band and SDF flags, for every MAP
-  std::string planners = kDefaultPlanners;
-  std::string faults = "all";
-  int runs = 10;
-  double time_s = 5.0;
-  double memory_mb = 4096.0;
-  int jobs = 1;
-  std::string out_dir = "bench-out";
-  std::string shard = "1/1";
-  std::uint64_t seed = 1;
-};
 
 struct BenchMergeOptions {
   std::vector<std::string> inputs;
@@ -160,7 +145,7 @@ std::string cell(double v, const char* format = "{:.3g}") {
 }
 
 // Logs, summary (Markdown, CSV, JSON) and plots from every unit file under out/units.
-int write_results(const std::filesystem::path& out) {
+nlohmann::json write_results(const std::filesystem::path& out, bool print) {
   std::map<std::string, ExperimentRecord> experiments;
   std::vector<std::string> order;
   std::vector<std::filesystem::path> files;
@@ -295,15 +280,19 @@ int write_results(const std::filesystem::path& out) {
     }
   }
   for (const char* ext : {".png", ".svg"}) write_bar_charts(out / (std::string("summary") + ext), charts);
-  std::cout << md;
-  std::cerr << fmt::format(
-      "{} experiments, {} runs: {}/*.log (ompl_benchmark_statistics {}/*.log -d {}/bench.db), summary.md, "
-      "summary.csv, summary.json, summary.png, summary.svg\n",
-      order.size(), total_runs, out.string(), out.string(), out.string());
-  return kExitOk;
+  if (print) {
+    std::cout << md;
+    std::cerr << fmt::format(
+        "{} experiments, {} runs: {}/*.log (ompl_benchmark_statistics {}/*.log -d {}/bench.db), summary.md, "
+        "summary.csv, summary.json, summary.png, summary.svg\n",
+        order.size(), total_runs, out.string(), out.string(), out.string());
+  }
+  return summary;
 }
 
-int run_bench(const BenchOptions& options) {
+}  // namespace
+
+nlohmann::json bench_sweep(const BenchOptions& options) {
   if (options.runs < 1 || options.runs > 100000) throw Error("--runs: must be in 1..100000");
   if (!(options.time_s > 0.0) || options.time_s > 86400) throw Error("--time: must be in (0, 86400] s");
   if (!(options.memory_mb > 0.0)) throw Error("--memory: must be positive");
@@ -355,11 +344,13 @@ int run_bench(const BenchOptions& options) {
   const std::filesystem::path out = options.out_dir;
   std::filesystem::remove_all(out / "units");
   std::filesystem::create_directories(out / "units");
-  std::cerr << fmt::format(
-      "bench: {} experiments x {} runs x {} planners, shard {}/{}: {} units, {} jobs, {} s per planner run\n",
-      experiments.size(), options.runs, planners.size(), shard, shards, units.size(), options.jobs, options.time_s);
+  if (!options.quiet)
+    std::cerr << fmt::format(
+        "bench: {} experiments x {} runs x {} planners, shard {}/{}: {} units, {} jobs, {} s per planner run\n",
+        experiments.size(), options.runs, planners.size(), shard, shards, units.size(), options.jobs, options.time_s);
 
   // One process per unit, at most `jobs` at a time.
+  Progress progress(units.size(), "bench", options.quiet);
   std::map<pid_t, std::size_t> running;
   std::size_t next = 0, done = 0, failed = 0;
   std::string first_failure;
@@ -379,11 +370,7 @@ int run_bench(const BenchOptions& options) {
                                                         : fmt::format("exited {}", WEXITSTATUS(status)));
       }
     }
-    const int width = 30;
-    const int filled = static_cast<int>(width * done / std::max<std::size_t>(1, units.size()));
-    std::cerr << fmt::format("\r[{}{}] {}/{} {:<40}", std::string(filled, '#'), std::string(width - filled, '.'), done,
-                             units.size(), fmt::format("{} run {}", experiments[u.experiment].name, u.run))
-              << std::flush;
+    progress.finished(fmt::format("{} run {}{}", experiments[u.experiment].name, u.run, ok ? "" : " FAILED"));
   };
   std::cout.flush();
   std::cerr.flush();
@@ -413,10 +400,17 @@ int run_bench(const BenchOptions& options) {
     }
     wait_one();
   }
-  std::cerr << "\n";
+  progress.close();
   if (failed > 0)
     throw Error(fmt::format("bench: {} of {} units failed (first: {})", failed, units.size(), first_failure));
-  return write_results(out);
+  return write_results(out, options.print_summary);
+}
+
+namespace {
+
+int run_bench(const BenchOptions& options) {
+  static_cast<void>(bench_sweep(options));
+  return kExitOk;
 }
 
 int run_bench_merge(const BenchMergeOptions& options) {
@@ -441,7 +435,8 @@ int run_bench_merge(const BenchMergeOptions& options) {
     }
   }
   std::cerr << fmt::format("bench-merge: {} unit files from {} inputs\n", copied, options.inputs.size());
-  return write_results(out);
+  static_cast<void>(write_results(out, true));
+  return kExitOk;
 }
 
 }  // namespace
@@ -469,6 +464,7 @@ void add_bench_commands(CLI::App& app, CommandRunner& runner) {
       ->capture_default_str();
   bench->add_option("--seed", options->seed, "Base seed; unit u uses a seed derived from it and u")
       ->check(non_negative_integer());
+  bench->add_flag("--quiet", options->quiet, "No progress on stderr");
   bench->callback([options, &runner] { runner = [options] { return run_bench(*options); }; });
 
   auto merge = std::make_shared<BenchMergeOptions>();

@@ -1,7 +1,7 @@
 // `faultnav faults` and `faultnav robot`: the fault-set table and the robot summary.
 
-#include <CLI/CLI.hpp>
 #include <fmt/format.h>
+#include <CLI/CLI.hpp>
 
 #include <iostream>
 #include <memory>
@@ -9,11 +9,11 @@
 
 #include "cli_common.hpp"
 #include "commands.hpp"
+#include "fault_report.hpp"
 #include "faultnav/robot/fault_set.hpp"
 #include "faultnav/robot/mecanum_dynamics.hpp"
 
 namespace faultnav::cli {
-namespace {
 
 nlohmann::json analysis_json(const FaultAnalysis& a) {
   nlohmann::json basis = nlohmann::json::array();
@@ -39,6 +39,8 @@ nlohmann::json analysis_json(const FaultAnalysis& a) {
         {"rotate_in_place", a.can_rotate_in_place}}},
   };
 }
+
+namespace {
 
 std::string pure_motion_list(const FaultAnalysis& a) {
   std::string out;
@@ -123,8 +125,9 @@ int run_robot(const RobotOptions& options) {
 
 void add_faults_commands(CLI::App& app, CommandRunner& runner) {
   auto faults_options = std::make_shared<FaultsOptions>();
-  auto* faults = app.add_subcommand("faults", "Table of all 16 wheel-fault sets: paper state, controllability, "
-                                              "what the healthy wheels can still command");
+  auto* faults = app.add_subcommand("faults",
+                                    "Table of all 16 wheel-fault sets: paper state, controllability, "
+                                    "what the healthy wheels can still command");
   faults->add_flag("--json", faults_options->json, "Print a JSON array of 16 objects");
   faults->add_option("--robot", faults_options->robot_file, "Robot parameter YAML (default: the shipped omniRob)");
   faults->callback([&runner, faults_options] { runner = [faults_options] { return run_faults(*faults_options); }; });

@@ -28,6 +28,7 @@ struct FdiSweepOptions {
   std::uint64_t seed = 1;
   std::string out_dir;
   bool json = false;
+  bool quiet = false;
 };
 
 struct SweepPoint {
@@ -93,7 +94,12 @@ int run_fdi_sweep(const FdiSweepOptions& options) {
   base.goal_tolerance_m = loaded.scenario.goal_tolerance_m;
   base.record_trajectory = false;
   base.seed = options.seed;
-  run_parallel(points.size(), options.jobs, "FDI configurations", [&](std::size_t i) {
+  Progress progress(points.size(), "FDI configurations", options.quiet);
+  const auto point_name = [&](std::size_t i) {
+    return fmt::format("noise {:g}, r* {:g} N·m, debounce {}", points[i].fdi.torque_noise_std_Nm,
+                       points[i].fdi.residual_threshold_Nm, points[i].fdi.debounce_samples);
+  };
+  run_parallel(points.size(), options.jobs, progress, point_name, [&](std::size_t i) {
     SweepPoint& p = points[i];
     p.expected_per_hour =
         expected_false_alarms_per_hour(p.fdi, loaded.robot.torque_constant_NmA, base.control_period_s);
@@ -228,6 +234,7 @@ void add_fdi_commands(CLI::App& app, CommandRunner& runner) {
   sweep->add_option("--seed", options->seed, "Noise seed")->check(non_negative_integer());
   sweep->add_option("--out", options->out_dir, "Write fdi_sweep.{csv,json,md} and PNG/SVG plots into this directory");
   sweep->add_flag("--json", options->json, "Print JSON instead of the Markdown table");
+  sweep->add_flag("--quiet", options->quiet, "No progress on stderr");
   sweep->callback([options, &runner] {
     runner = [options] {
       FdiSweepOptions o = *options;

@@ -33,6 +33,7 @@ void RunCommandOptions::add_to(CLI::App& command) {
   command.add_option("--repulsion-gain", repulsion_gain, "alpha: weight of the obstacle controller");
   command.add_flag("--no-fdi", no_fdi, "The controller knows the faults at once instead of detecting them");
   command.add_flag("--json", json, "Print the result as JSON");
+  command.add_flag("--quiet", quiet, "No progress on stderr");
 }
 
 RunOptions RunCommandOptions::run_options(const Scenario& scenario) const {
@@ -69,7 +70,7 @@ RunResult drive(const std::string& planner, const MecanumModel& model, const Col
 }
 
 FuzzyRuleBases load_rules(const std::string& rules_dir) {
-  return FuzzyRuleBases::load(rules_dir.empty() ? find_data_file("planner/rules") : std::filesystem::path(rules_dir));
+  return rules_dir.empty() ? FuzzyRuleBases::load_shipped() : FuzzyRuleBases::load(rules_dir);
 }
 
 nlohmann::json result_json(const RunResult& r, const Mission& mission, FaultSet initial,
@@ -252,9 +253,9 @@ int run_sweep(const SweepOptions& options) {
       "faults,state,outcome,reached,path_length_m,min_clearance_m,time_to_goal_s,max_fdi_latency_s,collisions,boundary_"
       "violations\n";
   bool every_reached = true;
+  Progress progress(sets.size(), "sweep", options.run.quiet);
   for (std::size_t k = 0; k < sets.size(); ++k) {
     const FaultSet set = sets[k];
-    std::cerr << fmt::format("\r[{}/{}] faults {:<5}", k + 1, sets.size(), set.to_string()) << std::flush;
     const RunResult r = drive(options.run.planner, model, loaded.world, rules, mission, set, schedule, run_options);
     nlohmann::json j = result_json(r, mission, set, schedule);
     double latency = 0.0;
@@ -283,8 +284,9 @@ int run_sweep(const SweepOptions& options) {
                        r.reached ? fmt::format("{:.3f}", r.time_to_goal_s) : "", latency, r.collisions,
                        r.boundary_violations);
     all.push_back(j);
+    progress.finished(fmt::format("faults {}: {}", set.to_string(), to_string(r.outcome)));
   }
-  std::cerr << "\n";
+  progress.close();
   if (!out.empty()) {
     write_file_atomically(out / "summary.md", table);
     write_file_atomically(out / "summary.csv", csv);

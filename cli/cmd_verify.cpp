@@ -17,23 +17,10 @@
 #include "commands.hpp"
 #include "faultnav/robot/error.hpp"
 #include "run_support.hpp"
+#include "verify.hpp"
 
 namespace faultnav::cli {
 namespace {
-
-struct VerifyOptions {
-  std::vector<std::string> maps;
-  MapOptions map_flags;  // --start/--goal/--bounds, band and SDF flags, for every MAP
-  std::string faults = "all";
-  std::string planner = "fuzzy";
-  std::string junit;
-  std::string robot_file;
-  std::string rules_dir;
-  bool json = false;
-  int jobs = 1;
-  std::uint64_t seed = 1;
-  std::optional<double> max_time_s;  // unset: each map's time_limit_s, else 600 s
-};
 
 struct VerifyCase {
   std::size_t map = 0;
@@ -89,7 +76,9 @@ std::string independent_collision_check(const CollisionWorld& world, const RunRe
   return "";
 }
 
-int run_verify(const VerifyOptions& options) {
+}  // namespace
+
+VerifyReport verify_maps(const VerifyOptions& options) {
   if (options.jobs < 1 || options.jobs > 256) throw Error("--jobs: must be in 1..256");
   if (options.max_time_s && (!std::isfinite(*options.max_time_s) || *options.max_time_s <= 0.0)) {
     throw Error(fmt::format("--max-time: must be a finite positive number of seconds, got {}", *options.max_time_s));
@@ -133,7 +122,13 @@ int run_verify(const VerifyOptions& options) {
   }
 
   const auto start_time = std::chrono::steady_clock::now();
-  run_parallel(cases.size(), options.jobs, "verifying", [&](std::size_t i) {
+  Progress progress(cases.size(), "verify", options.quiet);
+  const auto case_name = [&](std::size_t i) {
+    const VerifyCase& c = cases[i];
+    return fmt::format("{} {} faults {}: {}", maps[c.map].scenario.name, maps[c.map].scenario.missions[c.mission].name,
+                       c.faults.to_string(), c.passed ? "pass" : "FAIL (" + c.outcome + ")");
+  };
+  run_parallel(cases.size(), options.jobs, progress, case_name, [&](std::size_t i) {
     VerifyCase& c = cases[i];
     const LoadedVerifyMap& map = maps[c.map];
     c.state = std::string(to_string(classify(c.faults)));
@@ -165,72 +160,92 @@ int run_verify(const VerifyOptions& options) {
   });
   const double total_time = std::chrono::duration<double>(std::chrono::steady_clock::now() - start_time).count();
 
-  std::size_t failures = 0;
-  for (const auto& c : cases) failures += c.passed ? 0 : 1;
-  nlohmann::json all = nlohmann::json::array();
+  VerifyReport report;
+  report.total_time_s = total_time;
+  for (const auto& c : cases) report.failures += c.passed ? 0 : 1;
   for (const auto& c : cases) {
     const auto& map = maps[c.map];
-    all.push_back({{"map", map.scenario.source.string()},
-                   {"map_name", map.scenario.name},
-                   {"mission", map.scenario.missions[c.mission].name},
-                   {"faults", c.faults.wheels()},
-                   {"state", c.state},
-                   {"passed", c.passed},
-                   {"outcome", c.outcome},
-                   {"message", c.message},
-                   {"path_length_m", c.path_length_m},
-                   {"min_clearance_m", c.min_clearance_m},
-                   {"wall_time_s", c.wall_time_s}});
+    report.cases.push_back({{"map", map.scenario.source.string()},
+                            {"map_index", c.map},
+                            {"map_name", map.scenario.name},
+                            {"mission", map.scenario.missions[c.mission].name},
+                            {"faults", c.faults.wheels()},
+                            {"faults_name", c.faults.to_string()},
+                            {"state", c.state},
+                            {"passed", c.passed},
+                            {"outcome", c.outcome},
+                            {"message", c.message},
+                            {"path_length_m", c.path_length_m},
+                            {"min_clearance_m", c.min_clearance_m},
+                            {"wall_time_s", c.wall_time_s}});
   }
-  if (!options.junit.empty()) {
-    std::string xml = fmt::format(
-        "<?xml version=\"1.0\" encoding=\"UTF-8\"?>\n<testsuites name=\"faultnav verify\" tests=\"{}\" "
-        "failures=\"{}\" errors=\"0\" time=\"{:.3f}\">\n",
-        cases.size(), failures, total_time);
-    for (std::size_t m = 0; m < maps.size(); ++m) {
-      std::size_t tests = 0, failed = 0;
-      double time = 0.0;
-      for (const auto& c : cases) {
-        if (c.map != m) continue;
-        ++tests;
-        failed += c.passed ? 0 : 1;
-        time += c.wall_time_s;
-      }
-      xml += fmt::format(
-          "  <testsuite name=\"{}\" tests=\"{}\" failures=\"{}\" errors=\"0\" time=\"{:.3f}\" file=\"{}\">\n",
-          xml_escape(maps[m].scenario.name), tests, failed, time, xml_escape(maps[m].scenario.source.string()));
-      for (const auto& c : cases) {
-        if (c.map != m) continue;
-        const std::string mission = maps[m].scenario.missions[c.mission].name;
-        xml += fmt::format("    <testcase classname=\"{}.{}\" name=\"faults {} ({})\" time=\"{:.3f}\"",
-                           xml_escape(maps[m].scenario.name), xml_escape(mission), c.faults.to_string(), c.state,
-                           c.wall_time_s);
-        if (c.passed) {
-          xml += "/>\n";
-        } else {
-          xml += fmt::format(">\n      <failure type=\"{}\" message=\"{}: {}\">{}</failure>\n    </testcase>\n",
-                             c.outcome, c.outcome, xml_escape(c.message), xml_escape(c.message));
-        }
-      }
-      xml += "  </testsuite>\n";
+  return report;
+}
+
+namespace {
+
+// Cases come grouped by map, in the order the maps were given: one JUnit testsuite per group.
+std::string junit_xml(const VerifyReport& report) {
+  const auto& cases = report.cases;
+  std::string xml = fmt::format(
+      "<?xml version=\"1.0\" encoding=\"UTF-8\"?>\n<testsuites name=\"faultnav verify\" tests=\"{}\" "
+      "failures=\"{}\" errors=\"0\" time=\"{:.3f}\">\n",
+      cases.size(), report.failures, report.total_time_s);
+  for (std::size_t first = 0; first < cases.size();) {
+    std::size_t end = first;
+    std::size_t failed = 0;
+    double time = 0.0;
+    for (; end < cases.size() && cases[end]["map_index"] == cases[first]["map_index"]; ++end) {
+      failed += cases[end]["passed"].get<bool>() ? 0 : 1;
+      time += cases[end]["wall_time_s"].get<double>();
     }
-    xml += "</testsuites>\n";
-    write_file_atomically(options.junit, xml);
+    const std::string map_name = cases[first]["map_name"];
+    xml += fmt::format(
+        "  <testsuite name=\"{}\" tests=\"{}\" failures=\"{}\" errors=\"0\" time=\"{:.3f}\" file=\"{}\">\n",
+        xml_escape(map_name), end - first, failed, time, xml_escape(cases[first]["map"].get<std::string>()));
+    for (std::size_t i = first; i < end; ++i) {
+      const auto& c = cases[i];
+      xml +=
+          fmt::format("    <testcase classname=\"{}.{}\" name=\"faults {} ({})\" time=\"{:.3f}\"", xml_escape(map_name),
+                      xml_escape(c["mission"].get<std::string>()), c["faults_name"].get<std::string>(),
+                      c["state"].get<std::string>(), c["wall_time_s"].get<double>());
+      if (c["passed"].get<bool>()) {
+        xml += "/>\n";
+      } else {
+        const std::string outcome = c["outcome"];
+        const std::string message = xml_escape(c["message"].get<std::string>());
+        xml += fmt::format(">\n      <failure type=\"{}\" message=\"{}: {}\">{}</failure>\n    </testcase>\n", outcome,
+                           outcome, message, message);
+      }
+    }
+    xml += "  </testsuite>\n";
+    first = end;
   }
+  return xml + "</testsuites>\n";
+}
+
+void print_verify_table(const VerifyReport& report) {
+  std::cout << fmt::format("{:<12} {:<10} {:<7} {:<5} {:<15} {:>9} {:>10} {:>8}  {}\n", "map", "mission", "faults",
+                           "state", "outcome", "path [m]", "clear [m]", "time [s]", "result");
+  for (const auto& c : report.cases) {
+    std::cout << fmt::format(
+        "{:<12} {:<10} {:<7} {:<5} {:<15} {:>9.2f} {:>10.3f} {:>8.3f}  {}\n", c["map_name"].get<std::string>(),
+        c["mission"].get<std::string>(), c["faults_name"].get<std::string>(), c["state"].get<std::string>(),
+        c["outcome"].get<std::string>(), c["path_length_m"].get<double>(), c["min_clearance_m"].get<double>(),
+        c["wall_time_s"].get<double>(), c["passed"].get<bool>() ? "PASS" : "FAIL: " + c["message"].get<std::string>());
+  }
+  std::cout << fmt::format("{} passed, {} failed\n", report.cases.size() - report.failures, report.failures);
+}
+
+int run_verify(const VerifyOptions& options) {
+  const VerifyReport report = verify_maps(options);
+  if (!options.junit.empty()) write_file_atomically(options.junit, junit_xml(report));
   if (options.json) {
-    std::cout << all.dump(2) << "\n";
+    std::cout << report.cases.dump(2) << "\n";
   } else {
-    std::cout << fmt::format("{:<12} {:<10} {:<7} {:<5} {:<15} {:>9} {:>10} {:>8}  {}\n", "map", "mission", "faults",
-                             "state", "outcome", "path [m]", "clear [m]", "time [s]", "result");
-    for (const auto& c : cases) {
-      std::cout << fmt::format("{:<12} {:<10} {:<7} {:<5} {:<15} {:>9.2f} {:>10.3f} {:>8.3f}  {}\n",
-                               maps[c.map].scenario.name, maps[c.map].scenario.missions[c.mission].name,
-                               c.faults.to_string(), c.state, c.outcome, c.path_length_m, c.min_clearance_m,
-                               c.wall_time_s, c.passed ? "PASS" : "FAIL: " + c.message);
-    }
-    std::cout << fmt::format("{} passed, {} failed\n", cases.size() - failures, failures);
+    print_verify_table(report);
   }
-  return failures == 0 ? kExitOk : kExitFailed;
+  return report.failures == 0 ? kExitOk : kExitFailed;
 }
 
 }  // namespace
@@ -256,6 +271,7 @@ void add_verify_commands(CLI::App& app, CommandRunner& runner) {
   verify->add_option("--max-time", options->max_time_s,
                      "Time-out per case [s] (default: the map's time_limit_s, else 600)");
   verify->add_flag("--json", options->json, "Print JSON instead of the table");
+  verify->add_flag("--quiet", options->quiet, "No progress on stderr");
   verify->callback([&runner, options] { runner = [options] { return run_verify(*options); }; });
 }
 

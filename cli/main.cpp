@@ -1,12 +1,12 @@
 // faultnav: the command-line tool. Exit 0 on success, 1 when a run or check fails, 2 on bad
 // input or usage.
 
-#include <CLI/CLI.hpp>
 #include <fmt/format.h>
+#include <CLI/CLI.hpp>
 
-#include <iostream>
 #include <ompl/util/Console.h>
 #include <ompl/util/RandomNumbers.h>
+#include <iostream>
 
 #include "cli_common.hpp"
 #include "commands.hpp"

@@ -24,6 +24,7 @@ struct RunCommandOptions {
   std::string rules_dir;
   std::string planner = "fuzzy";
   bool json = false;
+  bool quiet = false;  // no progress on stderr (sweep)
   bool no_fdi = false;
   std::uint64_t seed = 1;
   std::optional<double> max_time_s;  // unset: the map's time_limit_s, else 600 s

@@ -7,6 +7,7 @@
 #include <numbers>
 
 #include "faultnav/fuzzy/fis_io.hpp"
+#include "faultnav/robot/data_dir.hpp"
 #include "faultnav/robot/error.hpp"
 
 namespace faultnav {
@@ -39,6 +40,10 @@ void validate(const ControllerParameters& p, std::string_view source) {
   positive(p.twist_gain_per_s, "twist_gain_per_s");
   positive(p.speed_margin, "speed_margin");
   if (p.speed_margin > 1.0) throw Error(fmt::format("{}: field 'speed_margin' must be <= 1", source));
+}
+
+FuzzyRuleBases FuzzyRuleBases::load_shipped() {
+  return load(find_data_file("planner/rules"));
 }
 
 FuzzyRuleBases FuzzyRuleBases::load(const std::filesystem::path& directory) {

@@ -1,4 +1,5 @@
 #include "faultnav/robot/robot_parameters.hpp"
+#include "faultnav/robot/data_dir.hpp"
 
 #include <fmt/format.h>
 #include <yaml-cpp/yaml.h>
@@ -140,6 +141,10 @@ RobotParameters parse_robot_parameters(std::string_view yaml_text, std::string_v
 
 RobotParameters load_robot_parameters(const std::filesystem::path& path) {
   return parse_robot_parameters(read_text_file(path, "robot parameter file"), path.string());
+}
+
+RobotParameters load_robot_parameters() {
+  return load_robot_parameters(find_data_file("robot/kuka_omnirob.yaml"));
 }
 
 }  // namespace faultnav

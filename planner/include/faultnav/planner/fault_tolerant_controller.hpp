@@ -46,6 +46,8 @@ struct FuzzyRuleBases {
   SugenoEngine obstacle_avoidance;  //!< (angle to goal, distance to obstacle, angle to obstacle) → steering
   //! Loads run_to_goal.fis and obstacle_avoidance.fis from a directory and checks their shape.
   static FuzzyRuleBases load(const std::filesystem::path& directory);
+  //! The shipped rule bases (planner/rules under data_dir()).
+  static FuzzyRuleBases load_shipped();
 };
 
 //! What one control step decided, for logs and plots.

@@ -37,4 +37,8 @@ void validate(const RobotParameters& params, std::string_view source);
 //! Loads and validates a robot parameter YAML file.
 [[nodiscard]] RobotParameters load_robot_parameters(const std::filesystem::path& path);
 
+//! The shipped default robot (robot/kuka_omnirob.yaml under data_dir()), read from that file;
+//! `RobotParameters{}` holds the same figures but not its file's name.
+[[nodiscard]] RobotParameters load_robot_parameters();
+
 }  // namespace faultnav

@@ -1,0 +1,39 @@
+#pragma once
+// `faultnav verify` as a function: shared by the command and the Python bindings.
+
+#include <cstdint>
+#include <nlohmann/json.hpp>
+#include <optional>
+#include <string>
+#include <vector>
+
+#include "cli_common.hpp"
+
+namespace faultnav::cli {
+
+struct VerifyOptions {
+  std::vector<std::string> maps;
+  MapOptions map_flags;  // --start/--goal/--bounds, band and SDF flags, for every MAP
+  std::string faults = "all";
+  std::string planner = "fuzzy";
+  std::string junit;
+  std::string robot_file;
+  std::string rules_dir;
+  bool json = false;
+  bool quiet = false;  // no progress on stderr
+  int jobs = 1;
+  std::uint64_t seed = 1;
+  std::optional<double> max_time_s;  // unset: each map's time_limit_s, else 600 s
+};
+
+struct VerifyReport {
+  //! One object per map x mission x fault set, as `verify --json` prints it.
+  nlohmann::json cases = nlohmann::json::array();
+  std::size_t failures = 0;
+  double total_time_s = 0.0;
+};
+
+//! Runs every case; throws faultnav::Error on bad input (a map that does not load, bad options).
+[[nodiscard]] VerifyReport verify_maps(const VerifyOptions& options);
+
+}  // namespace faultnav::cli
