@@ -20,6 +20,10 @@ find_package(yaml-cpp REQUIRED)
 find_package(fmt REQUIRED)
 include(FaultnavOmpl)
 
+if(FAULTNAV_BUILD_TESTS)
+  enable_testing()
+endif()
+
 # Modules in dependency order: each links only those before it.
 set(FAULTNAV_MODULES robot collision scene fuzzy planner ompl)
 foreach(module IN LISTS FAULTNAV_MODULES)
@@ -36,8 +40,12 @@ if(FAULTNAV_BUILD_CLI)
   add_subdirectory(cli)
 endif()
 
+include(FaultnavPython)
+if(FAULTNAV_BUILD_PYTHON)
+  add_subdirectory(python)
+endif()
+
 if(FAULTNAV_BUILD_TESTS)
-  enable_testing()
   add_subdirectory(tests)
 endif()
 

@@ -5,6 +5,8 @@ SANITIZE_DIR ?= build-sanitize
 JOBS ?= 2
 DEMO_OUT ?= demo-out
 CMAKE_FLAGS ?=
+# Debian's interpreter: the one python3-numpy and pybind11-dev are built for.
+PYTHON ?= $(shell test -x /usr/bin/python3 && echo /usr/bin/python3 || echo python3)
 
 .PHONY: all deps configure build test demo sanitize consumer bench clean
 
@@ -24,7 +26,8 @@ test: build
 	$(MAKE) --no-print-directory consumer
 
 # Builds tests/consumer (every component, OMPL included) and tests/consumer_core (robot,
-# collision and scene, no OMPL) against an installed faultnav: proves find_package works.
+# collision and scene, no OMPL) against an installed faultnav: proves find_package works. Then
+# imports the installed Python package from outside the tree (when it was built).
 consumer:
 	rm -rf $(BUILD_DIR)/stage $(BUILD_DIR)/consumer $(BUILD_DIR)/consumer_core
 	cmake --install $(BUILD_DIR) --prefix $(CURDIR)/$(BUILD_DIR)/stage > /dev/null
@@ -34,6 +37,10 @@ consumer:
 	  cmake --build $(BUILD_DIR)/$$c -j$(JOBS) > /dev/null && \
 	  $(BUILD_DIR)/$$c/faultnav_$$c || exit 1; \
 	done
+	if [ -d $(BUILD_DIR)/stage/lib/python3/dist-packages/faultnav ]; then \
+	  cd /tmp && env -u FAULTNAV_DATA_DIR PYTHONPATH=$(CURDIR)/$(BUILD_DIR)/stage/lib/python3/dist-packages \
+	    $(PYTHON) $(CURDIR)/tests/consumer_python/check_install.py $(CURDIR)/$(BUILD_DIR)/stage; \
+	fi
 
 demo: build
 	bash scripts/demo.sh $(BUILD_DIR)/cli/faultnav $(DEMO_OUT)

@@ -106,7 +106,9 @@ ScenarioOverrides MapOptions::overrides() const {
 
 LoadedMap load_map(const MapOptions& options) {
   Scenario scenario = load_scenario(options.map_file, options.overrides());
-  for (const auto& warning : scenario.warnings) std::cerr << "faultnav: warning: " << warning << "\n";
+  if (options.print_warnings) {
+    for (const auto& warning : scenario.warnings) std::cerr << "faultnav: warning: " << warning << "\n";
+  }
   RobotParameters robot = !options.robot_file.empty()    ? load_robot_parameters(options.robot_file)
                           : !scenario.robot_file.empty() ? load_robot_parameters(scenario.robot_file)
                                                          : robot_from_option("");

@@ -42,6 +42,7 @@ struct MapOptions {
   std::vector<std::string> exclude_models;
   bool skip_missing_models = false;
   std::string robot_file;
+  bool print_warnings = true;  // what loading passed over, on stderr
   void add_to(CLI::App& command, bool map_required = true);
   //! The flags that place or read a map (--start, --goal, --bounds, the band, SDF model paths),
   //! for commands with their own MAP and --robot arguments.

@@ -182,8 +182,6 @@ VerifyReport verify_maps(const VerifyOptions& options) {
   return report;
 }
 
-namespace {
-
 // Cases come grouped by map, in the order the maps were given: one JUnit testsuite per group.
 std::string junit_xml(const VerifyReport& report) {
   const auto& cases = report.cases;
@@ -223,6 +221,8 @@ std::string junit_xml(const VerifyReport& report) {
   }
   return xml + "</testsuites>\n";
 }
+
+namespace {
 
 void print_verify_table(const VerifyReport& report) {
   std::cout << fmt::format("{:<12} {:<10} {:<7} {:<5} {:<15} {:>9} {:>10} {:>8}  {}\n", "map", "mission", "faults",

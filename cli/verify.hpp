@@ -36,4 +36,7 @@ struct VerifyReport {
 //! Runs every case; throws faultnav::Error on bad input (a map that does not load, bad options).
 [[nodiscard]] VerifyReport verify_maps(const VerifyOptions& options);
 
+//! The report as JUnit XML: a testsuite per map, a testcase per mission x fault set.
+[[nodiscard]] std::string junit_xml(const VerifyReport& report);
+
 }  // namespace faultnav::cli

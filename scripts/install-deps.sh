@@ -14,6 +14,8 @@ packages=(
   libfuzzylite-dev
   # ompl_benchmark_statistics: turns `faultnav bench` logs into Planner Arena's database (tested).
   ompl-demos python3
+  # The Python package (pybind11) and its tests and examples.
+  python3-dev pybind11-dev python3-numpy python3-pytest python3-matplotlib
 )
 
 missing=()

@@ -1,0 +1,213 @@
+// Maps and the collision world: loading every MAP form the CLI takes, vectorised queries.
+
+#include <fmt/format.h>
+
+#include "bindings.hpp"
+#include "faultnav/robot/error.hpp"
+
+namespace faultnav::python {
+namespace {
+
+using PoseArray = py::array_t<double, py::array::c_style | py::array::forcecast>;
+
+py::tuple pose_tuple(const Pose2& p) {
+  return py::make_tuple(p.x_m, p.y_m, p.theta_rad);
+}
+
+Pose2 pose_from(const std::vector<double>& v, std::string_view what) {
+  if (v.size() != 3) throw Error(fmt::format("{}: a pose is (x, y, theta), got {} numbers", what, v.size()));
+  return {v[0], v[1], v[2]};
+}
+
+py::dict mission_dict(const Mission& mission) {
+  py::list via;
+  for (const auto& p : mission.via_m) via.append(py::make_tuple(p.x(), p.y()));
+  py::dict d;
+  d["name"] = mission.name;
+  d["start"] = pose_tuple(mission.start);
+  d["goal"] = py::make_tuple(mission.goal.x(), mission.goal.y());
+  d["via"] = via;
+  return d;
+}
+
+// One row per pose, as `faultnav query` computes it; the GIL is released for the loop.
+py::dict query(const CollisionWorld& world, const PoseArray& poses) {
+  if (poses.ndim() != 2 || poses.shape(1) != 3) {
+    throw Error(fmt::format("query: poses must be an (N, 3) array of x, y, theta, got shape ({})",
+                            fmt::join(std::vector<py::ssize_t>(poses.shape(), poses.shape() + poses.ndim()), ", ")));
+  }
+  const py::ssize_t n = poses.shape(0);
+  py::array_t<bool> valid(n), in_collision(n), inside_bounds(n);
+  py::array_t<double> distance(n), bearing(n);
+  py::array_t<double> on_robot({n, py::ssize_t{2}}), on_obstacle({n, py::ssize_t{2}});
+  py::array_t<int> obstacle(n);
+  {
+    auto in = poses.unchecked<2>();
+    auto v = valid.mutable_unchecked<1>();
+    auto c = in_collision.mutable_unchecked<1>();
+    auto b = inside_bounds.mutable_unchecked<1>();
+    auto d = distance.mutable_unchecked<1>();
+    auto a = bearing.mutable_unchecked<1>();
+    auto r = on_robot.mutable_unchecked<2>();
+    auto o = on_obstacle.mutable_unchecked<2>();
+    auto k = obstacle.mutable_unchecked<1>();
+    const py::gil_scoped_release release;
+    for (py::ssize_t i = 0; i < n; ++i) {
+      const Pose2 pose{in(i, 0), in(i, 1), in(i, 2)};
+      const NearestObstacle nearest = world.nearest(pose);
+      v(i) = world.is_valid(pose);
+      c(i) = nearest.in_collision;
+      b(i) = world.inside_bounds(pose);
+      d(i) = nearest.distance_m;
+      a(i) = nearest.bearing_rad;
+      r(i, 0) = nearest.point_on_robot.x();
+      r(i, 1) = nearest.point_on_robot.y();
+      o(i, 0) = nearest.point_on_obstacle.x();
+      o(i, 1) = nearest.point_on_obstacle.y();
+      k(i) = nearest.obstacle_index;
+    }
+  }
+  py::dict out;
+  out["valid"] = valid;
+  out["in_collision"] = in_collision;
+  out["inside_bounds"] = inside_bounds;
+  out["distance_m"] = distance;
+  out["bearing_rad"] = bearing;
+  out["point_on_robot"] = on_robot;
+  out["point_on_obstacle"] = on_obstacle;
+  out["obstacle_index"] = obstacle;
+  return out;
+}
+
+void bind_world(py::module_& m) {
+  using World = std::shared_ptr<CollisionWorld>;
+  py::class_<MotionCheck>(m, "MotionCheck", "Result of World.check_motion")
+      .def_readonly("free", &MotionCheck::free)
+      .def_readonly("last_free_fraction", &MotionCheck::last_free_fraction)
+      .def("__bool__", [](const MotionCheck& c) { return c.free; })
+      .def("__repr__", [](const MotionCheck& c) {
+        return fmt::format("MotionCheck(free={}, last_free_fraction={})", c.free ? "True" : "False",
+                           c.last_free_fraction);
+      });
+  py::class_<CollisionWorld, World>(m, "World", "The obstacles read through the robot's height band, with the bounds")
+      .def("query", &query, py::arg("poses"))
+      .def(
+          "check_motion",
+          [](const CollisionWorld& w, const std::vector<double>& a, const std::vector<double>& b,
+             double min_clearance_m) {
+            const Pose2 from = pose_from(a, "check_motion: a");
+            const Pose2 to = pose_from(b, "check_motion: b");
+            const py::gil_scoped_release release;
+            return check_motion(w, from, to, min_clearance_m);
+          },
+          py::arg("a"), py::arg("b"), py::arg("min_clearance_m") = 1e-4)
+      .def(
+          "is_valid",
+          [](const CollisionWorld& w, const std::vector<double>& p) { return w.is_valid(pose_from(p, "is_valid")); },
+          py::arg("pose"))
+      .def_property_readonly("bounds",
+                             [](const CollisionWorld& w) {
+                               const Bounds2& b = w.bounds();
+                               return py::make_tuple(b.x_min_m, b.y_min_m, b.x_max_m, b.y_max_m);
+                             })
+      .def_property_readonly(
+          "footprint_m",
+          [](const CollisionWorld& w) { return py::make_tuple(w.footprint().length_m, w.footprint().width_m); })
+      .def_property_readonly("band_m",
+                             [](const CollisionWorld& w) {
+                               return py::make_tuple(w.band().min_obstacle_height_m, w.band().max_obstacle_height_m);
+                             })
+      .def(
+          "obstacle_polygons",
+          [](const CollisionWorld& w) {
+            py::list polygons;
+            for (const auto& piece : w.ground_polygons()) {
+              py::array_t<double> xy({static_cast<py::ssize_t>(piece.size()), py::ssize_t{2}});
+              auto out = xy.mutable_unchecked<2>();
+              for (std::size_t i = 0; i < piece.size(); ++i) {
+                out(static_cast<py::ssize_t>(i), 0) = piece[i].x();
+                out(static_cast<py::ssize_t>(i), 1) = piece[i].y();
+              }
+              polygons.append(xy);
+            }
+            return polygons;
+          },
+          "The obstacles' slices through the height band as convex (k, 2) vertex arrays (k = 2: a wall "
+          "face seen edge-on), the pieces the queries use: what to draw")
+      .def_property_readonly("obstacle_names", [](const CollisionWorld& w) {
+        std::vector<std::string> names;
+        for (const auto& o : w.obstacles()) names.push_back(o.name);
+        return names;
+      });
+}
+
+Scene load(const cli::MapOptions& options) {
+  cli::LoadedMap loaded = [&] {
+    const py::gil_scoped_release release;
+    return cli::load_map(options);
+  }();
+  return {std::move(loaded.scenario), std::move(loaded.robot),
+          std::make_shared<CollisionWorld>(std::move(loaded.world))};
+}
+
+void bind_scene_class(py::module_& m) {
+  py::class_<Scene>(m, "Scene", "A loaded map: its world, robot, missions and bounds")
+      .def_property_readonly("world", [](const Scene& s) { return s.world; })
+      .def_property_readonly("robot", [](const Scene& s) { return s.robot; })
+      .def_property_readonly("name", [](const Scene& s) { return s.scenario.name; })
+      .def_property_readonly("source", [](const Scene& s) { return s.scenario.source.string(); })
+      .def_property_readonly("missions",
+                             [](const Scene& s) {
+                               py::list l;
+                               for (const auto& mission : s.scenario.missions) l.append(mission_dict(mission));
+                               return l;
+                             })
+      .def_property_readonly("bounds",
+                             [](const Scene& s) {
+                               const Bounds2& b = s.scenario.bounds;
+                               return py::make_tuple(b.x_min_m, b.y_min_m, b.x_max_m, b.y_max_m);
+                             })
+      .def_property_readonly("goal_tolerance_m", [](const Scene& s) { return s.scenario.goal_tolerance_m; })
+      .def_property_readonly("time_limit_s", [](const Scene& s) { return s.scenario.time_limit_s; })
+      .def_property_readonly("faults", [](const Scene& s) { return s.scenario.initial_faults.to_string(); })
+      .def_property_readonly("fault_schedule",
+                             [](const Scene& s) {
+                               py::list l;
+                               for (const auto& e : s.scenario.fault_schedule)
+                                 l.append(py::make_tuple(e.time_s, e.wheels.to_string()));
+                               return l;
+                             })
+      .def_property_readonly("warnings", [](const Scene& s) { return s.scenario.warnings; });
+}
+
+}  // namespace
+
+void bind_scene(py::module_& m) {
+  bind_world(m);
+  bind_scene_class(m);
+  m.def(
+      "load_map",
+      [](const std::string& path, const std::string& start, const std::string& goal, const std::string& bounds,
+         const std::string& robot, const std::string& min_height, const std::string& max_height,
+         const std::vector<std::string>& model_paths, const std::vector<std::string>& exclude_models,
+         bool skip_missing_models) {
+        cli::MapOptions o;
+        o.map_file = path;
+        o.start = start;
+        o.goal = goal;
+        o.bounds = bounds;
+        o.robot_file = robot;
+        o.min_obstacle_height = min_height;
+        o.max_obstacle_height = max_height;
+        o.model_paths = model_paths;
+        o.exclude_models = exclude_models;
+        o.skip_missing_models = skip_missing_models;
+        o.print_warnings = false;  // Scene.warnings; the package turns them into Python warnings
+        return load(o);
+      },
+      py::arg("path"), py::arg("start"), py::arg("goal"), py::arg("bounds"), py::arg("robot"),
+      py::arg("min_obstacle_height"), py::arg("max_obstacle_height"), py::arg("model_paths"), py::arg("exclude_models"),
+      py::arg("skip_missing_models"));
+}
+
+}  // namespace faultnav::python
