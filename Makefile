@@ -56,6 +56,9 @@ sanitize: deps
 
 bench: build
 	@for b in $(BUILD_DIR)/bench/bench_*; do [ -x "$$b" ] && "$$b"; done
+	@if [ -d $(BUILD_DIR)/python/faultnav ]; then \
+	  PYTHONPATH=$(CURDIR)/$(BUILD_DIR)/python $(PYTHON) bench/bench_python_query.py $(BUILD_DIR)/bench/bench_collision; \
+	fi
 
 clean:
 	rm -rf $(BUILD_DIR) $(SANITIZE_DIR) $(DEMO_OUT)

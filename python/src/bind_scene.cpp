@@ -90,7 +90,12 @@ void bind_world(py::module_& m) {
                            c.last_free_fraction);
       });
   py::class_<CollisionWorld, World>(m, "World", "The obstacles read through the robot's height band, with the bounds")
-      .def("query", &query, py::arg("poses"))
+      .def("query", &query, py::arg("poses"),
+           "For an (N, 3) array of poses x, y, theta [m, m, rad], as `faultnav query` computes each: a dict "
+           "of NumPy arrays valid, in_collision, inside_bounds (N,), distance_m (footprint to the nearest "
+           "obstacle or the boundary; 0 in collision), bearing_rad (of that obstacle from the heading, left "
+           "positive), point_on_robot, point_on_obstacle (N, 2) and obstacle_index (N,; -1: the boundary; "
+           "see obstacle_names). Runs without the GIL. A non-finite pose is invalid and in collision.")
       .def(
           "check_motion",
           [](const CollisionWorld& w, const std::vector<double>& a, const std::vector<double>& b,
@@ -100,11 +105,14 @@ void bind_world(py::module_& m) {
             const py::gil_scoped_release release;
             return check_motion(w, from, to, min_clearance_m);
           },
-          py::arg("a"), py::arg("b"), py::arg("min_clearance_m") = 1e-4)
+          py::arg("a"), py::arg("b"), py::arg("min_clearance_m") = 1e-4,
+          "Whether the straight motion from pose a to pose b (x, y, theta; heading along the shorter turn) is "
+          "free, checked by conservative advancement so that no wall, however thin, is crossed unseen; "
+          "closer than min_clearance_m counts as contact. MotionCheck is truthy when free.")
       .def(
           "is_valid",
           [](const CollisionWorld& w, const std::vector<double>& p) { return w.is_valid(pose_from(p, "is_valid")); },
-          py::arg("pose"))
+          py::arg("pose"), "Whether the footprint at pose (x, y, theta) is inside the bounds and touches no obstacle")
       .def_property_readonly("bounds",
                              [](const CollisionWorld& w) {
                                const Bounds2& b = w.bounds();

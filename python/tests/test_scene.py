@@ -168,3 +168,34 @@ def test_data_dir_holds_the_shipped_files():
     assert faultnav.find_data_file("maps/paper.yaml").endswith("maps/paper.yaml")
     with pytest.raises(faultnav.Error, match="FAULTNAV_DATA_DIR"):
         faultnav.find_data_file("maps/no_such_map.yaml")
+
+
+def test_queries_from_threads_agree(paper):
+    from concurrent.futures import ThreadPoolExecutor
+
+    rng = np.random.default_rng(3)
+    poses = rng.uniform(0, 45, size=(20_000, 3))
+    expected = paper.world.query(poses)["distance_m"]
+    with ThreadPoolExecutor(4) as pool:
+        results = list(pool.map(lambda _: paper.world.query(poses)["distance_m"], range(8)))
+    for r in results:
+        np.testing.assert_array_equal(r, expected)
+
+
+@pytest.mark.parametrize(
+    "call",
+    [
+        lambda s: s.world.query("not an array"),
+        lambda s: s.world.query([[1, 2, "x"]]),
+        lambda s: s.world.check_motion("ab", (1, 2, 3)),
+        lambda s: s.world.is_valid(None),
+        lambda s: faultnav.load_map(None),
+        lambda s: faultnav.load_map(source("maps/paper.yaml"), start=("a", 1)),
+        lambda s: faultnav.run(5),
+        lambda s: faultnav.run(s, faults=object()),
+        lambda s: faultnav.Scene(),
+    ],
+)
+def test_wrong_types_raise_not_crash(paper, call):
+    with pytest.raises((TypeError, ValueError)):
+        call(paper)
