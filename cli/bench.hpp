@@ -27,6 +27,7 @@ struct BenchOptions {
   std::uint64_t seed = 1;
   bool quiet = false;         // no progress on stderr
   bool print_summary = true;  // the Markdown summary on stdout
+  bool resume = false;        // keep finished units of the same sweep in out_dir/units
 };
 
 //! Runs the sweep (one worker process per unit), writes logs, summary and plots into out_dir and

@@ -21,6 +21,7 @@
 #include <iostream>
 #include <map>
 #include <nlohmann/json.hpp>
+#include <set>
 #include <sstream>
 
 #include "bench.hpp"
@@ -292,20 +293,29 @@ nlohmann::json write_results(const std::filesystem::path& out, bool print) {
 
 }  // namespace
 
-nlohmann::json bench_sweep(const BenchOptions& options) {
+namespace {
+
+void validate_bench_options(const BenchOptions& options) {
   if (options.runs < 1 || options.runs > 100000) throw Error("--runs: must be in 1..100000");
   if (!(options.time_s > 0.0) || options.time_s > 86400) throw Error("--time: must be in (0, 86400] s");
   if (!(options.memory_mb > 0.0)) throw Error("--memory: must be positive");
   if (options.jobs < 1 || options.jobs > 256) throw Error("--jobs: must be in 1..256");
-  const auto [shard, shards] = parse_shard(options.shard);
+}
+
+std::vector<std::string> bench_planners(const BenchOptions& options) {
   const auto planners = split(options.planners, ',');
   if (planners.empty()) throw Error("--planners: name at least one planner");
+  const auto& known = benchmark_planner_names();
   for (const auto& p : planners) {
-    const auto& known = benchmark_planner_names();
     if (std::find(known.begin(), known.end(), p) == known.end()) {
       throw Error(fmt::format("--planners: unknown planner '{}' (known: {})", p, fmt::join(known, ", ")));
     }
   }
+  return planners;
+}
+
+// One experiment per map x fault set, every fault set controllable.
+std::vector<Experiment> bench_experiments(const BenchOptions& options) {
   const auto sets = parse_fault_list(options.faults);
   const auto rules = std::make_shared<const FuzzyRuleBases>(load_rules(""));
   std::vector<Experiment> experiments;
@@ -334,22 +344,122 @@ nlohmann::json bench_sweep(const BenchOptions& options) {
       experiments.push_back(std::move(e));
     }
   }
+  return experiments;
+}
+
+// Every n-th unit of the whole sweep, numbered across it (the seed and the shard key).
+std::vector<Unit> shard_units(std::size_t experiments, int runs, int shard, int shards) {
   std::vector<Unit> units;
   std::size_t number = 0;
-  for (std::size_t e = 0; e < experiments.size(); ++e) {
-    for (int r = 0; r < options.runs; ++r, ++number) {
+  for (std::size_t e = 0; e < experiments; ++e) {
+    for (int r = 0; r < runs; ++r, ++number) {
       if (static_cast<int>(number % static_cast<std::size_t>(shards)) == shard - 1) units.push_back({e, r, number});
     }
   }
-  const std::filesystem::path out = options.out_dir;
-  std::filesystem::remove_all(out / "units");
-  std::filesystem::create_directories(out / "units");
-  if (!options.quiet)
-    std::cerr << fmt::format(
-        "bench: {} experiments x {} runs x {} planners, shard {}/{}: {} units, {} jobs, {} s per planner run\n",
-        experiments.size(), options.runs, planners.size(), shard, shards, units.size(), options.jobs, options.time_s);
+  return units;
+}
 
-  // One process per unit, at most `jobs` at a time.
+std::string unit_file_name(const Experiment& e, const Unit& u) {
+  return fmt::format("{}.run{:05d}.json", e.name, u.run);
+}
+
+// What makes two invocations the same sweep: a resumed one must match the one it continues.
+nlohmann::json sweep_manifest(const BenchOptions& options, const std::vector<Experiment>& experiments,
+                              const std::vector<std::string>& planners) {
+  std::vector<std::string> names;
+  for (const auto& e : experiments) names.push_back(e.name);
+  return {{"experiments", names},     {"planners", planners},           {"runs", options.runs},
+          {"time_s", options.time_s}, {"memory_mb", options.memory_mb}, {"shard", options.shard},
+          {"seed", options.seed}};
+}
+
+// A unit file is kept when it is complete (they are written atomically, but a file may also be
+// damaged by hand) and of the unit its name says.
+bool unit_file_complete(const std::filesystem::path& file, const std::string& experiment) {
+  try {
+    const auto j = nlohmann::json::parse(std::ifstream(file));
+    return j.at("name").get<std::string>() == experiment;
+  } catch (const std::exception&) {
+    return false;
+  }
+}
+
+// Prepares DIR/units: emptied for a new sweep; for --resume, checked against DIR/sweep.json and
+// cleared of temporaries and incomplete files. Returns the units still to run.
+std::vector<Unit> prepare_output(const BenchOptions& options, const std::vector<Experiment>& experiments,
+                                 const nlohmann::json& manifest, std::vector<Unit> units) {
+  const std::filesystem::path out = options.out_dir;
+  const auto manifest_file = out / "sweep.json";
+  std::error_code ec;
+  const bool has_units = std::filesystem::is_directory(out / "units", ec);
+  if (!options.resume || !has_units) {
+    std::filesystem::remove_all(out / "units");
+    std::filesystem::create_directories(out / "units");
+    write_file_atomically(manifest_file, manifest.dump(2) + "\n");
+    return units;
+  }
+  nlohmann::json previous;
+  try {
+    previous = nlohmann::json::parse(std::ifstream(manifest_file));
+  } catch (const nlohmann::json::exception&) {
+    throw Error(fmt::format("--resume: {} is missing or damaged, so the units in {} cannot be matched to this sweep",
+                            manifest_file.string(), (out / "units").string()));
+  }
+  for (const auto& [key, value] : manifest.items()) {
+    if (previous.value(key, nlohmann::json()) != value) {
+      throw Error(
+          fmt::format("--resume: {} was written by a different sweep ({}: {} there, {} here); use another "
+                      "--out or run without --resume",
+                      out.string(), key, previous.value(key, nlohmann::json()).dump(), value.dump()));
+    }
+  }
+  std::set<std::string> planned;
+  for (const auto& u : units) planned.insert(unit_file_name(experiments[u.experiment], u));
+  for (const auto& entry : std::filesystem::directory_iterator(out / "units")) {
+    const std::string name = entry.path().filename().string();
+    if (name.find(".tmp") != std::string::npos) {
+      std::filesystem::remove(entry.path());  // a worker killed while writing
+    } else if (entry.path().extension() == ".json" && !planned.contains(name)) {
+      throw Error(fmt::format("--resume: {} is not a unit of this sweep", entry.path().string()));
+    }
+  }
+  std::vector<Unit> remaining;
+  for (const auto& u : units) {
+    const Experiment& e = experiments[u.experiment];
+    const auto file = out / "units" / unit_file_name(e, u);
+    if (std::filesystem::exists(file) && unit_file_complete(file, e.name)) continue;
+    std::filesystem::remove(file);
+    remaining.push_back(u);
+  }
+  if (!options.quiet) {
+    std::cerr << fmt::format("bench: resuming in {}: {} of {} units already done, {} to run\n", out.string(),
+                             units.size() - remaining.size(), units.size(), remaining.size());
+  }
+  return remaining;
+}
+
+// The child process of one unit: runs it, writes its file, exits (never returns).
+[[noreturn]] void run_unit_process(const BenchOptions& options, const Experiment& e, const Unit& u,
+                                   const std::vector<std::string>& planners) {
+  int code = 0;
+  try {
+    ompl::msg::setLogLevel(ompl::msg::LOG_NONE);
+    ompl::RNG::setSeed(static_cast<std::uint_fast32_t>(options.seed * 1000003ULL + u.number + 1));
+    const ExperimentRecord record =
+        run_benchmark_experiment(e.problem, planners, options.time_s, u.run, options.memory_mb);
+    write_file_atomically(std::filesystem::path(options.out_dir) / "units" / unit_file_name(e, u),
+                          to_json(record).dump() + "\n");
+  } catch (const std::exception& ex) {
+    std::cerr << "\nfaultnav: bench worker: " << ex.what() << "\n";
+    code = 2;
+  }
+  std::cout.flush();
+  ::_exit(code);
+}
+
+// One process per unit, at most `jobs` at a time. Throws when any unit failed.
+void run_units(const BenchOptions& options, const std::vector<Experiment>& experiments, const std::vector<Unit>& units,
+               const std::vector<std::string>& planners) {
   Progress progress(units.size(), "bench", options.quiet);
   std::map<pid_t, std::size_t> running;
   std::size_t next = 0, done = 0, failed = 0;
@@ -379,23 +489,7 @@ nlohmann::json bench_sweep(const BenchOptions& options) {
       const Unit& u = units[next];
       const pid_t pid = ::fork();
       if (pid < 0) throw Error("bench: cannot start a worker process (fork failed)");
-      if (pid == 0) {
-        int code = 0;
-        try {
-          ompl::msg::setLogLevel(ompl::msg::LOG_NONE);
-          ompl::RNG::setSeed(static_cast<std::uint_fast32_t>(options.seed * 1000003ULL + u.number + 1));
-          const Experiment& e = experiments[u.experiment];
-          const ExperimentRecord record =
-              run_benchmark_experiment(e.problem, planners, options.time_s, u.run, options.memory_mb);
-          write_file_atomically(out / "units" / fmt::format("{}.run{:05d}.json", e.name, u.run),
-                                to_json(record).dump() + "\n");
-        } catch (const std::exception& ex) {
-          std::cerr << "\nfaultnav: bench worker: " << ex.what() << "\n";
-          code = 2;
-        }
-        std::cout.flush();
-        ::_exit(code);
-      }
+      if (pid == 0) run_unit_process(options, experiments[u.experiment], u, planners);
       running[pid] = next++;
     }
     wait_one();
@@ -403,7 +497,26 @@ nlohmann::json bench_sweep(const BenchOptions& options) {
   progress.close();
   if (failed > 0)
     throw Error(fmt::format("bench: {} of {} units failed (first: {})", failed, units.size(), first_failure));
-  return write_results(out, options.print_summary);
+}
+
+}  // namespace
+
+nlohmann::json bench_sweep(const BenchOptions& options) {
+  validate_bench_options(options);
+  const auto [shard, shards] = parse_shard(options.shard);
+  const auto planners = bench_planners(options);
+  const std::vector<Experiment> experiments = bench_experiments(options);
+  const std::vector<Unit> all_units = shard_units(experiments.size(), options.runs, shard, shards);
+  const std::vector<Unit> units =
+      prepare_output(options, experiments, sweep_manifest(options, experiments, planners), all_units);
+  if (!options.quiet) {
+    std::cerr << fmt::format(
+        "bench: {} experiments x {} runs x {} planners, shard {}/{}: {} units, {} jobs, {:g} s per planner run\n",
+        experiments.size(), options.runs, planners.size(), shard, shards, all_units.size(), options.jobs,
+        options.time_s);
+  }
+  run_units(options, experiments, units, planners);
+  return write_results(options.out_dir, options.print_summary);
 }
 
 namespace {
@@ -465,6 +578,8 @@ void add_bench_commands(CLI::App& app, CommandRunner& runner) {
   bench->add_option("--seed", options->seed, "Base seed; unit u uses a seed derived from it and u")
       ->check(non_negative_integer());
   bench->add_flag("--quiet", options->quiet, "No progress on stderr");
+  bench->add_flag("--resume", options->resume,
+                  "Keep the finished units already in --out (of the same sweep) and run only the rest");
   bench->callback([options, &runner] { runner = [options] { return run_bench(*options); }; });
 
   auto merge = std::make_shared<BenchMergeOptions>();

@@ -111,9 +111,9 @@ int run_robot(const RobotOptions& options) {
     return kExitOk;
   }
   std::cout << fmt::format(
-      "robot {}\n  footprint {} x {} x {} m, wheel radius {} m, a = {} m, b = {} m\n"
-      "  mass {} kg, I_z {} kg m^2, I_w {} kg m^2, mu_k {} N m s/rad\n"
-      "  tau_max {} N m per wheel, top speed {:.3g} m/s, RK4 step limit {:.4g} s\n",
+      "robot {}\n  footprint {:.6g} x {:.6g} x {:.6g} m, wheel radius {:.6g} m, a = {:.6g} m, b = {:.6g} m\n"
+      "  mass {:.6g} kg, I_z {:.6g} kg m^2, I_w {:.6g} kg m^2, mu_k {:.6g} N m s/rad\n"
+      "  tau_max {:.6g} N m per wheel, top speed {:.3g} m/s, RK4 step limit {:.4g} s\n",
       params.name, params.footprint_length_m, params.footprint_width_m, params.footprint_height_m,
       params.wheel_radius_m, params.half_track_m, params.half_wheelbase_m, params.mass_kg, params.yaw_inertia_kgm2,
       params.wheel_inertia_kgm2, params.wheel_friction_Nms, params.max_wheel_torque_Nm, top_speed,

@@ -103,9 +103,9 @@ int run_check(const CheckOptions& options) {
     return kExitOk;
   }
   std::cout << fmt::format("map {} ({})\n", s.source.string(), s.name);
-  std::cout << fmt::format("  bounds      [{}, {}] .. [{}, {}] m\n", s.bounds.x_min_m, s.bounds.y_min_m,
+  std::cout << fmt::format("  bounds      [{:.6g}, {:.6g}] .. [{:.6g}, {:.6g}] m\n", s.bounds.x_min_m, s.bounds.y_min_m,
                            s.bounds.x_max_m, s.bounds.y_max_m);
-  std::cout << fmt::format("  robot       {}, footprint {} x {} m\n", loaded.robot.name,
+  std::cout << fmt::format("  robot       {}, footprint {:.6g} x {:.6g} m\n", loaded.robot.name,
                            loaded.robot.footprint_length_m, loaded.robot.footprint_width_m);
   std::cout << fmt::format("  band        {:g} .. {:g} m (kept: reaches into it)\n", world.band().min_obstacle_height_m,
                            world.band().max_obstacle_height_m);
@@ -128,7 +128,8 @@ int run_check(const CheckOptions& options) {
   }
   for (const auto& m : missions) {
     std::cout << fmt::format(
-        "  mission {:<8} start ({}, {}, {:.4g} rad) clearance {:.3f} m; goal ({}, {}) clearance {:.3f} m\n",
+        "  mission {:<8} start ({:.6g}, {:.6g}, {:.4g} rad) clearance {:.3f} m; goal ({:.6g}, {:.6g}) clearance {:.3f} "
+        "m\n",
         m["name"].get<std::string>(), m["start"][0].get<double>(), m["start"][1].get<double>(),
         m["start"][2].get<double>(), m["start_clearance_m"].get<double>(), m["goal"][0].get<double>(),
         m["goal"][1].get<double>(), m["goal_clearance_m"].get<double>());
@@ -173,7 +174,8 @@ int run_query(const QueryOptions& options) {
     std::cout << j.dump(2) << "\n";
   } else {
     std::cout << fmt::format(
-        "pose ({}, {}, {} rad): {}\n  nearest {}: distance {:.6f} m, bearing {:.4f} rad ({:.2f} deg, + = left)\n"
+        "pose ({:.6g}, {:.6g}, {:.6g} rad): {}\n  nearest {}: distance {:.6f} m, bearing {:.4f} rad ({:.2f} deg, + = "
+        "left)\n"
         "  nearest points: robot ({:.4f}, {:.4f}), obstacle ({:.4f}, {:.4f})\n",
         pose.x_m, pose.y_m, pose.theta_rad, valid ? "valid" : "INVALID", obstacle, nearest.distance_m,
         nearest.bearing_rad, nearest.bearing_rad * 180.0 / std::numbers::pi, nearest.point_on_robot.x(),

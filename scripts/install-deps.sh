@@ -16,6 +16,8 @@ packages=(
   ompl-demos python3
   # The Python package (pybind11) and its tests and examples.
   python3-dev pybind11-dev python3-numpy python3-pytest python3-matplotlib
+  # The cluster recipes' tests: a throw-away Slurm cluster, and GNU parallel.
+  slurm-wlm munge parallel
 )
 
 missing=()

@@ -45,3 +45,20 @@ if(FAULTNAV_BUILD_CLI)
   target_compile_definitions(test_cli PRIVATE FAULTNAV_CLI="$<TARGET_FILE:faultnav_cli>")
   add_dependencies(test_cli faultnav_cli)
 endif()
+
+# The README's cluster recipes (examples/cluster/) run for real with a small sweep: a throw-away
+# Slurm cluster (label slurm; skipped without root or slurm-wlm/munge), GNU parallel, and a
+# sweep killed part-way and resumed (label cluster). They use every core: one at a time.
+if(FAULTNAV_BUILD_CLI AND Python_Interpreter_FOUND)
+  foreach(mode IN ITEMS slurm parallel resume)
+    add_test(NAME cluster.${mode}
+      COMMAND ${Python_EXECUTABLE} ${CMAKE_CURRENT_SOURCE_DIR}/cluster/cluster_recipes.py ${mode}
+              $<TARGET_FILE_DIR:faultnav_cli> ${PROJECT_SOURCE_DIR})
+    set(labels cluster)
+    if(mode STREQUAL "slurm")
+      set(labels "cluster;slurm")
+    endif()
+    set_tests_properties(cluster.${mode} PROPERTIES LABELS "${labels}" SKIP_RETURN_CODE 77 RUN_SERIAL ON
+                                                    TIMEOUT 900)
+  endforeach()
+endif()

@@ -412,3 +412,31 @@ TEST(Cli, BenchTakesTheMapFlags) {
   EXPECT_EQ(summary().at(0).at("solved").get<int>(), 0) << summary().dump();
   std::filesystem::remove_all(dir);
 }
+
+// Progress to a file or pipe (CI, Slurm logs) is plain lines; --quiet silences it.
+TEST(Cli, ProgressToAPipeHasNoCarriageReturns) {
+  const std::string paper = source("maps/paper.yaml");
+  for (const std::string& command :
+       {"verify " + paper + " --faults none,24", "sweep " + paper + " --faults none,1",
+        "fdi-sweep " + paper + " --noise 0.2 --thresholds 1.5 --debounce 1,3 --hours 0.01"}) {
+    // stderr alone: stdout (the JSON) is dropped inside the subshell.
+    const auto stderr_of = [&](const std::string& flags) {
+      std::string line = "(";
+      line.append(FAULTNAV_CLI).append(" ").append(command).append(flags).append(" 2>&1 >/dev/null)");
+      return shell(line);
+    };
+    const auto r = stderr_of(" --json");
+    EXPECT_EQ(r.exit_code, 0) << command << "\n" << r.out;
+    EXPECT_EQ(r.out.find('\r'), std::string::npos) << command << "\n" << r.out;
+    EXPECT_NE(r.out.find("[2/2]"), std::string::npos) << command << "\n" << r.out;
+    const auto quiet = stderr_of(" --json --quiet");
+    EXPECT_EQ(quiet.out, "") << command;
+  }
+}
+
+TEST(Cli, PrintedNumbersAreRounded) {
+  // 0.1 + 0.2 style noise must not reach people: bounds read from a mesh are floats.
+  const auto r = run("check " + source("meshes/paper_wall_1.stl"));
+  EXPECT_EQ(r.exit_code, 0) << r.out;
+  EXPECT_NE(r.out.find("bounds      [17.1728, 19.444] .. [26.8272, 24.556] m"), std::string::npos) << r.out;
+}
