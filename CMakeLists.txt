@@ -24,15 +24,22 @@ if(FAULTNAV_BUILD_TESTS)
   enable_testing()
 endif()
 
+# faultnav/version.hpp, generated; it belongs to the lowest module so every module has it.
+configure_file(cmake/version.hpp.in ${PROJECT_BINARY_DIR}/include/faultnav/version.hpp @ONLY)
+install(FILES ${PROJECT_BINARY_DIR}/include/faultnav/version.hpp DESTINATION ${CMAKE_INSTALL_INCLUDEDIR}/faultnav)
+
 # Modules in dependency order: each links only those before it.
 set(FAULTNAV_MODULES robot collision scene fuzzy planner ompl)
 foreach(module IN LISTS FAULTNAV_MODULES)
   add_subdirectory(${module})
 endforeach()
 
-# Umbrella target over every module.
+# Umbrella target over every module, with the umbrella header <faultnav/faultnav.hpp>.
 add_library(faultnav INTERFACE)
 add_library(faultnav::faultnav ALIAS faultnav)
+target_include_directories(faultnav INTERFACE $<BUILD_INTERFACE:${PROJECT_SOURCE_DIR}/include>
+                                              $<INSTALL_INTERFACE:${CMAKE_INSTALL_INCLUDEDIR}>)
+install(FILES include/faultnav/faultnav.hpp DESTINATION ${CMAKE_INSTALL_INCLUDEDIR}/faultnav)
 target_link_libraries(faultnav INTERFACE faultnav::robot faultnav::collision faultnav::scene faultnav::fuzzy
                                          faultnav::planner faultnav::ompl)
 

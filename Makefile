@@ -26,17 +26,22 @@ test: build
 	$(MAKE) --no-print-directory consumer
 
 # Builds tests/consumer (every component, OMPL included) and tests/consumer_core (robot,
-# collision and scene, no OMPL) against an installed faultnav: proves find_package works. Then
-# imports the installed Python package from outside the tree (when it was built).
+# collision and scene, no OMPL) and the README's examples/library against an installed faultnav,
+# and runs them from outside the tree: proves find_package and data_dir() work. Then imports the
+# installed Python package from outside the tree (when it was built).
 consumer:
-	rm -rf $(BUILD_DIR)/stage $(BUILD_DIR)/consumer $(BUILD_DIR)/consumer_core
+	rm -rf $(BUILD_DIR)/stage $(BUILD_DIR)/consumer $(BUILD_DIR)/consumer_core $(BUILD_DIR)/example_library
 	cmake --install $(BUILD_DIR) --prefix $(CURDIR)/$(BUILD_DIR)/stage > /dev/null
 	for c in consumer consumer_core; do \
 	  cmake -S tests/$$c -B $(BUILD_DIR)/$$c -DCMAKE_BUILD_TYPE=Release \
 	    -DCMAKE_PREFIX_PATH=$(CURDIR)/$(BUILD_DIR)/stage > /dev/null && \
 	  cmake --build $(BUILD_DIR)/$$c -j$(JOBS) > /dev/null && \
-	  $(BUILD_DIR)/$$c/faultnav_$$c || exit 1; \
+	  (cd /tmp && env -u FAULTNAV_DATA_DIR $(CURDIR)/$(BUILD_DIR)/$$c/faultnav_$$c) || exit 1; \
 	done
+	cmake -S examples/library -B $(BUILD_DIR)/example_library -DCMAKE_BUILD_TYPE=Release \
+	  -DCMAKE_PREFIX_PATH=$(CURDIR)/$(BUILD_DIR)/stage > /dev/null
+	cmake --build $(BUILD_DIR)/example_library -j$(JOBS) > /dev/null
+	cd /tmp && env -u FAULTNAV_DATA_DIR $(CURDIR)/$(BUILD_DIR)/example_library/run_paper_map
 	if [ -d $(BUILD_DIR)/stage/lib/python3/dist-packages/faultnav ]; then \
 	  cd /tmp && env -u FAULTNAV_DATA_DIR PYTHONPATH=$(CURDIR)/$(BUILD_DIR)/stage/lib/python3/dist-packages \
 	    $(PYTHON) $(CURDIR)/tests/consumer_python/check_install.py $(CURDIR)/$(BUILD_DIR)/stage; \

@@ -90,8 +90,7 @@ int run_fdi_sweep(const FdiSweepOptions& options) {
   const FuzzyRuleBases rules = load_rules("");
   const MecanumModel model(loaded.robot);
   const Mission& mission = loaded.scenario.missions[0];
-  RunOptions base;
-  base.goal_tolerance_m = loaded.scenario.goal_tolerance_m;
+  RunOptions base = run_options_for(loaded.scenario);
   base.record_trajectory = false;
   base.seed = options.seed;
   Progress progress(points.size(), "FDI configurations", options.quiet);

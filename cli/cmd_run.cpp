@@ -37,13 +37,12 @@ void RunCommandOptions::add_to(CLI::App& command) {
 }
 
 RunOptions RunCommandOptions::run_options(const Scenario& scenario) const {
-  RunOptions o;
+  RunOptions o = run_options_for(scenario);
+  if (max_time_s) o.max_time_s = *max_time_s;
   o.seed = seed;
   o.use_fdi = !no_fdi;
-  o.max_time_s = max_time_s ? *max_time_s : scenario.time_limit_s > 0.0 ? scenario.time_limit_s : 600.0;
   o.control_period_s = control_period_s;
   o.integration_step_s = std::min(o.integration_step_s, control_period_s);
-  o.goal_tolerance_m = scenario.goal_tolerance_m;
   o.controller.influence_range_m = influence_range_m;
   o.controller.repulsion_gain = repulsion_gain;
   o.exact_obstacle_distance = true;  // the trajectory CSV and plots show the exact distance

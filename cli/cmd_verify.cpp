@@ -136,12 +136,9 @@ VerifyReport verify_maps(const VerifyOptions& options) {
       c.outcome = "invalid_mission";
       c.message = c.invalid;
     } else {
-      RunOptions o;
+      RunOptions o = run_options_for(map.scenario);
+      if (options.max_time_s) o.max_time_s = *options.max_time_s;
       o.seed = options.seed;
-      o.max_time_s = options.max_time_s                ? *options.max_time_s
-                     : map.scenario.time_limit_s > 0.0 ? map.scenario.time_limit_s
-                                                       : 600.0;
-      o.goal_tolerance_m = map.scenario.goal_tolerance_m;
       const Mission& mission = map.scenario.missions[c.mission];
       const RunResult r =
           drive(options.planner, *map.model, *map.world, rules, mission, c.faults, map.scenario.fault_schedule, o);

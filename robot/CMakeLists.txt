@@ -14,3 +14,4 @@ file(RELATIVE_PATH faultnav_lib_to_data ${CMAKE_INSTALL_FULL_LIBDIR} ${CMAKE_INS
 set_source_files_properties(src/data_dir.cpp PROPERTIES COMPILE_DEFINITIONS
   "FAULTNAV_LIB_TO_DATA=\"${faultnav_lib_to_data}\";FAULTNAV_INSTALL_DATA_DIR=\"${CMAKE_INSTALL_FULL_DATADIR}/faultnav\";FAULTNAV_SOURCE_DIR=\"${PROJECT_SOURCE_DIR}\"")
 target_link_libraries(faultnav_robot PRIVATE ${CMAKE_DL_LIBS})
+target_include_directories(faultnav_robot PUBLIC $<BUILD_INTERFACE:${PROJECT_BINARY_DIR}/include>)

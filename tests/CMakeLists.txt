@@ -62,3 +62,27 @@ if(FAULTNAV_BUILD_CLI AND Python_Interpreter_FOUND)
                                                     TIMEOUT 900)
   endforeach()
 endif()
+
+if(Python_Interpreter_FOUND)
+  add_test(NAME readme.examples COMMAND ${Python_EXECUTABLE} ${CMAKE_CURRENT_SOURCE_DIR}/check_readme_examples.py
+                                        ${PROJECT_SOURCE_DIR})
+  set_tests_properties(readme.examples PROPERTIES LABELS unit)
+endif()
+
+# Every public header compiles on its own (it includes what it uses) and twice (its guard),
+# and so does the umbrella header: a build failure here names the header.
+set(faultnav_header_sources)
+foreach(module IN LISTS FAULTNAV_MODULES)
+  file(GLOB module_headers RELATIVE ${PROJECT_SOURCE_DIR}/${module}/include
+       ${PROJECT_SOURCE_DIR}/${module}/include/faultnav/${module}/*.hpp)
+  foreach(header IN LISTS module_headers ITEMS faultnav/faultnav.hpp faultnav/version.hpp)
+    string(MAKE_C_IDENTIFIER ${header} id)
+    set(unit ${CMAKE_CURRENT_BINARY_DIR}/header_check/${id}.cpp)
+    file(CONFIGURE OUTPUT ${unit} CONTENT "#include <${header}>\n#include <${header}>\n")
+    list(APPEND faultnav_header_sources ${unit})
+  endforeach()
+endforeach()
+list(REMOVE_DUPLICATES faultnav_header_sources)
+add_library(faultnav_header_check OBJECT ${faultnav_header_sources})
+target_link_libraries(faultnav_header_check PRIVATE faultnav::faultnav)
+faultnav_apply_build_options(faultnav_header_check)

@@ -85,6 +85,59 @@ TEST(FuzzyPlanner, ControlProblemGivesAPathControlThatChecks) {
   EXPECT_NEAR(path.length(), planner->last_run().time_to_goal_s, 1e-6);
 }
 
+// One source for the fault set: a control problem's propagator. Another set is refused, by the
+// parameter and by set_faults, and the solution still checks.
+TEST(FuzzyPlanner, ControlPlannerKeepsThePropagatorsFaultSet) {
+  ompl::msg::setLogLevel(ompl::msg::LOG_ERROR);
+  const auto& p = paper();
+  auto setup = make_control_setup(p.model, p.world, p.scenario.missions[0], FaultSet::parse("24"), 0.5);
+  auto planner = std::make_shared<FuzzyControlPlanner>(setup->getSpaceInformation(), p.model, p.world, p.rules);
+  EXPECT_FALSE(planner->params().setParam("faults", "none"));
+  EXPECT_FALSE(planner->set_faults(FaultSet::parse("1")));
+  EXPECT_TRUE(planner->params().setParam("faults", "24"));
+  EXPECT_EQ(planner->faults(), FaultSet::parse("24"));
+  EXPECT_EQ(planner->params().getParam("faults")->getValue(), "24");
+  setup->setPlanner(planner);
+  ASSERT_EQ(setup->solve(10.0), ob::PlannerStatus::EXACT_SOLUTION);
+  EXPECT_TRUE(setup->getSolutionPath().check());
+  ompl::msg::setLogLevel(ompl::msg::LOG_WARN);
+}
+
+// setParam answers false on a bad value and keeps the old one; it never throws out of OMPL.
+TEST(FuzzyPlanner, SetParamRefusesBadValues) {
+  ompl::msg::setLogLevel(ompl::msg::LOG_ERROR);
+  const auto& p = paper();
+  auto setup = make_geometric_setup(p.world, p.scenario.missions[0], 0.5);
+  FuzzyPlanner planner(setup->getSpaceInformation(), p.model, p.world, p.rules);
+  auto& params = planner.params();
+  const double range = planner.run_options().controller.influence_range_m;
+  for (const auto& [name, value] : std::vector<std::pair<std::string, std::string>>{{"faults", "5"},
+                                                                                    {"faults", "x"},
+                                                                                    {"influence_range", "nan"},
+                                                                                    {"influence_range", "-1"},
+                                                                                    {"influence_range", "abc"},
+                                                                                    {"repulsion_gain", "-0.5"},
+                                                                                    {"control_period", "0"},
+                                                                                    {"max_time", "inf"},
+                                                                                    {"stuck_time", "-3"},
+                                                                                    {"seed", "-1"},
+                                                                                    {"seed", "1.5"},
+                                                                                    {"use_fdi", "maybe"},
+                                                                                    {"hybrid", "2"}}) {
+    EXPECT_FALSE(params.setParam(name, value)) << name << " = " << value;
+  }
+  EXPECT_EQ(planner.run_options().controller.influence_range_m, range);
+  EXPECT_EQ(planner.faults(), FaultSet{});
+  EXPECT_TRUE(params.setParam("influence_range", "2.5"));
+  EXPECT_EQ(planner.run_options().controller.influence_range_m, 2.5);
+  EXPECT_EQ(params.getParam("influence_range")->getValue(), "2.5");
+  EXPECT_TRUE(params.setParam("use_fdi", "false"));
+  EXPECT_FALSE(planner.run_options().use_fdi);
+  EXPECT_TRUE(params.setParam("seed", "7"));
+  EXPECT_EQ(planner.run_options().seed, 7U);
+  ompl::msg::setLogLevel(ompl::msg::LOG_WARN);
+}
+
 TEST(FuzzyPlanner, ReportsInvalidStartUncontrollableAndTimeout) {
   const auto& p = paper();
   Mission blocked = p.scenario.missions[0];

@@ -11,11 +11,15 @@
 #include <ompl/util/Console.h>
 
 #include <cmath>
+#include <limits>
 #include <numbers>
+#include <optional>
+#include <type_traits>
 
 #include "faultnav/collision/clearance_grid.hpp"
 #include "faultnav/ompl/ompl_problem.hpp"
 #include "faultnav/robot/error.hpp"
+#include "faultnav/robot/text_input.hpp"
 
 namespace faultnav {
 
@@ -31,7 +35,81 @@ void set_pose(const ob::StateSpace& space, ob::State* state, const Pose2& pose) 
   se2->as<ob::SE2StateSpace::StateType>()->setYaw(pose.theta_rad);
 }
 
+bool positive(double v) {
+  return std::isfinite(v) && v > 0.0;
+}
+bool non_negative(double v) {
+  return std::isfinite(v) && v >= 0.0;
+}
+
+// Setters for CheckedParam: store the value (when it passes `check`).
+std::function<bool(const double&)> assign_if(bool (*check)(double), double& field) {
+  return [check, &field](const double& v) {
+    if (!check(v)) return false;
+    field = v;
+    return true;
+  };
+}
+
+std::function<bool(const bool&)> assign_to(bool& field) {
+  return [&field](const bool& v) {
+    field = v;
+    return true;
+  };
+}
+
+// An OMPL parameter whose setter may refuse a value: ParamSet::setParam then returns false.
+template <typename T>
+class CheckedParam final : public ob::GenericParam {
+ public:
+  CheckedParam(const std::string& name, std::function<bool(const T&)> set, std::function<T()> get)
+      : GenericParam(name), set_(std::move(set)), get_(std::move(get)) {}
+
+  bool setValue(const std::string& text) override {
+    const std::optional<T> value = parse(text);
+    if (!value || !set_(*value)) {
+      OMPL_WARN("Invalid value '%s' for parameter '%s'", text.c_str(), name_.c_str());
+      return false;
+    }
+    return true;
+  }
+  [[nodiscard]] std::string getValue() const override {
+    if constexpr (std::is_same_v<T, std::string>) {
+      return get_();
+    } else if constexpr (std::is_same_v<T, bool>) {
+      return get_() ? "1" : "0";
+    } else {
+      return fmt::format("{}", get_());
+    }
+  }
+
+ private:
+  static std::optional<T> parse(const std::string& text) {
+    if constexpr (std::is_same_v<T, std::string>) {
+      return text;
+    } else if constexpr (std::is_same_v<T, bool>) {
+      if (text == "1" || text == "true") return true;
+      if (text == "0" || text == "false") return false;
+      return std::nullopt;
+    } else if constexpr (std::is_same_v<T, double>) {
+      return parse_finite_number(text);
+    } else {
+      const auto v = parse_finite_number(text);
+      if (!v || *v < 0 || *v != std::floor(*v) || *v > static_cast<double>(std::numeric_limits<T>::max()))
+        return std::nullopt;
+      return static_cast<T>(*v);
+    }
+  }
+  std::function<bool(const T&)> set_;
+  std::function<T()> get_;
+};
+
 }  // namespace
+
+template <typename T>
+void FuzzyPlanner::add_param(const std::string& name, std::function<bool(const T&)> set, std::function<T()> get) {
+  params_.add(std::make_shared<CheckedParam<T>>(name, std::move(set), std::move(get)));
+}
 
 FuzzyPlanner::FuzzyPlanner(const ob::SpaceInformationPtr& si, std::shared_ptr<const MecanumModel> model,
                            std::shared_ptr<const CollisionWorld> world, std::shared_ptr<const FuzzyRuleBases> rules,
@@ -40,33 +118,42 @@ FuzzyPlanner::FuzzyPlanner(const ob::SpaceInformationPtr& si, std::shared_ptr<co
   specs_.approximateSolutions = true;
   specs_.directed = true;
   options_.max_time_s = 600.0;
-  // ParamSet takes std::function setters, so the parameters can live in RunOptions.
-  params_.declareParam<std::string>(
-      "faults", [this](const std::string& text) { faults_ = FaultSet::parse(text, "faults"); },
+  declare_parameters();
+}
+
+void FuzzyPlanner::declare_parameters() {
+  // The parameters live in RunOptions; each setter checks its value, so that setParam returns
+  // false (with OMPL's warning) on a bad one instead of storing it or throwing.
+  add_param<std::string>(
+      "faults",
+      [this](const std::string& text) {
+        try {
+          return set_faults(FaultSet::parse(text, "faults"));
+        } catch (const Error& e) {
+          OMPL_WARN("%s: %s", getName().c_str(), e.what());
+          return false;
+        }
+      },
       [this] { return faults_.to_string(); });
-  params_.declareParam<double>(
-      "influence_range", [this](double v) { options_.controller.influence_range_m = v; },
-      [this] { return options_.controller.influence_range_m; });
-  params_.declareParam<double>(
-      "repulsion_gain", [this](double v) { options_.controller.repulsion_gain = v; },
-      [this] { return options_.controller.repulsion_gain; });
-  params_.declareParam<double>(
-      "control_period", [this](double v) { options_.control_period_s = v; },
-      [this] { return options_.control_period_s; });
-  params_.declareParam<bool>(
-      "use_fdi", [this](bool v) { options_.use_fdi = v; }, [this] { return options_.use_fdi; });
-  params_.declareParam<unsigned int>(
-      "seed", [this](unsigned int v) { options_.seed = v; },
+  add_param<double>("influence_range", assign_if(positive, options_.controller.influence_range_m),
+                    [this] { return options_.controller.influence_range_m; });
+  add_param<double>("repulsion_gain", assign_if(non_negative, options_.controller.repulsion_gain),
+                    [this] { return options_.controller.repulsion_gain; });
+  add_param<double>("control_period", assign_if(positive, options_.control_period_s),
+                    [this] { return options_.control_period_s; });
+  add_param<bool>("use_fdi", assign_to(options_.use_fdi), [this] { return options_.use_fdi; });
+  add_param<unsigned int>(
+      "seed",
+      [this](unsigned int v) {
+        options_.seed = v;
+        return true;
+      },
       [this] { return static_cast<unsigned int>(options_.seed); });
-  params_.declareParam<double>(
-      "max_time", [this](double v) { options_.max_time_s = v; }, [this] { return options_.max_time_s; });
-  params_.declareParam<double>(
-      "stuck_time", [this](double v) { options_.stuck_time_s = v; }, [this] { return options_.stuck_time_s; });
-  params_.declareParam<bool>(
-      "hybrid", [this](bool v) { hybrid_ = v; }, [this] { return hybrid_; });
-  params_.declareParam<bool>(
-      "exact_obstacle_distance", [this](bool v) { options_.exact_obstacle_distance = v; },
-      [this] { return options_.exact_obstacle_distance; });
+  add_param<double>("max_time", assign_if(positive, options_.max_time_s), [this] { return options_.max_time_s; });
+  add_param<double>("stuck_time", assign_if(positive, options_.stuck_time_s), [this] { return options_.stuck_time_s; });
+  add_param<bool>("hybrid", assign_to(hybrid_), [this] { return hybrid_; });
+  add_param<bool>("exact_obstacle_distance", assign_to(options_.exact_obstacle_distance),
+                  [this] { return options_.exact_obstacle_distance; });
   params_["hybrid"].setRangeSuggestion("0,1");
   params_["exact_obstacle_distance"].setRangeSuggestion("0,1");
   params_["influence_range"].setRangeSuggestion("0.5:0.1:5.0");
@@ -191,8 +278,18 @@ FuzzyControlPlanner::FuzzyControlPlanner(const ob::SpaceInformationPtr& si, std:
   if (csi == nullptr) throw Error("FuzzyControlPlanner needs an ompl::control::SpaceInformation");
   // The fault set is the propagator's: the planner drives the robot the problem describes.
   if (const auto* propagator = dynamic_cast<const WheelTorquePropagator*>(csi->getStatePropagator().get())) {
-    set_faults(propagator->faults());
+    propagator_faults_ = propagator->faults();
+    FuzzyPlanner::set_faults(*propagator_faults_);
   }
+}
+
+bool FuzzyControlPlanner::set_faults(FaultSet faults) {
+  if (propagator_faults_ && faults != *propagator_faults_) {
+    OMPL_WARN("%s: the fault set is the propagator's (%s); %s refused", getName().c_str(),
+              propagator_faults_->to_string().c_str(), faults.to_string().c_str());
+    return false;
+  }
+  return FuzzyPlanner::set_faults(faults);
 }
 
 ob::PlannerStatus FuzzyControlPlanner::add_solution(const RunResult& run, bool exact, double distance_to_goal) {

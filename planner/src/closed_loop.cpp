@@ -25,6 +25,12 @@ std::string_view to_string(Outcome outcome) {
   return "?";
 }
 
+RunOptions run_options_for(const Scenario& scenario, RunOptions options) {
+  options.goal_tolerance_m = scenario.goal_tolerance_m;
+  if (scenario.time_limit_s > 0.0) options.max_time_s = scenario.time_limit_s;
+  return options;
+}
+
 void validate(const RunOptions& o, std::string_view source) {
   validate(o.controller, source);
   validate(o.fdi, source);

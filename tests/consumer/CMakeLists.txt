@@ -4,4 +4,5 @@ project(faultnav_consumer LANGUAGES CXX)
 find_package(faultnav REQUIRED)
 add_executable(faultnav_consumer main.cpp)
 target_link_libraries(faultnav_consumer PRIVATE faultnav::faultnav)
-target_compile_definitions(faultnav_consumer PRIVATE FAULTNAV_DATA_DIR="${faultnav_DATA_DIR}")
+target_compile_definitions(faultnav_consumer PRIVATE FAULTNAV_DATA_DIR="${faultnav_DATA_DIR}"
+                                                     FAULTNAV_PACKAGE_VERSION="${faultnav_VERSION}")

@@ -15,7 +15,9 @@
 //! EXACT_SOLUTION (reached), APPROXIMATE_SOLUTION (stuck or simulated time-out: the valid
 //! trajectory so far, with its distance to the goal).
 
+#include <functional>
 #include <memory>
+#include <optional>
 #include <string>
 
 #include <ompl/base/Planner.h>
@@ -42,8 +44,14 @@ class FuzzyPlanner : public ompl::base::Planner {
   void getPlannerData(ompl::base::PlannerData& data) const override;
 
   //! Declared as OMPL parameters too: faults, influence_range, repulsion_gain,
-  //! control_period, use_fdi, seed, max_time, stuck_time.
-  void set_faults(FaultSet faults) { faults_ = faults; }
+  //! control_period, use_fdi, seed, max_time, stuck_time, hybrid, exact_obstacle_distance.
+  //! `params().setParam` returns false and keeps the old value on a bad one (a fault set that
+  //! does not parse, a NaN or non-positive range, period or time, a negative gain).
+  //! Returns false when the set is refused (FuzzyControlPlanner: not the propagator's).
+  virtual bool set_faults(FaultSet faults) {
+    faults_ = faults;
+    return true;
+  }
   [[nodiscard]] FaultSet faults() const { return faults_; }
   [[nodiscard]] RunOptions& run_options() { return options_; }
   [[nodiscard]] const RunOptions& run_options() const { return options_; }
@@ -60,6 +68,9 @@ class FuzzyPlanner : public ompl::base::Planner {
   [[nodiscard]] const MecanumModel& model() const { return *model_; }
 
  private:
+  void declare_parameters();
+  template <typename T>
+  void add_param(const std::string& name, std::function<bool(const T&)> set, std::function<T()> get);
   std::shared_ptr<const MecanumModel> model_;
   std::shared_ptr<const CollisionWorld> world_;
   std::shared_ptr<const FuzzyRuleBases> rules_;
@@ -79,9 +90,15 @@ class FuzzyControlPlanner : public FuzzyPlanner {
   FuzzyControlPlanner(const ompl::base::SpaceInformationPtr& si, std::shared_ptr<const MecanumModel> model,
                       std::shared_ptr<const CollisionWorld> world, std::shared_ptr<const FuzzyRuleBases> rules,
                       const std::string& name = "fuzzy");
+  //! The fault set is the WheelTorquePropagator's, one source for the problem and the planner:
+  //! any other set (by set_faults or the "faults" parameter) is refused.
+  bool set_faults(FaultSet faults) override;
 
  protected:
   ompl::base::PlannerStatus add_solution(const RunResult& run, bool exact, double distance_to_goal) override;
+
+ private:
+  std::optional<FaultSet> propagator_faults_;
 };
 
 }  // namespace faultnav

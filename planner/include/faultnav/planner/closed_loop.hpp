@@ -61,6 +61,11 @@ struct RunOptions {
 //! Throws faultnav::Error naming the field.
 void validate(const RunOptions& options, std::string_view source);
 
+//! The scene's settings of a run on top of `options`: its goal tolerance, and its time limit
+//! when it sets one (else `options.max_time_s` stands). The fault set and the fault schedule
+//! are run_closed_loop's own arguments (scenario.initial_faults, scenario.fault_schedule).
+[[nodiscard]] RunOptions run_options_for(const Scenario& scenario, RunOptions options = {});
+
 //! One control period of the run.
 struct TrajectorySample {
   double time_s = 0.0;
