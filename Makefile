@@ -42,6 +42,7 @@ consumer:
 	  -DCMAKE_PREFIX_PATH=$(CURDIR)/$(BUILD_DIR)/stage > /dev/null
 	cmake --build $(BUILD_DIR)/example_library -j$(JOBS) > /dev/null
 	cd /tmp && env -u FAULTNAV_DATA_DIR $(CURDIR)/$(BUILD_DIR)/example_library/run_paper_map
+	cd /tmp && env -u FAULTNAV_DATA_DIR $(CURDIR)/$(BUILD_DIR)/example_library/plan_in_ompl
 	if [ -d $(BUILD_DIR)/stage/lib/python3/dist-packages/faultnav ]; then \
 	  cd /tmp && env -u FAULTNAV_DATA_DIR PYTHONPATH=$(CURDIR)/$(BUILD_DIR)/stage/lib/python3/dist-packages \
 	    $(PYTHON) $(CURDIR)/tests/consumer_python/check_install.py $(CURDIR)/$(BUILD_DIR)/stage; \

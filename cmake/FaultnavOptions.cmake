@@ -1,8 +1,9 @@
 # Per-target build options: warnings always, sanitizers on request. Applied PRIVATE so that
 # nothing leaks into consumers of the installed package.
 function(faultnav_apply_build_options target)
-  target_compile_features(${target} PUBLIC cxx_std_20)
-  set_target_properties(${target} PROPERTIES CXX_EXTENSIONS OFF)
+  # Built as C++20; the public headers need only C++17, so that is all a consumer is asked for.
+  target_compile_features(${target} PUBLIC cxx_std_17)
+  set_target_properties(${target} PROPERTIES CXX_STANDARD 20 CXX_STANDARD_REQUIRED ON CXX_EXTENSIONS OFF)
   target_compile_options(${target} PRIVATE -Wall -Wextra -Wpedantic)
   if(FAULTNAV_BUILD_FUZZERS)
     # Coverage instrumentation for libFuzzer in the libraries themselves.

@@ -70,7 +70,7 @@ if(Python_Interpreter_FOUND)
 endif()
 
 # Every public header compiles on its own (it includes what it uses) and twice (its guard),
-# and so does the umbrella header: a build failure here names the header.
+# as C++20 and as C++17, and so does the umbrella header: a build failure names the header.
 set(faultnav_header_sources)
 foreach(module IN LISTS FAULTNAV_MODULES)
   file(GLOB module_headers RELATIVE ${PROJECT_SOURCE_DIR}/${module}/include
@@ -86,3 +86,8 @@ list(REMOVE_DUPLICATES faultnav_header_sources)
 add_library(faultnav_header_check OBJECT ${faultnav_header_sources})
 target_link_libraries(faultnav_header_check PRIVATE faultnav::faultnav)
 faultnav_apply_build_options(faultnav_header_check)
+# ... and as C++17, the standard ROS 2 stacks build with.
+add_library(faultnav_header_check_cxx17 OBJECT ${faultnav_header_sources})
+target_link_libraries(faultnav_header_check_cxx17 PRIVATE faultnav::faultnav)
+faultnav_apply_build_options(faultnav_header_check_cxx17)
+set_target_properties(faultnav_header_check_cxx17 PROPERTIES CXX_STANDARD 17)

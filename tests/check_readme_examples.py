@@ -10,6 +10,7 @@ from pathlib import Path
 EXAMPLES = [
     "examples/library/CMakeLists.txt",
     "examples/library/run_paper_map.cpp",
+    "examples/library/plan_in_ompl.cpp",
     "examples/cluster/bench_array.sbatch",
     "examples/cluster/submit_slurm.sh",
     "examples/cluster/bench_parallel.sh",

@@ -1,6 +1,7 @@
 #include <gtest/gtest.h>
 
 #include <cmath>
+#include <limits>
 
 #include "faultnav/fuzzy/fis_io.hpp"
 #include "faultnav/planner/closed_loop.hpp"
@@ -132,6 +133,38 @@ TEST(ClosedLoop, ThreeOrFourFailedWheelsAreRefused) {
   }
   // A schedule that ends uncontrollable is refused up front too.
   EXPECT_EQ(paper().run(FaultSet::parse("12"), {{10.0, FaultSet::parse("3")}}).outcome, Outcome::uncontrollable);
+}
+
+// Non-finite inputs are refused at the door with the field named, not steered by.
+TEST(ClosedLoop, NonFiniteInputsAreRefused) {
+  const auto& p = paper();
+  const double nan = std::nan("");
+  const auto refuses = [&](Mission mission, const std::vector<FaultEvent>& schedule, RunOptions options,
+                           const std::string& field) {
+    try {
+      static_cast<void>(run_closed_loop(p.model, p.world, p.rules, mission, FaultSet{}, schedule, options));
+      ADD_FAILURE() << field << ": no error";
+    } catch (const Error& e) {
+      EXPECT_NE(std::string(e.what()).find(field), std::string::npos) << e.what();
+    }
+  };
+  const Mission good = p.scenario.missions[0];
+  Mission m = good;
+  m.start.theta_rad = nan;
+  refuses(m, {}, {}, "start");
+  m = good;
+  m.goal.x() = std::numeric_limits<double>::infinity();
+  refuses(m, {}, {}, "goal");
+  m = good;
+  m.via_m = {{nan, 3.0}};
+  refuses(m, {}, {}, "via point");
+  refuses(good, {{nan, FaultSet::parse("1")}}, {}, "time_s");
+  RunOptions o;
+  o.start_twist.vx_mps = nan;
+  refuses(good, {}, o, "start_twist");
+  o = {};
+  o.controller.influence_range_m = nan;
+  refuses(good, {}, o, "influence_range_m");
 }
 
 TEST(ClosedLoop, FaultsMidRunAreDetectedAndTheRunStaysSafe) {

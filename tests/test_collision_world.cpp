@@ -231,7 +231,7 @@ TEST(PlanarDistance, TheOnePassSeparationAgreesWithTheReference) {
                             0.5 * footprint.width_m};
     const auto c = corners(test::random_box(rnd, {-3, 3, -3, 3, 0.01, 2, 0.01, 2, 4}));
     const std::size_t count = static_cast<std::size_t>(rnd.integer(2, 4));  // a segment, a triangle, a box
-    const std::span<const Eigen::Vector2d> polygon(c.data(), count);
+    const span<const Eigen::Vector2d> polygon(c.data(), count);
     const test::Polygon reference_polygon(c.begin(), c.begin() + static_cast<std::ptrdiff_t>(count));
     const auto fc = corners(footprint);
     const test::Polygon reference_rectangle(fc.begin(), fc.end());

@@ -13,7 +13,7 @@ namespace {
 
 // Whether a convex polygon (1 to 4 vertices) touches the closed square [lo, hi]: separating
 // axes are the square's two and the polygon's edge normals.
-bool touches_square(std::span<const Eigen::Vector2d> polygon, const Eigen::Vector2d& lo, const Eigen::Vector2d& hi) {
+bool touches_square(span<const Eigen::Vector2d> polygon, const Eigen::Vector2d& lo, const Eigen::Vector2d& hi) {
   Eigen::Vector2d p_lo = polygon[0];
   Eigen::Vector2d p_hi = polygon[0];
   for (const auto& v : polygon) {

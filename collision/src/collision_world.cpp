@@ -35,7 +35,7 @@ struct PlanarPart {
   std::array<Eigen::Vector2d, kMaxPieceVertices> vertices;
   std::uint8_t count = 0;
   int obstacle = 0;
-  [[nodiscard]] std::span<const Eigen::Vector2d> polygon() const { return {vertices.data(), count}; }
+  [[nodiscard]] span<const Eigen::Vector2d> polygon() const { return {vertices.data(), count}; }
 };
 
 // The robot's box for one query. It is the query's own: FCL's CollisionObject constructor
@@ -269,8 +269,8 @@ const ClearanceGrid& CollisionWorld::clearance_grid() const {
   return *impl_->grid;
 }
 
-std::vector<std::span<const Eigen::Vector2d>> CollisionWorld::ground_polygons() const {
-  std::vector<std::span<const Eigen::Vector2d>> out;
+std::vector<span<const Eigen::Vector2d>> CollisionWorld::ground_polygons() const {
+  std::vector<span<const Eigen::Vector2d>> out;
   out.reserve(impl_->parts.size());
   for (const PlanarPart& part : impl_->parts) out.push_back(part.polygon());
   return out;

@@ -19,7 +19,7 @@ Eigen::Vector2d closest_on_segment(const Eigen::Vector2d& p, const Eigen::Vector
 
 // The polygon in the rectangle's frame, where the rectangle is [−hl, hl] × [−hw, hw]. Scratch per
 // thread: the hot loop's queries allocate nothing.
-std::span<const Eigen::Vector2d> to_local(const RectangleFrame& frame, std::span<const Eigen::Vector2d> polygon) {
+span<const Eigen::Vector2d> to_local(const RectangleFrame& frame, span<const Eigen::Vector2d> polygon) {
   thread_local std::vector<Eigen::Vector2d> local;
   local.resize(polygon.size());
   for (std::size_t i = 0; i < polygon.size(); ++i) local[i] = frame.to_local(polygon[i]);
@@ -27,7 +27,7 @@ std::span<const Eigen::Vector2d> to_local(const RectangleFrame& frame, std::span
 }
 
 // Separating axes: the rectangle's two and the polygon's edge normals.
-bool overlap_local(const PlanarRectangle& r, std::span<const Eigen::Vector2d> local) {
+bool overlap_local(const PlanarRectangle& r, span<const Eigen::Vector2d> local) {
   const auto separated_on = [&](const Eigen::Vector2d& axis) {
     double lo = std::numeric_limits<double>::infinity();
     double hi = -lo;
@@ -49,7 +49,7 @@ bool overlap_local(const PlanarRectangle& r, std::span<const Eigen::Vector2d> lo
 }
 
 // For disjoint convex shapes the minimum is between a vertex of one and an edge of the other.
-PlanarDistance distance_local(const RectangleFrame& frame, std::span<const Eigen::Vector2d> local) {
+PlanarDistance distance_local(const RectangleFrame& frame, span<const Eigen::Vector2d> local) {
   const PlanarRectangle& r = frame.rectangle();
   PlanarDistance best;
   double best2 = std::numeric_limits<double>::infinity();
@@ -92,17 +92,17 @@ PlanarDistance distance_local(const RectangleFrame& frame, std::span<const Eigen
 
 }  // namespace
 
-PlanarDistance rectangle_polygon_distance(const PlanarRectangle& r, std::span<const Eigen::Vector2d> polygon) {
+PlanarDistance rectangle_polygon_distance(const PlanarRectangle& r, span<const Eigen::Vector2d> polygon) {
   const RectangleFrame frame(r);
   return distance_local(frame, to_local(frame, polygon));
 }
 
-bool rectangle_polygon_overlap(const PlanarRectangle& r, std::span<const Eigen::Vector2d> polygon) {
+bool rectangle_polygon_overlap(const PlanarRectangle& r, span<const Eigen::Vector2d> polygon) {
   const RectangleFrame frame(r);
   return overlap_local(r, to_local(frame, polygon));
 }
 
-PlanarSeparation rectangle_polygon_separation(const RectangleFrame& frame, std::span<const Eigen::Vector2d> polygon) {
+PlanarSeparation rectangle_polygon_separation(const RectangleFrame& frame, span<const Eigen::Vector2d> polygon) {
   const auto local = to_local(frame, polygon);
   PlanarSeparation out;
   out.overlap = overlap_local(frame.rectangle(), local);

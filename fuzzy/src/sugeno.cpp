@@ -176,9 +176,9 @@ SugenoEngine::SugenoEngine(SugenoSystem system) : system_(std::move(system)) {
   for (const auto& b : buckets) bucket_rules_.insert(bucket_rules_.end(), b.begin(), b.end());
 }
 
-double SugenoEngine::evaluate(std::span<const double> inputs) const {
+double SugenoEngine::evaluate(span<const double> inputs) const {
   double out = 0.0;
-  evaluate(inputs, std::span<double>(&out, 1));
+  evaluate(inputs, span<double>(&out, 1));
   return out;
 }
 
@@ -200,7 +200,7 @@ T* sized(std::vector<T>& v, std::size_t n) {
 }
 }  // namespace
 
-void SugenoEngine::evaluate(std::span<const double> raw_inputs, std::span<double> outputs) const {
+void SugenoEngine::evaluate(span<const double> raw_inputs, span<double> outputs) const {
   const std::size_t n = system_.inputs.size();
   const std::size_t m = system_.outputs.size();
   if (raw_inputs.size() != n || outputs.size() != m) {

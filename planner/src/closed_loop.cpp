@@ -48,6 +48,11 @@ void validate(const RunOptions& o, std::string_view source) {
   if (!std::isfinite(o.clock_start_s) || o.clock_start_s < 0.0) {
     throw Error(fmt::format("{}: field 'clock_start_s' must be finite and >= 0, got {}", source, o.clock_start_s));
   }
+  if (!std::isfinite(o.start_twist.vx_mps) || !std::isfinite(o.start_twist.vy_mps) ||
+      !std::isfinite(o.start_twist.omega_radps)) {
+    throw Error(fmt::format("{}: field 'start_twist' must be finite, got ({}, {}, {})", source, o.start_twist.vx_mps,
+                            o.start_twist.vy_mps, o.start_twist.omega_radps));
+  }
   if (o.integration_step_s > o.control_period_s) {
     throw Error(fmt::format("{}: integration_step_s ({}) must not exceed control_period_s ({})", source,
                             o.integration_step_s, o.control_period_s));
@@ -56,10 +61,39 @@ void validate(const RunOptions& o, std::string_view source) {
     throw Error(fmt::format("{}: max_time_s / control_period_s is over 1e8 steps", source));
 }
 
+namespace {
+
+// A non-finite start, goal, via point or fault time is refused before the loop starts: the
+// controller would otherwise steer by NaN.
+void validate_inputs(const Mission& mission, const std::vector<FaultEvent>& schedule) {
+  const auto finite = [](double v) { return std::isfinite(v); };
+  if (!finite(mission.start.x_m) || !finite(mission.start.y_m) || !finite(mission.start.theta_rad)) {
+    throw Error(fmt::format("mission '{}': field '{}start' must be finite, got ({}, {}, {})", mission.name,
+                            mission.field_prefix, mission.start.x_m, mission.start.y_m, mission.start.theta_rad));
+  }
+  if (!finite(mission.goal.x()) || !finite(mission.goal.y())) {
+    throw Error(fmt::format("mission '{}': field '{}goal' must be finite, got ({}, {})", mission.name,
+                            mission.field_prefix, mission.goal.x(), mission.goal.y()));
+  }
+  for (std::size_t i = 0; i < mission.via_m.size(); ++i) {
+    if (!finite(mission.via_m[i].x()) || !finite(mission.via_m[i].y())) {
+      throw Error(fmt::format("mission '{}': via point {} must be finite", mission.name, i));
+    }
+  }
+  for (const auto& e : schedule) {
+    if (!finite(e.time_s) || e.time_s < 0.0) {
+      throw Error(fmt::format("fault schedule: time_s must be finite and >= 0, got {}", e.time_s));
+    }
+  }
+}
+
+}  // namespace
+
 RunResult run_closed_loop(const MecanumModel& model, const CollisionWorld& world, const FuzzyRuleBases& rules,
                           const Mission& mission, FaultSet initial, const std::vector<FaultEvent>& schedule,
                           const RunOptions& options) {
   validate(options, "run options");
+  validate_inputs(mission, schedule);
   const auto wall_start = std::chrono::steady_clock::now();
   RunResult result;
   FaultSet final_faults = initial;

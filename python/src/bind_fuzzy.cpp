@@ -27,8 +27,8 @@ py::array_t<double> evaluate(const SugenoEngine& engine, const InputArray& input
   {
     const py::gil_scoped_release release;
     for (py::ssize_t i = 0; i < n; ++i) {
-      engine.evaluate(std::span<const double>(in + i * k, static_cast<std::size_t>(k)),
-                      std::span<double>(out + i * m, static_cast<std::size_t>(m)));
+      engine.evaluate(span<const double>(in + i * k, static_cast<std::size_t>(k)),
+                      span<double>(out + i * m, static_cast<std::size_t>(m)));
     }
   }
   return outputs;

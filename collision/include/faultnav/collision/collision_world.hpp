@@ -7,7 +7,7 @@
 //! table tops above it do not. Distances are planar.
 
 #include <memory>
-#include <span>
+#include "faultnav/robot/span.hpp"
 #include <vector>
 
 #include <Eigen/Core>
@@ -84,7 +84,7 @@ class CollisionWorld {
   [[nodiscard]] const std::vector<BandCounts>& band_counts() const;
   //! Every obstacle's slice through the band as convex polygons (1 to kMaxPieceVertices vertices;
   //! a vertical face is a segment), the pieces the queries use. The spans live as long as the world.
-  [[nodiscard]] std::vector<std::span<const Eigen::Vector2d>> ground_polygons() const;
+  [[nodiscard]] std::vector<span<const Eigen::Vector2d>> ground_polygons() const;
   //! The point-clearance grid of this world at ClearanceGrid::default_resolution_m, built on
   //! first use (a few milliseconds; thread-safe) and kept, as the FCL trees are: planners that
   //! plan again and again on one map pay for it once.

@@ -27,6 +27,11 @@ struct Bounds2 {
   }
 };
 
+constexpr bool operator==(const Bounds2& a, const Bounds2& b) {
+  return a.x_min_m == b.x_min_m && a.y_min_m == b.y_min_m && a.x_max_m == b.x_max_m && a.y_max_m == b.y_max_m;
+}
+constexpr bool operator!=(const Bounds2& a, const Bounds2& b) { return !(a == b); }
+
 //! Triangles in world coordinates (z is height).
 struct TriangleMesh {
   std::vector<Eigen::Vector3d> vertices;
@@ -52,6 +57,11 @@ struct HeightBand {
   double min_obstacle_height_m = 0.05;
   double max_obstacle_height_m = 0.6;  //!< by default the robot's footprint_height_m
 };
+
+constexpr bool operator==(const HeightBand& a, const HeightBand& b) {
+  return a.min_obstacle_height_m == b.min_obstacle_height_m && a.max_obstacle_height_m == b.max_obstacle_height_m;
+}
+constexpr bool operator!=(const HeightBand& a, const HeightBand& b) { return !(a == b); }
 
 //! Throws faultnav::Error naming `source` unless 0 <= min < max, both finite.
 void validate(const HeightBand& band, std::string_view source);

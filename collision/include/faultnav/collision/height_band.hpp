@@ -29,7 +29,10 @@ struct BandCounts {
   std::size_t dropped_ground = 0;    //!< entirely at or below min_obstacle_height_m
   std::size_t dropped_overhead = 0;  //!< entirely at or above max_obstacle_height_m
   BandCounts& operator+=(const BandCounts& other);
-  bool operator==(const BandCounts&) const = default;
+  bool operator==(const BandCounts& o) const {
+    return kept == o.kept && dropped_ground == o.dropped_ground && dropped_overhead == o.dropped_overhead;
+  }
+  bool operator!=(const BandCounts& o) const { return !(*this == o); }
 };
 
 //! A convex planar piece: 1 vertex (a point), 2 (a segment) or 3–6 in either order.

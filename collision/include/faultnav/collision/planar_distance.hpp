@@ -7,7 +7,7 @@
 //! against about 1 µs here (bench_collision). FCL's broadphase still culls the candidates.
 
 #include <cmath>
-#include <span>
+#include "faultnav/robot/span.hpp"
 
 #include <Eigen/Core>
 
@@ -31,10 +31,10 @@ struct PlanarDistance {
 //! vertices in either order) that do not overlap. For disjoint convex shapes the minimum is
 //! attained between a vertex of one and an edge of the other; overlap is decided elsewhere.
 [[nodiscard]] PlanarDistance rectangle_polygon_distance(const PlanarRectangle& rectangle,
-                                                        std::span<const Eigen::Vector2d> polygon);
+                                                        span<const Eigen::Vector2d> polygon);
 
 //! Whether a rectangle and a convex polygon overlap (separating axis test; touching counts).
-[[nodiscard]] bool rectangle_polygon_overlap(const PlanarRectangle& rectangle, std::span<const Eigen::Vector2d> polygon);
+[[nodiscard]] bool rectangle_polygon_overlap(const PlanarRectangle& rectangle, span<const Eigen::Vector2d> polygon);
 
 //! A rectangle with its rotation evaluated once, for many polygons against one footprint (the
 //! nearest-obstacle query tests each candidate the broadphase leaves).
@@ -67,6 +67,6 @@ struct PlanarSeparation {
   PlanarDistance distance;
 };
 [[nodiscard]] PlanarSeparation rectangle_polygon_separation(const RectangleFrame& frame,
-                                                            std::span<const Eigen::Vector2d> polygon);
+                                                            span<const Eigen::Vector2d> polygon);
 
 }  // namespace faultnav

@@ -13,7 +13,7 @@
 //! evaluated one by one.
 
 #include <array>
-#include <span>
+#include "faultnav/robot/span.hpp"
 #include <string>
 #include <vector>
 
@@ -74,9 +74,9 @@ class SugenoEngine {
   explicit SugenoEngine(SugenoSystem system);
   [[nodiscard]] const SugenoSystem& system() const { return system_; }
   //! Evaluates all outputs; `inputs.size()` must equal the number of inputs.
-  void evaluate(std::span<const double> inputs, std::span<double> outputs) const;
+  void evaluate(span<const double> inputs, span<double> outputs) const;
   //! Convenience for single-output systems.
-  [[nodiscard]] double evaluate(std::span<const double> inputs) const;
+  [[nodiscard]] double evaluate(span<const double> inputs) const;
   //! Rules indexed by term tuple (the rest are scanned every call).
   [[nodiscard]] std::size_t indexed_rule_count() const { return system_.rules.size() - scanned_rules_.size(); }
 

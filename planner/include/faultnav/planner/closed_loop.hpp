@@ -106,6 +106,8 @@ struct RunResult {
 
 //! Runs one mission. Faults `initial` are present from t = 0, `schedule` adds more. A fault set
 //! that is (or becomes) uncontrollable is refused before starting: outcome uncontrollable.
+//! Throws faultnav::Error naming the field, before starting, on bad options (validate) or a
+//! non-finite start, goal, via point, start twist or fault time.
 [[nodiscard]] RunResult run_closed_loop(const MecanumModel& model, const CollisionWorld& world,
                                         const FuzzyRuleBases& rules, const Mission& mission, FaultSet initial,
                                         const std::vector<FaultEvent>& schedule, const RunOptions& options);

@@ -66,6 +66,13 @@ class FaultTolerantController {
   //! With a world, each command is checked by looking ahead: a twist whose predicted footprint
   //! would come closer than the stop margin to an obstacle is replaced by a safer one (turn in
   //! place, back off, or stop).
+  //! Lifetimes: the controller keeps references to `model`, `rules` and `world` (not copies, so
+  //! that many controllers share one world); they must outlive it. `params` is copied.
+  //! Rvalue arguments are refused at compile time for that reason.
+  FaultTolerantController(MecanumModel&&, const FuzzyRuleBases&, ControllerParameters,
+                          const CollisionWorld* = nullptr) = delete;
+  FaultTolerantController(const MecanumModel&, FuzzyRuleBases&&, ControllerParameters,
+                          const CollisionWorld* = nullptr) = delete;
   FaultTolerantController(const MecanumModel& model, const FuzzyRuleBases& rules, ControllerParameters params,
                           const CollisionWorld* world = nullptr);
   //! Switches Γ and the drive direction to what the wheels `faults` leave (FDI's report).

@@ -26,6 +26,12 @@ struct FdiParameters {
   int debounce_samples = 3;            //!< consecutive samples over r* before reporting
 };
 
+constexpr bool operator==(const FdiParameters& a, const FdiParameters& b) {
+  return a.torque_noise_std_Nm == b.torque_noise_std_Nm && a.current_noise_std_A == b.current_noise_std_A &&
+         a.residual_threshold_Nm == b.residual_threshold_Nm && a.debounce_samples == b.debounce_samples;
+}
+constexpr bool operator!=(const FdiParameters& a, const FdiParameters& b) { return !(a == b); }
+
 //! Throws faultnav::Error naming `source` on a bad field.
 void validate(const FdiParameters& params, std::string_view source);
 
@@ -74,6 +80,11 @@ struct FaultEvent {
   double time_s = 0.0;
   FaultSet wheels;
 };
+
+constexpr bool operator==(const FaultEvent& a, const FaultEvent& b) {
+  return a.time_s == b.time_s && a.wheels == b.wheels;
+}
+constexpr bool operator!=(const FaultEvent& a, const FaultEvent& b) { return !(a == b); }
 
 //! The wheels that have actually failed at time t.
 [[nodiscard]] FaultSet faults_at(FaultSet initial, const std::vector<FaultEvent>& events, double time_s);

@@ -35,7 +35,8 @@ class FaultSet {
   //! "none" or the digits, e.g. "24".
   [[nodiscard]] std::string to_string() const;
   [[nodiscard]] constexpr FaultSet operator|(FaultSet other) const { return from_mask(mask_ | other.mask_); }
-  constexpr bool operator==(const FaultSet&) const = default;
+  constexpr bool operator==(const FaultSet& other) const { return mask_ == other.mask_; }
+  constexpr bool operator!=(const FaultSet& other) const { return mask_ != other.mask_; }
 
  private:
   constexpr explicit FaultSet(std::uint8_t mask) : mask_(mask) {}
@@ -60,18 +61,18 @@ enum class PaperState { S1, S2, S3, S4, S5, S6 };
 struct FaultAnalysis {
   FaultSet faults;
   PaperState state = PaperState::S1;
-  int force_rank = 0;          //!< rank of the healthy columns of J⁺ᵀ
-  int lie_closure_rank = 0;    //!< rank after closing the commandable twists under se(2) brackets
-  bool controllable = false;   //!< lie_closure_rank == 3 (small-time controllable from rest)
-  bool fully_actuated = false; //!< force_rank == 3
+  int force_rank = 0;           //!< rank of the healthy columns of J⁺ᵀ
+  int lie_closure_rank = 0;     //!< rank after closing the commandable twists under se(2) brackets
+  bool controllable = false;    //!< lie_closure_rank == 3 (small-time controllable from rest)
+  bool fully_actuated = false;  //!< force_rank == 3
   //! Basis (columns, reduced row echelon form) of the body twists the healthy wheels can
   //! accelerate into from rest: span(M_b⁻¹ J⁺ᵀ_healthy).
   Eigen::Matrix3Xd commandable_twists;
-  bool can_translate_x = false;        //!< pure v_x
-  bool can_translate_y = false;        //!< pure v_y
+  bool can_translate_x = false;             //!< pure v_x
+  bool can_translate_y = false;             //!< pure v_y
   bool can_translate_diagonal_pos = false;  //!< pure v_x = v_y
   bool can_translate_diagonal_neg = false;  //!< pure v_x = −v_y
-  bool can_rotate_in_place = false;    //!< pure ω_z
+  bool can_rotate_in_place = false;         //!< pure ω_z
   //! Readable basis, e.g. "vy; vx+0.29·wz".
   [[nodiscard]] std::string motions_text() const;
 };

@@ -23,4 +23,16 @@ struct RobotState {
   Twist2 twist;
 };
 
+// Exact comparison (NaN is unequal to everything), written out to stay C++17.
+constexpr bool operator==(const Pose2& a, const Pose2& b) {
+  return a.x_m == b.x_m && a.y_m == b.y_m && a.theta_rad == b.theta_rad;
+}
+constexpr bool operator!=(const Pose2& a, const Pose2& b) { return !(a == b); }
+constexpr bool operator==(const Twist2& a, const Twist2& b) {
+  return a.vx_mps == b.vx_mps && a.vy_mps == b.vy_mps && a.omega_radps == b.omega_radps;
+}
+constexpr bool operator!=(const Twist2& a, const Twist2& b) { return !(a == b); }
+constexpr bool operator==(const RobotState& a, const RobotState& b) { return a.pose == b.pose && a.twist == b.twist; }
+constexpr bool operator!=(const RobotState& a, const RobotState& b) { return !(a == b); }
+
 }  // namespace faultnav
