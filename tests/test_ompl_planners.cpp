@@ -63,6 +63,11 @@ TEST(FuzzyPlanner, GeometricProblemGivesAValidExactPath) {
     length += std::hypot(b.x_m - a.x_m, b.y_m - a.y_m);
   }
   EXPECT_NEAR(length, planner->last_run().path_length_m, 0.05 * length);
+  EXPECT_DOUBLE_EQ(planar_path_length_m(path), length);
+  // The run is reachable from the setup's planner.
+  ASSERT_NE(last_fuzzy_run(setup->getPlanner()), nullptr);
+  EXPECT_EQ(last_fuzzy_run(setup->getPlanner())->path_length_m, planner->last_run().path_length_m);
+  EXPECT_EQ(last_fuzzy_run(nullptr), nullptr);
 }
 
 TEST(FuzzyPlanner, ControlProblemGivesAPathControlThatChecks) {
@@ -81,8 +86,9 @@ TEST(FuzzyPlanner, ControlProblemGivesAPathControlThatChecks) {
     EXPECT_EQ(u->values[0], 0.0);
     EXPECT_EQ(u->values[2], 0.0);
   }
-  // Its duration is the simulated time to the goal.
+  // Its duration is the simulated time to the goal; its planar length the run's path.
   EXPECT_NEAR(path.length(), planner->last_run().time_to_goal_s, 1e-6);
+  EXPECT_NEAR(planar_path_length_m(path), planner->last_run().path_length_m, 0.05 * planner->last_run().path_length_m);
 }
 
 // One source for the fault set: a control problem's propagator. Another set is refused, by the

@@ -368,4 +368,28 @@ FuzzyPlanner::~FuzzyPlanner() {
   free_data_states();
 }
 
+const RunResult* last_fuzzy_run(const ob::PlannerPtr& planner) {
+  const auto* fuzzy = dynamic_cast<const FuzzyPlanner*>(planner.get());
+  return fuzzy == nullptr ? nullptr : &fuzzy->last_run();
+}
+
+double planar_path_length_m(const ob::Path& path) {
+  std::vector<const ob::State*> states;
+  if (const auto* geometric = dynamic_cast<const ompl::geometric::PathGeometric*>(&path)) {
+    for (std::size_t i = 0; i < geometric->getStateCount(); ++i) states.push_back(geometric->getState(i));
+  } else if (const auto* control = dynamic_cast<const oc::PathControl*>(&path)) {
+    for (std::size_t i = 0; i < control->getStateCount(); ++i) states.push_back(control->getState(i));
+  } else {
+    throw Error("planar_path_length_m: not a PathGeometric or PathControl");
+  }
+  const ob::StateSpace& space = *path.getSpaceInformation()->getStateSpace();
+  double length_m = 0.0;
+  for (std::size_t i = 1; i < states.size(); ++i) {
+    const Pose2 a = pose_of(space, states[i - 1]);
+    const Pose2 b = pose_of(space, states[i]);
+    length_m += std::hypot(b.x_m - a.x_m, b.y_m - a.y_m);
+  }
+  return length_m;
+}
+
 }  // namespace faultnav

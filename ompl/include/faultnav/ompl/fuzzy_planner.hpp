@@ -20,6 +20,7 @@
 #include <optional>
 #include <string>
 
+#include <ompl/base/Path.h>
 #include <ompl/base/Planner.h>
 
 #include "faultnav/ompl/hybrid_planner.hpp"
@@ -100,5 +101,14 @@ class FuzzyControlPlanner : public FuzzyPlanner {
  private:
   std::optional<FaultSet> propagator_faults_;
 };
+
+//! The run behind a setup's last solve when its planner is a FuzzyPlanner (or
+//! FuzzyControlPlanner), else nullptr: outcome, FDI report, and path_length_m in metres.
+[[nodiscard]] const RunResult* last_fuzzy_run(const ompl::base::PlannerPtr& planner);
+
+//! The planar length [m] of the robot centre's path through a PathGeometric's or PathControl's
+//! states. OMPL's own length() is not that: PathGeometric counts the heading in its SE(2)
+//! distance, PathControl::length() is the duration in seconds.
+[[nodiscard]] double planar_path_length_m(const ompl::base::Path& path);
 
 }  // namespace faultnav
