@@ -104,6 +104,34 @@ ScenarioOverrides MapOptions::overrides() const {
   return o;
 }
 
+void FdiFlags::add_to(CLI::App& command) {
+  command.add_option("--fdi-threshold", threshold, "FDI residual threshold r* [N·m] (default 1.5)");
+  command.add_option("--fdi-debounce", debounce,
+                     "FDI debounce: samples over r* before a fault is reported (default 3)");
+  command.add_option("--sensor-noise", noise, "Sensor noise sigma: torque [N·m],current [A] (default 0.2,0.2)");
+}
+
+void FdiFlags::apply(FdiParameters& fdi) const {
+  if (!threshold.empty()) {
+    fdi.residual_threshold_Nm = parse_numbers(threshold, "--fdi-threshold", 1, 1)[0];
+    if (!(fdi.residual_threshold_Nm > 0.0)) throw Error("--fdi-threshold: must be a positive torque [N·m]");
+  }
+  if (!debounce.empty()) {
+    const double samples = parse_numbers(debounce, "--fdi-debounce", 1, 1)[0];
+    if (samples != std::floor(samples) || samples < 1 || samples > 10000) {
+      throw Error(fmt::format("--fdi-debounce: must be a whole number of samples in 1..10000, got {}", debounce));
+    }
+    fdi.debounce_samples = static_cast<int>(samples);
+  }
+  if (!noise.empty()) {
+    const auto v = parse_numbers(noise, "--sensor-noise", 2, 2);
+    if (v[0] < 0.0 || v[1] < 0.0) throw Error("--sensor-noise: both sigmas must be >= 0");
+    fdi.torque_noise_std_Nm = v[0];
+    fdi.current_noise_std_A = v[1];
+  }
+  validate(fdi, "FDI flags");
+}
+
 LoadedMap load_map(const MapOptions& options) {
   Scenario scenario = load_scenario(options.map_file, options.overrides());
   if (options.print_warnings) {

@@ -7,6 +7,7 @@
 #include <vector>
 
 #include "faultnav/robot/data_dir.hpp"
+#include "faultnav/robot/fault_detection.hpp"
 #include "faultnav/robot/robot_parameters.hpp"
 #include "faultnav/scene/scenario.hpp"
 
@@ -48,6 +49,17 @@ struct MapOptions {
   //! for commands with their own MAP and --robot arguments.
   void add_map_flags(CLI::App& command);
   [[nodiscard]] ScenarioOverrides overrides() const;
+};
+
+//! --fdi-threshold, --fdi-debounce and --sensor-noise (run, sweep, verify): the FDI's settings
+//! over its defaults. Empty: the default stands.
+struct FdiFlags {
+  std::string threshold;  // r* [N·m]
+  std::string debounce;   // samples
+  std::string noise;      // "torque_Nm,current_A"
+  void add_to(CLI::App& command);
+  //! Throws faultnav::Error naming the flag on a bad value.
+  void apply(FdiParameters& fdi) const;
 };
 
 //! A loaded map with its robot and collision world.

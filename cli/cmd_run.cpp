@@ -32,6 +32,7 @@ void RunCommandOptions::add_to(CLI::App& command) {
   command.add_option("--influence-range", influence_range_m, "d_o: obstacle controller range [m]");
   command.add_option("--repulsion-gain", repulsion_gain, "alpha: weight of the obstacle controller");
   command.add_flag("--no-fdi", no_fdi, "The controller knows the faults at once instead of detecting them");
+  fdi.add_to(command);
   command.add_flag("--json", json, "Print the result as JSON");
   command.add_flag("--quiet", quiet, "No progress on stderr");
 }
@@ -46,6 +47,7 @@ RunOptions RunCommandOptions::run_options(const Scenario& scenario) const {
   o.controller.influence_range_m = influence_range_m;
   o.controller.repulsion_gain = repulsion_gain;
   o.exact_obstacle_distance = true;  // the trajectory CSV and plots show the exact distance
+  fdi.apply(o.fdi);
   validate(o, "command line");
   return o;
 }

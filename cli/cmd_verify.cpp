@@ -86,6 +86,8 @@ VerifyReport verify_maps(const VerifyOptions& options) {
   // Explicit S6 sets are kept (and fail as uncontrollable); "all" is the 11 controllable ones.
   const std::vector<FaultSet> sets = parse_fault_list(options.faults);
   const FuzzyRuleBases rules = load_rules(options.rules_dir);
+  FdiParameters fdi;
+  options.fdi.apply(fdi);
   std::vector<LoadedVerifyMap> maps;
   std::vector<VerifyCase> cases;
   for (std::size_t m = 0; m < options.maps.size(); ++m) {
@@ -139,6 +141,7 @@ VerifyReport verify_maps(const VerifyOptions& options) {
       RunOptions o = run_options_for(map.scenario);
       if (options.max_time_s) o.max_time_s = *options.max_time_s;
       o.seed = options.seed;
+      o.fdi = fdi;
       const Mission& mission = map.scenario.missions[c.mission];
       const RunResult r =
           drive(options.planner, *map.model, *map.world, rules, mission, c.faults, map.scenario.fault_schedule, o);
@@ -265,6 +268,7 @@ void add_verify_commands(CLI::App& app, CommandRunner& runner) {
   verify->add_option("--robot", options->robot_file, "Robot parameter YAML (default: each map's)");
   verify->add_option("--rules", options->rules_dir, "Directory with the .fis rule bases");
   verify->add_option("--seed", options->seed, "Sensor-noise seed")->check(non_negative_integer());
+  options->fdi.add_to(*verify);
   verify->add_option("--max-time", options->max_time_s,
                      "Time-out per case [s] (default: the map's time_limit_s, else 600)");
   verify->add_flag("--json", options->json, "Print JSON instead of the table");

@@ -18,6 +18,7 @@ namespace faultnav::cli {
 
 struct RunCommandOptions {
   MapOptions map;
+  FdiFlags fdi;                       // --fdi-threshold, --fdi-debounce, --sensor-noise
   std::string faults;                 // --faults (empty: the map's)
   std::vector<std::string> fault_at;  // --fault-at T:W
   std::string out_dir;

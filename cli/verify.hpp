@@ -14,6 +14,7 @@ namespace faultnav::cli {
 struct VerifyOptions {
   std::vector<std::string> maps;
   MapOptions map_flags;  // --start/--goal/--bounds, band and SDF flags, for every MAP
+  FdiFlags fdi;          // --fdi-threshold, --fdi-debounce, --sensor-noise
   std::string faults = "all";
   std::string planner = "fuzzy";
   std::string junit;

@@ -440,3 +440,34 @@ TEST(Cli, PrintedNumbersAreRounded) {
   EXPECT_EQ(r.exit_code, 0) << r.out;
   EXPECT_NE(r.out.find("bounds      [17.1728, 19.444] .. [26.8272, 24.556] m"), std::string::npos) << r.out;
 }
+
+// The FDI's settings from the command line: they change what the run detects, and bad values
+// exit 2 naming the flag.
+TEST(Cli, FdiFlagsReachTheDetector) {
+  const std::string run_args = "run " + source("maps/paper.yaml") + " --faults none --fault-at 5:1 --json";
+  const auto detection = [&](const std::string& flags) {
+    std::string line = "(";
+    line.append(FAULTNAV_CLI).append(" ").append(run_args).append(" ").append(flags).append(" 2>/dev/null)");
+    const auto r = shell(line);
+    EXPECT_EQ(r.exit_code, 0) << flags << "\n" << r.out;
+    return nlohmann::json::parse(r.out)["fdi"]["detections"][0];
+  };
+  const auto base = detection("");
+  ASSERT_TRUE(base["detected"].get<bool>());
+  EXPECT_FALSE(detection("--fdi-threshold 1e6")["detected"].get<bool>());  // never reported
+  EXPECT_GT(detection("--fdi-debounce 20")["latency_s"].get<double>(), base["latency_s"].get<double>());
+  EXPECT_TRUE(detection("--sensor-noise 0,0")["detected"].get<bool>());
+  for (const std::string command : {"run", "sweep", "verify"}) {
+    for (const auto& [flags, named] :
+         std::vector<std::pair<std::string, std::string>>{{"--fdi-threshold 0", "--fdi-threshold"},
+                                                          {"--fdi-threshold nan", "--fdi-threshold"},
+                                                          {"--fdi-debounce 1.5", "--fdi-debounce"},
+                                                          {"--fdi-debounce 0", "--fdi-debounce"},
+                                                          {"--sensor-noise 0.2", "--sensor-noise"},
+                                                          {"--sensor-noise -1,0.2", "--sensor-noise"}}) {
+      const auto r = run(command + " " + source("maps/paper.yaml") + " --faults none " + flags);
+      EXPECT_EQ(r.exit_code, 2) << command << " " << flags << "\n" << r.out;
+      EXPECT_NE(r.out.find(named), std::string::npos) << command << " " << flags << "\n" << r.out;
+    }
+  }
+}
