@@ -197,7 +197,7 @@ void BM_WarehouseHybridDrive(benchmark::State& state) {
   ompl::msg::setLogLevel(ompl::msg::LOG_WARN);
   const Warehouse w;
   RunOptions options;
-  options.max_time_s = 3000;
+  options.max_sim_time_s = 3000;
   options.record_trajectory = false;
   const FaultSet faults = FaultSet::from_mask(static_cast<std::uint8_t>(state.range(0)));
   double simulated_s = 0.0;

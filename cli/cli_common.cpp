@@ -133,16 +133,14 @@ void FdiFlags::apply(FdiParameters& fdi) const {
 }
 
 LoadedMap load_map(const MapOptions& options) {
-  Scenario scenario = load_scenario(options.map_file, options.overrides());
+  ScenarioOverrides overrides = options.overrides();
+  overrides.validate_missions = false;  // after the warnings, which may explain a bad mission
+  Scene scene = load_scene(options.map_file, overrides, options.robot_file);
   if (options.print_warnings) {
-    for (const auto& warning : scenario.warnings) std::cerr << "faultnav: warning: " << warning << "\n";
+    for (const auto& warning : scene.scenario.warnings) std::cerr << "faultnav: warning: " << warning << "\n";
   }
-  RobotParameters robot = !options.robot_file.empty()    ? load_robot_parameters(options.robot_file)
-                          : !scenario.robot_file.empty() ? load_robot_parameters(scenario.robot_file)
-                                                         : robot_from_option("");
-  CollisionWorld world = make_collision_world(scenario, robot);
-  validate_missions(scenario, world);
-  return {std::move(scenario), std::move(robot), std::move(world)};
+  validate_missions(scene.scenario, scene.world);
+  return scene;
 }
 
 void write_file_atomically(const std::filesystem::path& path, const std::string& text) {

@@ -63,11 +63,7 @@ struct FdiFlags {
 };
 
 //! A loaded map with its robot and collision world.
-struct LoadedMap {
-  Scenario scenario;
-  RobotParameters robot;
-  CollisionWorld world;
-};
+using LoadedMap = Scene;
 
 //! Loads the map, its robot (--robot, the map's, or the shipped default) and builds the world.
 [[nodiscard]] LoadedMap load_map(const MapOptions& options);

@@ -19,13 +19,6 @@ nlohmann::json bounds_json(const Bounds2& b) {
   return {b.x_min_m, b.y_min_m, b.x_max_m, b.y_max_m};
 }
 
-// Best clearance the footprint can have at a goal point over 36 headings.
-double goal_clearance(const CollisionWorld& world, const Eigen::Vector2d& goal) {
-  double best = 0.0;
-  for (int k = 0; k < 36; ++k) best = std::max(best, world.clearance({goal.x(), goal.y(), k * std::numbers::pi / 18}));
-  return best;
-}
-
 struct CheckOptions {
   MapOptions map;
   bool json = false;
@@ -92,7 +85,7 @@ int run_check(const CheckOptions& options) {
                         {"start", {m.start.x_m, m.start.y_m, m.start.theta_rad}},
                         {"goal", {m.goal.x(), m.goal.y()}},
                         {"start_clearance_m", world.clearance(m.start)},
-                        {"goal_clearance_m", goal_clearance(world, m.goal)}});
+                        {"goal_clearance_m", world.best_clearance_at(m.goal)}});
   }
   j["missions"] = missions;
   nlohmann::json schedule = nlohmann::json::array();

@@ -27,7 +27,7 @@ void RunCommandOptions::add_to(CLI::App& command) {
       ->check(CLI::IsMember({"fuzzy", "hybrid"}));
   command.add_option("--rules", rules_dir, "Directory with run_to_goal.fis and obstacle_avoidance.fis");
   command.add_option("--seed", seed, "Sensor-noise seed")->check(non_negative_integer());
-  command.add_option("--max-time", max_time_s, "Time-out [s] (default: the map's time_limit_s, else 600)");
+  command.add_option("--max-time", max_sim_time_s, "Time-out [s] (default: the map's time_limit_s, else 600)");
   command.add_option("--control-period", control_period_s, "Control period [s]");
   command.add_option("--influence-range", influence_range_m, "d_o: obstacle controller range [m]");
   command.add_option("--repulsion-gain", repulsion_gain, "alpha: weight of the obstacle controller");
@@ -39,7 +39,7 @@ void RunCommandOptions::add_to(CLI::App& command) {
 
 RunOptions RunCommandOptions::run_options(const Scenario& scenario) const {
   RunOptions o = run_options_for(scenario);
-  if (max_time_s) o.max_time_s = *max_time_s;
+  if (max_sim_time_s) o.max_sim_time_s = *max_sim_time_s;
   o.seed = seed;
   o.use_fdi = !no_fdi;
   o.control_period_s = control_period_s;
@@ -99,7 +99,7 @@ nlohmann::json result_json(const RunResult& r, const Mission& mission, FaultSet 
       {"control_effort_N2m2s", r.control_effort_N2m2s},
       {"steps", r.steps},
       {"wall_time_s", r.wall_time_s},
-      {"state", std::string(to_string(r.state))},
+      {"state", std::string(to_string(r.paper_state))},
       {"faults", r.faults.wheels()},
       {"initial_faults", initial.wheels()},
       {"fault_schedule", events},
@@ -122,7 +122,7 @@ std::string trajectory_csv(const RunResult& r) {
         s.state.twist.vy_mps, s.state.twist.omega_radps, s.applied_Nm[0], s.applied_Nm[1], s.applied_Nm[2],
         s.applied_Nm[3], s.commanded_Nm[0], s.commanded_Nm[1], s.commanded_Nm[2], s.commanded_Nm[3], s.goal_distance_m,
         std::isfinite(s.obstacle_distance_m) ? s.obstacle_distance_m : -1.0, s.obstacle_bearing_rad, s.attraction,
-        s.repulsion, FaultSet::from_mask(s.actual_faults).to_string(), FaultSet::from_mask(s.known_faults).to_string());
+        s.repulsion, s.actual_faults.to_string(), s.known_faults.to_string());
   }
   return out.str();
 }
@@ -179,7 +179,7 @@ int run_one(const RunCommandOptions& options) {
   const nlohmann::json summary = result_json(result, mission, initial, schedule);
   if (!options.out_dir.empty() && result.outcome != Outcome::uncontrollable) {
     const std::string title =
-        fmt::format("{} - faults {} ({})", loaded.scenario.name, result.faults.to_string(), to_string(result.state));
+        fmt::format("{} - faults {} ({})", loaded.scenario.name, result.faults.to_string(), to_string(result.paper_state));
     write_run_files(options.out_dir, title, loaded.world, mission, result, summary);
   }
   if (options.json) {
@@ -187,7 +187,7 @@ int run_one(const RunCommandOptions& options) {
   } else {
     std::cout << fmt::format(
         "{}: faults {} ({}): {} - {}\n  path {:.2f} m, min clearance {:.3f} m, {} steps, {:.3f} s wall\n",
-        loaded.scenario.name, result.faults.to_string(), to_string(result.state), to_string(result.outcome),
+        loaded.scenario.name, result.faults.to_string(), to_string(result.paper_state), to_string(result.outcome),
         result.message, result.path_length_m, result.min_clearance_m, result.steps, result.wall_time_s);
     for (const auto& d : result.fdi.detections) {
       std::cout << (d.latency_s()
@@ -264,7 +264,7 @@ int run_sweep(const SweepOptions& options) {
     every_reached = every_reached && r.reached;
     if (!out.empty() && r.outcome != Outcome::uncontrollable) {
       const std::string title =
-          fmt::format("{} - faults {} ({})", loaded.scenario.name, r.faults.to_string(), to_string(r.state));
+          fmt::format("{} - faults {} ({})", loaded.scenario.name, r.faults.to_string(), to_string(r.paper_state));
       write_run_files(out / fmt::format("faults_{}", set.to_string()), title, loaded.world, mission, r, j);
       Series p{set.to_string(), {}, {}};
       Series e{set.to_string(), {}, {}};
@@ -278,9 +278,9 @@ int run_sweep(const SweepOptions& options) {
       errors.push_back(std::move(e));
     }
     const std::string time_to_goal = r.reached ? fmt::format("{:.1f}", r.time_to_goal_s) : "-";
-    table += fmt::format("| {} | {} | {} | {:.2f} | {:.3f} | {} | {:.0f} |\n", set.to_string(), to_string(r.state),
+    table += fmt::format("| {} | {} | {} | {:.2f} | {:.3f} | {} | {:.0f} |\n", set.to_string(), to_string(r.paper_state),
                          to_string(r.outcome), r.path_length_m, r.min_clearance_m, time_to_goal, 1000 * latency);
-    csv += fmt::format("{},{},{},{},{:.4f},{:.4f},{},{:.4f},{},{}\n", set.to_string(), to_string(r.state),
+    csv += fmt::format("{},{},{},{},{:.4f},{:.4f},{},{:.4f},{},{}\n", set.to_string(), to_string(r.paper_state),
                        to_string(r.outcome), r.reached, r.path_length_m, r.min_clearance_m,
                        r.reached ? fmt::format("{:.3f}", r.time_to_goal_s) : "", latency, r.collisions,
                        r.boundary_violations);

@@ -80,8 +80,8 @@ std::string independent_collision_check(const CollisionWorld& world, const RunRe
 
 VerifyReport verify_maps(const VerifyOptions& options) {
   if (options.jobs < 1 || options.jobs > 256) throw Error("--jobs: must be in 1..256");
-  if (options.max_time_s && (!std::isfinite(*options.max_time_s) || *options.max_time_s <= 0.0)) {
-    throw Error(fmt::format("--max-time: must be a finite positive number of seconds, got {}", *options.max_time_s));
+  if (options.max_sim_time_s && (!std::isfinite(*options.max_sim_time_s) || *options.max_sim_time_s <= 0.0)) {
+    throw Error(fmt::format("--max-time: must be a finite positive number of seconds, got {}", *options.max_sim_time_s));
   }
   // Explicit S6 sets are kept (and fail as uncontrollable); "all" is the 11 controllable ones.
   const std::vector<FaultSet> sets = parse_fault_list(options.faults);
@@ -92,11 +92,11 @@ VerifyReport verify_maps(const VerifyOptions& options) {
   std::vector<VerifyCase> cases;
   for (std::size_t m = 0; m < options.maps.size(); ++m) {
     LoadedVerifyMap loaded;
-    loaded.scenario = load_scenario(options.maps[m], options.map_flags.overrides());  // malformed input: exit 2
+    ScenarioOverrides overrides = options.map_flags.overrides();
+    overrides.validate_missions = false;  // a start or goal in collision fails its cases, below
+    loaded.scenario = load_scenario(options.maps[m], overrides);  // malformed input: exit 2
     for (const auto& warning : loaded.scenario.warnings) std::cerr << "faultnav: warning: " << warning << "\n";
-    loaded.robot = !options.robot_file.empty()           ? load_robot_parameters(options.robot_file)
-                   : !loaded.scenario.robot_file.empty() ? load_robot_parameters(loaded.scenario.robot_file)
-                                                         : robot_from_option("");
+    loaded.robot = scenario_robot(loaded.scenario, options.robot_file);
     loaded.model = std::make_unique<MecanumModel>(loaded.robot);
     loaded.world = std::make_unique<CollisionWorld>(make_collision_world(loaded.scenario, loaded.robot));
     if (loaded.scenario.missions.empty()) {
@@ -139,7 +139,7 @@ VerifyReport verify_maps(const VerifyOptions& options) {
       c.message = c.invalid;
     } else {
       RunOptions o = run_options_for(map.scenario);
-      if (options.max_time_s) o.max_time_s = *options.max_time_s;
+      if (options.max_sim_time_s) o.max_sim_time_s = *options.max_sim_time_s;
       o.seed = options.seed;
       o.fdi = fdi;
       const Mission& mission = map.scenario.missions[c.mission];
@@ -269,7 +269,7 @@ void add_verify_commands(CLI::App& app, CommandRunner& runner) {
   verify->add_option("--rules", options->rules_dir, "Directory with the .fis rule bases");
   verify->add_option("--seed", options->seed, "Sensor-noise seed")->check(non_negative_integer());
   options->fdi.add_to(*verify);
-  verify->add_option("--max-time", options->max_time_s,
+  verify->add_option("--max-time", options->max_sim_time_s,
                      "Time-out per case [s] (default: the map's time_limit_s, else 600)");
   verify->add_flag("--json", options->json, "Print JSON instead of the table");
   verify->add_flag("--quiet", options->quiet, "No progress on stderr");

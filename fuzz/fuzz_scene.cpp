@@ -22,7 +22,9 @@ extern "C" int LLVMFuzzerTestOneInput(const std::uint8_t* data, std::size_t size
     out.write(reinterpret_cast<const char*>(data), static_cast<std::streamsize>(size));
   }
   try {
-    const faultnav::Scenario scenario = faultnav::load_scenario(path);
+    faultnav::ScenarioOverrides overrides;
+    overrides.validate_missions = false;  // checked below, against the default robot
+    const faultnav::Scenario scenario = faultnav::load_scenario(path, overrides);
     if (scenario.obstacles.size() > 10000) return 0;
     const faultnav::CollisionWorld world = faultnav::make_collision_world(scenario, faultnav::RobotParameters{});
     faultnav::validate_missions(scenario, world);

@@ -272,7 +272,7 @@ std::vector<BadInputCase> cases() {
       {"cli_fault_at_bad_time", {}, paper + "--fault-at x:1", {"--fault-at"}},
       {"cli_fault_at_negative_time", {}, paper + "--fault-at -2:1", {"--fault-at"}},
       {"cli_negative_period", {}, paper + "--control-period -1", {"control"}},
-      {"cli_nan_time", {}, paper + "--max-time nan", {"max_time_s"}},
+      {"cli_nan_time", {}, paper + "--max-time nan", {"max_sim_time_s"}},
       {"cli_bad_start", {}, paper + "--start 1,x,0", {"--start"}},
       {"cli_start_in_obstacle", {}, paper + "--start 12,30,0", {"paper.yaml", "'start'"}},
       {"cli_goal_out_of_bounds", {}, paper + "--goal 500,5", {"paper.yaml", "'goal'", "outside the bounds"}},

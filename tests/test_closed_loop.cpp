@@ -64,7 +64,7 @@ TEST(ClosedLoop, TheFdiUsesTheRobotsTorqueConstant) {
   const MecanumModel model(strong);
   RunOptions o;
   o.goal_tolerance_m = m.scenario.goal_tolerance_m;
-  o.max_time_s = 5.0;
+  o.max_sim_time_s = 5.0;
   o.record_trajectory = false;
   const RunResult high_k = run_closed_loop(model, m.world, m.rules, m.scenario.missions[0], FaultSet{}, {}, o);
   EXPECT_GT(high_k.fdi.false_alarms, 0);
@@ -187,7 +187,7 @@ TEST(ClosedLoop, FaultsMidRunAreDetectedAndTheRunStaysSafe) {
       // Γ switched only after the report: just before it the controller still used the wheel.
       bool used_after_fault = false;
       for (const auto& s : r.trajectory) {
-        if (s.time_s >= t && s.time_s < t + 0.02 && (s.known_faults & faults.mask()) == 0) used_after_fault = true;
+        if (s.time_s >= t && s.time_s < t + 0.02 && (s.known_faults.mask() & faults.mask()) == 0) used_after_fault = true;
       }
       EXPECT_TRUE(used_after_fault);
       expect_collision_free(r, paper().world);
@@ -201,7 +201,7 @@ TEST(ClosedLoop, WithoutFdiTheControllerKnowsAtOnce) {
   const auto& m = paper();
   const auto r = run_closed_loop(m.model, m.world, m.rules, m.scenario.missions[0], FaultSet::parse("1"), {}, o);
   EXPECT_EQ(r.outcome, Outcome::reached);
-  EXPECT_EQ(r.trajectory.front().known_faults, FaultSet::parse("1").mask());
+  EXPECT_EQ(r.trajectory.front().known_faults, FaultSet::parse("1"));
 }
 
 // The plant zeroes a failed wheel's torque anyway, so what counts is what the controller
@@ -231,7 +231,7 @@ TEST(ClosedLoop, FailedWheelsGetNoTorque) {
         EXPECT_EQ(s.commanded_Nm[3], 0.0) << "t = " << s.time_s;
       }
       if (reported.failed(2) && reported.failed(4)) ++known;
-      reported = FaultSet::from_mask(s.known_faults);
+      reported = s.known_faults;
     }
     // Known from the start without the FDI; within a few control periods with it.
     EXPECT_GE(known + (use_fdi ? 10 : 0), r.trajectory.size());

@@ -166,10 +166,35 @@ TEST(Scenario, PaperMapLoadsAndIsValid) {
   EXPECT_TRUE(blocked);
 }
 
+TEST(Scenario, MissionChecksCanBeLeftToTheCaller) {
+  const auto dir = std::filesystem::temp_directory_path() / "faultnav_scene_unchecked";
+  std::filesystem::create_directories(dir);
+  const auto path = dir / "scene.yaml";
+  std::ofstream(path) << "bounds: [0, 0, 20, 20]\nstart: [5, 5, 0]\ngoal: [15, 15]\n"
+                         "missions:\n  - {name: bad, start: [5, 5, 0], goal: [10, 10]}\n"
+                         "obstacles:\n  - box: {center: [10, 10], size: [2, 2]}\n";
+  EXPECT_NE(error_of([&] { (void)load_scenario(path); }).find("field 'missions[0].goal'"), std::string::npos);
+  EXPECT_NE(error_of([&] { (void)load_scene(path); }).find("field 'missions[0].goal'"), std::string::npos);
+  ScenarioOverrides unchecked;
+  unchecked.validate_missions = false;
+  const Scenario s = load_scenario(path, unchecked);
+  ASSERT_EQ(s.missions.size(), 2U);
+  EXPECT_EQ(s.missions[1].field("goal"), "missions[0].goal");
+  EXPECT_EQ(s.missions[0].field("goal"), "goal");
+  const Scene scene = load_scene(path, unchecked);
+  // No robot: in the file: the shipped default.
+  EXPECT_EQ(scene.robot.footprint_length_m, load_robot_parameters().footprint_length_m);
+  EXPECT_EQ(scene.robot.mass_kg, load_robot_parameters().mass_kg);
+  EXPECT_FALSE(scene.world.fits_at_some_heading(s.missions[1].goal));
+  EXPECT_TRUE(scene.world.fits_at_some_heading(s.missions[0].goal));
+  EXPECT_THROW(validate_missions(scene.scenario, scene.world), Error);
+}
+
 TEST(Scenario, BareMeshWithStartAndGoal) {
   ScenarioOverrides o;
   o.start = Pose2{-0.5, 2, 0};
   o.goal = Eigen::Vector2d(2.5, 2);
+  o.validate_missions = false;  // the 1.2 m default robot does not fit at -0.5 m: bounds are the point here
   const auto s = load_scenario(test::source_path("tests/data/box.obj"), o);
   EXPECT_NEAR(s.bounds.x_min_m, -1.0, 1e-12);  // mesh extent + 1 m
   EXPECT_NEAR(s.bounds.y_max_m, 3.5, 1e-12);
@@ -182,10 +207,7 @@ TEST(Scenario, BadScenesNameFileAndField) {
   const auto scene_error = [&](const std::string& text) {
     const auto path = dir / "scene.yaml";
     std::ofstream(path) << text;
-    return error_of([&] {
-      const auto s = load_scenario(path);
-      validate_missions(s, make_collision_world(s, RobotParameters{}));
-    });
+    return error_of([&] { (void)load_scenario(path); });  // load_scenario checks the missions itself
   };
   const std::string base = "bounds: [0, 0, 20, 20]\n";
   EXPECT_NE(

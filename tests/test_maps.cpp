@@ -98,7 +98,7 @@ TEST(Hybrid, GetsOutOfTrapsThePaperControllerIsStuckIn) {
         run_closed_loop(m.model, m.world, rules(), m.scenario.missions[0], FaultSet::parse(c.faults), {}, o);
     // Detect, don't hang: the trap ends as stuck, long before the time-out.
     EXPECT_EQ(fuzzy.outcome, Outcome::stuck) << fuzzy.message;
-    EXPECT_LT(fuzzy.time_s, o.max_time_s / 2);
+    EXPECT_LT(fuzzy.time_s, o.max_sim_time_s / 2);
     // A generous planning budget: RRTConnect stops at its first route (milliseconds in
     // Release), but the maze takes seconds under the sanitizers.
     HybridOptions h;
@@ -236,7 +236,7 @@ struct DoorMission {
     mission.name = "door";
     mission.start = {2.0, 3.0, 0.0};
     mission.goal = Eigen::Vector2d(8.0, 3.0);
-    options.max_time_s = 120.0;
+    options.max_sim_time_s = 120.0;
     hybrid.route_time_s = 10.0;
     hybrid.full_mobility_clearance_m = hybrid.reduced_mobility_clearance_m = 0.06;  // what the door leaves S5
   }

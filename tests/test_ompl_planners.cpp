@@ -124,7 +124,7 @@ TEST(FuzzyPlanner, SetParamRefusesBadValues) {
                                                                                     {"influence_range", "abc"},
                                                                                     {"repulsion_gain", "-0.5"},
                                                                                     {"control_period", "0"},
-                                                                                    {"max_time", "inf"},
+                                                                                    {"max_sim_time", "inf"},
                                                                                     {"stuck_time", "-3"},
                                                                                     {"seed", "-1"},
                                                                                     {"seed", "1.5"},

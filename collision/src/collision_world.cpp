@@ -16,6 +16,7 @@
 #include "faultnav/collision/height_band.hpp"
 #include "faultnav/collision/planar_distance.hpp"
 #include "faultnav/robot/error.hpp"
+#include "faultnav/robot/field_checks.hpp"
 #include "faultnav/robot/mecanum_kinematics.hpp"
 
 namespace faultnav {
@@ -277,10 +278,6 @@ std::vector<span<const Eigen::Vector2d>> CollisionWorld::ground_polygons() const
 }
 
 namespace {
-bool is_finite_pose(const Pose2& pose) {
-  return std::isfinite(pose.x_m) && std::isfinite(pose.y_m) && std::isfinite(pose.theta_rad);
-}
-
 // A pose with a NaN or infinite coordinate is nowhere: in collision, at distance 0.
 NearestObstacle nowhere(const Pose2& pose) {
   NearestObstacle out;
@@ -303,7 +300,7 @@ std::array<Eigen::Vector2d, 4> CollisionWorld::footprint_corners(const Pose2& po
 }
 
 bool CollisionWorld::inside_bounds(const Pose2& pose) const {
-  if (!is_finite_pose(pose)) return false;
+  if (!is_finite(pose)) return false;
   for (const auto& p : footprint_corners(pose)) {
     if (!impl_->bounds.contains(p.x(), p.y())) return false;
   }
@@ -311,7 +308,7 @@ bool CollisionWorld::inside_bounds(const Pose2& pose) const {
 }
 
 bool CollisionWorld::collides_with_obstacle(const Pose2& pose) const {
-  if (!is_finite_pose(pose)) return true;
+  if (!is_finite(pose)) return true;
   if (impl_->parts.empty()) return false;
   const double c = std::cos(pose.theta_rad);
   const double s = std::sin(pose.theta_rad);
@@ -323,11 +320,11 @@ bool CollisionWorld::collides_with_obstacle(const Pose2& pose) const {
 }
 
 bool CollisionWorld::is_valid(const Pose2& pose) const {
-  return is_finite_pose(pose) && inside_bounds(pose) && !collides_with_obstacle(pose);
+  return is_finite(pose) && inside_bounds(pose) && !collides_with_obstacle(pose);
 }
 
 NearestObstacle CollisionWorld::nearest_obstacle(const Pose2& pose) const {
-  if (!is_finite_pose(pose)) return nowhere(pose);
+  if (!is_finite(pose)) return nowhere(pose);
   NearestObstacle out;
   out.distance_m = kInfinity;
   out.point_on_robot = Eigen::Vector2d(pose.x_m, pose.y_m);
@@ -361,7 +358,7 @@ NearestObstacle CollisionWorld::nearest_obstacle(const Pose2& pose) const {
 }
 
 NearestObstacle CollisionWorld::nearest(const Pose2& pose) const {
-  if (!is_finite_pose(pose)) return nowhere(pose);
+  if (!is_finite(pose)) return nowhere(pose);
   // The boundary: the nearest point of a convex footprint to a bounding line is a corner.
   NearestObstacle boundary;
   boundary.distance_m = kInfinity;
@@ -401,8 +398,23 @@ Pose2 interpolate(const Pose2& a, const Pose2& b, double t) {
           wrap_angle(a.theta_rad + t * wrap_angle(b.theta_rad - a.theta_rad))};
 }
 
+bool CollisionWorld::fits_at_some_heading(const Eigen::Vector2d& position_m) const {
+  for (int k = 0; k < kPointHeadings; ++k) {
+    if (is_valid({position_m.x(), position_m.y(), k * 2.0 * std::numbers::pi / kPointHeadings})) return true;
+  }
+  return false;
+}
+
+double CollisionWorld::best_clearance_at(const Eigen::Vector2d& position_m) const {
+  double best = 0.0;
+  for (int k = 0; k < kPointHeadings; ++k) {
+    best = std::max(best, clearance({position_m.x(), position_m.y(), k * 2.0 * std::numbers::pi / kPointHeadings}));
+  }
+  return best;
+}
+
 MotionCheck check_motion(const CollisionWorld& world, const Pose2& a, const Pose2& b, double min_clearance_m) {
-  if (!is_finite_pose(a) || !is_finite_pose(b) || !std::isfinite(min_clearance_m)) return {};  // not free
+  if (!is_finite(a) || !is_finite(b) || !std::isfinite(min_clearance_m)) return {};  // not free
   const double circumradius = 0.5 * std::hypot(world.footprint().length_m, world.footprint().width_m);
   // Upper bound on how far any footprint point moves per unit of the motion parameter.
   const double sweep =

@@ -2,13 +2,10 @@
 #include <iostream>
 
 int main() try {
-  // The shipped paper map and rules, found wherever faultnav is installed (data_dir()).
-  const auto scenario = faultnav::load_scenario(faultnav::find_data_file("maps/paper.yaml"));
-  const auto robot = scenario.robot_file.empty() ? faultnav::load_robot_parameters()  // the shipped omniRob
-                                                 : faultnav::load_robot_parameters(scenario.robot_file);
+  // The shipped paper map, its robot and rules, found wherever faultnav is installed
+  // (data_dir()); load_scene refuses a start or goal in an obstacle or out of bounds.
+  const auto [scenario, robot, world] = faultnav::load_scene(faultnav::find_data_file("maps/paper.yaml"));
   const faultnav::MecanumModel model(robot);
-  const auto world = faultnav::make_collision_world(scenario, robot);
-  faultnav::validate_missions(scenario, world);  // start and goal free, inside the bounds
   const auto rules = faultnav::FuzzyRuleBases::load_shipped();
   // Wheel 2 fails from the start, wheel 4 at 12.5 s (S5: the robot drives along a diagonal).
   const auto result =

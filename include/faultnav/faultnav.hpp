@@ -10,6 +10,7 @@
 #include "faultnav/robot/error.hpp"
 #include "faultnav/robot/fault_detection.hpp"
 #include "faultnav/robot/fault_set.hpp"
+#include "faultnav/robot/field_checks.hpp"
 #include "faultnav/robot/mecanum_dynamics.hpp"
 #include "faultnav/robot/mecanum_kinematics.hpp"
 #include "faultnav/robot/pose.hpp"

@@ -117,7 +117,7 @@ FuzzyPlanner::FuzzyPlanner(const ob::SpaceInformationPtr& si, std::shared_ptr<co
     : ob::Planner(si, name), model_(std::move(model)), world_(std::move(world)), rules_(std::move(rules)) {
   specs_.approximateSolutions = true;
   specs_.directed = true;
-  options_.max_time_s = 600.0;
+  options_.max_sim_time_s = 600.0;
   declare_parameters();
 }
 
@@ -149,7 +149,7 @@ void FuzzyPlanner::declare_parameters() {
         return true;
       },
       [this] { return static_cast<unsigned int>(options_.seed); });
-  add_param<double>("max_time", assign_if(positive, options_.max_time_s), [this] { return options_.max_time_s; });
+  add_param<double>("max_sim_time", assign_if(positive, options_.max_sim_time_s), [this] { return options_.max_sim_time_s; });
   add_param<double>("stuck_time", assign_if(positive, options_.stuck_time_s), [this] { return options_.stuck_time_s; });
   add_param<bool>("hybrid", assign_to(hybrid_), [this] { return hybrid_; });
   add_param<bool>("exact_obstacle_distance", assign_to(options_.exact_obstacle_distance),
@@ -160,7 +160,7 @@ void FuzzyPlanner::declare_parameters() {
   params_["repulsion_gain"].setRangeSuggestion("0.0:0.1:3.0");
   params_["control_period"].setRangeSuggestion("0.005:0.005:0.1");
   params_["use_fdi"].setRangeSuggestion("0,1");
-  params_["max_time"].setRangeSuggestion("10:10:3600");
+  params_["max_sim_time"].setRangeSuggestion("10:10:3600");
   params_["stuck_time"].setRangeSuggestion("5:5:120");
 }
 
@@ -198,11 +198,7 @@ ob::PlannerStatus FuzzyPlanner::solve(const ob::PlannerTerminationCondition& ptc
     OMPL_ERROR("%s: the goal must be a PositionGoal, a GoalState or a sampleable region", getName().c_str());
     return ob::PlannerStatus::UNRECOGNIZED_GOAL_TYPE;
   }
-  bool goal_fits = false;
-  for (int k = 0; k < 36 && !goal_fits; ++k) {
-    goal_fits = world_->is_valid({goal_position.x(), goal_position.y(), k * std::numbers::pi / 18});
-  }
-  if (!goal_fits || !std::isfinite(tolerance_m) || tolerance_m <= 0.0) {
+  if (!world_->fits_at_some_heading(goal_position) || !std::isfinite(tolerance_m) || tolerance_m <= 0.0) {
     OMPL_ERROR("%s: the goal (%g, %g) fits no footprint, or its tolerance %g is not positive", getName().c_str(),
                goal_position.x(), goal_position.y(), tolerance_m);
     return ob::PlannerStatus::INVALID_GOAL;

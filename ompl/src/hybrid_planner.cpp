@@ -19,6 +19,7 @@
 #include "faultnav/collision/clearance_grid.hpp"
 #include "faultnav/ompl/ompl_problem.hpp"
 #include "faultnav/robot/error.hpp"
+#include "faultnav/robot/field_checks.hpp"
 
 namespace faultnav {
 
@@ -26,22 +27,13 @@ namespace ob = ompl::base;
 namespace og = ompl::geometric;
 
 void validate(const HybridOptions& o, std::string_view source) {
-  const auto positive = [&](double v, const char* field) {
-    if (!std::isfinite(v) || v <= 0.0) {
-      throw Error(fmt::format("{}: field '{}' must be a finite positive number, got {}", source, field, v));
-    }
-  };
-  positive(o.route_time_s, "route_time_s");
-  positive(o.stuck_time_s, "stuck_time_s");
-  positive(o.via_spacing_m, "via_spacing_m");
-  positive(o.via_radius_m, "via_radius_m");
-  positive(o.influence_range_m, "influence_range_m");
-  if (!std::isfinite(o.full_mobility_clearance_m) || o.full_mobility_clearance_m < 0.0) {
-    throw Error(fmt::format("{}: field 'full_mobility_clearance_m' must be >= 0", source));
-  }
-  if (!std::isfinite(o.reduced_mobility_clearance_m) || o.reduced_mobility_clearance_m < 0.0) {
-    throw Error(fmt::format("{}: field 'reduced_mobility_clearance_m' must be >= 0", source));
-  }
+  require_positive(o.route_time_s, source, "route_time_s");
+  require_positive(o.stuck_time_s, source, "stuck_time_s");
+  require_positive(o.via_spacing_m, source, "via_spacing_m");
+  require_positive(o.via_radius_m, source, "via_radius_m");
+  require_positive(o.influence_range_m, source, "influence_range_m");
+  require_non_negative(o.full_mobility_clearance_m, source, "full_mobility_clearance_m");
+  require_non_negative(o.reduced_mobility_clearance_m, source, "reduced_mobility_clearance_m");
   if (o.max_replans < 0 || o.max_replans > 1000)
     throw Error(fmt::format("{}: field 'max_replans' must be in 0..1000", source));
 }
@@ -574,10 +566,7 @@ std::optional<std::vector<Pose2>> plan_route(const CollisionWorld& world, const 
                                              const Eigen::Vector2d& goal, double tolerance_m, double clearance_m,
                                              double time_s, const DriveKinematics* kinematics) {
   // No margin beyond what the start and the roomiest goal heading have: they must be valid.
-  double goal_room = 0.0;
-  for (int k = 0; k < 36; ++k)
-    goal_room = std::max(goal_room, world.clearance({goal.x(), goal.y(), k * std::numbers::pi / 18}));
-  const double room = std::min(world.clearance(start), goal_room);
+  const double room = std::min(world.clearance(start), world.best_clearance_at(goal));
   double margin = std::min(clearance_m, 0.9 * room);
   if (kinematics == nullptr) {
     for (int attempt = 0; attempt < 3; ++attempt) {
@@ -683,7 +672,7 @@ HybridRunResult run_hybrid(const MecanumModel& model, const CollisionWorld& worl
   FaultSet final_faults = initial;
   for (const auto& e : schedule) final_faults = final_faults | e.wheels;
   total.faults = final_faults;
-  total.state = classify(final_faults);
+  total.paper_state = classify(final_faults);
   if (!analyze(model, final_faults).controllable) {
     // The closed loop refuses it with its message; nothing to plan for.
     total = run_closed_loop(model, world, rules, mission, initial, schedule, options);
@@ -713,7 +702,7 @@ HybridRunResult run_hybrid(const MecanumModel& model, const CollisionWorld& worl
     o.start_twist = current.twist;
     o.clock_start_s = options.clock_start_s + elapsed;
     o.stuck_time_s = hybrid.stuck_time_s;
-    o.max_time_s = options.max_time_s - elapsed;
+    o.max_sim_time_s = options.max_sim_time_s - elapsed;
     o.seed = options.seed + static_cast<std::uint64_t>(attempt);
     if (hybrid.track_route) o.tracked_route = TrackedRoute{*route, now};
     std::vector<FaultEvent> later;
@@ -728,7 +717,7 @@ HybridRunResult run_hybrid(const MecanumModel& model, const CollisionWorld& worl
     total.outcome = r.outcome;
     total.reached = r.reached;
     total.message = r.reached ? fmt::format("reached the goal at t = {:.2f} s", total.time_to_goal_s) : r.message;
-    if (r.outcome != Outcome::stuck || o.max_time_s <= o.control_period_s) break;
+    if (r.outcome != Outcome::stuck || o.max_sim_time_s <= o.control_period_s) break;
     // A new fault re-plans for the wheels left (at most 4 times); being stuck uses up a re-plan.
     if (!r.route_invalidated) {
       if (out.replans >= hybrid.max_replans) break;

@@ -12,6 +12,7 @@
 #include <numbers>
 
 #include "faultnav/robot/error.hpp"
+#include "faultnav/robot/field_checks.hpp"
 
 namespace faultnav {
 
@@ -20,6 +21,11 @@ namespace oc = ompl::control;
 
 PositionGoal::PositionGoal(const ob::SpaceInformationPtr& si, Eigen::Vector2d position_m, double tolerance_m)
     : ob::GoalSampleableRegion(si), position_m_(std::move(position_m)) {
+  if (!std::isfinite(position_m_.x()) || !std::isfinite(position_m_.y())) {
+    throw Error(fmt::format("PositionGoal: field 'position_m' must be finite, got ({}, {})", position_m_.x(),
+                            position_m_.y()));
+  }
+  require_positive(tolerance_m, "PositionGoal", "tolerance_m");
   setThreshold(tolerance_m);
 }
 
@@ -31,8 +37,9 @@ double PositionGoal::distanceGoal(const ob::State* state) const {
 void PositionGoal::sampleGoal(ob::State* state) const {
   // A heading the footprint fits at the goal (tried in random order), the robot at rest.
   const double offset = rng_.uniformReal(0.0, 2.0 * std::numbers::pi);
-  for (int k = 0; k < 36; ++k) {
-    const double heading = std::remainder(offset + k * std::numbers::pi / 18, 2.0 * std::numbers::pi);
+  for (int k = 0; k < CollisionWorld::kPointHeadings; ++k) {
+    const double heading =
+        std::remainder(offset + k * 2.0 * std::numbers::pi / CollisionWorld::kPointHeadings, 2.0 * std::numbers::pi);
     const Pose2 pose{position_m_.x(), position_m_.y(), heading};
     if (si_->getStateSpace()->getType() == ob::STATE_SPACE_SE2) {
       auto* se2 = state->as<ob::SE2StateSpace::StateType>();
@@ -46,13 +53,14 @@ void PositionGoal::sampleGoal(ob::State* state) const {
 }
 
 // Finite on purpose: planners such as BIT* add every goal sample they may ask for at setup,
-// and 36 headings are plenty of goal states for a position goal.
+// and CollisionWorld::kPointHeadings headings are plenty of goal states for a position goal.
 unsigned int PositionGoal::maxSampleCount() const {
-  return 36;
+  return CollisionWorld::kPointHeadings;
 }
 
 PlanarProjection::PlanarProjection(const ob::StateSpace* space, const Bounds2& bounds, double cell_size_m)
     : ob::ProjectionEvaluator(space), cell_size_m_(cell_size_m) {
+  require_positive(cell_size_m_, "PlanarProjection", "cell_size_m");
   ob::RealVectorBounds b(2);
   b.low = {bounds.x_min_m, bounds.y_min_m};
   b.high = {bounds.x_max_m, bounds.y_max_m};
@@ -150,8 +158,19 @@ ob::OptimizationObjectivePtr first_solution_objective(const ob::SpaceInformation
 
 }  // namespace
 
+void validate(const KinodynamicSettings& settings, std::string_view source) {
+  require_positive(settings.propagation_step_s, source, "propagation_step_s");
+  require_positive(settings.max_integration_step_s, source, "max_integration_step_s");
+  require_positive(settings.projection_cell_m, source, "projection_cell_m");
+  if (settings.min_control_steps < 1 || settings.max_control_steps < settings.min_control_steps) {
+    throw Error(fmt::format("{}: fields 'min_control_steps' ({}) and 'max_control_steps' ({}) need 1 <= min <= max",
+                            source, settings.min_control_steps, settings.max_control_steps));
+  }
+}
+
 std::shared_ptr<ompl::geometric::SimpleSetup> make_geometric_setup(std::shared_ptr<const CollisionWorld> world,
                                                                    const Mission& mission, double goal_tolerance_m) {
+  require_finite(mission.start, "make_geometric_setup", mission.field("start"));
   auto space = planar_space(world->bounds());
   auto setup = std::make_shared<ompl::geometric::SimpleSetup>(space);
   const ob::SpaceInformationPtr& si = setup->getSpaceInformation();
@@ -170,6 +189,8 @@ std::shared_ptr<ompl::control::SimpleSetup> make_control_setup(std::shared_ptr<c
                                                                const Mission& mission, FaultSet faults,
                                                                double goal_tolerance_m,
                                                                const KinodynamicSettings& settings) {
+  require_finite(mission.start, "make_control_setup", mission.field("start"));
+  validate(settings, "make_control_setup");
   const RobotParameters& p = model->parameters();
   const double top_speed_mps = p.max_wheel_torque_Nm * p.wheel_radius_m / p.wheel_friction_Nms;
   auto pose_space = planar_space(world->bounds());

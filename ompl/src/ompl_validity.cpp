@@ -5,6 +5,7 @@
 #include <cmath>
 
 #include "faultnav/robot/error.hpp"
+#include "faultnav/robot/field_checks.hpp"
 #include "faultnav/robot/mecanum_kinematics.hpp"
 
 namespace faultnav {
@@ -42,7 +43,9 @@ double SE2ValidityChecker::clearance(const ob::State* state) const {
 
 ClearanceMotionValidator::ClearanceMotionValidator(const ob::SpaceInformationPtr& si,
                                                    std::shared_ptr<const CollisionWorld> world, double min_clearance_m)
-    : ob::MotionValidator(si), world_(std::move(world)), min_clearance_m_(min_clearance_m) {}
+    : ob::MotionValidator(si), world_(std::move(world)), min_clearance_m_(min_clearance_m) {
+  require_non_negative(min_clearance_m_, "ClearanceMotionValidator", "min_clearance_m");
+}
 
 bool ClearanceMotionValidator::checkMotion(const ob::State* s1, const ob::State* s2) const {
   std::pair<ob::State*, double> unused{nullptr, 0.0};

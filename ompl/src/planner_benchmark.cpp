@@ -91,7 +91,7 @@ ob::PlannerPtr make_control_planner(const std::string& name, const oc::SpaceInfo
   if (name == "fuzzy" || name == "hybrid") {
     auto fuzzy = std::make_shared<FuzzyControlPlanner>(si, problem.model, problem.world, problem.rules);
     fuzzy->set_hybrid(name == "hybrid");
-    fuzzy->run_options().max_time_s = problem.max_drive_time_s;
+    fuzzy->run_options().max_sim_time_s = problem.max_drive_time_s;
     p = fuzzy;
   }
   if (name == "cRRT") p = std::make_shared<oc::RRT>(si);
@@ -208,7 +208,7 @@ ExperimentRecord run_benchmark_experiment(const BenchmarkProblem& problem, const
       for (std::size_t i = 1; i + 1 < poses.size(); ++i) follow.via_m.emplace_back(poses[i].x_m, poses[i].y_m);
       RunOptions options;
       options.goal_tolerance_m = problem.goal_tolerance_m;
-      options.max_time_s = problem.max_drive_time_s;
+      options.max_sim_time_s = problem.max_drive_time_s;
       options.record_trajectory = false;
       const RunResult driven =
           run_closed_loop(*problem.model, *problem.world, *problem.rules, follow, problem.faults, {}, options);

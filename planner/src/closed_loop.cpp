@@ -9,6 +9,7 @@
 
 #include "faultnav/collision/clearance_grid.hpp"
 #include "faultnav/robot/error.hpp"
+#include "faultnav/robot/field_checks.hpp"
 
 namespace faultnav {
 
@@ -27,38 +28,28 @@ std::string_view to_string(Outcome outcome) {
 
 RunOptions run_options_for(const Scenario& scenario, RunOptions options) {
   options.goal_tolerance_m = scenario.goal_tolerance_m;
-  if (scenario.time_limit_s > 0.0) options.max_time_s = scenario.time_limit_s;
+  if (scenario.time_limit_s > 0.0) options.max_sim_time_s = scenario.time_limit_s;
   return options;
 }
 
 void validate(const RunOptions& o, std::string_view source) {
   validate(o.controller, source);
   validate(o.fdi, source);
-  const auto positive = [&](double v, const char* field) {
-    if (!std::isfinite(v) || v <= 0.0)
-      throw Error(fmt::format("{}: field '{}' must be a finite positive number, got {}", source, field, v));
-  };
-  positive(o.control_period_s, "control_period_s");
-  positive(o.integration_step_s, "integration_step_s");
-  positive(o.max_time_s, "max_time_s");
-  positive(o.stuck_time_s, "stuck_time_s");
-  positive(o.stuck_progress_m, "stuck_progress_m");
-  positive(o.goal_tolerance_m, "goal_tolerance_m");
-  positive(o.via_radius_m, "via_radius_m");
-  if (!std::isfinite(o.clock_start_s) || o.clock_start_s < 0.0) {
-    throw Error(fmt::format("{}: field 'clock_start_s' must be finite and >= 0, got {}", source, o.clock_start_s));
-  }
-  if (!std::isfinite(o.start_twist.vx_mps) || !std::isfinite(o.start_twist.vy_mps) ||
-      !std::isfinite(o.start_twist.omega_radps)) {
-    throw Error(fmt::format("{}: field 'start_twist' must be finite, got ({}, {}, {})", source, o.start_twist.vx_mps,
-                            o.start_twist.vy_mps, o.start_twist.omega_radps));
-  }
+  require_positive(o.control_period_s, source, "control_period_s");
+  require_positive(o.integration_step_s, source, "integration_step_s");
+  require_positive(o.max_sim_time_s, source, "max_sim_time_s");
+  require_positive(o.stuck_time_s, source, "stuck_time_s");
+  require_positive(o.stuck_progress_m, source, "stuck_progress_m");
+  require_positive(o.goal_tolerance_m, source, "goal_tolerance_m");
+  require_positive(o.via_radius_m, source, "via_radius_m");
+  require_non_negative(o.clock_start_s, source, "clock_start_s");
+  require_finite(o.start_twist, source, "start_twist");
   if (o.integration_step_s > o.control_period_s) {
     throw Error(fmt::format("{}: integration_step_s ({}) must not exceed control_period_s ({})", source,
                             o.integration_step_s, o.control_period_s));
   }
-  if (o.max_time_s / o.control_period_s > 1e8)
-    throw Error(fmt::format("{}: max_time_s / control_period_s is over 1e8 steps", source));
+  if (o.max_sim_time_s / o.control_period_s > 1e8)
+    throw Error(fmt::format("{}: max_sim_time_s / control_period_s is over 1e8 steps", source));
 }
 
 namespace {
@@ -67,13 +58,11 @@ namespace {
 // controller would otherwise steer by NaN.
 void validate_inputs(const Mission& mission, const std::vector<FaultEvent>& schedule) {
   const auto finite = [](double v) { return std::isfinite(v); };
-  if (!finite(mission.start.x_m) || !finite(mission.start.y_m) || !finite(mission.start.theta_rad)) {
-    throw Error(fmt::format("mission '{}': field '{}start' must be finite, got ({}, {}, {})", mission.name,
-                            mission.field_prefix, mission.start.x_m, mission.start.y_m, mission.start.theta_rad));
-  }
+  const std::string source = fmt::format("mission '{}'", mission.name);
+  require_finite(mission.start, source, mission.field("start"));
   if (!finite(mission.goal.x()) || !finite(mission.goal.y())) {
-    throw Error(fmt::format("mission '{}': field '{}goal' must be finite, got ({}, {})", mission.name,
-                            mission.field_prefix, mission.goal.x(), mission.goal.y()));
+    throw Error(fmt::format("{}: field '{}' must be finite, got ({}, {})", source, mission.field("goal"),
+                            mission.goal.x(), mission.goal.y()));
   }
   for (std::size_t i = 0; i < mission.via_m.size(); ++i) {
     if (!finite(mission.via_m[i].x()) || !finite(mission.via_m[i].y())) {
@@ -99,14 +88,14 @@ RunResult run_closed_loop(const MecanumModel& model, const CollisionWorld& world
   FaultSet final_faults = initial;
   for (const auto& e : schedule) final_faults = final_faults | e.wheels;
   result.faults = final_faults;
-  result.state = classify(final_faults);
+  result.paper_state = classify(final_faults);
   const FaultAnalysis analysis = analyze(model, final_faults);
   if (!analysis.controllable) {
     result.outcome = Outcome::uncontrollable;
     result.message = fmt::format(
         "fault set {} ({}, {}) leaves {} healthy wheel(s): the robot is not controllable, so "
         "the run is refused",
-        final_faults.to_string(), to_string(result.state), describe(result.state), 4 - final_faults.count());
+        final_faults.to_string(), to_string(result.paper_state), describe(result.paper_state), 4 - final_faults.count());
     return result;
   }
   if (model.max_stable_step_s() < options.integration_step_s) {
@@ -210,7 +199,7 @@ RunResult run_closed_loop(const MecanumModel& model, const CollisionWorld& world
                          options.stuck_time_s, state.pose.x_m, state.pose.y_m, goal_distance));
       break;
     }
-    if (t >= options.max_time_s) {
+    if (t >= options.max_sim_time_s) {
       finish(Outcome::timeout,
              fmt::format("time-out after {:.0f} s at ({:.2f}, {:.2f})", t0 + t, state.pose.x_m, state.pose.y_m));
       break;
@@ -284,8 +273,8 @@ RunResult run_closed_loop(const MecanumModel& model, const CollisionWorld& world
     }
     if (options.record_trajectory) {
       result.trajectory.push_back({t, state, cmd.torques_Nm, applied, nearest.distance_m, nearest.bearing_rad,
-                                   goal_distance, cmd.attraction, cmd.repulsion, actual.mask(),
-                                   controller.known_faults().mask()});
+                                   goal_distance, cmd.attraction, cmd.repulsion, actual,
+                                   controller.known_faults()});
     }
     const Pose2 period_start = state.pose;
     // nearest() includes the boundary, so this is a lower bound on the obstacle clearance.

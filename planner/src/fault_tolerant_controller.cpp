@@ -9,6 +9,7 @@
 #include "faultnav/fuzzy/fis_io.hpp"
 #include "faultnav/robot/data_dir.hpp"
 #include "faultnav/robot/error.hpp"
+#include "faultnav/robot/field_checks.hpp"
 
 namespace faultnav {
 namespace {
@@ -26,19 +27,13 @@ constexpr double kEscapeSpeed = 0.4;     // fraction of the top speed and yaw ra
 }  // namespace
 
 void validate(const ControllerParameters& p, std::string_view source) {
-  const auto positive = [&](double v, const char* field) {
-    if (!std::isfinite(v) || v <= 0.0)
-      throw Error(fmt::format("{}: field '{}' must be a finite positive number, got {}", source, field, v));
-  };
-  positive(p.influence_range_m, "influence_range_m");
-  if (!std::isfinite(p.repulsion_gain) || p.repulsion_gain < 0.0) {
-    throw Error(fmt::format("{}: field 'repulsion_gain' must be finite and >= 0, got {}", source, p.repulsion_gain));
-  }
-  positive(p.max_speed_mps, "max_speed_mps");
-  positive(p.max_yaw_rate_radps, "max_yaw_rate_radps");
-  positive(p.goal_slow_radius_m, "goal_slow_radius_m");
-  positive(p.twist_gain_per_s, "twist_gain_per_s");
-  positive(p.speed_margin, "speed_margin");
+  require_positive(p.influence_range_m, source, "influence_range_m");
+  require_non_negative(p.repulsion_gain, source, "repulsion_gain");
+  require_positive(p.max_speed_mps, source, "max_speed_mps");
+  require_positive(p.max_yaw_rate_radps, source, "max_yaw_rate_radps");
+  require_positive(p.goal_slow_radius_m, source, "goal_slow_radius_m");
+  require_positive(p.twist_gain_per_s, source, "twist_gain_per_s");
+  require_positive(p.speed_margin, source, "speed_margin");
   if (p.speed_margin > 1.0) throw Error(fmt::format("{}: field 'speed_margin' must be <= 1", source));
 }
 

@@ -63,8 +63,8 @@ py::dict trajectory_columns(const RunResult& r) {
                           s.attraction,
                           s.repulsion};
     for (std::size_t c = 0; c < names.size(); ++c) columns[c].mutable_at(i) = row[c];
-    actual.push_back(FaultSet::from_mask(s.actual_faults).to_string());
-    known.push_back(FaultSet::from_mask(s.known_faults).to_string());
+    actual.push_back(s.actual_faults.to_string());
+    known.push_back(s.known_faults.to_string());
   }
   py::dict out;
   for (std::size_t c = 0; c < names.size(); ++c) out[py::str(names[c])] = columns[c];
@@ -80,7 +80,7 @@ struct RunArguments {
   std::vector<std::string> fault_at;
   std::size_t mission = 0;
   std::uint64_t seed = 1;
-  std::optional<double> max_time_s;
+  std::optional<double> max_sim_time_s;
   double control_period_s = 0.02;
   double influence_range_m = 0.0;
   double repulsion_gain = 0.0;
@@ -97,7 +97,7 @@ py::tuple run(const Scene& scene, const RunArguments& a) {
   cli::RunCommandOptions o;
   o.planner = a.planner;
   o.seed = a.seed;
-  o.max_time_s = a.max_time_s;
+  o.max_sim_time_s = a.max_sim_time_s;
   o.control_period_s = a.control_period_s;
   o.influence_range_m = a.influence_range_m;
   o.repulsion_gain = a.repulsion_gain;
@@ -116,7 +116,7 @@ py::tuple run(const Scene& scene, const RunArguments& a) {
     summary = cli::result_json(result, mission, initial, schedule);
     if (!a.out_dir.empty() && result.outcome != Outcome::uncontrollable) {
       const std::string title =
-          fmt::format("{} - faults {} ({})", scene.scenario.name, result.faults.to_string(), to_string(result.state));
+          fmt::format("{} - faults {} ({})", scene.scenario.name, result.faults.to_string(), to_string(result.paper_state));
       cli::write_run_files(a.out_dir, title, *scene.world, mission, result, summary);
     }
   }
@@ -128,9 +128,9 @@ void bind_run(py::module_& m) {
       "run",
       [](const Scene& scene, const std::string& planner, const std::string& faults,
          const std::vector<std::string>& fault_at, std::size_t mission, std::uint64_t seed,
-         std::optional<double> max_time_s, double control_period_s, double influence_range_m, double repulsion_gain,
+         std::optional<double> max_sim_time_s, double control_period_s, double influence_range_m, double repulsion_gain,
          bool fdi, const std::string& rules, const std::string& out) {
-        return run(scene, {planner, faults, fault_at, mission, seed, max_time_s, control_period_s, influence_range_m,
+        return run(scene, {planner, faults, fault_at, mission, seed, max_sim_time_s, control_period_s, influence_range_m,
                            repulsion_gain, fdi, rules, out});
       },
       py::arg("scene"), py::arg("planner"), py::arg("faults"), py::arg("fault_at"), py::arg("mission"), py::arg("seed"),
@@ -159,7 +159,7 @@ void bind_verify(py::module_& m) {
   m.def(
       "verify",
       [](const std::vector<std::string>& maps, const py::dict& flags, const std::string& faults,
-         const std::string& planner, int jobs, std::uint64_t seed, std::optional<double> max_time_s,
+         const std::string& planner, int jobs, std::uint64_t seed, std::optional<double> max_sim_time_s,
          const std::string& rules, const std::string& junit, bool progress) {
         cli::VerifyOptions o;
         o.maps = maps;
@@ -169,7 +169,7 @@ void bind_verify(py::module_& m) {
         o.planner = planner;
         o.jobs = jobs;
         o.seed = seed;
-        o.max_time_s = max_time_s;
+        o.max_sim_time_s = max_sim_time_s;
         o.rules_dir = rules;
         o.junit = junit;
         o.quiet = !progress;

@@ -6,19 +6,14 @@
 #include <numbers>
 
 #include "faultnav/robot/error.hpp"
+#include "faultnav/robot/field_checks.hpp"
 
 namespace faultnav {
 
 void validate(const FdiParameters& p, std::string_view source) {
-  const auto check = [&](double v, std::string_view field, bool allow_zero) {
-    if (!std::isfinite(v) || v < 0.0 || (!allow_zero && v == 0.0)) {
-      throw Error(fmt::format("{}: field '{}' must be a finite {} number, got {}", source, field,
-                              allow_zero ? "non-negative" : "positive", v));
-    }
-  };
-  check(p.torque_noise_std_Nm, "torque_noise_std_Nm", true);
-  check(p.current_noise_std_A, "current_noise_std_A", true);
-  check(p.residual_threshold_Nm, "residual_threshold_Nm", false);
+  require_non_negative(p.torque_noise_std_Nm, source, "torque_noise_std_Nm");
+  require_non_negative(p.current_noise_std_A, source, "current_noise_std_A");
+  require_positive(p.residual_threshold_Nm, source, "residual_threshold_Nm");
   if (p.debounce_samples < 1 || p.debounce_samples > 10000) {
     throw Error(fmt::format("{}: field 'debounce_samples' must be in 1..10000, got {}", source, p.debounce_samples));
   }

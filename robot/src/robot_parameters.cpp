@@ -11,22 +11,17 @@
 #include <sstream>
 
 #include "faultnav/robot/error.hpp"
+#include "faultnav/robot/field_checks.hpp"
 #include "faultnav/robot/text_input.hpp"
 
 namespace faultnav {
 namespace {
 
-void require_positive(double value, std::string_view source, std::string_view field) {
-  if (!std::isfinite(value) || value <= 0.0) {
-    throw Error(fmt::format("{}: field '{}' must be a finite positive number, got {}", source, field, value));
-  }
-}
-
 void require_range(double value, double lo, double hi, std::string_view source, std::string_view field,
                    std::string_view unit) {
   if (!(value >= lo && value <= hi)) {
-    throw Error(fmt::format("{}: field '{}' = {} is outside the plausible range [{}, {}] {}", source, field, value,
-                            lo, hi, unit));
+    throw Error(fmt::format("{}: field '{}' = {} is outside the plausible range [{}, {}] {}", source, field, value, lo,
+                            hi, unit));
   }
 }
 
@@ -66,8 +61,8 @@ void validate(const RobotParameters& p, std::string_view source) {
   require_positive(p.footprint_height_m, source, "footprint_height_m");
   require_positive(p.torque_constant_NmA, source, "torque_constant_NmA");
   if (!std::isfinite(p.max_wheel_speed_radps) || p.max_wheel_speed_radps < 0.0) {
-    throw Error(fmt::format("{}: field 'max_wheel_speed_radps' must be finite and >= 0 (0 = no limit), got {}",
-                            source, p.max_wheel_speed_radps));
+    throw Error(fmt::format("{}: field 'max_wheel_speed_radps' must be finite and >= 0 (0 = no limit), got {}", source,
+                            p.max_wheel_speed_radps));
   }
   // Ranges a wheeled ground robot can have; they catch unit slips (mm for m, g for kg).
   require_range(p.wheel_radius_m, 0.005, 2.0, source, "wheel_radius_m", "m");
@@ -86,9 +81,10 @@ void validate(const RobotParameters& p, std::string_view source) {
   // describe no ground robot (and the integrator would need microsecond steps).
   const double top_speed_mps = p.max_wheel_torque_Nm * p.wheel_radius_m / p.wheel_friction_Nms;
   if (top_speed_mps > 50.0) {
-    throw Error(fmt::format("{}: fields 'max_wheel_torque_Nm', 'wheel_radius_m', 'wheel_friction_Nms' give a top speed "
-                            "τ_max r / μ_k = {:g} m/s, beyond the plausible 50 m/s",
-                            source, top_speed_mps));
+    throw Error(
+        fmt::format("{}: fields 'max_wheel_torque_Nm', 'wheel_radius_m', 'wheel_friction_Nms' give a top speed "
+                    "τ_max r / μ_k = {:g} m/s, beyond the plausible 50 m/s",
+                    source, top_speed_mps));
   }
   // The wheels must fit under the footprint.
   if (p.half_wheelbase_m > 0.5 * p.footprint_length_m + p.wheel_radius_m ||
@@ -133,7 +129,8 @@ RobotParameters parse_robot_parameters(std::string_view yaml_text, std::string_v
   // Every physical field must be given: a silent default would mix two robots.
   for (const auto& [field, member] : double_fields()) {
     if (field != "max_wheel_speed_radps" && !root[field]) {
-      throw Error(fmt::format("{}: field '{}' is missing (only name and max_wheel_speed_radps are optional)", source, field));
+      throw Error(
+          fmt::format("{}: field '{}' is missing (only name and max_wheel_speed_radps are optional)", source, field));
     }
   }
   return params;

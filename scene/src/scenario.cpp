@@ -7,6 +7,7 @@
 
 #include <Eigen/Geometry>
 
+#include "faultnav/robot/field_checks.hpp"
 #include "faultnav/scene/mesh_loader.hpp"
 #include "faultnav/scene/occupancy_grid.hpp"
 #include "yaml_fields.hpp"
@@ -269,7 +270,7 @@ Scenario load_scene_yaml(const std::filesystem::path& path, const YAML::Node& ro
       const std::string field = fmt::format("missions[{}]", i);
       if (!list[i].IsMap()) f.fail(list[i], field, "must be a mapping {name, start, goal}");
       Mission m;
-      m.field_prefix = field + ".";
+      m.source_field = field;
       m.name = list[i]["name"] ? f.text(list[i]["name"], field + ".name") : fmt::format("mission{}", i + 1);
       m.start = read_start(f, list[i]["start"], field + ".start");
       m.goal = read_goal(f, list[i]["goal"], field + ".goal");
@@ -293,7 +294,9 @@ Scenario load_scene_yaml(const std::filesystem::path& path, const YAML::Node& ro
 
 }  // namespace
 
-Scenario load_scenario(const std::filesystem::path& path, const ScenarioOverrides& overrides) {
+namespace {
+
+Scenario read_scenario(const std::filesystem::path& path, const ScenarioOverrides& overrides) {
   std::error_code ec;
   if (!std::filesystem::is_regular_file(path, ec)) throw Error(fmt::format("{}: map file not found", path.string()));
   const std::string ext = path.extension().string();
@@ -344,6 +347,31 @@ Scenario load_scenario(const std::filesystem::path& path, const ScenarioOverride
   return s;
 }
 
+}  // namespace
+
+RobotParameters scenario_robot(const Scenario& scenario, const std::filesystem::path& robot_file) {
+  if (!robot_file.empty()) return load_robot_parameters(robot_file);
+  if (!scenario.robot_file.empty()) return load_robot_parameters(scenario.robot_file);
+  return load_robot_parameters();
+}
+
+Scenario load_scenario(const std::filesystem::path& path, const ScenarioOverrides& overrides) {
+  Scenario scenario = read_scenario(path, overrides);
+  if (overrides.validate_missions && !scenario.missions.empty()) {
+    validate_missions(scenario, make_collision_world(scenario, scenario_robot(scenario)));
+  }
+  return scenario;
+}
+
+Scene load_scene(const std::filesystem::path& path, const ScenarioOverrides& overrides,
+                 const std::filesystem::path& robot_file) {
+  Scenario scenario = read_scenario(path, overrides);
+  RobotParameters robot = scenario_robot(scenario, robot_file);
+  CollisionWorld world = make_collision_world(scenario, robot);
+  if (overrides.validate_missions) validate_missions(scenario, world);
+  return {std::move(scenario), std::move(robot), std::move(world)};
+}
+
 HeightBand height_band(const Scenario& scenario, const RobotParameters& robot) {
   HeightBand band;
   band.min_obstacle_height_m = scenario.min_obstacle_height_m.value_or(band.min_obstacle_height_m);
@@ -359,28 +387,23 @@ CollisionWorld make_collision_world(const Scenario& scenario, const RobotParamet
 
 void validate_missions(const Scenario& scenario, const CollisionWorld& world) {
   for (const Mission& m : scenario.missions) {
-    const std::string& prefix = m.field_prefix;
     const std::string where = scenario.source.string();
-    if (!std::isfinite(m.start.x_m) || !std::isfinite(m.start.y_m) || !std::isfinite(m.start.theta_rad)) {
-      throw Error(fmt::format("{}: field '{}start' must be finite", where, prefix));
-    }
+    require_finite(m.start, where, m.field("start"));
     if (!world.inside_bounds(m.start)) {
-      throw Error(fmt::format("{}: field '{}start': ({}, {}, {}) puts the footprint outside the bounds", where, prefix,
+      throw Error(fmt::format("{}: field '{}': ({}, {}, {}) puts the footprint outside the bounds", where, m.field("start"),
                               m.start.x_m, m.start.y_m, m.start.theta_rad));
     }
     if (world.collides_with_obstacle(m.start)) {
       throw Error(
-          fmt::format("{}: field '{}start': ({}, {}) is inside an obstacle", where, prefix, m.start.x_m, m.start.y_m));
+          fmt::format("{}: field '{}': ({}, {}) is inside an obstacle", where, m.field("start"), m.start.x_m, m.start.y_m));
     }
     if (!world.bounds().contains(m.goal.x(), m.goal.y())) {
       throw Error(
-          fmt::format("{}: field '{}goal': ({}, {}) is outside the bounds", where, prefix, m.goal.x(), m.goal.y()));
+          fmt::format("{}: field '{}': ({}, {}) is outside the bounds", where, m.field("goal"), m.goal.x(), m.goal.y()));
     }
-    bool fits = false;
-    for (int k = 0; k < 36 && !fits; ++k) fits = world.is_valid({m.goal.x(), m.goal.y(), k * std::numbers::pi / 18});
-    if (!fits) {
-      throw Error(fmt::format("{}: field '{}goal': ({}, {}) is inside an obstacle (no heading fits the footprint)",
-                              where, prefix, m.goal.x(), m.goal.y()));
+    if (!world.fits_at_some_heading(m.goal)) {
+      throw Error(fmt::format("{}: field '{}': ({}, {}) is inside an obstacle (no heading fits the footprint)",
+                              where, m.field("goal"), m.goal.x(), m.goal.y()));
     }
   }
 }

@@ -105,6 +105,13 @@ class CollisionWorld {
   //! Clearance: nearest(pose).distance_m (0 when invalid).
   [[nodiscard]] double clearance(const Pose2& pose) const;
 
+  //! Headings tried where only a position is given (a goal point): every 10°.
+  static constexpr int kPointHeadings = 36;
+  //! Whether the footprint is valid at `position_m` at one of kPointHeadings headings.
+  [[nodiscard]] bool fits_at_some_heading(const Eigen::Vector2d& position_m) const;
+  //! The roomiest of those headings' clearances (0 when none fits).
+  [[nodiscard]] double best_clearance_at(const Eigen::Vector2d& position_m) const;
+
  private:
   struct Impl;
   std::unique_ptr<Impl> impl_;

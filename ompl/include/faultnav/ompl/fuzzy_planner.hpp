@@ -32,7 +32,7 @@ class FuzzyPlanner : public ompl::base::Planner {
  public:
   FuzzyPlanner(const ompl::base::SpaceInformationPtr& si, std::shared_ptr<const MecanumModel> model,
                std::shared_ptr<const CollisionWorld> world, std::shared_ptr<const FuzzyRuleBases> rules,
-               const std::string& name = "fuzzy");
+               const std::string& name = "FuzzyPlanner");
   ~FuzzyPlanner() override;
   FuzzyPlanner(const FuzzyPlanner&) = delete;
   FuzzyPlanner& operator=(const FuzzyPlanner&) = delete;
@@ -45,7 +45,7 @@ class FuzzyPlanner : public ompl::base::Planner {
   void getPlannerData(ompl::base::PlannerData& data) const override;
 
   //! Declared as OMPL parameters too: faults, influence_range, repulsion_gain,
-  //! control_period, use_fdi, seed, max_time, stuck_time, hybrid, exact_obstacle_distance.
+  //! control_period, use_fdi, seed, max_sim_time, stuck_time, hybrid, exact_obstacle_distance.
   //! `params().setParam` returns false and keeps the old value on a bad one (a fault set that
   //! does not parse, a NaN or non-positive range, period or time, a negative gain).
   //! Returns false when the set is refused (FuzzyControlPlanner: not the propagator's).
@@ -90,7 +90,7 @@ class FuzzyControlPlanner : public FuzzyPlanner {
   //! `si` must be an ompl::control::SpaceInformation with a WheelTorquePropagator.
   FuzzyControlPlanner(const ompl::base::SpaceInformationPtr& si, std::shared_ptr<const MecanumModel> model,
                       std::shared_ptr<const CollisionWorld> world, std::shared_ptr<const FuzzyRuleBases> rules,
-                      const std::string& name = "fuzzy");
+                      const std::string& name = "FuzzyControlPlanner");
   //! The fault set is the WheelTorquePropagator's, one source for the problem and the planner:
   //! any other set (by set_faults or the "faults" parameter) is refused.
   bool set_faults(FaultSet faults) override;

@@ -4,6 +4,7 @@
 //! solve the same problem with the same geometry and the same robot model.
 
 #include <memory>
+#include <string_view>
 
 #include <ompl/base/ProjectionEvaluator.h>
 #include <ompl/base/goals/GoalSampleableRegion.h>
@@ -20,6 +21,7 @@ namespace faultnav {
 
 //! Reached when the robot centre is within `tolerance_m` of a point; any heading, any
 //! velocity. Samples valid goal states (random heading, robot at rest), at most 36 of them.
+//! Throws faultnav::Error for a non-finite position or a tolerance not finite and positive.
 class PositionGoal : public ompl::base::GoalSampleableRegion {
  public:
   PositionGoal(const ompl::base::SpaceInformationPtr& si, Eigen::Vector2d position_m, double tolerance_m);
@@ -85,14 +87,21 @@ struct KinodynamicSettings {
   double projection_cell_m = 1.0;
 };
 
+//! Throws faultnav::Error naming the field: steps and cell not finite and positive, or
+//! min_control_steps not in 1..max_control_steps.
+void validate(const KinodynamicSettings& settings, std::string_view source);
+
 //! SE(2) over the world's bounds with faultnav's validity and motion checkers, start and a
 //! PositionGoal from the mission. Optimizing planners stop at their first solution (cost
-//! threshold ∞), so "time" is time to first solution for every planner.
+//! threshold ∞), so "time" is time to first solution for every planner. Throws faultnav::Error
+//! naming the field for a non-finite start or goal, or a goal tolerance that is not finite and
+//! positive (a start in collision is OMPL's to report: solve() gives INVALID_START).
 [[nodiscard]] std::shared_ptr<ompl::geometric::SimpleSetup> make_geometric_setup(
     std::shared_ptr<const CollisionWorld> world, const Mission& mission, double goal_tolerance_m);
 
 //! SE(2) × twist (|v| within 1.5 × the top speed, |ω| within 1.5 × the top yaw rate),
-//! controls = 4 wheel torques in ±τ_max, WheelTorquePropagator for the fault set.
+//! controls = 4 wheel torques in ±τ_max, WheelTorquePropagator for the fault set. Throws
+//! faultnav::Error naming the field as make_geometric_setup does, and for bad settings.
 [[nodiscard]] std::shared_ptr<ompl::control::SimpleSetup> make_control_setup(
     std::shared_ptr<const MecanumModel> model, std::shared_ptr<const CollisionWorld> world, const Mission& mission,
     FaultSet faults, double goal_tolerance_m, const KinodynamicSettings& settings = {});

@@ -29,6 +29,7 @@ class SE2ValidityChecker : public ompl::base::StateValidityChecker {
 
 //! Checks a motion with faultnav::check_motion (conservative advancement), so no accepted
 //! segment can cross a wall, however thin. States closer than `min_clearance_m` count as contact.
+//! Throws faultnav::Error when min_clearance_m is not finite and >= 0.
 class ClearanceMotionValidator : public ompl::base::MotionValidator {
  public:
   ClearanceMotionValidator(const ompl::base::SpaceInformationPtr& si, std::shared_ptr<const CollisionWorld> world,

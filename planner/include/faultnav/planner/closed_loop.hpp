@@ -36,7 +36,9 @@ struct RunOptions {
   std::uint64_t seed = 1;  //!< sensor noise
   double control_period_s = 0.02;
   double integration_step_s = 0.01;  //!< ≤ control_period_s; the period is split evenly
-  double max_time_s = 600.0;
+  //! Simulated time the run may take (the robot's clock, not the wall clock that OMPL's
+  //! solve(seconds) limits).
+  double max_sim_time_s = 600.0;
   double stuck_time_s = 30.0;     //!< stuck: the goal distance has not improved by
   double stuck_progress_m = 0.5;  //!< stuck_progress_m within stuck_time_s
   double goal_tolerance_m = 0.5;
@@ -62,7 +64,7 @@ struct RunOptions {
 void validate(const RunOptions& options, std::string_view source);
 
 //! The scene's settings of a run on top of `options`: its goal tolerance, and its time limit
-//! when it sets one (else `options.max_time_s` stands). The fault set and the fault schedule
+//! when it sets one (else `options.max_sim_time_s` stands). The fault set and the fault schedule
 //! are run_closed_loop's own arguments (scenario.initial_faults, scenario.fault_schedule).
 [[nodiscard]] RunOptions run_options_for(const Scenario& scenario, RunOptions options = {});
 
@@ -77,15 +79,15 @@ struct TrajectorySample {
   double goal_distance_m = 0.0;
   double attraction = 0.0;
   double repulsion = 0.0;
-  std::uint8_t actual_faults = 0;  //!< FaultSet mask
-  std::uint8_t known_faults = 0;   //!< what the FDI has reported
+  FaultSet actual_faults;  //!< the wheels really failed
+  FaultSet known_faults;   //!< what the controller knows (the FDI's reports, or actual_faults without FDI)
 };
 
 struct RunResult {
   Outcome outcome = Outcome::timeout;
   std::string message;  //!< why it ended, and where
   bool reached = false;
-  PaperState state = PaperState::S1;  //!< of the faults at the end
+  PaperState paper_state = PaperState::S1;  //!< the paper's S1–S6 class of the faults at the end
   FaultSet faults;                    //!< actual faults at the end
   int collisions = 0;
   int boundary_violations = 0;

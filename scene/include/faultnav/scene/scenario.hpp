@@ -45,9 +45,16 @@ struct Mission {
   std::string name = "main";
   Pose2 start;
   Eigen::Vector2d goal = Eigen::Vector2d::Zero();
-  std::string field_prefix;  //!< where the file gives it, for messages: "" or "missions[i]."
+  //! Where the file gives this mission, for error messages: "" (the top-level start and goal)
+  //! or "missions[i]".
+  std::string source_field;
   //! Visited in order before the goal (a route to follow, e.g. a geometric planner's path).
   std::vector<Eigen::Vector2d> via_m = {};
+
+  //! The name of one of this mission's fields as the file spells it: "start" or "missions[1].start".
+  [[nodiscard]] std::string field(const std::string& name) const {
+    return source_field.empty() ? name : source_field + "." + name;
+  }
 };
 
 struct Scenario {
@@ -76,12 +83,33 @@ struct ScenarioOverrides {
   std::optional<double> min_obstacle_height_m;  //!< the scene's band limits (obstacles' own still win)
   std::optional<double> max_obstacle_height_m;
   SdfOptions sdf;  //!< model paths, excluded models, missing includes (SDF worlds and `sdf:` entries)
+  //! Check every mission (validate_missions) while loading: false leaves that to the caller,
+  //! e.g. one that plans with another robot or reports a bad mission as one failed case.
+  bool validate_missions = true;
+};
+
+//! A scenario with the robot it is planned for and that robot's collision world.
+struct Scene {
+  Scenario scenario;
+  RobotParameters robot;
+  CollisionWorld world;
 };
 
 //! Loads a scene YAML, a ROS map_server YAML, a Gazebo SDF world (.world, .sdf) or a bare mesh
-//! file (bounds inferred from the obstacles with a margin when absent). Throws faultnav::Error naming the file and
-//! field.
+//! file (bounds inferred from the obstacles with a margin when absent). Throws faultnav::Error
+//! naming the file and field, also when a mission's start or goal is out of bounds or in an
+//! obstacle for the scenario's robot (scenario_robot), unless overrides.validate_missions is
+//! false. Checking missions builds the collision world once more; load_scene builds it once.
 [[nodiscard]] Scenario load_scenario(const std::filesystem::path& path, const ScenarioOverrides& overrides = {});
+
+//! The robot a scenario is planned for: `robot_file` when given, else the scenario's `robot:`
+//! file, else the shipped default (load_robot_parameters()).
+[[nodiscard]] RobotParameters scenario_robot(const Scenario& scenario, const std::filesystem::path& robot_file = {});
+
+//! load_scenario, scenario_robot and make_collision_world in one, with the missions checked
+//! against that world (unless overrides.validate_missions is false).
+[[nodiscard]] Scene load_scene(const std::filesystem::path& path, const ScenarioOverrides& overrides = {},
+                               const std::filesystem::path& robot_file = {});
 
 //! The band a scenario's obstacles are read through for a robot: the scene's limits, else
 //! 0.05 m and the robot's footprint_height_m.

@@ -1,0 +1,23 @@
+#pragma once
+//! The checks every validate(params, source) makes, with one wording for every message:
+//! "<source>: field '<field>' must be ..., got <value>".
+
+#include <string_view>
+
+#include "faultnav/robot/pose.hpp"
+
+namespace faultnav {
+
+//! Throws faultnav::Error unless `value` is finite and > 0.
+void require_positive(double value, std::string_view source, std::string_view field);
+//! Throws faultnav::Error unless `value` is finite and >= 0.
+void require_non_negative(double value, std::string_view source, std::string_view field);
+//! Throws faultnav::Error unless every coordinate is finite.
+void require_finite(const Pose2& pose, std::string_view source, std::string_view field);
+void require_finite(const Twist2& twist, std::string_view source, std::string_view field);
+
+//! Every coordinate finite (a pose with a NaN is nowhere: never valid, never free).
+[[nodiscard]] bool is_finite(const Pose2& pose);
+[[nodiscard]] bool is_finite(const Twist2& twist);
+
+}  // namespace faultnav
