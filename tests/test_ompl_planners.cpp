@@ -12,9 +12,11 @@
 
 #include <ompl/util/Console.h>
 #include <chrono>
+#include <cmath>
 
 #include "faultnav/ompl/fuzzy_planner.hpp"
 #include "faultnav/ompl/ompl_problem.hpp"
+#include "faultnav/robot/error.hpp"
 #include "test_support.hpp"
 
 namespace faultnav {
@@ -36,6 +38,44 @@ struct Problem {
 const Problem& paper() {
   static const Problem problem;
   return problem;
+}
+
+// OMPL's own bounds test lets a NaN through; faultnav's checkers and factories do not.
+TEST(OmplProblem, NonFiniteStatesAndParametersAreRefused) {
+  ompl::msg::setLogLevel(ompl::msg::LOG_NONE);
+  const auto& p = paper();
+  auto setup = make_control_setup(p.model, p.world, p.scenario.missions[0], FaultSet{}, 0.5);
+  const auto& si = setup->getSpaceInformation();
+  ob::ScopedState<> state(si->getStateSpace());
+  const RobotState free{p.scenario.missions[0].start, {0.1, 0.0, 0.0}};
+  set_robot_state(state.get(), free);
+  EXPECT_TRUE(si->isValid(state.get()));
+  for (int field = 0; field < 3; ++field) {
+    RobotState bad = free;
+    (field == 0 ? bad.twist.vx_mps : field == 1 ? bad.twist.vy_mps : bad.twist.omega_radps) = std::nan("");
+    set_robot_state(state.get(), bad);
+    double distance = 0.0;
+    EXPECT_FALSE(si->isValid(state.get())) << field;
+    EXPECT_FALSE(si->getStateValidityChecker()->isValid(state.get(), distance)) << field;
+  }
+  Mission nan_start = p.scenario.missions[0];
+  nan_start.start.theta_rad = std::nan("");
+  EXPECT_THROW((void)make_geometric_setup(p.world, nan_start, 0.5), Error);
+  EXPECT_THROW((void)make_control_setup(p.model, p.world, nan_start, FaultSet{}, 0.5), Error);
+  Mission nan_goal = p.scenario.missions[0];
+  nan_goal.goal.x() = std::nan("");
+  EXPECT_THROW((void)make_geometric_setup(p.world, nan_goal, 0.5), Error);
+  EXPECT_THROW((void)make_geometric_setup(p.world, p.scenario.missions[0], 0.0), Error);
+  KinodynamicSettings bad_settings;
+  bad_settings.projection_cell_m = std::nan("");
+  EXPECT_THROW((void)make_control_setup(p.model, p.world, p.scenario.missions[0], FaultSet{}, 0.5, bad_settings),
+               Error);
+  bad_settings = {};
+  bad_settings.min_control_steps = 0;
+  EXPECT_THROW((void)make_control_setup(p.model, p.world, p.scenario.missions[0], FaultSet{}, 0.5, bad_settings),
+               Error);
+  EXPECT_THROW(ClearanceMotionValidator(si, p.world, std::nan("")), Error);
+  EXPECT_THROW(ClearanceMotionValidator(si, p.world, -1.0), Error);
 }
 
 TEST(FuzzyPlanner, GeometricProblemGivesAValidExactPath) {

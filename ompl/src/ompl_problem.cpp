@@ -22,8 +22,8 @@ namespace oc = ompl::control;
 PositionGoal::PositionGoal(const ob::SpaceInformationPtr& si, Eigen::Vector2d position_m, double tolerance_m)
     : ob::GoalSampleableRegion(si), position_m_(std::move(position_m)) {
   if (!std::isfinite(position_m_.x()) || !std::isfinite(position_m_.y())) {
-    throw Error(fmt::format("PositionGoal: field 'position_m' must be finite, got ({}, {})", position_m_.x(),
-                            position_m_.y()));
+    throw Error(
+        fmt::format("PositionGoal: field 'position_m' must be finite, got ({}, {})", position_m_.x(), position_m_.y()));
   }
   require_positive(tolerance_m, "PositionGoal", "tolerance_m");
   setThreshold(tolerance_m);
@@ -130,13 +130,15 @@ void WheelTorquePropagator::propagate(const ob::State* state, const oc::Control*
   set_robot_state(result, s);
 }
 
+// OMPL's bounds test passes a NaN (every comparison with it is false), so the twist is
+// checked for finiteness here.
 bool KinodynamicValidityChecker::isValid(const ob::State* state) const {
-  return si_->satisfiesBounds(state) && SE2ValidityChecker::isValid(state);
+  return is_finite(robot_state_of(state).twist) && si_->satisfiesBounds(state) && SE2ValidityChecker::isValid(state);
 }
 
 bool KinodynamicValidityChecker::isValid(const ob::State* state, double& dist) const {
   const bool valid = SE2ValidityChecker::isValid(state, dist);
-  return valid && si_->satisfiesBounds(state);
+  return valid && is_finite(robot_state_of(state).twist) && si_->satisfiesBounds(state);
 }
 
 namespace {

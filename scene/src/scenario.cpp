@@ -85,9 +85,20 @@ void read_obstacle(const ObstacleContext& context, const YAML::Node& node, std::
   const YamlFile& f = context.f;
   const std::string field = fmt::format("obstacles[{}]", index);
   if (!node.IsMap()) f.fail(node, field, "must be a mapping with one of mesh, box, occupancy_grid, sdf");
-  static const std::set<std::string> known{
-      "mesh", "box", "occupancy_grid", "sdf", "pose", "scale", "up_axis", "name", "z_m", "height",
-      "min_obstacle_height_m", "max_obstacle_height_m", "model_paths", "exclude_models"};
+  static const std::set<std::string> known{"mesh",
+                                           "box",
+                                           "occupancy_grid",
+                                           "sdf",
+                                           "pose",
+                                           "scale",
+                                           "up_axis",
+                                           "name",
+                                           "z_m",
+                                           "height",
+                                           "min_obstacle_height_m",
+                                           "max_obstacle_height_m",
+                                           "model_paths",
+                                           "exclude_models"};
   for (const auto& kv : node) {
     const auto key = f.key(kv.first, field);
     if (!known.contains(key)) f.fail(kv.first, fmt::format("{}.{}", field, key), "is not a known obstacle field");
@@ -390,20 +401,20 @@ void validate_missions(const Scenario& scenario, const CollisionWorld& world) {
     const std::string where = scenario.source.string();
     require_finite(m.start, where, m.field("start"));
     if (!world.inside_bounds(m.start)) {
-      throw Error(fmt::format("{}: field '{}': ({}, {}, {}) puts the footprint outside the bounds", where, m.field("start"),
-                              m.start.x_m, m.start.y_m, m.start.theta_rad));
+      throw Error(fmt::format("{}: field '{}': ({}, {}, {}) puts the footprint outside the bounds", where,
+                              m.field("start"), m.start.x_m, m.start.y_m, m.start.theta_rad));
     }
     if (world.collides_with_obstacle(m.start)) {
-      throw Error(
-          fmt::format("{}: field '{}': ({}, {}) is inside an obstacle", where, m.field("start"), m.start.x_m, m.start.y_m));
+      throw Error(fmt::format("{}: field '{}': ({}, {}) is inside an obstacle", where, m.field("start"), m.start.x_m,
+                              m.start.y_m));
     }
     if (!world.bounds().contains(m.goal.x(), m.goal.y())) {
-      throw Error(
-          fmt::format("{}: field '{}': ({}, {}) is outside the bounds", where, m.field("goal"), m.goal.x(), m.goal.y()));
+      throw Error(fmt::format("{}: field '{}': ({}, {}) is outside the bounds", where, m.field("goal"), m.goal.x(),
+                              m.goal.y()));
     }
     if (!world.fits_at_some_heading(m.goal)) {
-      throw Error(fmt::format("{}: field '{}': ({}, {}) is inside an obstacle (no heading fits the footprint)",
-                              where, m.field("goal"), m.goal.x(), m.goal.y()));
+      throw Error(fmt::format("{}: field '{}': ({}, {}) is inside an obstacle (no heading fits the footprint)", where,
+                              m.field("goal"), m.goal.x(), m.goal.y()));
     }
   }
 }

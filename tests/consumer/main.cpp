@@ -33,7 +33,9 @@ std::string error_of(const std::function<void()>& call) {
   return "";
 }
 
-bool contains(const std::string& text, const char* part) { return text.find(part) != std::string::npos; }
+bool contains(const std::string& text, const char* part) {
+  return text.find(part) != std::string::npos;
+}
 
 // A scene whose second mission starts inside a box: load_scenario must refuse it.
 std::filesystem::path write_bad_scene() {
@@ -109,9 +111,7 @@ int main() {
   nan_options.max_sim_time_s = nan;
   expect(contains(error_of([&] { faultnav::validate(nan_options, "options"); }), "max_sim_time_s"),
          "a NaN time limit is refused, naming the field");
-  expect(contains(error_of([&] {
-                    (void)faultnav::make_control_setup(robot, world, scenario.missions[0], {}, nan);
-                  }),
+  expect(contains(error_of([&] { (void)faultnav::make_control_setup(robot, world, scenario.missions[0], {}, nan); }),
                   "tolerance_m"),
          "make_control_setup refuses a NaN goal tolerance");
 
