@@ -33,6 +33,7 @@
 #include "faultnav/fuzzy/sugeno.hpp"
 
 #include "faultnav/planner/closed_loop.hpp"
+#include "faultnav/planner/route_tracker.hpp"
 #include "faultnav/planner/fault_tolerant_controller.hpp"
 
 #include "faultnav/ompl/fuzzy_planner.hpp"

@@ -111,12 +111,7 @@ WheelTorquePropagator::WheelTorquePropagator(const oc::SpaceInformationPtr& si,
 WheelVector WheelTorquePropagator::applied_torques(const RobotState& state, const oc::Control* control) const {
   const auto* u = control->as<oc::RealVectorControlSpace::ControlType>();
   const WheelVector commanded(u->values[0], u->values[1], u->values[2], u->values[3]);
-  const WheelVector wheel_speeds = model_->inverse_jacobian() * to_vector(state.twist);
-  WheelVector applied = limit_torques(commanded, wheel_speeds, model_->parameters());
-  for (int w = 1; w <= 4; ++w) {
-    if (faults_.failed(w)) applied[w - 1] = 0.0;
-  }
-  return applied;
+  return faultnav::applied_torques(*model_, commanded, state.twist, faults_);
 }
 
 void WheelTorquePropagator::propagate(const ob::State* state, const oc::Control* control, double duration,

@@ -67,6 +67,16 @@ WheelVector limit_torques(const WheelVector& torques_Nm, const WheelVector& whee
   return limited;
 }
 
+WheelVector applied_torques(const MecanumModel& model, const WheelVector& commanded_Nm, const Twist2& twist,
+                            FaultSet failed) {
+  const WheelVector wheel_speeds = model.inverse_jacobian() * to_vector(twist);
+  WheelVector applied = limit_torques(commanded_Nm, wheel_speeds, model.parameters());
+  for (int w = 1; w <= 4; ++w) {
+    if (failed.failed(w)) applied[w - 1] = 0.0;
+  }
+  return applied;
+}
+
 namespace {
 using StateVector = Eigen::Matrix<double, 6, 1>;  // x, y, θ, v_x, v_y, ω_z
 

@@ -10,6 +10,7 @@
 #include <vector>
 
 #include "faultnav/planner/fault_tolerant_controller.hpp"
+#include "faultnav/planner/route_tracker.hpp"
 #include "faultnav/robot/fault_detection.hpp"
 #include "faultnav/scene/scenario.hpp"
 
@@ -17,17 +18,6 @@ namespace faultnav {
 
 enum class Outcome { reached, collision, out_of_bounds, stuck, timeout, uncontrollable, cancelled };
 [[nodiscard]] std::string_view to_string(Outcome outcome);
-
-//! A route for the robot to track instead of steering to via points (the hybrid planner's
-//! routes for a known fault set): poses joined the way DriveKinematics drives — turn about the
-//! pivot, drive straight, turn — as plan_route checks them.
-struct TrackedRoute {
-  std::vector<Pose2> poses;   //!< the first is where the robot starts
-  FaultSet faults;            //!< the fault set the route was planned for
-  double look_ahead_m = 0.4;  //!< pure-pursuit distance along the segment
-  double heading_tolerance_rad = 0.03;
-  double arrival_tolerance_m = 0.03;
-};
 
 struct RunOptions {
   ControllerParameters controller;
@@ -88,7 +78,7 @@ struct RunResult {
   std::string message;  //!< why it ended, and where
   bool reached = false;
   PaperState paper_state = PaperState::S1;  //!< the paper's S1–S6 class of the faults at the end
-  FaultSet faults;                    //!< actual faults at the end
+  FaultSet faults;                          //!< actual faults at the end
   int collisions = 0;
   int boundary_violations = 0;
   double path_length_m = 0.0;

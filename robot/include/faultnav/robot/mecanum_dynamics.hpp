@@ -11,6 +11,7 @@
 
 #include <Eigen/Core>
 
+#include "faultnav/robot/fault_set.hpp"
 #include "faultnav/robot/mecanum_kinematics.hpp"
 #include "faultnav/robot/robot_parameters.hpp"
 
@@ -63,6 +64,11 @@ class MecanumModel {
 //! torque that would drive a wheel past it.
 [[nodiscard]] WheelVector limit_torques(const WheelVector& torques_Nm, const WheelVector& wheel_speeds_radps,
                                         const RobotParameters& params);
+
+//! What the wheels really apply for a command: limit_torques at the wheel speeds of `twist`,
+//! and no torque on a failed wheel (the closed loop's plant and OMPL's propagator alike).
+[[nodiscard]] WheelVector applied_torques(const MecanumModel& model, const WheelVector& commanded_Nm,
+                                          const Twist2& twist, FaultSet failed);
 
 //! One fixed-step RK4 step of pose and twist under constant wheel torques over `step_s`.
 //! Throws faultnav::Error when step_s is not in (0, model.max_stable_step_s()].

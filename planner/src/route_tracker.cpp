@@ -1,0 +1,98 @@
+#include "faultnav/planner/route_tracker.hpp"
+
+#include <cmath>
+
+#include "faultnav/robot/mecanum_kinematics.hpp"
+
+namespace faultnav {
+
+RouteTracker::RouteTracker(const MecanumModel& model, const Mission& mission, const TrackedRoute* route,
+                           double via_radius_m)
+    : route_(route), via_radius_m_(via_radius_m), points_(mission.via_m) {
+  if (route_ != nullptr) {
+    kinematics_ = route_drive_kinematics(model, route_->faults);
+    points_.clear();
+    for (std::size_t i = 1; i < route_->poses.size(); ++i) {
+      const Eigen::Vector2d from = world_point(route_->poses[i - 1], kinematics_.pivot_m);
+      const Eigen::Vector2d to = world_point(route_->poses[i], kinematics_.pivot_m);
+      drives_.push_back(segment_drive(kinematics_, route_->poses[i - 1].theta_rad, from, to));
+      points_.push_back(to);
+    }
+    if (!drives_.empty()) phase_ = Phase::turn_to_segment;
+  }
+  points_.push_back(mission.goal);
+  remaining_after_m_.assign(points_.size(), 0.0);
+  for (std::size_t i = points_.size() - 1; i-- > 0;) {
+    remaining_after_m_[i] = remaining_after_m_[i + 1] + (points_[i + 1] - points_[i]).norm();
+  }
+}
+
+// Tracking a route, the robot's pivot point follows it; otherwise its centre.
+Eigen::Vector2d RouteTracker::reference_point(const Pose2& pose) const {
+  return route_ != nullptr ? world_point(pose, kinematics_.pivot_m) : Eigen::Vector2d(pose.x_m, pose.y_m);
+}
+
+// Where segment i starts: the route's first pivot point, then the previous segment's end.
+Eigen::Vector2d RouteTracker::segment_start(std::size_t i) const {
+  return i == 0 ? world_point(route_->poses[0], kinematics_.pivot_m) : points_[i - 1];
+}
+
+bool RouteTracker::heading_reached(double heading_rad, const Pose2& pose) const {
+  return std::abs(wrap_angle(heading_rad - pose.theta_rad)) <= route_->heading_tolerance_rad;
+}
+
+double RouteTracker::advance_target(const Pose2& pose) {
+  const Eigen::Vector2d reference = reference_point(pose);
+  if (route_ == nullptr) {
+    while (target_ + 1 < points_.size() && (points_[target_] - reference).norm() <= via_radius_m_) ++target_;
+  } else {
+    target_ = phase_ == Phase::done ? points_.size() - 1 : segment_;
+  }
+  return (points_[target_] - reference).norm() + remaining_after_m_[target_];
+}
+
+void RouteTracker::brake_on_unplanned_faults(FaultSet known_faults, double time_s) {
+  if (route_ == nullptr || phase_ == Phase::done || phase_ == Phase::brake) return;
+  if ((known_faults.mask() & ~route_->faults.mask()) == 0) return;
+  phase_ = Phase::brake;
+  brake_start_s_ = time_s;
+}
+
+void RouteTracker::advance_phase(const Pose2& pose) {
+  for (bool advanced = true; advanced && route_ != nullptr && phase_ != Phase::done && phase_ != Phase::brake;) {
+    advanced = false;
+    if (phase_ == Phase::turn_to_segment && heading_reached(drives_[segment_].heading_rad, pose)) {
+      phase_ = Phase::drive;
+      advanced = true;
+    } else if (phase_ == Phase::drive) {
+      const Eigen::Vector2d from = segment_start(segment_);
+      const Eigen::Vector2d along = points_[segment_] - from;
+      const double length = along.norm();
+      const double left = length > 1e-9 ? length - (reference_point(pose) - from).dot(along / length) : 0.0;
+      if (left <= route_->arrival_tolerance_m) {
+        phase_ = Phase::turn_at_vertex;
+        advanced = true;
+      }
+    } else if (phase_ == Phase::turn_at_vertex && heading_reached(route_->poses[segment_ + 1].theta_rad, pose)) {
+      ++segment_;
+      phase_ = segment_ < drives_.size() ? Phase::turn_to_segment : Phase::done;
+      advanced = true;
+    }
+  }
+}
+
+ControlCommand RouteTracker::command(FaultTolerantController& controller, const RobotState& state,
+                                     const NearestObstacle& nearest) const {
+  switch (phase_) {
+    case Phase::turn_to_segment: return controller.turn_to(state, drives_[segment_].heading_rad);
+    case Phase::drive:
+      return controller.follow_segment(state, segment_start(segment_), points_[segment_], drives_[segment_].sign,
+                                       route_->look_ahead_m);
+    case Phase::turn_at_vertex: return controller.turn_to(state, route_->poses[segment_ + 1].theta_rad);
+    case Phase::brake: return controller.hold(state);
+    case Phase::done: break;
+  }
+  return controller.compute(state, points_[target_], nearest);
+}
+
+}  // namespace faultnav
