@@ -200,6 +200,44 @@ T* sized(std::vector<T>& v, std::size_t n) {
 }
 }  // namespace
 
+// Stack scratch for systems of ordinary size; the per-thread heap scratch beyond.
+constexpr std::size_t kStackInputs = 16;
+constexpr std::size_t kStackTerms = 160;
+constexpr std::size_t kStackOutputs = 8;
+
+struct SugenoEngine::Workspace {
+  double* x;   // the inputs, clamped to their ranges
+  double* mu;  // membership degree per term (only where needed)
+  double* numerator;
+  double* denominator;
+  std::size_t* active;     // per input, the firing terms (1-based, 0 = don't care)
+  std::size_t* begin;      // where each input's run in `active` starts (n + 1)
+  std::size_t* choice;     // the tuple being enumerated
+  bool every_term_needed;  // scanned rules, or no index: every degree is computed
+};
+
+namespace {
+struct StackScratch {  // not initialised on purpose
+  std::array<double, kStackInputs> x;
+  std::array<double, kStackTerms> mu;
+  std::array<double, kStackOutputs> numerator, denominator;
+  std::array<std::size_t, kStackTerms + kStackInputs> active;
+  std::array<std::size_t, kStackInputs + 1> begin;
+  std::array<std::size_t, kStackInputs> choice;
+};
+}  // namespace
+
+double SugenoEngine::membership(std::size_t t, double xi) const {
+  const CompiledTerm& term = terms_[t];
+  if (term.piecewise_linear) {
+    // Branch-free trimf/trapmf: the textbook values to an ulp.
+    const double rise = xi >= term.p[1] ? 1.0 : (xi - term.p[0]) * term.inverse_rise;
+    const double fall = xi <= term.p[2] ? 1.0 : (term.p[3] - xi) * term.inverse_fall;
+    return std::max(0.0, std::min(rise, fall));
+  }
+  return evaluate_membership(term.kind, term.p.data(), xi);
+}
+
 void SugenoEngine::evaluate(span<const double> raw_inputs, span<double> outputs) const {
   const std::size_t n = system_.inputs.size();
   const std::size_t m = system_.outputs.size();
@@ -207,135 +245,134 @@ void SugenoEngine::evaluate(span<const double> raw_inputs, span<double> outputs)
     throw Error(fmt::format("{}: expected {} inputs and {} outputs, got {} and {}", system_.name, n, m,
                             raw_inputs.size(), outputs.size()));
   }
-  // Stack scratch for systems of ordinary size; a per-thread heap scratch beyond.
-  constexpr std::size_t kInputs = 16;
-  constexpr std::size_t kTerms = 160;
-  constexpr std::size_t kOutputs = 8;
-  const bool small = n <= kInputs && terms_.size() <= kTerms && m <= kOutputs;
-  Scratch* sc = small ? nullptr : &scratch();
-  std::array<double, kInputs> x_stack;  // not initialised on purpose
-  std::array<double, kTerms> mu_stack;
-  std::array<double, kOutputs> numerator_stack;
-  std::array<double, kOutputs> denominator_stack;
-  double* x = small ? x_stack.data() : sized(sc->x, n);
-  double* mu = small ? mu_stack.data() : sized(sc->mu, terms_.size());
-  double* numerator = small ? numerator_stack.data() : sized(sc->numerator, m);
-  double* denominator = small ? denominator_stack.data() : sized(sc->denominator, m);
-  std::fill_n(numerator, m, 0.0);
-  std::fill_n(denominator, m, 0.0);
-  const std::size_t* offset = term_offset_.data();
-  const auto membership = [this](std::size_t t, double xi) {
-    const CompiledTerm& term = terms_[t];
-    if (term.piecewise_linear) {
-      // Branch-free trimf/trapmf: the textbook values to an ulp.
-      const double rise = xi >= term.p[1] ? 1.0 : (xi - term.p[0]) * term.inverse_rise;
-      const double fall = xi <= term.p[2] ? 1.0 : (term.p[3] - xi) * term.inverse_fall;
-      return std::max(0.0, std::min(rise, fall));
-    }
-    return evaluate_membership(term.kind, term.p.data(), xi);
-  };
-  const bool every_term_needed = !scanned_rules_.empty() || bucket_start_.empty();
-  for (std::size_t i = 0; i < n; ++i) {
+  const bool small = n <= kStackInputs && terms_.size() <= kStackTerms && m <= kStackOutputs;
+  StackScratch stack;
+  Scratch* heap = small ? nullptr : &scratch();
+  Workspace ws{small ? stack.x.data() : sized(heap->x, n),
+               small ? stack.mu.data() : sized(heap->mu, terms_.size()),
+               small ? stack.numerator.data() : sized(heap->numerator, m),
+               small ? stack.denominator.data() : sized(heap->denominator, m),
+               small ? stack.active.data() : sized(heap->active, terms_.size() + n),
+               small ? stack.begin.data() : sized(heap->begin, n + 1),
+               small ? stack.choice.data() : sized(heap->choice, n),
+               !scanned_rules_.empty() || bucket_start_.empty()};
+  std::fill_n(ws.numerator, m, 0.0);
+  std::fill_n(ws.denominator, m, 0.0);
+  fuzzify(raw_inputs, ws);
+  if (!bucket_start_.empty()) fire_indexed_rules(ws);
+  fire_scanned_rules(ws);
+  defuzzify(ws, outputs);
+}
+
+void SugenoEngine::fuzzify(span<const double> raw_inputs, Workspace& ws) const {
+  for (std::size_t i = 0; i < system_.inputs.size(); ++i) {
     const auto& in = system_.inputs[i];
     const double v = raw_inputs[i];
-    x[i] = std::isnan(v) ? v : std::clamp(v, in.range_min, in.range_max);
-    if (every_term_needed || !sorted_supports_[i].usable) {
-      for (std::size_t t = offset[i]; t < offset[i + 1]; ++t) mu[t] = membership(t, x[i]);
+    ws.x[i] = std::isnan(v) ? v : std::clamp(v, in.range_min, in.range_max);
+    if (ws.every_term_needed || !sorted_supports_[i].usable) {
+      for (std::size_t t = term_offset_[i]; t < term_offset_[i + 1]; ++t) ws.mu[t] = membership(t, ws.x[i]);
     }
   }
+}
+
+void SugenoEngine::fire(std::size_t rule, double strength, const Workspace& ws) const {
+  const double w = strength * rule_weight_[rule];
+  if (w == 0.0) return;
+  const std::size_t n = system_.inputs.size();
+  const std::size_t m = system_.outputs.size();
+  for (std::size_t o = 0; o < m; ++o) {
+    const int c = consequent_[rule * m + o];
+    if (c < 0) continue;
+    const CompiledOutputTerm& term = output_terms_[static_cast<std::size_t>(c)];
+    double z = term.constant;
+    if (term.linear) {
+      const double* k = &linear_coefficients_[term.coefficients];
+      z = 0.0;
+      for (std::size_t i = 0; i < n; ++i) z += k[i] * ws.x[i];
+      z += k[n];
+    }
+    ws.numerator[o] += w * z;
+    ws.denominator[o] += w;
+  }
+}
+
+// Lists input i's firing terms in ws.active (after "don't care" where a rule uses it); false
+// when none fires, so no indexed rule can.
+bool SugenoEngine::collect_firing_terms(std::size_t i, std::size_t& used, Workspace& ws) const {
+  const std::size_t* offset = term_offset_.data();
+  ws.begin[i] = used;
+  if (dont_care_used_[i]) ws.active[used++] = 0;
+  const SortedSupports& ss = sorted_supports_[i];
+  if (!ws.every_term_needed && ss.usable) {
+    // Terms whose support [a, d] holds x: from the first with d ≥ x to the last with a ≤ x.
+    // Counting instead of binary search: branch-free over a handful of terms.
+    std::size_t first = 0;
+    std::size_t last = 0;
+    for (std::size_t k = 0; k < ss.ends.size(); ++k) {
+      first += ss.ends[k] < ws.x[i] ? 1 : 0;
+      last += ss.starts[k] <= ws.x[i] ? 1 : 0;
+    }
+    for (std::size_t k = first; k < last; ++k) {
+      const std::size_t t = offset[i] + ss.order[k];
+      ws.mu[t] = membership(t, ws.x[i]);
+      ws.active[used] = ss.order[k] + 1;
+      used += ws.mu[t] > 0.0 ? 1 : 0;
+    }
+  } else {
+    for (std::size_t t = offset[i]; t < offset[i + 1]; ++t) {
+      ws.active[used] = t - offset[i] + 1;  // branch-free append: which terms fire is data-dependent
+      used += ws.mu[t] > 0.0 ? 1 : 0;
+    }
+  }
+  ws.choice[i] = ws.begin[i];
+  return used > ws.begin[i];
+}
+
+// Indexed rules: enumerate tuples of firing terms (plus "don't care") per input and fire the
+// rules filed under each tuple.
+void SugenoEngine::fire_indexed_rules(Workspace& ws) const {
+  const std::size_t n = system_.inputs.size();
+  std::size_t used = 0;
+  bool possible = true;
+  for (std::size_t i = 0; i < n; ++i) possible = collect_firing_terms(i, used, ws) && possible;
+  ws.begin[n] = used;
   const bool product = system_.and_method == AndMethod::prod;
-
-  const auto fire = [&](std::size_t r, double strength) {
-    const double w = strength * rule_weight_[r];
-    if (w == 0.0) return;
-    for (std::size_t o = 0; o < m; ++o) {
-      const int c = consequent_[r * m + o];
-      if (c < 0) continue;
-      const CompiledOutputTerm& term = output_terms_[static_cast<std::size_t>(c)];
-      double z = term.constant;
-      if (term.linear) {
-        const double* k = &linear_coefficients_[term.coefficients];
-        z = 0.0;
-        for (std::size_t i = 0; i < n; ++i) z += k[i] * x[i];
-        z += k[n];
-      }
-      numerator[o] += w * z;
-      denominator[o] += w;
-    }
-  };
-
-  // Indexed rules: enumerate tuples of firing terms (plus "don't care") per input.
-  if (!bucket_start_.empty()) {
-    std::array<std::size_t, kTerms + kInputs> active_stack;
-    std::array<std::size_t, kInputs + 1> begin_stack;
-    std::array<std::size_t, kInputs> choice_stack;
-    std::size_t* active = small ? active_stack.data() : sized(sc->active, terms_.size() + n);
-    std::size_t* begin = small ? begin_stack.data() : sized(sc->begin, n + 1);
-    std::size_t* choice = small ? choice_stack.data() : sized(sc->choice, n);
-    std::size_t used = 0;
-    bool possible = true;
+  while (possible) {
+    std::size_t key = 0;
+    double strength = product ? 1.0 : std::numeric_limits<double>::infinity();
+    bool any_term = false;
     for (std::size_t i = 0; i < n; ++i) {
-      begin[i] = used;
-      if (dont_care_used_[i]) active[used++] = 0;  // "don't care" only where a rule uses it
-      const SortedSupports& ss = sorted_supports_[i];
-      if (!every_term_needed && ss.usable) {
-        // Terms whose support [a, d] holds x: from the first with d ≥ x to the last with a ≤ x.
-        // Counting instead of binary search: branch-free over a handful of terms.
-        std::size_t first = 0;
-        std::size_t last = 0;
-        for (std::size_t k = 0; k < ss.ends.size(); ++k) {
-          first += ss.ends[k] < x[i] ? 1 : 0;
-          last += ss.starts[k] <= x[i] ? 1 : 0;
-        }
-        for (std::size_t k = first; k < last; ++k) {
-          const std::size_t t = offset[i] + ss.order[k];
-          mu[t] = membership(t, x[i]);
-          active[used] = ss.order[k] + 1;
-          used += mu[t] > 0.0 ? 1 : 0;
-        }
-      } else {
-        for (std::size_t t = offset[i]; t < offset[i + 1]; ++t) {
-          active[used] = t - offset[i] + 1;  // branch-free append: which terms fire is data-dependent
-          used += mu[t] > 0.0 ? 1 : 0;
-        }
-      }
-      choice[i] = begin[i];
-      possible = possible && used > begin[i];
+      const std::size_t term = ws.active[ws.choice[i]];
+      key += term * stride_[i];
+      if (term == 0) continue;
+      any_term = true;
+      const double v = ws.mu[term_offset_[i] + term - 1];
+      strength = product ? strength * v : std::min(strength, v);
     }
-    begin[n] = used;
-    while (possible) {
-      std::size_t key = 0;
-      double strength = product ? 1.0 : std::numeric_limits<double>::infinity();
-      bool any_term = false;
-      for (std::size_t i = 0; i < n; ++i) {
-        const std::size_t term = active[choice[i]];
-        key += term * stride_[i];
-        if (term == 0) continue;
-        any_term = true;
-        const double v = mu[offset[i] + term - 1];
-        strength = product ? strength * v : std::min(strength, v);
-      }
-      if (any_term) {  // a rule of only "don't care" never fires (as in MATLAB)
-        for (std::size_t k = bucket_start_[key]; k < bucket_start_[key + 1]; ++k) fire(bucket_rules_[k], strength);
-      }
-      std::size_t i = n;
-      while (i-- > 0) {
-        if (++choice[i] < begin[i + 1]) break;
-        choice[i] = begin[i];
-      }
-      if (i == static_cast<std::size_t>(-1)) break;
+    if (any_term) {  // a rule of only "don't care" never fires (as in MATLAB)
+      for (std::size_t k = bucket_start_[key]; k < bucket_start_[key + 1]; ++k) fire(bucket_rules_[k], strength, ws);
     }
+    std::size_t i = n;
+    while (i-- > 0) {
+      if (++ws.choice[i] < ws.begin[i + 1]) break;
+      ws.choice[i] = ws.begin[i];
+    }
+    if (i == static_cast<std::size_t>(-1)) break;
   }
-  // Scanned rules: OR, negations, or tables too large to index.
+}
+
+// Scanned rules: OR, negations, or tables too large to index.
+void SugenoEngine::fire_scanned_rules(Workspace& ws) const {
+  const bool product = system_.and_method == AndMethod::prod;
   for (const std::size_t r : scanned_rules_) {
     const auto& rule = system_.rules[r];
     double strength = rule.use_or ? 0.0 : (product ? 1.0 : std::numeric_limits<double>::infinity());
     bool any_term = false;
-    for (std::size_t i = 0; i < n; ++i) {
+    for (std::size_t i = 0; i < system_.inputs.size(); ++i) {
       const int a = rule.antecedents[i];
       if (a == 0) continue;
       any_term = true;
-      double v = mu[offset[i] + static_cast<std::size_t>(std::abs(a)) - 1];
+      double v = ws.mu[term_offset_[i] + static_cast<std::size_t>(std::abs(a)) - 1];
       if (a < 0) v = 1.0 - v;
       if (rule.use_or) {
         strength = system_.or_method == OrMethod::max ? std::max(strength, v) : strength + v - strength * v;
@@ -343,16 +380,19 @@ void SugenoEngine::evaluate(span<const double> raw_inputs, span<double> outputs)
         strength = product ? strength * v : std::min(strength, v);
       }
     }
-    fire(r, any_term ? strength : 0.0);
+    fire(r, any_term ? strength : 0.0, ws);
   }
-  for (std::size_t o = 0; o < m; ++o) {
+}
+
+void SugenoEngine::defuzzify(const Workspace& ws, span<double> outputs) const {
+  for (std::size_t o = 0; o < system_.outputs.size(); ++o) {
     const auto& out = system_.outputs[o];
-    if (!(denominator[o] > 0.0)) {
+    if (!(ws.denominator[o] > 0.0)) {
       outputs[o] = 0.5 * (out.range_min + out.range_max);  // MATLAB evalfis: no rule fired
     } else if (system_.defuzz_method == DefuzzMethod::wtsum) {
-      outputs[o] = numerator[o];
+      outputs[o] = ws.numerator[o];
     } else {
-      outputs[o] = numerator[o] / denominator[o];
+      outputs[o] = ws.numerator[o] / ws.denominator[o];
     }
   }
 }

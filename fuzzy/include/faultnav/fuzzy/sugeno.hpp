@@ -81,6 +81,15 @@ class SugenoEngine {
   [[nodiscard]] std::size_t indexed_rule_count() const { return system_.rules.size() - scanned_rules_.size(); }
 
  private:
+  struct Workspace;  // one evaluation's working memory (sugeno.cpp)
+  [[nodiscard]] double membership(std::size_t term, double x) const;
+  void fuzzify(span<const double> raw_inputs, Workspace& ws) const;
+  void fire(std::size_t rule, double strength, const Workspace& ws) const;
+  bool collect_firing_terms(std::size_t input, std::size_t& used, Workspace& ws) const;
+  void fire_indexed_rules(Workspace& ws) const;
+  void fire_scanned_rules(Workspace& ws) const;
+  void defuzzify(const Workspace& ws, span<double> outputs) const;
+
   SugenoSystem system_;
   std::vector<std::size_t> radix_;  // per input: number of terms + 1 (0 = don't care)
   std::vector<std::size_t> stride_;
