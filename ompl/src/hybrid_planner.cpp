@@ -15,6 +15,7 @@
 #include <cstdint>
 #include <limits>
 #include <numbers>
+#include <tuple>
 
 #include "faultnav/collision/clearance_grid.hpp"
 #include "faultnav/ompl/ompl_problem.hpp"
@@ -104,145 +105,207 @@ struct TreeNode {
   int parent;
 };
 
-std::optional<std::vector<Pose2>> plan_drivable(const CollisionWorld& world, const DriveKinematics& k,
-                                                const Pose2& start, const Eigen::Vector2d& goal, double tolerance_m,
-                                                double margin_m, double time_s,
-                                                const std::vector<Eigen::Vector2d>& seeds) {
-  const auto deadline = std::chrono::steady_clock::now() + std::chrono::duration<double>(time_s);
-  const Bounds2& bounds = world.bounds();
-  const double extent = std::hypot(bounds.x_max_m - bounds.x_min_m, bounds.y_max_m - bounds.y_min_m);
-  const double range = std::clamp(0.1 * extent, 1.0, 5.0);
-  const auto at_goal = [&](const Eigen::Vector2d& q, double heading) {
-    const Pose2 p = pose_with_point_at(q, heading, k.pivot_m);
-    return std::hypot(p.x_m - goal.x(), p.y_m - goal.y()) <= tolerance_m;
-  };
+// The pivot tree of plan_drivable for one world, drive kinematics, goal and margin.
+class DrivableTree {
+ public:
+  DrivableTree(const CollisionWorld& world, const DriveKinematics& k, const Eigen::Vector2d& goal, double tolerance_m,
+               double margin_m)
+      : world_(world), k_(k), goal_(goal), tolerance_m_(tolerance_m), margin_m_(margin_m) {
+    const Bounds2& b = world.bounds();
+    range_m_ = std::clamp(0.1 * std::hypot(b.x_max_m - b.x_min_m, b.y_max_m - b.y_min_m), 1.0, 5.0);
+  }
+
+  // Grows the tree from `start` until a node puts the centre at the goal or time runs out;
+  // the pivot path to that node.
+  std::optional<std::vector<TreeNode>> grow(const Pose2& start, const std::vector<Eigen::Vector2d>& seeds,
+                                            std::chrono::steady_clock::time_point deadline) {
+    const std::vector<Eigen::Vector2d> samples = guide_samples(start, seeds);
+    tree_ = {{world_point(start, k_.pivot_m), start.theta_rad, -1}};
+    ompl::RNG rng;
+    int reached = at_goal(tree_[0].pivot, tree_[0].heading_rad) ? 0 : -1;
+    const Bounds2& bounds = world_.bounds();
+    while (reached < 0 && std::chrono::steady_clock::now() < deadline) {
+      const double draw = rng.uniform01();
+      const bool toward_goal = draw < 0.1;
+      Eigen::Vector2d sample = toward_goal ? goal_
+                                           : Eigen::Vector2d(rng.uniformReal(bounds.x_min_m, bounds.x_max_m),
+                                                             rng.uniformReal(bounds.y_min_m, bounds.y_max_m));
+      if (!toward_goal && draw < 0.4 && !samples.empty()) {
+        sample = samples[static_cast<std::size_t>(rng.uniformInt(0, static_cast<int>(samples.size()) - 1))];
+      }
+      const std::size_t nearest = nearest_node(sample);
+      if (toward_goal) sample = goal_pivot_from(tree_[nearest]);
+      reached = extend(nearest, sample);
+    }
+    if (reached < 0) return std::nullopt;
+    std::vector<TreeNode> path;
+    for (int i = reached; i >= 0; i = tree_[static_cast<std::size_t>(i)].parent) {
+      path.push_back(tree_[static_cast<std::size_t>(i)]);
+    }
+    std::reverse(path.begin(), path.end());
+    return path;
+  }
+
+  // Shortcut: from each kept vertex, drive straight to the farthest later vertex that can be
+  // reached, provided the robot, arriving with the new heading, can still drive the tree's next
+  // edge and arrives at its end as the tree did (so every later tree edge stays valid, and the
+  // last vertex still puts the centre at the goal).
+  std::optional<std::vector<Pose2>> shortcut(const std::vector<TreeNode>& path) const {
+    std::vector<TreeNode> kept{path.front()};
+    std::size_t i = 0;
+    while (i + 1 < path.size()) {
+      std::size_t next = i + 1;
+      double next_heading = path[i + 1].heading_rad;
+      if (const auto jump = farthest_reachable(kept.back(), path, i)) {
+        std::tie(next, next_heading) = *jump;
+      } else {
+        // The tree's own edge, but from the heading the robot now arrives with. By the rule
+        // above the robot arrives at i as the tree did, so this is the tree's edge.
+        const auto heading = clear(kept.back(), path[next].pivot);
+        if (!heading) return std::nullopt;
+        next_heading = *heading;
+      }
+      kept.push_back({path[next].pivot, next_heading, -1});
+      i = next;
+    }
+    std::vector<Pose2> route;
+    route.reserve(kept.size());
+    for (const TreeNode& n : kept) route.push_back(pose_with_point_at(n.pivot, n.heading_rad, k_.pivot_m));
+    return route;
+  }
+
+ private:
+  std::optional<double> clear(const TreeNode& from, const Eigen::Vector2d& to) const {
+    return drive_is_clear(world_, k_, from.pivot, from.heading_rad, to, margin_m_);
+  }
+
+  bool at_goal(const Eigen::Vector2d& pivot, double heading) const {
+    const Pose2 p = pose_with_point_at(pivot, heading, k_.pivot_m);
+    return std::hypot(p.x_m - goal_.x(), p.y_m - goal_.y()) <= tolerance_m_;
+  }
+
   // Where the pivot must stop for the centre to be at the goal depends on the heading it
   // arrives with, which depends on where it stops: a few fixed-point steps settle it.
-  const auto goal_pivot_from = [&](const TreeNode& from) {
-    Eigen::Vector2d target = goal;
+  Eigen::Vector2d goal_pivot_from(const TreeNode& from) const {
+    Eigen::Vector2d target = goal_;
     for (int it = 0; it < 5; ++it) {
-      const double heading = segment_drive(k, from.heading_rad, from.pivot, target).heading_rad;
-      target = goal + world_point({0.0, 0.0, heading}, k.pivot_m);
+      const double heading = segment_drive(k_, from.heading_rad, from.pivot, target).heading_rad;
+      target = goal_ + world_point({0.0, 0.0, heading}, k_.pivot_m);
     }
     return target;
-  };
-  // Approach lines: the directions from which the robot, driving in, fits at the goal with the
-  // margin (near a wall only some do); points on them are samples too.
-  std::vector<Eigen::Vector2d> samples = seeds;
-  for (int i = 0; i < 16; ++i) {
-    const double direction = i * std::numbers::pi / 8.0;
-    const Eigen::Vector2d along(std::cos(direction), std::sin(direction));
-    for (const double sign : {1.0, -1.0}) {
-      const double heading = wrap_angle(direction - k.drive_angle_rad(sign));
-      const Eigen::Vector2d q = goal + world_point({0.0, 0.0, heading}, k.pivot_m);
-      if (check_motion(world, pose_with_point_at(q - along, heading, k.pivot_m),
-                       pose_with_point_at(q, heading, k.pivot_m), margin_m)
-              .free) {
-        samples.push_back(q - along);
-        samples.push_back(q - 2.5 * along);
+  }
+
+  std::vector<Eigen::Vector2d> guide_samples(const Pose2& start, const std::vector<Eigen::Vector2d>& seeds) const {
+    std::vector<Eigen::Vector2d> samples = seeds;
+    // Approach lines: the directions from which the robot, driving in, fits at the goal with
+    // the margin (near a wall only some do); points on them are samples too.
+    for (int i = 0; i < 16; ++i) {
+      const double direction = i * std::numbers::pi / 8.0;
+      const Eigen::Vector2d along(std::cos(direction), std::sin(direction));
+      for (const double sign : {1.0, -1.0}) {
+        const double heading = wrap_angle(direction - k_.drive_angle_rad(sign));
+        const Eigen::Vector2d q = goal_ + world_point({0.0, 0.0, heading}, k_.pivot_m);
+        if (check_motion(world_, pose_with_point_at(q - along, heading, k_.pivot_m),
+                         pose_with_point_at(q, heading, k_.pivot_m), margin_m_)
+                .free) {
+          samples.push_back(q - along);
+          samples.push_back(q - 2.5 * along);
+        }
       }
     }
-  }
-  // Escape lines: where the robot has no room to turn (an offset pivot sweeps a 2.4 m circle),
-  // it can only drive along its drive axis, which random samples never hit exactly.
-  const Eigen::Vector2d start_pivot = world_point(start, k.pivot_m);
-  for (const double sign : {1.0, -1.0}) {
-    if (!k.reversible && sign != k.preferred_sign) continue;
-    const double direction = start.theta_rad + k.drive_angle_rad(sign);
-    for (const double distance_m : {0.5, 1.0, 2.0, 4.0})
-      samples.push_back(start_pivot + distance_m * Eigen::Vector2d(std::cos(direction), std::sin(direction)));
-  }
-  std::vector<TreeNode> tree{{start_pivot, start.theta_rad, -1}};
-  ompl::RNG rng;
-  int reached = -1;
-  if (at_goal(tree[0].pivot, tree[0].heading_rad)) reached = 0;
-  while (reached < 0 && std::chrono::steady_clock::now() < deadline) {
-    const double draw = rng.uniform01();
-    const bool toward_goal = draw < 0.1;
-    Eigen::Vector2d sample = toward_goal ? goal
-                                         : Eigen::Vector2d(rng.uniformReal(bounds.x_min_m, bounds.x_max_m),
-                                                           rng.uniformReal(bounds.y_min_m, bounds.y_max_m));
-    if (!toward_goal && draw < 0.4 && !samples.empty()) {
-      sample = samples[static_cast<std::size_t>(rng.uniformInt(0, static_cast<int>(samples.size()) - 1))];
+    // Escape lines: where the robot has no room to turn (an offset pivot sweeps a 2.4 m
+    // circle), it can only drive along its drive axis, which random samples never hit exactly.
+    const Eigen::Vector2d start_pivot = world_point(start, k_.pivot_m);
+    for (const double sign : {1.0, -1.0}) {
+      if (!k_.reversible && sign != k_.preferred_sign) continue;
+      const double direction = start.theta_rad + k_.drive_angle_rad(sign);
+      for (const double distance_m : {0.5, 1.0, 2.0, 4.0}) {
+        samples.push_back(start_pivot + distance_m * Eigen::Vector2d(std::cos(direction), std::sin(direction)));
+      }
     }
+    return samples;
+  }
+
+  std::size_t nearest_node(const Eigen::Vector2d& sample) const {
     std::size_t nearest = 0;
     double best = std::numeric_limits<double>::infinity();
-    for (std::size_t i = 0; i < tree.size(); ++i) {
-      const double d = (tree[i].pivot - sample).squaredNorm();
+    for (std::size_t i = 0; i < tree_.size(); ++i) {
+      const double d = (tree_[i].pivot - sample).squaredNorm();
       if (d < best) {
         best = d;
         nearest = i;
       }
     }
-    if (toward_goal) sample = goal_pivot_from(tree[nearest]);
-    // Extend toward the sample in hops of at most `range` until it is reached or blocked (as
-    // RRT-Connect does): only the first hop turns, so corridors are explored quickly.
-    for (int hop = 0; hop < 1000 && reached < 0; ++hop) {
-      const TreeNode from = tree[nearest];
+    return nearest;
+  }
+
+  // Extends toward the sample in hops of at most range_m_ until it is reached or blocked (as
+  // RRT-Connect does): only the first hop turns, so corridors are explored quickly. Then, from
+  // the newest node, tries the goal straight away (open maps need no more). The node at the
+  // goal, or -1.
+  int extend(std::size_t nearest, const Eigen::Vector2d& sample) {
+    for (int hop = 0; hop < 1000; ++hop) {
+      const TreeNode from = tree_[nearest];
       const double gap = (sample - from.pivot).norm();
       if (gap < 1e-3) break;
       const Eigen::Vector2d target =
-          gap > range ? Eigen::Vector2d(from.pivot + (sample - from.pivot) * (range / gap)) : sample;
-      const auto heading = drive_is_clear(world, k, from.pivot, from.heading_rad, target, margin_m);
+          gap > range_m_ ? Eigen::Vector2d(from.pivot + (sample - from.pivot) * (range_m_ / gap)) : sample;
+      const auto heading = clear(from, target);
       if (!heading) break;
-      tree.push_back({target, *heading, static_cast<int>(nearest)});
-      nearest = tree.size() - 1;
-      if (at_goal(target, *heading)) reached = static_cast<int>(nearest);
-      if (gap <= range) break;
+      tree_.push_back({target, *heading, static_cast<int>(nearest)});
+      nearest = tree_.size() - 1;
+      if (at_goal(target, *heading)) return static_cast<int>(nearest);
+      if (gap <= range_m_) break;
     }
-    // From the newest node, try the goal straight away (open maps need no more).
-    if (reached < 0 && nearest + 1 == tree.size() && tree.size() > 1) {
-      const TreeNode from = tree[nearest];
+    if (nearest + 1 == tree_.size() && tree_.size() > 1) {
+      const TreeNode from = tree_[nearest];
       const Eigen::Vector2d target = goal_pivot_from(from);
-      if (const auto heading = drive_is_clear(world, k, from.pivot, from.heading_rad, target, margin_m);
-          heading && at_goal(target, *heading)) {
-        tree.push_back({target, *heading, static_cast<int>(nearest)});
-        reached = static_cast<int>(tree.size()) - 1;
+      if (const auto heading = clear(from, target); heading && at_goal(target, *heading)) {
+        tree_.push_back({target, *heading, static_cast<int>(nearest)});
+        return static_cast<int>(tree_.size()) - 1;
       }
     }
+    return -1;
   }
-  if (reached < 0) return std::nullopt;
-  std::vector<TreeNode> path;
-  for (int i = reached; i >= 0; i = tree[static_cast<std::size_t>(i)].parent)
-    path.push_back(tree[static_cast<std::size_t>(i)]);
-  std::reverse(path.begin(), path.end());
-  // Shortcut: from each kept vertex, drive straight to the farthest later vertex that can be
-  // reached, provided the robot, arriving with the new heading, can still drive the tree's next
-  // edge and arrives at its end as the tree did (so every later tree edge stays valid, and the
-  // last vertex still puts the centre at the goal).
-  std::vector<TreeNode> kept{path.front()};
-  std::size_t i = 0;
-  while (i + 1 < path.size()) {
-    std::size_t next = i + 1;
-    double next_heading = path[i + 1].heading_rad;
+
+  // The farthest vertex after i+1 that `from` reaches straight, keeping the rest of the path
+  // drivable; with the heading it arrives with.
+  std::optional<std::pair<std::size_t, double>> farthest_reachable(const TreeNode& from,
+                                                                   const std::vector<TreeNode>& path,
+                                                                   std::size_t i) const {
     for (std::size_t j = path.size() - 1; j > i + 1; --j) {
-      const auto heading =
-          drive_is_clear(world, k, kept.back().pivot, kept.back().heading_rad, path[j].pivot, margin_m);
+      const auto heading = clear(from, path[j].pivot);
       if (!heading) continue;
       if (j + 1 < path.size()) {
-        const auto after = drive_is_clear(world, k, path[j].pivot, *heading, path[j + 1].pivot, margin_m);
+        const auto after = clear({path[j].pivot, *heading, -1}, path[j + 1].pivot);
         if (!after || std::abs(wrap_angle(*after - path[j + 1].heading_rad)) > 1e-9) continue;
       }
       if (j + 1 == path.size() && !at_goal(path[j].pivot, *heading)) continue;
-      next = j;
-      next_heading = *heading;
-      break;
+      return std::make_pair(j, *heading);
     }
-    if (next == i + 1) {
-      // The tree's own edge, but from the heading the robot now arrives with.
-      const auto heading =
-          drive_is_clear(world, k, kept.back().pivot, kept.back().heading_rad, path[next].pivot, margin_m);
-      // By the rule above the robot arrives at i as the tree did, so this is the tree's edge.
-      if (!heading) return std::nullopt;
-      next_heading = *heading;
-    }
-    kept.push_back({path[next].pivot, next_heading, -1});
-    i = next;
+    return std::nullopt;
   }
-  std::vector<Pose2> route;
-  route.reserve(kept.size());
-  for (const TreeNode& n : kept) route.push_back(pose_with_point_at(n.pivot, n.heading_rad, k.pivot_m));
-  return route;
+
+  const CollisionWorld& world_;
+  const DriveKinematics& k_;
+  Eigen::Vector2d goal_;
+  double tolerance_m_;
+  double margin_m_;
+  double range_m_ = 1.0;
+  std::vector<TreeNode> tree_;
+};
+
+std::optional<std::vector<Pose2>> plan_drivable(const CollisionWorld& world, const DriveKinematics& k,
+                                                const Pose2& start, const Eigen::Vector2d& goal, double tolerance_m,
+                                                double margin_m, double time_s,
+                                                const std::vector<Eigen::Vector2d>& seeds) {
+  const auto deadline =
+      std::chrono::steady_clock::now() +
+      std::chrono::duration_cast<std::chrono::steady_clock::duration>(std::chrono::duration<double>(time_s));
+  DrivableTree tree(world, k, goal, tolerance_m, margin_m);
+  const auto path = tree.grow(start, seeds, deadline);
+  if (!path) return std::nullopt;
+  return tree.shortcut(*path);
 }
 
 std::optional<std::vector<Pose2>> plan_with_margin(const CollisionWorld& world, const Pose2& start,
@@ -318,133 +381,189 @@ class RadixHeap {
 // A grid search is complete and takes milliseconds where a sampling planner needs long to find
 // a door with centimetres to spare (on the office, RRTConnect found none in 40 ms at 0.3 m and
 // 0.15 m margins that the doors leave room for), and it can tell that there is no route.
-std::optional<std::vector<Pose2>> guide_route(const CollisionWorld& world, const ClearanceGrid& grid,
-                                              const DriveKinematics& k, const Pose2& start, const Eigen::Vector2d& goal,
-                                              double arrive_within_m, double margin_m) {
-  const Footprint& footprint = world.footprint();
-  const double needed_m = 0.5 * std::min(footprint.length_m, footprint.width_m) + margin_m - 2.0 * grid.error_bound_m();
-  const double turn_room_m = 0.5 * std::hypot(footprint.length_m, footprint.width_m) + margin_m + grid.error_bound_m();
-  const double preferred_m = turn_room_m + 0.5;
-  // Driving along a line, the footprint sweeps a band this wide either side of it (the half
-  // extent across the drive axis); the line's sampled clearance errs by up to the grid's error
-  // plus a quarter cell between samples.
-  const double band_error_m = grid.error_bound_m() + 0.25 * grid.resolution_m();
-  const double band_m =
-      0.5 * (footprint.length_m * std::abs(k.drive_axis.y()) + footprint.width_m * std::abs(k.drive_axis.x())) +
-      margin_m + band_error_m;
-  // The footprint driven along a line with its drive axis (for a pivot off centre, the centre's
-  // line stands in for the pivot's: this is a guide).
-  const auto line_is_clear = [&](const Eigen::Vector2d& a, const Eigen::Vector2d& b) {
-    const double heading = wrap_angle(std::atan2(b.y() - a.y(), b.x() - a.x()) - k.drive_angle_rad(1.0));
-    return check_motion(world, {a.x(), a.y(), heading}, {b.x(), b.y(), heading}, margin_m).free;
-  };
-  const auto [start_column, start_row] = grid.cell({start.x_m, start.y_m});
-  const auto [goal_column, goal_row] = grid.cell(goal);
-  const std::size_t source = grid.index(start_column, start_row);
-  const std::size_t target = grid.index(goal_column, goal_row);
-  // A*: octile distance is admissible (the cost factor is at least 1).
-  const double h = grid.resolution_m();
-  const auto heuristic = [&](int column, int row) {
-    const double dx = std::abs(column - goal_column);
-    const double dy = std::abs(row - goal_row);
+// The search behind guide_route: A* over the clearance grid's cells, then the cell path
+// simplified to lines the footprint can drive along with its drive axis.
+class GuideSearch {
+ public:
+  GuideSearch(const CollisionWorld& world, const ClearanceGrid& grid, const DriveKinematics& k, const Pose2& start,
+              const Eigen::Vector2d& goal, double arrive_within_m, double margin_m)
+      : world_(world),
+        grid_(grid),
+        k_(k),
+        start_(start),
+        goal_(goal),
+        arrive_within_m_(arrive_within_m),
+        margin_m_(margin_m),
+        h_(grid.resolution_m()) {
+    const Footprint& footprint = world.footprint();
+    needed_m_ = 0.5 * std::min(footprint.length_m, footprint.width_m) + margin_m - 2.0 * grid.error_bound_m();
+    turn_room_m_ = 0.5 * std::hypot(footprint.length_m, footprint.width_m) + margin_m + grid.error_bound_m();
+    preferred_m_ = turn_room_m_ + 0.5;
+    // Driving along a line, the footprint sweeps a band this wide either side of it (the half
+    // extent across the drive axis); the line's sampled clearance errs by up to the grid's
+    // error plus a quarter cell between samples.
+    band_error_m_ = grid.error_bound_m() + 0.25 * grid.resolution_m();
+    band_m_ = 0.5 * (footprint.length_m * std::abs(k.drive_axis.y()) + footprint.width_m * std::abs(k.drive_axis.x())) +
+              margin_m + band_error_m_;
+    const auto [goal_column, goal_row] = grid.cell(goal);
+    goal_column_ = goal_column;
+    goal_row_ = goal_row;
+    const auto [start_column, start_row] = grid.cell({start.x_m, start.y_m});
+    source_ = grid.index(start_column, start_row);
+    target_ = grid.index(goal_column, goal_row);
+  }
+
+  // A* from the start's cell to any cell near enough the goal (next to a wall, the goal itself
+  // may leave less room than the tolerance allows); the cells in order.
+  std::optional<std::vector<std::size_t>> cell_path() const {
+    const std::size_t cells = static_cast<std::size_t>(grid_.columns()) * static_cast<std::size_t>(grid_.rows());
+    std::vector<float> cost(cells, std::numeric_limits<float>::infinity());
+    std::vector<std::uint32_t> parent(cells);
+    std::vector<std::uint8_t> closed(cells, 0);
+    RadixHeap open;
+    cost[source_] = 0.0F;
+    open.push(key(heuristic(source_)), static_cast<std::uint32_t>(source_));
+    std::optional<std::size_t> reached;
+    while (!open.empty()) {
+      const std::size_t cell = open.pop();
+      if (closed[cell] != 0) continue;  // a stale entry
+      closed[cell] = 1;
+      if (cell == target_ || (centre(cell) - goal_).norm() <= arrive_within_m_) {
+        reached = cell;
+        break;
+      }
+      relax_neighbours(cell, cost, parent, closed, open);
+    }
+    if (!reached) return std::nullopt;
+    std::vector<std::size_t> path;
+    for (std::size_t cell = *reached; cell != source_; cell = parent[cell]) path.push_back(cell);
+    path.push_back(source_);
+    std::reverse(path.begin(), path.end());
+    return path;
+  }
+
+  // From each kept point, the farthest cell in sight, but where the robot must turn there, the
+  // farthest one with room to turn on the spot (a turn at a door's edge would sweep the
+  // footprint into it).
+  std::vector<Eigen::Vector2d> lines(const std::vector<std::size_t>& path) const {
+    std::vector<Eigen::Vector2d> kept{point_of(path, 0)};
+    for (std::size_t i = 0; i + 1 < path.size();) {
+      std::size_t farthest = i + 1;
+      std::size_t turnable = grid_.clearance_m(path[i + 1]) >= turn_room_m_ ? i + 1 : 0;
+      double kept_clearance = grid_.clearance_m(path[i + 1]);
+      for (std::size_t j = i + 2; j < path.size(); ++j) {
+        kept_clearance = std::min(kept_clearance, static_cast<double>(grid_.clearance_m(path[j])));
+        const double wanted = std::max(band_m_, std::min(preferred_m_, kept_clearance - h_));
+        const double line_m = line_clearance(kept.back(), point_of(path, j));
+        // Within the grid's error of the band (a door with centimetres to spare): the
+        // footprint itself decides.
+        if (line_m < wanted &&
+            !(line_m >= band_m_ - 2.0 * band_error_m_ && line_is_clear(kept.back(), point_of(path, j)))) {
+          break;
+        }
+        farthest = j;
+        if (grid_.clearance_m(path[j]) >= turn_room_m_) turnable = j;
+      }
+      const std::size_t next = farthest + 1 == path.size() || turnable == 0 ? farthest : turnable;
+      kept.push_back(point_of(path, next));
+      i = next;
+    }
+    return kept;
+  }
+
+ private:
+  // Octile distance, admissible (the cost factor is at least 1).
+  double heuristic(std::size_t cell) const {
+    const double dx = std::abs(column_of(cell) - goal_column_);
+    const double dy = std::abs(row_of(cell) - goal_row_);
     return std::max(0.0,
-                    h * (std::max(dx, dy) + (std::numbers::sqrt2 - 1.0) * std::min(dx, dy) - 1.0) - arrive_within_m);
-  };
-  const int columns = grid.columns();
-  const std::size_t cells = static_cast<std::size_t>(columns) * static_cast<std::size_t>(grid.rows());
+                    h_ * (std::max(dx, dy) + (std::numbers::sqrt2 - 1.0) * std::min(dx, dy) - 1.0) - arrive_within_m_);
+  }
+  // Keys: f in units of 1/4096 of a cell.
+  std::uint64_t key(double f) const { return static_cast<std::uint64_t>(f * (4096.0 / h_)); }
+  int column_of(std::size_t cell) const { return static_cast<int>(cell % static_cast<std::size_t>(grid_.columns())); }
+  int row_of(std::size_t cell) const { return static_cast<int>(cell / static_cast<std::size_t>(grid_.columns())); }
+  Eigen::Vector2d centre(std::size_t cell) const { return grid_.centre(column_of(cell), row_of(cell)); }
+
   // The cost of a metre in a cell (< 0: closed to the centre). The start and goal poses are
   // valid at this margin (plan_route sees to it), so their cells are open whatever the grid's
   // rounding says.
-  const auto factor = [&](std::size_t cell) {
+  double factor(std::size_t cell) const {
     const double c =
-        cell == source || cell == target ? std::max(needed_m, grid.clearance_m(cell)) : grid.clearance_m(cell);
-    return c < needed_m ? -1.0 : 1.0 + 3.0 * std::max(0.0, preferred_m - c) / preferred_m;
-  };
-  std::vector<float> cost(cells, std::numeric_limits<float>::infinity());
-  std::vector<std::uint32_t> parent(cells);
-  std::vector<std::uint8_t> closed(cells, 0);
-  // Keys: f in units of 1/4096 of a cell.
-  const double key_per_m = 4096.0 / h;
-  const auto key = [&](double f) { return static_cast<std::uint64_t>(f * key_per_m); };
-  RadixHeap open;
-  cost[source] = 0.0F;
-  open.push(key(heuristic(start_column, start_row)), static_cast<std::uint32_t>(source));
-  // Anywhere near enough the goal ends the route: next to a wall, the goal itself may leave
-  // less room than the tolerance allows.
-  std::optional<std::size_t> reached;
-  while (!open.empty()) {
-    const std::size_t cell = open.pop();
-    if (closed[cell] != 0) continue;  // a stale entry
-    closed[cell] = 1;
-    const int column = static_cast<int>(cell % static_cast<std::size_t>(columns));
-    const int row = static_cast<int>(cell / static_cast<std::size_t>(columns));
+        cell == source_ || cell == target_ ? std::max(needed_m_, grid_.clearance_m(cell)) : grid_.clearance_m(cell);
+    return c < needed_m_ ? -1.0 : 1.0 + 3.0 * std::max(0.0, preferred_m_ - c) / preferred_m_;
+  }
+
+  void relax_neighbours(std::size_t cell, std::vector<float>& cost, std::vector<std::uint32_t>& parent,
+                        const std::vector<std::uint8_t>& closed, RadixHeap& open) const {
+    const int column = column_of(cell);
+    const int row = row_of(cell);
     const double cell_factor = factor(cell);
-    if (cell == target || (grid.centre(column, row) - goal).norm() <= arrive_within_m) {
-      reached = cell;
-      break;
-    }
     for (int dr = -1; dr <= 1; ++dr) {
       for (int dc = -1; dc <= 1; ++dc) {
         const int c = column + dc;
         const int r = row + dr;
-        if ((dr == 0 && dc == 0) || c < 0 || r < 0 || c >= columns || r >= grid.rows()) continue;
-        const std::size_t next = grid.index(c, r);
+        if ((dr == 0 && dc == 0) || c < 0 || r < 0 || c >= grid_.columns() || r >= grid_.rows()) continue;
+        const std::size_t next = grid_.index(c, r);
         if (closed[next] != 0) continue;
         const double next_factor = factor(next);
         if (next_factor < 0.0) continue;
-        const double step = (dr != 0 && dc != 0 ? std::numbers::sqrt2 : 1.0) * h;
+        const double step = (dr != 0 && dc != 0 ? std::numbers::sqrt2 : 1.0) * h_;
         const double g = cost[cell] + step * 0.5 * (cell_factor + next_factor);
         if (g < cost[next]) {
           cost[next] = static_cast<float>(g);
           parent[next] = static_cast<std::uint32_t>(cell);
-          open.push(key(g + heuristic(c, r)), static_cast<std::uint32_t>(next));
+          open.push(key(g + heuristic(next)), static_cast<std::uint32_t>(next));
         }
       }
     }
   }
-  if (!reached) return std::nullopt;
-  std::vector<std::size_t> path;
-  for (std::size_t cell = *reached; cell != source; cell = parent[cell]) path.push_back(cell);
-  path.push_back(source);
-  std::reverse(path.begin(), path.end());
-  const auto point_of = [&](std::size_t i) -> Eigen::Vector2d {
-    if (i == 0) return {start.x_m, start.y_m};
-    if (i + 1 == path.size() && path[i] == target) return goal;
-    return grid.centre(static_cast<int>(path[i] % static_cast<std::size_t>(grid.columns())),
-                       static_cast<int>(path[i] / static_cast<std::size_t>(grid.columns())));
-  };
+
+  Eigen::Vector2d point_of(const std::vector<std::size_t>& path, std::size_t i) const {
+    if (i == 0) return {start_.x_m, start_.y_m};
+    if (i + 1 == path.size() && path[i] == target_) return goal_;
+    return centre(path[i]);
+  }
+
   // The least clearance along the straight line from a to b, sampled at half a cell.
-  const auto line_clearance = [&](const Eigen::Vector2d& a, const Eigen::Vector2d& b) {
-    const int samples = std::max(1, static_cast<int>(std::ceil((b - a).norm() / (0.5 * h))));
+  double line_clearance(const Eigen::Vector2d& a, const Eigen::Vector2d& b) const {
+    const int samples = std::max(1, static_cast<int>(std::ceil((b - a).norm() / (0.5 * h_))));
     double least = std::numeric_limits<double>::infinity();
-    for (int k = 0; k <= samples; ++k) {
-      const auto [c, r] = grid.cell(a + (b - a) * (static_cast<double>(k) / samples));
-      least = std::min(least, grid.clearance_m(c, r));
+    for (int s = 0; s <= samples; ++s) {
+      const auto [c, r] = grid_.cell(a + (b - a) * (static_cast<double>(s) / samples));
+      least = std::min(least, grid_.clearance_m(c, r));
     }
     return least;
-  };
-  std::vector<Eigen::Vector2d> kept{point_of(0)};
-  for (std::size_t i = 0; i + 1 < path.size();) {
-    // The farthest vertex in sight, but where the robot must turn there, the farthest one with
-    // room to turn on the spot (a turn at a door's edge would sweep the footprint into it).
-    std::size_t farthest = i + 1;
-    std::size_t turnable = grid.clearance_m(path[i + 1]) >= turn_room_m ? i + 1 : 0;
-    double kept_clearance = grid.clearance_m(path[i + 1]);
-    for (std::size_t j = i + 2; j < path.size(); ++j) {
-      kept_clearance = std::min(kept_clearance, static_cast<double>(grid.clearance_m(path[j])));
-      const double wanted = std::max(band_m, std::min(preferred_m, kept_clearance - h));
-      const double line_m = line_clearance(kept.back(), point_of(j));
-      // Within the grid's error of the band (a door with centimetres to spare): the footprint
-      // itself decides.
-      if (line_m < wanted && !(line_m >= band_m - 2.0 * band_error_m && line_is_clear(kept.back(), point_of(j)))) break;
-      farthest = j;
-      if (grid.clearance_m(path[j]) >= turn_room_m) turnable = j;
-    }
-    const std::size_t next = farthest + 1 == path.size() || turnable == 0 ? farthest : turnable;
-    kept.push_back(point_of(next));
-    i = next;
   }
-  // Cell-by-cell steps through a passage are one line.
+
+  // The footprint driven along a line with its drive axis (for a pivot off centre, the
+  // centre's line stands in for the pivot's: this is a guide).
+  bool line_is_clear(const Eigen::Vector2d& a, const Eigen::Vector2d& b) const {
+    const double heading = wrap_angle(std::atan2(b.y() - a.y(), b.x() - a.x()) - k_.drive_angle_rad(1.0));
+    return check_motion(world_, {a.x(), a.y(), heading}, {b.x(), b.y(), heading}, margin_m_).free;
+  }
+
+  const CollisionWorld& world_;
+  const ClearanceGrid& grid_;
+  const DriveKinematics& k_;
+  Pose2 start_;
+  Eigen::Vector2d goal_;
+  double arrive_within_m_;
+  double margin_m_;
+  double h_;
+  double needed_m_ = 0.0;
+  double turn_room_m_ = 0.0;
+  double preferred_m_ = 0.0;
+  double band_error_m_ = 0.0;
+  double band_m_ = 0.0;
+  int goal_column_ = 0;
+  int goal_row_ = 0;
+  std::size_t source_ = 0;
+  std::size_t target_ = 0;
+};
+
+// Cell-by-cell steps through a passage are one line.
+std::vector<Eigen::Vector2d> merge_collinear(const std::vector<Eigen::Vector2d>& kept) {
   std::vector<Eigen::Vector2d> merged{kept.front()};
   for (std::size_t i = 1; i < kept.size(); ++i) {
     if (merged.size() >= 2 && i + 1 < kept.size()) {
@@ -454,7 +573,17 @@ std::optional<std::vector<Pose2>> guide_route(const CollisionWorld& world, const
     }
     merged.push_back(kept[i]);
   }
-  kept = std::move(merged);
+  return merged;
+}
+
+std::optional<std::vector<Pose2>> guide_route(const CollisionWorld& world, const ClearanceGrid& grid,
+                                              const DriveKinematics& k, const Pose2& start, const Eigen::Vector2d& goal,
+                                              double arrive_within_m, double margin_m) {
+  const GuideSearch search(world, grid, k, start, goal, arrive_within_m, margin_m);
+  const auto path = search.cell_path();
+  if (!path) return std::nullopt;
+  const std::vector<Eigen::Vector2d> kept = merge_collinear(search.lines(*path));
+  // Each vertex faces the next (the last, along its arrival); the first keeps the start heading.
   std::vector<Pose2> route;
   route.reserve(kept.size());
   for (std::size_t i = 0; i < kept.size(); ++i) {
