@@ -162,20 +162,7 @@ void read_range(const FisParser& p, const Section& s, Range& out_min, Range& out
   out_max = v[1];
 }
 
-}  // namespace
-
-SugenoSystem parse_fis(std::string_view text, std::string_view source) {
-  const FisParser p(text, source);
-  const Section& sys = p.section("System");
-  SugenoSystem s;
-  s.name = p.find(sys, "Name") ? p.quoted(p.get(sys, "Name"), "Name") : std::string(source);
-  const Line& type = p.get(sys, "Type");
-  if (p.quoted(type, "Type") != "sugeno") {
-    p.fail(type.number, fmt::format("Type {} is not supported: faultnav evaluates Sugeno systems", type.text));
-  }
-  const int num_inputs = p.integer(p.get(sys, "NumInputs"), "NumInputs");
-  const int num_outputs = p.integer(p.get(sys, "NumOutputs"), "NumOutputs");
-  const int num_rules = p.integer(p.get(sys, "NumRules"), "NumRules");
+void read_methods(const FisParser& p, const Section& sys, SugenoSystem& s) {
   const auto method = [&](const char* key, const char* fallback) {
     const Line* v = p.find(sys, key);
     return std::pair<std::string, int>{v ? p.quoted(*v, key) : fallback, v ? v->number : sys.line};
@@ -192,90 +179,113 @@ SugenoSystem parse_fis(std::string_view text, std::string_view source) {
   s.defuzz_method = either("DefuzzMethod", "wtaver", "wtsum", "wtaver") ? DefuzzMethod::wtaver : DefuzzMethod::wtsum;
   s.imp_method = method("ImpMethod", "prod").first;
   s.agg_method = method("AggMethod", "sum").first;
+}
 
-  for (int i = 1; i <= num_inputs; ++i) {
-    const Section& sec = p.section(fmt::format("Input{}", i));
-    FuzzyInput in;
-    in.name = p.quoted(p.get(sec, "Name"), "Name");
-    read_range(p, sec, in.range_min, in.range_max);
-    const int count = p.integer(p.get(sec, "NumMFs"), "NumMFs");
-    for (int k = 1; k <= count; ++k) {
-      const std::string key = fmt::format("MF{}", k);
-      const Line& v = p.get(sec, key);
-      const MfLine mf = parse_mf(p, v, key);
-      MembershipFunction f;
-      f.name = mf.name;
-      f.kind = parse_membership_kind(mf.type, fmt::format("{}:{}", p.source(), v.number));
-      f.params = mf.params;
-      if (f.params.size() != parameter_count(f.kind)) {
-        p.fail(v.number, fmt::format("{} '{}' needs {} parameters, got {}", mf.type, mf.name, parameter_count(f.kind),
-                                     f.params.size()));
-      }
-      in.terms.push_back(f);
+FuzzyInput read_input(const FisParser& p, int i) {
+  const Section& sec = p.section(fmt::format("Input{}", i));
+  FuzzyInput in;
+  in.name = p.quoted(p.get(sec, "Name"), "Name");
+  read_range(p, sec, in.range_min, in.range_max);
+  const int count = p.integer(p.get(sec, "NumMFs"), "NumMFs");
+  for (int k = 1; k <= count; ++k) {
+    const std::string key = fmt::format("MF{}", k);
+    const Line& v = p.get(sec, key);
+    const MfLine mf = parse_mf(p, v, key);
+    MembershipFunction f;
+    f.name = mf.name;
+    f.kind = parse_membership_kind(mf.type, fmt::format("{}:{}", p.source(), v.number));
+    f.params = mf.params;
+    if (f.params.size() != parameter_count(f.kind)) {
+      p.fail(v.number, fmt::format("{} '{}' needs {} parameters, got {}", mf.type, mf.name, parameter_count(f.kind),
+                                   f.params.size()));
     }
-    s.inputs.push_back(in);
+    in.terms.push_back(f);
   }
-  for (int o = 1; o <= num_outputs; ++o) {
-    const Section& sec = p.section(fmt::format("Output{}", o));
-    FuzzyOutput out;
-    out.name = p.quoted(p.get(sec, "Name"), "Name");
-    read_range(p, sec, out.range_min, out.range_max);
-    const int count = p.integer(p.get(sec, "NumMFs"), "NumMFs");
-    for (int k = 1; k <= count; ++k) {
-      const std::string key = fmt::format("MF{}", k);
-      const Line& v = p.get(sec, key);
-      const MfLine mf = parse_mf(p, v, key);
-      if (mf.type != "constant" && mf.type != "linear") {
-        p.fail(v.number, fmt::format("Sugeno output term '{}' must be constant or linear, got '{}'", mf.name, mf.type));
-      }
-      const bool linear = mf.type == "linear";
-      const std::size_t want = linear ? static_cast<std::size_t>(num_inputs) + 1 : 1;
-      if (mf.params.size() != want) {
-        p.fail(v.number,
-               fmt::format("{} term '{}' needs {} parameters, got {}", mf.type, mf.name, want, mf.params.size()));
-      }
-      out.terms.push_back({mf.name, linear, mf.params});
+  return in;
+}
+
+FuzzyOutput read_output(const FisParser& p, int o, int num_inputs) {
+  const Section& sec = p.section(fmt::format("Output{}", o));
+  FuzzyOutput out;
+  out.name = p.quoted(p.get(sec, "Name"), "Name");
+  read_range(p, sec, out.range_min, out.range_max);
+  const int count = p.integer(p.get(sec, "NumMFs"), "NumMFs");
+  for (int k = 1; k <= count; ++k) {
+    const std::string key = fmt::format("MF{}", k);
+    const Line& v = p.get(sec, key);
+    const MfLine mf = parse_mf(p, v, key);
+    if (mf.type != "constant" && mf.type != "linear") {
+      p.fail(v.number, fmt::format("Sugeno output term '{}' must be constant or linear, got '{}'", mf.name, mf.type));
     }
-    s.outputs.push_back(out);
+    const bool linear = mf.type == "linear";
+    const std::size_t want = linear ? static_cast<std::size_t>(num_inputs) + 1 : 1;
+    if (mf.params.size() != want) {
+      p.fail(v.number,
+             fmt::format("{} term '{}' needs {} parameters, got {}", mf.type, mf.name, want, mf.params.size()));
+    }
+    out.terms.push_back({mf.name, linear, mf.params});
   }
-  const Section& rules = p.section("Rules");
-  for (const Line& line : rules.raw) {
-    // "a1 a2 ..., c1 c2 ... (w) : k"
-    const std::string& t = line.text;
-    const auto comma = t.find(',');
-    const auto open = t.find('(', comma == std::string::npos ? 0 : comma);
-    const auto close = t.find(')', open == std::string::npos ? 0 : open);
-    const auto colon = t.find(':', close == std::string::npos ? 0 : close);
-    if (comma == std::string::npos || open == std::string::npos || close == std::string::npos ||
-        colon == std::string::npos) {
-      p.fail(line.number, fmt::format("rule '{}' must look like 'a1 a2, c1 (weight) : connection'", t));
+  return out;
+}
+
+// Whitespace-separated integer term indices ("1 -2 0").
+std::vector<int> read_indices(const FisParser& p, const std::string& part, int line, const char* what) {
+  std::vector<int> v;
+  std::istringstream in(part);
+  std::string item;
+  while (in >> item) {
+    const double d = p.number(item, line, what);
+    if (d != std::floor(d) || std::abs(d) > 1e6) {
+      p.fail(line, fmt::format("{} index '{}' is not an integer term index", what, item));
     }
-    const auto ints = [&](const std::string& part, const char* what) {
-      std::vector<int> v;
-      std::istringstream in(part);
-      std::string item;
-      while (in >> item) {
-        const double d = p.number(item, line.number, what);
-        if (d != std::floor(d) || std::abs(d) > 1e6) {
-          p.fail(line.number, fmt::format("{} index '{}' is not an integer term index", what, item));
-        }
-        v.push_back(static_cast<int>(d));
-      }
-      return v;
-    };
-    FuzzyRule rule;
-    rule.antecedents = ints(t.substr(0, comma), "antecedent");
-    rule.consequents = ints(t.substr(comma + 1, open - comma - 1), "consequent");
-    rule.weight = p.number(trim(t.substr(open + 1, close - open - 1)), line.number, "weight");
-    const double connection = p.number(trim(t.substr(colon + 1)), line.number, "connection");
-    if (connection != 1.0 && connection != 2.0) p.fail(line.number, "connection must be 1 (AND) or 2 (OR)");
-    rule.use_or = connection == 2.0;
-    if (rule.antecedents.size() != static_cast<std::size_t>(num_inputs) ||
-        rule.consequents.size() != static_cast<std::size_t>(num_outputs)) {
-      p.fail(line.number, fmt::format("rule needs {} antecedents and {} consequents", num_inputs, num_outputs));
-    }
-    s.rules.push_back(rule);
+    v.push_back(static_cast<int>(d));
   }
+  return v;
+}
+
+// "a1 a2 ..., c1 c2 ... (w) : k"
+FuzzyRule read_rule(const FisParser& p, const Line& line, int num_inputs, int num_outputs) {
+  const std::string& t = line.text;
+  const auto comma = t.find(',');
+  const auto open = t.find('(', comma == std::string::npos ? 0 : comma);
+  const auto close = t.find(')', open == std::string::npos ? 0 : open);
+  const auto colon = t.find(':', close == std::string::npos ? 0 : close);
+  if (comma == std::string::npos || open == std::string::npos || close == std::string::npos ||
+      colon == std::string::npos) {
+    p.fail(line.number, fmt::format("rule '{}' must look like 'a1 a2, c1 (weight) : connection'", t));
+  }
+  FuzzyRule rule;
+  rule.antecedents = read_indices(p, t.substr(0, comma), line.number, "antecedent");
+  rule.consequents = read_indices(p, t.substr(comma + 1, open - comma - 1), line.number, "consequent");
+  rule.weight = p.number(trim(t.substr(open + 1, close - open - 1)), line.number, "weight");
+  const double connection = p.number(trim(t.substr(colon + 1)), line.number, "connection");
+  if (connection != 1.0 && connection != 2.0) p.fail(line.number, "connection must be 1 (AND) or 2 (OR)");
+  rule.use_or = connection == 2.0;
+  if (rule.antecedents.size() != static_cast<std::size_t>(num_inputs) ||
+      rule.consequents.size() != static_cast<std::size_t>(num_outputs)) {
+    p.fail(line.number, fmt::format("rule needs {} antecedents and {} consequents", num_inputs, num_outputs));
+  }
+  return rule;
+}
+
+}  // namespace
+
+SugenoSystem parse_fis(std::string_view text, std::string_view source) {
+  const FisParser p(text, source);
+  const Section& sys = p.section("System");
+  SugenoSystem s;
+  s.name = p.find(sys, "Name") ? p.quoted(p.get(sys, "Name"), "Name") : std::string(source);
+  const Line& type = p.get(sys, "Type");
+  if (p.quoted(type, "Type") != "sugeno") {
+    p.fail(type.number, fmt::format("Type {} is not supported: faultnav evaluates Sugeno systems", type.text));
+  }
+  const int num_inputs = p.integer(p.get(sys, "NumInputs"), "NumInputs");
+  const int num_outputs = p.integer(p.get(sys, "NumOutputs"), "NumOutputs");
+  const int num_rules = p.integer(p.get(sys, "NumRules"), "NumRules");
+  read_methods(p, sys, s);
+  for (int i = 1; i <= num_inputs; ++i) s.inputs.push_back(read_input(p, i));
+  for (int o = 1; o <= num_outputs; ++o) s.outputs.push_back(read_output(p, o, num_inputs));
+  for (const Line& line : p.section("Rules").raw) s.rules.push_back(read_rule(p, line, num_inputs, num_outputs));
   if (s.rules.size() != static_cast<std::size_t>(num_rules)) {
     throw Error(fmt::format("{}: NumRules={} but [Rules] has {} rules", source, num_rules, s.rules.size()));
   }
