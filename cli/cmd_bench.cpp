@@ -33,6 +33,16 @@
 #include "run_support.hpp"
 
 namespace faultnav::cli {
+
+double quantile(std::vector<double> v, double q) {
+  v.erase(std::remove_if(v.begin(), v.end(), [](double x) { return !std::isfinite(x); }), v.end());
+  if (v.empty()) return std::nan("");
+  std::sort(v.begin(), v.end());
+  const double at = q * static_cast<double>(v.size() - 1);
+  const auto below = static_cast<std::size_t>(std::floor(at));
+  const std::size_t above = std::min(below + 1, v.size() - 1);
+  return v[below] + (at - static_cast<double>(below)) * (v[above] - v[below]);
+}
 namespace {
 
 struct BenchMergeOptions {
@@ -118,18 +128,6 @@ struct Unit {
   std::size_t number = 0;  //!< across the whole sweep: the seed and the shard key
 };
 
-// The q-quantile of the finite values, interpolated between order statistics (as numpy's and
-// R's default): q = 0.5 is the median. NaN when there are none.
-double quantile(std::vector<double> v, double q) {
-  v.erase(std::remove_if(v.begin(), v.end(), [](double x) { return !std::isfinite(x); }), v.end());
-  if (v.empty()) return std::nan("");
-  std::sort(v.begin(), v.end());
-  const double at = q * static_cast<double>(v.size() - 1);
-  const auto below = static_cast<std::size_t>(std::floor(at));
-  const std::size_t above = std::min(below + 1, v.size() - 1);
-  return v[below] + (at - static_cast<double>(below)) * (v[above] - v[below]);
-}
-
 double median(const std::vector<double>& v) {
   return quantile(v, 0.5);
 }
@@ -145,8 +143,9 @@ std::string cell(double v, const char* format = "{:.3g}") {
   return std::isfinite(v) ? fmt::format(fmt::runtime(format), v) : "-";
 }
 
-// Logs, summary (Markdown, CSV, JSON) and plots from every unit file under out/units.
-nlohmann::json write_results(const std::filesystem::path& out, bool print) {
+// Every unit file under out/units, merged per experiment, ordered by map then name.
+std::pair<std::map<std::string, ExperimentRecord>, std::vector<std::string>> read_units(
+    const std::filesystem::path& out) {
   std::map<std::string, ExperimentRecord> experiments;
   std::vector<std::string> order;
   std::vector<std::filesystem::path> files;
@@ -176,104 +175,130 @@ nlohmann::json write_results(const std::filesystem::path& out, bool print) {
     const auto& eb = experiments.at(b).parameters;
     return std::make_pair(ea.at("map TEXT"), a) < std::make_pair(eb.at("map TEXT"), b);
   });
+  return {std::move(experiments), std::move(order)};
+}
 
-  std::string md =
-      "| experiment | faults | planner | runs | solved | executes under faults | median time [s] | "
-      "median time, solved [s] | median path [m] | median min clearance [m] | median effort [N²m²s] | "
-      "median time to goal [s] | collisions | time, solved: quartiles [s] |\n"
-      "|---|---|---|---:|---:|---:|---:|---:|---:|---:|---:|---:|---:|---:|\n";
-  std::string csv =
-      "experiment,map,faults,state,planner,log_name,runs,solved,executes_under_faults,median_time_s,"
-      "median_solved_time_s,median_path_length_m,median_min_clearance_m,median_control_effort,"
-      "median_time_to_goal_s,collisions,q25_solved_time_s,q75_solved_time_s\n";
-  nlohmann::json summary = nlohmann::json::array();
-  std::vector<std::string> planner_order;
-  std::map<std::pair<std::string, std::string>, std::array<double, 3>>
-      plotted;  // (faults, planner) → success, time, length
-  std::vector<std::string> fault_labels;
-  std::size_t total_runs = 0;
-  for (const auto& name : order) {
-    const ExperimentRecord& e = experiments.at(name);
-    std::ostringstream log;
-    write_ompl_log(log, e);
-    write_file_atomically(out / (name + ".log"), log.str());
-    const std::string faults = e.parameters.at("faults TEXT");
-    const std::string label = fmt::format("{} {}", e.parameters.at("map TEXT"), faults);
-    if (std::find(fault_labels.begin(), fault_labels.end(), label) == fault_labels.end()) fault_labels.push_back(label);
-    for (const auto& p : e.planners) {
-      if (std::find(planner_order.begin(), planner_order.end(), p.planner) == planner_order.end())
-        planner_order.push_back(p.planner);
-      int solved = 0, executes = 0, collisions = 0;
-      std::vector<double> time, solved_time, length, clearance, effort, to_goal;
-      for (const auto& run : p.runs) {
-        const bool exact = number(run, "solved BOOLEAN") == 1.0;
-        const int hits =
-            static_cast<int>(std::isfinite(number(run, "collisions INTEGER")) ? number(run, "collisions INTEGER") : 0);
-        collisions += hits;
-        time.push_back(number(run, "time REAL"));
-        if (exact && hits == 0) {
-          ++solved;
-          solved_time.push_back(number(run, "time REAL"));
-          length.push_back(number(run, "path length m REAL"));
-          clearance.push_back(number(run, "min clearance m REAL"));
-        }
-        if (number(run, "executes under faults BOOLEAN") == 1.0) {
-          ++executes;
-          effort.push_back(number(run, "control effort REAL"));
-          to_goal.push_back(number(run, "time to goal s REAL"));
-        }
-      }
-      total_runs += p.runs.size();
-      const double n = static_cast<double>(p.runs.size());
-      const double success = n > 0 ? solved / n : std::nan("");
-      // How far the median can move between runs: the spread of the solved runs' times.
-      const double q25 = quantile(solved_time, 0.25);
-      const double q75 = quantile(solved_time, 0.75);
-      md += fmt::format("| {} | {} | {} | {} | {:.0f} % | {:.0f} % | {} | {} | {} | {} | {} | {} | {} | {} |\n", name,
-                        faults, p.planner, p.runs.size(), 100 * success, n > 0 ? 100 * executes / n : 0.0,
-                        cell(median(time)), cell(median(solved_time)), cell(median(length), "{:.1f}"),
-                        cell(median(clearance), "{:.2f}"), cell(median(effort), "{:.0f}"),
-                        cell(median(to_goal), "{:.1f}"), collisions,
-                        std::isfinite(q25) ? fmt::format("{:.3g}–{:.3g}", q25, q75) : "-");
-      csv +=
-          fmt::format("{},{},{},{},{},{},{},{},{},{},{},{},{},{},{},{},{},{}\n", name, e.parameters.at("map TEXT"),
-                      faults, e.parameters.at("paper state TEXT"), p.planner, p.name, p.runs.size(), solved, executes,
-                      cell(median(time), "{:.6g}"), cell(median(solved_time), "{:.6g}"), cell(median(length), "{:.6g}"),
-                      cell(median(clearance), "{:.6g}"), cell(median(effort), "{:.6g}"),
-                      cell(median(to_goal), "{:.6g}"), collisions, cell(q25, "{:.6g}"), cell(q75, "{:.6g}"));
-      const auto json_number = [](double v) { return std::isfinite(v) ? nlohmann::json(v) : nlohmann::json(); };
-      summary.push_back({{"experiment", name},
-                         {"map", e.parameters.at("map TEXT")},
-                         {"faults", faults},
-                         {"state", e.parameters.at("paper state TEXT")},
-                         {"planner", p.planner},
-                         {"log_name", p.name},
-                         {"runs", p.runs.size()},
-                         {"solved", solved},
-                         {"executes_under_faults", executes},
-                         {"success_rate", json_number(success)},
-                         {"median_time_s", json_number(median(time))},
-                         {"median_solved_time_s", json_number(median(solved_time))},
-                         {"median_path_length_m", json_number(median(length))},
-                         {"median_min_clearance_m", json_number(median(clearance))},
-                         {"median_control_effort", json_number(median(effort))},
-                         {"median_time_to_goal_s", json_number(median(to_goal))},
-                         {"collisions", collisions},
-                         {"q25_solved_time_s", json_number(q25)},
-                         {"q75_solved_time_s", json_number(q75)}});
-      plotted[{label, p.planner}] = {100 * success, median(solved_time), median(length)};
+// One planner on one experiment: what summary.md, summary.csv and summary.json each show.
+struct SummaryRow {
+  std::string experiment, map, faults, state, planner, log_name;
+  std::size_t runs = 0;
+  int solved = 0, executes = 0, collisions = 0;
+  double success = 0.0, median_time = 0.0, median_solved_time = 0.0, median_length = 0.0, median_clearance = 0.0,
+         median_effort = 0.0, median_to_goal = 0.0;
+  // How far the median can move between runs: the spread of the solved runs' times.
+  double q25_solved_time = 0.0, q75_solved_time = 0.0;
+};
+
+SummaryRow summarize(const std::string& name, const ExperimentRecord& e, const PlannerRuns& p) {
+  SummaryRow row{name,
+                 e.parameters.at("map TEXT"),
+                 e.parameters.at("faults TEXT"),
+                 e.parameters.at("paper state TEXT"),
+                 p.planner,
+                 p.name};
+  row.runs = p.runs.size();
+  std::vector<double> time, solved_time, length, clearance, effort, to_goal;
+  for (const auto& run : p.runs) {
+    const bool exact = number(run, "solved BOOLEAN") == 1.0;
+    const double hits_reported = number(run, "collisions INTEGER");
+    const int hits = static_cast<int>(std::isfinite(hits_reported) ? hits_reported : 0);
+    row.collisions += hits;
+    time.push_back(number(run, "time REAL"));
+    if (exact && hits == 0) {
+      ++row.solved;
+      solved_time.push_back(number(run, "time REAL"));
+      length.push_back(number(run, "path length m REAL"));
+      clearance.push_back(number(run, "min clearance m REAL"));
+    }
+    if (number(run, "executes under faults BOOLEAN") == 1.0) {
+      ++row.executes;
+      effort.push_back(number(run, "control effort REAL"));
+      to_goal.push_back(number(run, "time to goal s REAL"));
     }
   }
-  write_file_atomically(out / "summary.md", md);
-  write_file_atomically(out / "summary.csv", csv);
-  write_file_atomically(out / "summary.json", summary.dump(2) + "\n");
-  std::vector<BarChart> charts{{"success rate (exact solution, no collision)", "success [%]", fault_labels, {}, false},
-                               {"median time to first solution (solved runs)", "time [s]", fault_labels, {}, true},
-                               {"median path length (solved runs)", "path [m]", fault_labels, {}, false}};
-  for (const auto& planner : planner_order) {
+  const double n = static_cast<double>(row.runs);
+  row.success = n > 0 ? row.solved / n : std::nan("");
+  row.median_time = median(time);
+  row.median_solved_time = median(solved_time);
+  row.median_length = median(length);
+  row.median_clearance = median(clearance);
+  row.median_effort = median(effort);
+  row.median_to_goal = median(to_goal);
+  row.q25_solved_time = quantile(solved_time, 0.25);
+  row.q75_solved_time = quantile(solved_time, 0.75);
+  return row;
+}
+
+constexpr const char* kMarkdownHeader =
+    "| experiment | faults | planner | runs | solved | executes under faults | median time [s] | "
+    "median time, solved [s] | median path [m] | median min clearance [m] | median effort [N²m²s] | "
+    "median time to goal [s] | collisions | time, solved: quartiles [s] |\n"
+    "|---|---|---|---:|---:|---:|---:|---:|---:|---:|---:|---:|---:|---:|\n";
+
+std::string markdown_row(const SummaryRow& r) {
+  const double n = static_cast<double>(r.runs);
+  return fmt::format(
+      "| {} | {} | {} | {} | {:.0f} % | {:.0f} % | {} | {} | {} | {} | {} | {} | {} | {} |\n", r.experiment, r.faults,
+      r.planner, r.runs, 100 * r.success, n > 0 ? 100 * r.executes / n : 0.0, cell(r.median_time),
+      cell(r.median_solved_time), cell(r.median_length, "{:.1f}"), cell(r.median_clearance, "{:.2f}"),
+      cell(r.median_effort, "{:.0f}"), cell(r.median_to_goal, "{:.1f}"), r.collisions,
+      std::isfinite(r.q25_solved_time) ? fmt::format("{:.3g}–{:.3g}", r.q25_solved_time, r.q75_solved_time) : "-");
+}
+
+constexpr const char* kCsvHeader =
+    "experiment,map,faults,state,planner,log_name,runs,solved,executes_under_faults,median_time_s,"
+    "median_solved_time_s,median_path_length_m,median_min_clearance_m,median_control_effort,"
+    "median_time_to_goal_s,collisions,q25_solved_time_s,q75_solved_time_s\n";
+
+std::string csv_row(const SummaryRow& r) {
+  const auto full = [](double v) { return cell(v, "{:.6g}"); };
+  return fmt::format("{},{},{},{},{},{},{},{},{},{},{},{},{},{},{},{},{},{}\n", r.experiment, r.map, r.faults, r.state,
+                     r.planner, r.log_name, r.runs, r.solved, r.executes, full(r.median_time),
+                     full(r.median_solved_time), full(r.median_length), full(r.median_clearance), full(r.median_effort),
+                     full(r.median_to_goal), r.collisions, full(r.q25_solved_time), full(r.q75_solved_time));
+}
+
+nlohmann::json json_row(const SummaryRow& r) {
+  const auto json_number = [](double v) { return std::isfinite(v) ? nlohmann::json(v) : nlohmann::json(); };
+  return {{"experiment", r.experiment},
+          {"map", r.map},
+          {"faults", r.faults},
+          {"state", r.state},
+          {"planner", r.planner},
+          {"log_name", r.log_name},
+          {"runs", r.runs},
+          {"solved", r.solved},
+          {"executes_under_faults", r.executes},
+          {"success_rate", json_number(r.success)},
+          {"median_time_s", json_number(r.median_time)},
+          {"median_solved_time_s", json_number(r.median_solved_time)},
+          {"median_path_length_m", json_number(r.median_length)},
+          {"median_min_clearance_m", json_number(r.median_clearance)},
+          {"median_control_effort", json_number(r.median_effort)},
+          {"median_time_to_goal_s", json_number(r.median_to_goal)},
+          {"collisions", r.collisions},
+          {"q25_solved_time_s", json_number(r.q25_solved_time)},
+          {"q75_solved_time_s", json_number(r.q75_solved_time)}};
+}
+
+// Success, time and length per (map and faults) × planner, as bars: summary.png and .svg.
+void write_summary_charts(const std::filesystem::path& out, const std::vector<SummaryRow>& rows) {
+  std::vector<std::string> labels;
+  std::vector<std::string> planners;
+  std::map<std::pair<std::string, std::string>, std::array<double, 3>> plotted;
+  for (const SummaryRow& r : rows) {
+    const std::string label = fmt::format("{} {}", r.map, r.faults);
+    if (std::find(labels.begin(), labels.end(), label) == labels.end()) labels.push_back(label);
+    if (std::find(planners.begin(), planners.end(), r.planner) == planners.end()) planners.push_back(r.planner);
+    plotted[{label, r.planner}] = {100 * r.success, r.median_solved_time, r.median_length};
+  }
+  std::vector<BarChart> charts{{"success rate (exact solution, no collision)", "success [%]", labels, {}, false},
+                               {"median time to first solution (solved runs)", "time [s]", labels, {}, true},
+                               {"median path length (solved runs)", "path [m]", labels, {}, false}};
+  for (const auto& planner : planners) {
     for (std::size_t c = 0; c < charts.size(); ++c) {
       Series s{planner, {}, {}};
-      for (const auto& label : fault_labels) {
+      for (const auto& label : labels) {
         const auto it = plotted.find({label, planner});
         s.y.push_back(it == plotted.end() ? std::nan("") : it->second[c]);
       }
@@ -281,6 +306,35 @@ nlohmann::json write_results(const std::filesystem::path& out, bool print) {
     }
   }
   for (const char* ext : {".png", ".svg"}) write_bar_charts(out / (std::string("summary") + ext), charts);
+}
+
+// Logs, summary (Markdown, CSV, JSON) and plots from every unit file under out/units.
+nlohmann::json write_results(const std::filesystem::path& out, bool print) {
+  const auto [experiments, order] = read_units(out);
+  std::vector<SummaryRow> rows;
+  std::size_t total_runs = 0;
+  for (const auto& name : order) {
+    const ExperimentRecord& e = experiments.at(name);
+    std::ostringstream log;
+    write_ompl_log(log, e);
+    write_file_atomically(out / (name + ".log"), log.str());
+    for (const auto& p : e.planners) {
+      rows.push_back(summarize(name, e, p));
+      total_runs += p.runs.size();
+    }
+  }
+  std::string md = kMarkdownHeader;
+  std::string csv = kCsvHeader;
+  nlohmann::json summary = nlohmann::json::array();
+  for (const SummaryRow& r : rows) {
+    md += markdown_row(r);
+    csv += csv_row(r);
+    summary.push_back(json_row(r));
+  }
+  write_file_atomically(out / "summary.md", md);
+  write_file_atomically(out / "summary.csv", csv);
+  write_file_atomically(out / "summary.json", summary.dump(2) + "\n");
+  write_summary_charts(out, rows);
   if (print) {
     std::cout << md;
     std::cerr << fmt::format(

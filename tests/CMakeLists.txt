@@ -44,6 +44,7 @@ if(FAULTNAV_BUILD_CLI)
   faultnav_add_test(test_cli SOURCES test_cli.cpp test_bad_input.cpp LIBS faultnav::scene nlohmann_json::nlohmann_json)
   target_compile_definitions(test_cli PRIVATE FAULTNAV_CLI="$<TARGET_FILE:faultnav_cli>")
   add_dependencies(test_cli faultnav_cli)
+  faultnav_add_test(test_app SOURCES test_bench_summary.cpp LIBS faultnav_app)
 endif()
 
 # The README's cluster recipes (examples/cluster/) run for real with a small sweep: a throw-away
