@@ -57,21 +57,9 @@ std::string ms(double seconds) {
   return std::isnan(seconds) ? "-" : fmt::format("{:.0f}", 1000 * seconds);
 }
 
-int run_fdi_sweep(const FdiSweepOptions& options) {
-  if (options.jobs < 1 || options.jobs > 256) throw Error("--jobs: must be in 1..256");
-  if (!(options.hours > 0.0) || options.hours > 1e4) throw Error("--hours: must be in (0, 10000]");
-  const LoadedMap loaded = load_map(options.map);
-  if (loaded.scenario.missions.empty()) {
-    throw Error(
-        fmt::format("{}: the map has no start and goal (give --start and --goal)", loaded.scenario.source.string()));
-  }
-  const auto noise = parse_number_list(options.noise, "--noise");
-  const auto thresholds = parse_number_list(options.thresholds, "--thresholds");
-  const auto debounce = parse_number_list(options.debounce, "--debounce");
-  const auto fault_times = parse_number_list(options.fault_times, "--fault-times");
-  for (double t : fault_times) {
-    if (t < 0) throw Error(fmt::format("--fault-times: {} must be >= 0", t));
-  }
+// The noise × threshold × debounce grid, each point validated.
+std::vector<SweepPoint> sweep_points(const std::vector<double>& noise, const std::vector<double>& thresholds,
+                                     const std::vector<double>& debounce) {
   std::vector<SweepPoint> points;
   for (double sigma : noise) {
     for (double r : thresholds) {
@@ -87,12 +75,138 @@ int run_fdi_sweep(const FdiSweepOptions& options) {
       }
     }
   }
+  return points;
+}
+
+// Latency in the closed loop: each wheel fails alone at each time, with the commands the
+// controller really sends then (a wheel commanded below r* is not seen until it is).
+void measure_latency(SweepPoint& p, const LoadedMap& loaded, const MecanumModel& model, const FuzzyRuleBases& rules,
+                     RunOptions o, const std::vector<double>& fault_times) {
+  o.fdi = p.fdi;
+  for (int wheel = 1; wheel <= 4; ++wheel) {
+    for (double t : fault_times) {
+      const std::vector<FaultEvent> schedule{{t, FaultSet::parse(std::to_string(wheel))}};
+      const RunResult r =
+          run_closed_loop(model, loaded.world, rules, loaded.scenario.missions[0], FaultSet{}, schedule, o);
+      ++p.runs;
+      p.reached += r.reached ? 1 : 0;
+      p.closed_loop_false_alarms += r.fdi.false_alarms;
+      for (const auto& d : r.fdi.detections) {
+        if (d.fault_time_s >= r.time_s) continue;  // the run ended before the fault
+        if (d.latency_s()) {
+          p.latencies_s.push_back(*d.latency_s());
+        } else {
+          ++p.missed;
+        }
+      }
+    }
+  }
+}
+
+constexpr const char* kCsvHeader =
+    "noise_std,residual_std_Nm,threshold_Nm,debounce_samples,simulated_hours,false_alarms,false_alarms_per_hour,"
+    "expected_false_alarms_per_hour,median_latency_s,max_latency_s,missed,runs,reached,closed_loop_false_alarms\n";
+constexpr const char* kMarkdownHeader =
+    "| σ [N·m, A] | r* [N·m] | debounce | false alarms / h (simulated) | expected / h | latency median / max [ms] | "
+    "missed | reached |\n"
+    "|---:|---:|---:|---:|---:|---:|---:|---:|\n";
+
+nlohmann::json json_row(const SweepPoint& p, double residual_std_Nm) {
+  const double med = median(p.latencies_s);
+  const double worst = maximum(p.latencies_s);
+  return {{"noise_std", p.fdi.torque_noise_std_Nm},
+          {"residual_std_Nm", residual_std_Nm},
+          {"threshold_Nm", p.fdi.residual_threshold_Nm},
+          {"debounce_samples", p.fdi.debounce_samples},
+          {"simulated_hours", p.simulated.hours},
+          {"false_alarms", p.simulated.false_alarms},
+          {"false_alarms_per_hour", p.simulated.per_hour()},
+          {"expected_false_alarms_per_hour", p.expected_per_hour},
+          {"median_latency_s", std::isnan(med) ? nlohmann::json() : nlohmann::json(med)},
+          {"max_latency_s", std::isnan(worst) ? nlohmann::json() : nlohmann::json(worst)},
+          {"missed", p.missed},
+          {"runs", p.runs},
+          {"reached", p.reached},
+          {"closed_loop_false_alarms", p.closed_loop_false_alarms}};
+}
+
+std::string csv_row(const SweepPoint& p, double residual_std_Nm) {
+  const double med = median(p.latencies_s);
+  const double worst = maximum(p.latencies_s);
+  return fmt::format(
+      "{},{:.6g},{},{},{},{},{:.6g},{:.6g},{},{},{},{},{},{}\n", p.fdi.torque_noise_std_Nm, residual_std_Nm,
+      p.fdi.residual_threshold_Nm, p.fdi.debounce_samples, p.simulated.hours, p.simulated.false_alarms,
+      p.simulated.per_hour(), p.expected_per_hour, std::isnan(med) ? "" : fmt::format("{:.4f}", med),
+      std::isnan(worst) ? "" : fmt::format("{:.4f}", worst), p.missed, p.runs, p.reached, p.closed_loop_false_alarms);
+}
+
+std::string markdown_row(const SweepPoint& p) {
+  return fmt::format("| {} | {} | {} | {:.3g} | {:.2g} | {} / {} | {} | {}/{} |\n", p.fdi.torque_noise_std_Nm,
+                     p.fdi.residual_threshold_Nm, p.fdi.debounce_samples, p.simulated.per_hour(), p.expected_per_hour,
+                     ms(median(p.latencies_s)), ms(maximum(p.latencies_s)), p.missed, p.reached, p.runs);
+}
+
+// One chart per debounce: log10 expected false alarms per hour and median latency over r*,
+// one line per noise level (simulated counts are in the CSV; most are 0 where it matters).
+void write_fdi_charts(const std::filesystem::path& out, const std::vector<SweepPoint>& points,
+                      const std::vector<double>& noise, const std::vector<double>& debounce) {
+  std::vector<Chart> alarms;
+  std::vector<Chart> latency;
+  for (double d : debounce) {
+    Chart a{fmt::format("false alarms, debounce {} (log10 per hour, expected; floor -6)", d),
+            "threshold r* [N m]",
+            "log10 alarms/h",
+            {}};
+    Chart l{fmt::format("detection latency, debounce {} (median of single-wheel faults)", d),
+            "threshold r* [N m]",
+            "latency [ms]",
+            {}};
+    for (double sigma : noise) {
+      Series sa{fmt::format("sigma {}", sigma), {}, {}};
+      Series sl{fmt::format("sigma {}", sigma), {}, {}};
+      for (const auto& p : points) {
+        if (p.fdi.torque_noise_std_Nm != sigma || p.fdi.debounce_samples != static_cast<int>(d)) continue;
+        sa.x.push_back(p.fdi.residual_threshold_Nm);
+        sa.y.push_back(std::max(-6.0, std::log10(std::max(p.expected_per_hour, 1e-300))));
+        const double med = median(p.latencies_s);
+        if (!std::isnan(med)) {
+          sl.x.push_back(p.fdi.residual_threshold_Nm);
+          sl.y.push_back(1000 * med);
+        }
+      }
+      a.series.push_back(std::move(sa));
+      l.series.push_back(std::move(sl));
+    }
+    alarms.push_back(std::move(a));
+    latency.push_back(std::move(l));
+  }
+  for (const char* ext : {".png", ".svg"}) {
+    write_charts(out / (std::string("fdi_false_alarms") + ext), alarms);
+    write_charts(out / (std::string("fdi_latency") + ext), latency);
+  }
+}
+
+int run_fdi_sweep(const FdiSweepOptions& options) {
+  if (options.jobs < 1 || options.jobs > 256) throw Error("--jobs: must be in 1..256");
+  if (!(options.hours > 0.0) || options.hours > 1e4) throw Error("--hours: must be in (0, 10000]");
+  const LoadedMap loaded = load_map(options.map);
+  if (loaded.scenario.missions.empty()) {
+    throw Error(
+        fmt::format("{}: the map has no start and goal (give --start and --goal)", loaded.scenario.source.string()));
+  }
+  const auto noise = parse_number_list(options.noise, "--noise");
+  const auto debounce = parse_number_list(options.debounce, "--debounce");
+  const auto fault_times = parse_number_list(options.fault_times, "--fault-times");
+  for (double t : fault_times) {
+    if (t < 0) throw Error(fmt::format("--fault-times: {} must be >= 0", t));
+  }
+  std::vector<SweepPoint> points = sweep_points(noise, parse_number_list(options.thresholds, "--thresholds"), debounce);
   const FuzzyRuleBases rules = load_rules("");
   const MecanumModel model(loaded.robot);
-  const Mission& mission = loaded.scenario.missions[0];
   RunOptions base = run_options_for(loaded.scenario);
   base.record_trajectory = false;
   base.seed = options.seed;
+  const double torque_constant_NmA = loaded.robot.torque_constant_NmA;
   Progress progress(points.size(), "FDI configurations", options.quiet);
   const auto point_name = [&](std::size_t i) {
     return fmt::format("noise {:g}, r* {:g} N·m, debounce {}", points[i].fdi.torque_noise_std_Nm,
@@ -100,67 +214,20 @@ int run_fdi_sweep(const FdiSweepOptions& options) {
   };
   run_parallel(points.size(), options.jobs, progress, point_name, [&](std::size_t i) {
     SweepPoint& p = points[i];
-    p.expected_per_hour =
-        expected_false_alarms_per_hour(p.fdi, loaded.robot.torque_constant_NmA, base.control_period_s);
-    p.simulated = simulate_false_alarms(p.fdi, loaded.robot.torque_constant_NmA, base.control_period_s, options.hours,
-                                        options.seed + i);
-    // Latency in the closed loop: each wheel fails alone at each time, with the commands the
-    // controller really sends then (a wheel commanded below r* is not seen until it is).
-    RunOptions o = base;
-    o.fdi = p.fdi;
-    for (int wheel = 1; wheel <= 4; ++wheel) {
-      for (double t : fault_times) {
-        const std::vector<FaultEvent> schedule{{t, FaultSet::parse(std::to_string(wheel))}};
-        const RunResult r = run_closed_loop(model, loaded.world, rules, mission, FaultSet{}, schedule, o);
-        ++p.runs;
-        p.reached += r.reached ? 1 : 0;
-        p.closed_loop_false_alarms += r.fdi.false_alarms;
-        for (const auto& d : r.fdi.detections) {
-          if (d.fault_time_s >= r.time_s) continue;  // the run ended before the fault
-          if (d.latency_s()) {
-            p.latencies_s.push_back(*d.latency_s());
-          } else {
-            ++p.missed;
-          }
-        }
-      }
-    }
+    p.expected_per_hour = expected_false_alarms_per_hour(p.fdi, torque_constant_NmA, base.control_period_s);
+    p.simulated =
+        simulate_false_alarms(p.fdi, torque_constant_NmA, base.control_period_s, options.hours, options.seed + i);
+    measure_latency(p, loaded, model, rules, base, fault_times);
   });
 
   nlohmann::json all = nlohmann::json::array();
-  std::string csv =
-      "noise_std,residual_std_Nm,threshold_Nm,debounce_samples,simulated_hours,false_alarms,false_alarms_per_hour,"
-      "expected_false_alarms_per_hour,median_latency_s,max_latency_s,missed,runs,reached,closed_loop_false_alarms\n";
-  std::string table =
-      "| σ [N·m, A] | r* [N·m] | debounce | false alarms / h (simulated) | expected / h | latency median / max [ms] | "
-      "missed | reached |\n"
-      "|---:|---:|---:|---:|---:|---:|---:|---:|\n";
+  std::string csv = kCsvHeader;
+  std::string table = kMarkdownHeader;
   for (const auto& p : points) {
-    const double med = median(p.latencies_s);
-    const double worst = maximum(p.latencies_s);
-    all.push_back({{"noise_std", p.fdi.torque_noise_std_Nm},
-                   {"residual_std_Nm", residual_noise_std_Nm(p.fdi, loaded.robot.torque_constant_NmA)},
-                   {"threshold_Nm", p.fdi.residual_threshold_Nm},
-                   {"debounce_samples", p.fdi.debounce_samples},
-                   {"simulated_hours", p.simulated.hours},
-                   {"false_alarms", p.simulated.false_alarms},
-                   {"false_alarms_per_hour", p.simulated.per_hour()},
-                   {"expected_false_alarms_per_hour", p.expected_per_hour},
-                   {"median_latency_s", std::isnan(med) ? nlohmann::json() : nlohmann::json(med)},
-                   {"max_latency_s", std::isnan(worst) ? nlohmann::json() : nlohmann::json(worst)},
-                   {"missed", p.missed},
-                   {"runs", p.runs},
-                   {"reached", p.reached},
-                   {"closed_loop_false_alarms", p.closed_loop_false_alarms}});
-    csv += fmt::format("{},{:.6g},{},{},{},{},{:.6g},{:.6g},{},{},{},{},{},{}\n", p.fdi.torque_noise_std_Nm,
-                       residual_noise_std_Nm(p.fdi, loaded.robot.torque_constant_NmA), p.fdi.residual_threshold_Nm,
-                       p.fdi.debounce_samples, p.simulated.hours, p.simulated.false_alarms, p.simulated.per_hour(),
-                       p.expected_per_hour, std::isnan(med) ? "" : fmt::format("{:.4f}", med),
-                       std::isnan(worst) ? "" : fmt::format("{:.4f}", worst), p.missed, p.runs, p.reached,
-                       p.closed_loop_false_alarms);
-    table += fmt::format("| {} | {} | {} | {:.3g} | {:.2g} | {} / {} | {} | {}/{} |\n", p.fdi.torque_noise_std_Nm,
-                         p.fdi.residual_threshold_Nm, p.fdi.debounce_samples, p.simulated.per_hour(),
-                         p.expected_per_hour, ms(med), ms(worst), p.missed, p.reached, p.runs);
+    const double residual_std_Nm = residual_noise_std_Nm(p.fdi, torque_constant_NmA);
+    all.push_back(json_row(p, residual_std_Nm));
+    csv += csv_row(p, residual_std_Nm);
+    table += markdown_row(p);
   }
   if (!options.out_dir.empty()) {
     const std::filesystem::path out = options.out_dir;
@@ -168,48 +235,9 @@ int run_fdi_sweep(const FdiSweepOptions& options) {
     write_file_atomically(out / "fdi_sweep.csv", csv);
     write_file_atomically(out / "fdi_sweep.json", all.dump(2) + "\n");
     write_file_atomically(out / "fdi_sweep.md", table);
-    // One chart per debounce: log10 expected false alarms per hour and median latency over r*,
-    // one line per noise level (simulated counts are in the CSV; most are 0 where it matters).
-    std::vector<Chart> alarms;
-    std::vector<Chart> latency;
-    for (double d : debounce) {
-      Chart a{fmt::format("false alarms, debounce {} (log10 per hour, expected; floor -6)", d),
-              "threshold r* [N m]",
-              "log10 alarms/h",
-              {}};
-      Chart l{fmt::format("detection latency, debounce {} (median of single-wheel faults)", d),
-              "threshold r* [N m]",
-              "latency [ms]",
-              {}};
-      for (double sigma : noise) {
-        Series sa{fmt::format("sigma {}", sigma), {}, {}};
-        Series sl{fmt::format("sigma {}", sigma), {}, {}};
-        for (const auto& p : points) {
-          if (p.fdi.torque_noise_std_Nm != sigma || p.fdi.debounce_samples != static_cast<int>(d)) continue;
-          sa.x.push_back(p.fdi.residual_threshold_Nm);
-          sa.y.push_back(std::max(-6.0, std::log10(std::max(p.expected_per_hour, 1e-300))));
-          const double med = median(p.latencies_s);
-          if (!std::isnan(med)) {
-            sl.x.push_back(p.fdi.residual_threshold_Nm);
-            sl.y.push_back(1000 * med);
-          }
-        }
-        a.series.push_back(std::move(sa));
-        l.series.push_back(std::move(sl));
-      }
-      alarms.push_back(std::move(a));
-      latency.push_back(std::move(l));
-    }
-    for (const char* ext : {".png", ".svg"}) {
-      write_charts(out / (std::string("fdi_false_alarms") + ext), alarms);
-      write_charts(out / (std::string("fdi_latency") + ext), latency);
-    }
+    write_fdi_charts(out, points, noise, debounce);
   }
-  if (options.json) {
-    std::cout << all.dump(2) << "\n";
-  } else {
-    std::cout << table;
-  }
+  std::cout << (options.json ? all.dump(2) + "\n" : table);
   return kExitOk;
 }
 
