@@ -76,12 +76,95 @@ std::string independent_collision_check(const CollisionWorld& world, const RunRe
   return "";
 }
 
+// Loads one map for verify and appends its cases (one per mission × fault set); a mission whose
+// start or goal is in collision or out of bounds fails its cases instead of the command.
+LoadedVerifyMap load_verify_map(const VerifyOptions& options, std::size_t m, const std::vector<FaultSet>& sets,
+                                std::vector<VerifyCase>& cases) {
+  LoadedVerifyMap loaded;
+  ScenarioOverrides overrides = options.map_flags.overrides();
+  overrides.validate_missions = false;
+  loaded.scenario = load_scenario(options.maps[m], overrides);  // malformed input: exit 2
+  for (const auto& warning : loaded.scenario.warnings) std::cerr << "faultnav: warning: " << warning << "\n";
+  loaded.robot = scenario_robot(loaded.scenario, options.robot_file);
+  loaded.model = std::make_unique<MecanumModel>(loaded.robot);
+  loaded.world = std::make_unique<CollisionWorld>(make_collision_world(loaded.scenario, loaded.robot));
+  if (loaded.scenario.missions.empty()) {
+    throw Error(fmt::format("{}: the map has no start/goal mission to verify", loaded.scenario.source.string()));
+  }
+  for (std::size_t k = 0; k < loaded.scenario.missions.size(); ++k) {
+    std::string invalid;
+    Scenario one = loaded.scenario;
+    one.missions = {loaded.scenario.missions[k]};
+    try {
+      validate_missions(one, *loaded.world);
+    } catch (const Error& e) {
+      invalid = e.what();
+    }
+    for (const auto set : sets) {
+      VerifyCase c;
+      c.map = m;
+      c.mission = k;
+      c.faults = set;
+      c.invalid = invalid;
+      cases.push_back(std::move(c));
+    }
+  }
+  return loaded;
+}
+
+// Drives one case and judges it: reached, and no collision or boundary violation by the
+// loop's own account or by an independent re-check of the trajectory.
+void run_case(VerifyCase& c, const LoadedVerifyMap& map, const FuzzyRuleBases& rules, const FdiParameters& fdi,
+              const VerifyOptions& options) {
+  c.state = std::string(to_string(classify(c.faults)));
+  if (!c.invalid.empty()) {
+    c.outcome = "invalid_mission";
+    c.message = c.invalid;
+    return;
+  }
+  RunOptions o = run_options_for(map.scenario);
+  if (options.max_sim_time_s) o.max_sim_time_s = *options.max_sim_time_s;
+  o.seed = options.seed;
+  o.fdi = fdi;
+  const Mission& mission = map.scenario.missions[c.mission];
+  const RunResult r =
+      drive(options.planner, *map.model, *map.world, rules, mission, c.faults, map.scenario.fault_schedule, o);
+  c.outcome = std::string(to_string(r.outcome));
+  c.message = r.message;
+  c.path_length_m = r.path_length_m;
+  c.min_clearance_m = r.min_clearance_m;
+  c.wall_time_s = r.wall_time_s;
+  const std::string check = r.outcome == Outcome::uncontrollable ? "" : independent_collision_check(*map.world, r);
+  if (!check.empty()) {
+    c.outcome = "collision";
+    c.message = check;
+  }
+  c.passed = r.reached && check.empty() && r.collisions == 0 && r.boundary_violations == 0;
+}
+
+nlohmann::json case_json(const VerifyCase& c, const LoadedVerifyMap& map) {
+  return {{"map", map.scenario.source.string()},
+          {"map_index", c.map},
+          {"map_name", map.scenario.name},
+          {"mission", map.scenario.missions[c.mission].name},
+          {"faults", c.faults.wheels()},
+          {"faults_name", c.faults.to_string()},
+          {"state", c.state},
+          {"passed", c.passed},
+          {"outcome", c.outcome},
+          {"message", c.message},
+          {"path_length_m", c.path_length_m},
+          {"min_clearance_m", c.min_clearance_m},
+          {"wall_time_s", c.wall_time_s}};
+}
+
 }  // namespace
 
 VerifyReport verify_maps(const VerifyOptions& options) {
   if (options.jobs < 1 || options.jobs > 256) throw Error("--jobs: must be in 1..256");
   if (options.max_sim_time_s && (!std::isfinite(*options.max_sim_time_s) || *options.max_sim_time_s <= 0.0)) {
-    throw Error(fmt::format("--max-time: must be a finite positive number of seconds, got {}", *options.max_sim_time_s));
+    throw Error(
+        fmt::format("--max-time: must be a finite positive number of seconds, got {}", *options.max_sim_time_s));
   }
   // Explicit S6 sets are kept (and fail as uncontrollable); "all" is the 11 controllable ones.
   const std::vector<FaultSet> sets = parse_fault_list(options.faults);
@@ -90,38 +173,7 @@ VerifyReport verify_maps(const VerifyOptions& options) {
   options.fdi.apply(fdi);
   std::vector<LoadedVerifyMap> maps;
   std::vector<VerifyCase> cases;
-  for (std::size_t m = 0; m < options.maps.size(); ++m) {
-    LoadedVerifyMap loaded;
-    ScenarioOverrides overrides = options.map_flags.overrides();
-    overrides.validate_missions = false;  // a start or goal in collision fails its cases, below
-    loaded.scenario = load_scenario(options.maps[m], overrides);  // malformed input: exit 2
-    for (const auto& warning : loaded.scenario.warnings) std::cerr << "faultnav: warning: " << warning << "\n";
-    loaded.robot = scenario_robot(loaded.scenario, options.robot_file);
-    loaded.model = std::make_unique<MecanumModel>(loaded.robot);
-    loaded.world = std::make_unique<CollisionWorld>(make_collision_world(loaded.scenario, loaded.robot));
-    if (loaded.scenario.missions.empty()) {
-      throw Error(fmt::format("{}: the map has no start/goal mission to verify", loaded.scenario.source.string()));
-    }
-    for (std::size_t k = 0; k < loaded.scenario.missions.size(); ++k) {
-      std::string invalid;
-      Scenario one = loaded.scenario;
-      one.missions = {loaded.scenario.missions[k]};
-      try {
-        validate_missions(one, *loaded.world);  // a start or goal in collision fails the case
-      } catch (const Error& e) {
-        invalid = e.what();
-      }
-      for (const auto set : sets) {
-        VerifyCase c;
-        c.map = m;
-        c.mission = k;
-        c.faults = set;
-        c.invalid = invalid;
-        cases.push_back(std::move(c));
-      }
-    }
-    maps.push_back(std::move(loaded));
-  }
+  for (std::size_t m = 0; m < options.maps.size(); ++m) maps.push_back(load_verify_map(options, m, sets, cases));
 
   const auto start_time = std::chrono::steady_clock::now();
   Progress progress(cases.size(), "verify", options.quiet);
@@ -130,54 +182,14 @@ VerifyReport verify_maps(const VerifyOptions& options) {
     return fmt::format("{} {} faults {}: {}", maps[c.map].scenario.name, maps[c.map].scenario.missions[c.mission].name,
                        c.faults.to_string(), c.passed ? "pass" : "FAIL (" + c.outcome + ")");
   };
-  run_parallel(cases.size(), options.jobs, progress, case_name, [&](std::size_t i) {
-    VerifyCase& c = cases[i];
-    const LoadedVerifyMap& map = maps[c.map];
-    c.state = std::string(to_string(classify(c.faults)));
-    if (!c.invalid.empty()) {
-      c.outcome = "invalid_mission";
-      c.message = c.invalid;
-    } else {
-      RunOptions o = run_options_for(map.scenario);
-      if (options.max_sim_time_s) o.max_sim_time_s = *options.max_sim_time_s;
-      o.seed = options.seed;
-      o.fdi = fdi;
-      const Mission& mission = map.scenario.missions[c.mission];
-      const RunResult r =
-          drive(options.planner, *map.model, *map.world, rules, mission, c.faults, map.scenario.fault_schedule, o);
-      c.outcome = std::string(to_string(r.outcome));
-      c.message = r.message;
-      c.path_length_m = r.path_length_m;
-      c.min_clearance_m = r.min_clearance_m;
-      c.wall_time_s = r.wall_time_s;
-      const std::string check = r.outcome == Outcome::uncontrollable ? "" : independent_collision_check(*map.world, r);
-      if (!check.empty()) {
-        c.outcome = "collision";
-        c.message = check;
-      }
-      c.passed = r.reached && check.empty() && r.collisions == 0 && r.boundary_violations == 0;
-    }
-  });
-  const double total_time = std::chrono::duration<double>(std::chrono::steady_clock::now() - start_time).count();
+  run_parallel(cases.size(), options.jobs, progress, case_name,
+               [&](std::size_t i) { run_case(cases[i], maps[cases[i].map], rules, fdi, options); });
 
   VerifyReport report;
-  report.total_time_s = total_time;
-  for (const auto& c : cases) report.failures += c.passed ? 0 : 1;
+  report.total_time_s = std::chrono::duration<double>(std::chrono::steady_clock::now() - start_time).count();
   for (const auto& c : cases) {
-    const auto& map = maps[c.map];
-    report.cases.push_back({{"map", map.scenario.source.string()},
-                            {"map_index", c.map},
-                            {"map_name", map.scenario.name},
-                            {"mission", map.scenario.missions[c.mission].name},
-                            {"faults", c.faults.wheels()},
-                            {"faults_name", c.faults.to_string()},
-                            {"state", c.state},
-                            {"passed", c.passed},
-                            {"outcome", c.outcome},
-                            {"message", c.message},
-                            {"path_length_m", c.path_length_m},
-                            {"min_clearance_m", c.min_clearance_m},
-                            {"wall_time_s", c.wall_time_s}});
+    report.failures += c.passed ? 0 : 1;
+    report.cases.push_back(case_json(c, maps[c.map]));
   }
   return report;
 }
