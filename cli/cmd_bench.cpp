@@ -8,6 +8,7 @@
 // merged shards give exactly the runs one unsharded invocation gives.
 
 #include <fmt/format.h>
+#include <fmt/ranges.h>
 #include <sys/wait.h>
 #include <unistd.h>
 #include <CLI/CLI.hpp>
@@ -393,7 +394,7 @@ std::vector<Experiment> bench_experiments(const BenchOptions& options) {
                    loaded.scenario.missions[0],
                    set,
                    loaded.scenario.goal_tolerance_m,
-                   loaded.scenario.time_limit_s > 0.0 ? loaded.scenario.time_limit_s : 600.0};
+                   run_options_for(loaded.scenario).max_sim_time_s};
       e.name = experiment_name(loaded.scenario.name, set);
       experiments.push_back(std::move(e));
     }
@@ -617,8 +618,7 @@ void add_bench_commands(CLI::App& app, CommandRunner& runner) {
   options->map_flags.add_map_flags(*bench);
   bench
       ->add_option("--planners", options->planners,
-                   "Comma-separated: fuzzy, hybrid, RRTConnect, RRTstar, PRMstar, BITstar, "
-                   "KPIECE1, RRT, EST, PRM, cRRT, cKPIECE1, cSST, cEST, cPDST")
+                   fmt::format("Comma-separated: {}", fmt::join(benchmark_planner_names(), ", ")))
       ->capture_default_str();
   bench->add_option("--faults", options->faults, "Fault sets: all (the 11 controllable) or none,1,24,...")
       ->capture_default_str();

@@ -27,7 +27,8 @@ void RunCommandOptions::add_to(CLI::App& command) {
       ->check(CLI::IsMember({"fuzzy", "hybrid"}));
   command.add_option("--rules", rules_dir, "Directory with run_to_goal.fis and obstacle_avoidance.fis");
   command.add_option("--seed", seed, "Sensor-noise seed")->check(non_negative_integer());
-  command.add_option("--max-time", max_sim_time_s, "Time-out [s] (default: the map's time_limit_s, else 600)");
+  command.add_option("--max-time", max_sim_time_s,
+                     fmt::format("Time-out [s] (default: the map's time_limit_s, else {:g})", kDefaultMaxSimTime_s));
   command.add_option("--control-period", control_period_s, "Control period [s]");
   command.add_option("--influence-range", influence_range_m, "d_o: obstacle controller range [m]");
   command.add_option("--repulsion-gain", repulsion_gain, "alpha: weight of the obstacle controller");

@@ -282,7 +282,7 @@ void add_verify_commands(CLI::App& app, CommandRunner& runner) {
   verify->add_option("--seed", options->seed, "Sensor-noise seed")->check(non_negative_integer());
   options->fdi.add_to(*verify);
   verify->add_option("--max-time", options->max_sim_time_s,
-                     "Time-out per case [s] (default: the map's time_limit_s, else 600)");
+                     fmt::format("Time-out per case [s] (default: the map's time_limit_s, else {:g})", kDefaultMaxSimTime_s));
   verify->add_flag("--json", options->json, "Print JSON instead of the table");
   verify->add_flag("--quiet", options->quiet, "No progress on stderr");
   verify->callback([&runner, options] { runner = [options] { return run_verify(*options); }; });

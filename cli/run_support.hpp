@@ -28,7 +28,7 @@ struct RunCommandOptions {
   bool quiet = false;  // no progress on stderr (sweep)
   bool no_fdi = false;
   std::uint64_t seed = 1;
-  std::optional<double> max_sim_time_s;  // unset: the map's time_limit_s, else 600 s
+  std::optional<double> max_sim_time_s;  // unset: the map's time_limit_s, else kDefaultMaxSimTime_s
   double control_period_s = 0.02;
   double influence_range_m = ControllerParameters{}.influence_range_m;
   double repulsion_gain = ControllerParameters{}.repulsion_gain;

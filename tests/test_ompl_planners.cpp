@@ -15,6 +15,7 @@
 #include <cmath>
 
 #include "faultnav/ompl/fuzzy_planner.hpp"
+#include "faultnav/ompl/planner_benchmark.hpp"
 #include "faultnav/ompl/ompl_problem.hpp"
 #include "faultnav/robot/error.hpp"
 #include "test_support.hpp"
@@ -274,6 +275,38 @@ TEST(ClosedLoop, FollowsViaPointsInOrder) {
   EXPECT_LT(closest_second, o.via_radius_m + 0.1);
   EXPECT_LT(first_index, second_index);
   EXPECT_GT(r.path_length_m, 50.0);  // the detour, not the 40 m direct route
+}
+
+}  // namespace
+}  // namespace faultnav
+
+namespace faultnav {
+namespace {
+
+// Every registry entry makes a planner of its name on its own kind of problem, and the kind
+// decides the split of a benchmark's planners.
+TEST(PlannerRegistry, EveryEntryMakesItsPlannerOnItsProblem) {
+  ompl::msg::setLogLevel(ompl::msg::LOG_WARN);
+  const auto& p = paper();
+  BenchmarkProblem problem{"paper", p.model, p.world, p.rules, p.scenario.missions[0], FaultSet{}};
+  const auto geometric = make_geometric_setup(p.world, p.scenario.missions[0], 0.5);
+  const auto control = make_control_setup(p.model, p.world, p.scenario.missions[0], FaultSet{}, 0.5);
+  std::size_t geometric_count = 0;
+  for (const PlannerEntry& entry : planner_registry()) {
+    const bool is_geometric = entry.kind == PlannerKind::geometric;
+    geometric_count += is_geometric ? 1 : 0;
+    EXPECT_EQ(is_geometric_planner(entry.name), is_geometric) << entry.name;
+    EXPECT_EQ(find_planner(entry.name), &entry);
+    const ob::SpaceInformationPtr si =
+        is_geometric ? geometric->getSpaceInformation() : ob::SpaceInformationPtr(control->getSpaceInformation());
+    const ob::PlannerPtr planner = entry.make(si, problem);
+    ASSERT_NE(planner, nullptr) << entry.name;
+    EXPECT_EQ(planner->getSpaceInformation(), si) << entry.name;
+  }
+  EXPECT_EQ(geometric_count, 8U);
+  EXPECT_EQ(benchmark_planner_names().size(), 15U);
+  EXPECT_EQ(find_planner("cRRTConnect"), nullptr);
+  EXPECT_FALSE(is_geometric_planner("nonsense"));
 }
 
 }  // namespace

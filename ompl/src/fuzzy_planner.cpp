@@ -117,7 +117,6 @@ FuzzyPlanner::FuzzyPlanner(const ob::SpaceInformationPtr& si, std::shared_ptr<co
     : ob::Planner(si, name), model_(std::move(model)), world_(std::move(world)), rules_(std::move(rules)) {
   specs_.approximateSolutions = true;
   specs_.directed = true;
-  options_.max_sim_time_s = 600.0;
   declare_parameters();
 }
 

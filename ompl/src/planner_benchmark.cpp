@@ -1,6 +1,7 @@
 #include "faultnav/ompl/planner_benchmark.hpp"
 
 #include <fmt/format.h>
+#include <fmt/ranges.h>
 
 #include <ompl/base/PlannerStatus.h>
 #include <ompl/config.h>
@@ -27,6 +28,7 @@
 #include <ctime>
 #include <limits>
 #include <sstream>
+#include <type_traits>
 
 #include "faultnav/ompl/fuzzy_planner.hpp"
 #include "faultnav/ompl/ompl_problem.hpp"
@@ -37,17 +39,6 @@ namespace faultnav {
 namespace ob = ompl::base;
 namespace oc = ompl::control;
 namespace og = ompl::geometric;
-
-const std::vector<std::string>& benchmark_planner_names() {
-  static const std::vector<std::string> names{"fuzzy",   "hybrid",   "RRTConnect", "RRTstar", "PRMstar",
-                                              "BITstar", "KPIECE1",  "RRT",        "EST",     "PRM",
-                                              "cRRT",    "cKPIECE1", "cSST",       "cEST",    "cPDST"};
-  return names;
-}
-
-bool is_geometric_planner(const std::string& name) {
-  return name != "fuzzy" && name != "hybrid" && !name.starts_with('c');
-}
 
 std::string experiment_name(const std::string& map_name, FaultSet faults) {
   return fmt::format("{}_faults_{}", map_name, faults.to_string());
@@ -70,40 +61,33 @@ void set_property(RunProperties& run, const std::string& key, bool value) {
   run.insert_or_assign(key, std::string(value ? "1" : "0"));
 }
 
-ob::PlannerPtr make_geometric_planner(const std::string& name, const ob::SpaceInformationPtr& si) {
-  ob::PlannerPtr p;
-  if (name == "RRTConnect") p = std::make_shared<og::RRTConnect>(si);
-  if (name == "RRTstar") p = std::make_shared<og::RRTstar>(si);
-  if (name == "PRMstar") p = std::make_shared<og::PRMstar>(si);
-  if (name == "BITstar") p = std::make_shared<og::BITstar>(si);
-  if (name == "KPIECE1") p = std::make_shared<og::KPIECE1>(si);
-  if (name == "RRT") p = std::make_shared<og::RRT>(si);
-  if (name == "EST") p = std::make_shared<og::EST>(si);
-  if (name == "PRM") p = std::make_shared<og::PRM>(si);
-  if (!p) throw Error(fmt::format("unknown geometric planner '{}'", name));
-  p->setName(name);
-  return p;
+template <typename Planner>
+PlannerEntry ompl_planner(const char* name, PlannerKind kind) {
+  return {name, kind, [](const ob::SpaceInformationPtr& si, const BenchmarkProblem&) -> ob::PlannerPtr {
+            if constexpr (std::is_constructible_v<Planner, const oc::SpaceInformationPtr&>) {
+              return std::make_shared<Planner>(std::static_pointer_cast<oc::SpaceInformation>(si));
+            } else {
+              return std::make_shared<Planner>(si);
+            }
+          }};
 }
 
-ob::PlannerPtr make_control_planner(const std::string& name, const oc::SpaceInformationPtr& si,
-                                    const BenchmarkProblem& problem) {
-  ob::PlannerPtr p;
-  if (name == "fuzzy" || name == "hybrid") {
-    auto fuzzy = std::make_shared<FuzzyControlPlanner>(si, problem.model, problem.world, problem.rules);
-    fuzzy->set_hybrid(name == "hybrid");
-    fuzzy->run_options().max_sim_time_s = problem.max_drive_time_s;
-    p = fuzzy;
+PlannerEntry fuzzy_planner(const char* name, bool hybrid) {
+  return {name, PlannerKind::control, [hybrid](const ob::SpaceInformationPtr& si, const BenchmarkProblem& problem) {
+            auto fuzzy = std::make_shared<FuzzyControlPlanner>(si, problem.model, problem.world, problem.rules);
+            fuzzy->set_hybrid(hybrid);
+            fuzzy->run_options().max_sim_time_s = problem.max_drive_time_s;
+            return ob::PlannerPtr(fuzzy);
+          }};
+}
+
+ob::PlannerPtr make_planner(const std::string& name, const ob::SpaceInformationPtr& si,
+                            const BenchmarkProblem& problem) {
+  const PlannerEntry* entry = find_planner(name);
+  if (entry == nullptr) {
+    throw Error(fmt::format("unknown planner '{}' (known: {})", name, fmt::join(benchmark_planner_names(), ", ")));
   }
-  if (name == "cRRT") p = std::make_shared<oc::RRT>(si);
-  if (name == "cKPIECE1") p = std::make_shared<oc::KPIECE1>(si);
-  if (name == "cSST") p = std::make_shared<oc::SST>(si);
-  if (name == "cEST") p = std::make_shared<oc::EST>(si);
-  if (name == "cPDST") p = std::make_shared<oc::PDST>(si);
-  if (!p)
-    throw Error(
-        fmt::format("unknown planner '{}' (known: fuzzy, hybrid, RRTConnect, RRTstar, PRMstar, BITstar, KPIECE1, "
-                    "RRT, EST, PRM, cRRT, cKPIECE1, cSST, cEST, cPDST)",
-                    name));
+  ob::PlannerPtr p = entry->make(si, problem);
   p->setName(name);
   return p;
 }
@@ -165,6 +149,45 @@ void collect(ExperimentRecord& record, const ompl::tools::Benchmark::CompleteExp
 
 }  // namespace
 
+const std::vector<PlannerEntry>& planner_registry() {
+  static const std::vector<PlannerEntry> registry{
+      fuzzy_planner("fuzzy", false),
+      fuzzy_planner("hybrid", true),
+      ompl_planner<og::RRTConnect>("RRTConnect", PlannerKind::geometric),
+      ompl_planner<og::RRTstar>("RRTstar", PlannerKind::geometric),
+      ompl_planner<og::PRMstar>("PRMstar", PlannerKind::geometric),
+      ompl_planner<og::BITstar>("BITstar", PlannerKind::geometric),
+      ompl_planner<og::KPIECE1>("KPIECE1", PlannerKind::geometric),
+      ompl_planner<og::RRT>("RRT", PlannerKind::geometric),
+      ompl_planner<og::EST>("EST", PlannerKind::geometric),
+      ompl_planner<og::PRM>("PRM", PlannerKind::geometric),
+      ompl_planner<oc::RRT>("cRRT", PlannerKind::control),
+      ompl_planner<oc::KPIECE1>("cKPIECE1", PlannerKind::control),
+      ompl_planner<oc::SST>("cSST", PlannerKind::control),
+      ompl_planner<oc::EST>("cEST", PlannerKind::control),
+      ompl_planner<oc::PDST>("cPDST", PlannerKind::control),
+  };
+  return registry;
+}
+
+const PlannerEntry* find_planner(const std::string& name) {
+  for (const PlannerEntry& entry : planner_registry()) {
+    if (entry.name == name) return &entry;
+  }
+  return nullptr;
+}
+
+std::vector<std::string> benchmark_planner_names() {
+  std::vector<std::string> names;
+  for (const PlannerEntry& entry : planner_registry()) names.push_back(entry.name);
+  return names;
+}
+
+bool is_geometric_planner(const std::string& name) {
+  const PlannerEntry* entry = find_planner(name);
+  return entry != nullptr && entry->kind == PlannerKind::geometric;
+}
+
 ExperimentRecord run_benchmark_experiment(const BenchmarkProblem& problem, const std::vector<std::string>& planners,
                                           double time_limit_s, int run_index, double memory_limit_mb) {
   if (!(time_limit_s > 0.0) || !std::isfinite(time_limit_s)) {
@@ -194,7 +217,7 @@ ExperimentRecord run_benchmark_experiment(const BenchmarkProblem& problem, const
     auto setup = make_geometric_setup(problem.world, problem.mission, problem.goal_tolerance_m);
     ompl::tools::Benchmark benchmark(*setup, record.name);
     for (const auto& name : geometric_names)
-      benchmark.addPlanner(make_geometric_planner(name, setup->getSpaceInformation()));
+      benchmark.addPlanner(make_planner(name, setup->getSpaceInformation(), problem));
     benchmark.setPostRunEvent([&](const ob::PlannerPtr&, ompl::tools::Benchmark::RunProperties& run) {
       set_property(run, "executes under faults BOOLEAN", false);
       if (!setup->haveSolutionPath()) return;
@@ -227,7 +250,7 @@ ExperimentRecord run_benchmark_experiment(const BenchmarkProblem& problem, const
         make_control_setup(problem.model, problem.world, problem.mission, problem.faults, problem.goal_tolerance_m);
     ompl::tools::Benchmark benchmark(*setup, record.name);
     for (const auto& name : control_names)
-      benchmark.addPlanner(make_control_planner(name, setup->getSpaceInformation(), problem));
+      benchmark.addPlanner(make_planner(name, setup->getSpaceInformation(), problem));
     benchmark.setPostRunEvent([&](const ob::PlannerPtr&, ompl::tools::Benchmark::RunProperties& run) {
       set_property(run, "executes under faults BOOLEAN", false);
       if (!setup->haveSolutionPath()) return;

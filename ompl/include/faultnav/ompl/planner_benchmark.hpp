@@ -8,20 +8,40 @@
 //! ompl::tools::Benchmark runs whose planners are merged into one log. Every planner stops at
 //! its first exact solution, so "time" is the time to the first solution.
 
+#include <functional>
 #include <map>
 #include <ostream>
 #include <string>
 #include <vector>
 
+#include <ompl/base/Planner.h>
+
 #include "faultnav/planner/closed_loop.hpp"
 
 namespace faultnav {
 
-//! Planner names the benchmark knows: "fuzzy" and "hybrid" (FuzzyControlPlanner without and
-//! with route guidance, on the control problem);
-//! geometric RRTConnect, RRTstar, PRMstar, BITstar, KPIECE1, RRT, EST, PRM; kinodynamic cRRT,
-//! cKPIECE1, cSST, cEST, cPDST.
-[[nodiscard]] const std::vector<std::string>& benchmark_planner_names();
+struct BenchmarkProblem;
+
+//! Which problem a benchmark planner solves: the geometric SE(2) setup or the kinodynamic one.
+enum class PlannerKind { geometric, control };
+
+//! One planner the benchmark knows: its name on the command line and in the logs, its problem,
+//! and how to make it on that problem's space information.
+struct PlannerEntry {
+  std::string name;
+  PlannerKind kind;
+  std::function<ompl::base::PlannerPtr(const ompl::base::SpaceInformationPtr&, const BenchmarkProblem&)> make;
+};
+
+//! Every planner the benchmark knows, in the order `bench` lists them: "fuzzy" and "hybrid"
+//! (FuzzyControlPlanner without and with route guidance, on the control problem); geometric
+//! RRTConnect, RRTstar, PRMstar, BITstar, KPIECE1, RRT, EST, PRM; kinodynamic cRRT, cKPIECE1,
+//! cSST, cEST, cPDST.
+[[nodiscard]] const std::vector<PlannerEntry>& planner_registry();
+//! The registry entry of `name`, or nullptr.
+[[nodiscard]] const PlannerEntry* find_planner(const std::string& name);
+//! The registry's names, in order.
+[[nodiscard]] std::vector<std::string> benchmark_planner_names();
 [[nodiscard]] bool is_geometric_planner(const std::string& name);
 
 struct BenchmarkProblem {
@@ -32,7 +52,7 @@ struct BenchmarkProblem {
   Mission mission;
   FaultSet faults;
   double goal_tolerance_m = 0.5;
-  double max_drive_time_s = 600.0;  //!< simulated time the fuzzy and hybrid planners may drive
+  double max_drive_time_s = kDefaultMaxSimTime_s;  //!< simulated time the fuzzy and hybrid planners may drive
 };
 
 //! "paper_faults_24": the experiment name (also the log's file stem).

@@ -19,6 +19,9 @@ namespace faultnav {
 enum class Outcome { reached, collision, out_of_bounds, stuck, timeout, uncontrollable, cancelled };
 [[nodiscard]] std::string_view to_string(Outcome outcome);
 
+//! The simulated time a run may take when neither the scene nor the caller says [s].
+inline constexpr double kDefaultMaxSimTime_s = 600.0;
+
 struct RunOptions {
   ControllerParameters controller;
   FdiParameters fdi;
@@ -28,7 +31,7 @@ struct RunOptions {
   double integration_step_s = 0.01;  //!< ≤ control_period_s; the period is split evenly
   //! Simulated time the run may take (the robot's clock, not the wall clock that OMPL's
   //! solve(seconds) limits).
-  double max_sim_time_s = 600.0;
+  double max_sim_time_s = kDefaultMaxSimTime_s;
   double stuck_time_s = 30.0;     //!< stuck: the goal distance has not improved by
   double stuck_progress_m = 0.5;  //!< stuck_progress_m within stuck_time_s
   double goal_tolerance_m = 0.5;
