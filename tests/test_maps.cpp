@@ -9,6 +9,7 @@
 
 #include <ompl/util/RandomNumbers.h>
 
+#include "faultnav/collision/planar_distance.hpp"
 #include "faultnav/ompl/fuzzy_planner.hpp"
 #include "faultnav/ompl/hybrid_planner.hpp"
 #include "faultnav/ompl/ompl_problem.hpp"
@@ -42,8 +43,46 @@ const FuzzyRuleBases& rules() {
   return r;
 }
 
+// A reference for check_motion that shares none of its method: no FCL and no conservative
+// advancement, but the footprint rectangle against every ground polygon (separating axis
+// test) and the bounds, at poses no footprint point moves more than 1 cm between.
+bool sampled_motion_is_free(const CollisionWorld& world, const Pose2& a, const Pose2& b) {
+  const Footprint& f = world.footprint();
+  const double radius = 0.5 * std::hypot(f.length_m, f.width_m);
+  const double turn = std::remainder(b.theta_rad - a.theta_rad, 2.0 * M_PI);
+  const double sweep = std::hypot(b.x_m - a.x_m, b.y_m - a.y_m) + radius * std::abs(turn);
+  const int steps = std::max(1, static_cast<int>(std::ceil(sweep / 0.01)));
+  const auto polygons = world.ground_polygons();
+  const Bounds2& bounds = world.bounds();
+  for (int k = 0; k <= steps; ++k) {
+    const double t = static_cast<double>(k) / steps;
+    const Pose2 p{a.x_m + t * (b.x_m - a.x_m), a.y_m + t * (b.y_m - a.y_m), a.theta_rad + t * turn};
+    const PlanarRectangle footprint{{p.x_m, p.y_m}, p.theta_rad, 0.5 * f.length_m, 0.5 * f.width_m};
+    for (const double sx : {-1.0, 1.0}) {
+      for (const double sy : {-1.0, 1.0}) {
+        const double cx = p.x_m + sx * footprint.half_length_m * std::cos(p.theta_rad) -
+                          sy * footprint.half_width_m * std::sin(p.theta_rad);
+        const double cy = p.y_m + sx * footprint.half_length_m * std::sin(p.theta_rad) +
+                          sy * footprint.half_width_m * std::cos(p.theta_rad);
+        if (!bounds.contains(cx, cy)) return false;
+      }
+    }
+    for (const auto& polygon : polygons) {
+      if (rectangle_polygon_overlap(footprint, polygon)) return false;
+    }
+  }
+  return true;
+}
+
 const std::vector<std::string> kMaps{"paper",  "u_trap",    "maze",   "narrow_passage", "goal_near_wall",
                                      "forest", "warehouse", "office", "house",          "building"};
+
+TEST(Maps, TheSampledReferenceSeesWalls) {
+  const LoadedMap paper = load("paper");
+  EXPECT_TRUE(sampled_motion_is_free(paper.world, {10, 10, 0}, {12, 10, 0.5}));
+  EXPECT_FALSE(sampled_motion_is_free(paper.world, {10, 10, M_PI / 4}, {35, 35, M_PI / 4}));  // wall between
+  EXPECT_FALSE(sampled_motion_is_free(paper.world, {10, 10, 0}, {-5, 10, 0}));               // out of bounds
+}
 
 TEST(Maps, EveryMissionHasACollisionFreePath) {
   for (const auto& name : kMaps) {
@@ -54,10 +93,10 @@ TEST(Maps, EveryMissionHasACollisionFreePath) {
     const Mission& mission = m.scenario.missions[0];
     const auto route = plan_route(m.world, mission.start, mission.goal, m.scenario.goal_tolerance_m, 0.0, 20.0);
     ASSERT_TRUE(route.has_value());
-    // Re-check the route independently: every segment swept by conservative advancement.
+    // Re-check the route independently of the planner's own motion check.
     Pose2 previous = mission.start;
     for (std::size_t i = 1; i < route->size(); ++i) {
-      ASSERT_TRUE(check_motion(m.world, (*route)[i - 1], (*route)[i]).free) << "segment " << i;
+      ASSERT_TRUE(sampled_motion_is_free(m.world, (*route)[i - 1], (*route)[i])) << "segment " << i;
       previous = (*route)[i];
     }
     EXPECT_LE(std::hypot(previous.x_m - mission.goal.x(), previous.y_m - mission.goal.y()),
@@ -111,6 +150,22 @@ TEST(Hybrid, GetsOutOfTrapsThePaperControllerIsStuckIn) {
     for (const auto& s : hybrid.run.trajectory) ASSERT_TRUE(m.world.is_valid(s.state.pose)) << "t = " << s.time_s;
     EXPECT_FALSE(hybrid.routes.empty());
   }
+}
+
+// The untracked scheme (an any-heading SE(2) route, the fuzzy controller steering to via points
+// on it) stays a working option.
+TEST(Hybrid, UntrackedRoutesAreFollowedByViaPoints) {
+  const LoadedMap m = load("u_trap");
+  RunOptions o;
+  o.goal_tolerance_m = m.scenario.goal_tolerance_m;
+  HybridOptions h;
+  h.track_route = false;
+  h.route_time_s = 20.0;
+  const HybridRunResult r = run_hybrid(m.model, m.world, rules(), m.scenario.missions[0], FaultSet{}, {}, o, h);
+  EXPECT_EQ(r.run.outcome, Outcome::reached) << r.run.message;
+  EXPECT_EQ(r.run.collisions, 0);
+  ASSERT_FALSE(r.routes.empty());
+  for (const auto& s : r.run.trajectory) ASSERT_TRUE(m.world.is_valid(s.state.pose)) << "t = " << s.time_s;
 }
 
 TEST(Hybrid, DriveKinematicsTurnAboutAStillPivotAndDriveAlongARealizableAxis) {

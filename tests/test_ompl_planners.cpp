@@ -150,6 +150,37 @@ TEST(FuzzyPlanner, ControlPlannerKeepsThePropagatorsFaultSet) {
   ompl::msg::setLogLevel(ompl::msg::LOG_WARN);
 }
 
+// Every tuning value of the controller and the hybrid planner is an OMPL parameter, so a
+// benchmark can sweep it; each reaches the field it names and refuses a bad value.
+TEST(FuzzyPlanner, TuningValuesAreParameters) {
+  ompl::msg::setLogLevel(ompl::msg::LOG_NONE);
+  const auto& p = paper();
+  auto setup = make_geometric_setup(p.world, p.scenario.missions[0], 0.5);
+  FuzzyPlanner planner(setup->getSpaceInformation(), p.model, p.world, p.rules);
+  auto& params = planner.params();
+  EXPECT_TRUE(params.setParam("look_ahead_time", "0.7"));
+  EXPECT_DOUBLE_EQ(planner.run_options().controller.look_ahead_time_s, 0.7);
+  EXPECT_TRUE(params.setParam("heading_gain", "3"));
+  EXPECT_DOUBLE_EQ(planner.run_options().controller.heading_gain_per_s, 3.0);
+  EXPECT_TRUE(params.setParam("escape_steps", "40"));
+  EXPECT_EQ(planner.run_options().controller.escape_steps, 40);
+  EXPECT_TRUE(params.setParam("route_time", "4"));
+  EXPECT_DOUBLE_EQ(planner.hybrid_options().route_time_s, 4.0);
+  EXPECT_TRUE(params.setParam("max_replans", "2"));
+  EXPECT_EQ(planner.hybrid_options().max_replans, 2);
+  EXPECT_EQ(params.getParam("stop_margin")->getValue(), "0.08");
+  for (const auto& [name, value] : std::vector<std::pair<std::string, std::string>>{
+           {"speed_margin", "1.5"}, {"look_ahead_time", "0"}, {"escape_steps", "0"}, {"stop_margin", "-0.1"},
+           {"route_time", "nan"}, {"max_replans", "-1"}}) {
+    EXPECT_FALSE(params.setParam(name, value)) << name << " = " << value;
+  }
+  EXPECT_DOUBLE_EQ(planner.run_options().controller.look_ahead_time_s, 0.7);  // kept
+  // Each declared value passes the validators the run applies.
+  EXPECT_NO_THROW(validate(planner.run_options(), "parameters"));
+  EXPECT_NO_THROW(validate(planner.hybrid_options(), "parameters"));
+  ompl::msg::setLogLevel(ompl::msg::LOG_WARN);
+}
+
 // setParam answers false on a bad value and keeps the old one; it never throws out of OMPL.
 TEST(FuzzyPlanner, SetParamRefusesBadValues) {
   ompl::msg::setLogLevel(ompl::msg::LOG_ERROR);

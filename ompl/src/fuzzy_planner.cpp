@@ -41,6 +41,9 @@ bool positive(double v) {
 bool non_negative(double v) {
   return std::isfinite(v) && v >= 0.0;
 }
+bool fraction(double v) {
+  return std::isfinite(v) && v > 0.0 && v <= 1.0;
+}
 
 // Setters for CheckedParam: store the value (when it passes `check`).
 std::function<bool(const double&)> assign_if(bool (*check)(double), double& field) {
@@ -120,6 +123,66 @@ FuzzyPlanner::FuzzyPlanner(const ob::SpaceInformationPtr& si, std::shared_ptr<co
   declare_parameters();
 }
 
+// Every tuning value of the controller and the hybrid planner, under its field's name less the
+// unit, so that a benchmark can sweep it.
+void FuzzyPlanner::declare_tuning_parameters() {
+  struct Tuning {
+    const char* name;
+    double* field;
+    bool (*check)(double);
+    const char* range;
+  };
+  ControllerParameters& c = options_.controller;
+  HybridOptions& h = hybrid_options_;
+  const std::initializer_list<Tuning> tunings{
+      {"max_speed", &c.max_speed_mps, positive, "0.1:0.1:2.0"},
+      {"max_yaw_rate", &c.max_yaw_rate_radps, positive, "0.1:0.1:2.0"},
+      {"goal_slow_radius", &c.goal_slow_radius_m, positive, "0.5:0.5:5.0"},
+      {"twist_gain", &c.twist_gain_per_s, positive, "1:1:10"},
+      {"speed_margin", &c.speed_margin, fraction, "0.5:0.1:1.0"},
+      {"reverse_angle", &c.reverse_angle_rad, positive, "1.6:0.2:3.1"},
+      {"approach_gain", &c.approach_gain_per_s, positive, "0.2:0.2:2.0"},
+      {"stop_margin", &c.stop_margin_m, non_negative, "0.0:0.02:0.2"},
+      {"look_ahead_range", &c.look_ahead_range_m, non_negative, "0.2:0.2:2.0"},
+      {"look_ahead_time", &c.look_ahead_time_s, positive, "0.1:0.1:1.0"},
+      {"frontal_angle", &c.frontal_angle_rad, positive, "0.4:0.2:1.6"},
+      {"frontal_range", &c.frontal_range_m, non_negative, "0.5:0.25:2.0"},
+      {"frontal_minimum", &c.frontal_minimum, non_negative, "0.0:0.1:1.0"},
+      {"escape_speed_fraction", &c.escape_speed_fraction, positive, "0.1:0.1:1.0"},
+      {"align_angle", &c.align_angle_rad, positive, "0.2:0.1:1.5"},
+      {"segment_stop_deceleration", &c.segment_stop_deceleration_mps2, positive, "0.1:0.1:1.0"},
+      {"heading_gain", &c.heading_gain_per_s, positive, "0.5:0.5:5.0"},
+      {"offset_pivot_yaw_rate", &c.offset_pivot_yaw_rate_radps, positive, "0.05:0.05:0.5"},
+      {"stuck_progress", &options_.stuck_progress_m, positive, "0.1:0.1:2.0"},
+      {"route_time", &h.route_time_s, positive, "0.5:0.5:10"},
+      {"full_mobility_clearance", &h.full_mobility_clearance_m, non_negative, "0.0:0.1:1.0"},
+      {"reduced_mobility_clearance", &h.reduced_mobility_clearance_m, non_negative, "0.0:0.1:1.5"},
+      {"hybrid_stuck_time", &h.stuck_time_s, positive, "5:5:60"},
+      {"hybrid_influence_range", &h.influence_range_m, positive, "0.5:0.1:3.0"},
+  };
+  for (const Tuning& t : tunings) {
+    double* field = t.field;
+    add_param<double>(t.name, assign_if(t.check, *field), [field] { return *field; });
+    params_[t.name].setRangeSuggestion(t.range);
+  }
+  add_param<int>(
+      "escape_steps",
+      [&c](const int& v) {
+        if (v < 1 || v > 100000) return false;
+        c.escape_steps = v;
+        return true;
+      },
+      [&c] { return c.escape_steps; });
+  add_param<int>(
+      "max_replans",
+      [&h](const int& v) {
+        if (v < 0 || v > 1000) return false;
+        h.max_replans = v;
+        return true;
+      },
+      [&h] { return h.max_replans; });
+}
+
 void FuzzyPlanner::declare_parameters() {
   // The parameters live in RunOptions; each setter checks its value, so that setParam returns
   // false (with OMPL's warning) on a bad one instead of storing it or throwing.
@@ -148,11 +211,13 @@ void FuzzyPlanner::declare_parameters() {
         return true;
       },
       [this] { return static_cast<unsigned int>(options_.seed); });
-  add_param<double>("max_sim_time", assign_if(positive, options_.max_sim_time_s), [this] { return options_.max_sim_time_s; });
+  add_param<double>("max_sim_time", assign_if(positive, options_.max_sim_time_s),
+                    [this] { return options_.max_sim_time_s; });
   add_param<double>("stuck_time", assign_if(positive, options_.stuck_time_s), [this] { return options_.stuck_time_s; });
   add_param<bool>("hybrid", assign_to(hybrid_), [this] { return hybrid_; });
   add_param<bool>("exact_obstacle_distance", assign_to(options_.exact_obstacle_distance),
                   [this] { return options_.exact_obstacle_distance; });
+  declare_tuning_parameters();
   params_["hybrid"].setRangeSuggestion("0,1");
   params_["exact_obstacle_distance"].setRangeSuggestion("0,1");
   params_["influence_range"].setRangeSuggestion("0.5:0.1:5.0");

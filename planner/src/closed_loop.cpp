@@ -45,6 +45,18 @@ void validate(const RunOptions& o, std::string_view source) {
   require_positive(o.via_radius_m, source, "via_radius_m");
   require_non_negative(o.clock_start_s, source, "clock_start_s");
   require_finite(o.start_twist, source, "start_twist");
+  if (o.tracked_route) {
+    const TrackedRoute& r = *o.tracked_route;
+    require_positive(r.look_ahead_m, source, "tracked_route.look_ahead_m");
+    require_positive(r.heading_tolerance_rad, source, "tracked_route.heading_tolerance_rad");
+    require_positive(r.arrival_tolerance_m, source, "tracked_route.arrival_tolerance_m");
+    require_positive(r.rest_speed_mps, source, "tracked_route.rest_speed_mps");
+    require_positive(r.rest_yaw_rate_radps, source, "tracked_route.rest_yaw_rate_radps");
+    require_positive(r.longest_brake_s, source, "tracked_route.longest_brake_s");
+    for (std::size_t i = 0; i < r.poses.size(); ++i) {
+      require_finite(r.poses[i], source, fmt::format("tracked_route.poses[{}]", i));
+    }
+  }
   if (o.integration_step_s > o.control_period_s) {
     throw Error(fmt::format("{}: integration_step_s ({}) must not exceed control_period_s ({})", source,
                             o.integration_step_s, o.control_period_s));
@@ -195,12 +207,10 @@ class ClosedLoop {
 
   // Braking for an unplanned fault ends at rest (or after the longest brake): the route is handed back.
   bool brake_finished() {
-    constexpr double kRestSpeed_mps = 0.01;
-    constexpr double kRestYawRate_radps = 0.01;
-    constexpr double kLongestBrake_s = 10.0;
-    const bool at_rest = std::hypot(state_.twist.vx_mps, state_.twist.vy_mps) < kRestSpeed_mps &&
-                         std::abs(state_.twist.omega_radps) < kRestYawRate_radps;
-    if (!at_rest && t_ - tracker_.brake_start_s() <= kLongestBrake_s) return false;
+    const TrackedRoute& route = *options_.tracked_route;
+    const bool at_rest = std::hypot(state_.twist.vx_mps, state_.twist.vy_mps) < route.rest_speed_mps &&
+                         std::abs(state_.twist.omega_radps) < route.rest_yaw_rate_radps;
+    if (!at_rest && t_ - tracker_.brake_start_s() <= route.longest_brake_s) return false;
     result_.route_invalidated = true;
     finish(Outcome::stuck,
            fmt::format("the FDI reported faults {} at t = {:.2f} s: the route for {} no longer fits",

@@ -12,19 +12,6 @@
 #include "faultnav/robot/field_checks.hpp"
 
 namespace faultnav {
-namespace {
-constexpr double kReverseAngle_rad = 2.6;    // ~150°
-constexpr double kApproachGain_per_s = 0.6;  // speed toward an obstacle ahead per metre of gap
-constexpr double kStopMargin_m = 0.08;
-constexpr double kLookAheadRange_m = 0.6;  // check commands by look-ahead within this clearance
-constexpr double kLookAheadTime_s = 0.5;
-constexpr double kFrontalAngle_rad = 1.2;  // obstacle "in front" of the drive direction: ±70°
-constexpr double kFrontalRange_m = 1.0;
-constexpr double kFrontalMinimum = 0.7;  // |u_rep| at least this for an obstacle in front
-constexpr int kEscapeSteps = 60;         // control periods an escape lasts
-constexpr double kAlignAngle_rad = 0.6;  // turn before driving when the goal is this far off
-constexpr double kEscapeSpeed = 0.4;     // fraction of the top speed and yaw rate
-}  // namespace
 
 void validate(const ControllerParameters& p, std::string_view source) {
   require_positive(p.influence_range_m, source, "influence_range_m");
@@ -35,6 +22,22 @@ void validate(const ControllerParameters& p, std::string_view source) {
   require_positive(p.twist_gain_per_s, source, "twist_gain_per_s");
   require_positive(p.speed_margin, source, "speed_margin");
   if (p.speed_margin > 1.0) throw Error(fmt::format("{}: field 'speed_margin' must be <= 1", source));
+  require_positive(p.reverse_angle_rad, source, "reverse_angle_rad");
+  require_positive(p.approach_gain_per_s, source, "approach_gain_per_s");
+  require_non_negative(p.stop_margin_m, source, "stop_margin_m");
+  require_non_negative(p.look_ahead_range_m, source, "look_ahead_range_m");
+  require_positive(p.look_ahead_time_s, source, "look_ahead_time_s");
+  require_positive(p.frontal_angle_rad, source, "frontal_angle_rad");
+  require_non_negative(p.frontal_range_m, source, "frontal_range_m");
+  require_non_negative(p.frontal_minimum, source, "frontal_minimum");
+  if (p.escape_steps < 1 || p.escape_steps > 100000) {
+    throw Error(fmt::format("{}: field 'escape_steps' must be in 1..100000, got {}", source, p.escape_steps));
+  }
+  require_positive(p.escape_speed_fraction, source, "escape_speed_fraction");
+  require_positive(p.align_angle_rad, source, "align_angle_rad");
+  require_positive(p.segment_stop_deceleration_mps2, source, "segment_stop_deceleration_mps2");
+  require_positive(p.heading_gain_per_s, source, "heading_gain_per_s");
+  require_positive(p.offset_pivot_yaw_rate_radps, source, "offset_pivot_yaw_rate_radps");
 }
 
 FuzzyRuleBases FuzzyRuleBases::load_shipped() {
@@ -97,24 +100,24 @@ BodyVector FaultTolerantController::safe_twist(const RobotState& state, const Bo
     const BodyVector twist = 0.5 * (current + kinematics_.realizable * candidate);
     Pose2 p = state.pose;
     constexpr int kSteps = 5;
-    const double dt = kLookAheadTime_s / kSteps;
+    const double dt = params_.look_ahead_time_s / kSteps;
     for (int k = 0; k < kSteps; ++k) {
       const Eigen::Vector3d w = body_to_world(p.theta_rad, twist);
       p = {p.x_m + dt * w.x(), p.y_m + dt * w.y(), p.theta_rad + dt * w.z()};
     }
     return world_ == nullptr ? clearance : world_->clearance(p);
   };
-  const double floor_m = std::min(clearance, kStopMargin_m);
+  const double floor_m = std::min(clearance, params_.stop_margin_m);
   const auto safe = [&](const BodyVector& c) {
     const double ahead = predicted_clearance(c);
-    return ahead >= floor_m && (ahead >= clearance || ahead >= kStopMargin_m);
+    return ahead >= floor_m && (ahead >= clearance || ahead >= params_.stop_margin_m);
   };
   // Escape: when neither the command, nor a slower one, nor turning in place is safe, move for
   // a while (ignoring the fuzzy command) the realizable way that opens the most clearance:
   // back or forth along the drive axis, turning, or — where the wheels allow — sideways.
   const auto escape = [&]() {
-    const double v = kEscapeSpeed * speed_cap_mps_;
-    const double w = kEscapeSpeed * yaw_cap_radps_;
+    const double v = params_.escape_speed_fraction * speed_cap_mps_;
+    const double w = params_.escape_speed_fraction * yaw_cap_radps_;
     const Eigen::Vector2d side(-drive.y(), drive.x());
     std::vector<BodyVector> moves;
     for (const double sv : {-1.0, 1.0}) {
@@ -147,7 +150,7 @@ BodyVector FaultTolerantController::safe_twist(const RobotState& state, const Bo
                                          desired.z() * kinematics_.turn_lateral_mps_per_radps.y(), desired.z())}) {
     if (safe(c)) return c;
   }
-  escape_steps_ = kEscapeSteps;
+  escape_steps_ = params_.escape_steps;
   return escape();
 }
 
@@ -162,7 +165,7 @@ ControlCommand FaultTolerantController::compute(const RobotState& state, const E
   const double axis_angle = std::atan2(kinematics_.drive_axis.y(), kinematics_.drive_axis.x());
   const double current_error =
       wrap_angle(goal_bearing_body - axis_angle - (direction_sign_ > 0 ? 0.0 : std::numbers::pi));
-  if (kinematics_.reversible && std::abs(current_error) > kReverseAngle_rad &&
+  if (kinematics_.reversible && std::abs(current_error) > params_.reverse_angle_rad &&
       nearest.distance_m > params_.influence_range_m) {
     direction_sign_ = -direction_sign_;
   }
@@ -181,9 +184,9 @@ ControlCommand FaultTolerantController::compute(const RobotState& state, const E
     // Deadlock breaker: with an obstacle in front, the rules pass it on the goal's side, so
     // their output changes sign as the goal crosses the drive axis and can cancel the
     // attraction exactly. The side chosen first is kept until the obstacle is out of range.
-    if (std::abs(obstacle_angle) < kFrontalAngle_rad && nearest.distance_m < kFrontalRange_m) {
+    if (std::abs(obstacle_angle) < params_.frontal_angle_rad && nearest.distance_m < params_.frontal_range_m) {
       if (avoid_side_ == 0.0) avoid_side_ = cmd.repulsion < 0.0 ? -1.0 : 1.0;
-      cmd.repulsion = avoid_side_ * std::max(std::abs(cmd.repulsion), kFrontalMinimum);
+      cmd.repulsion = avoid_side_ * std::max(std::abs(cmd.repulsion), params_.frontal_minimum);
     }
   } else {
     avoid_side_ = 0.0;
@@ -200,19 +203,19 @@ ControlCommand FaultTolerantController::compute(const RobotState& state, const E
   if (cmd.mu > 0.0) {
     const double closing = std::cos(obstacle_angle);
     if (closing > 0.05) {
-      const double stop_speed = kApproachGain_per_s * (nearest.distance_m - kStopMargin_m) / closing;
+      const double stop_speed = params_.approach_gain_per_s * (nearest.distance_m - params_.stop_margin_m) / closing;
       obstacle_factor = std::clamp(stop_speed / std::max(speed_cap_mps_, 1e-9), 0.0, 1.0);
     }
   }
   // As the paper's flow chart starts: face the goal first (turn on the spot, or about the
   // point the healthy wheels turn around) when it lies well off the drive direction and no
   // obstacle is near; after a fault switches the drive direction this re-aligns too.
-  const double align_factor = (cmd.mu == 0.0 && std::abs(cmd.angle_to_goal_rad) > kAlignAngle_rad) ? 0.0 : 1.0;
+  const double align_factor = (cmd.mu == 0.0 && std::abs(cmd.angle_to_goal_rad) > params_.align_angle_rad) ? 0.0 : 1.0;
   const double speed = speed_cap_mps_ * goal_factor * turn_factor * obstacle_factor * align_factor;
   const double yaw_rate = steering * yaw_cap_radps_;
   cmd.desired_twist = BodyVector(speed * d.x() + yaw_rate * kinematics_.turn_lateral_mps_per_radps.x(),
                                  speed * d.y() + yaw_rate * kinematics_.turn_lateral_mps_per_radps.y(), yaw_rate);
-  if (cmd.mu > 0.0 && nearest.distance_m < kLookAheadRange_m) {
+  if (cmd.mu > 0.0 && nearest.distance_m < params_.look_ahead_range_m) {
     cmd.desired_twist = safe_twist(state, cmd.desired_twist, d, nearest.distance_m);
   }
 
@@ -253,8 +256,7 @@ ControlCommand FaultTolerantController::follow_segment(const RobotState& state, 
   cmd.attraction = rules_->run_to_goal.evaluate(rtg_in);
   const double steering = std::clamp(cmd.attraction, -1.0, 1.0);
   // Speed: stop at the segment's end (v² = 2 a d with a gentle a), and slow while steering.
-  constexpr double kStopDeceleration_mps2 = 0.3;
-  const double stop_speed = std::sqrt(2.0 * kStopDeceleration_mps2 * std::max(0.0, left));
+  const double stop_speed = std::sqrt(2.0 * params_.segment_stop_deceleration_mps2 * std::max(0.0, left));
   const double turn_factor = std::max(0.1, 1.0 - 1.5 * std::abs(cmd.angle_to_goal_rad));
   const double speed = std::min(speed_cap_mps_, stop_speed) * turn_factor;
   const double yaw_rate = steering * yaw_cap_radps_;
@@ -277,14 +279,12 @@ ControlCommand FaultTolerantController::turn_to(const RobotState& state, double 
   const double error = wrap_angle(heading_rad - state.pose.theta_rad);
   cmd.angle_to_goal_rad = error;
   // Proportional with the rate capped; the gain brakes the turn before the heading is reached.
-  constexpr double kHeadingGain_per_s = 2.0;
   // S3/S4 turn about their pivot only in steady state: while the yaw rate changes, their healthy
   // wheels turn them about another point and the pivot drifts (~5 cm per quarter turn at full
   // rate). A slower turn keeps that drift to a centimetre or two.
-  constexpr double kOffsetPivotYawRate_radps = 0.25;
-  const double cap =
-      kinematics_.pivot_m.norm() > 1e-3 ? std::min(yaw_cap_radps_, kOffsetPivotYawRate_radps) : yaw_cap_radps_;
-  const double yaw_rate = std::clamp(kHeadingGain_per_s * error, -cap, cap);
+  const double cap = kinematics_.pivot_m.norm() > 1e-3 ? std::min(yaw_cap_radps_, params_.offset_pivot_yaw_rate_radps)
+                                                       : yaw_cap_radps_;
+  const double yaw_rate = std::clamp(params_.heading_gain_per_s * error, -cap, cap);
   const Eigen::Vector2d& lateral = kinematics_.turn_lateral_mps_per_radps;
   cmd.desired_twist = BodyVector(yaw_rate * lateral.x(), yaw_rate * lateral.y(), yaw_rate);
   apply_twist_loop(state, cmd);

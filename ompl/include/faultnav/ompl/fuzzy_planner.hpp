@@ -70,6 +70,7 @@ class FuzzyPlanner : public ompl::base::Planner {
 
  private:
   void declare_parameters();
+  void declare_tuning_parameters();
   template <typename T>
   void add_param(const std::string& name, std::function<bool(const T&)> set, std::function<T()> get);
   std::shared_ptr<const MecanumModel> model_;

@@ -35,6 +35,28 @@ struct ControllerParameters {
   double goal_slow_radius_m = 2.0;  //!< speed falls linearly inside it
   double twist_gain_per_s = 4.0;    //!< K of the twist loop
   double speed_margin = 0.8;        //!< fraction of the fault set's top speed used
+  //! Drive backwards (where the fault set may) when the goal lies this far off the drive axis.
+  double reverse_angle_rad = 2.6;  // ~150°
+  //! Toward an obstacle ahead, the closing speed is at most this × (D_O − stop_margin_m).
+  double approach_gain_per_s = 0.6;
+  double stop_margin_m = 0.08;
+  //! Within this clearance each command is checked by a look-ahead of look_ahead_time_s.
+  double look_ahead_range_m = 0.6;
+  double look_ahead_time_s = 0.5;
+  //! An obstacle within ±frontal_angle_rad of the drive direction and frontal_range_m is "in
+  //! front": the obstacle controller's output is at least frontal_minimum in size.
+  double frontal_angle_rad = 1.2;  // ±70°
+  double frontal_range_m = 1.0;
+  double frontal_minimum = 0.7;
+  int escape_steps = 60;               //!< control periods an escape manoeuvre lasts
+  double escape_speed_fraction = 0.4;  //!< of the top speed and yaw rate, while escaping
+  double align_angle_rad = 0.6;        //!< turn before driving when the goal is this far off
+  //! Following a route segment: stop at its end with this deceleration.
+  double segment_stop_deceleration_mps2 = 0.3;
+  //! Turning to a heading: yaw rate per radian of error, and the cap for a pivot off centre
+  //! (S3/S4 turn about their pivot only in steady state; a slow turn keeps its drift small).
+  double heading_gain_per_s = 2.0;
+  double offset_pivot_yaw_rate_radps = 0.25;
 };
 
 //! Throws faultnav::Error naming the field when a parameter is NaN, negative or zero.

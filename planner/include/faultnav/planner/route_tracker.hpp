@@ -24,6 +24,11 @@ struct TrackedRoute {
   double look_ahead_m = 0.4;  //!< pure-pursuit distance along the segment
   double heading_tolerance_rad = 0.03;
   double arrival_tolerance_m = 0.03;
+  //! Braking for a fault the route was not planned for ends at rest (below both rates) or
+  //! after longest_brake_s; then the run hands the route back.
+  double rest_speed_mps = 0.01;
+  double rest_yaw_rate_radps = 0.01;
+  double longest_brake_s = 10.0;
 };
 
 //! Progress is the distance left along the route (to the current target, then point to point
