@@ -49,7 +49,11 @@ TEST(ClosedLoop, EveryControllableSetReachesTheGoalSafely) {
       EXPECT_EQ(r.boundary_violations, 0);
       expect_collision_free(r, paper().world);
       EXPECT_EQ(r.fdi.false_alarms, 0);
-      EXPECT_LE(r.path_length_m, 1.5 * 36.13);  // shortest collision-free path: 36.13 m
+      // Within 1.5 × the straight line, a lower bound on the shortest collision-free path (which
+      // bench/shortest_path puts at 36.13 m), so the check is the stricter for it.
+      const Mission& m = paper().scenario.missions[0];
+      const double straight_m = std::hypot(m.goal.x() - m.start.x_m, m.goal.y() - m.start.y_m);
+      EXPECT_LE(r.path_length_m, 1.5 * straight_m);
     }
   }
 }

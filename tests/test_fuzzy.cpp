@@ -4,6 +4,8 @@
 #include <fl/Headers.h>
 #include <gtest/gtest.h>
 
+#include <algorithm>
+#include <array>
 #include <fstream>
 #include <limits>
 #include <memory>
@@ -73,9 +75,37 @@ TEST(Sugeno, ProductAndProborVariantsMatchFuzzylite) {
   compare_with_fuzzylite(path.string(), test::case_count(20000));
 }
 
+// The index weighs exactly the rules whose every term has a non-zero degree (counted here by
+// brute force over all 324), a handful per call, and still gives the full scan's answer.
 TEST(Sugeno, OnlyTheFiringRulesAreVisited) {
-  const SugenoEngine engine(load_fis(test::source_path("planner/rules/obstacle_avoidance.fis")));
-  EXPECT_EQ(engine.indexed_rule_count(), 324U);
+  const SugenoSystem system = load_fis(test::source_path("planner/rules/obstacle_avoidance.fis"));
+  const SugenoEngine engine(system);
+  ASSERT_EQ(engine.indexed_rule_count(), 324U);
+  const auto degree = [&](std::size_t input, int term, double x) {
+    const MembershipFunction& f = system.inputs[input].terms[static_cast<std::size_t>(term - 1)];
+    const double clamped = std::clamp(x, system.inputs[input].range_min, system.inputs[input].range_max);
+    return evaluate_membership(f.kind, f.params.data(), clamped);
+  };
+  std::size_t most = 0;
+  for (const std::array<double, 3> x : {std::array<double, 3>{0.1, 0.4, -0.3},
+                                        {-2.5, 1.1, 2.0},
+                                        {3.0, 0.05, -3.0},
+                                        {0.0, 1.5, 0.0},
+                                        {1.234, 0.777, 2.5}}) {
+    std::size_t firing = 0;
+    for (const FuzzyRule& rule : system.rules) {
+      bool all = true;
+      for (std::size_t i = 0; i < 3; ++i)
+        all = all && (rule.antecedents[i] == 0 || degree(i, rule.antecedents[i], x[i]) > 0.0);
+      firing += all ? 1 : 0;
+    }
+    double out = 0.0;
+    const std::size_t weighed = engine.evaluate_counting_rules(x, span<double>(&out, 1));
+    EXPECT_EQ(weighed, firing) << x[0] << ", " << x[1] << ", " << x[2];
+    EXPECT_GT(weighed, 0U);
+    most = std::max(most, weighed);
+  }
+  EXPECT_LE(most, 8U);  // at most two overlapping terms per input
 }
 
 TEST(Sugeno, NoFiringRuleGivesMidRangeAsMatlab) {

@@ -214,6 +214,7 @@ struct SugenoEngine::Workspace {
   std::size_t* begin;      // where each input's run in `active` starts (n + 1)
   std::size_t* choice;     // the tuple being enumerated
   bool every_term_needed;  // scanned rules, or no index: every degree is computed
+  std::size_t rules_weighed = 0;
 };
 
 namespace {
@@ -239,6 +240,10 @@ double SugenoEngine::membership(std::size_t t, double xi) const {
 }
 
 void SugenoEngine::evaluate(span<const double> raw_inputs, span<double> outputs) const {
+  (void)evaluate_counting_rules(raw_inputs, outputs);
+}
+
+std::size_t SugenoEngine::evaluate_counting_rules(span<const double> raw_inputs, span<double> outputs) const {
   const std::size_t n = system_.inputs.size();
   const std::size_t m = system_.outputs.size();
   if (raw_inputs.size() != n || outputs.size() != m) {
@@ -262,6 +267,7 @@ void SugenoEngine::evaluate(span<const double> raw_inputs, span<double> outputs)
   if (!bucket_start_.empty()) fire_indexed_rules(ws);
   fire_scanned_rules(ws);
   defuzzify(ws, outputs);
+  return ws.rules_weighed;
 }
 
 void SugenoEngine::fuzzify(span<const double> raw_inputs, Workspace& ws) const {
@@ -275,7 +281,8 @@ void SugenoEngine::fuzzify(span<const double> raw_inputs, Workspace& ws) const {
   }
 }
 
-void SugenoEngine::fire(std::size_t rule, double strength, const Workspace& ws) const {
+void SugenoEngine::fire(std::size_t rule, double strength, Workspace& ws) const {
+  ++ws.rules_weighed;
   const double w = strength * rule_weight_[rule];
   if (w == 0.0) return;
   const std::size_t n = system_.inputs.size();

@@ -13,9 +13,9 @@
 //! evaluated one by one.
 
 #include <array>
-#include "faultnav/robot/span.hpp"
 #include <string>
 #include <vector>
+#include "faultnav/robot/span.hpp"
 
 #include "faultnav/fuzzy/membership.hpp"
 
@@ -79,12 +79,15 @@ class SugenoEngine {
   [[nodiscard]] double evaluate(span<const double> inputs) const;
   //! Rules indexed by term tuple (the rest are scanned every call).
   [[nodiscard]] std::size_t indexed_rule_count() const { return system_.rules.size() - scanned_rules_.size(); }
+  //! evaluate(), also returning how many rules it weighed: the indexed rules whose every term
+  //! has a non-zero degree, and every scanned rule.
+  std::size_t evaluate_counting_rules(span<const double> inputs, span<double> outputs) const;
 
  private:
   struct Workspace;  // one evaluation's working memory (sugeno.cpp)
   [[nodiscard]] double membership(std::size_t term, double x) const;
   void fuzzify(span<const double> raw_inputs, Workspace& ws) const;
-  void fire(std::size_t rule, double strength, const Workspace& ws) const;
+  void fire(std::size_t rule, double strength, Workspace& ws) const;
   bool collect_firing_terms(std::size_t input, std::size_t& used, Workspace& ws) const;
   void fire_indexed_rules(Workspace& ws) const;
   void fire_scanned_rules(Workspace& ws) const;
