@@ -493,6 +493,16 @@ std::vector<Unit> prepare_output(const BenchOptions& options, const std::vector<
   return remaining;
 }
 
+// Two untimed solves of the fuzzy planner (deterministic: it draws no random numbers), so that
+// the timed runs do not pay for a fresh worker's first-touch page faults. Those cost ~13 µs
+// each on a VM, and a cold solve takes about 500 of them (the heap settles after two: glibc
+// raises its mmap and trim thresholds after the first large free); they were half of a cold
+// fuzzy solve, while the planners after it in the same worker already ran on a warm heap.
+// A planning stack that keeps running pays them once, as OMPL's Benchmark pays them in run 1.
+void warm_up_worker(const BenchmarkProblem& problem, double time_s, int run, double memory_mb) {
+  for (int k = 0; k < 2; ++k) (void)run_benchmark_experiment(problem, {"fuzzy"}, time_s, run, memory_mb);
+}
+
 // The child process of one unit: runs it, writes its file, exits (never returns).
 [[noreturn]] void run_unit_process(const BenchOptions& options, const Experiment& e, const Unit& u,
                                    const std::vector<std::string>& planners) {
@@ -500,6 +510,7 @@ std::vector<Unit> prepare_output(const BenchOptions& options, const std::vector<
   try {
     ompl::msg::setLogLevel(ompl::msg::LOG_NONE);
     ompl::RNG::setSeed(static_cast<std::uint_fast32_t>(options.seed * 1000003ULL + u.number + 1));
+    warm_up_worker(e.problem, options.time_s, u.run, options.memory_mb);
     const ExperimentRecord record =
         run_benchmark_experiment(e.problem, planners, options.time_s, u.run, options.memory_mb);
     write_file_atomically(std::filesystem::path(options.out_dir) / "units" / unit_file_name(e, u),

@@ -118,6 +118,7 @@ class ClosedLoop {
   RunResult run(RunResult result) && {
     result_ = std::move(result);
     result_.min_clearance_m = std::numeric_limits<double>::infinity();
+    reserve_trajectory();
     while (step()) {
       t_ += options_.control_period_s;
       ++result_.steps;
@@ -130,6 +131,16 @@ class ClosedLoop {
   }
 
  private:
+  // Room for every period the run may take, reserved (not touched) up front: growing by
+  // doubling would write each sample up to twice over fresh pages, and a first-touch page
+  // fault costs ~13 µs on a VM, which was most of a cold solve's time (see the README).
+  void reserve_trajectory() {
+    if (!options_.record_trajectory) return;
+    constexpr double kMostReserved = 1e6;  // samples; a longer run grows as usual
+    const double periods = std::ceil(options_.max_sim_time_s / options_.control_period_s) + 1.0;
+    result_.trajectory.reserve(static_cast<std::size_t>(std::min(periods, kMostReserved)));
+  }
+
   // One control period; false once the run has an outcome.
   bool step() {
     const FaultSet actual = faults_at(initial_, schedule_, t_);
