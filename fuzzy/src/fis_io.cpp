@@ -181,16 +181,24 @@ void read_methods(const FisParser& p, const Section& sys, SugenoSystem& s) {
   s.agg_method = method("AggMethod", "sum").first;
 }
 
-FuzzyInput read_input(const FisParser& p, int i) {
-  const Section& sec = p.section(fmt::format("Input{}", i));
-  FuzzyInput in;
-  in.name = p.quoted(p.get(sec, "Name"), "Name");
-  read_range(p, sec, in.range_min, in.range_max);
+// A variable section: its Name and Range, then each of its NumMFs term lines read by `term`.
+template <typename Variable, typename ReadTerm>
+Variable read_variable(const FisParser& p, const std::string& section_name, ReadTerm read_term) {
+  const Section& sec = p.section(section_name);
+  Variable variable;
+  variable.name = p.quoted(p.get(sec, "Name"), "Name");
+  read_range(p, sec, variable.range_min, variable.range_max);
   const int count = p.integer(p.get(sec, "NumMFs"), "NumMFs");
   for (int k = 1; k <= count; ++k) {
     const std::string key = fmt::format("MF{}", k);
-    const Line& v = p.get(sec, key);
-    const MfLine mf = parse_mf(p, v, key);
+    const Line& line = p.get(sec, key);
+    variable.terms.push_back(read_term(line, parse_mf(p, line, key)));
+  }
+  return variable;
+}
+
+FuzzyInput read_input(const FisParser& p, int i) {
+  return read_variable<FuzzyInput>(p, fmt::format("Input{}", i), [&](const Line& v, const MfLine& mf) {
     MembershipFunction f;
     f.name = mf.name;
     f.kind = parse_membership_kind(mf.type, fmt::format("{}:{}", p.source(), v.number));
@@ -199,21 +207,12 @@ FuzzyInput read_input(const FisParser& p, int i) {
       p.fail(v.number, fmt::format("{} '{}' needs {} parameters, got {}", mf.type, mf.name, parameter_count(f.kind),
                                    f.params.size()));
     }
-    in.terms.push_back(f);
-  }
-  return in;
+    return f;
+  });
 }
 
 FuzzyOutput read_output(const FisParser& p, int o, int num_inputs) {
-  const Section& sec = p.section(fmt::format("Output{}", o));
-  FuzzyOutput out;
-  out.name = p.quoted(p.get(sec, "Name"), "Name");
-  read_range(p, sec, out.range_min, out.range_max);
-  const int count = p.integer(p.get(sec, "NumMFs"), "NumMFs");
-  for (int k = 1; k <= count; ++k) {
-    const std::string key = fmt::format("MF{}", k);
-    const Line& v = p.get(sec, key);
-    const MfLine mf = parse_mf(p, v, key);
+  return read_variable<FuzzyOutput>(p, fmt::format("Output{}", o), [&](const Line& v, const MfLine& mf) {
     if (mf.type != "constant" && mf.type != "linear") {
       p.fail(v.number, fmt::format("Sugeno output term '{}' must be constant or linear, got '{}'", mf.name, mf.type));
     }
@@ -223,9 +222,8 @@ FuzzyOutput read_output(const FisParser& p, int o, int num_inputs) {
       p.fail(v.number,
              fmt::format("{} term '{}' needs {} parameters, got {}", mf.type, mf.name, want, mf.params.size()));
     }
-    out.terms.push_back({mf.name, linear, mf.params});
-  }
-  return out;
+    return SugenoTerm{mf.name, linear, mf.params};
+  });
 }
 
 // Whitespace-separated integer term indices ("1 -2 0").

@@ -311,12 +311,7 @@ std::optional<std::vector<Pose2>> plan_drivable(const CollisionWorld& world, con
 std::optional<std::vector<Pose2>> plan_with_margin(const CollisionWorld& world, const Pose2& start,
                                                    const Eigen::Vector2d& goal, double tolerance_m, double margin_m,
                                                    double time_s) {
-  auto space = std::make_shared<ob::SE2StateSpace>();
-  ob::RealVectorBounds b(2);
-  const Bounds2& bounds = world.bounds();
-  b.low = {bounds.x_min_m, bounds.y_min_m};
-  b.high = {bounds.x_max_m, bounds.y_max_m};
-  space->setBounds(b);
+  const auto space = planar_space(world.bounds());
   og::SimpleSetup setup(space);
   const ob::SpaceInformationPtr& si = setup.getSpaceInformation();
   si->setStateValidityChecker(std::make_shared<MarginValidityChecker>(si, world, margin_m));
@@ -798,8 +793,7 @@ HybridRunResult run_hybrid(const MecanumModel& model, const CollisionWorld& worl
   HybridRunResult out;
   RunResult& total = out.run;
   total.min_clearance_m = std::numeric_limits<double>::infinity();
-  FaultSet final_faults = initial;
-  for (const auto& e : schedule) final_faults = final_faults | e.wheels;
+  const FaultSet final_faults = faults_at(initial, schedule, std::numeric_limits<double>::infinity());
   total.faults = final_faults;
   total.paper_state = classify(final_faults);
   if (!analyze(model, final_faults).controllable) {

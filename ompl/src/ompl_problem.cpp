@@ -136,8 +136,6 @@ bool KinodynamicValidityChecker::isValid(const ob::State* state, double& dist) c
   return valid && is_finite(robot_state_of(state).twist) && si_->satisfiesBounds(state);
 }
 
-namespace {
-
 std::shared_ptr<ob::SE2StateSpace> planar_space(const Bounds2& bounds) {
   auto space = std::make_shared<ob::SE2StateSpace>();
   ob::RealVectorBounds b(2);
@@ -146,6 +144,8 @@ std::shared_ptr<ob::SE2StateSpace> planar_space(const Bounds2& bounds) {
   space->setBounds(b);
   return space;
 }
+
+namespace {
 
 ob::OptimizationObjectivePtr first_solution_objective(const ob::SpaceInformationPtr& si) {
   auto objective = std::make_shared<ob::PathLengthOptimizationObjective>(si);

@@ -8,6 +8,7 @@
 
 #include <ompl/base/ProjectionEvaluator.h>
 #include <ompl/base/goals/GoalSampleableRegion.h>
+#include <ompl/base/spaces/SE2StateSpace.h>
 #include <ompl/control/SimpleSetup.h>
 #include <ompl/control/StatePropagator.h>
 #include <ompl/geometric/SimpleSetup.h>
@@ -86,6 +87,9 @@ struct KinodynamicSettings {
   double max_integration_step_s = 0.01;
   double projection_cell_m = 1.0;
 };
+
+//! SE(2) with its position bounded by `bounds` (the space of every faultnav setup).
+[[nodiscard]] std::shared_ptr<ompl::base::SE2StateSpace> planar_space(const Bounds2& bounds);
 
 //! Throws faultnav::Error naming the field: steps and cell not finite and positive, or
 //! min_control_steps not in 1..max_control_steps.
