@@ -495,7 +495,7 @@ std::vector<Unit> prepare_output(const BenchOptions& options, const std::vector<
 
 // Two untimed solves of the fuzzy planner (deterministic: it draws no random numbers), so that
 // the timed runs do not pay for a fresh worker's first-touch page faults. Those cost ~13 µs
-// each on a VM, and a cold solve takes about 500 of them (the heap settles after two: glibc
+// each on a VM, and a first solve takes several hundred of them (the heap settles after two: glibc
 // raises its mmap and trim thresholds after the first large free); they were half of a cold
 // fuzzy solve, while the planners after it in the same worker already ran on a warm heap.
 // A planning stack that keeps running pays them once, as OMPL's Benchmark pays them in run 1.

@@ -97,6 +97,10 @@ int main() {
              !faultnav::check_motion(*world, scenario.missions[0].start, {11.0, 10.0, 0.0}, nan).free,
          "a NaN pose is invalid, in collision, at clearance 0, no motion to it is free, nor with a NaN clearance");
   expect(queries_agree_across_threads(*world), "nearest() from two threads agrees with one thread");
+  const faultnav::Pose2 start = scenario.missions[0].start;
+  expect(start == faultnav::Pose2{start.x_m, start.y_m, start.theta_rad} && !(start == faultnav::Pose2{nan, 0, 0}) &&
+             faultnav::FaultSet::parse("42") == faultnav::FaultSet::parse("24"),
+         "value types compare with ==, NaN unequal to everything");
 
   const auto rules_for_loop = faultnav::FuzzyRuleBases::load_shipped();
   faultnav::Mission nan_start = scenario.missions[0];
