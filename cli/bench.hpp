@@ -28,6 +28,9 @@ struct BenchOptions {
   bool quiet = false;         // no progress on stderr
   bool print_summary = true;  // the Markdown summary on stdout
   bool resume = false;        // keep finished units of the same sweep in out_dir/units
+  //! --param NAME=V1,V2,…: an OMPL planner parameter swept over its values (every combination
+  //! of the given parameters is its own experiment per map and fault set).
+  std::vector<std::string> params;
 };
 
 //! The q-quantile (0 ≤ q ≤ 1) of the finite values, interpolated between order statistics as

@@ -182,6 +182,7 @@ std::pair<std::map<std::string, ExperimentRecord>, std::vector<std::string>> rea
 // One planner on one experiment: what summary.md, summary.csv and summary.json each show.
 struct SummaryRow {
   std::string experiment, map, faults, state, planner, log_name;
+  std::string parameters;  // "look_ahead_time=0.3 heading_gain=2": the swept planner parameters
   std::size_t runs = 0;
   int solved = 0, executes = 0, collisions = 0;
   double success = 0.0, median_time = 0.0, median_solved_time = 0.0, median_length = 0.0, median_clearance = 0.0,
@@ -196,7 +197,16 @@ SummaryRow summarize(const std::string& name, const ExperimentRecord& e, const P
                  e.parameters.at("faults TEXT"),
                  e.parameters.at("paper state TEXT"),
                  p.planner,
-                 p.name};
+                 p.name,
+                 ""};
+  constexpr std::string_view kPrefix = "planner parameter ";
+  constexpr std::string_view kSuffix = " TEXT";
+  for (const auto& [key, value] : e.parameters) {
+    if (key.size() > kPrefix.size() + kSuffix.size() && key.compare(0, kPrefix.size(), kPrefix) == 0) {
+      const std::string name = key.substr(kPrefix.size(), key.size() - kPrefix.size() - kSuffix.size());
+      row.parameters += fmt::format("{}{}={}", row.parameters.empty() ? "" : " ", name, value);
+    }
+  }
   row.runs = p.runs.size();
   std::vector<double> time, solved_time, length, clearance, effort, to_goal;
   for (const auto& run : p.runs) {
@@ -249,14 +259,15 @@ std::string markdown_row(const SummaryRow& r) {
 constexpr const char* kCsvHeader =
     "experiment,map,faults,state,planner,log_name,runs,solved,executes_under_faults,median_time_s,"
     "median_solved_time_s,median_path_length_m,median_min_clearance_m,median_control_effort,"
-    "median_time_to_goal_s,collisions,q25_solved_time_s,q75_solved_time_s\n";
+    "median_time_to_goal_s,collisions,q25_solved_time_s,q75_solved_time_s,parameters\n";
 
 std::string csv_row(const SummaryRow& r) {
   const auto full = [](double v) { return cell(v, "{:.6g}"); };
-  return fmt::format("{},{},{},{},{},{},{},{},{},{},{},{},{},{},{},{},{},{}\n", r.experiment, r.map, r.faults, r.state,
-                     r.planner, r.log_name, r.runs, r.solved, r.executes, full(r.median_time),
+  return fmt::format("{},{},{},{},{},{},{},{},{},{},{},{},{},{},{},{},{},{},{}\n", r.experiment, r.map, r.faults,
+                     r.state, r.planner, r.log_name, r.runs, r.solved, r.executes, full(r.median_time),
                      full(r.median_solved_time), full(r.median_length), full(r.median_clearance), full(r.median_effort),
-                     full(r.median_to_goal), r.collisions, full(r.q25_solved_time), full(r.q75_solved_time));
+                     full(r.median_to_goal), r.collisions, full(r.q25_solved_time), full(r.q75_solved_time),
+                     r.parameters);
 }
 
 nlohmann::json json_row(const SummaryRow& r) {
@@ -279,7 +290,8 @@ nlohmann::json json_row(const SummaryRow& r) {
           {"median_time_to_goal_s", json_number(r.median_to_goal)},
           {"collisions", r.collisions},
           {"q25_solved_time_s", json_number(r.q25_solved_time)},
-          {"q75_solved_time_s", json_number(r.q75_solved_time)}};
+          {"q75_solved_time_s", json_number(r.q75_solved_time)},
+          {"parameters", r.parameters}};
 }
 
 // Success, time and length per (map and faults) × planner, as bars: summary.png and .svg.
@@ -288,7 +300,8 @@ void write_summary_charts(const std::filesystem::path& out, const std::vector<Su
   std::vector<std::string> planners;
   std::map<std::pair<std::string, std::string>, std::array<double, 3>> plotted;
   for (const SummaryRow& r : rows) {
-    const std::string label = fmt::format("{} {}", r.map, r.faults);
+    const std::string label = r.parameters.empty() ? fmt::format("{} {}", r.map, r.faults)
+                                                   : fmt::format("{} {} {}", r.map, r.faults, r.parameters);
     if (std::find(labels.begin(), labels.end(), label) == labels.end()) labels.push_back(label);
     if (std::find(planners.begin(), planners.end(), r.planner) == planners.end()) planners.push_back(r.planner);
     plotted[{label, r.planner}] = {100 * r.success, r.median_solved_time, r.median_length};
@@ -370,7 +383,39 @@ std::vector<std::string> bench_planners(const BenchOptions& options) {
 }
 
 // One experiment per map x fault set, every fault set controllable.
-std::vector<Experiment> bench_experiments(const BenchOptions& options) {
+// --param NAME=V1,V2 … as every combination of one value per parameter (one empty combination
+// without --param), in the order given.
+std::vector<std::map<std::string, std::string>> parameter_combinations(const std::vector<std::string>& params) {
+  std::vector<std::map<std::string, std::string>> combinations{{}};
+  for (const std::string& param : params) {
+    const auto equals = param.find('=');
+    const std::string name = equals == std::string::npos ? "" : param.substr(0, equals);
+    std::vector<std::string> values;
+    for (std::size_t pos = equals + 1; equals != std::string::npos && pos <= param.size();) {
+      const std::size_t comma = std::min(param.find(',', pos), param.size());
+      values.push_back(param.substr(pos, comma - pos));
+      pos = comma + 1;
+    }
+    const bool empty_value = std::any_of(values.begin(), values.end(), [](const auto& v) { return v.empty(); });
+    if (name.empty() || values.empty() || empty_value) {
+      throw Error(fmt::format("--param: '{}' must be NAME=V1[,V2...], e.g. look_ahead_time=0.3,0.5", param));
+    }
+    if (combinations.front().count(name) != 0) throw Error(fmt::format("--param: {} is given twice", name));
+    std::vector<std::map<std::string, std::string>> next;
+    for (const auto& combination : combinations) {
+      for (const auto& value : values) {
+        auto extended = combination;
+        extended[name] = value;
+        next.push_back(std::move(extended));
+      }
+    }
+    combinations = std::move(next);
+  }
+  return combinations;
+}
+
+std::vector<Experiment> bench_experiments(const BenchOptions& options, const std::vector<std::string>& planners) {
+  const auto combinations = parameter_combinations(options.params);
   const auto sets = parse_fault_list(options.faults);
   const auto rules = std::make_shared<const FuzzyRuleBases>(load_rules(""));
   std::vector<Experiment> experiments;
@@ -386,17 +431,25 @@ std::vector<Experiment> bench_experiments(const BenchOptions& options) {
         throw Error(fmt::format("--faults: {} ({}) is not controllable; benchmark controllable sets only",
                                 set.to_string(), to_string(classify(set))));
       }
-      Experiment e;
-      e.problem = {loaded.scenario.name,
-                   model,
-                   world,
-                   rules,
-                   loaded.scenario.missions[0],
-                   set,
-                   loaded.scenario.goal_tolerance_m,
-                   run_options_for(loaded.scenario).max_sim_time_s};
-      e.name = experiment_name(loaded.scenario.name, set);
-      experiments.push_back(std::move(e));
+      for (const auto& parameters : combinations) {
+        Experiment e;
+        e.problem = {loaded.scenario.name,
+                     model,
+                     world,
+                     rules,
+                     loaded.scenario.missions[0],
+                     set,
+                     loaded.scenario.goal_tolerance_m,
+                     run_options_for(loaded.scenario).max_sim_time_s,
+                     parameters};
+        try {
+          validate_planner_parameters(e.problem, planners);
+        } catch (const Error& error) {
+          throw Error(fmt::format("--param: {}", error.what()));
+        }
+        e.name = experiment_name(loaded.scenario.name, set, parameters);
+        experiments.push_back(std::move(e));
+      }
     }
   }
   return experiments;
@@ -425,7 +478,7 @@ nlohmann::json sweep_manifest(const BenchOptions& options, const std::vector<Exp
   for (const auto& e : experiments) names.push_back(e.name);
   return {{"experiments", names},     {"planners", planners},           {"runs", options.runs},
           {"time_s", options.time_s}, {"memory_mb", options.memory_mb}, {"shard", options.shard},
-          {"seed", options.seed}};
+          {"seed", options.seed},     {"params", options.params}};
 }
 
 // A unit file is kept when it is complete (they are written atomically, but a file may also be
@@ -571,7 +624,7 @@ nlohmann::json bench_sweep(const BenchOptions& options) {
   validate_bench_options(options);
   const auto [shard, shards] = parse_shard(options.shard);
   const auto planners = bench_planners(options);
-  const std::vector<Experiment> experiments = bench_experiments(options);
+  const std::vector<Experiment> experiments = bench_experiments(options, planners);
   const std::vector<Unit> all_units = shard_units(experiments.size(), options.runs, shard, shards);
   const std::vector<Unit> units =
       prepare_output(options, experiments, sweep_manifest(options, experiments, planners), all_units);
@@ -642,6 +695,9 @@ void add_bench_commands(CLI::App& app, CommandRunner& runner) {
       ->capture_default_str();
   bench->add_option("--seed", options->seed, "Base seed; unit u uses a seed derived from it and u")
       ->check(non_negative_integer());
+  bench->add_option("--param", options->params,
+                    "NAME=V1,V2,...: sweep an OMPL planner parameter (repeatable; every combination is an "
+                    "experiment), set on each planner that declares it, e.g. look_ahead_time=0.3,0.5");
   bench->add_flag("--quiet", options->quiet, "No progress on stderr");
   bench->add_flag("--resume", options->resume,
                   "Keep the finished units already in --out (of the same sweep) and run only the rest");

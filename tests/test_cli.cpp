@@ -9,6 +9,7 @@
 #include <array>
 #include <cstdio>
 #include <filesystem>
+#include <map>
 #include <fstream>
 #include <iterator>
 #include <nlohmann/json.hpp>
@@ -397,6 +398,29 @@ TEST(Cli, ExportMapRoundTrips) {
 
 // bench reads its maps with the same flags as every MAP command: raised into the building's
 // lintel (underside 2.1 m), the band closes the door and no planner solves.
+// --param sweeps a planner parameter: each value is its own experiment, and the value reaches
+// the planner (a lower top speed takes longer to the goal). Bad ones exit 2 naming the flag.
+TEST(Cli, BenchSweepsPlannerParameters) {
+  const auto out = std::filesystem::temp_directory_path() / "faultnav_cli_bench_param";
+  std::filesystem::remove_all(out);
+  const auto r = run("bench " + source("maps/paper.yaml") +
+                     " --planners fuzzy --faults none --runs 1 --param max_speed=0.4,0.8 --quiet --out " + out.string());
+  ASSERT_EQ(r.exit_code, 0) << r.out;
+  const auto summary = nlohmann::json::parse(std::ifstream(out / "summary.json"));
+  ASSERT_EQ(summary.size(), 2U) << summary.dump();
+  std::map<std::string, double> to_goal;
+  for (const auto& row : summary) to_goal[row.at("parameters").get<std::string>()] = row.at("median_time_to_goal_s");
+  ASSERT_EQ(to_goal.count("max_speed=0.4"), 1U) << summary.dump();
+  EXPECT_GT(to_goal["max_speed=0.4"], 1.3 * to_goal["max_speed=0.8"]);
+  EXPECT_TRUE(std::filesystem::exists(out / "paper_faults_none_max_speed=0.4.log"));
+  for (const char* bad : {"max_speed", "max_speed=", "nonsense=1", "max_speed=-1", "speed_margin=2"}) {
+    const auto b = run("bench " + source("maps/paper.yaml") + " --planners fuzzy --faults none --runs 1 --param " +
+                       bad + " --quiet --out " + (out / "bad").string());
+    EXPECT_EQ(b.exit_code, 2) << bad << ": " << b.out;
+    EXPECT_NE(b.out.find("--param"), std::string::npos) << bad << ": " << b.out;
+  }
+}
+
 TEST(Cli, BenchTakesTheMapFlags) {
   const auto dir = std::filesystem::temp_directory_path() / "faultnav_bench_band";
   const std::string common = "bench " + faultnav::test::source_path("maps/building.yaml") +

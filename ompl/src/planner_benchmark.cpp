@@ -40,8 +40,11 @@ namespace ob = ompl::base;
 namespace oc = ompl::control;
 namespace og = ompl::geometric;
 
-std::string experiment_name(const std::string& map_name, FaultSet faults) {
-  return fmt::format("{}_faults_{}", map_name, faults.to_string());
+std::string experiment_name(const std::string& map_name, FaultSet faults,
+                            const std::map<std::string, std::string>& planner_parameters) {
+  std::string name = fmt::format("{}_faults_{}", map_name, faults.to_string());
+  for (const auto& [parameter, value] : planner_parameters) name += fmt::format("_{}={}", parameter, value);
+  return name;
 }
 
 std::size_t ExperimentRecord::run_count() const {
@@ -89,6 +92,11 @@ ob::PlannerPtr make_planner(const std::string& name, const ob::SpaceInformationP
   }
   ob::PlannerPtr p = entry->make(si, problem);
   p->setName(name);
+  for (const auto& [parameter, value] : problem.planner_parameters) {
+    if (p->params().hasParam(parameter) && !p->params().setParam(parameter, value)) {
+      throw Error(fmt::format("planner parameter {}={}: {} refuses the value", parameter, value, name));
+    }
+  }
   return p;
 }
 
@@ -188,13 +196,36 @@ bool is_geometric_planner(const std::string& name) {
   return entry != nullptr && entry->kind == PlannerKind::geometric;
 }
 
+void validate_planner_parameters(const BenchmarkProblem& problem, const std::vector<std::string>& planners) {
+  if (problem.planner_parameters.empty()) return;
+  const auto geometric = make_geometric_setup(problem.world, problem.mission, problem.goal_tolerance_m);
+  const auto control =
+      make_control_setup(problem.model, problem.world, problem.mission, problem.faults, problem.goal_tolerance_m);
+  std::map<std::string, bool> declared;
+  for (const auto& name : planners) {
+    const ob::SpaceInformationPtr si = is_geometric_planner(name)
+                                           ? geometric->getSpaceInformation()
+                                           : ob::SpaceInformationPtr(control->getSpaceInformation());
+    const ob::PlannerPtr planner = make_planner(name, si, problem);  // throws on a refused value
+    for (const auto& [parameter, value] : problem.planner_parameters) {
+      if (planner->params().hasParam(parameter)) declared[parameter] = true;
+    }
+  }
+  for (const auto& [parameter, value] : problem.planner_parameters) {
+    if (!declared[parameter]) {
+      throw Error(fmt::format("planner parameter {}: none of the planners {} declares it", parameter,
+                              fmt::join(planners, ", ")));
+    }
+  }
+}
+
 ExperimentRecord run_benchmark_experiment(const BenchmarkProblem& problem, const std::vector<std::string>& planners,
                                           double time_limit_s, int run_index, double memory_limit_mb) {
   if (!(time_limit_s > 0.0) || !std::isfinite(time_limit_s)) {
     throw Error(fmt::format("benchmark: time limit must be positive, got {}", time_limit_s));
   }
   ExperimentRecord record;
-  record.name = experiment_name(problem.map_name, problem.faults);
+  record.name = experiment_name(problem.map_name, problem.faults, problem.planner_parameters);
   record.host = ompl::machine::getHostname();
   record.cpu_info = ompl::machine::getCPUInfo();
   record.start_time = iso_now();
@@ -206,6 +237,9 @@ ExperimentRecord run_benchmark_experiment(const BenchmarkProblem& problem, const
   record.parameters["faults TEXT"] = problem.faults.to_string();
   record.parameters["paper state TEXT"] = std::string(to_string(classify(problem.faults)));
   record.parameters["goal tolerance m REAL"] = real(problem.goal_tolerance_m);
+  for (const auto& [parameter, value] : problem.planner_parameters) {
+    record.parameters["planner parameter " + parameter + " TEXT"] = value;
+  }
 
   std::vector<std::string> geometric_names;
   std::vector<std::string> control_names;

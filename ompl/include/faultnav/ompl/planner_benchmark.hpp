@@ -53,10 +53,19 @@ struct BenchmarkProblem {
   FaultSet faults;
   double goal_tolerance_m = 0.5;
   double max_drive_time_s = kDefaultMaxSimTime_s;  //!< simulated time the fuzzy and hybrid planners may drive
+  //! OMPL parameters (name → value) set on every planner of the experiment that declares them
+  //! (`planner->params()`): the fuzzy planner's tuning values, or an OMPL planner's own.
+  std::map<std::string, std::string> planner_parameters = {};
 };
 
-//! "paper_faults_24": the experiment name (also the log's file stem).
-[[nodiscard]] std::string experiment_name(const std::string& map_name, FaultSet faults);
+//! Throws faultnav::Error when a planner parameter is declared by none of `planners`, or one
+//! that declares it refuses the value.
+void validate_planner_parameters(const BenchmarkProblem& problem, const std::vector<std::string>& planners);
+
+//! "paper_faults_24": the experiment name (also the log's file stem); with planner
+//! parameters, "paper_faults_24_look_ahead_time=0.3".
+[[nodiscard]] std::string experiment_name(const std::string& map_name, FaultSet faults,
+                                          const std::map<std::string, std::string>& planner_parameters = {});
 
 //! OMPL's run properties, keyed "name TYPE" as in ompl::tools::Benchmark.
 using RunProperties = std::map<std::string, std::string>;
