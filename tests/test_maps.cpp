@@ -13,6 +13,7 @@
 #include "faultnav/ompl/fuzzy_planner.hpp"
 #include "faultnav/ompl/hybrid_planner.hpp"
 #include "faultnav/ompl/ompl_problem.hpp"
+#include "faultnav/robot/error.hpp"
 #include "test_support.hpp"
 
 namespace faultnav {
@@ -112,6 +113,22 @@ TEST(Maps, ScaleMapIsLargeAndLoadsQuickly) {
   EXPECT_GE(m.world.bounds().width_m(), 200.0);
   EXPECT_GE(m.world.bounds().height_m(), 200.0);
   EXPECT_LT(seconds, 30.0);  // interactive; the README gives the Release figure
+}
+
+TEST(Hybrid, RouteParametersAreChecked) {
+  HybridOptions h;
+  EXPECT_NO_THROW(validate(h, "test"));
+  h.route.goal_bias = 0.8;  // with seed_bias 0.3: more than every sample
+  EXPECT_THROW(validate(h, "test"), Error);
+  h = {};
+  h.route.tree_min_hop_m = 6.0;  // above tree_max_hop_m
+  EXPECT_THROW(validate(h, "test"), Error);
+  RouteParameters bad;
+  bad.passage_spacing_m = std::nan("");
+  const LoadedMap m = load("u_trap");
+  EXPECT_THROW((void)plan_route(m.world, m.scenario.missions[0].start, m.scenario.missions[0].goal, 0.5, 0.3, 1.0,
+                                nullptr, bad),
+               Error);
 }
 
 TEST(Hybrid, RouteClearanceFollowsTheFaultSet) {

@@ -166,6 +166,8 @@ TEST(FuzzyPlanner, TuningValuesAreParameters) {
   EXPECT_EQ(planner.run_options().controller.escape_steps, 40);
   EXPECT_TRUE(params.setParam("route_time", "4"));
   EXPECT_DOUBLE_EQ(planner.hybrid_options().route_time_s, 4.0);
+  EXPECT_TRUE(params.setParam("route_goal_bias", "0.2"));
+  EXPECT_DOUBLE_EQ(planner.hybrid_options().route.goal_bias, 0.2);
   EXPECT_TRUE(params.setParam("max_replans", "2"));
   EXPECT_EQ(planner.hybrid_options().max_replans, 2);
   EXPECT_EQ(params.getParam("stop_margin")->getValue(), "0.08");

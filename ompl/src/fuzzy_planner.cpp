@@ -159,6 +159,20 @@ void FuzzyPlanner::declare_tuning_parameters() {
       {"reduced_mobility_clearance", &h.reduced_mobility_clearance_m, non_negative, "0.0:0.1:1.5"},
       {"hybrid_stuck_time", &h.stuck_time_s, positive, "5:5:60"},
       {"hybrid_influence_range", &h.influence_range_m, positive, "0.5:0.1:3.0"},
+      {"route_smallest_margin", &h.route.smallest_margin_m, positive, "0.01:0.01:0.1"},
+      {"route_smallest_margin_offset_pivot", &h.route.smallest_margin_offset_pivot_m, positive, "0.01:0.01:0.1"},
+      {"route_room_fraction", &h.route.room_fraction, fraction, "0.5:0.1:1.0"},
+      {"route_last_budget_factor", &h.route.last_budget_factor, positive, "1:1:8"},
+      {"route_tree_budget_fraction", &h.route.tree_budget_fraction, fraction, "0.5:0.1:1.0"},
+      {"route_tree_hop_fraction", &h.route.tree_hop_fraction, positive, "0.05:0.05:0.3"},
+      {"route_tree_min_hop", &h.route.tree_min_hop_m, positive, "0.5:0.5:3"},
+      {"route_tree_max_hop", &h.route.tree_max_hop_m, positive, "2:1:10"},
+      {"route_goal_bias", &h.route.goal_bias, non_negative, "0.0:0.05:0.5"},
+      {"route_seed_bias", &h.route.seed_bias, non_negative, "0.0:0.1:0.8"},
+      {"route_preferred_extra_room", &h.route.preferred_extra_room_m, non_negative, "0.0:0.25:2.0"},
+      {"route_tight_cost_factor", &h.route.tight_cost_factor, non_negative, "0:1:10"},
+      {"route_passage_spacing", &h.route.passage_spacing_m, positive, "0.25:0.25:2.0"},
+      {"route_passage_room", &h.route.passage_room_m, non_negative, "0.0:0.1:1.0"},
   };
   for (const Tuning& t : tunings) {
     double* field = t.field;

@@ -35,8 +35,33 @@ void validate(const HybridOptions& o, std::string_view source) {
   require_positive(o.influence_range_m, source, "influence_range_m");
   require_non_negative(o.full_mobility_clearance_m, source, "full_mobility_clearance_m");
   require_non_negative(o.reduced_mobility_clearance_m, source, "reduced_mobility_clearance_m");
+  validate(o.route, source);
   if (o.max_replans < 0 || o.max_replans > 1000)
     throw Error(fmt::format("{}: field 'max_replans' must be in 0..1000", source));
+}
+
+void validate(const RouteParameters& p, std::string_view source) {
+  require_positive(p.smallest_margin_m, source, "route.smallest_margin_m");
+  require_positive(p.smallest_margin_offset_pivot_m, source, "route.smallest_margin_offset_pivot_m");
+  require_positive(p.room_fraction, source, "route.room_fraction");
+  require_positive(p.last_budget_factor, source, "route.last_budget_factor");
+  require_positive(p.tree_budget_fraction, source, "route.tree_budget_fraction");
+  require_positive(p.tree_hop_fraction, source, "route.tree_hop_fraction");
+  require_positive(p.tree_min_hop_m, source, "route.tree_min_hop_m");
+  require_positive(p.tree_max_hop_m, source, "route.tree_max_hop_m");
+  require_non_negative(p.goal_bias, source, "route.goal_bias");
+  require_non_negative(p.seed_bias, source, "route.seed_bias");
+  require_non_negative(p.preferred_extra_room_m, source, "route.preferred_extra_room_m");
+  require_non_negative(p.tight_cost_factor, source, "route.tight_cost_factor");
+  require_positive(p.passage_spacing_m, source, "route.passage_spacing_m");
+  require_non_negative(p.passage_room_m, source, "route.passage_room_m");
+  if (p.room_fraction > 1.0 || p.tree_budget_fraction > 1.0 || p.goal_bias + p.seed_bias > 1.0 ||
+      p.tree_min_hop_m > p.tree_max_hop_m) {
+    throw Error(
+        fmt::format("{}: route: need room_fraction, tree_budget_fraction and goal_bias + seed_bias <= 1, "
+                    "and tree_min_hop_m <= tree_max_hop_m",
+                    source));
+  }
 }
 
 double route_clearance_m(FaultSet faults, const HybridOptions& options) {
@@ -109,10 +134,11 @@ struct TreeNode {
 class DrivableTree {
  public:
   DrivableTree(const CollisionWorld& world, const DriveKinematics& k, const Eigen::Vector2d& goal, double tolerance_m,
-               double margin_m)
-      : world_(world), k_(k), goal_(goal), tolerance_m_(tolerance_m), margin_m_(margin_m) {
+               double margin_m, const RouteParameters& parameters)
+      : world_(world), k_(k), goal_(goal), tolerance_m_(tolerance_m), margin_m_(margin_m), parameters_(parameters) {
     const Bounds2& b = world.bounds();
-    range_m_ = std::clamp(0.1 * std::hypot(b.x_max_m - b.x_min_m, b.y_max_m - b.y_min_m), 1.0, 5.0);
+    range_m_ = std::clamp(parameters.tree_hop_fraction * std::hypot(b.x_max_m - b.x_min_m, b.y_max_m - b.y_min_m),
+                          parameters.tree_min_hop_m, parameters.tree_max_hop_m);
   }
 
   // Grows the tree from `start` until a node puts the centre at the goal or time runs out;
@@ -126,11 +152,11 @@ class DrivableTree {
     const Bounds2& bounds = world_.bounds();
     while (reached < 0 && std::chrono::steady_clock::now() < deadline) {
       const double draw = rng.uniform01();
-      const bool toward_goal = draw < 0.1;
+      const bool toward_goal = draw < parameters_.goal_bias;
       Eigen::Vector2d sample = toward_goal ? goal_
                                            : Eigen::Vector2d(rng.uniformReal(bounds.x_min_m, bounds.x_max_m),
                                                              rng.uniformReal(bounds.y_min_m, bounds.y_max_m));
-      if (!toward_goal && draw < 0.4 && !samples.empty()) {
+      if (!toward_goal && draw < parameters_.goal_bias + parameters_.seed_bias && !samples.empty()) {
         sample = samples[static_cast<std::size_t>(rng.uniformInt(0, static_cast<int>(samples.size()) - 1))];
       }
       const std::size_t nearest = nearest_node(sample);
@@ -291,6 +317,7 @@ class DrivableTree {
   Eigen::Vector2d goal_;
   double tolerance_m_;
   double margin_m_;
+  const RouteParameters& parameters_;
   double range_m_ = 1.0;
   std::vector<TreeNode> tree_;
 };
@@ -298,11 +325,12 @@ class DrivableTree {
 std::optional<std::vector<Pose2>> plan_drivable(const CollisionWorld& world, const DriveKinematics& k,
                                                 const Pose2& start, const Eigen::Vector2d& goal, double tolerance_m,
                                                 double margin_m, double time_s,
-                                                const std::vector<Eigen::Vector2d>& seeds) {
+                                                const std::vector<Eigen::Vector2d>& seeds,
+                                                const RouteParameters& parameters) {
   const auto deadline =
       std::chrono::steady_clock::now() +
       std::chrono::duration_cast<std::chrono::steady_clock::duration>(std::chrono::duration<double>(time_s));
-  DrivableTree tree(world, k, goal, tolerance_m, margin_m);
+  DrivableTree tree(world, k, goal, tolerance_m, margin_m, parameters);
   const auto path = tree.grow(start, seeds, deadline);
   if (!path) return std::nullopt;
   return tree.shortcut(*path);
@@ -381,7 +409,7 @@ class RadixHeap {
 class GuideSearch {
  public:
   GuideSearch(const CollisionWorld& world, const ClearanceGrid& grid, const DriveKinematics& k, const Pose2& start,
-              const Eigen::Vector2d& goal, double arrive_within_m, double margin_m)
+              const Eigen::Vector2d& goal, double arrive_within_m, double margin_m, const RouteParameters& parameters)
       : world_(world),
         grid_(grid),
         k_(k),
@@ -389,11 +417,12 @@ class GuideSearch {
         goal_(goal),
         arrive_within_m_(arrive_within_m),
         margin_m_(margin_m),
-        h_(grid.resolution_m()) {
+        h_(grid.resolution_m()),
+        tight_cost_factor_(parameters.tight_cost_factor) {
     const Footprint& footprint = world.footprint();
     needed_m_ = 0.5 * std::min(footprint.length_m, footprint.width_m) + margin_m - 2.0 * grid.error_bound_m();
     turn_room_m_ = 0.5 * std::hypot(footprint.length_m, footprint.width_m) + margin_m + grid.error_bound_m();
-    preferred_m_ = turn_room_m_ + 0.5;
+    preferred_m_ = turn_room_m_ + parameters.preferred_extra_room_m;
     // Driving along a line, the footprint sweeps a band this wide either side of it (the half
     // extent across the drive axis); the line's sampled clearance errs by up to the grid's
     // error plus a quarter cell between samples.
@@ -486,7 +515,7 @@ class GuideSearch {
   double factor(std::size_t cell) const {
     const double c =
         cell == source_ || cell == target_ ? std::max(needed_m_, grid_.clearance_m(cell)) : grid_.clearance_m(cell);
-    return c < needed_m_ ? -1.0 : 1.0 + 3.0 * std::max(0.0, preferred_m_ - c) / preferred_m_;
+    return c < needed_m_ ? -1.0 : 1.0 + tight_cost_factor_ * std::max(0.0, preferred_m_ - c) / preferred_m_;
   }
 
   void relax_neighbours(std::size_t cell, std::vector<float>& cost, std::vector<std::uint32_t>& parent,
@@ -546,6 +575,7 @@ class GuideSearch {
   double arrive_within_m_;
   double margin_m_;
   double h_;
+  double tight_cost_factor_;
   double needed_m_ = 0.0;
   double turn_room_m_ = 0.0;
   double preferred_m_ = 0.0;
@@ -573,8 +603,9 @@ std::vector<Eigen::Vector2d> merge_collinear(const std::vector<Eigen::Vector2d>&
 
 std::optional<std::vector<Pose2>> guide_route(const CollisionWorld& world, const ClearanceGrid& grid,
                                               const DriveKinematics& k, const Pose2& start, const Eigen::Vector2d& goal,
-                                              double arrive_within_m, double margin_m) {
-  const GuideSearch search(world, grid, k, start, goal, arrive_within_m, margin_m);
+                                              double arrive_within_m, double margin_m,
+                                              const RouteParameters& parameters) {
+  const GuideSearch search(world, grid, k, start, goal, arrive_within_m, margin_m, parameters);
   const auto path = search.cell_path();
   if (!path) return std::nullopt;
   const std::vector<Eigen::Vector2d> kept = merge_collinear(search.lines(*path));
@@ -618,7 +649,7 @@ struct Passages {
 };
 
 Passages find_passages(const CollisionWorld& world, const DriveKinematics& k, const std::vector<Pose2>& free_route,
-                       double margin_m) {
+                       double margin_m, const RouteParameters& parameters) {
   const auto aligned_clearance = [&](const Eigen::Vector2d& q, double direction) {
     double best = 0.0;
     for (const double sign : {1.0, -1.0}) {
@@ -632,7 +663,7 @@ Passages find_passages(const CollisionWorld& world, const DriveKinematics& k, co
   for (const auto& corner : world.footprint_corners({0.0, 0.0, 0.0}))
     turn_radius_m = std::max(turn_radius_m, (corner - k.pivot_m).norm());
   Passages out;
-  constexpr double kSpacing_m = 0.5;
+  const double spacing_m = parameters.passage_spacing_m;
   constexpr double kDegree_rad = std::numbers::pi / 180.0;
   for (std::size_t i = 1; i < free_route.size(); ++i) {
     const Eigen::Vector2d a(free_route[i - 1].x_m, free_route[i - 1].y_m);
@@ -640,9 +671,9 @@ Passages find_passages(const CollisionWorld& world, const DriveKinematics& k, co
     const double length = (b - a).norm();
     if (length < 1e-6) continue;
     const double route_direction = std::atan2(b.y() - a.y(), b.x() - a.x());
-    for (double s = 0.0; s < length; s += kSpacing_m) {
+    for (double s = 0.0; s < length; s += spacing_m) {
       const Eigen::Vector2d c = a + (b - a) * (s / length);
-      if (aligned_clearance(c, route_direction) >= margin_m + 0.3) continue;
+      if (aligned_clearance(c, route_direction) >= margin_m + parameters.passage_room_m) continue;
       double best = -1.0;
       Eigen::Vector2d best_point = c;
       double best_direction = route_direction;
@@ -688,10 +719,12 @@ Passages find_passages(const CollisionWorld& world, const DriveKinematics& k, co
 
 std::optional<std::vector<Pose2>> plan_route(const CollisionWorld& world, const Pose2& start,
                                              const Eigen::Vector2d& goal, double tolerance_m, double clearance_m,
-                                             double time_s, const DriveKinematics* kinematics) {
+                                             double time_s, const DriveKinematics* kinematics,
+                                             const RouteParameters& parameters) {
+  validate(parameters, "route parameters");
   // No margin beyond what the start and the roomiest goal heading have: they must be valid.
   const double room = std::min(world.clearance(start), world.best_clearance_at(goal));
-  double margin = std::min(clearance_m, 0.9 * room);
+  double margin = std::min(clearance_m, parameters.room_fraction * room);
   if (kinematics == nullptr) {
     for (int attempt = 0; attempt < 3; ++attempt) {
       if (auto route = plan_with_margin(world, start, goal, tolerance_m, margin, time_s)) return route;
@@ -699,10 +732,10 @@ std::optional<std::vector<Pose2>> plan_route(const CollisionWorld& world, const 
     }
     return std::nullopt;
   }
-  // A tracked route is followed to a few centimetres, so the margin halves down to 3 cm
-  // (a 1.5 m door leaves a diagonally driving omniRob 8 cm a side) but never to contact.
-  // S3/S4 track their offset pivot less tightly (it drifts a little in every turn): 5 cm.
-  const double smallest_margin_m = kinematics->pivot_m.norm() > 1e-3 ? 0.05 : 0.03;
+  // A tracked route is followed to a few centimetres, so the margin halves down to a few
+  // centimetres (RouteParameters::smallest_margin_m) but never to contact.
+  const double smallest_margin_m =
+      kinematics->pivot_m.norm() > 1e-3 ? parameters.smallest_margin_offset_pivot_m : parameters.smallest_margin_m;
   // Open ground: straight to the goal, or to the near edge of its tolerance.
   const Eigen::Vector2d start_xy(start.x_m, start.y_m);
   if ((goal - start_xy).norm() > tolerance_m) {
@@ -715,19 +748,22 @@ std::optional<std::vector<Pose2>> plan_route(const CollisionWorld& world, const 
   std::optional<std::vector<Pose2>> free_route;
   for (;;) {
     // The last try gets longer: where only a tight route exists, finding it is slower.
-    const double budget_s = margin <= smallest_margin_m ? 4.0 * time_s : time_s;
+    const double budget_s = margin <= smallest_margin_m ? parameters.last_budget_factor * time_s : time_s;
+    const double tree_budget_s = parameters.tree_budget_fraction * budget_s;
     // A guide route on the clearance grid comes first: it is a relaxation (where there is none
     // at this margin, there is no drivable one either, and the margin shrinks at once), it takes
     // milliseconds, and its tight spots say where the drivable route must thread through and
     // which margin they leave room for.
     // A route found at a larger margin keeps any smaller one too, so it is planned once.
-    if (!free_route) free_route = guide_route(world, grid, *kinematics, start, goal, 0.5 * tolerance_m, margin);
+    if (!free_route) {
+      free_route = guide_route(world, grid, *kinematics, start, goal, 0.5 * tolerance_m, margin, parameters);
+    }
     if (free_route) {
       if (auto route = drive_as_is(world, *kinematics, start, *free_route, margin)) return route;
-      const Passages passages = find_passages(world, *kinematics, *free_route, margin);
+      const Passages passages = find_passages(world, *kinematics, *free_route, margin, parameters);
       if (passages.bottleneck_m >= margin) {
-        if (auto route =
-                plan_drivable(world, *kinematics, start, goal, tolerance_m, margin, 0.9 * budget_s, passages.seeds)) {
+        if (auto route = plan_drivable(world, *kinematics, start, goal, tolerance_m, margin, tree_budget_s,
+                                       passages.seeds, parameters)) {
           return route;
         }
       } else if (margin > smallest_margin_m) {
@@ -735,8 +771,8 @@ std::optional<std::vector<Pose2>> plan_route(const CollisionWorld& world, const 
         // for (with room to hit the line: the search is on a grid).
         margin = std::max(smallest_margin_m, std::min(0.5 * margin, 0.6 * passages.bottleneck_m));
         continue;
-      } else if (auto route = plan_drivable(world, *kinematics, start, goal, tolerance_m, margin, 0.9 * budget_s,
-                                            passages.seeds)) {
+      } else if (auto route = plan_drivable(world, *kinematics, start, goal, tolerance_m, margin, tree_budget_s,
+                                            passages.seeds, parameters)) {
         return route;  // the bottleneck is an estimate on a grid: try anyway at the last margin
       }
     }
@@ -808,7 +844,7 @@ HybridRunResult run_hybrid(const MecanumModel& model, const CollisionWorld& worl
     const auto planning_start = std::chrono::steady_clock::now();
     const DriveKinematics kinematics = route_drive_kinematics(model, now);
     auto route = plan_route(world, current.pose, mission.goal, options.goal_tolerance_m, route_clearance_m(now, hybrid),
-                            hybrid.route_time_s, hybrid.track_route ? &kinematics : nullptr);
+                            hybrid.route_time_s, hybrid.track_route ? &kinematics : nullptr, hybrid.route);
     out.planning_time_s += std::chrono::duration<double>(std::chrono::steady_clock::now() - planning_start).count();
     if (!route) {
       total.outcome = Outcome::stuck;

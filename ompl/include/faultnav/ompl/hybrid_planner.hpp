@@ -26,6 +26,35 @@
 
 namespace faultnav {
 
+//! The route planner's tuning (plan_route and the searches behind it).
+struct RouteParameters {
+  //! A tracked route's margin halves down to this: a 1.5 m door leaves a diagonally driving
+  //! omniRob 8 cm a side. S3/S4 track their offset pivot less tightly (it drifts a little in
+  //! every turn), so theirs is larger.
+  double smallest_margin_m = 0.03;
+  double smallest_margin_offset_pivot_m = 0.05;
+  double room_fraction = 0.9;         //!< the margin is at most this × the start's and goal's room
+  double last_budget_factor = 4.0;    //!< planning time at the smallest margin, × route_time_s
+  double tree_budget_fraction = 0.9;  //!< of each try's time for the pivot tree
+  //! Pivot tree hops: this fraction of the map's diagonal, within [min, max].
+  double tree_hop_fraction = 0.1;
+  double tree_min_hop_m = 1.0;
+  double tree_max_hop_m = 5.0;
+  double goal_bias = 0.1;  //!< fraction of tree samples aimed at the goal
+  double seed_bias = 0.3;  //!< fraction drawn from approach lines, escape lines and passages
+  //! Guide search: cells with less than the turning room plus this cost up to
+  //! 1 + tight_cost_factor per metre.
+  double preferred_extra_room_m = 0.5;
+  double tight_cost_factor = 3.0;
+  //! Passages: the route is probed every passage_spacing_m; a spot with less than the margin
+  //! plus passage_room_m is searched for its best line.
+  double passage_spacing_m = 0.5;
+  double passage_room_m = 0.3;
+};
+
+//! Throws faultnav::Error naming the field.
+void validate(const RouteParameters& parameters, std::string_view source);
+
 struct HybridOptions {
   double route_time_s = 2.0;                  //!< planning time per margin tried (see plan_route)
   int max_replans = 6;                        //!< re-plans after the first route
@@ -38,6 +67,7 @@ struct HybridOptions {
   //! Plan routes for the fault set's drive kinematics and track them (turn, drive straight,
   //! turn); false: route any SE(2) way and steer the fuzzy controller to via points on it.
   bool track_route = true;
+  RouteParameters route;  //!< the route planner's own tuning
 };
 
 //! Throws faultnav::Error naming the field.
@@ -63,7 +93,8 @@ void validate(const HybridOptions& options, std::string_view source);
 [[nodiscard]] std::optional<std::vector<Pose2>> plan_route(const CollisionWorld& world, const Pose2& start,
                                                            const Eigen::Vector2d& goal, double tolerance_m,
                                                            double clearance_m, double time_s,
-                                                           const DriveKinematics* kinematics = nullptr);
+                                                           const DriveKinematics* kinematics = nullptr,
+                                                           const RouteParameters& parameters = {});
 
 struct HybridRunResult {
   RunResult run;                           //!< the whole drive, segments joined (times continue)
