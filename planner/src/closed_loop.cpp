@@ -133,7 +133,7 @@ class ClosedLoop {
  private:
   // Room for every period the run may take, reserved (not touched) up front: growing by
   // doubling would write each sample up to twice over fresh pages, and a first-touch page
-  // fault costs ~13 µs on a VM, which was most of a cold solve's time (see the README).
+  // fault costs ~13 µs on a VM: page faults are most of a cold solve's time (see the README).
   void reserve_trajectory() {
     if (!options_.record_trajectory) return;
     constexpr double kMostReserved = 1e6;  // samples; a longer run grows as usual

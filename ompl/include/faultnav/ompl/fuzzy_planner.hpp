@@ -45,7 +45,9 @@ class FuzzyPlanner : public ompl::base::Planner {
   void getPlannerData(ompl::base::PlannerData& data) const override;
 
   //! Declared as OMPL parameters too: faults, influence_range, repulsion_gain,
-  //! control_period, use_fdi, seed, max_sim_time, stuck_time, hybrid, exact_obstacle_distance.
+  //! control_period, use_fdi, seed, max_sim_time, stuck_time, hybrid, exact_obstacle_distance,
+  //! and every tuning value of ControllerParameters, HybridOptions and RouteParameters under its
+  //! field's name less the unit (route ones prefixed route_; `params()` lists them all).
   //! `params().setParam` returns false and keeps the old value on a bad one (a fault set that
   //! does not parse, a NaN or non-positive range, period or time, a negative gain).
   //! Returns false when the set is refused (FuzzyControlPlanner: not the propagator's).
