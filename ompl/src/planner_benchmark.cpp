@@ -67,10 +67,12 @@ void set_property(RunProperties& run, const std::string& key, bool value) {
 template <typename Planner>
 PlannerEntry ompl_planner(const char* name, PlannerKind kind) {
   return {name, kind, [](const ob::SpaceInformationPtr& si, const BenchmarkProblem&) -> ob::PlannerPtr {
-            if constexpr (std::is_constructible_v<Planner, const oc::SpaceInformationPtr&>) {
-              return std::make_shared<Planner>(std::static_pointer_cast<oc::SpaceInformation>(si));
-            } else {
+            // Geometric planners take the base space information; control planners need the
+            // control one, which a kind::control entry is always given.
+            if constexpr (std::is_constructible_v<Planner, const ob::SpaceInformationPtr&>) {
               return std::make_shared<Planner>(si);
+            } else {
+              return std::make_shared<Planner>(std::static_pointer_cast<oc::SpaceInformation>(si));
             }
           }};
 }
