@@ -441,6 +441,7 @@ std::vector<Experiment> bench_experiments(const BenchOptions& options, const std
                      set,
                      loaded.scenario.goal_tolerance_m,
                      run_options_for(loaded.scenario).max_sim_time_s,
+                     run_options_for(loaded.scenario).time_limit_fits_mission,
                      parameters};
         try {
           validate_planner_parameters(e.problem, planners);

@@ -40,7 +40,10 @@ void RunCommandOptions::add_to(CLI::App& command) {
 
 RunOptions RunCommandOptions::run_options(const Scenario& scenario) const {
   RunOptions o = run_options_for(scenario);
-  if (max_sim_time_s) o.max_sim_time_s = *max_sim_time_s;
+  if (max_sim_time_s) {
+    o.max_sim_time_s = *max_sim_time_s;
+    o.time_limit_fits_mission = false;  // the user said how long
+  }
   o.seed = seed;
   o.use_fdi = !no_fdi;
   o.control_period_s = control_period_s;
@@ -179,8 +182,8 @@ int run_one(const RunCommandOptions& options) {
   const RunResult result = drive(options.planner, model, loaded.world, rules, mission, initial, schedule, run_options);
   const nlohmann::json summary = result_json(result, mission, initial, schedule);
   if (!options.out_dir.empty() && result.outcome != Outcome::uncontrollable) {
-    const std::string title =
-        fmt::format("{} - faults {} ({})", loaded.scenario.name, result.faults.to_string(), to_string(result.paper_state));
+    const std::string title = fmt::format("{} - faults {} ({})", loaded.scenario.name, result.faults.to_string(),
+                                          to_string(result.paper_state));
     write_run_files(options.out_dir, title, loaded.world, mission, result, summary);
   }
   if (options.json) {
@@ -279,8 +282,9 @@ int run_sweep(const SweepOptions& options) {
       errors.push_back(std::move(e));
     }
     const std::string time_to_goal = r.reached ? fmt::format("{:.1f}", r.time_to_goal_s) : "-";
-    table += fmt::format("| {} | {} | {} | {:.2f} | {:.3f} | {} | {:.0f} |\n", set.to_string(), to_string(r.paper_state),
-                         to_string(r.outcome), r.path_length_m, r.min_clearance_m, time_to_goal, 1000 * latency);
+    table +=
+        fmt::format("| {} | {} | {} | {:.2f} | {:.3f} | {} | {:.0f} |\n", set.to_string(), to_string(r.paper_state),
+                    to_string(r.outcome), r.path_length_m, r.min_clearance_m, time_to_goal, 1000 * latency);
     csv += fmt::format("{},{},{},{},{:.4f},{:.4f},{},{:.4f},{},{}\n", set.to_string(), to_string(r.paper_state),
                        to_string(r.outcome), r.reached, r.path_length_m, r.min_clearance_m,
                        r.reached ? fmt::format("{:.3f}", r.time_to_goal_s) : "", latency, r.collisions,

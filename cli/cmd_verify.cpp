@@ -123,7 +123,10 @@ void run_case(VerifyCase& c, const LoadedVerifyMap& map, const FuzzyRuleBases& r
     return;
   }
   RunOptions o = run_options_for(map.scenario);
-  if (options.max_sim_time_s) o.max_sim_time_s = *options.max_sim_time_s;
+  if (options.max_sim_time_s) {
+    o.max_sim_time_s = *options.max_sim_time_s;
+    o.time_limit_fits_mission = false;  // the user said how long
+  }
   o.seed = options.seed;
   o.fdi = fdi;
   const Mission& mission = map.scenario.missions[c.mission];
@@ -281,8 +284,9 @@ void add_verify_commands(CLI::App& app, CommandRunner& runner) {
   verify->add_option("--rules", options->rules_dir, "Directory with the .fis rule bases");
   verify->add_option("--seed", options->seed, "Sensor-noise seed")->check(non_negative_integer());
   options->fdi.add_to(*verify);
-  verify->add_option("--max-time", options->max_sim_time_s,
-                     fmt::format("Time-out per case [s] (default: the map's time_limit_s, else {:g})", kDefaultMaxSimTime_s));
+  verify->add_option(
+      "--max-time", options->max_sim_time_s,
+      fmt::format("Time-out per case [s] (default: the map's time_limit_s, else {:g})", kDefaultMaxSimTime_s));
   verify->add_flag("--json", options->json, "Print JSON instead of the table");
   verify->add_flag("--quiet", options->quiet, "No progress on stderr");
   verify->callback([&runner, options] { runner = [options] { return run_verify(*options); }; });

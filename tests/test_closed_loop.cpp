@@ -312,3 +312,39 @@ TEST(RuleBases, EverySampleRowOfThePaperTablesIsARule) {
 
 }  // namespace
 }  // namespace faultnav
+
+namespace faultnav {
+namespace {
+
+// A long mission is not cut by the 600 s default: the limit grows to the distance at the fault
+// set's speed cap (RunOptions::time_limit_fits_mission). An explicit limit stays the limit.
+TEST(ClosedLoop, TheTimeLimitFitsALongMission) {
+  const MecanumModel& model = paper().model;
+  const RobotParameters& robot = paper().robot;
+  const CollisionWorld world(Bounds2{0, 0, 600, 8}, {}, Footprint{robot.footprint_length_m, robot.footprint_width_m});
+  Mission m;
+  m.start = {2, 4, 0};
+  m.goal = {590, 4};
+  const FaultSet wheel1 = FaultSet::parse("1");
+  RunOptions o;
+  o.record_trajectory = false;
+  const double speed = drive_speed_cap_mps(model, o.controller, wheel1);
+  ASSERT_GT(588.0 / speed, o.max_sim_time_s);  // the drive alone needs more than the default
+  const RunResult fitted = run_closed_loop(model, world, paper().rules, m, wheel1, {}, o);
+  EXPECT_EQ(fitted.outcome, Outcome::reached) << fitted.message;
+  EXPECT_GT(fitted.time_s, o.max_sim_time_s);
+  EXPECT_DOUBLE_EQ(time_limit_s(model, o, wheel1, 588.0), o.time_limit_margin * 588.0 / speed);
+  EXPECT_DOUBLE_EQ(time_limit_s(model, o, wheel1, 10.0), o.max_sim_time_s);  // never below the default
+  o.time_limit_fits_mission = false;
+  const RunResult fixed = run_closed_loop(model, world, paper().rules, m, wheel1, {}, o);
+  EXPECT_EQ(fixed.outcome, Outcome::timeout) << fixed.message;
+  EXPECT_NEAR(fixed.time_s, o.max_sim_time_s, 0.05);
+  // A scene's time_limit_s is explicit too.
+  Scenario timed;
+  timed.time_limit_s = 900.0;
+  EXPECT_FALSE(run_options_for(timed).time_limit_fits_mission);
+  EXPECT_TRUE(run_options_for(Scenario{}).time_limit_fits_mission);
+}
+
+}  // namespace
+}  // namespace faultnav

@@ -225,8 +225,16 @@ void FuzzyPlanner::declare_parameters() {
         return true;
       },
       [this] { return static_cast<unsigned int>(options_.seed); });
-  add_param<double>("max_sim_time", assign_if(positive, options_.max_sim_time_s),
-                    [this] { return options_.max_sim_time_s; });
+  // An explicit time limit is the limit: it no longer grows to fit the mission.
+  add_param<double>(
+      "max_sim_time",
+      [this](const double& v) {
+        if (!positive(v)) return false;
+        options_.max_sim_time_s = v;
+        options_.time_limit_fits_mission = false;
+        return true;
+      },
+      [this] { return options_.max_sim_time_s; });
   add_param<double>("stuck_time", assign_if(positive, options_.stuck_time_s), [this] { return options_.stuck_time_s; });
   add_param<bool>("hybrid", assign_to(hybrid_), [this] { return hybrid_; });
   add_param<bool>("exact_obstacle_distance", assign_to(options_.exact_obstacle_distance),

@@ -783,6 +783,14 @@ std::optional<std::vector<Pose2>> plan_route(const CollisionWorld& world, const 
 
 namespace {
 
+double planar_length_m(const std::vector<Pose2>& route) {
+  double length = 0.0;
+  for (std::size_t i = 1; i < route.size(); ++i) {
+    length += std::hypot(route[i].x_m - route[i - 1].x_m, route[i].y_m - route[i - 1].y_m);
+  }
+  return length;
+}
+
 // Points every `spacing` along the route after its start, without the goal (the mission's).
 std::vector<Eigen::Vector2d> via_points(const std::vector<Pose2>& route, double spacing) {
   std::vector<Eigen::Vector2d> via;
@@ -839,6 +847,7 @@ HybridRunResult run_hybrid(const MecanumModel& model, const CollisionWorld& worl
   }
   RobotState current{mission.start, options.start_twist};
   double elapsed = 0.0;
+  double limit_s = options.max_sim_time_s;  // grows with each route when it fits the mission
   for (int attempt = 0;; ++attempt) {
     const FaultSet now = faults_at(initial, schedule, elapsed);
     const auto planning_start = std::chrono::steady_clock::now();
@@ -852,6 +861,7 @@ HybridRunResult run_hybrid(const MecanumModel& model, const CollisionWorld& worl
       break;
     }
     out.routes.push_back(*route);
+    limit_s = std::max(limit_s, elapsed + time_limit_s(model, options, now, planar_length_m(*route)));
     Mission leg = mission;
     leg.start = current.pose;
     leg.via_m = via_points(*route, hybrid.via_spacing_m);
@@ -861,7 +871,8 @@ HybridRunResult run_hybrid(const MecanumModel& model, const CollisionWorld& worl
     o.start_twist = current.twist;
     o.clock_start_s = options.clock_start_s + elapsed;
     o.stuck_time_s = hybrid.stuck_time_s;
-    o.max_sim_time_s = options.max_sim_time_s - elapsed;
+    o.max_sim_time_s = std::max(limit_s - elapsed, o.control_period_s);
+    o.time_limit_fits_mission = false;  // fitted to the route above
     o.seed = options.seed + static_cast<std::uint64_t>(attempt);
     if (hybrid.track_route) o.tracked_route = TrackedRoute{*route, now};
     std::vector<FaultEvent> later;

@@ -82,6 +82,7 @@ PlannerEntry fuzzy_planner(const char* name, bool hybrid) {
             auto fuzzy = std::make_shared<FuzzyControlPlanner>(si, problem.model, problem.world, problem.rules);
             fuzzy->set_hybrid(hybrid);
             fuzzy->run_options().max_sim_time_s = problem.max_drive_time_s;
+            fuzzy->run_options().time_limit_fits_mission = problem.drive_time_fits_mission;
             return ob::PlannerPtr(fuzzy);
           }};
 }
@@ -268,6 +269,7 @@ ExperimentRecord run_benchmark_experiment(const BenchmarkProblem& problem, const
       RunOptions options;
       options.goal_tolerance_m = problem.goal_tolerance_m;
       options.max_sim_time_s = problem.max_drive_time_s;
+      options.time_limit_fits_mission = problem.drive_time_fits_mission;
       options.record_trajectory = false;
       const RunResult driven =
           run_closed_loop(*problem.model, *problem.world, *problem.rules, follow, problem.faults, {}, options);

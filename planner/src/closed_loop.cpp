@@ -29,8 +29,18 @@ std::string_view to_string(Outcome outcome) {
 
 RunOptions run_options_for(const Scenario& scenario, RunOptions options) {
   options.goal_tolerance_m = scenario.goal_tolerance_m;
-  if (scenario.time_limit_s > 0.0) options.max_sim_time_s = scenario.time_limit_s;
+  if (scenario.time_limit_s > 0.0) {
+    options.max_sim_time_s = scenario.time_limit_s;
+    options.time_limit_fits_mission = false;  // the scene says how long
+  }
   return options;
+}
+
+double time_limit_s(const MecanumModel& model, const RunOptions& options, FaultSet faults, double route_length_m) {
+  if (!options.time_limit_fits_mission) return options.max_sim_time_s;
+  const double speed_mps = drive_speed_cap_mps(model, options.controller, faults);
+  if (!(speed_mps > 0.0)) return options.max_sim_time_s;
+  return std::max(options.max_sim_time_s, options.time_limit_margin * route_length_m / speed_mps);
 }
 
 void validate(const RunOptions& o, std::string_view source) {
@@ -39,6 +49,7 @@ void validate(const RunOptions& o, std::string_view source) {
   require_positive(o.control_period_s, source, "control_period_s");
   require_positive(o.integration_step_s, source, "integration_step_s");
   require_positive(o.max_sim_time_s, source, "max_sim_time_s");
+  require_positive(o.time_limit_margin, source, "time_limit_margin");
   require_positive(o.stuck_time_s, source, "stuck_time_s");
   require_positive(o.stuck_progress_m, source, "stuck_progress_m");
   require_positive(o.goal_tolerance_m, source, "goal_tolerance_m");
@@ -66,6 +77,8 @@ void validate(const RunOptions& o, std::string_view source) {
 }
 
 namespace {
+
+constexpr double kForever = std::numeric_limits<double>::infinity();
 
 // A non-finite start, goal, via point or fault time is refused before the loop starts: the
 // controller would otherwise steer by NaN.
@@ -112,7 +125,9 @@ class ClosedLoop {
         footprint_radius_m_(0.5 * std::hypot(world.footprint().length_m, world.footprint().width_m)),
         // Far from every obstacle the exact query is skipped (see RunOptions::exact_obstacle_distance).
         grid_(options.exact_obstacle_distance ? nullptr : &world.clearance_grid()),
-        state_{mission.start, options.start_twist} {}
+        state_{mission.start, options.start_twist},
+        time_limit_s_(
+            faultnav::time_limit_s(model, options, faults_at(initial, schedule, kForever), route_length_m())) {}
 
   // `result` carries what was known before the start (the fault sets); the run fills the rest.
   RunResult run(RunResult result) && {
@@ -137,7 +152,7 @@ class ClosedLoop {
   void reserve_trajectory() {
     if (!options_.record_trajectory) return;
     constexpr double kMostReserved = 1e6;  // samples; a longer run grows as usual
-    const double periods = std::ceil(options_.max_sim_time_s / options_.control_period_s) + 1.0;
+    const double periods = std::ceil(time_limit_s_ / options_.control_period_s) + 1.0;
     result_.trajectory.reserve(static_cast<std::size_t>(std::min(periods, kMostReserved)));
   }
 
@@ -183,6 +198,14 @@ class ClosedLoop {
     result_.message = std::move(message);
   }
 
+  // From the start along the route's points to the goal.
+  double route_length_m() const {
+    const auto& points = tracker_.points();
+    double length = (points.front() - Eigen::Vector2d(mission_.start.x_m, mission_.start.y_m)).norm();
+    for (std::size_t i = 1; i < points.size(); ++i) length += (points[i] - points[i - 1]).norm();
+    return length;
+  }
+
   // Reached, cancelled, stuck (no progress along the route) or timed out before this period.
   bool ended(double goal_distance) {
     const double t0 = options_.clock_start_s;  // messages only: result times stay the run's own
@@ -208,7 +231,7 @@ class ClosedLoop {
                          options_.stuck_time_s, state_.pose.x_m, state_.pose.y_m, goal_distance));
       return true;
     }
-    if (t_ >= options_.max_sim_time_s) {
+    if (t_ >= time_limit_s_) {
       finish(Outcome::timeout,
              fmt::format("time-out after {:.0f} s at ({:.2f}, {:.2f})", t0 + t_, state_.pose.x_m, state_.pose.y_m));
       return true;
@@ -291,6 +314,7 @@ class ClosedLoop {
   const ClearanceGrid* grid_;
   RobotState state_;
   RunResult result_;
+  double time_limit_s_;
   double t_ = 0.0;
   double best_route_distance_m_ = std::numeric_limits<double>::infinity();
   double best_time_s_ = 0.0;

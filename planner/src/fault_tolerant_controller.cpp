@@ -68,6 +68,22 @@ FaultTolerantController::FaultTolerantController(const MecanumModel& model, cons
   set_known_faults(FaultSet{});
 }
 
+namespace {
+// Top speed along a unit body twist in steady state (F = D_b ξ): τ_max over the largest wheel
+// torque the allocation needs for it.
+double steady_top_speed(const MecanumModel& model, const Eigen::Matrix<double, 4, 3>& allocation,
+                        const BodyVector& unit_twist) {
+  const double peak = (allocation * (model.body_damping_matrix() * unit_twist)).cwiseAbs().maxCoeff();
+  return peak > 0.0 ? model.parameters().max_wheel_torque_Nm / peak : 0.0;
+}
+}  // namespace
+
+double drive_speed_cap_mps(const MecanumModel& model, const ControllerParameters& params, FaultSet faults) {
+  const Eigen::Vector2d drive = drive_kinematics(model, faults).drive_axis;
+  return std::min(params.max_speed_mps, params.speed_margin * steady_top_speed(model, allocation_matrix(model, faults),
+                                                                               BodyVector(drive.x(), drive.y(), 0.0)));
+}
+
 void FaultTolerantController::set_known_faults(FaultSet faults) {
   faults_ = faults;
   allocation_ = allocation_matrix(*model_, faults);
@@ -78,14 +94,12 @@ void FaultTolerantController::set_known_faults(FaultSet faults) {
   const Eigen::Vector2d& drive = kinematics_.drive_axis;
   const Eigen::Vector2d& lateral = kinematics_.turn_lateral_mps_per_radps;
   // Top speed along the drive direction and top yaw rate, from steady state: F = D_b ξ.
-  const double tau_max = model_->parameters().max_wheel_torque_Nm;
-  const auto top = [&](const BodyVector& unit_twist) {
-    const double peak = (allocation_ * (model_->body_damping_matrix() * unit_twist)).cwiseAbs().maxCoeff();
-    return peak > 0.0 ? tau_max / peak : 0.0;
-  };
-  speed_cap_mps_ = std::min(params_.max_speed_mps, params_.speed_margin * top(BodyVector(drive.x(), drive.y(), 0.0)));
-  yaw_cap_radps_ =
-      std::min(params_.max_yaw_rate_radps, params_.speed_margin * top(BodyVector(lateral.x(), lateral.y(), 1.0)));
+  speed_cap_mps_ =
+      std::min(params_.max_speed_mps,
+               params_.speed_margin * steady_top_speed(*model_, allocation_, BodyVector(drive.x(), drive.y(), 0.0)));
+  yaw_cap_radps_ = std::min(
+      params_.max_yaw_rate_radps,
+      params_.speed_margin * steady_top_speed(*model_, allocation_, BodyVector(lateral.x(), lateral.y(), 1.0)));
 }
 
 BodyVector FaultTolerantController::safe_twist(const RobotState& state, const BodyVector& desired,

@@ -53,6 +53,7 @@ struct BenchmarkProblem {
   FaultSet faults;
   double goal_tolerance_m = 0.5;
   double max_drive_time_s = kDefaultMaxSimTime_s;  //!< simulated time the fuzzy and hybrid planners may drive
+  bool drive_time_fits_mission = true;             //!< may grow to fit the route (RunOptions)
   //! OMPL parameters (name → value) set on every planner of the experiment that declares them
   //! (`planner->params()`): the fuzzy planner's tuning values, or an OMPL planner's own.
   std::map<std::string, std::string> planner_parameters = {};

@@ -32,6 +32,12 @@ struct RunOptions {
   //! Simulated time the run may take (the robot's clock, not the wall clock that OMPL's
   //! solve(seconds) limits).
   double max_sim_time_s = kDefaultMaxSimTime_s;
+  //! Lengthen max_sim_time_s to fit the mission (never shorten it): the distance along its route
+  //! (via points or a tracked route, else the straight line) at the fault set's speed cap
+  //! (drive_speed_cap_mps), × time_limit_margin. Off where the limit is given explicitly: the
+  //! CLI's --max-time and a scene's time_limit_s turn it off.
+  bool time_limit_fits_mission = true;
+  double time_limit_margin = 3.0;
   double stuck_time_s = 30.0;     //!< stuck: the goal distance has not improved by
   double stuck_progress_m = 0.5;  //!< stuck_progress_m within stuck_time_s
   double goal_tolerance_m = 0.5;
@@ -60,6 +66,11 @@ void validate(const RunOptions& options, std::string_view source);
 //! when it sets one (else `options.max_sim_time_s` stands). The fault set and the fault schedule
 //! are run_closed_loop's own arguments (scenario.initial_faults, scenario.fault_schedule).
 [[nodiscard]] RunOptions run_options_for(const Scenario& scenario, RunOptions options = {});
+
+//! The simulated time a run of `route_length_m` with `faults` gets: options.max_sim_time_s, or
+//! longer where the mission needs it (see RunOptions::time_limit_fits_mission).
+[[nodiscard]] double time_limit_s(const MecanumModel& model, const RunOptions& options, FaultSet faults,
+                                  double route_length_m);
 
 //! One control period of the run.
 struct TrajectorySample {

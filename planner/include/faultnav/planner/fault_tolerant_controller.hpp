@@ -62,6 +62,11 @@ struct ControllerParameters {
 //! Throws faultnav::Error naming the field when a parameter is NaN, negative or zero.
 void validate(const ControllerParameters& params, std::string_view source);
 
+//! The controller's speed cap along the drive direction with `faults` failed: max_speed_mps,
+//! or speed_margin × the steady top speed the healthy wheels allow there, whichever is lower.
+[[nodiscard]] double drive_speed_cap_mps(const MecanumModel& model, const ControllerParameters& params,
+                                         FaultSet faults);
+
 //! The two rule bases (MATLAB .fis files).
 struct FuzzyRuleBases {
   SugenoEngine run_to_goal;         //!< (angle to goal, distance to goal) → steering
