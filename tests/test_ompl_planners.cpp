@@ -15,8 +15,8 @@
 #include <cmath>
 
 #include "faultnav/ompl/fuzzy_planner.hpp"
-#include "faultnav/ompl/planner_benchmark.hpp"
 #include "faultnav/ompl/ompl_problem.hpp"
+#include "faultnav/ompl/planner_benchmark.hpp"
 #include "faultnav/robot/error.hpp"
 #include "test_support.hpp"
 
@@ -171,9 +171,17 @@ TEST(FuzzyPlanner, TuningValuesAreParameters) {
   EXPECT_TRUE(params.setParam("max_replans", "2"));
   EXPECT_EQ(planner.hybrid_options().max_replans, 2);
   EXPECT_EQ(params.getParam("stop_margin")->getValue(), "0.08");
-  for (const auto& [name, value] : std::vector<std::pair<std::string, std::string>>{
-           {"speed_margin", "1.5"}, {"look_ahead_time", "0"}, {"escape_steps", "0"}, {"stop_margin", "-0.1"},
-           {"route_time", "nan"}, {"max_replans", "-1"}}) {
+  EXPECT_TRUE(params.setParam("turn_slowdown", "0.5"));
+  EXPECT_DOUBLE_EQ(planner.run_options().controller.turn_slowdown, 0.5);
+  for (const auto& [name, value] :
+       std::vector<std::pair<std::string, std::string>>{{"speed_margin", "1.5"},
+                                                        {"look_ahead_time", "0"},
+                                                        {"escape_steps", "0"},
+                                                        {"stop_margin", "-0.1"},
+                                                        {"route_time", "nan"},
+                                                        {"max_replans", "-1"},
+                                                        {"slowest_speed_fraction", "1.2"},
+                                                        {"closing_cosine_threshold", "-0.1"}}) {
     EXPECT_FALSE(params.setParam(name, value)) << name << " = " << value;
   }
   EXPECT_DOUBLE_EQ(planner.run_options().controller.look_ahead_time_s, 0.7);  // kept

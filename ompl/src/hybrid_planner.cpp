@@ -213,8 +213,9 @@ class DrivableTree {
   // Where the pivot must stop for the centre to be at the goal depends on the heading it
   // arrives with, which depends on where it stops: a few fixed-point steps settle it.
   Eigen::Vector2d goal_pivot_from(const TreeNode& from) const {
+    constexpr int kFixedPointSteps = 5;
     Eigen::Vector2d target = goal_;
-    for (int it = 0; it < 5; ++it) {
+    for (int it = 0; it < kFixedPointSteps; ++it) {
       const double heading = segment_drive(k_, from.heading_rad, from.pivot, target).heading_rad;
       target = goal_ + world_point({0.0, 0.0, heading}, k_.pivot_m);
     }
@@ -225,8 +226,9 @@ class DrivableTree {
     std::vector<Eigen::Vector2d> samples = seeds;
     // Approach lines: the directions from which the robot, driving in, fits at the goal with
     // the margin (near a wall only some do); points on them are samples too.
-    for (int i = 0; i < 16; ++i) {
-      const double direction = i * std::numbers::pi / 8.0;
+    constexpr int kApproachDirections = 16;  // every 22.5°: a door's axis is within 11° of one
+    for (int i = 0; i < kApproachDirections; ++i) {
+      const double direction = i * 2.0 * std::numbers::pi / kApproachDirections;
       const Eigen::Vector2d along(std::cos(direction), std::sin(direction));
       for (const double sign : {1.0, -1.0}) {
         const double heading = wrap_angle(direction - k_.drive_angle_rad(sign));
@@ -681,11 +683,14 @@ Passages find_passages(const CollisionWorld& world, const DriveKinematics& k, co
       const auto search = [&](Eigen::Vector2d centre, double direction,
                               double turn_step,  // NOLINT(performance-unnecessary-value-param)
                               double offset_step) {
-        for (int turn = -4; turn <= 4; ++turn) {
+        // A coarse search (±20°, ±0.5 m) then a fine one around its best (±4°, ±0.1 m).
+        constexpr int kTurnSteps = 4;
+        constexpr int kOffsetSteps = 5;
+        for (int turn = -kTurnSteps; turn <= kTurnSteps; ++turn) {
           const double d = direction + turn * turn_step;
           const Eigen::Vector2d normal(-std::sin(d), std::cos(d));
           const Eigen::Vector2d along(std::cos(d), std::sin(d));
-          for (int offset = -5; offset <= 5; ++offset) {
+          for (int offset = -kOffsetSteps; offset <= kOffsetSteps; ++offset) {
             const Eigen::Vector2d q = centre + offset * offset_step * normal;
             // The line, not the point: a spot next to a door must find the line through it.
             double v = std::numeric_limits<double>::infinity();

@@ -19,6 +19,11 @@ void validate(const ControllerParameters& p, std::string_view source) {
   require_positive(p.max_speed_mps, source, "max_speed_mps");
   require_positive(p.max_yaw_rate_radps, source, "max_yaw_rate_radps");
   require_positive(p.goal_slow_radius_m, source, "goal_slow_radius_m");
+  require_fraction(p.slowest_speed_fraction, source, "slowest_speed_fraction");
+  require_non_negative(p.turn_slowdown, source, "turn_slowdown");
+  require_non_negative(p.segment_turn_slowdown_per_rad, source, "segment_turn_slowdown_per_rad");
+  require_fraction(p.segment_slowest_speed_fraction, source, "segment_slowest_speed_fraction");
+  require_fraction(p.closing_cosine_threshold, source, "closing_cosine_threshold");
   require_positive(p.twist_gain_per_s, source, "twist_gain_per_s");
   require_positive(p.speed_margin, source, "speed_margin");
   if (p.speed_margin > 1.0) throw Error(fmt::format("{}: field 'speed_margin' must be <= 1", source));
@@ -208,15 +213,16 @@ ControlCommand FaultTolerantController::compute(const RobotState& state, const E
   const double steering = std::clamp(cmd.attraction + cmd.mu * cmd.repulsion, -1.0, 1.0);
 
   // Speed: slower near the goal, when steering hard, and with an obstacle close ahead.
-  const double goal_factor = std::clamp(cmd.distance_to_goal_m / params_.goal_slow_radius_m, 0.15, 1.0);
-  const double turn_factor = std::max(0.15, 1.0 - 0.8 * std::abs(steering));
+  const double goal_factor =
+      std::clamp(cmd.distance_to_goal_m / params_.goal_slow_radius_m, params_.slowest_speed_fraction, 1.0);
+  const double turn_factor = std::max(params_.slowest_speed_fraction, 1.0 - params_.turn_slowdown * std::abs(steering));
   // Approaching an obstacle, the closing speed v cos(φ_o) is limited to what can still stop
   // short of it, k (D_O − margin): the rule bases steer, this keeps a late turn from touching,
   // while driving along a wall beside the robot stays free. (Skids are left to the look-ahead.)
   double obstacle_factor = 1.0;
   if (cmd.mu > 0.0) {
     const double closing = std::cos(obstacle_angle);
-    if (closing > 0.05) {
+    if (closing > params_.closing_cosine_threshold) {
       const double stop_speed = params_.approach_gain_per_s * (nearest.distance_m - params_.stop_margin_m) / closing;
       obstacle_factor = std::clamp(stop_speed / std::max(speed_cap_mps_, 1e-9), 0.0, 1.0);
     }
@@ -271,7 +277,8 @@ ControlCommand FaultTolerantController::follow_segment(const RobotState& state, 
   const double steering = std::clamp(cmd.attraction, -1.0, 1.0);
   // Speed: stop at the segment's end (v² = 2 a d with a gentle a), and slow while steering.
   const double stop_speed = std::sqrt(2.0 * params_.segment_stop_deceleration_mps2 * std::max(0.0, left));
-  const double turn_factor = std::max(0.1, 1.0 - 1.5 * std::abs(cmd.angle_to_goal_rad));
+  const double turn_factor = std::max(params_.segment_slowest_speed_fraction,
+                                      1.0 - params_.segment_turn_slowdown_per_rad * std::abs(cmd.angle_to_goal_rad));
   const double speed = std::min(speed_cap_mps_, stop_speed) * turn_factor;
   const double yaw_rate = steering * yaw_cap_radps_;
   const Eigen::Vector2d d = sign * kinematics_.drive_axis;

@@ -20,6 +20,12 @@ void require_non_negative(double value, std::string_view source, std::string_vie
   }
 }
 
+void require_fraction(double value, std::string_view source, std::string_view field) {
+  if (!std::isfinite(value) || value < 0.0 || value > 1.0) {
+    throw Error(fmt::format("{}: field '{}' must be in [0, 1], got {}", source, field, value));
+  }
+}
+
 void require_finite(const Pose2& pose, std::string_view source, std::string_view field) {
   if (!is_finite(pose)) {
     throw Error(fmt::format("{}: field '{}' must be finite, got ({}, {}, {})", source, field, pose.x_m, pose.y_m,

@@ -33,6 +33,17 @@ struct ControllerParameters {
   double max_speed_mps = 0.8;       //!< capped further by what the healthy wheels allow
   double max_yaw_rate_radps = 0.8;  //!< ω at steering command ±1
   double goal_slow_radius_m = 2.0;  //!< speed falls linearly inside it
+  //! Speed shaping while driving to the goal: the goal and steering factors never fall below
+  //! slowest_speed_fraction; steering |s| takes turn_slowdown × |s| off the speed.
+  double slowest_speed_fraction = 0.15;
+  double turn_slowdown = 0.8;
+  //! Following a route segment: |heading error| [rad] takes segment_turn_slowdown_per_rad ×
+  //! it off the speed, never below segment_slowest_speed_fraction.
+  double segment_turn_slowdown_per_rad = 1.5;
+  double segment_slowest_speed_fraction = 0.1;
+  //! The closing-speed limit acts when the obstacle's bearing has a cosine above this (it is
+  //! ahead rather than beside the robot).
+  double closing_cosine_threshold = 0.05;
   double twist_gain_per_s = 4.0;    //!< K of the twist loop
   double speed_margin = 0.8;        //!< fraction of the fault set's top speed used
   //! Drive backwards (where the fault set may) when the goal lies this far off the drive axis.

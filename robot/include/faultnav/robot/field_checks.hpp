@@ -12,6 +12,8 @@ namespace faultnav {
 void require_positive(double value, std::string_view source, std::string_view field);
 //! Throws faultnav::Error unless `value` is finite and >= 0.
 void require_non_negative(double value, std::string_view source, std::string_view field);
+//! Throws faultnav::Error unless `value` is finite and in [0, 1].
+void require_fraction(double value, std::string_view source, std::string_view field);
 //! Throws faultnav::Error unless every coordinate is finite.
 void require_finite(const Pose2& pose, std::string_view source, std::string_view field);
 void require_finite(const Twist2& twist, std::string_view source, std::string_view field);
