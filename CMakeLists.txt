@@ -84,5 +84,6 @@ install(FILES
   ${CMAKE_CURRENT_BINARY_DIR}/faultnav-config-version.cmake
   DESTINATION ${CMAKE_INSTALL_LIBDIR}/cmake/faultnav)
 install(FILES cmake/FaultnavOmpl.cmake DESTINATION ${CMAKE_INSTALL_LIBDIR}/cmake/faultnav)
-install(FILES robot/kuka_omnirob.yaml DESTINATION ${CMAKE_INSTALL_DATADIR}/faultnav/robot)
+file(GLOB faultnav_robot_files ${PROJECT_SOURCE_DIR}/robot/*.yaml)
+install(FILES ${faultnav_robot_files} DESTINATION ${CMAKE_INSTALL_DATADIR}/faultnav/robot)
 install(DIRECTORY maps meshes DESTINATION ${CMAKE_INSTALL_DATADIR}/faultnav)

@@ -105,10 +105,13 @@ ScenarioOverrides MapOptions::overrides() const {
 }
 
 void FdiFlags::add_to(CLI::App& command) {
-  command.add_option("--fdi-threshold", threshold, "FDI residual threshold r* [N·m] (default 1.5)");
+  command.add_option("--fdi-threshold", threshold,
+                     "FDI residual threshold r* [N·m] (default 0.15 tau_max: 1.5 for the omniRob)");
   command.add_option("--fdi-debounce", debounce,
                      "FDI debounce: samples over r* before a fault is reported (default 3)");
-  command.add_option("--sensor-noise", noise, "Sensor noise sigma: torque [N·m],current [A] (default 0.2,0.2)");
+  command.add_option(
+      "--sensor-noise", noise,
+      "Sensor noise sigma: torque [N·m],current [A] (default 0.02 tau_max, 0.01 tau_max / K: 0.2,0.2 for the omniRob)");
 }
 
 void FdiFlags::apply(FdiParameters& fdi) const {

@@ -19,8 +19,8 @@ namespace {
 
 struct FdiSweepOptions {
   MapOptions map;
-  std::string noise = "0.1,0.2,0.3,0.4";
-  std::string thresholds = "0.5,0.75,1,1.5,2,3";
+  std::string noise;       // empty: the robot's sensor σ (fdi_parameters_for) × kNoiseFactors
+  std::string thresholds;  // empty: the robot's r* × kThresholdFactors
   std::string debounce = "1,2,3,5";
   std::string fault_times = "5,15,25,35";
   double hours = 10.0;
@@ -58,19 +58,48 @@ std::string ms(double seconds) {
 }
 
 // The noise × threshold × debounce grid, each point validated.
-std::vector<SweepPoint> sweep_points(const std::vector<double>& noise, const std::vector<double>& thresholds,
+// The default grid, around the robot's FDI defaults; for the omniRob σ 0.1..0.4 and r* 0.5..3 N·m.
+constexpr std::array kNoiseFactors{0.5, 1.0, 1.5, 2.0};
+constexpr std::array kThresholdFactors{1.0 / 3.0, 0.5, 2.0 / 3.0, 1.0, 4.0 / 3.0, 2.0};
+
+struct SensorNoise {
+  double torque_std_Nm;
+  double current_std_A;
+};
+
+// --noise σ sets both sigmas to σ (N·m and A); without it, multiples of the robot's.
+std::vector<SensorNoise> noise_levels(const std::string& text, const FdiParameters& robot_fdi) {
+  std::vector<SensorNoise> levels;
+  if (!text.empty()) {
+    for (const double sigma : parse_number_list(text, "--noise")) levels.push_back({sigma, sigma});
+    return levels;
+  }
+  for (const double f : kNoiseFactors) {
+    levels.push_back({f * robot_fdi.torque_noise_std_Nm, f * robot_fdi.current_noise_std_A});
+  }
+  return levels;
+}
+
+std::vector<double> threshold_levels(const std::string& text, const FdiParameters& robot_fdi) {
+  if (!text.empty()) return parse_number_list(text, "--thresholds");
+  std::vector<double> levels;
+  for (const double f : kThresholdFactors) levels.push_back(f * robot_fdi.residual_threshold_Nm);
+  return levels;
+}
+
+std::vector<SweepPoint> sweep_points(const std::vector<SensorNoise>& noise, const std::vector<double>& thresholds,
                                      const std::vector<double>& debounce) {
   std::vector<SweepPoint> points;
-  for (double sigma : noise) {
+  for (const SensorNoise& sigma : noise) {
     for (double r : thresholds) {
       for (double d : debounce) {
         SweepPoint p;
-        p.fdi.torque_noise_std_Nm = sigma;
-        p.fdi.current_noise_std_A = sigma;
+        p.fdi.torque_noise_std_Nm = sigma.torque_std_Nm;
+        p.fdi.current_noise_std_A = sigma.current_std_A;
         p.fdi.residual_threshold_Nm = r;
         if (d != std::floor(d)) throw Error(fmt::format("--debounce: {} is not a whole number of samples", d));
         p.fdi.debounce_samples = static_cast<int>(d);
-        validate(p.fdi, fmt::format("--noise {} --thresholds {} --debounce {}", sigma, r, d));
+        validate(p.fdi, fmt::format("--noise {} --thresholds {} --debounce {}", sigma.torque_std_Nm, r, d));
         points.push_back(p);
       }
     }
@@ -115,6 +144,7 @@ nlohmann::json json_row(const SweepPoint& p, double residual_std_Nm) {
   const double med = median(p.latencies_s);
   const double worst = maximum(p.latencies_s);
   return {{"noise_std", p.fdi.torque_noise_std_Nm},
+          {"current_noise_std_A", p.fdi.current_noise_std_A},
           {"residual_std_Nm", residual_std_Nm},
           {"threshold_Nm", p.fdi.residual_threshold_Nm},
           {"debounce_samples", p.fdi.debounce_samples},
@@ -194,16 +224,19 @@ int run_fdi_sweep(const FdiSweepOptions& options) {
     throw Error(
         fmt::format("{}: the map has no start and goal (give --start and --goal)", loaded.scenario.source.string()));
   }
-  const auto noise = parse_number_list(options.noise, "--noise");
+  const FdiParameters robot_fdi = fdi_parameters_for(loaded.robot);
+  const std::vector<SensorNoise> noise_grid = noise_levels(options.noise, robot_fdi);
+  std::vector<double> noise;  // the torque σ of each level names it in the charts
+  for (const SensorNoise& level : noise_grid) noise.push_back(level.torque_std_Nm);
   const auto debounce = parse_number_list(options.debounce, "--debounce");
   const auto fault_times = parse_number_list(options.fault_times, "--fault-times");
   for (double t : fault_times) {
     if (t < 0) throw Error(fmt::format("--fault-times: {} must be >= 0", t));
   }
-  std::vector<SweepPoint> points = sweep_points(noise, parse_number_list(options.thresholds, "--thresholds"), debounce);
+  std::vector<SweepPoint> points = sweep_points(noise_grid, threshold_levels(options.thresholds, robot_fdi), debounce);
   const FuzzyRuleBases rules = load_rules("");
   const MecanumModel model(loaded.robot);
-  RunOptions base = run_options_for(loaded.scenario);
+  RunOptions base = run_options_for(loaded.scenario, default_run_options(loaded.robot));
   base.record_trajectory = false;
   base.seed = options.seed;
   const double torque_constant_NmA = loaded.robot.torque_constant_NmA;
@@ -248,10 +281,12 @@ void add_fdi_commands(CLI::App& app, CommandRunner& runner) {
   CLI::App* sweep = app.add_subcommand(
       "fdi-sweep", "Sweep sensor noise, threshold r* and debounce: false alarms per hour and detection latency");
   options->map.add_to(*sweep, false);
-  sweep
-      ->add_option("--noise", options->noise, "Sensor noise σ levels (torque σ [N·m] = current σ [A]), comma separated")
-      ->capture_default_str();
-  sweep->add_option("--thresholds", options->thresholds, "Residual thresholds r* [N·m]")->capture_default_str();
+  sweep->add_option("--noise", options->noise,
+                    "Sensor noise σ levels (torque σ [N·m] = current σ [A]), comma separated (default: 0.5, 1, 1.5 "
+                    "and 2 x the robot's sensor σ: 0.1,0.2,0.3,0.4 for the omniRob)");
+  sweep->add_option("--thresholds", options->thresholds,
+                    "Residual thresholds r* [N·m] (default: 1/3, 1/2, 2/3, 1, 4/3 and 2 x the robot's r* = 0.15 "
+                    "tau_max: 0.5,0.75,1,1.5,2,3 for the omniRob)");
   sweep->add_option("--debounce", options->debounce, "Debounce lengths [samples]")->capture_default_str();
   sweep->add_option("--fault-times", options->fault_times, "Times [s] at which each wheel fails in the latency runs")
       ->capture_default_str();

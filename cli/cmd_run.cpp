@@ -30,16 +30,17 @@ void RunCommandOptions::add_to(CLI::App& command) {
   command.add_option("--max-time", max_sim_time_s,
                      fmt::format("Time-out [s] (default: the map's time_limit_s, else {:g})", kDefaultMaxSimTime_s));
   command.add_option("--control-period", control_period_s, "Control period [s]");
-  command.add_option("--influence-range", influence_range_m, "d_o: obstacle controller range [m]");
-  command.add_option("--repulsion-gain", repulsion_gain, "alpha: weight of the obstacle controller");
+  command.add_option("--influence-range", influence_range_m,
+                     "d_o: obstacle controller range [m] (default: 1.5 x the robot's size next to the omniRob)");
+  command.add_option("--repulsion-gain", repulsion_gain, "alpha: weight of the obstacle controller (default 1)");
   command.add_flag("--no-fdi", no_fdi, "The controller knows the faults at once instead of detecting them");
   fdi.add_to(command);
   command.add_flag("--json", json, "Print the result as JSON");
   command.add_flag("--quiet", quiet, "No progress on stderr");
 }
 
-RunOptions RunCommandOptions::run_options(const Scenario& scenario) const {
-  RunOptions o = run_options_for(scenario);
+RunOptions RunCommandOptions::run_options(const Scenario& scenario, const RobotParameters& robot) const {
+  RunOptions o = run_options_for(scenario, default_run_options(robot));
   if (max_sim_time_s) {
     o.max_sim_time_s = *max_sim_time_s;
     o.time_limit_fits_mission = false;  // the user said how long
@@ -48,8 +49,8 @@ RunOptions RunCommandOptions::run_options(const Scenario& scenario) const {
   o.use_fdi = !no_fdi;
   o.control_period_s = control_period_s;
   o.integration_step_s = std::min(o.integration_step_s, control_period_s);
-  o.controller.influence_range_m = influence_range_m;
-  o.controller.repulsion_gain = repulsion_gain;
+  if (influence_range_m) o.controller.influence_range_m = *influence_range_m;
+  if (repulsion_gain) o.controller.repulsion_gain = *repulsion_gain;
   o.exact_obstacle_distance = true;  // the trajectory CSV and plots show the exact distance
   fdi.apply(o.fdi);
   validate(o, "command line");
@@ -69,7 +70,10 @@ FaultEvent parse_fault_at(const std::string& text) {
 RunResult drive(const std::string& planner, const MecanumModel& model, const CollisionWorld& world,
                 const FuzzyRuleBases& rules, const Mission& mission, FaultSet initial,
                 const std::vector<FaultEvent>& schedule, const RunOptions& options) {
-  if (planner == "hybrid") return run_hybrid(model, world, rules, mission, initial, schedule, options).run;
+  if (planner == "hybrid") {
+    return run_hybrid(model, world, rules, mission, initial, schedule, options, hybrid_options_for(model.parameters()))
+        .run;
+  }
   if (planner != "fuzzy") throw Error(fmt::format("--planner: '{}' is not fuzzy or hybrid", planner));
   return run_closed_loop(model, world, rules, mission, initial, schedule, options);
 }
@@ -175,7 +179,7 @@ int run_one(const RunCommandOptions& options) {
       options.faults.empty() ? loaded.scenario.initial_faults : FaultSet::parse(options.faults, "--faults");
   std::vector<FaultEvent> schedule = loaded.scenario.fault_schedule;
   for (const auto& text : options.fault_at) schedule.push_back(parse_fault_at(text));
-  const RunOptions run_options = options.run_options(loaded.scenario);
+  const RunOptions run_options = options.run_options(loaded.scenario, loaded.robot);
   const FuzzyRuleBases rules = load_rules(options.rules_dir);
   const MecanumModel model(loaded.robot);
   const Mission& mission = loaded.scenario.missions[0];
@@ -243,7 +247,7 @@ int run_sweep(const SweepOptions& options) {
   const auto sets = parse_fault_list(options.fault_list);
   std::vector<FaultEvent> schedule;
   for (const auto& text : options.run.fault_at) schedule.push_back(parse_fault_at(text));
-  const RunOptions run_options = options.run.run_options(loaded.scenario);
+  const RunOptions run_options = options.run.run_options(loaded.scenario, loaded.robot);
   const FuzzyRuleBases rules = load_rules(options.run.rules_dir);
   const MecanumModel model(loaded.robot);
   const Mission& mission = loaded.scenario.missions[0];

@@ -35,6 +35,10 @@ struct VerifyCase {
   double min_clearance_m = 0.0;
   double wall_time_s = 0.0;
   std::string state;
+  // FDI: the longest detection latency, wheels never reported, healthy wheels reported
+  std::optional<double> fdi_latency_s;
+  int fdi_missed = 0;
+  int fdi_false_alarms = 0;
 };
 
 struct LoadedVerifyMap {
@@ -114,21 +118,20 @@ LoadedVerifyMap load_verify_map(const VerifyOptions& options, std::size_t m, con
 
 // Drives one case and judges it: reached, and no collision or boundary violation by the
 // loop's own account or by an independent re-check of the trajectory.
-void run_case(VerifyCase& c, const LoadedVerifyMap& map, const FuzzyRuleBases& rules, const FdiParameters& fdi,
-              const VerifyOptions& options) {
+void run_case(VerifyCase& c, const LoadedVerifyMap& map, const FuzzyRuleBases& rules, const VerifyOptions& options) {
   c.state = std::string(to_string(classify(c.faults)));
   if (!c.invalid.empty()) {
     c.outcome = "invalid_mission";
     c.message = c.invalid;
     return;
   }
-  RunOptions o = run_options_for(map.scenario);
+  RunOptions o = run_options_for(map.scenario, default_run_options(map.robot));
   if (options.max_sim_time_s) {
     o.max_sim_time_s = *options.max_sim_time_s;
     o.time_limit_fits_mission = false;  // the user said how long
   }
   o.seed = options.seed;
-  o.fdi = fdi;
+  options.fdi.apply(o.fdi);  // the flags over the robot's defaults
   const Mission& mission = map.scenario.missions[c.mission];
   const RunResult r =
       drive(options.planner, *map.model, *map.world, rules, mission, c.faults, map.scenario.fault_schedule, o);
@@ -142,7 +145,21 @@ void run_case(VerifyCase& c, const LoadedVerifyMap& map, const FuzzyRuleBases& r
     c.outcome = "collision";
     c.message = check;
   }
+  for (const auto& d : r.fdi.detections) {
+    if (!d.detection_time_s) {
+      ++c.fdi_missed;
+    } else {
+      c.fdi_latency_s = std::max(c.fdi_latency_s.value_or(0.0), *d.latency_s());
+    }
+  }
+  c.fdi_false_alarms = r.fdi.false_alarms;
   c.passed = r.reached && check.empty() && r.collisions == 0 && r.boundary_violations == 0;
+  // A failed wheel the FDI never reported, or a healthy one it did, fails the case too.
+  if (c.passed && (c.fdi_missed > 0 || c.fdi_false_alarms > 0)) {
+    c.passed = false;
+    c.message +=
+        fmt::format(" (FDI: {} failed wheel(s) never reported, {} false alarm(s))", c.fdi_missed, c.fdi_false_alarms);
+  }
 }
 
 nlohmann::json case_json(const VerifyCase& c, const LoadedVerifyMap& map) {
@@ -158,7 +175,11 @@ nlohmann::json case_json(const VerifyCase& c, const LoadedVerifyMap& map) {
           {"message", c.message},
           {"path_length_m", c.path_length_m},
           {"min_clearance_m", c.min_clearance_m},
-          {"wall_time_s", c.wall_time_s}};
+          {"wall_time_s", c.wall_time_s},
+          {"fdi_latency_s", c.fdi_latency_s ? nlohmann::json(*c.fdi_latency_s) : nlohmann::json()},
+          {"fdi_missed", c.fdi_missed},
+          {"fdi_false_alarms", c.fdi_false_alarms},
+          {"robot", map.robot.name}};
 }
 
 }  // namespace
@@ -172,8 +193,8 @@ VerifyReport verify_maps(const VerifyOptions& options) {
   // Explicit S6 sets are kept (and fail as uncontrollable); "all" is the 11 controllable ones.
   const std::vector<FaultSet> sets = parse_fault_list(options.faults);
   const FuzzyRuleBases rules = load_rules(options.rules_dir);
-  FdiParameters fdi;
-  options.fdi.apply(fdi);
+  FdiParameters checked;
+  options.fdi.apply(checked);  // a bad flag fails before any map loads
   std::vector<LoadedVerifyMap> maps;
   std::vector<VerifyCase> cases;
   for (std::size_t m = 0; m < options.maps.size(); ++m) maps.push_back(load_verify_map(options, m, sets, cases));
@@ -186,7 +207,7 @@ VerifyReport verify_maps(const VerifyOptions& options) {
                        c.faults.to_string(), c.passed ? "pass" : "FAIL (" + c.outcome + ")");
   };
   run_parallel(cases.size(), options.jobs, progress, case_name,
-               [&](std::size_t i) { run_case(cases[i], maps[cases[i].map], rules, fdi, options); });
+               [&](std::size_t i) { run_case(cases[i], maps[cases[i].map], rules, options); });
 
   VerifyReport report;
   report.total_time_s = std::chrono::duration<double>(std::chrono::steady_clock::now() - start_time).count();

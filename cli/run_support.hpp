@@ -30,10 +30,11 @@ struct RunCommandOptions {
   std::uint64_t seed = 1;
   std::optional<double> max_sim_time_s;  // unset: the map's time_limit_s, else kDefaultMaxSimTime_s
   double control_period_s = 0.02;
-  double influence_range_m = ControllerParameters{}.influence_range_m;
-  double repulsion_gain = ControllerParameters{}.repulsion_gain;
+  std::optional<double> influence_range_m;  // unset: the robot's (default_run_options)
+  std::optional<double> repulsion_gain;
   void add_to(CLI::App& command);
-  [[nodiscard]] RunOptions run_options(const Scenario& scenario) const;
+  //! The robot's defaults (default_run_options), then the scene's, then the flags.
+  [[nodiscard]] RunOptions run_options(const Scenario& scenario, const RobotParameters& robot) const;
 };
 
 //! "all" (the 11 controllable sets, in the paper's order of states) or "none,1,24,…".

@@ -8,6 +8,7 @@ faultnav_add_module(robot SOURCES
   src/fault_detection.cpp
   src/text_input.cpp
   src/field_checks.cpp
+  src/robot_scale.cpp
   src/data_dir.cpp)
 target_link_libraries(faultnav_robot PUBLIC Eigen3::Eigen PRIVATE yaml-cpp fmt::fmt)
 # data_dir(): where the shipped data is, relative to the installed library and absolute.

@@ -117,7 +117,12 @@ void FuzzyPlanner::add_param(const std::string& name, std::function<bool(const T
 FuzzyPlanner::FuzzyPlanner(const ob::SpaceInformationPtr& si, std::shared_ptr<const MecanumModel> model,
                            std::shared_ptr<const CollisionWorld> world, std::shared_ptr<const FuzzyRuleBases> rules,
                            const std::string& name)
-    : ob::Planner(si, name), model_(std::move(model)), world_(std::move(world)), rules_(std::move(rules)) {
+    : ob::Planner(si, name),
+      model_(std::move(model)),
+      world_(std::move(world)),
+      rules_(std::move(rules)),
+      options_(default_run_options(model_->parameters())),
+      hybrid_options_(hybrid_options_for(model_->parameters())) {
   specs_.approximateSolutions = true;
   specs_.directed = true;
   declare_parameters();

@@ -21,11 +21,26 @@
 #include "faultnav/ompl/ompl_problem.hpp"
 #include "faultnav/robot/error.hpp"
 #include "faultnav/robot/field_checks.hpp"
+#include "faultnav/robot/robot_scale.hpp"
 
 namespace faultnav {
 
 namespace ob = ompl::base;
 namespace og = ompl::geometric;
+
+HybridOptions hybrid_options_for(const RobotParameters& robot) {
+  HybridOptions o;
+  const RobotScale scale = robot_scale(robot);
+  RouteParameters& r = o.route;
+  for (double* distance :
+       {&o.full_mobility_clearance_m, &o.reduced_mobility_clearance_m, &o.via_spacing_m, &o.via_radius_m,
+        &o.influence_range_m, &r.smallest_margin_m, &r.smallest_margin_offset_pivot_m, &r.tree_min_hop_m,
+        &r.tree_max_hop_m, &r.preferred_extra_room_m, &r.passage_spacing_m, &r.passage_room_m}) {
+    *distance = scale.distance_m(*distance);
+  }
+  o.stuck_time_s = scale.time_s(o.stuck_time_s);
+  return o;
+}
 
 void validate(const HybridOptions& o, std::string_view source) {
   require_positive(o.route_time_s, source, "route_time_s");

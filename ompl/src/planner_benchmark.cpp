@@ -266,7 +266,7 @@ ExperimentRecord run_benchmark_experiment(const BenchmarkProblem& problem, const
       // Can the robot with these faults drive it? The fuzzy controller follows its vertices.
       Mission follow = problem.mission;
       for (std::size_t i = 1; i + 1 < poses.size(); ++i) follow.via_m.emplace_back(poses[i].x_m, poses[i].y_m);
-      RunOptions options;
+      RunOptions options = default_run_options(problem.model->parameters());
       options.goal_tolerance_m = problem.goal_tolerance_m;
       options.max_sim_time_s = problem.max_drive_time_s;
       options.time_limit_fits_mission = problem.drive_time_fits_mission;

@@ -36,6 +36,17 @@ RunOptions run_options_for(const Scenario& scenario, RunOptions options) {
   return options;
 }
 
+RunOptions default_run_options(const RobotParameters& robot) {
+  RunOptions o;
+  const RobotScale scale = robot_scale(robot);
+  o.controller = scaled(o.controller, scale);
+  o.fdi = fdi_parameters_for(robot);
+  o.stuck_time_s = scale.time_s(o.stuck_time_s);
+  o.stuck_progress_m = scale.distance_m(o.stuck_progress_m);
+  o.via_radius_m = scale.distance_m(o.via_radius_m);
+  return o;
+}
+
 double time_limit_s(const MecanumModel& model, const RunOptions& options, FaultSet faults, double route_length_m) {
   if (!options.time_limit_fits_mission) return options.max_sim_time_s;
   const double speed_mps = drive_speed_cap_mps(model, options.controller, faults);

@@ -43,6 +43,28 @@ void validate(const ControllerParameters& p, std::string_view source) {
   require_positive(p.segment_stop_deceleration_mps2, source, "segment_stop_deceleration_mps2");
   require_positive(p.heading_gain_per_s, source, "heading_gain_per_s");
   require_positive(p.offset_pivot_yaw_rate_radps, source, "offset_pivot_yaw_rate_radps");
+  require_positive(p.rule_length_unit_m, source, "rule_length_unit_m");
+}
+
+ControllerParameters scaled(ControllerParameters p, const RobotScale& s) {
+  for (double* distance : {&p.influence_range_m, &p.goal_slow_radius_m, &p.stop_margin_m, &p.look_ahead_range_m,
+                           &p.frontal_range_m, &p.rule_length_unit_m}) {
+    *distance = s.distance_m(*distance);
+  }
+  p.max_speed_mps = s.speed_mps(p.max_speed_mps);
+  for (double* rate : {&p.max_yaw_rate_radps, &p.twist_gain_per_s, &p.approach_gain_per_s, &p.heading_gain_per_s,
+                       &p.offset_pivot_yaw_rate_radps}) {
+    *rate = s.rate_per_s(*rate);
+  }
+  p.look_ahead_time_s = s.time_s(p.look_ahead_time_s);
+  // Control periods of an escape: a time.
+  p.escape_steps = std::max(1, static_cast<int>(std::lround(s.time_s(p.escape_steps))));
+  p.segment_stop_deceleration_mps2 = s.deceleration_mps2(p.segment_stop_deceleration_mps2);
+  return p;
+}
+
+ControllerParameters controller_parameters_for(const RobotParameters& robot) {
+  return scaled(ControllerParameters{}, robot_scale(robot));
 }
 
 FuzzyRuleBases FuzzyRuleBases::load_shipped() {
@@ -192,12 +214,13 @@ ControlCommand FaultTolerantController::compute(const RobotState& state, const E
   const double drive_angle = std::atan2(d.y(), d.x());
   cmd.angle_to_goal_rad = wrap_angle(goal_bearing_body - drive_angle);
 
-  const std::array<double, 2> rtg_in{cmd.angle_to_goal_rad, cmd.distance_to_goal_m};
+  const std::array<double, 2> rtg_in{cmd.angle_to_goal_rad, cmd.distance_to_goal_m / params_.rule_length_unit_m};
   cmd.attraction = rules_->run_to_goal.evaluate(rtg_in);
   double obstacle_angle = 0.0;
   if (nearest.distance_m <= params_.influence_range_m) {
     obstacle_angle = wrap_angle(nearest.bearing_rad - drive_angle);
-    const std::array<double, 3> oa_in{cmd.angle_to_goal_rad, nearest.distance_m, obstacle_angle};
+    const std::array<double, 3> oa_in{cmd.angle_to_goal_rad, nearest.distance_m / params_.rule_length_unit_m,
+                                      obstacle_angle};
     cmd.repulsion = rules_->obstacle_avoidance.evaluate(oa_in);
     cmd.mu = params_.repulsion_gain;
     // Deadlock breaker: with an obstacle in front, the rules pass it on the goal's side, so
@@ -272,7 +295,8 @@ ControlCommand FaultTolerantController::follow_segment(const RobotState& state, 
   cmd.angle_to_goal_rad = wrap_angle(bearing - state.pose.theta_rad - drive_angle);
   // The Run-To-Goal rule base steers; "distance" is the look-ahead, so it steers as it does far
   // from the goal.
-  const std::array<double, 2> rtg_in{cmd.angle_to_goal_rad, std::max(cmd.distance_to_goal_m, look_ahead_m)};
+  const std::array<double, 2> rtg_in{cmd.angle_to_goal_rad,
+                                     std::max(cmd.distance_to_goal_m, look_ahead_m) / params_.rule_length_unit_m};
   cmd.attraction = rules_->run_to_goal.evaluate(rtg_in);
   const double steering = std::clamp(cmd.attraction, -1.0, 1.0);
   // Speed: stop at the segment's end (v² = 2 a d with a gentle a), and slow while steering.

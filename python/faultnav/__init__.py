@@ -298,8 +298,8 @@ def run(
     seed: int = 1,
     max_time_s: Optional[float] = None,
     control_period_s: float = 0.02,
-    influence_range_m: float = _faultnav.DEFAULT_INFLUENCE_RANGE_M,
-    repulsion_gain: float = _faultnav.DEFAULT_REPULSION_GAIN,
+    influence_range_m: Optional[float] = None,
+    repulsion_gain: Optional[float] = None,
     fdi: bool = True,
     rules: Optional[PathLike] = None,
     out: Optional[PathLike] = None,
@@ -310,7 +310,9 @@ def run(
     planner: "fuzzy" (the paper's controller) or "hybrid" (route guidance, re-planned when stuck).
     fault_at: wheels failing during the run, [(12.5, "1"), ...] or ["12.5:1"], added to the map's
     schedule. mission: index into scene.missions. seed: sensor noise. max_time_s: time-out
-    (default: the map's time_limit_s, else 600 s). influence_range_m: d_o; repulsion_gain: alpha.
+    (default: the map's time_limit_s, else 600 s, longer for a long mission). influence_range_m:
+    d_o (default: DEFAULT_INFLUENCE_RANGE_M, the omniRob's, scaled to the scene's robot);
+    repulsion_gain: alpha (default DEFAULT_REPULSION_GAIN).
     fdi=False: the controller knows the faults at once. rules: a directory with the two .fis
     files. out: also write the CLI's trajectory.csv, plots and result.json there.
     """
@@ -335,8 +337,8 @@ def run(
         seed=int(seed),
         max_time_s=_max_time(max_time_s),
         control_period_s=float(control_period_s),
-        influence_range_m=float(influence_range_m),
-        repulsion_gain=float(repulsion_gain),
+        influence_range_m=None if influence_range_m is None else float(influence_range_m),
+        repulsion_gain=None if repulsion_gain is None else float(repulsion_gain),
         fdi=bool(fdi),
         rules=_path(rules),
         out=_path(out),

@@ -82,8 +82,8 @@ struct RunArguments {
   std::uint64_t seed = 1;
   std::optional<double> max_sim_time_s;
   double control_period_s = 0.02;
-  double influence_range_m = 0.0;
-  double repulsion_gain = 0.0;
+  std::optional<double> influence_range_m;
+  std::optional<double> repulsion_gain;
   bool fdi = true;
   std::string rules_dir;
   std::string out_dir;
@@ -102,7 +102,7 @@ py::tuple run(const Scene& scene, const RunArguments& a) {
   o.influence_range_m = a.influence_range_m;
   o.repulsion_gain = a.repulsion_gain;
   o.no_fdi = !a.fdi;
-  const RunOptions options = o.run_options(scene.scenario);
+  const RunOptions options = o.run_options(scene.scenario, scene.robot);
   const FaultSet initial = a.faults.empty() ? scene.scenario.initial_faults : FaultSet::parse(a.faults, "faults");
   std::vector<FaultEvent> schedule = scene.scenario.fault_schedule;
   for (const auto& text : a.fault_at) schedule.push_back(cli::parse_fault_at(text));
@@ -115,8 +115,8 @@ py::tuple run(const Scene& scene, const RunArguments& a) {
     result = cli::drive(a.planner, MecanumModel(scene.robot), *scene.world, rules, mission, initial, schedule, options);
     summary = cli::result_json(result, mission, initial, schedule);
     if (!a.out_dir.empty() && result.outcome != Outcome::uncontrollable) {
-      const std::string title =
-          fmt::format("{} - faults {} ({})", scene.scenario.name, result.faults.to_string(), to_string(result.paper_state));
+      const std::string title = fmt::format("{} - faults {} ({})", scene.scenario.name, result.faults.to_string(),
+                                            to_string(result.paper_state));
       cli::write_run_files(a.out_dir, title, *scene.world, mission, result, summary);
     }
   }
@@ -128,10 +128,10 @@ void bind_run(py::module_& m) {
       "run",
       [](const Scene& scene, const std::string& planner, const std::string& faults,
          const std::vector<std::string>& fault_at, std::size_t mission, std::uint64_t seed,
-         std::optional<double> max_sim_time_s, double control_period_s, double influence_range_m, double repulsion_gain,
-         bool fdi, const std::string& rules, const std::string& out) {
-        return run(scene, {planner, faults, fault_at, mission, seed, max_sim_time_s, control_period_s, influence_range_m,
-                           repulsion_gain, fdi, rules, out});
+         std::optional<double> max_sim_time_s, double control_period_s, std::optional<double> influence_range_m,
+         std::optional<double> repulsion_gain, bool fdi, const std::string& rules, const std::string& out) {
+        return run(scene, {planner, faults, fault_at, mission, seed, max_sim_time_s, control_period_s,
+                           influence_range_m, repulsion_gain, fdi, rules, out});
       },
       py::arg("scene"), py::arg("planner"), py::arg("faults"), py::arg("fault_at"), py::arg("mission"), py::arg("seed"),
       py::arg("max_time_s"), py::arg("control_period_s"), py::arg("influence_range_m"), py::arg("repulsion_gain"),

@@ -73,6 +73,11 @@ struct HybridOptions {
 //! Throws faultnav::Error naming the field.
 void validate(const HybridOptions& options, std::string_view source);
 
+//! HybridOptions{} (tuned on the omniRob) for `robot`: margins, via spacing and radius, d_o,
+//! tree hops, room and passage distances × its length scale, the stuck time × its time scale
+//! (see robot_scale.hpp). Planning times are wall-clock and stay.
+[[nodiscard]] HybridOptions hybrid_options_for(const RobotParameters& robot);
+
 //! The clearance the route keeps for a fault set (see the file comment).
 [[nodiscard]] double route_clearance_m(FaultSet faults, const HybridOptions& options);
 

@@ -67,6 +67,12 @@ void validate(const RunOptions& options, std::string_view source);
 //! are run_closed_loop's own arguments (scenario.initial_faults, scenario.fault_schedule).
 [[nodiscard]] RunOptions run_options_for(const Scenario& scenario, RunOptions options = {});
 
+//! RunOptions{} (tuned on the omniRob) for `robot`: the controller's values scaled to it
+//! (controller_parameters_for), the FDI's sized to its motors (fdi_parameters_for), the stuck
+//! test and via radius scaled like the controller's distances and times. Apply explicit
+//! settings after this.
+[[nodiscard]] RunOptions default_run_options(const RobotParameters& robot);
+
 //! The simulated time a run of `route_length_m` with `faults` gets: options.max_sim_time_s, or
 //! longer where the mission needs it (see RunOptions::time_limit_fits_mission).
 [[nodiscard]] double time_limit_s(const MecanumModel& model, const RunOptions& options, FaultSet faults,

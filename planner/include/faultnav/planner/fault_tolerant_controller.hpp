@@ -24,6 +24,7 @@
 #include "faultnav/robot/allocation.hpp"
 #include "faultnav/robot/drive_kinematics.hpp"
 #include "faultnav/robot/fault_set.hpp"
+#include "faultnav/robot/robot_scale.hpp"
 
 namespace faultnav {
 
@@ -44,8 +45,8 @@ struct ControllerParameters {
   //! The closing-speed limit acts when the obstacle's bearing has a cosine above this (it is
   //! ahead rather than beside the robot).
   double closing_cosine_threshold = 0.05;
-  double twist_gain_per_s = 4.0;    //!< K of the twist loop
-  double speed_margin = 0.8;        //!< fraction of the fault set's top speed used
+  double twist_gain_per_s = 4.0;  //!< K of the twist loop
+  double speed_margin = 0.8;      //!< fraction of the fault set's top speed used
   //! Drive backwards (where the fault set may) when the goal lies this far off the drive axis.
   double reverse_angle_rad = 2.6;  // ~150°
   //! Toward an obstacle ahead, the closing speed is at most this × (D_O − stop_margin_m).
@@ -68,7 +69,17 @@ struct ControllerParameters {
   //! (S3/S4 turn about their pivot only in steady state; a slow turn keeps its drift small).
   double heading_gain_per_s = 2.0;
   double offset_pivot_yaw_rate_radps = 0.25;
+  //! The rule bases' metre: distances go into them divided by this, so that rules written for
+  //! the omniRob (1.0) read "near" and "far" relative to a smaller or larger robot.
+  double rule_length_unit_m = 1.0;
 };
+
+//! Every dimensional field of `params` scaled to a robot of `scale` (see robot_scale.hpp);
+//! angles, fractions and the repulsion gain stay.
+[[nodiscard]] ControllerParameters scaled(ControllerParameters params, const RobotScale& scale);
+
+//! The defaults for `robot`: ControllerParameters{} (tuned on the omniRob) scaled to it.
+[[nodiscard]] ControllerParameters controller_parameters_for(const RobotParameters& robot);
 
 //! Throws faultnav::Error naming the field when a parameter is NaN, negative or zero.
 void validate(const ControllerParameters& params, std::string_view source);
