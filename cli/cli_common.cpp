@@ -104,6 +104,17 @@ ScenarioOverrides MapOptions::overrides() const {
   return o;
 }
 
+void add_plant_robot_option(CLI::App& command, std::string& file) {
+  command.add_option("--plant-robot", file,
+                     "Robot parameter YAML of the robot simulated, while the controller believes --robot's "
+                     "(model error: another mass, friction or torque limit)");
+}
+
+std::shared_ptr<const MecanumModel> plant_model(const std::string& file) {
+  if (file.empty()) return nullptr;
+  return std::make_shared<const MecanumModel>(load_robot_parameters(file));
+}
+
 void FdiFlags::add_to(CLI::App& command) {
   command.add_option("--fdi-threshold", threshold,
                      "FDI residual threshold r* [N·m] (default 0.15 tau_max: 1.5 for the omniRob)");

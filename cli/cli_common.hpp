@@ -3,11 +3,13 @@
 
 #include <filesystem>
 #include <functional>
+#include <memory>
 #include <string>
 #include <vector>
 
 #include "faultnav/robot/data_dir.hpp"
 #include "faultnav/robot/fault_detection.hpp"
+#include "faultnav/robot/mecanum_dynamics.hpp"
 #include "faultnav/robot/robot_parameters.hpp"
 #include "faultnav/scene/scenario.hpp"
 
@@ -53,6 +55,11 @@ struct MapOptions {
 
 //! --fdi-threshold, --fdi-debounce and --sensor-noise (run, sweep, verify): the FDI's settings
 //! over its defaults. Empty: the default stands.
+//! --plant-robot FILE: the robot simulated, while the controller believes --robot's.
+void add_plant_robot_option(CLI::App& command, std::string& file);
+//! The model of --plant-robot's file; null when it is empty (the plant is the controller's robot).
+[[nodiscard]] std::shared_ptr<const MecanumModel> plant_model(const std::string& file);
+
 struct FdiFlags {
   std::string threshold;  // r* [N·m]
   std::string debounce;   // samples

@@ -33,6 +33,7 @@ void RunCommandOptions::add_to(CLI::App& command) {
   command.add_option("--influence-range", influence_range_m,
                      "d_o: obstacle controller range [m] (default: 1.5 x the robot's size next to the omniRob)");
   command.add_option("--repulsion-gain", repulsion_gain, "alpha: weight of the obstacle controller (default 1)");
+  add_plant_robot_option(command, plant_robot_file);
   command.add_flag("--no-fdi", no_fdi, "The controller knows the faults at once instead of detecting them");
   fdi.add_to(command);
   command.add_flag("--json", json, "Print the result as JSON");
@@ -53,6 +54,7 @@ RunOptions RunCommandOptions::run_options(const Scenario& scenario, const RobotP
   if (repulsion_gain) o.controller.repulsion_gain = *repulsion_gain;
   o.exact_obstacle_distance = true;  // the trajectory CSV and plots show the exact distance
   fdi.apply(o.fdi);
+  o.plant_model = plant_model(plant_robot_file);
   validate(o, "command line");
   return o;
 }
@@ -106,6 +108,7 @@ nlohmann::json result_json(const RunResult& r, const Mission& mission, FaultSet 
       {"time_s", r.time_s},
       {"control_effort_N2m2s", r.control_effort_N2m2s},
       {"steps", r.steps},
+      {"safety_stops", r.safety_stops},
       {"wall_time_s", r.wall_time_s},
       {"state", std::string(to_string(r.paper_state))},
       {"faults", r.faults.wheels()},

@@ -118,7 +118,8 @@ LoadedVerifyMap load_verify_map(const VerifyOptions& options, std::size_t m, con
 
 // Drives one case and judges it: reached, and no collision or boundary violation by the
 // loop's own account or by an independent re-check of the trajectory.
-void run_case(VerifyCase& c, const LoadedVerifyMap& map, const FuzzyRuleBases& rules, const VerifyOptions& options) {
+void run_case(VerifyCase& c, const LoadedVerifyMap& map, const FuzzyRuleBases& rules, const VerifyOptions& options,
+              const std::shared_ptr<const MecanumModel>& plant) {
   c.state = std::string(to_string(classify(c.faults)));
   if (!c.invalid.empty()) {
     c.outcome = "invalid_mission";
@@ -132,6 +133,7 @@ void run_case(VerifyCase& c, const LoadedVerifyMap& map, const FuzzyRuleBases& r
   }
   o.seed = options.seed;
   options.fdi.apply(o.fdi);  // the flags over the robot's defaults
+  o.plant_model = plant;
   const Mission& mission = map.scenario.missions[c.mission];
   const RunResult r =
       drive(options.planner, *map.model, *map.world, rules, mission, c.faults, map.scenario.fault_schedule, o);
@@ -195,6 +197,7 @@ VerifyReport verify_maps(const VerifyOptions& options) {
   const FuzzyRuleBases rules = load_rules(options.rules_dir);
   FdiParameters checked;
   options.fdi.apply(checked);  // a bad flag fails before any map loads
+  const std::shared_ptr<const MecanumModel> plant = plant_model(options.plant_robot_file);
   std::vector<LoadedVerifyMap> maps;
   std::vector<VerifyCase> cases;
   for (std::size_t m = 0; m < options.maps.size(); ++m) maps.push_back(load_verify_map(options, m, sets, cases));
@@ -207,7 +210,7 @@ VerifyReport verify_maps(const VerifyOptions& options) {
                        c.faults.to_string(), c.passed ? "pass" : "FAIL (" + c.outcome + ")");
   };
   run_parallel(cases.size(), options.jobs, progress, case_name,
-               [&](std::size_t i) { run_case(cases[i], maps[cases[i].map], rules, options); });
+               [&](std::size_t i) { run_case(cases[i], maps[cases[i].map], rules, options, plant); });
 
   VerifyReport report;
   report.total_time_s = std::chrono::duration<double>(std::chrono::steady_clock::now() - start_time).count();
@@ -305,6 +308,7 @@ void add_verify_commands(CLI::App& app, CommandRunner& runner) {
   verify->add_option("--rules", options->rules_dir, "Directory with the .fis rule bases");
   verify->add_option("--seed", options->seed, "Sensor-noise seed")->check(non_negative_integer());
   options->fdi.add_to(*verify);
+  add_plant_robot_option(*verify, options->plant_robot_file);
   verify->add_option(
       "--max-time", options->max_sim_time_s,
       fmt::format("Time-out per case [s] (default: the map's time_limit_s, else {:g})", kDefaultMaxSimTime_s));

@@ -19,6 +19,7 @@ struct VerifyOptions {
   std::string planner = "fuzzy";
   std::string junit;
   std::string robot_file;
+  std::string plant_robot_file;  // --plant-robot: simulated instead of the controller's robot
   std::string rules_dir;
   bool json = false;
   bool quiet = false;  // no progress on stderr

@@ -34,7 +34,8 @@ faultnav_add_test(test_collision
 find_package(PkgConfig REQUIRED)
 pkg_check_modules(FUZZYLITE REQUIRED IMPORTED_TARGET fuzzylite)
 faultnav_add_test(test_fuzzy SOURCES test_fuzzy.cpp LIBS faultnav::fuzzy PkgConfig::FUZZYLITE)
-faultnav_add_test(test_planner SOURCES test_closed_loop.cpp test_route_tracker.cpp LIBS faultnav::planner)
+faultnav_add_test(test_planner SOURCES test_closed_loop.cpp test_route_tracker.cpp test_safety_guard.cpp
+  LIBS faultnav::planner)
 faultnav_add_test(test_ompl
   SOURCES test_ompl_validity.cpp test_ompl_planners.cpp test_maps.cpp test_robot_family.cpp
   LIBS faultnav::ompl)

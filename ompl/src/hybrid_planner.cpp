@@ -838,12 +838,17 @@ void append_leg(RunResult& total, const RunResult& leg, double offset_s) {
   total.min_clearance_m = std::min(total.min_clearance_m, leg.min_clearance_m);
   total.fdi.false_alarms += leg.fdi.false_alarms;
   for (FdiReport::Detection d : leg.fdi.detections) {
-    const bool known = std::any_of(total.fdi.detections.begin(), total.fdi.detections.end(),
-                                   [&](const FdiReport::Detection& e) { return e.wheel == d.wheel; });
-    if (known) continue;  // a later leg re-detects a wheel that failed before it started
     d.fault_time_s += offset_s;
     if (d.detection_time_s) *d.detection_time_s += offset_s;
-    total.fdi.detections.push_back(d);
+    const auto earlier = std::find_if(total.fdi.detections.begin(), total.fdi.detections.end(),
+                                      [&](const FdiReport::Detection& e) { return e.wheel == d.wheel; });
+    if (earlier == total.fdi.detections.end()) {
+      total.fdi.detections.push_back(d);
+    } else if (!earlier->detection_time_s && d.detection_time_s) {
+      // A wheel that failed before this leg and was not reported in the earlier ones: its
+      // latency counts from when it failed.
+      earlier->detection_time_s = d.detection_time_s;
+    }
   }
 }
 

@@ -41,6 +41,7 @@ RunOptions default_run_options(const RobotParameters& robot) {
   const RobotScale scale = robot_scale(robot);
   o.controller = scaled(o.controller, scale);
   o.fdi = fdi_parameters_for(robot);
+  o.safety = scaled(o.safety, scale);
   o.stuck_time_s = scale.time_s(o.stuck_time_s);
   o.stuck_progress_m = scale.distance_m(o.stuck_progress_m);
   o.via_radius_m = scale.distance_m(o.via_radius_m);
@@ -57,6 +58,7 @@ double time_limit_s(const MecanumModel& model, const RunOptions& options, FaultS
 void validate(const RunOptions& o, std::string_view source) {
   validate(o.controller, source);
   validate(o.fdi, source);
+  validate(o.safety, source);
   require_positive(o.control_period_s, source, "control_period_s");
   require_positive(o.integration_step_s, source, "integration_step_s");
   require_positive(o.max_sim_time_s, source, "max_sim_time_s");
@@ -121,16 +123,20 @@ class ClosedLoop {
              const Mission& mission, FaultSet initial, const std::vector<FaultEvent>& schedule,
              const RunOptions& options)
       : model_(model),
+        plant_(options.plant_model ? *options.plant_model : model),
         world_(world),
         mission_(mission),
         initial_(initial),
         schedule_(schedule),
         options_(options),
         controller_(model, rules, options.controller, &world),
-        // One torque constant: the robot's, for the simulated motors and the residual alike.
-        sensors_(options.fdi, model.parameters().torque_constant_NmA, options.seed),
+        // One torque constant: the robot's, for the simulated motors and the residual alike
+        // (the plant's motors when it differs: a wrong K shows up as a residual bias).
+        sensors_(options.fdi, (options.plant_model ? *options.plant_model : model).parameters().torque_constant_NmA,
+                 options.seed),
         detector_(options.fdi, model.parameters().torque_constant_NmA),
         tracker_(model, mission, options.tracked_route ? &*options.tracked_route : nullptr, options.via_radius_m),
+        guard_(model, world, options.safety),
         substeps_(
             std::max(1, static_cast<int>(std::ceil(options.control_period_s / options.integration_step_s - 1e-9)))),
         footprint_radius_m_(0.5 * std::hypot(world.footprint().length_m, world.footprint().width_m)),
@@ -180,8 +186,9 @@ class ClosedLoop {
     tracker_.brake_on_unplanned_faults(controller_.known_faults(), t_);
     if (tracker_.phase() == RouteTracker::Phase::brake && brake_finished()) return false;
     tracker_.advance_phase(state_.pose);
-    const ControlCommand cmd = tracker_.command(controller_, state_, nearest);
-    const WheelVector applied = applied_torques(model_, cmd.torques_Nm, state_.twist, actual);
+    ControlCommand cmd = tracker_.command(controller_, state_, nearest);
+    if (!guarded(cmd, nearest)) return false;
+    const WheelVector applied = applied_torques(plant_, cmd.torques_Nm, state_.twist, actual);
     if (options_.use_fdi) {
       const FaultSet reported = detector_.update(sensors_.measure(cmd.torques_Nm, actual), t_);
       if (reported != controller_.known_faults()) controller_.set_known_faults(reported);
@@ -250,6 +257,28 @@ class ClosedLoop {
     return false;
   }
 
+  // The safety layer: a command after which the robot could not coast to rest clear of every
+  // obstacle is withheld (no wheel torque). On a tracked route the robot does not move as the
+  // route assumed: once at rest the route is handed back for a new one. False: the run ended.
+  bool guarded(ControlCommand& cmd, const NearestObstacle& nearest) {
+    if (!options_.safety.enabled) return true;
+    if (guard_.command_is_safe(state_, cmd.torques_Nm, controller_.known_faults(), options_.control_period_s,
+                               nearest.distance_m)) {
+      return true;
+    }
+    cmd.torques_Nm.setZero();
+    ++result_.safety_stops;
+    if (!options_.tracked_route || !guard_.coast_is_safe(state_, 0.0) ||
+        guard_.coast_reach_m(state_.twist) > options_.safety.margin_m) {
+      return true;
+    }
+    result_.route_invalidated = true;
+    finish(Outcome::stuck, fmt::format("the safety layer stopped the robot at t = {:.2f} s at ({:.2f}, {:.2f}): it "
+                                       "did not follow the route as commanded",
+                                       options_.clock_start_s + t_, state_.pose.x_m, state_.pose.y_m));
+    return false;
+  }
+
   // Braking for an unplanned fault ends at rest (or after the longest brake): the route is handed back.
   bool brake_finished() {
     const TrackedRoute& route = *options_.tracked_route;
@@ -270,7 +299,7 @@ class ClosedLoop {
     const double h = options_.control_period_s / substeps_;
     const Pose2 period_start = state_.pose;
     for (int k = 0; k < substeps_; ++k) {
-      const RobotState next = integrate_rk4(model_, state_, applied, h);
+      const RobotState next = integrate_rk4(plant_, state_, applied, h);
       result_.path_length_m += std::hypot(next.pose.x_m - state_.pose.x_m, next.pose.y_m - state_.pose.y_m);
       result_.control_effort_N2m2s += applied.squaredNorm() * h;
       state_ = next;
@@ -310,7 +339,8 @@ class ClosedLoop {
                                    : "an obstacle";
   }
 
-  const MecanumModel& model_;
+  const MecanumModel& model_;  // what the controller believes
+  const MecanumModel& plant_;  // what is simulated
   const CollisionWorld& world_;
   const Mission& mission_;
   FaultSet initial_;
@@ -320,6 +350,7 @@ class ClosedLoop {
   MotorSensorSimulator sensors_;
   FaultDetector detector_;
   RouteTracker tracker_;
+  SafetyGuard guard_;
   int substeps_;
   double footprint_radius_m_;
   const ClearanceGrid* grid_;
@@ -352,9 +383,11 @@ RunResult run_closed_loop(const MecanumModel& model, const CollisionWorld& world
         4 - final_faults.count());
     return result;
   }
-  if (model.max_stable_step_s() < options.integration_step_s) {
-    throw Error(fmt::format("run options: integration_step_s {} exceeds the stable step {:.4g} s of this robot",
-                            options.integration_step_s, model.max_stable_step_s()));
+  const MecanumModel& plant = options.plant_model ? *options.plant_model : model;
+  if (plant.max_stable_step_s() < options.integration_step_s) {
+    throw Error(
+        fmt::format("run options: integration_step_s {} exceeds the stable step {:.4g} s of the simulated robot",
+                    options.integration_step_s, plant.max_stable_step_s()));
   }
   result = ClosedLoop(model, world, rules, mission, initial, schedule, options).run(std::move(result));
   result.wall_time_s = std::chrono::duration<double>(std::chrono::steady_clock::now() - wall_start).count();

@@ -5,12 +5,14 @@
 
 #include <cstdint>
 #include <functional>
+#include <memory>
 #include <optional>
 #include <string>
 #include <vector>
 
 #include "faultnav/planner/fault_tolerant_controller.hpp"
 #include "faultnav/planner/route_tracker.hpp"
+#include "faultnav/planner/safety_guard.hpp"
 #include "faultnav/robot/fault_detection.hpp"
 #include "faultnav/scene/scenario.hpp"
 
@@ -25,6 +27,8 @@ inline constexpr double kDefaultMaxSimTime_s = 600.0;
 struct RunOptions {
   ControllerParameters controller;
   FdiParameters fdi;
+  //! The safety layer under the controller and the tracker (safety_guard.hpp); on by default.
+  SafetyParameters safety;
   bool use_fdi = true;     //!< false: the controller knows the faults at once
   std::uint64_t seed = 1;  //!< sensor noise
   double control_period_s = 0.02;
@@ -54,6 +58,10 @@ struct RunOptions {
   //! route was not planned for, the robot brakes to rest (at most 10 s) and the run ends `stuck`
   //! with RunResult::route_invalidated, for a new route from there.
   std::optional<TrackedRoute> tracked_route;
+  //! The robot simulated, when it differs from the one the controller believes in (the model
+  //! passed to run_closed_loop): a heavier load, other friction, weaker motors. Null: the same.
+  //! The footprint stays the collision world's.
+  std::shared_ptr<const MecanumModel> plant_model;
   //! Polled every control period; true ends the run as `cancelled` (an OMPL termination
   //! condition, a GUI's stop button). Empty: never.
   std::function<bool()> stop_requested;
@@ -109,10 +117,14 @@ struct RunResult {
   double time_to_goal_s = -1.0;       //!< −1 when not reached
   double control_effort_N2m2s = 0.0;  //!< ∫ Σ τ_i² dt
   long steps = 0;                     //!< control periods
+  //! Control periods in which the safety layer withheld the command (the wheels coasted).
+  long safety_stops = 0;
   double wall_time_s = 0.0;
   FdiReport fdi;
-  RobotState final_state;          //!< where the run ended (after the last recorded sample)
-  bool route_invalidated = false;  //!< a new fault made the tracked route undrivable
+  RobotState final_state;  //!< where the run ended (after the last recorded sample)
+  //! The tracked route is no longer to be followed: a new fault made it undrivable, or the
+  //! robot did not follow it as commanded and the safety layer stopped it.
+  bool route_invalidated = false;
   std::vector<TrajectorySample> trajectory;
 };
 

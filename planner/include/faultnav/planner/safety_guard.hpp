@@ -1,0 +1,65 @@
+#pragma once
+//! The safety layer under every planner and tracker: a command is let through only when,
+//! after one control period of it, the robot can still coast to rest without coming closer
+//! than a margin to any obstacle or the boundary. Otherwise the wheels get no torque.
+//!
+//! Why coasting: with no torque on any wheel the robot moves the same whichever wheels have
+//! failed (a failed wheel gives no torque anyway) and the viscous wheel friction brings every
+//! twist to rest. So the check holds when the FDI has not reported a fault, or when the
+//! controller's model of the fault set is wrong; an active brake through the believed
+//! allocation would not. A wrong mass or friction lengthens the coast: the margin covers
+//! some of it (see `--plant-robot`).
+
+#include <string_view>
+
+#include "faultnav/collision/collision_world.hpp"
+#include "faultnav/robot/fault_set.hpp"
+#include "faultnav/robot/mecanum_dynamics.hpp"
+#include "faultnav/robot/robot_scale.hpp"
+
+namespace faultnav {
+
+struct SafetyParameters {
+  bool enabled = true;
+  double margin_m = 0.02;         //!< clearance a coast to rest must keep
+  double coast_step_s = 0.05;     //!< step of the coast's prediction (at most the model's stable step)
+  double longest_coast_s = 10.0;  //!< a coast still moving after this is unsafe
+  double rest_speed_mps = 0.005;  //!< below this (and its yaw rate over the footprint radius) the robot is at rest
+};
+
+//! Throws faultnav::Error naming the field.
+void validate(const SafetyParameters& params, std::string_view source);
+
+//! The distances and times of `params` scaled to a robot (see robot_scale.hpp).
+[[nodiscard]] SafetyParameters scaled(SafetyParameters params, const RobotScale& scale);
+
+class SafetyGuard {
+ public:
+  SafetyGuard(const MecanumModel& model, const CollisionWorld& world, SafetyParameters params);
+
+  //! Coasting from `state` keeps `floor_m` to every obstacle and the boundary until rest.
+  [[nodiscard]] bool coast_is_safe(RobotState state, double floor_m) const;
+
+  //! `commanded` torques for `period_s`, then a coast, keep the margin, or (already inside it)
+  //! do not come closer than `clearance_m`, the clearance now: with the wheels the controller
+  //! believes failed given none, and with any other wheels failed too (unreported faults).
+  [[nodiscard]] bool command_is_safe(const RobotState& state, const WheelVector& commanded, FaultSet believed_failed,
+                                     double period_s, double clearance_m) const;
+
+  //! How far any footprint point can still move while coasting from `twist`: an upper bound.
+  [[nodiscard]] double coast_reach_m(const Twist2& twist) const;
+
+  [[nodiscard]] const SafetyParameters& parameters() const { return params_; }
+
+ private:
+  [[nodiscard]] bool at_rest(const Twist2& twist) const;
+
+  const MecanumModel* model_;
+  const CollisionWorld* world_;
+  SafetyParameters params_;
+  double step_s_;
+  double footprint_radius_m_;
+  double decay_rate_per_s_;  // kinetic energy decays at least as e^{-2 μ t} while coasting
+};
+
+}  // namespace faultnav

@@ -1,0 +1,97 @@
+#include "faultnav/planner/safety_guard.hpp"
+
+#include <Eigen/Eigenvalues>
+#include <algorithm>
+#include <cmath>
+#include <cstdint>
+
+#include "faultnav/collision/clearance_grid.hpp"
+#include "faultnav/robot/field_checks.hpp"
+
+namespace faultnav {
+
+void validate(const SafetyParameters& p, std::string_view source) {
+  require_non_negative(p.margin_m, source, "safety.margin_m");
+  require_positive(p.coast_step_s, source, "safety.coast_step_s");
+  require_positive(p.longest_coast_s, source, "safety.longest_coast_s");
+  require_positive(p.rest_speed_mps, source, "safety.rest_speed_mps");
+}
+
+SafetyParameters scaled(SafetyParameters p, const RobotScale& s) {
+  p.margin_m = s.distance_m(p.margin_m);
+  p.coast_step_s = s.time_s(p.coast_step_s);
+  p.longest_coast_s = s.time_s(p.longest_coast_s);
+  p.rest_speed_mps = s.speed_mps(p.rest_speed_mps);
+  return p;
+}
+
+SafetyGuard::SafetyGuard(const MecanumModel& model, const CollisionWorld& world, SafetyParameters params)
+    : model_(&model),
+      world_(&world),
+      params_(params),
+      step_s_(std::min(params.coast_step_s, model.max_stable_step_s())),
+      footprint_radius_m_(0.5 * std::hypot(world.footprint().length_m, world.footprint().width_m)) {
+  // Coasting, M ξ' = −D ξ − C(ξ) ξ and C does no work, so the kinetic energy ½ ξᵀMξ falls at
+  // least at twice the smallest generalized eigenvalue μ of (D, M).
+  const Eigen::GeneralizedSelfAdjointEigenSolver<Eigen::Matrix3d> solver(model.body_damping_matrix(),
+                                                                         model.body_mass_matrix());
+  decay_rate_per_s_ = solver.eigenvalues().minCoeff();
+}
+
+double SafetyGuard::coast_reach_m(const Twist2& twist) const {
+  // A footprint point moves at most |v| + R|ω|, which is at most √(ξᵀMξ · wᵀM⁻¹w) with
+  // w = (1, 1, R) by Cauchy-Schwarz (signs aside); that falls as e^{−μt}, so the path is at
+  // most that over μ.
+  const Eigen::Vector3d xi(twist.vx_mps, twist.vy_mps, twist.omega_radps);
+  const Eigen::Matrix3d& mass = model_->body_mass_matrix();
+  const Eigen::Vector3d w(1.0, 1.0, footprint_radius_m_);
+  const double energy = xi.dot(mass * xi);
+  const double weight = w.dot(mass.ldlt().solve(w));
+  return std::sqrt(energy * weight) / decay_rate_per_s_;
+}
+
+bool SafetyGuard::at_rest(const Twist2& twist) const {
+  return std::hypot(twist.vx_mps, twist.vy_mps) + std::abs(twist.omega_radps) * footprint_radius_m_ <
+         params_.rest_speed_mps;
+}
+
+bool SafetyGuard::coast_is_safe(RobotState state, double floor_m) const {
+  const WheelVector no_torque = WheelVector::Zero();
+  for (double t = 0.0;; t += step_s_) {
+    // The grid's lower bound settles most checks without an exact query.
+    const double reach = coast_reach_m(state.twist);
+    const double bound = world_->clearance_grid().footprint_clearance_lower_bound_m(state.pose);
+    if (bound - reach >= floor_m) return true;
+    const double clearance = world_->clearance(state.pose);
+    if (clearance < floor_m) return false;
+    if (clearance - reach >= floor_m || at_rest(state.twist)) return true;
+    if (t >= params_.longest_coast_s) return false;
+    state = integrate_rk4(*model_, state, no_torque, step_s_);
+  }
+}
+
+bool SafetyGuard::command_is_safe(const RobotState& state, const WheelVector& commanded, FaultSet believed_failed,
+                                  double period_s, double clearance_m) const {
+  const int steps = std::max(1, static_cast<int>(std::ceil(period_s / model_->max_stable_step_s())));
+  const double h = period_s / steps;
+  // Inside the margin (a drift, a wrong model) moving away is still allowed; 1 % of the
+  // clearance is left for the prediction's own error.
+  const double floor_m = std::min(params_.margin_m, 0.99 * clearance_m);
+  // The wheels may have failed beyond what the controller believes (the FDI has not reported
+  // them yet, or never will): the command is safe only if it is for every such set. A wheel
+  // commanded no torque fails the same either way, so only the others are tried.
+  std::uint8_t may_fail = 0;
+  for (int w = 0; w < 4; ++w) {
+    if (!believed_failed.failed(w + 1) && commanded[w] != 0.0) may_fail |= static_cast<std::uint8_t>(1u << w);
+  }
+  for (std::uint8_t extra = may_fail;; extra = static_cast<std::uint8_t>((extra - 1) & may_fail)) {
+    const FaultSet failed = FaultSet::from_mask(static_cast<std::uint8_t>(believed_failed.mask() | extra));
+    RobotState next = state;
+    for (int k = 0; k < steps; ++k) {
+      next = integrate_rk4(*model_, next, applied_torques(*model_, commanded, next.twist, failed), h);
+    }
+    if (!coast_is_safe(next, floor_m)) return false;
+    if (extra == 0) return true;
+  }
+}
+}  // namespace faultnav

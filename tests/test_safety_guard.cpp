@@ -1,0 +1,91 @@
+// The safety layer (safety_guard.hpp): its coast bound holds, and a command stream that
+// drives straight at a wall, gated by it, stops clear of the wall.
+
+#include <gtest/gtest.h>
+
+#include <cmath>
+
+#include "faultnav/planner/safety_guard.hpp"
+#include "faultnav/robot/allocation.hpp"
+#include "faultnav/robot/error.hpp"
+#include "test_support.hpp"
+
+namespace faultnav {
+namespace {
+
+CollisionWorld walled_world(const RobotParameters& robot) {
+  // A 20 m room with a wall across it at x = 12.
+  std::vector<Obstacle> walls;
+  walls.push_back({"wall", BoxObstacle{12.25, 10.0, 0.5, 20.0, 0.0, 0.0, 1.0}});
+  return CollisionWorld(Bounds2{0, 0, 20, 20}, std::move(walls),
+                        Footprint{robot.footprint_length_m, robot.footprint_width_m});
+}
+
+// The farthest any footprint corner travels while coasting never exceeds coast_reach_m.
+TEST(SafetyGuard, CoastReachBoundsTheCoast) {
+  const RobotParameters robot;
+  const MecanumModel model(robot);
+  const CollisionWorld world = walled_world(robot);
+  const SafetyGuard guard(model, world, SafetyParameters{});
+  test::Random random;
+  for (int i = 0; i < test::case_count(50); ++i) {
+    RobotState s{{5.0, 5.0, random.uniform(-3.0, 3.0)},
+                 {random.uniform(-1.0, 1.0), random.uniform(-1.0, 1.0), random.uniform(-1.5, 1.5)}};
+    const double reach = guard.coast_reach_m(s.twist);
+    const auto corners0 = world.footprint_corners(s.pose);
+    std::array<double, 4> travelled{};
+    auto previous = corners0;
+    for (int k = 0; k < 400; ++k) {
+      s = integrate_rk4(model, s, WheelVector::Zero(), 0.01);
+      const auto corners = world.footprint_corners(s.pose);
+      for (int c = 0; c < 4; ++c) travelled[c] += (corners[c] - previous[c]).norm();
+      previous = corners;
+    }
+    for (int c = 0; c < 4; ++c) EXPECT_LE(travelled[c], reach + 1e-9) << "case " << i << ", corner " << c;
+  }
+}
+
+// Full torque straight at the wall on every wheel, every period, gated by the guard: the robot
+// stops short of the wall and never touches it. Without the guard it hits it.
+TEST(SafetyGuard, FullTorqueAtAWallStopsShortOfIt) {
+  const RobotParameters robot;
+  const MecanumModel model(robot);
+  const CollisionWorld world = walled_world(robot);
+  const SafetyGuard guard(model, world, SafetyParameters{});
+  const WheelVector forward = saturate_uniformly(allocation_matrix(model, FaultSet{}) * BodyVector(1e4, 0.0, 0.0),
+                                                 robot.max_wheel_torque_Nm);  // all out along +x
+  for (const bool gated : {true, false}) {
+    RobotState s{{2.0, 10.0, 0.0}, {}};
+    bool hit = false;
+    int withheld = 0;
+    for (int k = 0; k < 1500 && !hit; ++k) {
+      WheelVector torque = forward;
+      if (gated && !guard.command_is_safe(s, torque, FaultSet{}, 0.02, world.clearance(s.pose))) {
+        torque.setZero();
+        ++withheld;
+      }
+      for (int j = 0; j < 2; ++j) s = integrate_rk4(model, s, torque, 0.01);
+      hit = world.collides_with_obstacle(s.pose);
+    }
+    if (gated) {
+      EXPECT_FALSE(hit);
+      EXPECT_GT(withheld, 0);
+      EXPECT_GE(world.clearance(s.pose), 0.5 * SafetyParameters{}.margin_m);
+      EXPECT_GT(s.pose.x_m, 10.0);  // it did drive up to the wall
+    } else {
+      EXPECT_TRUE(hit);
+    }
+  }
+}
+
+TEST(SafetyGuard, BadParametersAreRefused) {
+  SafetyParameters p;
+  p.margin_m = -0.1;
+  EXPECT_THROW(validate(p, "test"), Error);
+  p = {};
+  p.coast_step_s = std::nan("");
+  EXPECT_THROW(validate(p, "test"), Error);
+}
+
+}  // namespace
+}  // namespace faultnav
