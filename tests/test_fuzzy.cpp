@@ -17,11 +17,30 @@
 namespace faultnav {
 namespace {
 
+// fuzzylite's HamacherSum computes (a + b − 2ab) / (1 − ab), which cancels catastrophically
+// near 1 (three OR terms, two at 1, give degrees of 2 or 0.5): the reference uses the same
+// S-norm as its dual, 1 − HamacherProduct(1 − a, 1 − b), exact there.
+class DualHamacherSum : public fl::SNorm {
+ public:
+  std::string className() const override { return "DualHamacherSum"; }
+  fl::Complexity complexity() const override { return fl::Complexity().arithmetic(8); }
+  fl::scalar compute(fl::scalar a, fl::scalar b) const override {
+    return 1.0 - fl::HamacherProduct().compute(1.0 - a, 1.0 - b);
+  }
+  fl::SNorm* clone() const override { return new DualHamacherSum(*this); }
+};
+
 struct Reference {
   std::unique_ptr<fl::Engine> engine;
   explicit Reference(const std::string& path) {
     fl::fuzzylite::setMachEps(1e-300);  // exact comparisons, as the engine makes them
     engine.reset(fl::FisImporter().fromFile(path));
+    for (std::size_t b = 0; b < engine->numberOfRuleBlocks(); ++b) {
+      fl::RuleBlock* block = engine->getRuleBlock(b);
+      if (block->getDisjunction() != nullptr && block->getDisjunction()->className() == "HamacherSum") {
+        block->setDisjunction(new DualHamacherSum);
+      }
+    }
   }
   std::vector<double> evaluate(const std::vector<double>& x) {
     for (std::size_t i = 0; i < x.size(); ++i) engine->getInputVariable(i)->setValue(x[i]);
@@ -73,6 +92,138 @@ TEST(Sugeno, ProductAndProborVariantsMatchFuzzylite) {
   const auto path = std::filesystem::temp_directory_path() / "faultnav_prod_probor.fis";
   std::ofstream(path) << format_fis(system);
   compare_with_fuzzylite(path.string(), test::case_count(20000));
+}
+
+std::filesystem::path write_temp_fis(const SugenoSystem& system, const std::string& name) {
+  const auto path = std::filesystem::temp_directory_path() / ("faultnav_" + name + ".fis");
+  std::ofstream(path) << format_fis(system);
+  return path;
+}
+
+// The Octave fuzzy-logic-toolkit's T-norms and S-norms, every pair, against fuzzylite's (which
+// reads the same names from a .fis): AND rules (indexed) and OR/NOT rules (scanned) alike.
+TEST(Sugeno, OctaveTNormsAndSNormsMatchFuzzylite) {
+  const std::vector<std::pair<AndMethod, OrMethod>> pairs{{AndMethod::einstein_product, OrMethod::einstein_sum},
+                                                          {AndMethod::hamacher_product, OrMethod::hamacher_sum},
+                                                          {AndMethod::bounded_difference, OrMethod::bounded_sum},
+                                                          {AndMethod::drastic_product, OrMethod::drastic_sum},
+                                                          {AndMethod::einstein_product, OrMethod::bounded_sum}};
+  for (const auto& [and_method, or_method] : pairs) {
+    auto system = load_fis(test::source_path("tests/data/all_terms.fis"));
+    system.and_method = and_method;
+    system.or_method = or_method;
+    const auto path = write_temp_fis(system, std::string(to_string(and_method)));
+    SCOPED_TRACE(std::string(to_string(and_method)) + " / " + std::string(to_string(or_method)));
+    EXPECT_EQ(load_fis(path).and_method, and_method);  // the name round-trips
+    compare_with_fuzzylite(path.string(), test::case_count(20000));
+  }
+}
+
+// algebraic_product / algebraic_sum are MATLAB's prod / probor under the toolkit's names:
+// fuzzylite, which knows only the MATLAB names, evaluates the prod/probor file.
+TEST(Sugeno, AlgebraicProductAndSumAreProdAndProbor) {
+  auto system = load_fis(test::source_path("tests/data/all_terms.fis"));
+  system.and_method = AndMethod::prod;
+  system.or_method = OrMethod::probor;
+  const auto matlab = write_temp_fis(system, "prod_probor_names");
+  system.and_method = AndMethod::algebraic_product;
+  system.or_method = OrMethod::algebraic_sum;
+  const SugenoEngine octave(load_fis(write_temp_fis(system, "algebraic_names")));
+  Reference reference(matlab.string());
+  test::Random rnd;
+  std::vector<double> x(3), y(2);
+  for (int k = 0; k < test::case_count(5000); ++k) {
+    for (std::size_t i = 0; i < 3; ++i) x[i] = rnd.uniform(system.inputs[i].range_min, system.inputs[i].range_max);
+    octave.evaluate(x, y);
+    const auto want = reference.evaluate(x);
+    for (std::size_t o = 0; o < 2; ++o) {
+      if (!std::isnan(want[o])) {
+        ASSERT_NEAR(y[o], want[o], 1e-12) << "case " << k;
+      }
+    }
+  }
+}
+
+// fuzzylite's exports write Ramp terms as rampmf; an input with NumMFs=0 (MATLAB allows it)
+// only feeds the linear outputs. Both as fuzzylite evaluates them.
+TEST(Sugeno, RampTermsAndInputsWithoutTermsMatchFuzzylite) {
+  const std::string text = R"([System]
+Name='ramps'
+Type='sugeno'
+Version=2.0
+NumInputs=3
+NumOutputs=1
+NumRules=4
+AndMethod='prod'
+OrMethod='max'
+ImpMethod='prod'
+AggMethod='sum'
+DefuzzMethod='wtaver'
+
+[Input1]
+Name='x'
+Range=[0 10]
+NumMFs=2
+MF1='rising':'rampmf',[2 8]
+MF2='falling':'rampmf',[6 1]
+
+[Input2]
+Name='load'
+Range=[-1 1]
+NumMFs=0
+
+[Input3]
+Name='y'
+Range=[0 1]
+NumMFs=2
+MF1='low':'trimf',[-1 0 1]
+MF2='high':'rampmf',[0.2 0.9]
+
+[Output1]
+Name='u'
+Range=[-10 10]
+NumMFs=2
+MF1='lin':'linear',[0.5 2 -1 0.25]
+MF2='c':'constant',[-2]
+
+[Rules]
+1 0 1, 1 (1) : 1
+2 0 2, 2 (1) : 1
+1 0 2, 2 (0.5) : 1
+2 0 0, 1 (1) : 2
+)";
+  const auto path = std::filesystem::temp_directory_path() / "faultnav_ramps.fis";
+  std::ofstream(path) << text;
+  const SugenoSystem system = load_fis(path);
+  EXPECT_EQ(system.inputs[0].terms[0].kind, MembershipKind::rampmf);
+  EXPECT_TRUE(system.inputs[1].terms.empty());
+  EXPECT_DOUBLE_EQ(system.inputs[0].terms[1](3.5), 0.5);  // falling: (6 − 3.5) / (6 − 1)
+  compare_with_fuzzylite(path.string(), test::case_count(20000));
+  // A rule may not name a term of the input that has none.
+  std::string bad = text;
+  bad.replace(bad.find("1 0 1, 1 (1) : 1"), 16, "1 1 1, 1 (1) : 1");
+  std::ofstream(path) << bad;
+  EXPECT_THROW((void)load_fis(path), Error);
+}
+
+TEST(Fis, UnknownMethodsAndBadRampsNameTheLine) {
+  const auto system = load_fis(test::source_path("tests/data/all_terms.fis"));
+  std::string text = format_fis(system);
+  const auto path = std::filesystem::temp_directory_path() / "faultnav_bad_method.fis";
+  std::string bad_and = text;
+  bad_and.replace(bad_and.find("AndMethod='min'"), 15, "AndMethod='yager'");
+  std::ofstream(path) << bad_and;
+  try {
+    (void)load_fis(path);
+    FAIL() << "an unknown AndMethod loaded";
+  } catch (const Error& e) {
+    EXPECT_NE(std::string(e.what()).find("AndMethod 'yager'"), std::string::npos) << e.what();
+    EXPECT_NE(std::string(e.what()).find(":8:"), std::string::npos) << e.what();
+  }
+  std::string bad_ramp = text;
+  bad_ramp.replace(bad_ramp.find("'trimf',[-5 -2 1]"), 17, "'rampmf',[2 2]");
+  std::ofstream(path) << bad_ramp;
+  EXPECT_THROW((void)load_fis(path), Error);
 }
 
 // The index weighs exactly the rules whose every term has a non-zero degree (counted here by

@@ -174,8 +174,22 @@ void read_methods(const FisParser& p, const Section& sys, SugenoSystem& s) {
       p.fail(line, fmt::format("{} '{}' is not {} or {}", key, value, first, second));
     return value == first;
   };
-  s.and_method = either("AndMethod", "min", "prod", "prod") ? AndMethod::min : AndMethod::prod;
-  s.or_method = either("OrMethod", "max", "probor", "probor") ? OrMethod::max : OrMethod::probor;
+  const auto [and_name, and_line] = method("AndMethod", "prod");
+  const auto and_method = parse_and_method(and_name);
+  if (!and_method) {
+    p.fail(and_line, fmt::format("AndMethod '{}' is not min, prod, algebraic_product, einstein_product, "
+                                 "hamacher_product, bounded_difference or drastic_product",
+                                 and_name));
+  }
+  s.and_method = *and_method;
+  const auto [or_name, or_line] = method("OrMethod", "probor");
+  const auto or_method = parse_or_method(or_name);
+  if (!or_method) {
+    p.fail(or_line, fmt::format("OrMethod '{}' is not max, probor, algebraic_sum, einstein_sum, hamacher_sum, "
+                                "bounded_sum or drastic_sum",
+                                or_name));
+  }
+  s.or_method = *or_method;
   s.defuzz_method = either("DefuzzMethod", "wtaver", "wtsum", "wtaver") ? DefuzzMethod::wtaver : DefuzzMethod::wtsum;
   s.imp_method = method("ImpMethod", "prod").first;
   s.agg_method = method("AggMethod", "sum").first;
@@ -302,8 +316,8 @@ std::string format_fis(const SugenoSystem& s) {
   out += fmt::format("[System]\nName='{}'\nType='sugeno'\nVersion=2.0\nNumInputs={}\nNumOutputs={}\nNumRules={}\n",
                      s.name, s.inputs.size(), s.outputs.size(), s.rules.size());
   out += fmt::format("AndMethod='{}'\nOrMethod='{}'\nImpMethod='{}'\nAggMethod='{}'\nDefuzzMethod='{}'\n",
-                     s.and_method == AndMethod::min ? "min" : "prod", s.or_method == OrMethod::max ? "max" : "probor",
-                     s.imp_method, s.agg_method, s.defuzz_method == DefuzzMethod::wtaver ? "wtaver" : "wtsum");
+                     to_string(s.and_method), to_string(s.or_method), s.imp_method, s.agg_method,
+                     s.defuzz_method == DefuzzMethod::wtaver ? "wtaver" : "wtsum");
   for (std::size_t i = 0; i < s.inputs.size(); ++i) {
     const auto& in = s.inputs[i];
     out += fmt::format("\n[Input{}]\nName='{}'\nRange=[{} {}]\nNumMFs={}\n", i + 1, in.name, num(in.range_min),

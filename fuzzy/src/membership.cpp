@@ -10,9 +10,21 @@
 namespace faultnav {
 namespace {
 
-constexpr std::array<std::string_view, 11> kNames{"trimf",  "trapmf", "gaussmf", "gauss2mf", "gbellmf", "sigmf",
-                                                  "dsigmf", "psigmf", "smf",     "zmf",      "pimf"};
-constexpr std::array<std::size_t, 11> kParamCounts{3, 4, 2, 4, 3, 2, 4, 4, 2, 2, 4};
+constexpr std::array<std::string_view, 12> kNames{"trimf",  "trapmf", "gaussmf", "gauss2mf", "gbellmf", "sigmf",
+                                                  "dsigmf", "psigmf", "smf",     "zmf",      "pimf",    "rampmf"};
+constexpr std::array<std::size_t, 12> kParamCounts{3, 4, 2, 4, 3, 2, 4, 4, 2, 2, 4, 2};
+
+// fuzzylite's Ramp: 0 up to `start`, 1 from `end` on, linear between (either direction).
+double ramp(double x, double start, double end) {
+  if (start < end) {
+    if (x <= start) return 0.0;
+    if (x >= end) return 1.0;
+    return (x - start) / (end - start);
+  }
+  if (x >= start) return 0.0;
+  if (x <= end) return 1.0;
+  return (start - x) / (start - end);
+}
 
 double sigmoid(double x, double slope, double inflection) {
   return 1.0 / (1.0 + std::exp(-slope * (x - inflection)));
@@ -54,7 +66,7 @@ MembershipKind parse_membership_kind(std::string_view name, std::string_view whe
   }
   throw Error(
       fmt::format("{}: unknown membership function '{}' (supported: trimf, trapmf, gaussmf, gauss2mf, "
-                  "gbellmf, sigmf, dsigmf, psigmf, smf, zmf, pimf)",
+                  "gbellmf, sigmf, dsigmf, psigmf, smf, zmf, pimf, rampmf)",
                   where, name));
 }
 
@@ -107,6 +119,7 @@ double evaluate_membership(MembershipKind kind, const double* p, double x) {
     case MembershipKind::smf: return s_shape(x, p[0], p[1]);
     case MembershipKind::zmf: return z_shape(x, p[0], p[1]);
     case MembershipKind::pimf: return s_shape(x, p[0], p[1]) * z_shape(x, p[2], p[3]);
+    case MembershipKind::rampmf: return ramp(x, p[0], p[1]);
   }
   return 0.0;
 }
@@ -119,6 +132,8 @@ std::array<double, 2> MembershipFunction::support() const {
     case MembershipKind::smf: return {params[0], inf};
     case MembershipKind::zmf: return {-inf, params[1]};
     case MembershipKind::pimf: return {params[0], params[3]};
+    case MembershipKind::rampmf:
+      return params[0] < params[1] ? std::array{params[0], inf} : std::array{-inf, params[0]};
     default: return {-inf, inf};
   }
 }

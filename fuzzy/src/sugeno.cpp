@@ -33,6 +33,7 @@ void validate_terms(const FuzzyInput& input, std::string_view source) {
       case MembershipKind::smf:
       case MembershipKind::zmf: ok = p[0] < p[1]; break;
       case MembershipKind::pimf: ok = p[0] < p[1] && p[2] < p[3]; break;
+      case MembershipKind::rampmf: ok = p[0] != p[1]; break;
       default: break;
     }
     if (!ok)
@@ -43,6 +44,70 @@ void validate_terms(const FuzzyInput& input, std::string_view source) {
 
 }  // namespace
 
+namespace {
+constexpr std::array<std::string_view, 7> kAndNames{"min",
+                                                    "prod",
+                                                    "algebraic_product",
+                                                    "einstein_product",
+                                                    "hamacher_product",
+                                                    "bounded_difference",
+                                                    "drastic_product"};
+constexpr std::array<std::string_view, 7> kOrNames{"max",          "probor",      "algebraic_sum", "einstein_sum",
+                                                   "hamacher_sum", "bounded_sum", "drastic_sum"};
+
+template <typename Method, std::size_t N>
+std::optional<Method> parse_method(const std::array<std::string_view, N>& names, std::string_view name) {
+  for (std::size_t i = 0; i < N; ++i) {
+    if (names[i] == name) return static_cast<Method>(i);
+  }
+  return std::nullopt;
+}
+}  // namespace
+
+std::string_view to_string(AndMethod method) {
+  return kAndNames.at(static_cast<std::size_t>(method));
+}
+std::string_view to_string(OrMethod method) {
+  return kOrNames.at(static_cast<std::size_t>(method));
+}
+std::optional<AndMethod> parse_and_method(std::string_view name) {
+  return parse_method<AndMethod>(kAndNames, name);
+}
+std::optional<OrMethod> parse_or_method(std::string_view name) {
+  return parse_method<OrMethod>(kOrNames, name);
+}
+
+double conjunction(AndMethod method, double a, double b) {
+  switch (method) {
+    case AndMethod::min: return std::min(a, b);
+    case AndMethod::prod:
+    case AndMethod::algebraic_product: return a * b;
+    case AndMethod::einstein_product: return (a * b) / (2.0 - (a + b - a * b));
+    case AndMethod::hamacher_product: return a + b == 0.0 ? 0.0 : (a * b) / (a + b - a * b);
+    case AndMethod::bounded_difference: return std::max(0.0, a + b - 1.0);
+    case AndMethod::drastic_product: return std::max(a, b) == 1.0 ? std::min(a, b) : 0.0;
+  }
+  return 0.0;
+}
+
+double disjunction(OrMethod method, double a, double b) {
+  switch (method) {
+    case OrMethod::max: return std::max(a, b);
+    case OrMethod::probor:
+    case OrMethod::algebraic_sum: return a + b - a * b;
+    case OrMethod::einstein_sum: return (a + b) / (1.0 + a * b);
+    case OrMethod::hamacher_sum: {
+      // As the dual of the product, 1 − T(1 − a, 1 − b): the textbook (a + b − 2ab) / (1 − ab)
+      // cancels catastrophically near a or b = 1 (S(1 − ε, 1) comes out 2 or 0.5, not 1).
+      const double x = 1.0 - a, y = 1.0 - b;
+      return x + y == 0.0 ? 1.0 : 1.0 - (x * y) / (x + y - x * y);
+    }
+    case OrMethod::bounded_sum: return std::min(1.0, a + b);
+    case OrMethod::drastic_sum: return std::min(a, b) == 0.0 ? std::max(a, b) : 1.0;
+  }
+  return 1.0;
+}
+
 void validate(const SugenoSystem& s, std::string_view source) {
   if (s.inputs.empty()) throw Error(fmt::format("{}: the system has no inputs", source));
   if (s.outputs.empty()) throw Error(fmt::format("{}: the system has no outputs", source));
@@ -50,7 +115,7 @@ void validate(const SugenoSystem& s, std::string_view source) {
     if (!(std::isfinite(in.range_min) && std::isfinite(in.range_max) && in.range_min < in.range_max)) {
       throw Error(fmt::format("{}: input '{}' Range must be finite with min < max", source, in.name));
     }
-    if (in.terms.empty()) throw Error(fmt::format("{}: input '{}' has no membership functions", source, in.name));
+    // An input without terms (MATLAB's NumMFs=0) only feeds linear outputs; rules name it 0.
     validate_terms(in, source);
   }
   for (const auto& out : s.outputs) {
@@ -343,10 +408,10 @@ void SugenoEngine::fire_indexed_rules(Workspace& ws) const {
   bool possible = true;
   for (std::size_t i = 0; i < n; ++i) possible = collect_firing_terms(i, used, ws) && possible;
   ws.begin[n] = used;
-  const bool product = system_.and_method == AndMethod::prod;
+  const AndMethod conjoin = system_.and_method;
   while (possible) {
     std::size_t key = 0;
-    double strength = product ? 1.0 : std::numeric_limits<double>::infinity();
+    double strength = 1.0;  // every T-norm's identity
     bool any_term = false;
     for (std::size_t i = 0; i < n; ++i) {
       const std::size_t term = ws.active[ws.choice[i]];
@@ -354,7 +419,7 @@ void SugenoEngine::fire_indexed_rules(Workspace& ws) const {
       if (term == 0) continue;
       any_term = true;
       const double v = ws.mu[term_offset_[i] + term - 1];
-      strength = product ? strength * v : std::min(strength, v);
+      strength = conjunction(conjoin, strength, v);
     }
     if (any_term) {  // a rule of only "don't care" never fires (as in MATLAB)
       for (std::size_t k = bucket_start_[key]; k < bucket_start_[key + 1]; ++k) fire(bucket_rules_[k], strength, ws);
@@ -370,10 +435,9 @@ void SugenoEngine::fire_indexed_rules(Workspace& ws) const {
 
 // Scanned rules: OR, negations, or tables too large to index.
 void SugenoEngine::fire_scanned_rules(Workspace& ws) const {
-  const bool product = system_.and_method == AndMethod::prod;
   for (const std::size_t r : scanned_rules_) {
     const auto& rule = system_.rules[r];
-    double strength = rule.use_or ? 0.0 : (product ? 1.0 : std::numeric_limits<double>::infinity());
+    double strength = rule.use_or ? 0.0 : 1.0;  // the S-norm's and the T-norm's identity
     bool any_term = false;
     for (std::size_t i = 0; i < system_.inputs.size(); ++i) {
       const int a = rule.antecedents[i];
@@ -381,11 +445,8 @@ void SugenoEngine::fire_scanned_rules(Workspace& ws) const {
       any_term = true;
       double v = ws.mu[term_offset_[i] + static_cast<std::size_t>(std::abs(a)) - 1];
       if (a < 0) v = 1.0 - v;
-      if (rule.use_or) {
-        strength = system_.or_method == OrMethod::max ? std::max(strength, v) : strength + v - strength * v;
-      } else {
-        strength = product ? strength * v : std::min(strength, v);
-      }
+      strength =
+          rule.use_or ? disjunction(system_.or_method, strength, v) : conjunction(system_.and_method, strength, v);
     }
     fire(r, any_term ? strength : 0.0, ws);
   }

@@ -8,7 +8,9 @@
 
 namespace faultnav {
 
-enum class MembershipKind { trimf, trapmf, gaussmf, gauss2mf, gbellmf, sigmf, dsigmf, psigmf, smf, zmf, pimf };
+//! MATLAB's kinds, then rampmf: fuzzylite's Ramp as its .fis exports write it, [start end],
+//! 0 at start rising (or falling, when end < start) linearly to 1 at end.
+enum class MembershipKind { trimf, trapmf, gaussmf, gauss2mf, gbellmf, sigmf, dsigmf, psigmf, smf, zmf, pimf, rampmf };
 
 [[nodiscard]] std::string_view to_string(MembershipKind kind);
 //! Parses a MATLAB name ("trimf" …); throws faultnav::Error naming `where` when unknown.

@@ -13,6 +13,7 @@
 //! evaluated one by one.
 
 #include <array>
+#include <optional>
 #include <string>
 #include <vector>
 #include "faultnav/robot/span.hpp"
@@ -49,8 +50,33 @@ struct FuzzyRule {
   bool use_or = false;  //!< connection: false = AND (1), true = OR (2)
 };
 
-enum class AndMethod { min, prod };
-enum class OrMethod { max, probor };
+//! MATLAB's AND methods (min, prod) and the Octave fuzzy-logic-toolkit's T-norms.
+enum class AndMethod {
+  min,
+  prod,
+  algebraic_product,
+  einstein_product,
+  hamacher_product,
+  bounded_difference,
+  drastic_product
+};
+//! MATLAB's OR methods (max, probor) and the Octave toolkit's S-norms.
+enum class OrMethod { max, probor, algebraic_sum, einstein_sum, hamacher_sum, bounded_sum, drastic_sum };
+
+//! The method's .fis name ("prod", "einstein_product", …).
+[[nodiscard]] std::string_view to_string(AndMethod method);
+[[nodiscard]] std::string_view to_string(OrMethod method);
+//! The method of a .fis name; empty when it is none of them.
+[[nodiscard]] std::optional<AndMethod> parse_and_method(std::string_view name);
+[[nodiscard]] std::optional<OrMethod> parse_or_method(std::string_view name);
+
+//! T(a, b) and S(a, b) of degrees in [0, 1], as the Octave toolkit (and fuzzylite) define them:
+//! einstein ab / (2 − (a + b − ab)) and (a + b) / (1 + ab); hamacher ab / (a + b − ab) (0 at
+//! a = b = 0) and (a + b − 2ab) / (1 − ab) (computed as 1 − T(1 − a, 1 − b), exact at 1); bounded max(0, a + b − 1) and
+//! min(1, a + b); drastic min(a, b) when max(a, b) = 1 else 0, and max(a, b) when
+//! min(a, b) = 0 else 1. Rules with more antecedents fold them from the left.
+[[nodiscard]] double conjunction(AndMethod method, double a, double b);
+[[nodiscard]] double disjunction(OrMethod method, double a, double b);
 enum class DefuzzMethod { wtaver, wtsum };
 
 struct SugenoSystem {
