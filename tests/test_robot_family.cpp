@@ -5,7 +5,9 @@
 
 #include <gtest/gtest.h>
 
+#include <array>
 #include <filesystem>
+#include <memory>
 
 #include "faultnav/ompl/hybrid_planner.hpp"
 #include "faultnav/planner/closed_loop.hpp"
@@ -116,6 +118,109 @@ TEST(RobotFamily, EveryRobotReachesThePaperGoalUnderEveryFaultSet) {
       for (const auto& d : r.fdi.detections) EXPECT_TRUE(d.detection_time_s) << what << ", wheel " << d.wheel;
     }
   }
+}
+
+constexpr std::array<const char*, 11> kControllableSets{"none", "1", "2", "3", "4", "12", "34", "23", "14", "13", "24"};
+
+// Every recorded pose, re-checked against the world independently of the loop.
+void expect_collision_free(const RunResult& r, const CollisionWorld& world, const std::string& what) {
+  EXPECT_NE(r.outcome, Outcome::collision) << what << ": " << r.message;
+  EXPECT_EQ(r.collisions, 0) << what;
+  EXPECT_EQ(r.boundary_violations, 0) << what;
+  for (const auto& sample : r.trajectory) {
+    ASSERT_TRUE(world.is_valid(sample.state.pose)) << what << " at t = " << sample.time_s;
+  }
+}
+
+// Faults the FDI never reports (r* far above any torque): the controller allocates for four
+// wheels and the robot does not move as commanded. The safety layer keeps it off every
+// obstacle: a run may end stuck, never in a collision (without it, the paper map's 13 and 24
+// runs hit wall_4 and others).
+TEST(SafetyLayer, UndetectedFaultsNeverCollide) {
+  const FuzzyRuleBases rules = FuzzyRuleBases::load_shipped();
+  for (const char* map : {"paper", "narrow_passage", "u_trap", "goal_near_wall"}) {
+    const Scene scene = load_scene(test::source_path(std::string("maps/") + map + ".yaml"));
+    const MecanumModel model(scene.robot);
+    RunOptions o = run_options_for(scene.scenario, default_run_options(scene.robot));
+    o.fdi.residual_threshold_Nm = 1e6;
+    for (const char* text : kControllableSets) {
+      const std::string what = std::string(map) + ", faults " + text + ", fuzzy";
+      const RunResult r =
+          run_closed_loop(model, scene.world, rules, scene.scenario.missions[0], FaultSet::parse(text), {}, o);
+      expect_collision_free(r, scene.world, what);
+    }
+  }
+}
+
+// The same with route tracking, which trusts its route and switches the obstacle controller
+// off: the robot drifts off the route, the safety layer stops it and hands the route back.
+TEST(SafetyLayer, UndetectedFaultsNeverCollideOnATrackedRoute) {
+  const FuzzyRuleBases rules = FuzzyRuleBases::load_shipped();
+  const Scene scene = load_scene(test::source_path("maps/paper.yaml"));
+  const MecanumModel model(scene.robot);
+  RunOptions o = run_options_for(scene.scenario, default_run_options(scene.robot));
+  o.fdi.residual_threshold_Nm = 1e6;
+  HybridOptions hybrid = hybrid_options_for(scene.robot);
+  hybrid.route_time_s = 0.25;  // the test is about safety, not about the best route
+  hybrid.max_replans = 1;
+  for (const char* text : {"1", "14", "24"}) {
+    const std::string what = std::string("paper, faults ") + text + ", hybrid";
+    const HybridRunResult r =
+        run_hybrid(model, scene.world, rules, scene.scenario.missions[0], FaultSet::parse(text), {}, o, hybrid);
+    expect_collision_free(r.run, scene.world, what);
+  }
+}
+
+// The simulated robot is not the one the controller believes in: half as heavy again, 40 %
+// more or less wheel friction, 20 % weaker motors. The paper's mission is still reached under
+// every controllable fault set, with no collision: by the paper's controller, and with wheels
+// 2 and 4 failed (S5, where it is stuck when heavier or on a slick floor) by the hybrid planner.
+TEST(ModelError, ThePaperMissionIsReachedWithAWrongModel) {
+  const FuzzyRuleBases rules = FuzzyRuleBases::load_shipped();
+  const Scene scene = load_scene(test::source_path("maps/paper.yaml"));
+  const MecanumModel believed(scene.robot);
+  struct Variant {
+    const char* name;
+    RobotParameters robot;
+  };
+  std::vector<Variant> variants;
+  RobotParameters heavy = scene.robot;
+  heavy.mass_kg *= 1.5;
+  heavy.yaw_inertia_kgm2 *= 1.5;
+  variants.push_back({"mass +50 %", heavy});
+  for (const double f : {0.6, 1.4}) {
+    RobotParameters friction = scene.robot;
+    friction.wheel_friction_Nms *= f;
+    variants.push_back({f < 1 ? "friction -40 %" : "friction +40 %", friction});
+  }
+  RobotParameters weak = scene.robot;
+  weak.max_wheel_torque_Nm *= 0.8;
+  variants.push_back({"torque -20 %", weak});
+  HybridOptions hybrid = hybrid_options_for(scene.robot);
+  hybrid.route_time_s = 0.5;
+  for (const Variant& v : variants) {
+    RunOptions o = run_options_for(scene.scenario, default_run_options(scene.robot));
+    o.plant_model = std::make_shared<const MecanumModel>(v.robot);
+    o.record_trajectory = false;
+    for (const char* text : kControllableSets) {
+      const std::string what = std::string(v.name) + ", faults " + text;
+      const Mission& mission = scene.scenario.missions[0];
+      const FaultSet set = FaultSet::parse(text);
+      const RunResult r = set == FaultSet::parse("24")
+                              ? run_hybrid(believed, scene.world, rules, mission, set, {}, o, hybrid).run
+                              : run_closed_loop(believed, scene.world, rules, mission, set, {}, o);
+      EXPECT_EQ(r.outcome, Outcome::reached) << what << ": " << r.message;
+      EXPECT_EQ(r.collisions, 0) << what;
+    }
+  }
+  // The plant is what moves: a heavier robot under the same commands takes longer.
+  RunOptions same = run_options_for(scene.scenario, default_run_options(scene.robot));
+  same.record_trajectory = false;
+  RunOptions heavier = same;
+  heavier.plant_model = std::make_shared<const MecanumModel>(heavy);
+  const Mission& mission = scene.scenario.missions[0];
+  EXPECT_NE(run_closed_loop(believed, scene.world, rules, mission, {}, {}, same).time_to_goal_s,
+            run_closed_loop(believed, scene.world, rules, mission, {}, {}, heavier).time_to_goal_s);
 }
 
 }  // namespace

@@ -36,6 +36,12 @@ SafetyGuard::SafetyGuard(const MecanumModel& model, const CollisionWorld& world,
   const Eigen::GeneralizedSelfAdjointEigenSolver<Eigen::Matrix3d> solver(model.body_damping_matrix(),
                                                                          model.body_mass_matrix());
   decay_rate_per_s_ = solver.eigenvalues().minCoeff();
+  // Every wheel at ±τ_max, each pushing every body axis its most, through |M⁻¹ J⁻ᵀ|; friction
+  // only slows the twist (D_b is diagonal and positive for a Mecanum base, as M_b is).
+  const Eigen::Matrix<double, 3, 4> force_map = model.inverse_jacobian().transpose();
+  max_twist_change_ = (model.body_mass_matrix().inverse() * force_map).cwiseAbs() *
+                      WheelVector::Constant(model.parameters().max_wheel_torque_Nm);
+  linear_mass_kg_ = std::min(model.body_mass_matrix()(0, 0), model.body_mass_matrix()(1, 1));
 }
 
 double SafetyGuard::coast_reach_m(const Twist2& twist) const {
@@ -48,6 +54,26 @@ double SafetyGuard::coast_reach_m(const Twist2& twist) const {
   const double energy = xi.dot(mass * xi);
   const double weight = w.dot(mass.ldlt().solve(w));
   return std::sqrt(energy * weight) / decay_rate_per_s_;
+}
+
+bool SafetyGuard::clear_for_any_command(const RobotState& state, double period_s, double floor_m) const {
+  // Whatever the wheels do for one period, each twist component changes by at most
+  // max_twist_change_ × period and the footprint moves at most its speed then × period; a coast
+  // from there reaches no farther than from that larger twist. Far from obstacles this settles
+  // the check for every fault set at once.
+  const Twist2& v = state.twist;
+  Eigen::Vector3d change = period_s * max_twist_change_;
+  // The rotating frame turns (v_x, v_y) at ω: m |ω| |v| more force on each.
+  const double coriolis = model_->parameters().mass_kg * std::abs(v.omega_radps) * std::hypot(v.vx_mps, v.vy_mps) /
+                          linear_mass_kg_ * period_s;
+  change.x() += coriolis;
+  change.y() += coriolis;
+  const Twist2 upper{std::abs(v.vx_mps) + change.x(), std::abs(v.vy_mps) + change.y(),
+                     std::abs(v.omega_radps) + change.z()};
+  const double travel_m =
+      (std::hypot(upper.vx_mps, upper.vy_mps) + std::abs(upper.omega_radps) * footprint_radius_m_) * period_s;
+  const double bound = world_->clearance_grid().footprint_clearance_lower_bound_m(state.pose);
+  return bound - travel_m - coast_reach_m(upper) >= floor_m;
 }
 
 bool SafetyGuard::at_rest(const Twist2& twist) const {
@@ -77,6 +103,7 @@ bool SafetyGuard::command_is_safe(const RobotState& state, const WheelVector& co
   // Inside the margin (a drift, a wrong model) moving away is still allowed; 1 % of the
   // clearance is left for the prediction's own error.
   const double floor_m = std::min(params_.margin_m, 0.99 * clearance_m);
+  if (clear_for_any_command(state, period_s, floor_m)) return true;
   // The wheels may have failed beyond what the controller believes (the FDI has not reported
   // them yet, or never will): the command is safe only if it is for every such set. A wheel
   // commanded no torque fails the same either way, so only the others are tried.

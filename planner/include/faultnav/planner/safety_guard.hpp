@@ -53,6 +53,7 @@ class SafetyGuard {
 
  private:
   [[nodiscard]] bool at_rest(const Twist2& twist) const;
+  [[nodiscard]] bool clear_for_any_command(const RobotState& state, double period_s, double floor_m) const;
 
   const MecanumModel* model_;
   const CollisionWorld* world_;
@@ -60,6 +61,8 @@ class SafetyGuard {
   double step_s_;
   double footprint_radius_m_;
   double decay_rate_per_s_;  // kinetic energy decays at least as e^{-2 μ t} while coasting
+  Eigen::Vector3d max_twist_change_ = Eigen::Vector3d::Zero();  // per second, any torques, per body axis
+  double linear_mass_kg_ = 0.0;
 };
 
 }  // namespace faultnav
