@@ -36,6 +36,18 @@ SafetyGuard::SafetyGuard(const MecanumModel& model, const CollisionWorld& world,
   const Eigen::GeneralizedSelfAdjointEigenSolver<Eigen::Matrix3d> solver(model.body_damping_matrix(),
                                                                          model.body_mass_matrix());
   decay_rate_per_s_ = solver.eigenvalues().minCoeff();
+  const Eigen::Vector3d w(1.0, 1.0, footprint_radius_m_);
+  reach_weight_ = w.dot(model.body_mass_matrix().ldlt().solve(w));
+  const Eigen::Matrix3d& m = model.body_mass_matrix();
+  const Eigen::Matrix3d& d = model.body_damping_matrix();
+  const auto diagonal_xy_equal = [](const Eigen::Matrix3d& a) {
+    const double scale = a.cwiseAbs().maxCoeff();
+    return (a - Eigen::Matrix3d(a.diagonal().asDiagonal())).cwiseAbs().maxCoeff() <= 1e-12 * scale &&
+           std::abs(a(0, 0) - a(1, 1)) <= 1e-12 * scale;
+  };
+  separable_ = diagonal_xy_equal(m) && diagonal_xy_equal(d);
+  linear_decay_per_s_ = d(0, 0) / m(0, 0);
+  yaw_decay_per_s_ = d(2, 2) / m(2, 2);
   // Every wheel at ±τ_max, each pushing every body axis its most, through |M⁻¹ J⁻ᵀ|; friction
   // only slows the twist (D_b is diagonal and positive for a Mecanum base, as M_b is).
   const Eigen::Matrix<double, 3, 4> force_map = model.inverse_jacobian().transpose();
@@ -45,15 +57,18 @@ SafetyGuard::SafetyGuard(const MecanumModel& model, const CollisionWorld& world,
 }
 
 double SafetyGuard::coast_reach_m(const Twist2& twist) const {
+  if (separable_) {
+    // M_b and D_b diagonal with equal x and y entries (a Mecanum base): the Coriolis terms only
+    // turn (v_x, v_y), so |v| and |ω| each decay at their own rate.
+    return std::hypot(twist.vx_mps, twist.vy_mps) / linear_decay_per_s_ +
+           footprint_radius_m_ * std::abs(twist.omega_radps) / yaw_decay_per_s_;
+  }
   // A footprint point moves at most |v| + R|ω|, which is at most √(ξᵀMξ · wᵀM⁻¹w) with
   // w = (1, 1, R) by Cauchy-Schwarz (signs aside); that falls as e^{−μt}, so the path is at
   // most that over μ.
   const Eigen::Vector3d xi(twist.vx_mps, twist.vy_mps, twist.omega_radps);
-  const Eigen::Matrix3d& mass = model_->body_mass_matrix();
-  const Eigen::Vector3d w(1.0, 1.0, footprint_radius_m_);
-  const double energy = xi.dot(mass * xi);
-  const double weight = w.dot(mass.ldlt().solve(w));
-  return std::sqrt(energy * weight) / decay_rate_per_s_;
+  const double energy = xi.dot(model_->body_mass_matrix() * xi);
+  return std::sqrt(energy * reach_weight_) / decay_rate_per_s_;
 }
 
 bool SafetyGuard::clear_for_any_command(const RobotState& state, double period_s, double floor_m) const {
@@ -110,6 +125,23 @@ bool SafetyGuard::command_is_safe(const RobotState& state, const WheelVector& co
   std::uint8_t may_fail = 0;
   for (int w = 0; w < 4; ++w) {
     if (!believed_failed.failed(w + 1) && commanded[w] != 0.0) may_fail |= static_cast<std::uint8_t>(1u << w);
+  }
+  if (separable_ && may_fail != 0) {
+    // First the believed fault set with the floor raised by how far any other set's coast can
+    // end up from it: the twist differs by at most Δξ (dropped torques for a period), which
+    // coasts at most reach(Δξ) farther, plus the position and heading it gains meanwhile.
+    RobotState next = state;
+    for (int k = 0; k < steps; ++k) {
+      next = integrate_rk4(*model_, next, applied_torques(*model_, commanded, next.twist, believed_failed), h);
+    }
+    const Eigen::Vector3d change = period_s * max_twist_change_;
+    const Twist2 delta{change.x(), change.y(), change.z()};
+    const double speed = std::hypot(next.twist.vx_mps, next.twist.vy_mps);
+    const double spread_m =
+        coast_reach_m(delta) +
+        0.5 * period_s * (std::hypot(delta.vx_mps, delta.vy_mps) + footprint_radius_m_ * delta.omega_radps) +
+        speed / linear_decay_per_s_ * (delta.omega_radps / yaw_decay_per_s_ + period_s * delta.omega_radps);
+    if (coast_is_safe(next, floor_m + spread_m)) return true;
   }
   for (std::uint8_t extra = may_fail;; extra = static_cast<std::uint8_t>((extra - 1) & may_fail)) {
     const FaultSet failed = FaultSet::from_mask(static_cast<std::uint8_t>(believed_failed.mask() | extra));

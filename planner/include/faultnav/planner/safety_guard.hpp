@@ -63,6 +63,10 @@ class SafetyGuard {
   double decay_rate_per_s_;  // kinetic energy decays at least as e^{-2 μ t} while coasting
   Eigen::Vector3d max_twist_change_ = Eigen::Vector3d::Zero();  // per second, any torques, per body axis
   double linear_mass_kg_ = 0.0;
+  double reach_weight_ = 0.0;  // wᵀ M⁻¹ w, w = (1, 1, R)
+  bool separable_ = false;     // M_b, D_b diagonal, equal in x and y: |v| and ω decay apart
+  double linear_decay_per_s_ = 0.0;
+  double yaw_decay_per_s_ = 0.0;
 };
 
 }  // namespace faultnav
