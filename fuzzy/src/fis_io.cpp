@@ -174,22 +174,18 @@ void read_methods(const FisParser& p, const Section& sys, SugenoSystem& s) {
       p.fail(line, fmt::format("{} '{}' is not {} or {}", key, value, first, second));
     return value == first;
   };
-  const auto [and_name, and_line] = method("AndMethod", "prod");
-  const auto and_method = parse_and_method(and_name);
-  if (!and_method) {
-    p.fail(and_line, fmt::format("AndMethod '{}' is not min, prod, algebraic_product, einstein_product, "
-                                 "hamacher_product, bounded_difference or drastic_product",
-                                 and_name));
-  }
-  s.and_method = *and_method;
-  const auto [or_name, or_line] = method("OrMethod", "probor");
-  const auto or_method = parse_or_method(or_name);
-  if (!or_method) {
-    p.fail(or_line, fmt::format("OrMethod '{}' is not max, probor, algebraic_sum, einstein_sum, hamacher_sum, "
-                                "bounded_sum or drastic_sum",
-                                or_name));
-  }
-  s.or_method = *or_method;
+  // AND and OR: one of the named methods, else an error listing them.
+  const auto named = [&](const char* key, const char* fallback, auto parse, const char* choices) {
+    const auto [name, line] = method(key, fallback);
+    const auto parsed = parse(name);
+    if (!parsed) p.fail(line, fmt::format("{} '{}' is not {}", key, name, choices));
+    return *parsed;
+  };
+  s.and_method = named("AndMethod", "prod", parse_and_method,
+                       "min, prod, algebraic_product, einstein_product, hamacher_product, bounded_difference or "
+                       "drastic_product");
+  s.or_method = named("OrMethod", "probor", parse_or_method,
+                      "max, probor, algebraic_sum, einstein_sum, hamacher_sum, bounded_sum or drastic_sum");
   s.defuzz_method = either("DefuzzMethod", "wtaver", "wtsum", "wtaver") ? DefuzzMethod::wtaver : DefuzzMethod::wtsum;
   s.imp_method = method("ImpMethod", "prod").first;
   s.agg_method = method("AggMethod", "sum").first;
