@@ -272,7 +272,8 @@ class ClosedLoop {
         guard_.coast_reach_m(state_.twist) > options_.safety.margin_m) {
       return true;
     }
-    result_.route_invalidated = true;
+    // Not route_invalidated: a re-plan for this counts against the hybrid planner's max_replans,
+    // as being stuck does, so a robot that cannot follow any route ends.
     finish(Outcome::stuck, fmt::format("the safety layer stopped the robot at t = {:.2f} s at ({:.2f}, {:.2f}): it "
                                        "did not follow the route as commanded",
                                        options_.clock_start_s + t_, state_.pose.x_m, state_.pose.y_m));

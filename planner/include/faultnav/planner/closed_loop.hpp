@@ -121,10 +121,8 @@ struct RunResult {
   long safety_stops = 0;
   double wall_time_s = 0.0;
   FdiReport fdi;
-  RobotState final_state;  //!< where the run ended (after the last recorded sample)
-  //! The tracked route is no longer to be followed: a new fault made it undrivable, or the
-  //! robot did not follow it as commanded and the safety layer stopped it.
-  bool route_invalidated = false;
+  RobotState final_state;          //!< where the run ended (after the last recorded sample)
+  bool route_invalidated = false;  //!< a new fault made the tracked route undrivable
   std::vector<TrajectorySample> trajectory;
 };
 
