@@ -280,6 +280,33 @@ TEST(Hybrid, OfficeRoutesKeepTheMarginTheDoorsLeaveRoomFor) {
   }
 }
 
+// The route tree is seeded by its problem, so a case plans the same route alone (`run`) as
+// after other cases in one process (`verify`): the maze's S5 route needs the tree.
+TEST(Hybrid, ARouteDoesNotDependOnWhatWasPlannedBefore) {
+  const LoadedMap m = load("maze");
+  const Mission& mission = m.scenario.missions.at(0);
+  const HybridOptions options;
+  const FaultSet faults = FaultSet::parse("24");
+  const DriveKinematics k = route_drive_kinematics(m.model, faults);
+  const auto plan = [&] {
+    return plan_route(m.world, mission.start, mission.goal, m.scenario.goal_tolerance_m,
+                      route_clearance_m(faults, options), options.route_time_s, &k);
+  };
+  const auto first = plan();
+  ompl::RNG other;  // draws from OMPL's seed sequence, as an earlier case's planner would
+  for (int i = 0; i < 100; ++i) (void)other.uniform01();
+  (void)plan_route(m.world, mission.start, mission.goal, m.scenario.goal_tolerance_m, 0.3, 0.05);
+  const auto second = plan();
+  ASSERT_TRUE(first.has_value());
+  ASSERT_TRUE(second.has_value());
+  ASSERT_EQ(first->size(), second->size());
+  for (std::size_t i = 0; i < first->size(); ++i) {
+    EXPECT_EQ((*first)[i].x_m, (*second)[i].x_m) << i;
+    EXPECT_EQ((*first)[i].y_m, (*second)[i].y_m) << i;
+    EXPECT_EQ((*first)[i].theta_rad, (*second)[i].theta_rad) << i;
+  }
+}
+
 // A door narrower than the robot: no fault set gets through, and the planner says so.
 TEST(Hybrid, NoRouteThroughADoorNarrowerThanTheRobot) {
   const LoadedMap m = load("paper");

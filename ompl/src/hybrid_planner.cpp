@@ -162,7 +162,7 @@ class DrivableTree {
                                             std::chrono::steady_clock::time_point deadline) {
     const std::vector<Eigen::Vector2d> samples = guide_samples(start, seeds);
     tree_ = {{world_point(start, k_.pivot_m), start.theta_rad, -1}};
-    ompl::RNG rng;
+    ompl::RNG rng(tree_seed(start));
     int reached = at_goal(tree_[0].pivot, tree_[0].heading_rad) ? 0 : -1;
     const Bounds2& bounds = world_.bounds();
     while (reached < 0 && std::chrono::steady_clock::now() < deadline) {
@@ -218,6 +218,16 @@ class DrivableTree {
  private:
   std::optional<double> clear(const TreeNode& from, const Eigen::Vector2d& to) const {
     return drive_is_clear(world_, k_, from.pivot, from.heading_rad, to, margin_m_);
+  }
+
+  // Seeded by the problem (and OMPL's global seed), not by how many generators the process made
+  // before: a case gives the same route alone (`run`) as in a batch (`verify`, any --jobs).
+  std::uint_fast32_t tree_seed(const Pose2& start) const {
+    std::uint64_t h = 0x9e3779b97f4a7c15ULL ^ ompl::RNG::getSeed();
+    for (const double v : {start.x_m, start.y_m, start.theta_rad, goal_.x(), goal_.y(), tolerance_m_, margin_m_}) {
+      h ^= std::bit_cast<std::uint64_t>(v) + 0x9e3779b97f4a7c15ULL + (h << 6) + (h >> 2);
+    }
+    return static_cast<std::uint_fast32_t>(h ^ (h >> 32));
   }
 
   bool at_goal(const Eigen::Vector2d& pivot, double heading) const {
