@@ -112,7 +112,11 @@ void add_plant_robot_option(CLI::App& command, std::string& file) {
 
 std::shared_ptr<const MecanumModel> plant_model(const std::string& file) {
   if (file.empty()) return nullptr;
-  return std::make_shared<const MecanumModel>(load_robot_parameters(file));
+  try {
+    return std::make_shared<const MecanumModel>(load_robot_parameters(file));
+  } catch (const Error& e) {
+    throw Error(fmt::format("--plant-robot: {}", e.what()));
+  }
 }
 
 void FdiFlags::add_to(CLI::App& command) {

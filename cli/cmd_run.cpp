@@ -55,6 +55,7 @@ RunOptions RunCommandOptions::run_options(const Scenario& scenario, const RobotP
   o.exact_obstacle_distance = true;  // the trajectory CSV and plots show the exact distance
   fdi.apply(o.fdi);
   o.plant_model = plant_model(plant_robot_file);
+  if (o.plant_model) validate_plant(robot, o.plant_model->parameters(), "--plant-robot " + plant_robot_file);
   validate(o, "command line");
   return o;
 }

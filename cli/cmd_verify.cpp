@@ -200,7 +200,10 @@ VerifyReport verify_maps(const VerifyOptions& options) {
   const std::shared_ptr<const MecanumModel> plant = plant_model(options.plant_robot_file);
   std::vector<LoadedVerifyMap> maps;
   std::vector<VerifyCase> cases;
-  for (std::size_t m = 0; m < options.maps.size(); ++m) maps.push_back(load_verify_map(options, m, sets, cases));
+  for (std::size_t m = 0; m < options.maps.size(); ++m) {
+    maps.push_back(load_verify_map(options, m, sets, cases));
+    if (plant) validate_plant(maps.back().robot, plant->parameters(), "--plant-robot " + options.plant_robot_file);
+  }
 
   const auto start_time = std::chrono::steady_clock::now();
   Progress progress(cases.size(), "verify", options.quiet);

@@ -9,16 +9,18 @@ import sys
 import xml.etree.ElementTree as ET
 
 KINDS = {"scene": "scene YAML", "ros": "ROS map YAML + image", "mesh": "mesh file", "robot": "robot YAML",
-         "fis": "`.fis` rules", "cli": "command line"}
+         "fis": "`.fis` rules", "cli": "command line", "band": "command line", "sdf": "SDF world"}
 
 
 def table(xml_path):
     rows = ["| input | case | message (exit 2) |", "|---|---|---|"]
     for case in ET.parse(xml_path).iter("testcase"):
         name = case.get("name").split("/")[-1]
-        message = [p.get("value") for p in case.iter("property") if p.get("name") == "message"][0].split("\n")[0]
+        lines = [p.get("value") for p in case.iter("property") if p.get("name") == "message"][0].split("\n")
+        # faultnav's own line; a library it calls (sdformat) may print before it
+        message = next((line for line in lines if line.startswith("faultnav: ")), lines[0])
         message = re.sub(r"/tmp/faultnav_bad_input_[a-z0-9_]+/", "", message)
-        message = re.sub(r"/\S*/(maps/paper\.yaml)", r"\1", message).replace("faultnav: ", "").replace("|", "\\|")
+        message = re.sub(r"/\S*/((maps|robot)/\w+\.yaml)", r"\1", message).replace("faultnav: ", "").replace("|", "\\|")
         rows.append(f"| {KINDS[name.split('_')[0]]} | `{name}` | {message} |")
     return "\n".join(rows) + "\n"
 
@@ -28,7 +30,8 @@ def main():
     readme = open(readme_path, encoding="utf-8").read()
     start = readme.index("| input | case | message (exit 2) |")
     end = readme.index("\n\n", start) + 1
-    open(readme_path, "w", encoding="utf-8").write(readme[:start] + table(xml_path) + readme[end:])
+    updated = readme[:start] + table(xml_path) + readme[end:]  # built before the file is opened for writing
+    open(readme_path, "w", encoding="utf-8").write(updated)
 
 
 if __name__ == "__main__":

@@ -11,6 +11,7 @@
 
 #include "faultnav/ompl/hybrid_planner.hpp"
 #include "faultnav/planner/closed_loop.hpp"
+#include "faultnav/robot/error.hpp"
 #include "faultnav/robot/robot_scale.hpp"
 #include "faultnav/scene/scenario.hpp"
 #include "test_support.hpp"
@@ -221,6 +222,20 @@ TEST(ModelError, ThePaperMissionIsReachedWithAWrongModel) {
   const Mission& mission = scene.scenario.missions[0];
   EXPECT_NE(run_closed_loop(believed, scene.world, rules, mission, {}, {}, same).time_to_goal_s,
             run_closed_loop(believed, scene.world, rules, mission, {}, {}, heavier).time_to_goal_s);
+}
+
+// The collision world is built for the believed footprint, so a plant with another one is
+// refused rather than judged against the wrong shape.
+TEST(ModelError, APlantWithAnotherFootprintIsRefused) {
+  const Scene scene = load_scene(test::source_path("maps/paper.yaml"));
+  const MecanumModel believed(scene.robot);
+  const FuzzyRuleBases rules = FuzzyRuleBases::load_shipped();
+  RobotParameters wider = scene.robot;
+  wider.footprint_width_m += 0.2;
+  RunOptions o = run_options_for(scene.scenario, default_run_options(scene.robot));
+  o.plant_model = std::make_shared<const MecanumModel>(wider);
+  EXPECT_THROW((void)run_closed_loop(believed, scene.world, rules, scene.scenario.missions[0], {}, {}, o), Error);
+  EXPECT_NO_THROW(validate_plant(scene.robot, scene.robot, "test"));
 }
 
 }  // namespace

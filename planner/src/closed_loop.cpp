@@ -385,6 +385,7 @@ RunResult run_closed_loop(const MecanumModel& model, const CollisionWorld& world
     return result;
   }
   const MecanumModel& plant = options.plant_model ? *options.plant_model : model;
+  validate_plant(model.parameters(), plant.parameters(), "run options: plant_model");
   if (plant.max_stable_step_s() < options.integration_step_s) {
     throw Error(
         fmt::format("run options: integration_step_s {} exceeds the stable step {:.4g} s of the simulated robot",
@@ -393,6 +394,17 @@ RunResult run_closed_loop(const MecanumModel& model, const CollisionWorld& world
   result = ClosedLoop(model, world, rules, mission, initial, schedule, options).run(std::move(result));
   result.wall_time_s = std::chrono::duration<double>(std::chrono::steady_clock::now() - wall_start).count();
   return result;
+}
+
+void validate_plant(const RobotParameters& believed, const RobotParameters& simulated, std::string_view source) {
+  // The world's collision shape is the believed footprint; another one would be judged wrongly.
+  if (simulated.footprint_length_m != believed.footprint_length_m ||
+      simulated.footprint_width_m != believed.footprint_width_m) {
+    throw Error(fmt::format("{}: the simulated robot's footprint {} x {} m differs from the controller's {} x {} m "
+                            "(model error covers mass, inertia, friction, torque and wheels, not the footprint)",
+                            source, simulated.footprint_length_m, simulated.footprint_width_m,
+                            believed.footprint_length_m, believed.footprint_width_m));
+  }
 }
 
 }  // namespace faultnav

@@ -60,7 +60,7 @@ struct RunOptions {
   std::optional<TrackedRoute> tracked_route;
   //! The robot simulated, when it differs from the one the controller believes in (the model
   //! passed to run_closed_loop): a heavier load, other friction, weaker motors. Null: the same.
-  //! The footprint stays the collision world's.
+  //! Its footprint must be the believed one, which the collision world was built for.
   std::shared_ptr<const MecanumModel> plant_model;
   //! Polled every control period; true ends the run as `cancelled` (an OMPL termination
   //! condition, a GUI's stop button). Empty: never.
@@ -69,6 +69,9 @@ struct RunOptions {
 
 //! Throws faultnav::Error naming the field.
 void validate(const RunOptions& options, std::string_view source);
+//! RunOptions::plant_model must keep the believed robot's footprint (the collision world's);
+//! throws faultnav::Error otherwise.
+void validate_plant(const RobotParameters& believed, const RobotParameters& simulated, std::string_view source);
 
 //! The scene's settings of a run on top of `options`: its goal tolerance, and its time limit
 //! when it sets one (else `options.max_sim_time_s` stands). The fault set and the fault schedule
