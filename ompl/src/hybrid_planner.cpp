@@ -842,6 +842,7 @@ void append_leg(RunResult& total, const RunResult& leg, double offset_s) {
   total.path_length_m += leg.path_length_m;
   total.collisions += leg.collisions;
   total.boundary_violations += leg.boundary_violations;
+  total.safety_stops += leg.safety_stops;
   total.control_effort_N2m2s += leg.control_effort_N2m2s;
   total.steps += leg.steps;
   total.wall_time_s += leg.wall_time_s;

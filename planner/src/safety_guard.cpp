@@ -1,11 +1,14 @@
 #include "faultnav/planner/safety_guard.hpp"
 
+#include <fmt/format.h>
+
 #include <Eigen/Eigenvalues>
 #include <algorithm>
 #include <cmath>
 #include <cstdint>
 
 #include "faultnav/collision/clearance_grid.hpp"
+#include "faultnav/robot/error.hpp"
 #include "faultnav/robot/field_checks.hpp"
 
 namespace faultnav {
@@ -15,6 +18,9 @@ void validate(const SafetyParameters& p, std::string_view source) {
   require_positive(p.coast_step_s, source, "safety.coast_step_s");
   require_positive(p.longest_coast_s, source, "safety.longest_coast_s");
   require_positive(p.rest_speed_mps, source, "safety.rest_speed_mps");
+  if (!(p.coast_stretch >= 1.0) || p.coast_stretch > 10.0) {
+    throw Error(fmt::format("{}: field 'safety.coast_stretch' must be in [1, 10], got {}", source, p.coast_stretch));
+  }
 }
 
 SafetyParameters scaled(SafetyParameters p, const RobotScale& s) {
@@ -60,15 +66,15 @@ double SafetyGuard::coast_reach_m(const Twist2& twist) const {
   if (separable_) {
     // M_b and D_b diagonal with equal x and y entries (a Mecanum base): the Coriolis terms only
     // turn (v_x, v_y), so |v| and |ω| each decay at their own rate.
-    return std::hypot(twist.vx_mps, twist.vy_mps) / linear_decay_per_s_ +
-           footprint_radius_m_ * std::abs(twist.omega_radps) / yaw_decay_per_s_;
+    return params_.coast_stretch * (std::hypot(twist.vx_mps, twist.vy_mps) / linear_decay_per_s_ +
+                                    footprint_radius_m_ * std::abs(twist.omega_radps) / yaw_decay_per_s_);
   }
   // A footprint point moves at most |v| + R|ω|, which is at most √(ξᵀMξ · wᵀM⁻¹w) with
   // w = (1, 1, R) by Cauchy-Schwarz (signs aside); that falls as e^{−μt}, so the path is at
   // most that over μ.
   const Eigen::Vector3d xi(twist.vx_mps, twist.vy_mps, twist.omega_radps);
   const double energy = xi.dot(model_->body_mass_matrix() * xi);
-  return std::sqrt(energy * reach_weight_) / decay_rate_per_s_;
+  return params_.coast_stretch * std::sqrt(energy * reach_weight_) / decay_rate_per_s_;
 }
 
 bool SafetyGuard::clear_for_any_command(const RobotState& state, double period_s, double floor_m) const {
@@ -98,15 +104,20 @@ bool SafetyGuard::at_rest(const Twist2& twist) const {
 
 bool SafetyGuard::coast_is_safe(RobotState state, double floor_m) const {
   const WheelVector no_torque = WheelVector::Zero();
+  // The predicted coast stops short of a longer real one by up to (stretch − 1) × its path.
+  double extra_m = 0.0;
   for (double t = 0.0;; t += step_s_) {
     // The grid's lower bound settles most checks without an exact query.
     const double reach = coast_reach_m(state.twist);
     const double bound = world_->clearance_grid().footprint_clearance_lower_bound_m(state.pose);
-    if (bound - reach >= floor_m) return true;
+    if (bound - reach - extra_m >= floor_m) return true;
     const double clearance = world_->clearance(state.pose);
-    if (clearance < floor_m) return false;
-    if (clearance - reach >= floor_m || at_rest(state.twist)) return true;
+    if (clearance - extra_m < floor_m) return false;
+    if (clearance - reach - extra_m >= floor_m || at_rest(state.twist)) return true;
     if (t >= params_.longest_coast_s) return false;
+    const Twist2& v = state.twist;
+    extra_m += (params_.coast_stretch - 1.0) * step_s_ *
+               (std::hypot(v.vx_mps, v.vy_mps) + footprint_radius_m_ * std::abs(v.omega_radps));
     state = integrate_rk4(*model_, state, no_torque, step_s_);
   }
 }

@@ -303,6 +303,7 @@ def run(
     fdi: bool = True,
     rules: Optional[PathLike] = None,
     out: Optional[PathLike] = None,
+    plant_robot: Optional[PathLike] = None,
 ) -> RunResult:
     """Drives one mission of the scene, as ``faultnav run``.
 
@@ -314,7 +315,9 @@ def run(
     d_o (default: DEFAULT_INFLUENCE_RANGE_M, the omniRob's, scaled to the scene's robot);
     repulsion_gain: alpha (default DEFAULT_REPULSION_GAIN).
     fdi=False: the controller knows the faults at once. rules: a directory with the two .fis
-    files. out: also write the CLI's trajectory.csv, plots and result.json there.
+    files. out: also write the CLI's trajectory.csv, plots and result.json there. plant_robot:
+    a robot YAML simulated instead of the scene's robot, which the controller still believes in
+    (model error: mass, friction, torque; same footprint), as ``--plant-robot``.
     """
     if planner not in ("fuzzy", "hybrid"):
         raise Error(f"--planner: '{planner}' is not fuzzy or hybrid")
@@ -342,6 +345,7 @@ def run(
         fdi=bool(fdi),
         rules=_path(rules),
         out=_path(out),
+        plant_robot=_path(plant_robot),
     )
     return RunResult(summary, trajectory)
 
@@ -370,6 +374,7 @@ def verify(
     rules: Optional[PathLike] = None,
     junit: Optional[PathLike] = None,
     progress: bool = False,
+    plant_robot: Optional[PathLike] = None,
     **map_options: Any,
 ) -> list:
     """Runs every map x mission x fault set as ``faultnav verify --json`` and returns its cases:
@@ -379,7 +384,9 @@ def verify(
 
     faults: "all" (the 11 controllable sets) or a list ("none,1,24", ["1", "24"]); S6 sets fail.
     map_options: start, goal, bounds and the band and SDF options of :func:`load_map`, for every
-    map. junit: also write JUnit XML there. progress: one line per case on stderr.
+    map. junit: also write JUnit XML there. progress: one line per case on stderr. plant_robot:
+    the robot simulated while the controller believes each map's (or ``robot``), as
+    ``--plant-robot``.
     """
     if planner not in ("fuzzy", "hybrid"):
         raise Error(f"--planner: '{planner}' is not fuzzy or hybrid")
@@ -394,6 +401,7 @@ def verify(
         rules=_path(rules),
         junit=_path(junit),
         progress=bool(progress),
+        plant_robot=_path(plant_robot),
     )
 
 

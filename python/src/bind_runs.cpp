@@ -87,6 +87,7 @@ struct RunArguments {
   bool fdi = true;
   std::string rules_dir;
   std::string out_dir;
+  std::string plant_robot_file;  // empty: the simulated robot is the scene's
 };
 
 py::tuple run(const Scene& scene, const RunArguments& a) {
@@ -102,6 +103,7 @@ py::tuple run(const Scene& scene, const RunArguments& a) {
   o.influence_range_m = a.influence_range_m;
   o.repulsion_gain = a.repulsion_gain;
   o.no_fdi = !a.fdi;
+  o.plant_robot_file = a.plant_robot_file;
   const RunOptions options = o.run_options(scene.scenario, scene.robot);
   const FaultSet initial = a.faults.empty() ? scene.scenario.initial_faults : FaultSet::parse(a.faults, "faults");
   std::vector<FaultEvent> schedule = scene.scenario.fault_schedule;
@@ -129,13 +131,14 @@ void bind_run(py::module_& m) {
       [](const Scene& scene, const std::string& planner, const std::string& faults,
          const std::vector<std::string>& fault_at, std::size_t mission, std::uint64_t seed,
          std::optional<double> max_sim_time_s, double control_period_s, std::optional<double> influence_range_m,
-         std::optional<double> repulsion_gain, bool fdi, const std::string& rules, const std::string& out) {
+         std::optional<double> repulsion_gain, bool fdi, const std::string& rules, const std::string& out,
+         const std::string& plant_robot) {
         return run(scene, {planner, faults, fault_at, mission, seed, max_sim_time_s, control_period_s,
-                           influence_range_m, repulsion_gain, fdi, rules, out});
+                           influence_range_m, repulsion_gain, fdi, rules, out, plant_robot});
       },
       py::arg("scene"), py::arg("planner"), py::arg("faults"), py::arg("fault_at"), py::arg("mission"), py::arg("seed"),
       py::arg("max_time_s"), py::arg("control_period_s"), py::arg("influence_range_m"), py::arg("repulsion_gain"),
-      py::arg("fdi"), py::arg("rules"), py::arg("out"));
+      py::arg("fdi"), py::arg("rules"), py::arg("out"), py::arg("plant_robot"));
   m.attr("DEFAULT_INFLUENCE_RANGE_M") = ControllerParameters{}.influence_range_m;
   m.attr("DEFAULT_REPULSION_GAIN") = ControllerParameters{}.repulsion_gain;
 }
@@ -160,8 +163,9 @@ void bind_verify(py::module_& m) {
       "verify",
       [](const std::vector<std::string>& maps, const py::dict& flags, const std::string& faults,
          const std::string& planner, int jobs, std::uint64_t seed, std::optional<double> max_sim_time_s,
-         const std::string& rules, const std::string& junit, bool progress) {
+         const std::string& rules, const std::string& junit, bool progress, const std::string& plant_robot) {
         cli::VerifyOptions o;
+        o.plant_robot_file = plant_robot;
         o.maps = maps;
         o.map_flags = map_flags(flags);
         o.robot_file = o.map_flags.robot_file;
@@ -182,7 +186,7 @@ void bind_verify(py::module_& m) {
         return to_python(report.cases);
       },
       py::arg("maps"), py::arg("flags"), py::arg("faults"), py::arg("planner"), py::arg("jobs"), py::arg("seed"),
-      py::arg("max_time_s"), py::arg("rules"), py::arg("junit"), py::arg("progress"));
+      py::arg("max_time_s"), py::arg("rules"), py::arg("junit"), py::arg("progress"), py::arg("plant_robot"));
 }
 
 void bind_bench(py::module_& m) {

@@ -116,3 +116,18 @@ def test_bad_run_arguments_raise_faultnav_error(paper, kwargs, message):
 def test_unknown_keyword_is_a_type_error(paper):
     with pytest.raises(TypeError):
         faultnav.run(paper, no_such_option=1)
+
+
+def test_plant_robot_simulates_another_robot(paper, tmp_path):
+    # The controller believes the omniRob; the simulated one is 50 % heavier, so it is slower.
+    heavier = tmp_path / "heavier.yaml"
+    text = open(source("robot/kuka_omnirob.yaml"), encoding="utf-8").read()
+    heavier.write_text(text.replace("mass_kg: 150.0", "mass_kg: 225.0"), encoding="utf-8")
+    base = faultnav.run(paper, faults="none")
+    model_error = faultnav.run(paper, faults="none", plant_robot=heavier)
+    assert model_error.reached and model_error.collisions == 0
+    assert model_error.time_to_goal_s > base.time_to_goal_s
+    cases = faultnav.verify(PAPER, faults="none", plant_robot=heavier)
+    assert cases[0]["passed"]
+    with pytest.raises(faultnav.Error, match="--plant-robot"):
+        faultnav.run(paper, faults="none", plant_robot=tmp_path / "nothere.yaml")

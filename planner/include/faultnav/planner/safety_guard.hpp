@@ -7,8 +7,8 @@
 //! failed (a failed wheel gives no torque anyway) and the viscous wheel friction brings every
 //! twist to rest. So the check holds when the FDI has not reported a fault, or when the
 //! controller's model of the fault set is wrong; an active brake through the believed
-//! allocation would not. A wrong mass or friction lengthens the coast: the margin covers
-//! some of it (see `--plant-robot`).
+//! allocation would not. A wrong mass or friction lengthens the coast, which
+//! SafetyParameters::coast_stretch allows for (see `--plant-robot`).
 
 #include <string_view>
 
@@ -25,6 +25,9 @@ struct SafetyParameters {
   double coast_step_s = 0.05;     //!< step of the coast's prediction (at most the model's stable step)
   double longest_coast_s = 10.0;  //!< a coast still moving after this is unsafe
   double rest_speed_mps = 0.005;  //!< below this (and its yaw rate over the footprint radius) the robot is at rest
+  //! A coast is taken to go this much farther than the model predicts: a plant heavier or with
+  //! less wheel friction than believed coasts longer (1.7: 70 % more mass, or 41 % less friction).
+  double coast_stretch = 1.7;
 };
 
 //! Throws faultnav::Error naming the field.
@@ -46,7 +49,8 @@ class SafetyGuard {
   [[nodiscard]] bool command_is_safe(const RobotState& state, const WheelVector& commanded, FaultSet believed_failed,
                                      double period_s, double clearance_m) const;
 
-  //! How far any footprint point can still move while coasting from `twist`: an upper bound.
+  //! How far any footprint point can still move while coasting from `twist`: an upper bound for
+  //! the believed model, × coast_stretch.
   [[nodiscard]] double coast_reach_m(const Twist2& twist) const;
 
   [[nodiscard]] const SafetyParameters& parameters() const { return params_; }
