@@ -262,9 +262,14 @@ class ClosedLoop {
   // route assumed: once at rest the route is handed back for a new one. False: the run ended.
   bool guarded(ControlCommand& cmd, const NearestObstacle& nearest) {
     if (!options_.safety.enabled) return true;
-    if (guard_.command_is_safe(state_, cmd.torques_Nm, controller_.known_faults(), options_.control_period_s,
-                               nearest.distance_m)) {
-      return true;
+    WheelVector torques = cmd.torques_Nm;
+    for (int halving = 0; halving <= options_.safety.halvings; ++halving, torques *= 0.5) {
+      if (guard_.command_is_safe(state_, torques, controller_.known_faults(), options_.control_period_s,
+                                 nearest.distance_m)) {
+        cmd.torques_Nm = torques;
+        if (halving > 0) ++result_.safety_stops;
+        return true;
+      }
     }
     cmd.torques_Nm.setZero();
     ++result_.safety_stops;

@@ -18,6 +18,9 @@ void validate(const SafetyParameters& p, std::string_view source) {
   require_positive(p.coast_step_s, source, "safety.coast_step_s");
   require_positive(p.longest_coast_s, source, "safety.longest_coast_s");
   require_positive(p.rest_speed_mps, source, "safety.rest_speed_mps");
+  if (p.halvings < 0 || p.halvings > 10) {
+    throw Error(fmt::format("{}: field 'safety.halvings' must be in 0..10, got {}", source, p.halvings));
+  }
   if (!(p.coast_stretch >= 1.0) || p.coast_stretch > 10.0) {
     throw Error(fmt::format("{}: field 'safety.coast_stretch' must be in [1, 10], got {}", source, p.coast_stretch));
   }

@@ -120,7 +120,8 @@ struct RunResult {
   double time_to_goal_s = -1.0;       //!< −1 when not reached
   double control_effort_N2m2s = 0.0;  //!< ∫ Σ τ_i² dt
   long steps = 0;                     //!< control periods
-  //! Control periods in which the safety layer withheld the command (the wheels coasted).
+  //! Control periods in which the safety layer cut the command (halved it, or withheld it and
+  //! the wheels coasted).
   long safety_stops = 0;
   double wall_time_s = 0.0;
   FdiReport fdi;

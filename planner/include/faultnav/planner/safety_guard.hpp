@@ -28,6 +28,9 @@ struct SafetyParameters {
   //! A coast is taken to go this much farther than the model predicts: a plant heavier or with
   //! less wheel friction than believed coasts longer (1.7: 70 % more mass, or 41 % less friction).
   double coast_stretch = 1.7;
+  //! A withheld command is tried at half its torques, then half again, this many times before
+  //! the wheels get none: a gentler command keeps the robot moving where the full one is unsafe.
+  int halvings = 2;
 };
 
 //! Throws faultnav::Error naming the field.
