@@ -405,10 +405,11 @@ void validate_plant(const RobotParameters& believed, const RobotParameters& simu
   // The world's collision shape is the believed footprint; another one would be judged wrongly.
   if (simulated.footprint_length_m != believed.footprint_length_m ||
       simulated.footprint_width_m != believed.footprint_width_m) {
-    throw Error(fmt::format("{}: the simulated robot's footprint {} x {} m differs from the controller's {} x {} m "
-                            "(model error covers mass, inertia, friction, torque and wheels, not the footprint)",
-                            source, simulated.footprint_length_m, simulated.footprint_width_m,
-                            believed.footprint_length_m, believed.footprint_width_m));
+    throw Error(
+        fmt::format("{}: the simulated robot's footprint {} x {} m differs from the controller's {} x {} m "
+                    "(model error covers mass, inertia, friction, torque and wheels, not the footprint)",
+                    source, simulated.footprint_length_m, simulated.footprint_width_m, believed.footprint_length_m,
+                    believed.footprint_width_m));
   }
 }
 
