@@ -3,6 +3,7 @@
 
 #include <gtest/gtest.h>
 
+#include <algorithm>
 #include <cmath>
 
 #include "faultnav/planner/safety_guard.hpp"
@@ -78,6 +79,37 @@ TEST(SafetyGuard, FullTorqueAtAWallStopsShortOfIt) {
   }
 }
 
+// The same drive with a plant that has 40 % less wheel friction than the guard believes: it
+// coasts 1.67 times as far as predicted. coast_stretch (1.7) keeps it off the wall and outside
+// most of the margin; without the stretch it ends closer to the wall.
+TEST(SafetyGuard, TheStretchCoversAPlantThatCoastsFarther) {
+  const RobotParameters robot;
+  const MecanumModel believed(robot);
+  RobotParameters slippery = robot;
+  slippery.wheel_friction_Nms *= 0.6;
+  const MecanumModel plant(slippery);
+  const CollisionWorld world = walled_world(robot);
+  const WheelVector forward = saturate_uniformly(allocation_matrix(believed, FaultSet{}) * BodyVector(1e4, 0.0, 0.0),
+                                                 robot.max_wheel_torque_Nm);
+  const auto closest_approach = [&](double stretch) {
+    SafetyParameters params;
+    params.coast_stretch = stretch;
+    const SafetyGuard guard(believed, world, params);
+    RobotState s{{2.0, 10.0, 0.0}, {}};
+    double closest = world.clearance(s.pose);
+    for (int k = 0; k < 1500; ++k) {
+      WheelVector torque = forward;
+      if (!guard.command_is_safe(s, torque, FaultSet{}, 0.02, world.clearance(s.pose))) torque.setZero();
+      for (int j = 0; j < 2; ++j) s = integrate_rk4(plant, s, torque, 0.01);
+      closest = std::min(closest, world.clearance(s.pose));
+    }
+    return closest;
+  };
+  const double stretched = closest_approach(SafetyParameters{}.coast_stretch);
+  EXPECT_GT(stretched, 0.5 * SafetyParameters{}.margin_m);
+  EXPECT_LT(closest_approach(1.0), stretched);
+}
+
 TEST(SafetyGuard, BadParametersAreRefused) {
   SafetyParameters p;
   p.margin_m = -0.1;
@@ -85,6 +117,15 @@ TEST(SafetyGuard, BadParametersAreRefused) {
   p = {};
   p.coast_step_s = std::nan("");
   EXPECT_THROW(validate(p, "test"), Error);
+  p = {};
+  p.coast_stretch = 0.9;  // a coast shorter than predicted is not an allowance
+  EXPECT_THROW(validate(p, "test"), Error);
+  p.coast_stretch = std::nan("");
+  EXPECT_THROW(validate(p, "test"), Error);
+  p = {};
+  p.halvings = -1;
+  EXPECT_THROW(validate(p, "test"), Error);
+  EXPECT_NO_THROW(validate(SafetyParameters{}, "test"));
 }
 
 }  // namespace
