@@ -82,7 +82,7 @@ TEST(Maps, TheSampledReferenceSeesWalls) {
   const LoadedMap paper = load("paper");
   EXPECT_TRUE(sampled_motion_is_free(paper.world, {10, 10, 0}, {12, 10, 0.5}));
   EXPECT_FALSE(sampled_motion_is_free(paper.world, {10, 10, M_PI / 4}, {35, 35, M_PI / 4}));  // wall between
-  EXPECT_FALSE(sampled_motion_is_free(paper.world, {10, 10, 0}, {-5, 10, 0}));               // out of bounds
+  EXPECT_FALSE(sampled_motion_is_free(paper.world, {10, 10, 0}, {-5, 10, 0}));                // out of bounds
 }
 
 TEST(Maps, EveryMissionHasACollisionFreePath) {
@@ -126,9 +126,9 @@ TEST(Hybrid, RouteParametersAreChecked) {
   RouteParameters bad;
   bad.passage_spacing_m = std::nan("");
   const LoadedMap m = load("u_trap");
-  EXPECT_THROW((void)plan_route(m.world, m.scenario.missions[0].start, m.scenario.missions[0].goal, 0.5, 0.3, 1.0,
-                                nullptr, bad),
-               Error);
+  EXPECT_THROW(
+      (void)plan_route(m.world, m.scenario.missions[0].start, m.scenario.missions[0].goal, 0.5, 0.3, 1.0, nullptr, bad),
+      Error);
 }
 
 TEST(Hybrid, RouteClearanceFollowsTheFaultSet) {
@@ -305,6 +305,69 @@ TEST(Hybrid, ARouteDoesNotDependOnWhatWasPlannedBefore) {
     EXPECT_EQ((*first)[i].y_m, (*second)[i].y_m) << i;
     EXPECT_EQ((*first)[i].theta_rad, (*second)[i].theta_rad) << i;
   }
+}
+
+// The 1.5 m AGV's S3/S4 sets turn about a pivot 0.88 m off centre, sweeping a 3.05 m circle, in
+// the maze's 2 m corridors: the pivot tree finds no route, the shuffle search does (turns of a
+// few degrees between short drives), and the route is drivable with the margin.
+TEST(Hybrid, AnOffsetPivotShufflesWhereItHasNoRoomToTurn) {
+  Scenario scenario = load_scenario(test::source_path("maps/maze.yaml"));
+  const RobotParameters robot = load_robot_parameters(test::source_path("robot/heavy_agv.yaml"));
+  const CollisionWorld world = make_collision_world(scenario, robot);
+  const MecanumModel model(robot);
+  const HybridOptions options = hybrid_options_for(robot);
+  const Mission& mission = scenario.missions.at(0);
+  for (const char* text : {"12", "23"}) {
+    SCOPED_TRACE(text);
+    const FaultSet faults = FaultSet::parse(text);
+    const DriveKinematics k = route_drive_kinematics(model, faults);
+    ASSERT_GT(k.pivot_m.norm(), 0.8);
+    const auto route = plan_route(world, mission.start, mission.goal, scenario.goal_tolerance_m,
+                                  route_clearance_m(faults, options), options.route_time_s, &k, options.route);
+    ASSERT_TRUE(route.has_value());
+    expect_drivable(world, k, *route, options.route.smallest_margin_offset_pivot_m - 1e-6);
+    EXPECT_LE(std::hypot(route->back().x_m - mission.goal.x(), route->back().y_m - mission.goal.y()),
+              scenario.goal_tolerance_m);
+    int reversals = 0;
+    double previous_sign = 0.0;
+    for (std::size_t i = 1; i < route->size(); ++i) {
+      const Pose2& a = (*route)[i - 1];
+      const SegmentDrive d =
+          segment_drive(k, a.theta_rad, world_point(a, k.pivot_m), world_point((*route)[i], k.pivot_m));
+      reversals += previous_sign != 0.0 && d.sign != previous_sign ? 1 : 0;
+      previous_sign = d.sign;
+    }
+    // S3's body lies wholly to one side of its pivot: it turns in the corridor by reversing.
+    if (faults == FaultSet::parse("12")) {
+      EXPECT_GT(reversals, 0);
+    }
+  }
+  // Without the shuffle search (no time for it) there is no route: the pivot tree alone fails.
+  RouteParameters tree_only = options.route;
+  tree_only.lattice_budget_factor = 1e-9;
+  const FaultSet s3 = FaultSet::parse("12");
+  const DriveKinematics k = route_drive_kinematics(model, s3);
+  EXPECT_FALSE(plan_route(world, mission.start, mission.goal, scenario.goal_tolerance_m, route_clearance_m(s3, options),
+                          options.route_time_s, &k, tree_only)
+                   .has_value());
+}
+
+// The shuffle search's tuning is checked with the rest.
+TEST(Hybrid, ShuffleParametersAreChecked) {
+  const std::vector<void (*)(RouteParameters&)> changes{
+      [](RouteParameters& p) { p.lattice_heading_bins = 4; },
+      [](RouteParameters& p) { p.lattice_step_m = 0.0; },
+      [](RouteParameters& p) { p.lattice_cell_m = -0.1; },
+      [](RouteParameters& p) { p.lattice_heuristic_weight = 0.5; },
+      [](RouteParameters& p) { p.lattice_cusp_cost_m = std::nan(""); },
+      [](RouteParameters& p) { p.lattice_budget_factor = 0.0; },
+  };
+  for (std::size_t i = 0; i < changes.size(); ++i) {
+    RouteParameters p;
+    changes[i](p);
+    EXPECT_THROW(validate(p, "test"), Error) << "change " << i;
+  }
+  EXPECT_NO_THROW(validate(RouteParameters{}, "test"));
 }
 
 // A door narrower than the robot: no fault set gets through, and the planner says so.

@@ -15,7 +15,9 @@
 #include <cstdint>
 #include <limits>
 #include <numbers>
+#include <queue>
 #include <tuple>
+#include <unordered_map>
 
 #include "faultnav/collision/clearance_grid.hpp"
 #include "faultnav/ompl/ompl_problem.hpp"
@@ -35,7 +37,8 @@ HybridOptions hybrid_options_for(const RobotParameters& robot) {
   for (double* distance :
        {&o.full_mobility_clearance_m, &o.reduced_mobility_clearance_m, &o.via_spacing_m, &o.via_radius_m,
         &o.influence_range_m, &r.smallest_margin_m, &r.smallest_margin_offset_pivot_m, &r.tree_min_hop_m,
-        &r.tree_max_hop_m, &r.preferred_extra_room_m, &r.passage_spacing_m, &r.passage_room_m}) {
+        &r.tree_max_hop_m, &r.preferred_extra_room_m, &r.passage_spacing_m, &r.passage_room_m, &r.lattice_step_m,
+        &r.lattice_cell_m, &r.lattice_cusp_cost_m}) {
     *distance = scale.distance_m(*distance);
   }
   o.stuck_time_s = scale.time_s(o.stuck_time_s);
@@ -70,6 +73,15 @@ void validate(const RouteParameters& p, std::string_view source) {
   require_non_negative(p.tight_cost_factor, source, "route.tight_cost_factor");
   require_positive(p.passage_spacing_m, source, "route.passage_spacing_m");
   require_non_negative(p.passage_room_m, source, "route.passage_room_m");
+  require_positive(p.lattice_step_m, source, "route.lattice_step_m");
+  require_positive(p.lattice_cell_m, source, "route.lattice_cell_m");
+  require_non_negative(p.lattice_turn_cost, source, "route.lattice_turn_cost");
+  require_non_negative(p.lattice_cusp_cost_m, source, "route.lattice_cusp_cost_m");
+  require_positive(p.lattice_budget_factor, source, "route.lattice_budget_factor");
+  if (p.lattice_heading_bins < 8 || p.lattice_heading_bins > 65536 || !(p.lattice_heuristic_weight >= 1.0)) {
+    throw Error(
+        fmt::format("{}: route: need lattice_heading_bins in 8..65536 and lattice_heuristic_weight >= 1", source));
+  }
   if (p.room_fraction > 1.0 || p.tree_budget_fraction > 1.0 || p.goal_bias + p.seed_bias > 1.0 ||
       p.tree_min_hop_m > p.tree_max_hop_m) {
     throw Error(
@@ -100,13 +112,19 @@ class MarginValidityChecker : public ob::StateValidityChecker {
   double margin_m_;
 };
 
+// Turns are checked in chords of at most this.
+constexpr double kTurnChord_rad = 0.1;
+
+int turn_chords(double turn_rad) {
+  return std::max(1, static_cast<int>(std::ceil(std::abs(turn_rad) / kTurnChord_rad)));
+}
+
 // Turning about a body point: the pose sequence, checked chord by chord. A chord of angle δ
 // strays at most |p| δ²/8 from the arc, which the margin absorbs.
 bool turn_is_clear(const CollisionWorld& world, const Eigen::Vector2d& pivot_world, const Eigen::Vector2d& pivot_body,
                    double from_rad, double to_rad, double margin_m) {
   const double turn = wrap_angle(to_rad - from_rad);
-  constexpr double kChord_rad = 0.1;
-  const int chords = std::max(1, static_cast<int>(std::ceil(std::abs(turn) / kChord_rad)));
+  const int chords = turn_chords(turn);
   const double delta = turn / chords;
   const double sagitta = pivot_body.norm() * delta * delta / 8.0;
   Pose2 previous = pose_with_point_at(pivot_world, from_rad, pivot_body);
@@ -213,6 +231,35 @@ class DrivableTree {
     route.reserve(kept.size());
     for (const TreeNode& n : kept) route.push_back(pose_with_point_at(n.pivot, n.heading_rad, k_.pivot_m));
     return route;
+  }
+
+  // The shuffle search's path, straightened: from each kept vertex, the farthest of the next
+  // `window` vertices it reaches straight from which the robot, arriving with whatever heading
+  // that gives, still reaches the vertex after (at the goal: arrives there). Unlike shortcut(),
+  // later headings may change, so each step is checked from the heading the robot really has;
+  // nothing when that leaves no way on.
+  std::optional<std::vector<TreeNode>> straighten(const std::vector<TreeNode>& path, std::size_t window) const {
+    std::vector<TreeNode> kept{path.front()};
+    std::size_t i = 0;
+    const std::size_t last = path.size() - 1;
+    while (i < last) {
+      std::optional<std::pair<std::size_t, double>> jump;
+      for (std::size_t j = std::min(last, i + window); j > i && !jump; --j) {
+        const auto heading = clear(kept.back(), path[j].pivot);
+        if (!heading) continue;
+        const TreeNode there{path[j].pivot, *heading, -1};
+        if (j == last) {
+          if (at_goal(there.pivot, there.heading_rad)) jump.emplace(j, *heading);
+          continue;
+        }
+        const auto after = clear(there, path[j + 1].pivot);
+        if (after && (j + 1 < last || at_goal(path[j + 1].pivot, *after))) jump.emplace(j, *heading);
+      }
+      if (!jump) return std::nullopt;
+      kept.push_back({path[jump->first].pivot, jump->second, -1});
+      i = jump->first;
+    }
+    return kept;
   }
 
  private:
@@ -421,6 +468,21 @@ class RadixHeap {
   std::size_t size_ = 0;
 };
 
+// Calls visit(neighbour, step length) for each of the (up to 8) grid neighbours of `cell`.
+template <typename Visit>
+void for_each_neighbour(const ClearanceGrid& grid, std::size_t cell, Visit&& visit) {
+  const int column = static_cast<int>(cell % static_cast<std::size_t>(grid.columns()));
+  const int row = static_cast<int>(cell / static_cast<std::size_t>(grid.columns()));
+  for (int dr = -1; dr <= 1; ++dr) {
+    for (int dc = -1; dc <= 1; ++dc) {
+      const int c = column + dc;
+      const int r = row + dr;
+      if ((dr == 0 && dc == 0) || c < 0 || r < 0 || c >= grid.columns() || r >= grid.rows()) continue;
+      visit(grid.index(c, r), (dr != 0 && dc != 0 ? std::numbers::sqrt2 : 1.0) * grid.resolution_m());
+    }
+  }
+}
+
 // The shortest way for the robot's centre through cells whose clearance leaves room for the
 // footprint's half width plus `margin_m` (less the grid's error: so where this finds nothing,
 // no pose sequence keeps the margin), weighted to keep away from walls up to `preferred_m`
@@ -547,27 +609,18 @@ class GuideSearch {
 
   void relax_neighbours(std::size_t cell, std::vector<float>& cost, std::vector<std::uint32_t>& parent,
                         const std::vector<std::uint8_t>& closed, RadixHeap& open) const {
-    const int column = column_of(cell);
-    const int row = row_of(cell);
     const double cell_factor = factor(cell);
-    for (int dr = -1; dr <= 1; ++dr) {
-      for (int dc = -1; dc <= 1; ++dc) {
-        const int c = column + dc;
-        const int r = row + dr;
-        if ((dr == 0 && dc == 0) || c < 0 || r < 0 || c >= grid_.columns() || r >= grid_.rows()) continue;
-        const std::size_t next = grid_.index(c, r);
-        if (closed[next] != 0) continue;
-        const double next_factor = factor(next);
-        if (next_factor < 0.0) continue;
-        const double step = (dr != 0 && dc != 0 ? std::numbers::sqrt2 : 1.0) * h_;
-        const double g = cost[cell] + step * 0.5 * (cell_factor + next_factor);
-        if (g < cost[next]) {
-          cost[next] = static_cast<float>(g);
-          parent[next] = static_cast<std::uint32_t>(cell);
-          open.push(key(g + heuristic(next)), static_cast<std::uint32_t>(next));
-        }
+    for_each_neighbour(grid_, cell, [&](std::size_t next, double step_m) {
+      if (closed[next] != 0) return;
+      const double next_factor = factor(next);
+      if (next_factor < 0.0) return;
+      const double g = cost[cell] + step_m * 0.5 * (cell_factor + next_factor);
+      if (g < cost[next]) {
+        cost[next] = static_cast<float>(g);
+        parent[next] = static_cast<std::uint32_t>(cell);
+        open.push(key(g + heuristic(next)), static_cast<std::uint32_t>(next));
       }
-    }
+    });
   }
 
   Eigen::Vector2d point_of(const std::vector<std::size_t>& path, std::size_t i) const {
@@ -745,6 +798,254 @@ Passages find_passages(const CollisionWorld& world, const DriveKinematics& k, co
   return out;
 }
 
+// Where the pivot tree finds no route, the robot may still get through by shuffling, as a car
+// parks: the 1.5 m AGV's S3/S4 pivot, 0.88 m off centre, sweeps a 3.05 m circle in a full turn,
+// but its body fits across the maze's 2 m corridors, and a few degrees of turn at a time with
+// short drives between turn it there. Random samples almost never line up such a sequence; a
+// hybrid A* over the pivot's position and heading whose edges are the follower's own motions
+// (turn about the pivot by a few heading steps, drive one step either way) searches them
+// systematically. It is complete at its resolution but slower than the tree where the tree
+// finds a route, so plan_route tries it last.
+class PivotLattice {
+ public:
+  PivotLattice(const CollisionWorld& world, const DriveKinematics& k, const Eigen::Vector2d& goal, double tolerance_m,
+               double margin_m, const RouteParameters& parameters)
+      : world_(world),
+        grid_(world.clearance_grid()),
+        k_(k),
+        goal_(goal),
+        tolerance_m_(tolerance_m),
+        margin_m_(margin_m),
+        parameters_(parameters),
+        heading_step_rad_(2.0 * std::numbers::pi / parameters.lattice_heading_bins) {
+    for (const auto& corner : world.footprint_corners({0.0, 0.0, 0.0}))
+      turn_radius_m_ = std::max(turn_radius_m_, (corner - k.pivot_m).norm());
+    circumradius_m_ = 0.5 * std::hypot(world.footprint().length_m, world.footprint().width_m);
+    // Turns of up to just under a quarter turn: beyond it segment_drive would drive the other
+    // way round instead, which is another edge.
+    const int widest = (parameters.lattice_heading_bins - 1) / 4;
+    for (const int j : {0, 1, 2, 4, 8, 16}) {
+      if (j > widest) continue;
+      turns_.push_back(j);
+      if (j != 0) turns_.push_back(-j);
+    }
+    distance_to_goal();
+  }
+
+  // The pivot path from `start` to a node whose centre is within the tolerance of the goal.
+  std::optional<std::vector<TreeNode>> search(const Pose2& start,
+                                              std::chrono::steady_clock::time_point deadline) const {
+    std::vector<Node> nodes{{world_point(start, k_.pivot_m), start.theta_rad, bin_of(start.theta_rad), 0.0, -1, 0.0}};
+    std::priority_queue<std::pair<double, int>, std::vector<std::pair<double, int>>, std::greater<>> open;
+    std::unordered_map<std::uint64_t, double> best_cost;
+    open.emplace(estimate(nodes[0]), 0);
+    for (std::size_t expanded = 0; !open.empty(); ++expanded) {
+      if (expanded % 64 == 0 && std::chrono::steady_clock::now() >= deadline) return std::nullopt;
+      const auto [f, index] = open.top();
+      open.pop();
+      const Node node = nodes[static_cast<std::size_t>(index)];
+      if (node.cost > best_cost.try_emplace(key(node), node.cost).first->second) continue;  // stale
+      if (centre_at_goal(node)) return path_to(nodes, index);
+      expand(node, index, nodes, best_cost, open);
+    }
+    return std::nullopt;
+  }
+
+ private:
+  struct Node {
+    Eigen::Vector2d pivot;
+    double heading_rad;
+    int bin;
+    double cost;
+    int parent;
+    double sign;  // of the drive that arrived here; 0 at the start
+  };
+
+  void expand(
+      const Node& node, int index, std::vector<Node>& nodes, std::unordered_map<std::uint64_t, double>& best,
+      std::priority_queue<std::pair<double, int>, std::vector<std::pair<double, int>>, std::greater<>>& open) const {
+    const double step_m = parameters_.lattice_step_m;
+    const int widest = turns_.empty() ? 0 : *std::max_element(turns_.begin(), turns_.end());
+    const int left = clear_turn_steps(node, 1, widest);
+    const int right = clear_turn_steps(node, -1, widest);
+    for (const int j : turns_) {
+      if (j > left || -j > right) continue;
+      const int bin = ((node.bin + j) % parameters_.lattice_heading_bins + parameters_.lattice_heading_bins) %
+                      parameters_.lattice_heading_bins;
+      const double heading = bin * heading_step_rad_;
+      const double turn = std::abs(wrap_angle(heading - node.heading_rad));
+      if (turn >= 0.5 * std::numbers::pi - 1e-6 && k_.reversible) continue;
+      // The route's check (turn_is_clear) cuts a turn into chords: where those are the scan's
+      // steps, the scan has checked it; other turns (and the start's, off the steps) are
+      // checked as the route will be.
+      const bool scanned = node.parent >= 0 && turn_chords(std::abs(j) * heading_step_rad_) == std::abs(j);
+      if (turn > 1e-12 && !scanned && !turn_clear(node.pivot, node.heading_rad, heading)) continue;
+      for (const double sign : {1.0, -1.0}) {
+        if (!k_.reversible && sign != k_.preferred_sign) continue;
+        const double direction = heading + k_.drive_angle_rad(sign);
+        const Eigen::Vector2d along(std::cos(direction), std::sin(direction));
+        // Where a whole step would come too close, a quarter step (a start a few centimetres
+        // from a wall has room for no more).
+        double drive_m = step_m;
+        Eigen::Vector2d to = node.pivot + drive_m * along;
+        if (!drive_clear(node.pivot, to, heading)) {
+          drive_m = 0.25 * step_m;
+          to = node.pivot + drive_m * along;
+          if (!drive_clear(node.pivot, to, heading)) continue;
+        }
+        const bool cusp = node.sign != 0.0 && sign != node.sign;
+        Node next{to,
+                  heading,
+                  bin,
+                  node.cost + drive_m + parameters_.lattice_turn_cost * turn_radius_m_ * turn +
+                      (cusp ? parameters_.lattice_cusp_cost_m : 0.0),
+                  index,
+                  sign};
+        const double h = estimate(next);
+        if (!std::isfinite(h)) continue;
+        auto [it, inserted] = best.try_emplace(key(next), next.cost);
+        if (!inserted && it->second <= next.cost + 1e-12) continue;
+        it->second = next.cost;
+        nodes.push_back(next);
+        open.emplace(next.cost + h, static_cast<int>(nodes.size()) - 1);
+      }
+    }
+  }
+
+  // How many heading steps the robot at `node` can turn towards `direction` (±1), up to `most`:
+  // step by step, so each arc is checked once for all the turns that pass over it.
+  int clear_turn_steps(const Node& node, int direction, int most) const {
+    if (quickly_clear(pose_with_point_at(node.pivot, node.heading_rad, k_.pivot_m),
+                      turn_sweep_m((most + 1) * heading_step_rad_))) {
+      return most;
+    }
+    double from = node.heading_rad;
+    for (int m = 1; m <= most; ++m) {
+      const double to = (node.bin + direction * m) * heading_step_rad_;
+      if (!turn_clear(node.pivot, from, to)) return m - 1;
+      from = to;
+    }
+    return most;
+  }
+
+  // A motion whose every footprint point moves at most `sweep_m` is clear where the grid's lower
+  // bound at its start leaves that much beyond the margin (most steps, away from walls);
+  // otherwise the exact check decides.
+  bool quickly_clear(const Pose2& from, double sweep_m) const {
+    return grid_.footprint_clearance_lower_bound_m(from) >= margin_m_ + sweep_m;
+  }
+  // How far a turn's chords (interpolated in centre and heading) move a footprint point, plus
+  // the sagitta turn_is_clear adds to the margin.
+  double turn_sweep_m(double turn_rad) const {
+    return (k_.pivot_m.norm() + circumradius_m_) * std::abs(turn_rad) +
+           k_.pivot_m.norm() * kTurnChord_rad * kTurnChord_rad / 8.0;
+  }
+  bool turn_clear(const Eigen::Vector2d& pivot, double from_rad, double to_rad) const {
+    const double sweep = turn_sweep_m(wrap_angle(to_rad - from_rad));
+    return quickly_clear(pose_with_point_at(pivot, from_rad, k_.pivot_m), sweep) ||
+           turn_is_clear(world_, pivot, k_.pivot_m, from_rad, to_rad, margin_m_);
+  }
+  bool drive_clear(const Eigen::Vector2d& from, const Eigen::Vector2d& to, double heading_rad) const {
+    const Pose2 a = pose_with_point_at(from, heading_rad, k_.pivot_m);
+    return quickly_clear(a, (to - from).norm()) ||
+           check_motion(world_, a, pose_with_point_at(to, heading_rad, k_.pivot_m), margin_m_).free;
+  }
+
+  Eigen::Vector2d centre(const Node& n) const {
+    const Pose2 p = pose_with_point_at(n.pivot, n.heading_rad, k_.pivot_m);
+    return {p.x_m, p.y_m};
+  }
+  bool centre_at_goal(const Node& n) const { return (centre(n) - goal_).norm() <= tolerance_m_; }
+  int bin_of(double heading_rad) const {
+    const int n = parameters_.lattice_heading_bins;
+    return (static_cast<int>(std::lround(heading_rad / heading_step_rad_)) % n + n) % n;
+  }
+  std::uint64_t key(const Node& n) const {
+    const double cell = parameters_.lattice_cell_m;
+    const auto column = static_cast<std::int64_t>(std::floor(n.pivot.x() / cell));
+    const auto row = static_cast<std::int64_t>(std::floor(n.pivot.y() / cell));
+    return (static_cast<std::uint64_t>(column & 0xFFFFFF) << 40) | (static_cast<std::uint64_t>(row & 0xFFFFFF) << 16) |
+           static_cast<std::uint64_t>(n.bin);
+  }
+  // Weighted distance left for the centre through the grid (infinite: the centre cannot get
+  // there at this margin, whatever the heading).
+  double estimate(const Node& n) const {
+    const auto [column, row] = grid_.cell(centre(n));
+    const double d = goal_distance_m_[grid_.index(column, row)];
+    return parameters_.lattice_heuristic_weight * std::max(0.0, d - tolerance_m_);
+  }
+
+  // Dijkstra from the goal over the cells where the centre has room for the half width plus the
+  // margin (less the grid's error, so no valid pose is shut out).
+  void distance_to_goal() {
+    const Footprint& footprint = world_.footprint();
+    const double needed_m =
+        0.5 * std::min(footprint.length_m, footprint.width_m) + margin_m_ - 2.0 * grid_.error_bound_m();
+    const std::size_t cells = static_cast<std::size_t>(grid_.columns()) * static_cast<std::size_t>(grid_.rows());
+    goal_distance_m_.assign(cells, std::numeric_limits<float>::infinity());
+    const auto [goal_column, goal_row] = grid_.cell(goal_);
+    const std::size_t target = grid_.index(goal_column, goal_row);
+    const double h = grid_.resolution_m();
+    RadixHeap open;
+    goal_distance_m_[target] = 0.0F;
+    open.push(0, static_cast<std::uint32_t>(target));
+    std::vector<std::uint8_t> closed(cells, 0);
+    while (!open.empty()) {
+      const std::size_t cell = open.pop();
+      if (closed[cell] != 0) continue;
+      closed[cell] = 1;
+      for_each_neighbour(grid_, cell, [&](std::size_t next, double step_m) {
+        if (closed[next] != 0 || grid_.clearance_m(next) < needed_m) return;
+        const float d = goal_distance_m_[cell] + static_cast<float>(step_m);
+        if (d < goal_distance_m_[next]) {
+          goal_distance_m_[next] = d;
+          open.push(static_cast<std::uint64_t>(d * (4096.0 / h)), static_cast<std::uint32_t>(next));
+        }
+      });
+    }
+  }
+
+  static std::vector<TreeNode> path_to(const std::vector<Node>& nodes, int index) {
+    std::vector<TreeNode> path;
+    for (int i = index; i >= 0; i = nodes[static_cast<std::size_t>(i)].parent) {
+      const Node& n = nodes[static_cast<std::size_t>(i)];
+      path.push_back({n.pivot, n.heading_rad, n.parent});
+    }
+    std::reverse(path.begin(), path.end());
+    return path;
+  }
+
+  const CollisionWorld& world_;
+  const ClearanceGrid& grid_;
+  const DriveKinematics& k_;
+  Eigen::Vector2d goal_;
+  double tolerance_m_;
+  double margin_m_;
+  const RouteParameters& parameters_;
+  double heading_step_rad_;
+  double turn_radius_m_ = 0.0;
+  double circumradius_m_ = 0.0;
+  std::vector<int> turns_;
+  std::vector<float> goal_distance_m_;
+};
+
+std::optional<std::vector<Pose2>> plan_shuffle(const CollisionWorld& world, const DriveKinematics& k,
+                                               const Pose2& start, const Eigen::Vector2d& goal, double tolerance_m,
+                                               double margin_m, double time_s, const RouteParameters& parameters) {
+  const auto deadline =
+      std::chrono::steady_clock::now() +
+      std::chrono::duration_cast<std::chrono::steady_clock::duration>(std::chrono::duration<double>(time_s));
+  const PivotLattice lattice(world, k, goal, tolerance_m, margin_m, parameters);
+  const auto path = lattice.search(start, deadline);
+  if (!path) return std::nullopt;
+  const DrivableTree tree(world, k, goal, tolerance_m, margin_m, parameters);
+  // 40 steps (6.4 m at the default step): enough to straighten a corridor's zig-zag, and
+  // cheap (tens of milliseconds).
+  constexpr std::size_t kStraightenWindow = 40;
+  const auto straight = tree.straighten(*path, kStraightenWindow);
+  return tree.shortcut(straight ? *straight : *path);
+}
+
 }  // namespace
 
 std::optional<std::vector<Pose2>> plan_route(const CollisionWorld& world, const Pose2& start,
@@ -806,7 +1107,11 @@ std::optional<std::vector<Pose2>> plan_route(const CollisionWorld& world, const 
         return route;  // the bottleneck is an estimate on a grid: try anyway at the last margin
       }
     }
-    if (margin <= smallest_margin_m) return std::nullopt;
+    if (margin <= smallest_margin_m) {
+      if (!free_route) return std::nullopt;  // not even the centre gets through
+      return plan_shuffle(world, *kinematics, start, goal, tolerance_m, margin,
+                          parameters.lattice_budget_factor * time_s, parameters);
+    }
     margin = std::max(smallest_margin_m, 0.5 * margin);
   }
 }

@@ -50,6 +50,16 @@ struct RouteParameters {
   //! plus passage_room_m is searched for its best line.
   double passage_spacing_m = 0.5;
   double passage_room_m = 0.3;
+  //! Shuffle search (the last resort, where the pivot tree finds nothing at the smallest
+  //! margin): a hybrid A* over the pivot's cell and heading whose edges turn about the pivot by
+  //! 0, 1, 2, 4, 8 or 16 heading steps (under a quarter turn) and drive one step either way.
+  int lattice_heading_bins = 72;          //!< heading steps per full turn (5°)
+  double lattice_step_m = 0.16;           //!< drive per edge
+  double lattice_cell_m = 0.12;           //!< pivot positions closer than this count as one state
+  double lattice_turn_cost = 1.0;         //!< cost per metre the farthest corner sweeps turning
+  double lattice_cusp_cost_m = 0.5;       //!< cost of reversing the drive
+  double lattice_heuristic_weight = 2.0;  //!< × the centre's grid distance to the goal (≥ 1)
+  double lattice_budget_factor = 4.0;     //!< its planning time, × route_time_s
 };
 
 //! Throws faultnav::Error naming the field.
@@ -94,7 +104,8 @@ void validate(const HybridOptions& options, std::string_view source);
 //! the half width plus the margin, kept off walls, straightened; none: no route at this margin,
 //! next margin), driven as it is when it fits; else its tight spots searched for the line through
 //! them, then a pivot RRT whose samples include points on those lines (`time_s` per margin, 4×
-//! at the last).
+//! at the last). Where that finds nothing at the smallest margin but the guide route exists, the
+//! shuffle search (RouteParameters::lattice_*) for many-point turns.
 [[nodiscard]] std::optional<std::vector<Pose2>> plan_route(const CollisionWorld& world, const Pose2& start,
                                                            const Eigen::Vector2d& goal, double tolerance_m,
                                                            double clearance_m, double time_s,
