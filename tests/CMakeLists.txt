@@ -49,26 +49,18 @@ if(FAULTNAV_BUILD_CLI)
 
   # The robot family (README "Any robot"): `faultnav verify` with the hybrid planner on every map
   # with a mission x the 11 controllable sets: reached, no collision, every failed wheel
-  # detected, no false alarm. The 1.5 m AGV skips the office's S5 sets ({1,3}, {2,4}), for which
-  # no route through the doors is found in the planning time.
+  # detected, no false alarm.
   if(NOT FAULTNAV_SANITIZE)
     set(family_maps building forest goal_near_wall house maze narrow_passage office paper u_trap warehouse)
     list(TRANSFORM family_maps PREPEND "${PROJECT_SOURCE_DIR}/maps/")
     list(TRANSFORM family_maps APPEND ".yaml")
-    set(agv_maps ${family_maps})
-    list(FILTER agv_maps EXCLUDE REGEX "/office\\.yaml$")
     set(verify_hybrid verify --planner hybrid --jobs 2 --quiet)
-    foreach(robot edu_mecanum_small compact_base clearpath_ridgeback_like kuka_omnirob)
+    set(family_robots edu_mecanum_small compact_base clearpath_ridgeback_like kuka_omnirob heavy_agv)
+    foreach(robot IN LISTS family_robots)
       add_test(NAME family.${robot} COMMAND faultnav_cli ${verify_hybrid} ${family_maps} --faults all
                                             --robot ${PROJECT_SOURCE_DIR}/robot/${robot}.yaml)
+      set_tests_properties(family.${robot} PROPERTIES LABELS family PROCESSORS 2)
     endforeach()
-    set(agv --robot ${PROJECT_SOURCE_DIR}/robot/heavy_agv.yaml)
-    add_test(NAME family.heavy_agv COMMAND faultnav_cli ${verify_hybrid} ${agv_maps} --faults all ${agv})
-    add_test(NAME family.heavy_agv_office COMMAND faultnav_cli ${verify_hybrid} ${PROJECT_SOURCE_DIR}/maps/office.yaml
-                                                   --faults none,1,2,3,4,12,34,23,14 ${agv})
-    set_tests_properties(family.edu_mecanum_small family.compact_base family.clearpath_ridgeback_like
-                         family.kuka_omnirob family.heavy_agv family.heavy_agv_office
-                         PROPERTIES LABELS family PROCESSORS 2)
   endif()
 endif()
 

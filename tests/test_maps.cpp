@@ -352,6 +352,25 @@ TEST(Hybrid, AnOffsetPivotShufflesWhereItHasNoRoomToTurn) {
                    .has_value());
 }
 
+// S5 drives along the AGV's body diagonal, across which it is 1.70 m, and the office's doors are
+// 1.5 m: it gets through each door only by zig-zagging (turn a little, drive, turn back), which
+// the shuffle search finds, keeping its own margin floor.
+TEST(Hybrid, ADiagonalDriveWiderThanTheDoorZigZagsThroughIt) {
+  Scenario scenario = load_scenario(test::source_path("maps/office.yaml"));
+  const RobotParameters robot = load_robot_parameters(test::source_path("robot/heavy_agv.yaml"));
+  const CollisionWorld world = make_collision_world(scenario, robot);
+  const HybridOptions options = hybrid_options_for(robot);
+  const Mission& mission = scenario.missions.at(0);
+  const FaultSet faults = FaultSet::parse("13");
+  const DriveKinematics k = route_drive_kinematics(MecanumModel(robot), faults);
+  const auto route = plan_route(world, mission.start, mission.goal, scenario.goal_tolerance_m,
+                                route_clearance_m(faults, options), options.route_time_s, &k, options.route);
+  ASSERT_TRUE(route.has_value());
+  expect_drivable(world, k, *route, options.route.lattice_smallest_margin_m - 1e-6);
+  EXPECT_LE(std::hypot(route->back().x_m - mission.goal.x(), route->back().y_m - mission.goal.y()),
+            scenario.goal_tolerance_m);
+}
+
 // The shuffle search's tuning is checked with the rest.
 TEST(Hybrid, ShuffleParametersAreChecked) {
   const std::vector<void (*)(RouteParameters&)> changes{
@@ -361,6 +380,7 @@ TEST(Hybrid, ShuffleParametersAreChecked) {
       [](RouteParameters& p) { p.lattice_heuristic_weight = 0.5; },
       [](RouteParameters& p) { p.lattice_cusp_cost_m = std::nan(""); },
       [](RouteParameters& p) { p.lattice_budget_factor = 0.0; },
+      [](RouteParameters& p) { p.lattice_smallest_margin_m = -0.05; },
   };
   for (std::size_t i = 0; i < changes.size(); ++i) {
     RouteParameters p;

@@ -38,7 +38,7 @@ HybridOptions hybrid_options_for(const RobotParameters& robot) {
        {&o.full_mobility_clearance_m, &o.reduced_mobility_clearance_m, &o.via_spacing_m, &o.via_radius_m,
         &o.influence_range_m, &r.smallest_margin_m, &r.smallest_margin_offset_pivot_m, &r.tree_min_hop_m,
         &r.tree_max_hop_m, &r.preferred_extra_room_m, &r.passage_spacing_m, &r.passage_room_m, &r.lattice_step_m,
-        &r.lattice_cell_m, &r.lattice_cusp_cost_m}) {
+        &r.lattice_cell_m, &r.lattice_cusp_cost_m, &r.lattice_smallest_margin_m}) {
     *distance = scale.distance_m(*distance);
   }
   o.stuck_time_s = scale.time_s(o.stuck_time_s);
@@ -78,6 +78,7 @@ void validate(const RouteParameters& p, std::string_view source) {
   require_non_negative(p.lattice_turn_cost, source, "route.lattice_turn_cost");
   require_non_negative(p.lattice_cusp_cost_m, source, "route.lattice_cusp_cost_m");
   require_positive(p.lattice_budget_factor, source, "route.lattice_budget_factor");
+  require_positive(p.lattice_smallest_margin_m, source, "route.lattice_smallest_margin_m");
   if (p.lattice_heading_bins < 8 || p.lattice_heading_bins > 65536 || !(p.lattice_heuristic_weight >= 1.0)) {
     throw Error(
         fmt::format("{}: route: need lattice_heading_bins in 8..65536 and lattice_heuristic_weight >= 1", source));
@@ -1109,7 +1110,9 @@ std::optional<std::vector<Pose2>> plan_route(const CollisionWorld& world, const 
     }
     if (margin <= smallest_margin_m) {
       if (!free_route) return std::nullopt;  // not even the centre gets through
-      return plan_shuffle(world, *kinematics, start, goal, tolerance_m, margin,
+      const double shuffle_margin_m =
+          std::max(margin, std::min(parameters.lattice_smallest_margin_m, parameters.room_fraction * room));
+      return plan_shuffle(world, *kinematics, start, goal, tolerance_m, shuffle_margin_m,
                           parameters.lattice_budget_factor * time_s, parameters);
     }
     margin = std::max(smallest_margin_m, 0.5 * margin);

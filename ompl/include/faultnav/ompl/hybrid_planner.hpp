@@ -53,13 +53,19 @@ struct RouteParameters {
   //! Shuffle search (the last resort, where the pivot tree finds nothing at the smallest
   //! margin): a hybrid A* over the pivot's cell and heading whose edges turn about the pivot by
   //! 0, 1, 2, 4, 8 or 16 heading steps (under a quarter turn) and drive one step either way.
-  int lattice_heading_bins = 72;          //!< heading steps per full turn (5°)
-  double lattice_step_m = 0.16;           //!< drive per edge
-  double lattice_cell_m = 0.12;           //!< pivot positions closer than this count as one state
-  double lattice_turn_cost = 1.0;         //!< cost per metre the farthest corner sweeps turning
-  double lattice_cusp_cost_m = 0.5;       //!< cost of reversing the drive
-  double lattice_heuristic_weight = 2.0;  //!< × the centre's grid distance to the goal (≥ 1)
-  double lattice_budget_factor = 4.0;     //!< its planning time, × route_time_s
+  int lattice_heading_bins = 72;     //!< heading steps per full turn (5°)
+  double lattice_step_m = 0.16;      //!< drive per edge
+  double lattice_cell_m = 0.12;      //!< pivot positions closer than this count as one state
+  double lattice_turn_cost = 1.0;    //!< cost per metre the farthest corner sweeps turning
+  double lattice_cusp_cost_m = 0.5;  //!< cost of reversing the drive
+  //! × the centre's grid distance to the goal (≥ 1): greedy, since it is the last resort and
+  //! must answer within its time (at 2 the office's S5 doors took the AGV 58 s, at 8 under 1 s)
+  double lattice_heuristic_weight = 8.0;
+  //! A shuffle is tracked less tightly than a straight drive (each of its many turns leaves a
+  //! little drift): its margin is at least this where the start and goal leave room for it
+  //! (with 3 cm the AGV stopped in the office's doors).
+  double lattice_smallest_margin_m = 0.05;
+  double lattice_budget_factor = 4.0;  //!< its planning time, × route_time_s
 };
 
 //! Throws faultnav::Error naming the field.
