@@ -168,6 +168,10 @@ TEST(FuzzyPlanner, TuningValuesAreParameters) {
   EXPECT_DOUBLE_EQ(planner.hybrid_options().route_time_s, 4.0);
   EXPECT_TRUE(params.setParam("route_goal_bias", "0.2"));
   EXPECT_DOUBLE_EQ(planner.hybrid_options().route.goal_bias, 0.2);
+  EXPECT_TRUE(params.setParam("route_lattice_heuristic_weight", "3"));
+  EXPECT_DOUBLE_EQ(planner.hybrid_options().route.lattice_heuristic_weight, 3.0);
+  EXPECT_TRUE(params.setParam("route_lattice_heading_bins", "36"));
+  EXPECT_EQ(planner.hybrid_options().route.lattice_heading_bins, 36);
   EXPECT_TRUE(params.setParam("max_replans", "2"));
   EXPECT_EQ(planner.hybrid_options().max_replans, 2);
   EXPECT_EQ(params.getParam("stop_margin")->getValue(), "0.08");
@@ -180,6 +184,8 @@ TEST(FuzzyPlanner, TuningValuesAreParameters) {
                                                         {"stop_margin", "-0.1"},
                                                         {"route_time", "nan"},
                                                         {"max_replans", "-1"},
+                                                        {"route_lattice_heuristic_weight", "0.5"},
+                                                        {"route_lattice_heading_bins", "4"},
                                                         {"slowest_speed_fraction", "1.2"},
                                                         {"closing_cosine_threshold", "-0.1"}}) {
     EXPECT_FALSE(params.setParam(name, value)) << name << " = " << value;

@@ -41,6 +41,9 @@ bool positive(double v) {
 bool non_negative(double v) {
   return std::isfinite(v) && v >= 0.0;
 }
+bool at_least_one(double v) {
+  return v >= 1.0 && std::isfinite(v);
+}
 bool fraction(double v) {
   return std::isfinite(v) && v > 0.0 && v <= 1.0;
 }
@@ -183,6 +186,13 @@ void FuzzyPlanner::declare_tuning_parameters() {
       {"route_tight_cost_factor", &h.route.tight_cost_factor, non_negative, "0:1:10"},
       {"route_passage_spacing", &h.route.passage_spacing_m, positive, "0.25:0.25:2.0"},
       {"route_passage_room", &h.route.passage_room_m, non_negative, "0.0:0.1:1.0"},
+      {"route_lattice_step", &h.route.lattice_step_m, positive, "0.05:0.05:0.5"},
+      {"route_lattice_cell", &h.route.lattice_cell_m, positive, "0.05:0.05:0.5"},
+      {"route_lattice_turn_cost", &h.route.lattice_turn_cost, non_negative, "0:0.5:4"},
+      {"route_lattice_cusp_cost", &h.route.lattice_cusp_cost_m, non_negative, "0:0.5:4"},
+      {"route_lattice_heuristic_weight", &h.route.lattice_heuristic_weight, at_least_one, "1:1:10"},
+      {"route_lattice_smallest_margin", &h.route.lattice_smallest_margin_m, positive, "0.01:0.01:0.1"},
+      {"route_lattice_budget_factor", &h.route.lattice_budget_factor, positive, "1:1:8"},
   };
   for (const Tuning& t : tunings) {
     double* field = t.field;
@@ -205,6 +215,14 @@ void FuzzyPlanner::declare_tuning_parameters() {
         return true;
       },
       [&h] { return h.max_replans; });
+  add_param<int>(
+      "route_lattice_heading_bins",
+      [&h](const int& v) {
+        if (v < 8 || v > 65536) return false;
+        h.route.lattice_heading_bins = v;
+        return true;
+      },
+      [&h] { return h.route.lattice_heading_bins; });
 }
 
 void FuzzyPlanner::declare_parameters() {
