@@ -307,68 +307,76 @@ TEST(Hybrid, ARouteDoesNotDependOnWhatWasPlannedBefore) {
   }
 }
 
+// The 1.5 m AGV on a shipped map, with the options derived from it.
+struct AgvMap {
+  Scenario scenario;
+  RobotParameters robot = load_robot_parameters(test::source_path("robot/heavy_agv.yaml"));
+  CollisionWorld world;
+  HybridOptions options = hybrid_options_for(robot);
+  explicit AgvMap(const std::string& name)
+      : scenario(load_scenario(test::source_path("maps/" + name + ".yaml"))),
+        world(make_collision_world(scenario, robot)) {}
+  // The route for the first mission under `faults`; checked drivable with `margin_m` and
+  // ending within the goal tolerance.
+  std::optional<std::vector<Pose2>> route(FaultSet faults, const RouteParameters& parameters, double margin_m) const {
+    const Mission& mission = scenario.missions.at(0);
+    const DriveKinematics k = route_drive_kinematics(MecanumModel(robot), faults);
+    auto route = plan_route(world, mission.start, mission.goal, scenario.goal_tolerance_m,
+                            route_clearance_m(faults, options), options.route_time_s, &k, parameters);
+    if (route) {
+      expect_drivable(world, k, *route, margin_m);
+      EXPECT_LE(std::hypot(route->back().x_m - mission.goal.x(), route->back().y_m - mission.goal.y()),
+                scenario.goal_tolerance_m);
+    }
+    return route;
+  }
+};
+
+// How often the route reverses its drive.
+int reversals(const DriveKinematics& k, const std::vector<Pose2>& route) {
+  int count = 0;
+  double previous_sign = 0.0;
+  for (std::size_t i = 1; i < route.size(); ++i) {
+    const Pose2& a = route[i - 1];
+    const SegmentDrive d = segment_drive(k, a.theta_rad, world_point(a, k.pivot_m), world_point(route[i], k.pivot_m));
+    count += previous_sign != 0.0 && d.sign != previous_sign ? 1 : 0;
+    previous_sign = d.sign;
+  }
+  return count;
+}
+
 // The 1.5 m AGV's S3/S4 sets turn about a pivot 0.88 m off centre, sweeping a 3.05 m circle, in
 // the maze's 2 m corridors: the pivot tree finds no route, the shuffle search does (turns of a
 // few degrees between short drives), and the route is drivable with the margin.
 TEST(Hybrid, AnOffsetPivotShufflesWhereItHasNoRoomToTurn) {
-  Scenario scenario = load_scenario(test::source_path("maps/maze.yaml"));
-  const RobotParameters robot = load_robot_parameters(test::source_path("robot/heavy_agv.yaml"));
-  const CollisionWorld world = make_collision_world(scenario, robot);
-  const MecanumModel model(robot);
-  const HybridOptions options = hybrid_options_for(robot);
-  const Mission& mission = scenario.missions.at(0);
+  const AgvMap maze("maze");
+  const double margin_m = maze.options.route.smallest_margin_offset_pivot_m - 1e-6;
   for (const char* text : {"12", "23"}) {
     SCOPED_TRACE(text);
     const FaultSet faults = FaultSet::parse(text);
-    const DriveKinematics k = route_drive_kinematics(model, faults);
+    const DriveKinematics k = route_drive_kinematics(MecanumModel(maze.robot), faults);
     ASSERT_GT(k.pivot_m.norm(), 0.8);
-    const auto route = plan_route(world, mission.start, mission.goal, scenario.goal_tolerance_m,
-                                  route_clearance_m(faults, options), options.route_time_s, &k, options.route);
+    const auto route = maze.route(faults, maze.options.route, margin_m);
     ASSERT_TRUE(route.has_value());
-    expect_drivable(world, k, *route, options.route.smallest_margin_offset_pivot_m - 1e-6);
-    EXPECT_LE(std::hypot(route->back().x_m - mission.goal.x(), route->back().y_m - mission.goal.y()),
-              scenario.goal_tolerance_m);
-    int reversals = 0;
-    double previous_sign = 0.0;
-    for (std::size_t i = 1; i < route->size(); ++i) {
-      const Pose2& a = (*route)[i - 1];
-      const SegmentDrive d =
-          segment_drive(k, a.theta_rad, world_point(a, k.pivot_m), world_point((*route)[i], k.pivot_m));
-      reversals += previous_sign != 0.0 && d.sign != previous_sign ? 1 : 0;
-      previous_sign = d.sign;
-    }
     // S3's body lies wholly to one side of its pivot: it turns in the corridor by reversing.
     if (faults == FaultSet::parse("12")) {
-      EXPECT_GT(reversals, 0);
+      EXPECT_GT(reversals(k, *route), 0);
     }
   }
   // Without the shuffle search (no time for it) there is no route: the pivot tree alone fails.
-  RouteParameters tree_only = options.route;
+  RouteParameters tree_only = maze.options.route;
   tree_only.lattice_budget_factor = 1e-9;
-  const FaultSet s3 = FaultSet::parse("12");
-  const DriveKinematics k = route_drive_kinematics(model, s3);
-  EXPECT_FALSE(plan_route(world, mission.start, mission.goal, scenario.goal_tolerance_m, route_clearance_m(s3, options),
-                          options.route_time_s, &k, tree_only)
-                   .has_value());
+  EXPECT_FALSE(maze.route(FaultSet::parse("12"), tree_only, margin_m).has_value());
 }
 
 // S5 drives along the AGV's body diagonal, across which it is 1.70 m, and the office's doors are
 // 1.5 m: it gets through each door only by zig-zagging (turn a little, drive, turn back), which
 // the shuffle search finds, keeping its own margin floor.
 TEST(Hybrid, ADiagonalDriveWiderThanTheDoorZigZagsThroughIt) {
-  Scenario scenario = load_scenario(test::source_path("maps/office.yaml"));
-  const RobotParameters robot = load_robot_parameters(test::source_path("robot/heavy_agv.yaml"));
-  const CollisionWorld world = make_collision_world(scenario, robot);
-  const HybridOptions options = hybrid_options_for(robot);
-  const Mission& mission = scenario.missions.at(0);
-  const FaultSet faults = FaultSet::parse("13");
-  const DriveKinematics k = route_drive_kinematics(MecanumModel(robot), faults);
-  const auto route = plan_route(world, mission.start, mission.goal, scenario.goal_tolerance_m,
-                                route_clearance_m(faults, options), options.route_time_s, &k, options.route);
-  ASSERT_TRUE(route.has_value());
-  expect_drivable(world, k, *route, options.route.lattice_smallest_margin_m - 1e-6);
-  EXPECT_LE(std::hypot(route->back().x_m - mission.goal.x(), route->back().y_m - mission.goal.y()),
-            scenario.goal_tolerance_m);
+  const AgvMap office("office");
+  const auto route =
+      office.route(FaultSet::parse("13"), office.options.route, office.options.route.lattice_smallest_margin_m - 1e-6);
+  EXPECT_TRUE(route.has_value());
 }
 
 // The shuffle search's tuning is checked with the rest.
