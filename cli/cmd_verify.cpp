@@ -93,7 +93,12 @@ LoadedVerifyMap load_verify_map(const VerifyOptions& options, std::size_t m, con
   loaded.model = std::make_unique<MecanumModel>(loaded.robot);
   loaded.world = std::make_unique<CollisionWorld>(make_collision_world(loaded.scenario, loaded.robot));
   if (loaded.scenario.missions.empty()) {
-    throw Error(fmt::format("{}: the map has no start/goal mission to verify", loaded.scenario.source.string()));
+    // Alone it is a mistake; among others (`verify maps/*.yaml`, which holds a bare grid) it is
+    // skipped, and verify fails only if no map has a mission.
+    const std::string message =
+        fmt::format("{}: the map has no start/goal mission to verify", loaded.scenario.source.string());
+    if (options.maps.size() == 1) throw Error(message);
+    std::cerr << "faultnav: warning: " << message << "; skipped\n";
   }
   for (std::size_t k = 0; k < loaded.scenario.missions.size(); ++k) {
     std::string invalid;
@@ -204,6 +209,7 @@ VerifyReport verify_maps(const VerifyOptions& options) {
     maps.push_back(load_verify_map(options, m, sets, cases));
     if (plant) validate_plant(maps.back().robot, plant->parameters(), "--plant-robot " + options.plant_robot_file);
   }
+  if (cases.empty()) throw Error("none of the maps has a start/goal mission to verify");
 
   const auto start_time = std::chrono::steady_clock::now();
   Progress progress(cases.size(), "verify", options.quiet);

@@ -9,9 +9,9 @@
 #include <array>
 #include <cstdio>
 #include <filesystem>
-#include <map>
 #include <fstream>
 #include <iterator>
+#include <map>
 #include <nlohmann/json.hpp>
 #include <sstream>
 #include <string>
@@ -181,6 +181,23 @@ TEST(Cli, VerifyPassingCasesWriteJunit) {
   EXPECT_EQ(count(xml, "<testcase "), 3U);
   EXPECT_EQ(count(xml, "<failure"), 0U);
   EXPECT_NE(xml.find("tests=\"3\" failures=\"0\""), std::string::npos);
+}
+
+// `verify maps/*.yaml` includes the office's bare grid, which has no mission: among other maps
+// it is skipped with a warning; alone, or with only such maps, it is an error.
+TEST(Cli, VerifySkipsAMapWithoutAMissionAmongOthers) {
+  const std::string grid = source("maps/office_grid.yaml");
+  const auto r = run("verify " + grid + " " + source("maps/paper.yaml") + " --faults none --quiet");
+  ASSERT_EQ(r.exit_code, 0) << r.out;
+  EXPECT_NE(r.out.find("office_grid.yaml: the map has no start/goal mission to verify; skipped"), std::string::npos)
+      << r.out;
+  EXPECT_NE(r.out.find("1 passed, 0 failed"), std::string::npos) << r.out;
+  const auto alone = run("verify " + grid + " --faults none");
+  EXPECT_EQ(alone.exit_code, 2);
+  EXPECT_NE(alone.out.find("office_grid.yaml: the map has no start/goal mission to verify"), std::string::npos);
+  const auto only_grids = run("verify " + grid + " " + grid + " --faults none");
+  EXPECT_EQ(only_grids.exit_code, 2);
+  EXPECT_NE(only_grids.out.find("none of the maps has a start/goal mission"), std::string::npos) << only_grids.out;
 }
 
 TEST(Cli, VerifyPaperMapUnderAllControllableSets) {
@@ -403,8 +420,9 @@ TEST(Cli, ExportMapRoundTrips) {
 TEST(Cli, BenchSweepsPlannerParameters) {
   const auto out = std::filesystem::temp_directory_path() / "faultnav_cli_bench_param";
   std::filesystem::remove_all(out);
-  const auto r = run("bench " + source("maps/paper.yaml") +
-                     " --planners fuzzy --faults none --runs 1 --param max_speed=0.4,0.8 --quiet --out " + out.string());
+  const auto r =
+      run("bench " + source("maps/paper.yaml") +
+          " --planners fuzzy --faults none --runs 1 --param max_speed=0.4,0.8 --quiet --out " + out.string());
   ASSERT_EQ(r.exit_code, 0) << r.out;
   const auto summary = nlohmann::json::parse(std::ifstream(out / "summary.json"));
   ASSERT_EQ(summary.size(), 2U) << summary.dump();
