@@ -282,10 +282,15 @@ TEST(Hybrid, OfficeRoutesKeepTheMarginTheDoorsLeaveRoomFor) {
 
 // The route tree is seeded by its problem, so a case plans the same route alone (`run`) as
 // after other cases in one process (`verify`): the maze's S5 route needs the tree.
+// The tree's budget is wall-clock time: the first margin's tree finds this route in 0.4 s in
+// a Release build but needs about 6 s under ASan, where the default 2 s per margin would let
+// the machine's speed decide which margin's route comes out. A budget far above that keeps the
+// test about the seed.
 TEST(Hybrid, ARouteDoesNotDependOnWhatWasPlannedBefore) {
   const LoadedMap m = load("maze");
   const Mission& mission = m.scenario.missions.at(0);
-  const HybridOptions options;
+  HybridOptions options;
+  options.route_time_s = 60.0;
   const FaultSet faults = FaultSet::parse("24");
   const DriveKinematics k = route_drive_kinematics(m.model, faults);
   const auto plan = [&] {
@@ -330,6 +335,14 @@ struct AgvMap {
     }
     return route;
   }
+  // The shuffle search's budget is wall-clock time: it answers the office's doors in 0.5 s in a
+  // Release build but takes several times that under ASan, so the tests that need it give it
+  // far more than the default 8 s (a found route takes no longer for it).
+  RouteParameters with_time_to_shuffle() const {
+    RouteParameters p = options.route;
+    p.lattice_budget_factor = 20.0;
+    return p;
+  }
 };
 
 // How often the route reverses its drive.
@@ -356,7 +369,7 @@ TEST(Hybrid, AnOffsetPivotShufflesWhereItHasNoRoomToTurn) {
     const FaultSet faults = FaultSet::parse(text);
     const DriveKinematics k = route_drive_kinematics(MecanumModel(maze.robot), faults);
     ASSERT_GT(k.pivot_m.norm(), 0.8);
-    const auto route = maze.route(faults, maze.options.route, margin_m);
+    const auto route = maze.route(faults, maze.with_time_to_shuffle(), margin_m);
     ASSERT_TRUE(route.has_value());
     // S3's body lies wholly to one side of its pivot: it turns in the corridor by reversing.
     if (faults == FaultSet::parse("12")) {
@@ -375,7 +388,7 @@ TEST(Hybrid, AnOffsetPivotShufflesWhereItHasNoRoomToTurn) {
 TEST(Hybrid, ADiagonalDriveWiderThanTheDoorZigZagsThroughIt) {
   const AgvMap office("office");
   const auto route =
-      office.route(FaultSet::parse("13"), office.options.route, office.options.route.lattice_smallest_margin_m - 1e-6);
+      office.route(FaultSet::parse("13"), office.with_time_to_shuffle(), office.options.route.lattice_smallest_margin_m - 1e-6);
   EXPECT_TRUE(route.has_value());
 }
 
