@@ -38,7 +38,10 @@ faultnav_add_test(test_planner SOURCES test_closed_loop.cpp test_route_tracker.c
   LIBS faultnav::planner)
 faultnav_add_test(test_ompl
   SOURCES test_ompl_validity.cpp test_ompl_planners.cpp test_maps.cpp test_robot_family.cpp
+          test_nearest_point_grid.cpp
   LIBS faultnav::ompl)
+# The route tree's private nearest-point grid is tested directly.
+target_include_directories(test_ompl PRIVATE ${PROJECT_SOURCE_DIR}/ompl/src)
 
 if(FAULTNAV_BUILD_CLI)
   find_package(nlohmann_json 3 REQUIRED)

@@ -282,10 +282,10 @@ TEST(Hybrid, OfficeRoutesKeepTheMarginTheDoorsLeaveRoomFor) {
 
 // The route tree is seeded by its problem, so a case plans the same route alone (`run`) as
 // after other cases in one process (`verify`): the maze's S5 route needs the tree.
-// The tree's budget is wall-clock time: the first margin's tree finds this route in 0.4 s in
-// a Release build but needs about 6 s under ASan, where the default 2 s per margin would let
-// the machine's speed decide which margin's route comes out. A budget far above that keeps the
-// test about the seed.
+// The searches stop at sample budgets, with a time limit only as a guard: the first margin's
+// tree finds this route in 0.4 s in a Release build, about 3 s under ASan; with a 2 s time
+// budget, a slow CI machine got another margin's route. The limit here is far above that, so
+// the test stays about the seed on any machine.
 TEST(Hybrid, ARouteDoesNotDependOnWhatWasPlannedBefore) {
   const LoadedMap m = load("maze");
   const Mission& mission = m.scenario.missions.at(0);
@@ -312,6 +312,32 @@ TEST(Hybrid, ARouteDoesNotDependOnWhatWasPlannedBefore) {
   }
 }
 
+// The tree's sample budget, not the time limit, decides the route: the maze's S5 route needs
+// 20 600 samples at its first margin; with 10 000 that margin fails whatever the time limit, and
+// the route comes from the next margin.
+TEST(Hybrid, TheSampleBudgetNotTheTimeLimitDecidesTheRoute) {
+  const LoadedMap m = load("maze");
+  const Mission& mission = m.scenario.missions.at(0);
+  const FaultSet faults = FaultSet::parse("24");
+  const DriveKinematics k = route_drive_kinematics(m.model, faults);
+  const auto plan = [&](long samples, double limit_s) {
+    RouteParameters p;
+    p.tree_samples = samples;
+    auto route = plan_route(m.world, mission.start, mission.goal, m.scenario.goal_tolerance_m,
+                            route_clearance_m(faults, HybridOptions{}), limit_s, &k, p);
+    if (!route) ADD_FAILURE() << samples << " samples, " << limit_s << " s: no route";
+    return route.value_or(std::vector<Pose2>{});
+  };
+  const auto same = [](const std::vector<Pose2>& a, const std::vector<Pose2>& b) {
+    return a.size() == b.size() && std::equal(a.begin(), a.end(), b.begin(), [](const Pose2& p, const Pose2& q) {
+             return p.x_m == q.x_m && p.y_m == q.y_m && p.theta_rad == q.theta_rad;
+           });
+  };
+  const auto small_budget = plan(10000, 20.0);
+  EXPECT_TRUE(same(small_budget, plan(10000, 80.0)));
+  EXPECT_FALSE(same(small_budget, plan(RouteParameters{}.tree_samples, 20.0)));
+}
+
 // The 1.5 m AGV on a shipped map, with the options derived from it.
 struct AgvMap {
   Scenario scenario;
@@ -334,14 +360,6 @@ struct AgvMap {
                 scenario.goal_tolerance_m);
     }
     return route;
-  }
-  // The shuffle search's budget is wall-clock time: it answers the office's doors in 0.5 s in a
-  // Release build but takes several times that under ASan, so the tests that need it give it
-  // far more than the default 8 s (a found route takes no longer for it).
-  RouteParameters with_time_to_shuffle() const {
-    RouteParameters p = options.route;
-    p.lattice_budget_factor = 20.0;
-    return p;
   }
 };
 
@@ -369,16 +387,17 @@ TEST(Hybrid, AnOffsetPivotShufflesWhereItHasNoRoomToTurn) {
     const FaultSet faults = FaultSet::parse(text);
     const DriveKinematics k = route_drive_kinematics(MecanumModel(maze.robot), faults);
     ASSERT_GT(k.pivot_m.norm(), 0.8);
-    const auto route = maze.route(faults, maze.with_time_to_shuffle(), margin_m);
+    const auto route = maze.route(faults, maze.options.route, margin_m);
     ASSERT_TRUE(route.has_value());
     // S3's body lies wholly to one side of its pivot: it turns in the corridor by reversing.
     if (faults == FaultSet::parse("12")) {
       EXPECT_GT(reversals(k, *route), 0);
     }
   }
-  // Without the shuffle search (no time for it) there is no route: the pivot tree alone fails.
+  // Without the shuffle search (a budget of one expansion) there is no route: the pivot tree
+  // alone fails.
   RouteParameters tree_only = maze.options.route;
-  tree_only.lattice_budget_factor = 1e-9;
+  tree_only.lattice_expansions = 1;
   EXPECT_FALSE(maze.route(FaultSet::parse("12"), tree_only, margin_m).has_value());
 }
 
@@ -388,7 +407,7 @@ TEST(Hybrid, AnOffsetPivotShufflesWhereItHasNoRoomToTurn) {
 TEST(Hybrid, ADiagonalDriveWiderThanTheDoorZigZagsThroughIt) {
   const AgvMap office("office");
   const auto route =
-      office.route(FaultSet::parse("13"), office.with_time_to_shuffle(), office.options.route.lattice_smallest_margin_m - 1e-6);
+      office.route(FaultSet::parse("13"), office.options.route, office.options.route.lattice_smallest_margin_m - 1e-6);
   EXPECT_TRUE(route.has_value());
 }
 
@@ -401,6 +420,8 @@ TEST(Hybrid, ShuffleParametersAreChecked) {
       [](RouteParameters& p) { p.lattice_heuristic_weight = 0.5; },
       [](RouteParameters& p) { p.lattice_cusp_cost_m = std::nan(""); },
       [](RouteParameters& p) { p.lattice_budget_factor = 0.0; },
+      [](RouteParameters& p) { p.lattice_expansions = 0; },
+      [](RouteParameters& p) { p.tree_samples = -1; },
       [](RouteParameters& p) { p.lattice_smallest_margin_m = -0.05; },
   };
   for (std::size_t i = 0; i < changes.size(); ++i) {

@@ -172,6 +172,10 @@ TEST(FuzzyPlanner, TuningValuesAreParameters) {
   EXPECT_DOUBLE_EQ(planner.hybrid_options().route.lattice_heuristic_weight, 3.0);
   EXPECT_TRUE(params.setParam("route_lattice_heading_bins", "36"));
   EXPECT_EQ(planner.hybrid_options().route.lattice_heading_bins, 36);
+  EXPECT_TRUE(params.setParam("route_tree_samples", "20000"));
+  EXPECT_EQ(planner.hybrid_options().route.tree_samples, 20000);
+  EXPECT_TRUE(params.setParam("route_lattice_expansions", "5000"));
+  EXPECT_EQ(planner.hybrid_options().route.lattice_expansions, 5000);
   EXPECT_TRUE(params.setParam("max_replans", "2"));
   EXPECT_EQ(planner.hybrid_options().max_replans, 2);
   EXPECT_EQ(params.getParam("stop_margin")->getValue(), "0.08");
@@ -186,6 +190,8 @@ TEST(FuzzyPlanner, TuningValuesAreParameters) {
                                                         {"max_replans", "-1"},
                                                         {"route_lattice_heuristic_weight", "0.5"},
                                                         {"route_lattice_heading_bins", "4"},
+                                                        {"route_tree_samples", "0"},
+                                                        {"route_lattice_expansions", "-5"},
                                                         {"slowest_speed_fraction", "1.2"},
                                                         {"closing_cosine_threshold", "-0.1"}}) {
     EXPECT_FALSE(params.setParam(name, value)) << name << " = " << value;

@@ -167,7 +167,7 @@ void FuzzyPlanner::declare_tuning_parameters() {
       {"heading_gain", &c.heading_gain_per_s, positive, "0.5:0.5:5.0"},
       {"offset_pivot_yaw_rate", &c.offset_pivot_yaw_rate_radps, positive, "0.05:0.05:0.5"},
       {"stuck_progress", &options_.stuck_progress_m, positive, "0.1:0.1:2.0"},
-      {"route_time", &h.route_time_s, positive, "0.5:0.5:10"},
+      {"route_time", &h.route_time_s, positive, "1:1:30"},
       {"full_mobility_clearance", &h.full_mobility_clearance_m, non_negative, "0.0:0.1:1.0"},
       {"reduced_mobility_clearance", &h.reduced_mobility_clearance_m, non_negative, "0.0:0.1:1.5"},
       {"hybrid_stuck_time", &h.stuck_time_s, positive, "5:5:60"},
@@ -223,6 +223,18 @@ void FuzzyPlanner::declare_tuning_parameters() {
         return true;
       },
       [&h] { return h.route.lattice_heading_bins; });
+  // The searches' budgets are counts (see RouteParameters::tree_samples).
+  for (auto [name, field] : {std::pair<const char*, long*>{"route_tree_samples", &h.route.tree_samples},
+                             std::pair<const char*, long*>{"route_lattice_expansions", &h.route.lattice_expansions}}) {
+    add_param<int>(
+        name,
+        [field](const int& v) {
+          if (v < 1) return false;
+          *field = v;
+          return true;
+        },
+        [field] { return static_cast<int>(*field); });
+  }
 }
 
 void FuzzyPlanner::declare_parameters() {

@@ -24,6 +24,7 @@
 #include "faultnav/robot/error.hpp"
 #include "faultnav/robot/field_checks.hpp"
 #include "faultnav/robot/robot_scale.hpp"
+#include "nearest_point_grid.hpp"
 
 namespace faultnav {
 
@@ -63,6 +64,9 @@ void validate(const RouteParameters& p, std::string_view source) {
   require_positive(p.smallest_margin_offset_pivot_m, source, "route.smallest_margin_offset_pivot_m");
   require_positive(p.room_fraction, source, "route.room_fraction");
   require_positive(p.last_budget_factor, source, "route.last_budget_factor");
+  if (p.tree_samples < 1 || p.lattice_expansions < 1) {
+    throw Error(fmt::format("{}: route: need tree_samples >= 1 and lattice_expansions >= 1", source));
+  }
   require_positive(p.tree_budget_fraction, source, "route.tree_budget_fraction");
   require_positive(p.tree_hop_fraction, source, "route.tree_hop_fraction");
   require_positive(p.tree_min_hop_m, source, "route.tree_min_hop_m");
@@ -169,22 +173,32 @@ class DrivableTree {
  public:
   DrivableTree(const CollisionWorld& world, const DriveKinematics& k, const Eigen::Vector2d& goal, double tolerance_m,
                double margin_m, const RouteParameters& parameters)
-      : world_(world), k_(k), goal_(goal), tolerance_m_(tolerance_m), margin_m_(margin_m), parameters_(parameters) {
+      : world_(world),
+        k_(k),
+        goal_(goal),
+        tolerance_m_(tolerance_m),
+        margin_m_(margin_m),
+        parameters_(parameters),
+        pivots_(world.bounds()) {
     const Bounds2& b = world.bounds();
     range_m_ = std::clamp(parameters.tree_hop_fraction * std::hypot(b.x_max_m - b.x_min_m, b.y_max_m - b.y_min_m),
                           parameters.tree_min_hop_m, parameters.tree_max_hop_m);
   }
 
-  // Grows the tree from `start` until a node puts the centre at the goal or time runs out;
-  // the pivot path to that node.
+  // Grows the tree from `start` until a node puts the centre at the goal, or `max_samples`
+  // are drawn, or the deadline passes; the pivot path to that node.
   std::optional<std::vector<TreeNode>> grow(const Pose2& start, const std::vector<Eigen::Vector2d>& seeds,
-                                            std::chrono::steady_clock::time_point deadline) {
+                                            long max_samples, std::chrono::steady_clock::time_point deadline) {
     const std::vector<Eigen::Vector2d> samples = guide_samples(start, seeds);
-    tree_ = {{world_point(start, k_.pivot_m), start.theta_rad, -1}};
+    tree_.clear();
+    pivots_.clear();
+    add_node({world_point(start, k_.pivot_m), start.theta_rad, -1});
     ompl::RNG rng(tree_seed(start));
     int reached = at_goal(tree_[0].pivot, tree_[0].heading_rad) ? 0 : -1;
     const Bounds2& bounds = world_.bounds();
-    while (reached < 0 && std::chrono::steady_clock::now() < deadline) {
+    constexpr long kSamplesPerClockRead = 16;
+    for (long drawn = 0; reached < 0 && drawn < max_samples; ++drawn) {
+      if (drawn % kSamplesPerClockRead == 0 && std::chrono::steady_clock::now() >= deadline) break;
       const double draw = rng.uniform01();
       const bool toward_goal = draw < parameters_.goal_bias;
       Eigen::Vector2d sample = toward_goal ? goal_
@@ -327,17 +341,11 @@ class DrivableTree {
     return samples;
   }
 
-  std::size_t nearest_node(const Eigen::Vector2d& sample) const {
-    std::size_t nearest = 0;
-    double best = std::numeric_limits<double>::infinity();
-    for (std::size_t i = 0; i < tree_.size(); ++i) {
-      const double d = (tree_[i].pivot - sample).squaredNorm();
-      if (d < best) {
-        best = d;
-        nearest = i;
-      }
-    }
-    return nearest;
+  std::size_t nearest_node(const Eigen::Vector2d& sample) const { return pivots_.nearest(sample); }
+
+  void add_node(const TreeNode& node) {
+    tree_.push_back(node);
+    pivots_.add(node.pivot);
   }
 
   // Extends toward the sample in hops of at most range_m_ until it is reached or blocked (as
@@ -353,7 +361,7 @@ class DrivableTree {
           gap > range_m_ ? Eigen::Vector2d(from.pivot + (sample - from.pivot) * (range_m_ / gap)) : sample;
       const auto heading = clear(from, target);
       if (!heading) break;
-      tree_.push_back({target, *heading, static_cast<int>(nearest)});
+      add_node({target, *heading, static_cast<int>(nearest)});
       nearest = tree_.size() - 1;
       if (at_goal(target, *heading)) return static_cast<int>(nearest);
       if (gap <= range_m_) break;
@@ -362,7 +370,7 @@ class DrivableTree {
       const TreeNode from = tree_[nearest];
       const Eigen::Vector2d target = goal_pivot_from(from);
       if (const auto heading = clear(from, target); heading && at_goal(target, *heading)) {
-        tree_.push_back({target, *heading, static_cast<int>(nearest)});
+        add_node({target, *heading, static_cast<int>(nearest)});
         return static_cast<int>(tree_.size()) - 1;
       }
     }
@@ -395,18 +403,28 @@ class DrivableTree {
   const RouteParameters& parameters_;
   double range_m_ = 1.0;
   std::vector<TreeNode> tree_;
+  detail::NearestPointGrid pivots_;  // tree_'s pivots, for nearest_node
+};
+
+std::chrono::steady_clock::time_point deadline_after(double time_s) {
+  return std::chrono::steady_clock::now() +
+         std::chrono::duration_cast<std::chrono::steady_clock::duration>(std::chrono::duration<double>(time_s));
+}
+
+// The budget of a try: what the parameters give, × last_budget_factor at the smallest margin.
+struct SearchBudget {
+  double factor = 1.0;
+  double time_s = 0.0;
+  long scaled(long count) const { return static_cast<long>(std::ceil(factor * static_cast<double>(count))); }
 };
 
 std::optional<std::vector<Pose2>> plan_drivable(const CollisionWorld& world, const DriveKinematics& k,
                                                 const Pose2& start, const Eigen::Vector2d& goal, double tolerance_m,
-                                                double margin_m, double time_s,
+                                                double margin_m, const SearchBudget& budget,
                                                 const std::vector<Eigen::Vector2d>& seeds,
                                                 const RouteParameters& parameters) {
-  const auto deadline =
-      std::chrono::steady_clock::now() +
-      std::chrono::duration_cast<std::chrono::steady_clock::duration>(std::chrono::duration<double>(time_s));
   DrivableTree tree(world, k, goal, tolerance_m, margin_m, parameters);
-  const auto path = tree.grow(start, seeds, deadline);
+  const auto path = tree.grow(start, seeds, budget.scaled(parameters.tree_samples), deadline_after(budget.time_s));
   if (!path) return std::nullopt;
   return tree.shortcut(*path);
 }
@@ -834,13 +852,13 @@ class PivotLattice {
   }
 
   // The pivot path from `start` to a node whose centre is within the tolerance of the goal.
-  std::optional<std::vector<TreeNode>> search(const Pose2& start,
+  std::optional<std::vector<TreeNode>> search(const Pose2& start, long max_expansions,
                                               std::chrono::steady_clock::time_point deadline) const {
     std::vector<Node> nodes{{world_point(start, k_.pivot_m), start.theta_rad, bin_of(start.theta_rad), 0.0, -1, 0.0}};
     std::priority_queue<std::pair<double, int>, std::vector<std::pair<double, int>>, std::greater<>> open;
     std::unordered_map<std::uint64_t, double> best_cost;
     open.emplace(estimate(nodes[0]), 0);
-    for (std::size_t expanded = 0; !open.empty(); ++expanded) {
+    for (long expanded = 0; !open.empty() && expanded < max_expansions; ++expanded) {
       if (expanded % 64 == 0 && std::chrono::steady_clock::now() >= deadline) return std::nullopt;
       const auto [f, index] = open.top();
       open.pop();
@@ -1033,11 +1051,8 @@ class PivotLattice {
 std::optional<std::vector<Pose2>> plan_shuffle(const CollisionWorld& world, const DriveKinematics& k,
                                                const Pose2& start, const Eigen::Vector2d& goal, double tolerance_m,
                                                double margin_m, double time_s, const RouteParameters& parameters) {
-  const auto deadline =
-      std::chrono::steady_clock::now() +
-      std::chrono::duration_cast<std::chrono::steady_clock::duration>(std::chrono::duration<double>(time_s));
   const PivotLattice lattice(world, k, goal, tolerance_m, margin_m, parameters);
-  const auto path = lattice.search(start, deadline);
+  const auto path = lattice.search(start, parameters.lattice_expansions, deadline_after(time_s));
   if (!path) return std::nullopt;
   const DrivableTree tree(world, k, goal, tolerance_m, margin_m, parameters);
   // 40 steps (6.4 m at the default step): enough to straighten a corridor's zig-zag, and
@@ -1080,8 +1095,8 @@ std::optional<std::vector<Pose2>> plan_route(const CollisionWorld& world, const 
   std::optional<std::vector<Pose2>> free_route;
   for (;;) {
     // The last try gets longer: where only a tight route exists, finding it is slower.
-    const double budget_s = margin <= smallest_margin_m ? parameters.last_budget_factor * time_s : time_s;
-    const double tree_budget_s = parameters.tree_budget_fraction * budget_s;
+    const double budget_factor = margin <= smallest_margin_m ? parameters.last_budget_factor : 1.0;
+    const SearchBudget tree_budget{budget_factor, parameters.tree_budget_fraction * budget_factor * time_s};
     // A guide route on the clearance grid comes first: it is a relaxation (where there is none
     // at this margin, there is no drivable one either, and the margin shrinks at once), it takes
     // milliseconds, and its tight spots say where the drivable route must thread through and
@@ -1094,7 +1109,7 @@ std::optional<std::vector<Pose2>> plan_route(const CollisionWorld& world, const 
       if (auto route = drive_as_is(world, *kinematics, start, *free_route, margin)) return route;
       const Passages passages = find_passages(world, *kinematics, *free_route, margin, parameters);
       if (passages.bottleneck_m >= margin) {
-        if (auto route = plan_drivable(world, *kinematics, start, goal, tolerance_m, margin, tree_budget_s,
+        if (auto route = plan_drivable(world, *kinematics, start, goal, tolerance_m, margin, tree_budget,
                                        passages.seeds, parameters)) {
           return route;
         }
@@ -1103,7 +1118,7 @@ std::optional<std::vector<Pose2>> plan_route(const CollisionWorld& world, const 
         // for (with room to hit the line: the search is on a grid).
         margin = std::max(smallest_margin_m, std::min(0.5 * margin, 0.6 * passages.bottleneck_m));
         continue;
-      } else if (auto route = plan_drivable(world, *kinematics, start, goal, tolerance_m, margin, tree_budget_s,
+      } else if (auto route = plan_drivable(world, *kinematics, start, goal, tolerance_m, margin, tree_budget,
                                             passages.seeds, parameters)) {
         return route;  // the bottleneck is an estimate on a grid: try anyway at the last margin
       }

@@ -33,9 +33,14 @@ struct RouteParameters {
   //! every turn), so theirs is larger.
   double smallest_margin_m = 0.03;
   double smallest_margin_offset_pivot_m = 0.05;
-  double room_fraction = 0.9;         //!< the margin is at most this × the start's and goal's room
-  double last_budget_factor = 4.0;    //!< planning time at the smallest margin, × route_time_s
-  double tree_budget_fraction = 0.9;  //!< of each try's time for the pivot tree
+  double room_fraction = 0.9;  //!< the margin is at most this × the start's and goal's room
+  //! The pivot tree's budget per margin tried, in samples: a count, not a time, so that a case
+  //! plans the same route on any machine (the time limit, route_time_s, is only a guard). On
+  //! the reference VM a sample takes 1–20 µs; the largest tree that found a route on the
+  //! shipped maps needed 110 000 samples above the smallest margin, 335 000 at it.
+  long tree_samples = 150000;
+  double last_budget_factor = 4.0;    //!< the budgets at the smallest margin, × the others
+  double tree_budget_fraction = 0.9;  //!< of each try's time limit for the pivot tree
   //! Pivot tree hops: this fraction of the map's diagonal, within [min, max].
   double tree_hop_fraction = 0.1;
   double tree_min_hop_m = 1.0;
@@ -65,14 +70,19 @@ struct RouteParameters {
   //! little drift): its margin is at least this where the start and goal leave room for it
   //! (with 3 cm the AGV stopped in the office's doors).
   double lattice_smallest_margin_m = 0.05;
-  double lattice_budget_factor = 4.0;  //!< its planning time, × route_time_s
+  //! Its budget in node expansions (deterministic, as tree_samples); about 50 000 a second.
+  long lattice_expansions = 400000;
+  double lattice_budget_factor = 4.0;  //!< its time limit, × route_time_s
 };
 
 //! Throws faultnav::Error naming the field.
 void validate(const RouteParameters& parameters, std::string_view source);
 
 struct HybridOptions {
-  double route_time_s = 2.0;                  //!< planning time per margin tried (see plan_route)
+  //! Time limit per margin tried (see plan_route). A guard for slow machines: the searches stop
+  //! at their budgets in RouteParameters first (on the reference VM within about 3 s), and
+  //! only then is a route independent of the machine's speed.
+  double route_time_s = 10.0;
   int max_replans = 6;                        //!< re-plans after the first route
   double full_mobility_clearance_m = 0.3;     //!< route margin for S1/S2
   double reduced_mobility_clearance_m = 0.6;  //!< route margin for S3/S4/S5
@@ -91,7 +101,7 @@ void validate(const HybridOptions& options, std::string_view source);
 
 //! HybridOptions{} (tuned on the omniRob) for `robot`: margins, via spacing and radius, d_o,
 //! tree hops, room and passage distances × its length scale, the stuck time × its time scale
-//! (see robot_scale.hpp). Planning times are wall-clock and stay.
+//! (see robot_scale.hpp). Planning budgets and time limits stay.
 [[nodiscard]] HybridOptions hybrid_options_for(const RobotParameters& robot);
 
 //! The clearance the route keeps for a fault set (see the file comment).
@@ -109,9 +119,12 @@ void validate(const HybridOptions& options, std::string_view source);
 //! for S3/S4): a guide route for the centre on world.clearance_grid() (A* through cells with room for
 //! the half width plus the margin, kept off walls, straightened; none: no route at this margin,
 //! next margin), driven as it is when it fits; else its tight spots searched for the line through
-//! them, then a pivot RRT whose samples include points on those lines (`time_s` per margin, 4×
-//! at the last). Where that finds nothing at the smallest margin but the guide route exists, the
-//! shuffle search (RouteParameters::lattice_*) for many-point turns.
+//! them, then a pivot RRT whose samples include points on those lines (RouteParameters::
+//! tree_samples per margin, 4× at the last). Where that finds nothing at the smallest margin but
+//! the guide route exists, the shuffle search (RouteParameters::lattice_*) for many-point turns.
+//! The searches with kinematics are deterministic: they stop at their budgets, or at `time_s`
+//! per margin (4× at the last) if that comes first, which only a slow machine should see.
+//! Without kinematics, RRTConnect draws from OMPL's random sequence, so its routes vary.
 [[nodiscard]] std::optional<std::vector<Pose2>> plan_route(const CollisionWorld& world, const Pose2& start,
                                                            const Eigen::Vector2d& goal, double tolerance_m,
                                                            double clearance_m, double time_s,
