@@ -6,7 +6,7 @@ set -euo pipefail
 packages=(
   build-essential cmake pkg-config
   libeigen3-dev libyaml-cpp-dev libfmt-dev libcli11-dev nlohmann-json3-dev
-  libompl-dev libfcl-dev libccd-dev libassimp-dev libcairo2-dev libpolyclipping-dev libsdformat-dev
+  libompl-dev libfcl-dev libccd-dev libassimp-dev libcairo2-dev libpolyclipping-dev libsdformat-dev libtinyxml2-dev
   # Debian's OMPL CMake config names these Boost libraries without depending on them.
   libboost-serialization-dev libboost-filesystem-dev libboost-system-dev
   libgtest-dev libgmock-dev libbenchmark-dev

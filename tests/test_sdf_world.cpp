@@ -46,7 +46,7 @@ Eigen::Vector2d in_walls(const Eigen::Vector2d& model_point) {
 TEST(SdfWorld, CollisionsOnlyWithEveryPoseResolved) {
   const SdfWorld w = load_sdf_world(sdf_data("house.world"), with_models());
   EXPECT_EQ(w.obstacles.size(), 5U);  // the visual and the ground plane are not obstacles
-  EXPECT_EQ(w.dropped_planes, 1U);
+  EXPECT_EQ(w.report.dropped_planes, 1U);
   // wall_a: model ∘ link (0.5, 0) ∘ collision (0, 0, 1); a 4 × 0.2 box turned with the model.
   const Obstacle& wall = named(w, "walls::link::wall_a");
   const Eigen::Vector2d centre = in_walls({0.5, 0.0});
@@ -126,8 +126,8 @@ TEST(SdfWorld, BadWorldsAreRefusedNamingFileAndElement) {
   skip.skip_missing_models = true;
   const SdfWorld partial = load_sdf_world(sdf_data("missing_include.world"), skip);
   EXPECT_EQ(partial.obstacles.size(), 1U);
-  ASSERT_EQ(partial.warnings.size(), 1U);
-  EXPECT_NE(partial.warnings[0].find("no_such_model"), std::string::npos);
+  ASSERT_EQ(partial.report.warnings.size(), 1U);
+  EXPECT_NE(partial.report.warnings[0].message.find("no_such_model"), std::string::npos);
   const std::string heightmap = error_of(sdf_data("heightmap.world"));
   EXPECT_NE(heightmap.find("heightmap"), std::string::npos) << heightmap;
   EXPECT_NE(heightmap.find("terrain::link::c"), std::string::npos) << heightmap;

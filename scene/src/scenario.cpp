@@ -75,6 +75,7 @@ struct ObstacleContext {
   const std::filesystem::path& path;
   const SdfOptions& sdf;
   std::vector<std::string>& warnings;
+  SdfReport& report;
 };
 
 void read_obstacle_shape(const ObstacleContext& context, const YAML::Node& node, const std::string& field,
@@ -98,7 +99,8 @@ void read_obstacle(const ObstacleContext& context, const YAML::Node& node, std::
                                            "min_obstacle_height_m",
                                            "max_obstacle_height_m",
                                            "model_paths",
-                                           "exclude_models"};
+                                           "exclude_models",
+                                           "skip_missing_models"};
   for (const auto& kv : node) {
     const auto key = f.key(kv.first, field);
     if (!known.contains(key)) f.fail(kv.first, fmt::format("{}.{}", field, key), "is not a known obstacle field");
@@ -148,6 +150,9 @@ void read_sdf_entry(const ObstacleContext& context, const YAML::Node& node, cons
       }
     }
   }
+  if (node["skip_missing_models"]) {
+    options.skip_missing_models = f.boolean(node["skip_missing_models"], field + ".skip_missing_models");
+  }
   SdfWorld world;
   try {
     world = load_sdf_world(sdf_path, options);
@@ -158,7 +163,8 @@ void read_sdf_entry(const ObstacleContext& context, const YAML::Node& node, cons
     for (auto& v : std::get<TriangleMesh>(o.shape).vertices) v = placement * v;
     out.push_back(std::move(o));
   }
-  context.warnings.insert(context.warnings.end(), world.warnings.begin(), world.warnings.end());
+  for (const SdfWarning& w : world.report.warnings) context.warnings.push_back(w.message);
+  context.report += world.report;
 }
 
 void read_obstacle_shape(const ObstacleContext& context, const YAML::Node& node, const std::string& field,
@@ -254,7 +260,7 @@ Scenario load_scene_yaml(const std::filesystem::path& path, const YAML::Node& ro
   }
   if (root["obstacles"]) {
     if (!root["obstacles"].IsSequence()) f.fail(root["obstacles"], "obstacles", "must be a list");
-    const ObstacleContext context{f, path, sdf, s.warnings};
+    const ObstacleContext context{f, path, sdf, s.warnings, s.sdf_report};
     for (std::size_t i = 0; i < root["obstacles"].size(); ++i)
       read_obstacle(context, root["obstacles"][i], i, s.obstacles);
   }
@@ -333,7 +339,8 @@ Scenario read_scenario(const std::filesystem::path& path, const ScenarioOverride
     s.source = path;
     s.name = path.stem().string();
     s.obstacles = std::move(world.obstacles);
-    s.warnings = std::move(world.warnings);
+    for (const SdfWarning& w : world.report.warnings) s.warnings.push_back(w.message);
+    s.sdf_report = std::move(world.report);
     s.bounds = with_margin(extent_of(s.obstacles), 1.0);
   } else {  // a bare mesh file
     s.source = path;

@@ -83,6 +83,13 @@ class YamlFile {
     return node.Scalar();
   }
 
+  [[nodiscard]] bool boolean(const YAML::Node& node, std::string_view field) const {
+    const std::string v = text(node, field);
+    if (v == "true" || v == "yes" || v == "on") return true;
+    if (v == "false" || v == "no" || v == "off") return false;
+    fail(node, field, fmt::format("must be true or false, got '{}'", v));
+  }
+
   //! A mapping key as text; keys that are lists or maps (valid YAML) are an error here.
   [[nodiscard]] std::string key(const YAML::Node& node, std::string_view where) const {
     if (!node.IsScalar()) fail(node, where, "has a key that is not a plain name");

@@ -72,7 +72,8 @@ struct Scenario {
   //! footprint_height_m); an obstacle's own limits win.
   std::optional<double> min_obstacle_height_m;
   std::optional<double> max_obstacle_height_m;
-  std::vector<std::string> warnings;  //!< what loading passed over (skipped SDF includes)
+  std::vector<std::string> warnings;  //!< what loading passed over (skipped SDF includes, ...)
+  SdfReport sdf_report;               //!< what reading its SDF worlds met (warnings by kind, <state>)
 };
 
 //! Values given on the command line for a bare mesh file (or to override a scene's).
