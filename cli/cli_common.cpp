@@ -68,7 +68,10 @@ void MapOptions::add_map_flags(CLI::App& command) {
   command.add_option("--exclude-model", exclude_models,
                      "SDF: leave this model out, e.g. the robot itself (repeatable)");
   command.add_flag("--skip-missing-models", skip_missing_models,
-                   "SDF: an <include> that does not resolve is a warning, not an error");
+                   "SDF: an <include> or collision mesh that is not found is skipped with a warning, not an error");
+  command.add_flag("--strict", strict_sdf,
+                   "SDF: loader warnings (inertia, reserved names, <state> naming nothing, ...) are errors, and so "
+                   "is whatever libsdformat's own checks refuse");
 }
 
 ScenarioOverrides MapOptions::overrides() const {
@@ -101,6 +104,7 @@ ScenarioOverrides MapOptions::overrides() const {
   }
   o.sdf.exclude_models = exclude_models;
   o.sdf.skip_missing_models = skip_missing_models;
+  o.sdf.strict = strict_sdf;
   return o;
 }
 

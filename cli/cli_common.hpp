@@ -44,6 +44,7 @@ struct MapOptions {
   std::vector<std::string> model_paths;
   std::vector<std::string> exclude_models;
   bool skip_missing_models = false;
+  bool strict_sdf = false;
   std::string robot_file;
   bool print_warnings = true;  // what loading passed over, on stderr
   void add_to(CLI::App& command, bool map_required = true);

@@ -48,8 +48,52 @@ nlohmann::json sources_json(const Scenario& s, const CollisionWorld& world) {
   return out;
 }
 
+// What reading SDF worlds met: warnings by kind (the first of each verbatim), skipped files and
+// the <state> poses applied.
+nlohmann::json sdf_report_json(const SdfReport& r) {
+  nlohmann::json counts = nlohmann::json::object();
+  nlohmann::json warnings = nlohmann::json::array();
+  for (const auto& w : r.warnings) {
+    counts[w.kind] = counts.value(w.kind, 0) + 1;
+    warnings.push_back({{"kind", w.kind}, {"message", w.message}});
+  }
+  return {{"warning_counts", counts},
+          {"warnings", warnings},
+          {"skipped", r.skipped},
+          {"state_model_poses", r.state_model_poses},
+          {"state_link_poses", r.state_link_poses},
+          {"model_files_read", r.model_files_read},
+          {"mesh_files_read", r.mesh_files_read},
+          {"dropped_planes", r.dropped_planes}};
+}
+
+void print_sdf_report(const nlohmann::json& r) {
+  if (r["model_files_read"].get<std::size_t>() + r["mesh_files_read"].get<std::size_t>() > 0) {
+    std::cout << fmt::format("  sdf         {} model files and {} mesh files read (each once), {} ground planes dropped\n",
+                             r["model_files_read"].get<std::size_t>(), r["mesh_files_read"].get<std::size_t>(),
+                             r["dropped_planes"].get<std::size_t>());
+  }
+  const auto model_poses = r["state_model_poses"].get<std::size_t>();
+  const auto link_poses = r["state_link_poses"].get<std::size_t>();
+  if (model_poses + link_poses > 0) {
+    std::cout << fmt::format("  state       the world's <state> placed {} models and {} links (as Gazebo Classic loads it)\n",
+                             model_poses, link_poses);
+  }
+  for (const auto& [kind, count] : r["warning_counts"].items()) {
+    std::cout << fmt::format("  warnings    {} x {}\n", count.get<std::size_t>(), kind);
+    std::size_t shown = 0;
+    for (const auto& w : r["warnings"]) {
+      if (w["kind"] != kind || shown++ == 3) continue;
+      std::cout << fmt::format("    {}\n", w["message"].get<std::string>());
+    }
+  }
+  for (const auto& uri : r["skipped"]) std::cout << fmt::format("  skipped     {}\n", uri.get<std::string>());
+}
+
 int run_check(const CheckOptions& options) {
-  const LoadedMap loaded = load_map(options.map);
+  MapOptions map = options.map;
+  map.print_warnings = false;  // check reports them itself, by kind
+  const LoadedMap loaded = load_map(map);
   const Scenario& s = loaded.scenario;
   const CollisionWorld& world = loaded.world;
   nlohmann::json j;
@@ -91,6 +135,7 @@ int run_check(const CheckOptions& options) {
   nlohmann::json schedule = nlohmann::json::array();
   for (const auto& e : s.fault_schedule) schedule.push_back({{"time_s", e.time_s}, {"wheels", e.wheels.wheels()}});
   j["fault_schedule"] = schedule;
+  j["sdf"] = sdf_report_json(s.sdf_report);
   if (options.json) {
     std::cout << j.dump(2) << "\n";
     return kExitOk;
@@ -107,6 +152,7 @@ int run_check(const CheckOptions& options) {
                              src["source"].get<std::string>(), src["kept"].get<std::size_t>(),
                              src["dropped_ground"].get<std::size_t>(), src["dropped_overhead"].get<std::size_t>());
   }
+  print_sdf_report(j["sdf"]);
   std::cout << fmt::format("  obstacles   {} ({} mesh triangles)\n", s.obstacles.size(), world.triangle_count());
   const std::size_t shown = options.verbose ? s.obstacles.size() : std::min<std::size_t>(s.obstacles.size(), 20);
   for (std::size_t i = 0; i < shown; ++i) {

@@ -1,4 +1,5 @@
 find_package(GTest REQUIRED)
+find_package(sdformat12 REQUIRED)  # the reference pose graph in test_sdf_gazebo
 find_package(Threads REQUIRED)
 include(GoogleTest)
 
@@ -27,8 +28,16 @@ faultnav_add_test(test_robot
 
 faultnav_add_test(test_collision
   SOURCES test_collision_world.cpp test_clearance_grid.cpp test_loaders.cpp test_height_band.cpp
-          test_sdf_world.cpp
-  LIBS faultnav::scene Threads::Threads)
+          test_sdf_world.cpp test_sdf_gazebo.cpp
+  LIBS faultnav::scene Threads::Threads sdformat12::sdformat12)
+
+# Real public worlds (label corpus): ../shared/corpus or FAULTNAV_WORLD_CORPUS; skipped where absent.
+add_executable(test_corpus test_corpus.cpp)
+faultnav_apply_build_options(test_corpus)
+target_compile_definitions(test_corpus PRIVATE FAULTNAV_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
+target_include_directories(test_corpus PRIVATE ${CMAKE_CURRENT_SOURCE_DIR})
+target_link_libraries(test_corpus PRIVATE faultnav::scene GTest::gtest_main)
+gtest_discover_tests(test_corpus PROPERTIES LABELS corpus DISCOVERY_TIMEOUT 60)
 
 # fuzzylite is GPL: the reference in tests and benchmarks only, never linked into the library.
 find_package(PkgConfig REQUIRED)
