@@ -39,6 +39,20 @@ target_include_directories(test_corpus PRIVATE ${CMAKE_CURRENT_SOURCE_DIR})
 target_link_libraries(test_corpus PRIVATE faultnav::scene GTest::gtest_main)
 gtest_discover_tests(test_corpus PROPERTIES LABELS corpus DISCOVERY_TIMEOUT 60)
 
+# The CLI on the corpus bookstore as a user runs it: check and export-map, exit 77 (skipped) without it.
+if(FAULTNAV_BUILD_CLI)
+  set(bookstore ${PROJECT_SOURCE_DIR}/../shared/corpus/aws-robomaker-bookstore-world)
+  foreach(command IN ITEMS check export-map)
+    set(extra "")
+    if(command STREQUAL "export-map")
+      set(extra "--out ${CMAKE_CURRENT_BINARY_DIR}/bookstore_map")
+    endif()
+    add_test(NAME corpus.bookstore.${command}
+      COMMAND sh -c "test -d '${bookstore}' || exit 77; exec '$<TARGET_FILE:faultnav_cli>' ${command} '${bookstore}/worlds/bookstore.world' --model-path '${bookstore}/models' --skip-missing-models ${extra}")
+    set_tests_properties(corpus.bookstore.${command} PROPERTIES LABELS corpus SKIP_RETURN_CODE 77)
+  endforeach()
+endif()
+
 # fuzzylite is GPL: the reference in tests and benchmarks only, never linked into the library.
 find_package(PkgConfig REQUIRED)
 pkg_check_modules(FUZZYLITE REQUIRED IMPORTED_TARGET fuzzylite)

@@ -330,6 +330,14 @@ std::vector<BadInputCase> cases() {
        {{"world.world", sdf_world(sdf_model("<plane><normal>0 1 1</normal></plane>"))}},
        "run {dir}/world.world --start 1,1,0 --goal 2,2 --out {dir}/out",
        {"world.world", "plane", "tilted"}},
+      {"sdf_huge_radius",
+       {{"world.world", sdf_world(sdf_model("<cylinder><radius>1e300</radius><length>1</length></cylinder>"))}},
+       "check {dir}/world.world",
+       {"world.world:3", "<radius>", "beyond the accepted range"}},
+      {"sdf_nan_pose",
+       {{"world.world", sdf_world("<model name=\"m\"><pose>nan 0 0 0 0 0</pose></model>")}},
+       "check {dir}/world.world",
+       {"world.world:3", "<pose>", "not a finite number"}},
   };
 }
 
