@@ -17,12 +17,13 @@
 
 #include "faultnav/robot/error.hpp"
 #include "faultnav/scene/sdf_world.hpp"
+#include "sdf_test_support.hpp"
 #include "test_support.hpp"
 
 namespace faultnav {
 namespace {
 
-std::filesystem::path sdf_data(const std::string& name) { return test::source_path("tests/data/sdf/" + name); }
+using test::sdf_data;
 
 Eigen::Vector3d centroid(const Obstacle& o) {
   const auto& m = std::get<TriangleMesh>(o.shape);
@@ -43,15 +44,6 @@ std::set<std::string> kinds(const SdfWorld& w) {
   return out;
 }
 
-std::string error_of(const std::filesystem::path& path, const SdfOptions& o) {
-  try {
-    (void)load_sdf_world(path, o);
-  } catch (const Error& e) {
-    return e.what();
-  }
-  return "";
-}
-
 TEST(SdfGazebo, WhatGazeboLoadsLoadsWithWarningsAndStrictRefusesIt) {
   const SdfWorld w = load_sdf_world(sdf_data("gazebo_quirks.world"));
   ASSERT_EQ(w.obstacles.size(), 1U);  // the shelf; sun has no collision, ground_plane is dropped
@@ -60,7 +52,7 @@ TEST(SdfGazebo, WhatGazeboLoadsLoadsWithWarningsAndStrictRefusesIt) {
   EXPECT_EQ(kinds(w), (std::set<std::string>{"reserved_name", "link_inertia", "model_without_link", "pose_frame_ignored"}));
   SdfOptions strict;
   strict.strict = true;
-  const std::string e = error_of(sdf_data("gazebo_quirks.world"), strict);
+  const std::string e = test::sdf_error_of(sdf_data("gazebo_quirks.world"), strict);
   EXPECT_NE(e.find("gazebo_quirks.world"), std::string::npos) << e;
   EXPECT_NE(e.find("--strict"), std::string::npos) << e;
 }
@@ -156,7 +148,7 @@ TEST(SdfGazebo, ModelsAreFoundThroughGazeboModelPathAndMeshesThroughGazeboResour
 
 TEST(SdfGazebo, AMissingMeshNamesEveryPlaceSearchedAndAFileThatDiffersInCase) {
   const auto world = sdf_data("resource_pkg/worlds/wrong_case.world");
-  const std::string e = error_of(world, {});
+  const std::string e = test::sdf_error_of(world, {});
   EXPECT_NE(e.find("wrong_case.world:7"), std::string::npos) << e;
   EXPECT_NE(e.find("searched: "), std::string::npos) << e;
   EXPECT_NE(e.find("Pillar.obj' differs only in letter case"), std::string::npos) << e;

@@ -11,14 +11,13 @@
 #include "faultnav/robot/error.hpp"
 #include "faultnav/scene/scenario.hpp"
 #include "faultnav/scene/sdf_world.hpp"
+#include "sdf_test_support.hpp"
 #include "test_support.hpp"
 
 namespace faultnav {
 namespace {
 
-std::filesystem::path sdf_data(const std::string& name) {
-  return test::source_path("tests/data/sdf/" + name);
-}
+using test::sdf_data;
 
 SdfOptions with_models() {
   SdfOptions o;
@@ -109,17 +108,8 @@ TEST(SdfWorld, ExcludedModelsAreLeftOut) {
   for (const auto& obstacle : w.obstacles) EXPECT_EQ(obstacle.name.rfind("crate1::", 0), 0U);
 }
 
-std::string error_of(const std::filesystem::path& path, const SdfOptions& o = {}) {
-  try {
-    (void)load_sdf_world(path, o);
-  } catch (const Error& e) {
-    return e.what();
-  }
-  return "";
-}
-
 TEST(SdfWorld, BadWorldsAreRefusedNamingFileAndElement) {
-  const std::string missing = error_of(sdf_data("missing_include.world"));
+  const std::string missing = test::sdf_error_of(sdf_data("missing_include.world"));
   EXPECT_NE(missing.find("missing_include.world"), std::string::npos) << missing;
   EXPECT_NE(missing.find("model://no_such_model"), std::string::npos) << missing;
   SdfOptions skip;
@@ -128,12 +118,12 @@ TEST(SdfWorld, BadWorldsAreRefusedNamingFileAndElement) {
   EXPECT_EQ(partial.obstacles.size(), 1U);
   ASSERT_EQ(partial.report.warnings.size(), 1U);
   EXPECT_NE(partial.report.warnings[0].message.find("no_such_model"), std::string::npos);
-  const std::string heightmap = error_of(sdf_data("heightmap.world"));
+  const std::string heightmap = test::sdf_error_of(sdf_data("heightmap.world"));
   EXPECT_NE(heightmap.find("heightmap"), std::string::npos) << heightmap;
   EXPECT_NE(heightmap.find("terrain::link::c"), std::string::npos) << heightmap;
-  EXPECT_NE(error_of(sdf_data("malformed.world")).find("malformed.world"), std::string::npos);
+  EXPECT_NE(test::sdf_error_of(sdf_data("malformed.world")).find("malformed.world"), std::string::npos);
   // Without the model path the include does not resolve.
-  EXPECT_NE(error_of(sdf_data("house.world")).find("model://crate"), std::string::npos);
+  EXPECT_NE(test::sdf_error_of(sdf_data("house.world")).find("model://crate"), std::string::npos);
 }
 
 }  // namespace
