@@ -9,5 +9,9 @@ faultnav_add_module(collision SOURCES
   src/planar_distance.cpp
   src/collision_world.cpp
   src/clearance_grid.cpp
-  src/height_band.cpp)
+  src/height_band.cpp
+  src/mesh_topology.cpp
+  src/cross_section.cpp
+  src/capped_fill.cpp
+  src/vertical_line.cpp)
 target_link_libraries(faultnav_collision PUBLIC faultnav::robot PRIVATE fcl PkgConfig::POLYCLIPPING fmt::fmt)

@@ -36,7 +36,7 @@ add_executable(test_corpus test_corpus.cpp)
 faultnav_apply_build_options(test_corpus)
 target_compile_definitions(test_corpus PRIVATE FAULTNAV_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
 target_include_directories(test_corpus PRIVATE ${CMAKE_CURRENT_SOURCE_DIR})
-target_link_libraries(test_corpus PRIVATE faultnav::scene GTest::gtest_main)
+target_link_libraries(test_corpus PRIVATE faultnav::scene fcl GTest::gtest_main)
 gtest_discover_tests(test_corpus PROPERTIES LABELS corpus DISCOVERY_TIMEOUT 60)
 
 # The CLI on the corpus bookstore as a user runs it: check and export-map, exit 77 (skipped) without it.
@@ -51,6 +51,33 @@ if(FAULTNAV_BUILD_CLI)
       COMMAND sh -c "test -d '${bookstore}' || exit 77; exec '$<TARGET_FILE:faultnav_cli>' ${command} '${bookstore}/worlds/bookstore.world' --model-path '${bookstore}/models' --skip-missing-models ${extra}")
     set_tests_properties(corpus.bookstore.${command} PROPERTIES LABELS corpus SKIP_RETURN_CODE 77)
   endforeach()
+  # OMPL.app's planar scenes as a user exports them for Nav2: their solids filled.
+  set(omplapp ${PROJECT_SOURCE_DIR}/../shared/corpus/omplapp)
+  foreach(scene IN ITEMS Maze BugTrap RandomPolygons)
+    add_test(NAME corpus.omplapp.${scene}.export-map
+      COMMAND sh -c "test -d '${omplapp}' || exit 77; exec '$<TARGET_FILE:faultnav_cli>' export-map '${omplapp}/${scene}_planar_env.dae' --out '${CMAKE_CURRENT_BINARY_DIR}/omplapp_${scene}_map'")
+    set_tests_properties(corpus.omplapp.${scene}.export-map PROPERTIES LABELS corpus SKIP_RETURN_CODE 77)
+  endforeach()
+  # verify on tests/corpus/bookstore.yaml (6 missions), hybrid, faults none and 24: the small
+  # robot reaches every goal; the omniRob (1.2 x 0.7 m in ~1.3 m aisles) reaches or fails with
+  # the reason, never by a collision.
+  if(Python_Interpreter_FOUND AND NOT FAULTNAV_SANITIZE)
+    set(bookstore_verify ${Python_EXECUTABLE} ${CMAKE_CURRENT_SOURCE_DIR}/corpus/check_verify.py
+        $<TARGET_FILE:faultnav_cli> ${CMAKE_CURRENT_SOURCE_DIR}/corpus/bookstore.yaml
+        --world ${bookstore}/worlds/bookstore.world)
+    add_test(NAME corpus.bookstore.verify.edu_mecanum_small
+      COMMAND ${bookstore_verify} --expect reached -- --planner hybrid --faults none,24 --jobs 2
+              --robot ${PROJECT_SOURCE_DIR}/robot/edu_mecanum_small.yaml)
+    add_test(NAME corpus.bookstore.verify.kuka_omnirob.none
+      COMMAND ${bookstore_verify} --expect reached -- --planner hybrid --faults none --jobs 2
+              --robot ${PROJECT_SOURCE_DIR}/robot/kuka_omnirob.yaml)
+    add_test(NAME corpus.bookstore.verify.kuka_omnirob.24
+      COMMAND ${bookstore_verify} --expect reached-or-reason -- --planner hybrid --faults 24 --jobs 2
+              --robot ${PROJECT_SOURCE_DIR}/robot/kuka_omnirob.yaml)
+    set_tests_properties(corpus.bookstore.verify.edu_mecanum_small corpus.bookstore.verify.kuka_omnirob.none
+                         corpus.bookstore.verify.kuka_omnirob.24
+                         PROPERTIES LABELS corpus SKIP_RETURN_CODE 77 PROCESSORS 2 TIMEOUT 900)
+  endif()
 endif()
 
 # fuzzylite is GPL: the reference in tests and benchmarks only, never linked into the library.

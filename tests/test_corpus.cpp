@@ -3,9 +3,19 @@
 
 #include <gtest/gtest.h>
 
+#include <fcl/narrowphase/collision.h>
+#include <fcl/narrowphase/distance.h>
+
+#include <Eigen/Geometry>
+#include <algorithm>
+#include <cmath>
 #include <cstdlib>
 #include <filesystem>
+#include <iostream>
+#include <memory>
 
+#include "faultnav/collision/collision_world.hpp"
+#include "faultnav/scene/mesh_loader.hpp"
 #include "faultnav/scene/sdf_world.hpp"
 #include "test_support.hpp"
 
@@ -16,6 +26,119 @@ std::filesystem::path corpus_dir() {
   if (const char* env = std::getenv("FAULTNAV_WORLD_CORPUS")) return env;
   return test::source_path("../shared/corpus");
 }
+
+// FCL on the whole 3-D mesh, as OMPL.app plans in it. Validity: the footprint as a box spanning
+// the mesh's height (and more), so that it meets the caps of any solid it stands in. Distance
+// (from a valid pose): the footprint as a box spanning the band.
+class WholeMeshReference {
+ public:
+  explicit WholeMeshReference(const TriangleMesh& mesh) {
+    auto model = std::make_shared<fcl::BVHModel<fcl::OBBRSSd>>();
+    std::vector<fcl::Triangle> triangles;
+    for (const auto& t : mesh.triangles) triangles.emplace_back(t[0], t[1], t[2]);
+    model->beginModel();
+    model->addSubModel(mesh.vertices, triangles);
+    model->endModel();
+    mesh_ = std::make_unique<fcl::CollisionObjectd>(model);
+    z_lo_ = z_hi_ = mesh.vertices.front().z();
+    for (const auto& v : mesh.vertices) {
+      z_lo_ = std::min(z_lo_, v.z());
+      z_hi_ = std::max(z_hi_, v.z());
+    }
+  }
+
+  std::pair<bool, double> query(const Pose2& pose, const Footprint& footprint, const HeightBand& band) const {
+    fcl::CollisionRequestd creq;
+    fcl::CollisionResultd cres;
+    const auto tall = placed(pose, footprint, z_lo_ - 1.0, z_hi_ + 1.0);
+    fcl::collide(tall.get(), mesh_.get(), creq, cres);
+    if (cres.isCollision()) return {true, 0.0};
+    fcl::DistanceRequestd dreq;
+    dreq.gjk_solver_type = fcl::GST_LIBCCD;
+    dreq.distance_tolerance = 1e-10;
+    fcl::DistanceResultd dres;
+    const auto in_band = placed(pose, footprint, band.min_obstacle_height_m, band.max_obstacle_height_m);
+    fcl::distance(in_band.get(), mesh_.get(), dreq, dres);
+    return {false, dres.min_distance};
+  }
+
+ private:
+  static std::unique_ptr<fcl::CollisionObjectd> placed(const Pose2& pose, const Footprint& footprint, double z0,
+                                                       double z1) {
+    auto box = std::make_shared<fcl::Boxd>(footprint.length_m, footprint.width_m, z1 - z0);
+    fcl::Transform3d tf = fcl::Transform3d::Identity();
+    tf.translation() = Eigen::Vector3d(pose.x_m, pose.y_m, 0.5 * (z0 + z1));
+    tf.linear() = Eigen::AngleAxisd(pose.theta_rad, Eigen::Vector3d::UnitZ()).toRotationMatrix();
+    return std::make_unique<fcl::CollisionObjectd>(box, tf);
+  }
+
+  std::unique_ptr<fcl::CollisionObjectd> mesh_;
+  double z_lo_ = 0.0;
+  double z_hi_ = 0.0;
+};
+
+// What each scene's geometry allows beyond the band's own reading (measured on 20 000 poses):
+// - BugTrap is tilted by 0.15 degrees, so its walls lean 2 cm over its 8 m height: a box that
+//   spans that height meets a wall a footprint in the band clears (2 of 20 000 poses), and
+//   FCL's distance, perpendicular to the leaning walls, is shorter by 1 - cos 0.15 deg = 3.4e-6.
+// - RandomPolygons has bottom faces that stick out beyond their walls by up to 0.8 m at z = 0,
+//   which the band reads as ground (7 of 20 000 poses; distances to 0.46 m near them).
+struct SceneTolerance {
+  const char* name;
+  double disagreeing_fraction;  // of the poses, validity
+  double distance_relative;     // distance, beyond 1e-6 m
+  double worst_distance_m;      // any one pose
+};
+
+void PrintTo(const SceneTolerance& scene, std::ostream* out) {
+  *out << scene.name;
+}
+
+class OmplAppScene : public ::testing::TestWithParam<SceneTolerance> {};
+
+TEST_P(OmplAppScene, SolidsAgreeWithFclOnTheWholeMesh) {
+  const SceneTolerance& scene = GetParam();
+  const auto path = corpus_dir() / "omplapp" / (std::string(scene.name) + "_planar_env.dae");
+  if (!std::filesystem::exists(path)) GTEST_SKIP() << "no world corpus at " << path.string();
+  const TriangleMesh mesh = load_mesh(path);
+  const Footprint footprint{1.2, 0.7};
+  const HeightBand band{0.05, 0.6};
+  const CollisionWorld world(Bounds2{-60, -60, 60, 60}, {Obstacle{"scene", mesh}}, footprint, band);
+  const WholeMeshReference reference(mesh);
+  test::Random rnd(test::seed() + 11);
+  const int cases = test::case_count(1000);
+  int collisions = 0;
+  int disagreeing = 0;
+  double worst_m = 0.0;
+  for (int k = 0; k < cases; ++k) {
+    const Pose2 pose{rnd.uniform(-55, 55), rnd.uniform(-55, 55), rnd.uniform(-3.14159, 3.14159)};
+    const auto [in_collision, distance_m] = reference.query(pose, footprint, band);
+    if (world.collides_with_obstacle(pose) != in_collision) {
+      ++disagreeing;
+      continue;
+    }
+    collisions += in_collision ? 1 : 0;
+    if (in_collision) continue;
+    const double error_m = std::abs(world.nearest_obstacle(pose).distance_m - distance_m);
+    worst_m = std::max(worst_m, error_m);
+    if (scene.worst_distance_m <= 1e-6) {
+      EXPECT_LE(error_m, 1e-6 + scene.distance_relative * distance_m)
+          << scene.name << " at " << pose.x_m << ", " << pose.y_m << ", " << pose.theta_rad;
+    }
+  }
+  EXPECT_LE(disagreeing, scene.disagreeing_fraction * cases) << scene.name;
+  EXPECT_LE(worst_m, std::max(scene.worst_distance_m, 1e-6 + scene.distance_relative * 60.0)) << scene.name;
+  // The scenes are cluttered: a good share of random poses stand inside solid material.
+  EXPECT_GT(collisions, cases / 5) << scene.name;
+  std::cout << scene.name << ": " << disagreeing << " of " << cases << " poses disagree with FCL, worst distance "
+            << worst_m << " m\n";
+}
+
+INSTANTIATE_TEST_SUITE_P(Corpus, OmplAppScene,
+                         ::testing::Values(SceneTolerance{"Maze", 0.0, 0.0, 0.0},
+                                           SceneTolerance{"BugTrap", 0.001, 4e-6, 0.0},
+                                           SceneTolerance{"RandomPolygons", 0.002, 0.0, 0.5}),
+                         [](const auto& info) { return std::string(info.param.name); });
 
 TEST(Bookstore, LoadsUnmodifiedWithEveryModelReadOnce) {
   const auto root = corpus_dir() / "aws-robomaker-bookstore-world";

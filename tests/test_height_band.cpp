@@ -6,6 +6,7 @@
 #include <algorithm>
 #include <cmath>
 #include <numbers>
+#include <tuple>
 
 #include "faultnav/collision/collision_world.hpp"
 #include "faultnav/collision/height_band.hpp"
@@ -276,6 +277,99 @@ TEST(HeightBand, PaperMapWallsAreTheirOutlines) {
     hulls.push_back(hull);
   }
   expect_matches(world, hulls, {0, 0, 45, 45}, 4000);
+}
+
+// The solids of real exporters (OMPL.app's scenes, COLLADA from modelling tools): every face
+// written twice, bottoms left out, T-junctions, faces that cut through the solid. Each is still a
+// solid: a footprint inside it is in collision.
+TriangleMesh with_faces(TriangleMesh mesh, std::vector<std::array<int, 3>> triangles) {
+  mesh.triangles = std::move(triangles);
+  return mesh;
+}
+
+const std::vector<std::array<int, 3>> kBoxSides{{0, 1, 4}, {1, 5, 4}, {2, 6, 3}, {3, 6, 7},
+                                                {0, 4, 2}, {2, 4, 6}, {1, 3, 5}, {3, 7, 5}};
+
+TEST(HeightBandExported, EveryFaceWrittenTwiceIsOneFace) {
+  const TriangleMesh box = box_mesh({-3, -2, 0}, {3, 2, 2});
+  std::vector<std::array<int, 3>> reversed = box.triangles;
+  std::vector<std::array<int, 3>> repeated = box.triangles;
+  for (const auto& t : box.triangles) {
+    reversed.push_back({t[0], t[2], t[1]});  // the back side: the signed volume cancels
+    repeated.push_back(t);                   // written twice over: it doubles
+  }
+  for (const auto& faces : {reversed, repeated}) {
+    const auto world = world_of({{"box", with_faces(box, faces)}}, {0.05, 0.6});
+    EXPECT_FALSE(world.is_valid({0, 0, 0}));
+    expect_matches(world, {rectangle(-3, -2, 3, 2)});
+  }
+}
+
+TEST(HeightBandExported, SolidWithoutABottomIsSolid) {
+  const TriangleMesh box = box_mesh({-3, -2, 0}, {3, 2, 2});
+  std::vector<std::array<int, 3>> faces = kBoxSides;
+  faces.push_back({4, 5, 6});
+  faces.push_back({5, 7, 6});  // the top; no bottom
+  const auto world = world_of({{"open", with_faces(box, faces)}}, {0.05, 0.6});
+  expect_matches(world, {rectangle(-3, -2, 3, 2)});
+}
+
+TEST(HeightBandExported, TJunctionInTheTopAndAFaceThroughTheSolid) {
+  TriangleMesh box = box_mesh({-3, -2, 0}, {3, 2, 2});
+  box.vertices.emplace_back(0, -2, 2);  // 8: on the top's edge 4-5, which the side keeps whole
+  std::vector<std::array<int, 3>> faces = kBoxSides;
+  for (const std::array<int, 3> top : {std::array{4, 8, 6}, {8, 7, 6}, {8, 5, 7}}) faces.push_back(top);
+  faces.push_back({0, 2, 1});
+  faces.push_back({1, 2, 3});
+  faces.push_back({0, 3, 7});  // a face along the diagonal, through the solid (written once)
+  faces.push_back({0, 7, 4});
+  const auto world = world_of({{"exported", with_faces(box, faces)}}, {0.05, 0.6});
+  expect_matches(world, {rectangle(-3, -2, 3, 2)});
+}
+
+// What is open stays open: a room of single-sheet walls on a floor (a box without its top), and a
+// table top on legs joined to it at its corners.
+TEST(HeightBandExported, RoomWithAFloorAndATableOnLegsStayOpen) {
+  const TriangleMesh box = box_mesh({-3, -2, 0}, {3, 2, 2});
+  std::vector<std::array<int, 3>> faces = kBoxSides;
+  faces.push_back({0, 2, 1});
+  faces.push_back({1, 2, 3});  // the floor; no ceiling
+  const auto room = world_of({{"room", with_faces(box, faces)}}, {0.05, 0.6});
+  EXPECT_TRUE(room.is_valid({0, 0, 0}));
+  expect_matches(room, {test::Polygon{{-3, -2}, {3, -2}}, test::Polygon{{3, -2}, {3, 2}},
+                        test::Polygon{{3, 2}, {-3, 2}}, test::Polygon{{-3, 2}, {-3, -2}}});
+  TriangleMesh table;  // a top at 0.7 m on four open square legs whose outer edges meet its corners
+  table.source = "table";
+  std::vector<test::Polygon> legs;
+  const auto vertex = [&table](double x, double y, double z) {
+    table.vertices.emplace_back(x, y, z);
+    return static_cast<int>(table.vertices.size()) - 1;
+  };
+  const int c0 = vertex(-2, -1, 0.7), c1 = vertex(2, -1, 0.7), c2 = vertex(2, 1, 0.7), c3 = vertex(-2, 1, 0.7);
+  table.triangles = {{c0, c1, c2}, {c0, c2, c3}};
+  for (const auto& [corner, sx, sy] : {std::tuple{c0, 1.0, 1.0}, {c1, -1.0, 1.0}, {c2, -1.0, -1.0}, {c3, 1.0, -1.0}}) {
+    const Eigen::Vector3d p = table.vertices[static_cast<std::size_t>(corner)];
+    const std::array<Eigen::Vector2d, 4> square{Eigen::Vector2d(p.x(), p.y()),
+                                                {p.x() + 0.1 * sx, p.y()},
+                                                {p.x() + 0.1 * sx, p.y() + 0.1 * sy},
+                                                {p.x(), p.y() + 0.1 * sy}};
+    std::array<int, 4> top{corner, 0, 0, 0};
+    std::array<int, 4> bottom{};
+    for (std::size_t i = 0; i < 4; ++i) {
+      if (i > 0) top[i] = vertex(square[i].x(), square[i].y(), 0.7);
+      bottom[i] = vertex(square[i].x(), square[i].y(), 0.0);
+    }
+    for (std::size_t i = 0; i < 4; ++i) {
+      const std::size_t j = (i + 1) % 4;
+      table.triangles.push_back({bottom[i], bottom[j], top[j]});
+      table.triangles.push_back({bottom[i], top[j], top[i]});
+    }
+    test::Polygon outline(square.begin(), square.end());
+    legs.push_back(outline);
+  }
+  const auto under = world_of({{"table", table}}, {0.05, 0.6});
+  EXPECT_TRUE(under.is_valid({0, 0, 0}));
+  expect_matches(under, legs);
 }
 
 }  // namespace

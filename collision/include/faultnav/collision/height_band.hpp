@@ -4,11 +4,19 @@
 //! - every triangle that reaches into the band is clipped to it and projected; a sloped or
 //!   horizontal piece keeps its area, a vertical one becomes the segment it stands on (a wall
 //!   drawn as one sheet blocks along that segment, with no invented thickness);
-//! - every closed shell of a mesh (each edge shared by an even number of triangles) is a solid:
-//!   its cross-sections just inside the band's edges are filled, so a footprint inside a
-//!   column or a thick wall is in collision. Together with the clipped surface these cover the
-//!   projection of the solid within the band exactly. Open surfaces (a floor quad, a ceiling
-//!   sheet) block with their surface only;
+//! - a face written twice (once per side, or twice over, as exporters do) counts once;
+//! - every closed shell of a mesh (each edge shared by an even number of faces) that encloses a
+//!   volume is a solid: its cross-sections just inside the band's edges are filled, so a
+//!   footprint inside a column or a thick wall is in collision. Together with the clipped
+//!   surface these cover the projection of the solid within the band exactly;
+//! - the solids of real exporters are seldom closed (faces meet at T-junctions, bottoms are left
+//!   out, faces cut through the solid): for the other faces, grouped by shared vertex, a region
+//!   of the cross-section is filled where the group's own faces cap it from above, as a box
+//!   spanning the mesh's height would meet them there: inside the section (even-odd) under a
+//!   face of the group, or under a cap whose corners all stand over the section's outline (the
+//!   top of a wall or extruded solid, where faces cutting through it spoil the even-odd count).
+//!   Open surfaces (a floor quad, a ceiling sheet, a table top on its legs, a room with a floor
+//!   and no ceiling) block with their surface only;
 //! - a mesh with no vertical extent at all is a planar drawing (walls drawn in the plane, as
 //!   OMPL.app's 2-D scenes and some users have them): it blocks wherever it is, whatever the band.
 //! Cross-sections are unioned with Clipper 6.4 (integer coordinates, 2^-30 m) and split into
