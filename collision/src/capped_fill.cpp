@@ -152,13 +152,6 @@ bool shadow_contains(const MeshTopology& t, std::size_t k, const Vec2& p) {
   return true;
 }
 
-int find_root(std::vector<int>& parent, int i) {
-  while (parent[static_cast<std::size_t>(i)] != i) {
-    i = parent[static_cast<std::size_t>(i)] = parent[static_cast<std::size_t>(parent[static_cast<std::size_t>(i)])];
-  }
-  return i;
-}
-
 // The faces above height c (with a shadow), grouped into surfaces by shared vertex.
 std::vector<std::vector<std::size_t>> surfaces_above(const MeshTopology& t, const std::vector<std::size_t>& triangles,
                                                      double c) {

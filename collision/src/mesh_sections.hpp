@@ -26,6 +26,9 @@ struct MeshTopology {
 
 MeshTopology topology_of(const TriangleMesh& mesh);
 
+// Union-find: the root of i, halving the path on the way.
+int find_root(std::vector<int>& parent, int i);
+
 // A height strictly between the band's edges, off every vertex height, close to `edge`.
 double cut_height(const MeshTopology& t, double edge, double toward);
 

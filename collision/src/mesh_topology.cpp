@@ -29,11 +29,6 @@ struct Vec3Hash {
   }
 };
 
-int find_root(std::vector<int>& parent, int i) {
-  while (parent[i] != i) i = parent[i] = parent[parent[i]];
-  return i;
-}
-
 std::vector<int> weld_exact(const TriangleMesh& mesh, MeshTopology& t) {
   std::unordered_map<std::array<double, 3>, int, Vec3Hash> ids;
   std::vector<int> id_of(mesh.vertices.size());
@@ -118,6 +113,13 @@ void find_twins(MeshTopology& t) {
 }
 
 }  // namespace
+
+int find_root(std::vector<int>& parent, int i) {
+  while (parent[static_cast<std::size_t>(i)] != i) {
+    i = parent[static_cast<std::size_t>(i)] = parent[static_cast<std::size_t>(parent[static_cast<std::size_t>(i)])];
+  }
+  return i;
+}
 
 MeshTopology topology_of(const TriangleMesh& mesh) {
   MeshTopology t;
