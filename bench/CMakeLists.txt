@@ -16,3 +16,6 @@ pkg_check_modules(FUZZYLITE REQUIRED IMPORTED_TARGET fuzzylite)
 faultnav_add_benchmark(bench_fuzzy SOURCES bench_fuzzy.cpp LIBS faultnav::fuzzy PkgConfig::FUZZYLITE)
 faultnav_add_benchmark(bench_control_step SOURCES bench_control_step.cpp LIBS faultnav::ompl)
 faultnav_add_benchmark(shortest_path SOURCES shortest_path.cpp LIBS faultnav::ompl)
+# libsdformat is the reference: its Root::Load of the same world, in the same run.
+find_package(sdformat12 REQUIRED)
+faultnav_add_benchmark(bench_sdf SOURCES bench_sdf.cpp LIBS faultnav::scene sdformat12::sdformat12)
