@@ -3,6 +3,7 @@
 
 #include <cstdint>
 #include <nlohmann/json.hpp>
+#include <optional>
 #include <string>
 #include <vector>
 
@@ -31,6 +32,7 @@ struct BenchOptions {
   //! --param NAME=V1,V2,…: an OMPL planner parameter swept over its values (every combination
   //! of the given parameters is its own experiment per map and fault set).
   std::vector<std::string> params;
+  std::optional<double> integration_step_s;  // --integration-step; unset: follow the robot
 };
 
 //! The q-quantile (0 ≤ q ≤ 1) of the finite values, interpolated between order statistics as

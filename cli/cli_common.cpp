@@ -123,6 +123,27 @@ std::shared_ptr<const MecanumModel> plant_model(const std::string& file) {
   }
 }
 
+void add_integration_step_option(CLI::App& command, std::optional<double>& step_s) {
+  command.add_option("--integration-step", step_s,
+                     "RK4 sub-step of the simulation [s] (default: follow the robot, each control period split "
+                     "into equal steps of at most 10 ms and its stable step; refused when longer than that)");
+}
+
+double checked_integration_step(const std::optional<double>& step_s, const MecanumModel& plant, double period_s) {
+  if (!step_s) return 0.0;
+  if (!std::isfinite(*step_s) || *step_s <= 0.0) {
+    throw Error(fmt::format("--integration-step: must be a finite positive number of seconds, got {}", *step_s));
+  }
+  if (*step_s > period_s) {
+    throw Error(fmt::format("--integration-step: {:g} s exceeds the control period {:g} s", *step_s, period_s));
+  }
+  try {
+    return integration_step_s(plant, period_s, *step_s);
+  } catch (const Error& e) {
+    throw Error(fmt::format("--integration-step: {}", e.what()));
+  }
+}
+
 void FdiFlags::add_to(CLI::App& command) {
   command.add_option("--fdi-threshold", threshold,
                      "FDI residual threshold r* [N·m] (default 0.15 tau_max: 1.5 for the omniRob)");

@@ -4,6 +4,7 @@
 #include <filesystem>
 #include <functional>
 #include <memory>
+#include <optional>
 #include <string>
 #include <vector>
 
@@ -60,6 +61,14 @@ struct MapOptions {
 void add_plant_robot_option(CLI::App& command, std::string& file);
 //! The model of --plant-robot's file; null when it is empty (the plant is the controller's robot).
 [[nodiscard]] std::shared_ptr<const MecanumModel> plant_model(const std::string& file);
+
+//! --integration-step S (run, verify, fdi-sweep, bench): the simulation's RK4 sub-step.
+void add_integration_step_option(CLI::App& command, std::optional<double>& step_s);
+//! The step to put in RunOptions::integration_step_s: 0 (follow the robot) when unset, else the
+//! given step checked against the control period and the simulated robot's stable step.
+//! Throws faultnav::Error naming the flag.
+[[nodiscard]] double checked_integration_step(const std::optional<double>& step_s, const MecanumModel& plant,
+                                              double period_s);
 
 struct FdiFlags {
   std::string threshold;  // r* [N·m]

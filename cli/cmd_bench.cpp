@@ -425,6 +425,8 @@ std::vector<Experiment> bench_experiments(const BenchOptions& options, const std
     LoadedMap loaded = load_map(map_options);
     if (loaded.scenario.missions.empty()) throw Error(fmt::format("{}: the map has no start and goal", map_file));
     auto model = std::make_shared<const MecanumModel>(loaded.robot);
+    const double integration_step = checked_integration_step(options.integration_step_s, *model,
+                                                             RunOptions{}.control_period_s);
     auto world = std::make_shared<const CollisionWorld>(std::move(loaded.world));
     for (const FaultSet set : sets) {
       if (!analyze(*model, set).controllable) {
@@ -443,6 +445,7 @@ std::vector<Experiment> bench_experiments(const BenchOptions& options, const std
                      run_options_for(loaded.scenario).max_sim_time_s,
                      run_options_for(loaded.scenario).time_limit_fits_mission,
                      parameters};
+        e.problem.integration_step_s = integration_step;
         try {
           validate_planner_parameters(e.problem, planners);
         } catch (const Error& error) {
@@ -479,7 +482,9 @@ nlohmann::json sweep_manifest(const BenchOptions& options, const std::vector<Exp
   for (const auto& e : experiments) names.push_back(e.name);
   return {{"experiments", names},     {"planners", planners},           {"runs", options.runs},
           {"time_s", options.time_s}, {"memory_mb", options.memory_mb}, {"shard", options.shard},
-          {"seed", options.seed},     {"params", options.params}};
+          {"seed", options.seed},     {"params", options.params},
+          {"robot", options.map_flags.robot_file},
+          {"integration_step_s", options.integration_step_s.value_or(0.0)}};
 }
 
 // A unit file is kept when it is complete (they are written atomically, but a file may also be
@@ -681,6 +686,9 @@ void add_bench_commands(CLI::App& app, CommandRunner& runner) {
   bench->add_option("MAP", options->maps, "Maps (scene YAML, ROS map YAML, Gazebo SDF world, mesh with its start/goal)")
       ->required();
   options->map_flags.add_map_flags(*bench);
+  bench->add_option("--robot", options->map_flags.robot_file,
+                    "Robot parameter YAML (default: each map's, else the shipped omniRob)");
+  add_integration_step_option(*bench, options->integration_step_s);
   bench
       ->add_option("--planners", options->planners,
                    fmt::format("Comma-separated: {}", fmt::join(benchmark_planner_names(), ", ")))

@@ -2,6 +2,8 @@
 // grid of sensor noise, threshold r* and debounce, to choose defaults by measurement.
 
 #include <fmt/format.h>
+
+#include <optional>
 #include <CLI/CLI.hpp>
 
 #include <algorithm>
@@ -26,6 +28,7 @@ struct FdiSweepOptions {
   double hours = 10.0;
   int jobs = 1;
   std::uint64_t seed = 1;
+  std::optional<double> integration_step_s;  // unset: follow the robot
   std::string out_dir;
   bool json = false;
   bool quiet = false;
@@ -239,6 +242,7 @@ int run_fdi_sweep(const FdiSweepOptions& options) {
   RunOptions base = run_options_for(loaded.scenario, default_run_options(loaded.robot));
   base.record_trajectory = false;
   base.seed = options.seed;
+  base.integration_step_s = checked_integration_step(options.integration_step_s, model, base.control_period_s);
   const double torque_constant_NmA = loaded.robot.torque_constant_NmA;
   Progress progress(points.size(), "FDI configurations", options.quiet);
   const auto point_name = [&](std::size_t i) {
@@ -294,6 +298,7 @@ void add_fdi_commands(CLI::App& app, CommandRunner& runner) {
       ->capture_default_str();
   sweep->add_option("--jobs", options->jobs, "Configurations run in parallel")->capture_default_str();
   sweep->add_option("--seed", options->seed, "Noise seed")->check(non_negative_integer());
+  add_integration_step_option(*sweep, options->integration_step_s);
   sweep->add_option("--out", options->out_dir, "Write fdi_sweep.{csv,json,md} and PNG/SVG plots into this directory");
   sweep->add_flag("--json", options->json, "Print JSON instead of the Markdown table");
   sweep->add_flag("--quiet", options->quiet, "No progress on stderr");

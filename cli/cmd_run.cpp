@@ -30,6 +30,7 @@ void RunCommandOptions::add_to(CLI::App& command) {
   command.add_option("--max-time", max_sim_time_s,
                      fmt::format("Time-out [s] (default: the map's time_limit_s, else {:g})", kDefaultMaxSimTime_s));
   command.add_option("--control-period", control_period_s, "Control period [s]");
+  add_integration_step_option(command, integration_step_s);
   command.add_option("--influence-range", influence_range_m,
                      "d_o: obstacle controller range [m] (default: 1.5 x the robot's size next to the omniRob)");
   command.add_option("--repulsion-gain", repulsion_gain, "alpha: weight of the obstacle controller (default 1)");
@@ -49,13 +50,14 @@ RunOptions RunCommandOptions::run_options(const Scenario& scenario, const RobotP
   o.seed = seed;
   o.use_fdi = !no_fdi;
   o.control_period_s = control_period_s;
-  o.integration_step_s = std::min(o.integration_step_s, control_period_s);
   if (influence_range_m) o.controller.influence_range_m = *influence_range_m;
   if (repulsion_gain) o.controller.repulsion_gain = *repulsion_gain;
   o.exact_obstacle_distance = true;  // the trajectory CSV and plots show the exact distance
   fdi.apply(o.fdi);
   o.plant_model = plant_model(plant_robot_file);
   if (o.plant_model) validate_plant(robot, o.plant_model->parameters(), "--plant-robot " + plant_robot_file);
+  o.integration_step_s = checked_integration_step(
+      integration_step_s, o.plant_model ? *o.plant_model : MecanumModel(robot), control_period_s);
   validate(o, "command line");
   return o;
 }

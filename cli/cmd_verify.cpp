@@ -139,6 +139,7 @@ void run_case(VerifyCase& c, const LoadedVerifyMap& map, const FuzzyRuleBases& r
   o.seed = options.seed;
   options.fdi.apply(o.fdi);  // the flags over the robot's defaults
   o.plant_model = plant;
+  o.integration_step_s = options.integration_step_s.value_or(0.0);  // checked in run_verify
   const Mission& mission = map.scenario.missions[c.mission];
   const RunResult r =
       drive(options.planner, *map.model, *map.world, rules, mission, c.faults, map.scenario.fault_schedule, o);
@@ -208,6 +209,8 @@ VerifyReport verify_maps(const VerifyOptions& options) {
   for (std::size_t m = 0; m < options.maps.size(); ++m) {
     maps.push_back(load_verify_map(options, m, sets, cases));
     if (plant) validate_plant(maps.back().robot, plant->parameters(), "--plant-robot " + options.plant_robot_file);
+    (void)checked_integration_step(options.integration_step_s, plant ? *plant : *maps.back().model,
+                                   RunOptions{}.control_period_s);  // a step a robot cannot take fails here
   }
   if (cases.empty()) throw Error("none of the maps has a start/goal mission to verify");
 
@@ -318,6 +321,7 @@ void add_verify_commands(CLI::App& app, CommandRunner& runner) {
   verify->add_option("--seed", options->seed, "Sensor-noise seed")->check(non_negative_integer());
   options->fdi.add_to(*verify);
   add_plant_robot_option(*verify, options->plant_robot_file);
+  add_integration_step_option(*verify, options->integration_step_s);
   verify->add_option(
       "--max-time", options->max_sim_time_s,
       fmt::format("Time-out per case [s] (default: the map's time_limit_s, else {:g})", kDefaultMaxSimTime_s));

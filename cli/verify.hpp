@@ -25,6 +25,7 @@ struct VerifyOptions {
   bool quiet = false;  // no progress on stderr
   int jobs = 1;
   std::uint64_t seed = 1;
+  std::optional<double> integration_step_s;  // unset: follow the robot
   std::optional<double> max_sim_time_s;  // unset: each map's time_limit_s, else kDefaultMaxSimTime_s
 };
 

@@ -1,5 +1,7 @@
 #include <gtest/gtest.h>
 
+#include <optional>
+
 #include <Eigen/Eigenvalues>
 #include <Eigen/LU>
 #include <cmath>
@@ -149,9 +151,18 @@ TEST(Dynamics, StableStepStaysFiniteOverRandomParameters) {
 // unactuated, even uncontrollable sets), the state stays finite and bounded.
 TEST(Dynamics, IntegrationStaysFiniteOverTheWholeAllowedRange) {
   test::Random rnd;
+  int simulated = 0;
   for (int c = 0; c < test::case_count(300); ++c) {
     const RobotParameters p = random_parameters_full_range(rnd);
-    const MecanumModel model(p);
+    std::optional<MecanumModel> built;
+    try {
+      built.emplace(p);
+    } catch (const Error& e) {  // a robot too stiff to simulate is refused, and only that
+      ASSERT_NE(std::string(e.what()).find("too stiff to simulate"), std::string::npos) << e.what();
+      continue;
+    }
+    const MecanumModel& model = *built;
+    ++simulated;
     const double top_speed_mps = p.max_wheel_torque_Nm * p.wheel_radius_m / p.wheel_friction_Nms;
     const int failed_mask = rnd.integer(0, 15);
     RobotState s{{rnd.uniform(-1e3, 1e3), rnd.uniform(-1e3, 1e3), rnd.uniform(-10, 10)},
@@ -181,6 +192,7 @@ TEST(Dynamics, IntegrationStaysFiniteOverTheWholeAllowedRange) {
     EXPECT_LE(model.kinetic_energy(to_vector(s.twist)), 1.01 * std::max(initial_energy, energy_bound));
     EXPECT_LE(std::abs(s.twist.omega_radps), 1.05 * model.max_yaw_rate_radps());
   }
+  EXPECT_GT(simulated, test::case_count(300) / 2);
 }
 
 TEST(Dynamics, TorqueLimits) {
@@ -190,6 +202,38 @@ TEST(Dynamics, TorqueLimits) {
   const WheelVector limited = limit_torques(WheelVector(7, -9, 2, 4), WheelVector(0, 0, 11, -12), p);
   // Saturated to ±5; wheel 3 is over speed and pushed further → 0; wheel 4 is braked → kept.
   EXPECT_TRUE(limited.isApprox(WheelVector(5, -5, 0, 4)));
+}
+
+// Below 10 µs a run would take millions of sub-steps per simulated second: such a robot is
+// refused with the parameters that make it stiff. Above it, the default step follows the
+// robot: equal sub-steps of a control period, none longer than 10 ms or its stable step.
+TEST(Dynamics, StiffRobotIsRefusedAndTheDefaultStepFollowsTheRobot) {
+  RobotParameters stiff = load_robot_parameters(test::source_path("robot/edu_mecanum_small.yaml"));
+  stiff.mass_kg = 0.1;  // grams typed as kilograms: 0.1 kg, 1e-7 kg m² wheels against 50 N m s
+  stiff.yaw_inertia_kgm2 = 1e-5;
+  stiff.wheel_inertia_kgm2 = 1e-7;
+  stiff.wheel_friction_Nms = 50.0;
+  stiff.max_wheel_torque_Nm = 40.0;
+  try {
+    (void)MecanumModel(stiff);
+    FAIL() << "a robot with a stable step below 10 us was accepted";
+  } catch (const Error& e) {
+    const std::string message = e.what();
+    for (const char* field : {"too stiff", "wheel_inertia_kgm2", "wheel_friction_Nms", "max_wheel_torque_Nm"}) {
+      EXPECT_NE(message.find(field), std::string::npos) << message;
+    }
+  }
+  const MecanumModel omnirob(load_robot_parameters());
+  EXPECT_DOUBLE_EQ(integration_step_s(omnirob, 0.02), 0.01);  // 10 ms: below its 77 ms stable step
+  const MecanumModel fast(load_robot_parameters(test::source_path("robot/kuka_youbot_base_like.yaml")));
+  ASSERT_LT(fast.max_stable_step_s(), 0.01);
+  const double step = integration_step_s(fast, 0.02);
+  EXPECT_LE(step, fast.max_stable_step_s());
+  EXPECT_NEAR(0.02 / step, std::round(0.02 / step), 1e-9);  // the period split evenly
+  EXPECT_GT(step, 0.5 * fast.max_stable_step_s());           // into as few steps as it allows
+  EXPECT_DOUBLE_EQ(integration_step_s(fast, 0.02, 0.5 * fast.max_stable_step_s()), 0.5 * fast.max_stable_step_s());
+  EXPECT_THROW((void)integration_step_s(fast, 0.02, 1.01 * fast.max_stable_step_s()), Error);
+  EXPECT_THROW((void)integration_step_s(fast, 0.02, -1.0), Error);
 }
 
 }  // namespace

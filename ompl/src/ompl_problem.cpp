@@ -102,9 +102,10 @@ WheelTorquePropagator::WheelTorquePropagator(const oc::SpaceInformationPtr& si,
       model_(std::move(model)),
       faults_(faults),
       max_integration_step_s_(max_integration_step_s) {
-  if (!(max_integration_step_s_ > 0.0) || max_integration_step_s_ > model_->max_stable_step_s()) {
-    throw Error(fmt::format("propagator: integration step {} s is outside (0, {:.4g}] s", max_integration_step_s_,
-                            model_->max_stable_step_s()));
+  try {  // 0: follow the robot (the longest step it allows, at most 10 ms)
+    max_integration_step_s_ = integration_step_s(*model_, kDefaultLongestIntegrationStep_s, max_integration_step_s);
+  } catch (const Error& e) {
+    throw Error(fmt::format("propagator: {}", e.what()));
   }
 }
 
@@ -157,7 +158,7 @@ ob::OptimizationObjectivePtr first_solution_objective(const ob::SpaceInformation
 
 void validate(const KinodynamicSettings& settings, std::string_view source) {
   require_positive(settings.propagation_step_s, source, "propagation_step_s");
-  require_positive(settings.max_integration_step_s, source, "max_integration_step_s");
+  require_non_negative(settings.max_integration_step_s, source, "max_integration_step_s");
   require_positive(settings.projection_cell_m, source, "projection_cell_m");
   if (settings.min_control_steps < 1 || settings.max_control_steps < settings.min_control_steps) {
     throw Error(fmt::format("{}: fields 'min_control_steps' ({}) and 'max_control_steps' ({}) need 1 <= min <= max",

@@ -83,6 +83,7 @@ PlannerEntry fuzzy_planner(const char* name, bool hybrid) {
             fuzzy->set_hybrid(hybrid);
             fuzzy->run_options().max_sim_time_s = problem.max_drive_time_s;
             fuzzy->run_options().time_limit_fits_mission = problem.drive_time_fits_mission;
+            fuzzy->run_options().integration_step_s = problem.integration_step_s;
             return ob::PlannerPtr(fuzzy);
           }};
 }
@@ -271,6 +272,7 @@ ExperimentRecord run_benchmark_experiment(const BenchmarkProblem& problem, const
       options.max_sim_time_s = problem.max_drive_time_s;
       options.time_limit_fits_mission = problem.drive_time_fits_mission;
       options.record_trajectory = false;
+      options.integration_step_s = problem.integration_step_s;
       const RunResult driven =
           run_closed_loop(*problem.model, *problem.world, *problem.rules, follow, problem.faults, {}, options);
       const bool executes = driven.reached && driven.collisions == 0 && driven.boundary_violations == 0;
@@ -284,8 +286,10 @@ ExperimentRecord run_benchmark_experiment(const BenchmarkProblem& problem, const
   }
 
   if (!control_names.empty()) {
-    auto setup =
-        make_control_setup(problem.model, problem.world, problem.mission, problem.faults, problem.goal_tolerance_m);
+    KinodynamicSettings settings;
+    settings.max_integration_step_s = problem.integration_step_s;
+    auto setup = make_control_setup(problem.model, problem.world, problem.mission, problem.faults,
+                                    problem.goal_tolerance_m, settings);
     ompl::tools::Benchmark benchmark(*setup, record.name);
     for (const auto& name : control_names)
       benchmark.addPlanner(make_planner(name, setup->getSpaceInformation(), problem));

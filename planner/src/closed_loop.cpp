@@ -60,7 +60,7 @@ void validate(const RunOptions& o, std::string_view source) {
   validate(o.fdi, source);
   validate(o.safety, source);
   require_positive(o.control_period_s, source, "control_period_s");
-  require_positive(o.integration_step_s, source, "integration_step_s");
+  require_non_negative(o.integration_step_s, source, "integration_step_s");
   require_positive(o.max_sim_time_s, source, "max_sim_time_s");
   require_positive(o.time_limit_margin, source, "time_limit_margin");
   require_positive(o.stuck_time_s, source, "stuck_time_s");
@@ -391,12 +391,13 @@ RunResult run_closed_loop(const MecanumModel& model, const CollisionWorld& world
   }
   const MecanumModel& plant = options.plant_model ? *options.plant_model : model;
   validate_plant(model.parameters(), plant.parameters(), "run options: plant_model");
-  if (plant.max_stable_step_s() < options.integration_step_s) {
-    throw Error(
-        fmt::format("run options: integration_step_s {} exceeds the stable step {:.4g} s of the simulated robot",
-                    options.integration_step_s, plant.max_stable_step_s()));
+  RunOptions resolved = options;
+  try {
+    resolved.integration_step_s = integration_step_s(plant, options.control_period_s, options.integration_step_s);
+  } catch (const Error& e) {
+    throw Error(fmt::format("run options: integration_step_s: {}", e.what()));
   }
-  result = ClosedLoop(model, world, rules, mission, initial, schedule, options).run(std::move(result));
+  result = ClosedLoop(model, world, rules, mission, initial, schedule, resolved).run(std::move(result));
   result.wall_time_s = std::chrono::duration<double>(std::chrono::steady_clock::now() - wall_start).count();
   return result;
 }

@@ -304,6 +304,7 @@ def run(
     rules: Optional[PathLike] = None,
     out: Optional[PathLike] = None,
     plant_robot: Optional[PathLike] = None,
+    integration_step_s: Optional[float] = None,
 ) -> RunResult:
     """Drives one mission of the scene, as ``faultnav run``.
 
@@ -318,6 +319,8 @@ def run(
     files. out: also write the CLI's trajectory.csv, plots and result.json there. plant_robot:
     a robot YAML simulated instead of the scene's robot, which the controller still believes in
     (model error: mass, friction, torque; same footprint), as ``--plant-robot``.
+    integration_step_s: the simulation's RK4 sub-step, as ``--integration-step`` (default: follow
+    the robot).
     """
     if planner not in ("fuzzy", "hybrid"):
         raise Error(f"--planner: '{planner}' is not fuzzy or hybrid")
@@ -346,8 +349,18 @@ def run(
         rules=_path(rules),
         out=_path(out),
         plant_robot=_path(plant_robot),
+        integration_step_s=_step(integration_step_s),
     )
     return RunResult(summary, trajectory)
+
+
+def _step(value: Optional[float]) -> Optional[float]:
+    if value is None:
+        return None
+    try:
+        return float(value)
+    except (TypeError, ValueError) as e:
+        raise Error(f"--integration-step: expected a number of seconds, got {value!r}") from e
 
 
 def _fault_list(faults: Union[str, Iterable[Union[str, FaultSet]]]) -> str:
@@ -375,6 +388,7 @@ def verify(
     junit: Optional[PathLike] = None,
     progress: bool = False,
     plant_robot: Optional[PathLike] = None,
+    integration_step_s: Optional[float] = None,
     **map_options: Any,
 ) -> list:
     """Runs every map x mission x fault set as ``faultnav verify --json`` and returns its cases:
@@ -386,7 +400,7 @@ def verify(
     map_options: start, goal, bounds and the band and SDF options of :func:`load_map`, for every
     map. junit: also write JUnit XML there. progress: one line per case on stderr. plant_robot:
     the robot simulated while the controller believes each map's (or ``robot``), as
-    ``--plant-robot``.
+    ``--plant-robot``. integration_step_s: as ``--integration-step`` (default: follow the robot).
     """
     if planner not in ("fuzzy", "hybrid"):
         raise Error(f"--planner: '{planner}' is not fuzzy or hybrid")
@@ -402,6 +416,7 @@ def verify(
         junit=_path(junit),
         progress=bool(progress),
         plant_robot=_path(plant_robot),
+        integration_step_s=_step(integration_step_s),
     )
 
 

@@ -88,6 +88,7 @@ struct RunArguments {
   std::string rules_dir;
   std::string out_dir;
   std::string plant_robot_file;  // empty: the simulated robot is the scene's
+  std::optional<double> integration_step_s;  // unset: follow the robot
 };
 
 py::tuple run(const Scene& scene, const RunArguments& a) {
@@ -104,6 +105,7 @@ py::tuple run(const Scene& scene, const RunArguments& a) {
   o.repulsion_gain = a.repulsion_gain;
   o.no_fdi = !a.fdi;
   o.plant_robot_file = a.plant_robot_file;
+  o.integration_step_s = a.integration_step_s;
   const RunOptions options = o.run_options(scene.scenario, scene.robot);
   const FaultSet initial = a.faults.empty() ? scene.scenario.initial_faults : FaultSet::parse(a.faults, "faults");
   std::vector<FaultEvent> schedule = scene.scenario.fault_schedule;
@@ -132,13 +134,13 @@ void bind_run(py::module_& m) {
          const std::vector<std::string>& fault_at, std::size_t mission, std::uint64_t seed,
          std::optional<double> max_sim_time_s, double control_period_s, std::optional<double> influence_range_m,
          std::optional<double> repulsion_gain, bool fdi, const std::string& rules, const std::string& out,
-         const std::string& plant_robot) {
+         const std::string& plant_robot, std::optional<double> integration_step_s) {
         return run(scene, {planner, faults, fault_at, mission, seed, max_sim_time_s, control_period_s,
-                           influence_range_m, repulsion_gain, fdi, rules, out, plant_robot});
+                           influence_range_m, repulsion_gain, fdi, rules, out, plant_robot, integration_step_s});
       },
       py::arg("scene"), py::arg("planner"), py::arg("faults"), py::arg("fault_at"), py::arg("mission"), py::arg("seed"),
       py::arg("max_time_s"), py::arg("control_period_s"), py::arg("influence_range_m"), py::arg("repulsion_gain"),
-      py::arg("fdi"), py::arg("rules"), py::arg("out"), py::arg("plant_robot"));
+      py::arg("fdi"), py::arg("rules"), py::arg("out"), py::arg("plant_robot"), py::arg("integration_step_s"));
   m.attr("DEFAULT_INFLUENCE_RANGE_M") = ControllerParameters{}.influence_range_m;
   m.attr("DEFAULT_REPULSION_GAIN") = ControllerParameters{}.repulsion_gain;
 }
@@ -163,9 +165,11 @@ void bind_verify(py::module_& m) {
       "verify",
       [](const std::vector<std::string>& maps, const py::dict& flags, const std::string& faults,
          const std::string& planner, int jobs, std::uint64_t seed, std::optional<double> max_sim_time_s,
-         const std::string& rules, const std::string& junit, bool progress, const std::string& plant_robot) {
+         const std::string& rules, const std::string& junit, bool progress, const std::string& plant_robot,
+         std::optional<double> integration_step_s) {
         cli::VerifyOptions o;
         o.plant_robot_file = plant_robot;
+        o.integration_step_s = integration_step_s;
         o.maps = maps;
         o.map_flags = map_flags(flags);
         o.robot_file = o.map_flags.robot_file;
@@ -186,7 +190,8 @@ void bind_verify(py::module_& m) {
         return to_python(report.cases);
       },
       py::arg("maps"), py::arg("flags"), py::arg("faults"), py::arg("planner"), py::arg("jobs"), py::arg("seed"),
-      py::arg("max_time_s"), py::arg("rules"), py::arg("junit"), py::arg("progress"), py::arg("plant_robot"));
+      py::arg("max_time_s"), py::arg("rules"), py::arg("junit"), py::arg("progress"), py::arg("plant_robot"),
+      py::arg("integration_step_s"));
 }
 
 void bind_bench(py::module_& m) {

@@ -131,3 +131,16 @@ def test_plant_robot_simulates_another_robot(paper, tmp_path):
     assert cases[0]["passed"]
     with pytest.raises(faultnav.Error, match="--plant-robot"):
         faultnav.run(paper, faults="none", plant_robot=tmp_path / "nothere.yaml")
+
+
+def test_integration_step_follows_the_robot():
+    # The youBot's stable RK4 step (9.4 ms) is below 10 ms: with no step given it runs, split
+    # into shorter sub-steps; a step it cannot take is refused with what to do.
+    youbot = faultnav.load_map(PAPER, robot=source("robot/kuka_youbot_base_like.yaml"))
+    result = faultnav.run(youbot, faults="24")
+    assert result.reached and result.collisions == 0
+    assert faultnav.run(youbot, faults="24", integration_step_s=0.005).reached
+    with pytest.raises(faultnav.Error, match="--integration-step: .*stable RK4 step"):
+        faultnav.run(youbot, faults="24", integration_step_s=0.02)
+    cases = faultnav.verify(PAPER, faults="none", robot=source("robot/kuka_youbot_base_like.yaml"))
+    assert cases[0]["passed"]

@@ -4,6 +4,7 @@
 
 #include <Eigen/Eigenvalues>
 #include <Eigen/LU>
+#include <algorithm>
 #include <cmath>
 
 #include "faultnav/robot/error.hpp"
@@ -33,6 +34,16 @@ MecanumModel::MecanumModel(const RobotParameters& params) : params_(params) {
   double fastest_damping = 0.0;
   for (const auto& rate : rates) fastest_damping = std::max(fastest_damping, std::abs(rate));
   max_stable_step_s_ = 0.5 / std::hypot(fastest_damping, max_yaw_rate_radps_);
+  if (max_stable_step_s_ < kShortestStableStep_s) {
+    throw Error(fmt::format(
+        "robot '{}' is too stiff to simulate: its stable RK4 step is {:.3g} s, below {:g} s. "
+        "Its fastest damping mode decays at {:.4g} 1/s (wheel_friction_Nms {:g} against wheel_inertia_kgm2 {:g}, "
+        "mass_kg {:g}, yaw_inertia_kgm2 {:g}) and its top yaw rate is {:.4g} rad/s (max_wheel_torque_Nm {:g}, "
+        "wheel_radius_m {:g}, wheel_friction_Nms {:g}): check their units",
+        params_.name, max_stable_step_s_, kShortestStableStep_s, fastest_damping, params_.wheel_friction_Nms,
+        params_.wheel_inertia_kgm2, params_.mass_kg, params_.yaw_inertia_kgm2, max_yaw_rate_radps_,
+        params_.max_wheel_torque_Nm, r, params_.wheel_friction_Nms));
+  }
 }
 
 Eigen::Matrix4d MecanumModel::wheel_space_mass_matrix() const {
@@ -88,6 +99,27 @@ StateVector derivative(const MecanumModel& model, const StateVector& s, const Wh
   return ds;
 }
 }  // namespace
+
+double integration_step_s(const MecanumModel& model, double period_s, double requested_s) {
+  if (!(period_s > 0.0) || !std::isfinite(period_s)) {
+    throw Error(fmt::format("integration: the period must be a finite positive number of seconds, got {}", period_s));
+  }
+  const double stable_s = model.max_stable_step_s();
+  if (requested_s > 0.0) {
+    if (requested_s > stable_s) {
+      throw Error(fmt::format(
+          "integration step {:g} s exceeds the stable RK4 step {:.4g} s of robot '{}': give a shorter step, or none "
+          "(the period is then split into steps the robot allows)",
+          requested_s, stable_s, model.parameters().name));
+    }
+    return requested_s;
+  }
+  if (std::isnan(requested_s) || requested_s < 0.0) {
+    throw Error(fmt::format("integration step must be positive (or 0: follow the robot), got {}", requested_s));
+  }
+  const double longest_s = std::min(kDefaultLongestIntegrationStep_s, stable_s);
+  return period_s / std::ceil(period_s / longest_s - 1e-9);
+}
 
 RobotState integrate_rk4(const MecanumModel& model, const RobotState& state, const WheelVector& torques_Nm,
                          double step_s) {

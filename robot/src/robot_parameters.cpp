@@ -1,4 +1,6 @@
 #include "faultnav/robot/robot_parameters.hpp"
+
+#include "faultnav/robot/mecanum_dynamics.hpp"
 #include "faultnav/robot/data_dir.hpp"
 
 #include <fmt/format.h>
@@ -132,6 +134,11 @@ RobotParameters parse_robot_parameters(std::string_view yaml_text, std::string_v
       throw Error(
           fmt::format("{}: field '{}' is missing (only name and max_wheel_speed_radps are optional)", source, field));
     }
+  }
+  try {
+    (void)MecanumModel(params);  // refuses a robot too stiff to simulate, naming its parameters
+  } catch (const Error& e) {
+    throw Error(fmt::format("{}: {}", source, e.what()));
   }
   return params;
 }

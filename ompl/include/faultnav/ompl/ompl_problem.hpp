@@ -54,12 +54,13 @@ class PlanarProjection : public ompl::base::ProjectionEvaluator {
 void set_robot_state(ompl::base::State* state, const RobotState& robot);
 
 //! Integrates faultnav's dynamics under constant wheel torques: RK4 steps of at most
-//! `max_integration_step_s`, torques limited as the closed loop limits them (|τ| ≤ τ_max,
+//! `max_integration_step_s` (0: 10 ms or the robot's stable step, whichever is shorter; a
+//! longer step than the stable one is refused), torques limited as the closed loop limits them (|τ| ≤ τ_max,
 //! wheel speed limit) and the failed wheels unactuated.
 class WheelTorquePropagator : public ompl::control::StatePropagator {
  public:
   WheelTorquePropagator(const ompl::control::SpaceInformationPtr& si, std::shared_ptr<const MecanumModel> model,
-                        FaultSet faults, double max_integration_step_s = 0.01);
+                        FaultSet faults, double max_integration_step_s = 0.0);
   void propagate(const ompl::base::State* state, const ompl::control::Control* control, double duration,
                  ompl::base::State* result) const override;
   [[nodiscard]] FaultSet faults() const { return faults_; }
@@ -84,7 +85,7 @@ struct KinodynamicSettings {
   double propagation_step_s = 0.02;  //!< = the closed loop's control period
   unsigned int min_control_steps = 5;
   unsigned int max_control_steps = 50;
-  double max_integration_step_s = 0.01;
+  double max_integration_step_s = 0.0;  //!< 0: follow the robot (faultnav::integration_step_s)
   double projection_cell_m = 1.0;
 };
 

@@ -57,6 +57,9 @@ struct BenchmarkProblem {
   //! OMPL parameters (name → value) set on every planner of the experiment that declares them
   //! (`planner->params()`): the fuzzy planner's tuning values, or an OMPL planner's own.
   std::map<std::string, std::string> planner_parameters = {};
+  //! RK4 sub-step of every simulation (closed loops and OMPL's propagator); 0: follow the
+  //! robot (faultnav::integration_step_s).
+  double integration_step_s = 0.0;
 };
 
 //! Throws faultnav::Error when a planner parameter is declared by none of `planners`, or one

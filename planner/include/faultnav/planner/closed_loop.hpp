@@ -32,7 +32,11 @@ struct RunOptions {
   bool use_fdi = true;     //!< false: the controller knows the faults at once
   std::uint64_t seed = 1;  //!< sensor noise
   double control_period_s = 0.02;
-  double integration_step_s = 0.01;  //!< ≤ control_period_s; the period is split evenly
+  //! RK4 sub-step of the simulated robot [s]. 0 (the default): follow the robot, splitting each
+  //! control period into equal sub-steps no longer than 10 ms and its stable step
+  //! (faultnav::integration_step_s). Given: ≤ control_period_s and ≤ the simulated robot's
+  //! stable step (refused otherwise); the period is split evenly.
+  double integration_step_s = 0.0;
   //! Simulated time the run may take (the robot's clock, not the wall clock that OMPL's
   //! solve(seconds) limits).
   double max_sim_time_s = kDefaultMaxSimTime_s;

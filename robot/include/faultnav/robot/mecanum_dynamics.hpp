@@ -20,7 +20,8 @@ namespace faultnav {
 //! Immutable model built once from parameters (pinocchio-style Model; the state is separate).
 class MecanumModel {
  public:
-  //! Validates the parameters (throws faultnav::Error).
+  //! Validates the parameters and refuses a robot whose stable step is below
+  //! kShortestStableStep_s, naming the parameters that make it stiff (throws faultnav::Error).
   explicit MecanumModel(const RobotParameters& params);
 
   [[nodiscard]] const RobotParameters& parameters() const { return params_; }
@@ -69,6 +70,19 @@ class MecanumModel {
 //! and no torque on a failed wheel (the closed loop's plant and OMPL's propagator alike).
 [[nodiscard]] WheelVector applied_torques(const MecanumModel& model, const WheelVector& commanded_Nm,
                                           const Twist2& twist, FaultSet failed);
+
+//! The longest sub-step the simulations take by default: below every shipped robot's stable
+//! step, it keeps RK4's error small, not only bounded.
+inline constexpr double kDefaultLongestIntegrationStep_s = 0.01;
+//! The shortest stable step a robot may have: below it a run would take millions of sub-steps
+//! per simulated second, and MecanumModel refuses the robot.
+inline constexpr double kShortestStableStep_s = 1e-5;
+
+//! The integration step for a period of `period_s` (the closed loop's control period, a
+//! propagation step): `requested_s` when it is > 0 (refused, naming what to do, when it exceeds
+//! the robot's stable step), else the period split into equal sub-steps no longer than
+//! kDefaultLongestIntegrationStep_s and the robot's stable step. Throws faultnav::Error.
+[[nodiscard]] double integration_step_s(const MecanumModel& model, double period_s, double requested_s = 0.0);
 
 //! One fixed-step RK4 step of pose and twist under constant wheel torques over `step_s`.
 //! Throws faultnav::Error when step_s is not in (0, model.max_stable_step_s()].

@@ -1,0 +1,53 @@
+// A robot from a spec sheet runs every command with no extra flag: the integration step follows
+// the robot (faultnav::integration_step_s), and --integration-step overrides it where it is stable.
+
+#include <gtest/gtest.h>
+
+#include <filesystem>
+#include <fstream>
+#include <nlohmann/json.hpp>
+#include <string>
+
+#include "cli_runner.hpp"
+#include "test_support.hpp"
+
+namespace {
+
+using faultnav::test::run_cli;
+using faultnav::test::source_path;
+
+const std::string kYoubot = " --robot " + source_path("robot/kuka_youbot_base_like.yaml");
+const std::string kPaper = source_path("maps/paper.yaml");
+
+TEST(CliRobots, YoubotRunsEveryCommandWithNoStepFlag) {
+  const auto run = run_cli("run " + kPaper + kYoubot + " --faults 24 --json");
+  ASSERT_EQ(run.exit_code, 0) << run.out;
+  EXPECT_TRUE(nlohmann::json::parse(run.out).at("reached").get<bool>());
+  const auto verify = run_cli("verify " + kPaper + kYoubot + " --faults none,13 --planner hybrid --quiet");
+  EXPECT_EQ(verify.exit_code, 0) << verify.out;
+  const auto out = std::filesystem::temp_directory_path() / "faultnav_cli_youbot_bench";
+  const auto bench = run_cli("bench " + kPaper + kYoubot +
+                             " --planners fuzzy,cRRT --faults 24 --runs 1 --time 2 --quiet --out " + out.string());
+  ASSERT_EQ(bench.exit_code, 0) << bench.out;
+  const auto rows = nlohmann::json::parse(std::ifstream(out / "summary.json"));
+  ASSERT_EQ(rows.size(), 2U);
+  for (const auto& row : rows) EXPECT_GT(row.at("success_rate").get<double>(), 0.0) << row.dump();
+}
+
+TEST(CliRobots, IntegrationStepIsCheckedAgainstTheRobot) {
+  const auto shorter = run_cli("run " + kPaper + kYoubot + " --faults 24 --integration-step 0.005 --json");
+  ASSERT_EQ(shorter.exit_code, 0) << shorter.out;
+  for (const std::string command :
+       {"run " + kPaper, "verify " + kPaper, "bench " + kPaper + " --runs 1 --faults none"}) {
+    const auto refused = run_cli(command + kYoubot + " --integration-step 0.02");
+    EXPECT_EQ(refused.exit_code, 2) << command << ": " << refused.out;
+    EXPECT_NE(refused.out.find("--integration-step: integration step 0.02 s exceeds the stable RK4 step 0.009365 s"),
+              std::string::npos)
+        << command << ": " << refused.out;
+  }
+  const auto negative = run_cli("run " + kPaper + " --integration-step -1");
+  EXPECT_EQ(negative.exit_code, 2) << negative.out;
+  EXPECT_NE(negative.out.find("--integration-step"), std::string::npos) << negative.out;
+}
+
+}  // namespace
