@@ -108,7 +108,8 @@ if(FAULTNAV_BUILD_CLI)
     list(TRANSFORM family_maps PREPEND "${PROJECT_SOURCE_DIR}/maps/")
     list(TRANSFORM family_maps APPEND ".yaml")
     set(verify_hybrid verify --planner hybrid --jobs 2 --quiet)
-    set(family_robots edu_mecanum_small compact_base clearpath_ridgeback_like kuka_omnirob heavy_agv)
+    set(family_robots edu_mecanum_small compact_base clearpath_ridgeback_like kuka_omnirob heavy_agv
+                       kuka_youbot_base_like)
     foreach(robot IN LISTS family_robots)
       add_test(NAME family.${robot} COMMAND faultnav_cli ${verify_hybrid} ${family_maps} --faults all
                                             --robot ${PROJECT_SOURCE_DIR}/robot/${robot}.yaml)
