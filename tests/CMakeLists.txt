@@ -54,9 +54,13 @@ if(FAULTNAV_BUILD_CLI)
   # OMPL.app's planar scenes as a user exports them for Nav2: their solids filled.
   set(omplapp ${PROJECT_SOURCE_DIR}/../shared/corpus/omplapp)
   foreach(scene IN ITEMS Maze BugTrap RandomPolygons)
+    set(mesh ${omplapp}/${scene}_planar_env.dae)
+    add_test(NAME corpus.omplapp.${scene}.check
+      COMMAND sh -c "test -d '${omplapp}' || exit 77; exec '$<TARGET_FILE:faultnav_cli>' check '${mesh}'")
     add_test(NAME corpus.omplapp.${scene}.export-map
-      COMMAND sh -c "test -d '${omplapp}' || exit 77; exec '$<TARGET_FILE:faultnav_cli>' export-map '${omplapp}/${scene}_planar_env.dae' --out '${CMAKE_CURRENT_BINARY_DIR}/omplapp_${scene}_map'")
-    set_tests_properties(corpus.omplapp.${scene}.export-map PROPERTIES LABELS corpus SKIP_RETURN_CODE 77)
+      COMMAND sh -c "test -d '${omplapp}' || exit 77; exec '$<TARGET_FILE:faultnav_cli>' export-map '${mesh}' --out '${CMAKE_CURRENT_BINARY_DIR}/omplapp_${scene}_map'")
+    set_tests_properties(corpus.omplapp.${scene}.check corpus.omplapp.${scene}.export-map
+                         PROPERTIES LABELS corpus SKIP_RETURN_CODE 77)
   endforeach()
   # verify on tests/corpus/bookstore.yaml (6 missions), hybrid, faults none and 24: the small
   # robot reaches every goal; the omniRob (1.2 x 0.7 m in ~1.3 m aisles) reaches or fails with
