@@ -355,7 +355,7 @@ MF1='k':'constant',[1]
 }
 
 TEST(Fis, FuzzRegressionHugeRuleIndex) {
-  // Found by fuzz/fuzz_fis: a rule index beyond int range slipped past validation.
+  // From fuzz/fuzz_fis: a rule index beyond the range of int.
   EXPECT_THROW((void)load_fis(test::source_path("tests/data/fuzz_fis_crash_1.fis")), Error);
   SugenoSystem s = load_fis(test::source_path("planner/rules/run_to_goal.fis"));
   s.rules[0].antecedents[0] = std::numeric_limits<int>::min();

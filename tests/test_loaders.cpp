@@ -234,21 +234,21 @@ TEST(Scenario, BadScenesNameFileAndField) {
   EXPECT_NE(error_of([&] { (void)load_scenario(dir / "none.yaml"); }).find("not found"), std::string::npos);
 }
 
-TEST(FuzzRegressions, CrashingInputsNowGiveClearErrors) {
-  // Found by fuzz/fuzz_scene: a mapping key that is itself a list made yaml-cpp throw past us.
+TEST(FuzzRegressions, FuzzerInputsGiveClearErrors) {
+  // From fuzz/fuzz_scene: a mapping key that is itself a list (yaml-cpp throws on it).
   const auto scene = test::source_path("tests/data/fuzz_scene_crash_1.yaml");
   EXPECT_NE(error_of([&] { (void)load_scenario(scene); }).find(scene), std::string::npos);
-  // Found by fuzz/fuzz_scene in session 2: a fault_schedule entry without wheels (the new
-  // list form of faults asked an undefined node for its type).
+  // From fuzz/fuzz_scene: a fault_schedule entry without wheels (the list form of faults must
+  // not ask an undefined node for its type).
   const auto schedule = test::source_path("tests/data/fuzz_scene_crash_2.yaml");
   EXPECT_NE(error_of([&] { (void)load_scenario(schedule); }).find("'fault_schedule[0].wheels' is missing"),
             std::string::npos)
       << error_of([&] { (void)load_scenario(schedule); });
-  // Found by fuzz/fuzz_scene in session 2: a fault_schedule entry that is a scalar (yaml-cpp
-  // throws BadSubscript on scalar["time_s"]); missions had the same hole.
+  // From fuzz/fuzz_scene: a fault_schedule entry that is a scalar (yaml-cpp throws BadSubscript
+  // on scalar["time_s"]; missions are read the same way).
   const auto scalar_entry = test::source_path("tests/data/fuzz_scene_crash_3.yaml");
   EXPECT_NE(error_of([&] { (void)load_scenario(scalar_entry); }).find(scalar_entry), std::string::npos);
-  // Found by fuzz/fuzz_ros_map: an image name the file system rejects made is_regular_file throw.
+  // From fuzz/fuzz_ros_map: an image name the file system rejects (is_regular_file throws on it).
   const auto dir = std::filesystem::temp_directory_path() / "faultnav_fuzz_regression";
   std::filesystem::create_directories(dir);
   std::ifstream in(test::source_path("tests/data/fuzz_ros_map_crash_1"), std::ios::binary);
