@@ -33,6 +33,7 @@ struct BenchOptions {
   //! of the given parameters is its own experiment per map and fault set).
   std::vector<std::string> params;
   std::optional<double> integration_step_s;  // --integration-step; unset: follow the robot
+  std::string plant_robot_file;              // --plant-robot: simulated where a closed loop drives
 };
 
 //! The q-quantile (0 ≤ q ≤ 1) of the finite values, interpolated between order statistics as

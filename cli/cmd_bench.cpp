@@ -425,8 +425,10 @@ std::vector<Experiment> bench_experiments(const BenchOptions& options, const std
     LoadedMap loaded = load_map(map_options);
     if (loaded.scenario.missions.empty()) throw Error(fmt::format("{}: the map has no start and goal", map_file));
     auto model = std::make_shared<const MecanumModel>(loaded.robot);
-    const double integration_step = checked_integration_step(options.integration_step_s, *model,
-                                                             RunOptions{}.control_period_s);
+    const std::shared_ptr<const MecanumModel> plant = plant_model(options.plant_robot_file);
+    if (plant) validate_plant(loaded.robot, plant->parameters(), "--plant-robot " + options.plant_robot_file);
+    const double integration_step =
+        checked_integration_step(options.integration_step_s, plant ? *plant : *model, RunOptions{}.control_period_s);
     auto world = std::make_shared<const CollisionWorld>(std::move(loaded.world));
     for (const FaultSet set : sets) {
       if (!analyze(*model, set).controllable) {
@@ -446,6 +448,7 @@ std::vector<Experiment> bench_experiments(const BenchOptions& options, const std
                      run_options_for(loaded.scenario).time_limit_fits_mission,
                      parameters};
         e.problem.integration_step_s = integration_step;
+        e.problem.plant_model = plant;
         try {
           validate_planner_parameters(e.problem, planners);
         } catch (const Error& error) {
@@ -480,10 +483,16 @@ nlohmann::json sweep_manifest(const BenchOptions& options, const std::vector<Exp
                               const std::vector<std::string>& planners) {
   std::vector<std::string> names;
   for (const auto& e : experiments) names.push_back(e.name);
-  return {{"experiments", names},     {"planners", planners},           {"runs", options.runs},
-          {"time_s", options.time_s}, {"memory_mb", options.memory_mb}, {"shard", options.shard},
-          {"seed", options.seed},     {"params", options.params},
+  return {{"experiments", names},
+          {"planners", planners},
+          {"runs", options.runs},
+          {"time_s", options.time_s},
+          {"memory_mb", options.memory_mb},
+          {"shard", options.shard},
+          {"seed", options.seed},
+          {"params", options.params},
           {"robot", options.map_flags.robot_file},
+          {"plant_robot", options.plant_robot_file},
           {"integration_step_s", options.integration_step_s.value_or(0.0)}};
 }
 
@@ -689,6 +698,7 @@ void add_bench_commands(CLI::App& app, CommandRunner& runner) {
   bench->add_option("--robot", options->map_flags.robot_file,
                     "Robot parameter YAML (default: each map's, else the shipped omniRob)");
   add_integration_step_option(*bench, options->integration_step_s);
+  add_plant_robot_option(*bench, options->plant_robot_file);
   bench
       ->add_option("--planners", options->planners,
                    fmt::format("Comma-separated: {}", fmt::join(benchmark_planner_names(), ", ")))

@@ -3,8 +3,8 @@
 
 #include <fmt/format.h>
 
-#include <optional>
 #include <CLI/CLI.hpp>
+#include <optional>
 
 #include <algorithm>
 #include <cmath>
@@ -29,6 +29,7 @@ struct FdiSweepOptions {
   int jobs = 1;
   std::uint64_t seed = 1;
   std::optional<double> integration_step_s;  // unset: follow the robot
+  std::string plant_robot_file;              // --plant-robot: simulated instead of the map's robot
   std::string out_dir;
   bool json = false;
   bool quiet = false;
@@ -242,7 +243,12 @@ int run_fdi_sweep(const FdiSweepOptions& options) {
   RunOptions base = run_options_for(loaded.scenario, default_run_options(loaded.robot));
   base.record_trajectory = false;
   base.seed = options.seed;
-  base.integration_step_s = checked_integration_step(options.integration_step_s, model, base.control_period_s);
+  base.plant_model = plant_model(options.plant_robot_file);
+  if (base.plant_model) {
+    validate_plant(loaded.robot, base.plant_model->parameters(), "--plant-robot " + options.plant_robot_file);
+  }
+  base.integration_step_s = checked_integration_step(
+      options.integration_step_s, base.plant_model ? *base.plant_model : model, base.control_period_s);
   const double torque_constant_NmA = loaded.robot.torque_constant_NmA;
   Progress progress(points.size(), "FDI configurations", options.quiet);
   const auto point_name = [&](std::size_t i) {
@@ -299,6 +305,7 @@ void add_fdi_commands(CLI::App& app, CommandRunner& runner) {
   sweep->add_option("--jobs", options->jobs, "Configurations run in parallel")->capture_default_str();
   sweep->add_option("--seed", options->seed, "Noise seed")->check(non_negative_integer());
   add_integration_step_option(*sweep, options->integration_step_s);
+  add_plant_robot_option(*sweep, options->plant_robot_file);
   sweep->add_option("--out", options->out_dir, "Write fdi_sweep.{csv,json,md} and PNG/SVG plots into this directory");
   sweep->add_flag("--json", options->json, "Print JSON instead of the Markdown table");
   sweep->add_flag("--quiet", options->quiet, "No progress on stderr");

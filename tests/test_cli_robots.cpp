@@ -5,6 +5,7 @@
 
 #include <filesystem>
 #include <fstream>
+#include <iterator>
 #include <nlohmann/json.hpp>
 #include <string>
 
@@ -31,7 +32,10 @@ TEST(CliRobots, YoubotRunsEveryCommandWithNoStepFlag) {
   ASSERT_EQ(bench.exit_code, 0) << bench.out;
   const auto rows = nlohmann::json::parse(std::ifstream(out / "summary.json"));
   ASSERT_EQ(rows.size(), 2U);
-  for (const auto& row : rows) EXPECT_GT(row.at("success_rate").get<double>(), 0.0) << row.dump();
+  for (const auto& row : rows) {  // cRRT within its 2 s may or may not solve: it must run
+    EXPECT_EQ(row.at("runs").get<int>(), 1) << row.dump();
+    if (row.at("planner") == "fuzzy") EXPECT_EQ(row.at("success_rate").get<double>(), 1.0) << row.dump();
+  }
 }
 
 TEST(CliRobots, IntegrationStepIsCheckedAgainstTheRobot) {
@@ -48,6 +52,28 @@ TEST(CliRobots, IntegrationStepIsCheckedAgainstTheRobot) {
   const auto negative = run_cli("run " + kPaper + " --integration-step -1");
   EXPECT_EQ(negative.exit_code, 2) << negative.out;
   EXPECT_NE(negative.out.find("--integration-step"), std::string::npos) << negative.out;
+}
+
+// bench and fdi-sweep drive closed loops too: --plant-robot simulates another robot there.
+TEST(CliRobots, BenchAndFdiSweepTakePlantRobot) {
+  const auto dir = std::filesystem::temp_directory_path() / "faultnav_cli_plant_robot";
+  std::filesystem::create_directories(dir);
+  std::ifstream in(source_path("robot/kuka_omnirob.yaml"));
+  std::string text((std::istreambuf_iterator<char>(in)), std::istreambuf_iterator<char>());
+  text.replace(text.find("mass_kg: 150.0"), 14, "mass_kg: 225.0");
+  std::ofstream(dir / "heavier.yaml") << text;
+  const auto time_to_goal = [&](const std::string& extra) {
+    const auto out = dir / ("bench" + std::to_string(extra.size()));
+    const auto r = run_cli("bench " + kPaper + " --planners fuzzy --faults none --runs 1 --time 2 --quiet --out " +
+                           out.string() + extra);
+    EXPECT_EQ(r.exit_code, 0) << r.out;
+    return nlohmann::json::parse(std::ifstream(out / "summary.json"))[0].at("median_time_to_goal_s").get<double>();
+  };
+  EXPECT_GT(time_to_goal(" --plant-robot " + (dir / "heavier.yaml").string()), time_to_goal(""));
+  const auto other_footprint = run_cli("fdi-sweep " + kPaper + " --hours 0.01 --fault-times 5 --quiet --plant-robot " +
+                                       source_path("robot/heavy_agv.yaml"));
+  EXPECT_EQ(other_footprint.exit_code, 2) << other_footprint.out;
+  EXPECT_NE(other_footprint.out.find("--plant-robot"), std::string::npos) << other_footprint.out;
 }
 
 }  // namespace

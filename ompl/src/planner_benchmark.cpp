@@ -84,6 +84,7 @@ PlannerEntry fuzzy_planner(const char* name, bool hybrid) {
             fuzzy->run_options().max_sim_time_s = problem.max_drive_time_s;
             fuzzy->run_options().time_limit_fits_mission = problem.drive_time_fits_mission;
             fuzzy->run_options().integration_step_s = problem.integration_step_s;
+            fuzzy->run_options().plant_model = problem.plant_model;
             return ob::PlannerPtr(fuzzy);
           }};
 }
@@ -273,6 +274,7 @@ ExperimentRecord run_benchmark_experiment(const BenchmarkProblem& problem, const
       options.time_limit_fits_mission = problem.drive_time_fits_mission;
       options.record_trajectory = false;
       options.integration_step_s = problem.integration_step_s;
+      options.plant_model = problem.plant_model;
       const RunResult driven =
           run_closed_loop(*problem.model, *problem.world, *problem.rules, follow, problem.faults, {}, options);
       const bool executes = driven.reached && driven.collisions == 0 && driven.boundary_violations == 0;

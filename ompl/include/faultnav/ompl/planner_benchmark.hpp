@@ -60,6 +60,9 @@ struct BenchmarkProblem {
   //! RK4 sub-step of every simulation (closed loops and OMPL's propagator); 0: follow the
   //! robot (faultnav::integration_step_s).
   double integration_step_s = 0.0;
+  //! The robot simulated where a closed loop drives (the fuzzy and hybrid planners, and the
+  //! execution check of geometric paths) while the controllers believe `model`; null: `model`.
+  std::shared_ptr<const MecanumModel> plant_model = nullptr;
 };
 
 //! Throws faultnav::Error when a planner parameter is declared by none of `planners`, or one
