@@ -26,7 +26,7 @@ test: build
 	$(MAKE) --no-print-directory consumer
 
 # Builds tests/consumer (every component, OMPL included) and tests/consumer_core (robot,
-# collision and scene, no OMPL) and the README's examples/library against an installed faultnav,
+# collision and scene, no OMPL) and examples/library against an installed faultnav,
 # and runs them from outside the tree: proves find_package and data_dir() work. Then imports the
 # installed Python package from outside the tree (when it was built).
 consumer:

@@ -1,8 +1,8 @@
 #!/usr/bin/env python3
-"""Regenerates the README's bad-input table from the messages tests/test_bad_input.cpp records.
+"""Regenerates the bad-input table of docs/bad-input.md from the messages tests/test_bad_input.cpp records.
 
     build/tests/test_cli --gtest_filter='Table/*' --gtest_output=xml:/tmp/bad.xml
-    python3 scripts/bad_input_table.py /tmp/bad.xml README.md
+    python3 scripts/bad_input_table.py /tmp/bad.xml docs/bad-input.md
 """
 import re
 import sys
@@ -26,10 +26,11 @@ def table(xml_path):
 
 
 def main():
-    xml_path, readme_path = sys.argv[1], sys.argv[2]
+    xml_path, readme_path = sys.argv[1], sys.argv[2]  # the page holding the table
     readme = open(readme_path, encoding="utf-8").read()
     start = readme.index("| input | case | message (exit 2) |")
-    end = readme.index("\n\n", start) + 1
+    end = readme.find("\n\n", start)
+    end = len(readme) if end < 0 else end + 1  # the table may end the file
     updated = readme[:start] + table(xml_path) + readme[end:]  # built before the file is opened for writing
     open(readme_path, "w", encoding="utf-8").write(updated)
 

@@ -3,7 +3,7 @@
 
 The paper (Tables 1 and 2) prints sample rows and the shapes of the membership functions but
 no numbers. The full tables below follow the samples (every sample row is reproduced; a test
-checks that), and the parameters are our choice, documented here and in the README:
+checks that), and the parameters are our choice, documented here and in docs/design.md:
 
 * Angles (angle to goal beta - theta, angle to obstacle) in rad, positive = left (CCW), nine
   terms forming a partition of unity: trapezoids at the ends, triangles peaking at

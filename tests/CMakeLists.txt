@@ -104,7 +104,7 @@ if(FAULTNAV_BUILD_CLI)
   add_dependencies(test_cli faultnav_cli)
   faultnav_add_test(test_app SOURCES test_bench_summary.cpp LIBS faultnav_app)
 
-  # The robot family (README "Any robot"): `faultnav verify` with the hybrid planner on every map
+  # The robot family (docs/robots.md): `faultnav verify` with the hybrid planner on every map
   # with a mission x the 11 controllable sets: reached, no collision, every failed wheel
   # detected, no false alarm.
   if(NOT FAULTNAV_SANITIZE)
@@ -122,7 +122,7 @@ if(FAULTNAV_BUILD_CLI)
   endif()
 endif()
 
-# The README's cluster recipes (examples/cluster/) run for real with a small sweep: a throw-away
+# The cluster recipes of docs/benchmarks.md (examples/cluster/) run for real with a small sweep: a throw-away
 # Slurm cluster (label slurm; skipped without root or slurm-wlm/munge), GNU parallel, and a
 # sweep killed part-way and resumed (label cluster). They use every core: one at a time.
 if(FAULTNAV_BUILD_CLI AND Python_Interpreter_FOUND)

@@ -1,5 +1,6 @@
 #!/usr/bin/env python3
-"""The README shows these example files verbatim: what users copy is what the tests build and run.
+"""The README and docs/ show these example files verbatim: what users copy is what the tests build
+and run.
 
     check_readme_examples.py SOURCE_DIR
 """
@@ -19,11 +20,12 @@ EXAMPLES = [
 
 def main() -> int:
     source = Path(sys.argv[1])
-    readme = (source / "README.md").read_text()
-    missing = [name for name in EXAMPLES if (source / name).read_text() not in readme]
+    pages = [source / "README.md", *sorted((source / "docs").glob("*.md"))]
+    text = "\n".join(page.read_text() for page in pages)
+    missing = [name for name in EXAMPLES if (source / name).read_text() not in text]
     for name in missing:
-        print(f"FAIL: README.md does not show {name} as it is")
-    print(f"{len(EXAMPLES) - len(missing)} of {len(EXAMPLES)} example files shown verbatim in README.md")
+        print(f"FAIL: neither README.md nor docs/*.md shows {name} as it is")
+    print(f"{len(EXAMPLES) - len(missing)} of {len(EXAMPLES)} example files shown verbatim in README.md or docs/")
     return 1 if missing else 0
 
 

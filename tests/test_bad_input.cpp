@@ -1,4 +1,4 @@
-// The bad-input table of the README, row by row: each case writes its files into a fresh
+// The bad-input table of docs/bad-input.md, row by row: each case writes its files into a fresh
 // directory, runs the faultnav binary as a user would, and expects exit code 2, one message
 // naming the file (and the line or field), and no output left behind in --out.
 
@@ -23,7 +23,7 @@ struct InputFile {
 };
 
 struct BadInputCase {
-  std::string id;  //!< the row of the README table
+  std::string id;  //!< the row of the docs/bad-input.md table
   std::vector<InputFile> files;
   std::string args;                   //!< {dir} is the case directory, {src} the source tree
   std::vector<std::string> expected;  //!< substrings of the message
@@ -367,7 +367,7 @@ TEST_P(BadInput, ExitsTwoWithOneClearMessageAndNoOutput) {
   const std::string args = std::regex_replace(std::regex_replace(c.args, std::regex("\\{dir\\}"), dir.string()),
                                               std::regex("\\{src\\}"), std::string(FAULTNAV_SOURCE_DIR));
   const CommandResult r = run_cli(args);
-  RecordProperty("message", r.out);  // --gtest_output=xml collects the messages for the README
+  RecordProperty("message", r.out);  // --gtest_output=xml collects the messages for docs/bad-input.md
   EXPECT_EQ(r.exit_code, 2) << args << "\n" << r.out;
   for (const auto& text : c.expected)
     EXPECT_NE(r.out.find(text), std::string::npos) << "missing '" << text << "' in:\n" << r.out;
@@ -380,9 +380,9 @@ TEST_P(BadInput, ExitsTwoWithOneClearMessageAndNoOutput) {
 INSTANTIATE_TEST_SUITE_P(Table, BadInput, testing::ValuesIn(cases()),
                          [](const testing::TestParamInfo<BadInputCase>& info) { return info.param.id; });
 
-TEST(BadInputTable, ReadmeListsEveryCase) {
-  const std::string readme = faultnav::test::read_file(faultnav::test::source_path("README.md"));
-  for (const auto& c : cases()) EXPECT_NE(readme.find("`" + c.id + "`"), std::string::npos) << c.id;
+TEST(BadInputTable, DocsListEveryCase) {
+  const std::string table = faultnav::test::read_file(faultnav::test::source_path("docs/bad-input.md"));
+  for (const auto& c : cases()) EXPECT_NE(table.find("`" + c.id + "`"), std::string::npos) << c.id;
 }
 
 TEST(BadInputTable, UnwritableOutputDirectoryFailsCleanly) {

@@ -112,7 +112,7 @@ TEST(Maps, ScaleMapIsLargeAndLoadsQuickly) {
   EXPECT_GE(m.world.obstacles().size(), 5000U);
   EXPECT_GE(m.world.bounds().width_m(), 200.0);
   EXPECT_GE(m.world.bounds().height_m(), 200.0);
-  EXPECT_LT(seconds, 30.0);  // interactive; the README gives the Release figure
+  EXPECT_LT(seconds, 30.0);  // interactive; docs/hybrid.md gives the Release figure
 }
 
 TEST(Hybrid, RouteParametersAreChecked) {
