@@ -3,6 +3,8 @@
 // JUnit XML and JSON. Exit 0 when every case passes, 1 when any fails, 2 on bad input.
 
 #include <fmt/format.h>
+
+#include <algorithm>
 #include <CLI/CLI.hpp>
 
 #include <atomic>
@@ -276,14 +278,21 @@ std::string junit_xml(const VerifyReport& report) {
 namespace {
 
 void print_verify_table(const VerifyReport& report) {
-  std::cout << fmt::format("{:<12} {:<10} {:<7} {:<5} {:<15} {:>9} {:>10} {:>8}  {}\n", "map", "mission", "faults",
-                           "state", "outcome", "path [m]", "clear [m]", "time [s]", "result");
+  std::size_t map_width = 12;  // the columns widen to the longest map and mission names
+  std::size_t mission_width = 10;
+  for (const auto& c : report.cases) {
+    map_width = std::max(map_width, c["map_name"].get<std::string>().size());
+    mission_width = std::max(mission_width, c["mission"].get<std::string>().size());
+  }
+  std::cout << fmt::format("{:<{}} {:<{}} {:<7} {:<5} {:<15} {:>9} {:>10} {:>8}  {}\n", "map", map_width, "mission",
+                           mission_width, "faults", "state", "outcome", "path [m]", "clear [m]", "time [s]", "result");
   for (const auto& c : report.cases) {
     std::cout << fmt::format(
-        "{:<12} {:<10} {:<7} {:<5} {:<15} {:>9.2f} {:>10.3f} {:>8.3f}  {}\n", c["map_name"].get<std::string>(),
-        c["mission"].get<std::string>(), c["faults_name"].get<std::string>(), c["state"].get<std::string>(),
-        c["outcome"].get<std::string>(), c["path_length_m"].get<double>(), c["min_clearance_m"].get<double>(),
-        c["wall_time_s"].get<double>(), c["passed"].get<bool>() ? "PASS" : "FAIL: " + c["message"].get<std::string>());
+        "{:<{}} {:<{}} {:<7} {:<5} {:<15} {:>9.2f} {:>10.3f} {:>8.3f}  {}\n", c["map_name"].get<std::string>(),
+        map_width, c["mission"].get<std::string>(), mission_width, c["faults_name"].get<std::string>(),
+        c["state"].get<std::string>(), c["outcome"].get<std::string>(), c["path_length_m"].get<double>(),
+        c["min_clearance_m"].get<double>(), c["wall_time_s"].get<double>(),
+        c["passed"].get<bool>() ? "PASS" : "FAIL: " + c["message"].get<std::string>());
   }
   std::cout << fmt::format("{} passed, {} failed\n", report.cases.size() - report.failures, report.failures);
 }
