@@ -54,7 +54,7 @@ void VerticalLine::build_grid() {
     const auto [x0, y0] = cell_of(face_lo);
     const auto [x1, y1] = cell_of(face_hi);
     for (int y = y0; y <= y1; ++y) {
-      for (int x = x0; x <= x1; ++x) cells_[static_cast<std::size_t>(y * side_ + x)].push_back(i);
+      for (int x = x0; x <= x1; ++x) cells_[cell_index(x, y)].push_back(i);
     }
   }
 }
@@ -68,7 +68,7 @@ std::optional<Crossings> VerticalLine::crossings(const Vec2& p, double c) const 
   if (faces_.empty() || (p.array() < lo_.array()).any() || (p.array() > hi_.array()).any()) return Crossings{};
   const auto [cx, cy] = cell_of(p);
   Crossings out;
-  for (const std::uint32_t i : cells_[static_cast<std::size_t>(cy * side_ + cx)]) {
+  for (const std::uint32_t i : cells_[cell_index(cx, cy)]) {
     const Face& f = faces_[i];
     std::array<double, 3> b{};  // barycentric coordinates of p in the face's shadow
     for (std::size_t e = 0; e < 3; ++e) {

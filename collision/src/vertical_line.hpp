@@ -3,6 +3,7 @@
 // height, through a grid over the faces' shadows. Vertical faces have no shadow.
 
 #include <array>
+#include <cstddef>
 #include <cstdint>
 #include <optional>
 #include <utility>
@@ -36,6 +37,9 @@ class VerticalLine {
   };
   void build_grid();
   [[nodiscard]] std::pair<int, int> cell_of(const Eigen::Vector2d& p) const;
+  [[nodiscard]] std::size_t cell_index(int x, int y) const {
+    return static_cast<std::size_t>(y) * static_cast<std::size_t>(side_) + static_cast<std::size_t>(x);
+  }
 
   std::vector<Face> faces_;
   Eigen::Vector2d lo_ = Eigen::Vector2d::Zero();
