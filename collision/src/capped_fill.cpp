@@ -3,12 +3,15 @@
 // touch only along edges. A shell that is not a closed solid is filled where its cross-section
 // encloses a region (even-odd, in horizontal strips) that the faces of its group cap from
 // above, as a footprint box spanning the mesh's height would meet the cap there; or where a cap
-// whose corners stand over the section's outline covers it, whatever the even-odd count says.
+// whose rim stands over the section's outline covers it, whatever the even-odd count says.
 // Faces below do not count: a box without a top is a room with a floor.
 #include <algorithm>
+#include <array>
 #include <cmath>
+#include <cstdint>
 #include <numeric>
 #include <optional>
+#include <unordered_map>
 
 #include <Eigen/Geometry>
 
@@ -182,16 +185,27 @@ std::vector<std::vector<std::size_t>> surfaces_above(const MeshTopology& t, cons
 // section's outline: the surface caps what the outline encloses.
 bool rim_over_outline(const MeshTopology& t, const std::vector<std::size_t>& triangles,
                       const std::vector<std::size_t>& surface, const std::vector<Segment>& segments) {
+  const auto edge_key = [](int a, int b) {
+    return static_cast<std::uint64_t>(std::min(a, b)) << 32 | static_cast<std::uint64_t>(std::max(a, b));
+  };
+  std::unordered_map<std::uint64_t, int> faces_on_edge;  // a shared edge is inside the surface
+  for (const std::size_t n : surface) {
+    const auto& v = t.corners[triangles[n]];
+    for (int e = 0; e < 3; ++e) ++faces_on_edge[edge_key(v[e], v[(e + 1) % 3])];
+  }
   for (const std::size_t n : surface) {
     const auto& v = t.corners[triangles[n]];
     for (int e = 0; e < 3; ++e) {
+      if (faces_on_edge[edge_key(v[e], v[(e + 1) % 3])] > 1) continue;
       const Vec2 a = t.points[static_cast<std::size_t>(v[e])].head<2>();
       const Vec2 b = t.points[static_cast<std::size_t>(v[(e + 1) % 3])].head<2>();
       const Vec2 middle = 0.5 * (a + b);
+      // Exporters leave a cap edge off the wall under it by up to about 1 % of its length.
+      if (over_outline(segments, middle, 1e-7 + 1e-2 * (b - a).norm())) continue;
+      // Along another face of the surface: a T-junction inside it, not its rim.
       const bool inner = std::any_of(surface.begin(), surface.end(),
                                      [&](std::size_t m) { return m != n && shadow_contains(t, triangles[m], middle); });
-      // Exporters leave a cap edge off the wall under it by up to about 1 % of its length.
-      if (!inner && !over_outline(segments, middle, 1e-7 + 1e-2 * (b - a).norm())) return false;
+      if (!inner) return false;
     }
   }
   return true;
@@ -273,11 +287,11 @@ std::vector<std::vector<std::size_t>> open_components(const MeshTopology& t) {
 
 void fill_capped_sections(const MeshTopology& t, const HeightBand& band, std::vector<PlanarPiece>& out) {
   const std::vector<std::vector<std::size_t>> components = open_components(t);
+  if (components.empty()) return;
+  const std::array<double, 2> cuts{cut_height(t, band.min_obstacle_height_m, band.max_obstacle_height_m),
+                                   cut_height(t, band.max_obstacle_height_m, band.min_obstacle_height_m)};
   for (const auto& triangles : components) {
-    for (const double c : {cut_height(t, band.min_obstacle_height_m, band.max_obstacle_height_m),
-                           cut_height(t, band.max_obstacle_height_m, band.min_obstacle_height_m)}) {
-      fill_component(t, triangles, c, out);
-    }
+    for (const double c : cuts) fill_component(t, triangles, c, out);
   }
 }
 

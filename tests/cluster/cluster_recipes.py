@@ -1,10 +1,10 @@
 #!/usr/bin/env python3
-"""The README's cluster recipes, run for real with a small sweep, against one unsharded run.
+"""The cluster recipes of docs/benchmarks.md, run for real with a small sweep, against one unsharded run.
 
     cluster_recipes.py slurm|parallel|resume BIN_DIR SOURCE_DIR
 
 slurm:    a throw-away one-node Slurm cluster (scripts/slurm-local.sh), the job array and its
-          dependent merge from examples/cluster/ exactly as the README shows them;
+          dependent merge from examples/cluster/ exactly as docs/benchmarks.md shows them;
 parallel: examples/cluster/bench_parallel.sh (GNU parallel);
 resume:   a bench killed part-way (the whole process group, SIGKILL), then re-run with --resume.
 Each compares the merged or resumed result with an unsharded, uninterrupted run of the same sweep:
@@ -157,19 +157,19 @@ def resume(work: Path, env: dict, source: Path) -> Path:
 RECIPES = {"slurm": ["bench_array.sbatch", "submit_slurm.sh"], "parallel": ["bench_parallel.sh"], "resume": []}
 
 
-def check_readme(source: Path, mode: str) -> None:
-    """The README shows the recipe files verbatim, so what users copy is what this test runs."""
-    readme = (source / "README.md").read_text()
+def check_docs(source: Path, mode: str) -> None:
+    """docs/benchmarks.md shows the recipe files verbatim, so what users copy is what this test runs."""
+    readme = (source / "docs" / "benchmarks.md").read_text()
     for name in RECIPES[mode]:
         text = (source / "examples/cluster" / name).read_text()
         if text not in readme:
-            fail(f"README.md does not show examples/cluster/{name} as it is")
+            fail(f"docs/benchmarks.md does not show examples/cluster/{name} as it is")
 
 
 def main() -> int:
     mode, bin_dir, source = sys.argv[1], Path(sys.argv[2]).resolve(), Path(sys.argv[3]).resolve()
     env = dict(os.environ, PATH=f"{bin_dir}:{os.environ['PATH']}", **SWEEP)
-    check_readme(source, mode)
+    check_docs(source, mode)
     work = workdir(source)
     try:
         result, sweep = {"slurm": slurm, "parallel": parallel, "resume": resume}[mode](work, env, source)
