@@ -1,30 +1,22 @@
 // libFuzzer target: the ROS map_server loader. The input is split at the first NUL byte into
 // the YAML and the image (PGM), both written as files, as map_server users ship them.
-#include <unistd.h>
-
 #include <algorithm>
 #include <cstddef>
 #include <cstdint>
 #include <filesystem>
-#include <fstream>
 #include <string>
 
 #include "faultnav/robot/error.hpp"
 #include "faultnav/scene/occupancy_grid.hpp"
+#include "fuzz_files.hpp"
 
 extern "C" int LLVMFuzzerTestOneInput(const std::uint8_t* data, std::size_t size) {
-  static const std::filesystem::path dir = [] {
-    auto d = std::filesystem::temp_directory_path() / ("faultnav_fuzz_map_" + std::to_string(::getpid()));
-    std::filesystem::create_directories(d);
-    return d;
-  }();
+  static const std::filesystem::path dir = faultnav::fuzz::process_directory("map");
   const auto* split = std::find(data, data + size, std::uint8_t{0});
-  {
-    std::ofstream yaml(dir / "map.yaml", std::ios::binary | std::ios::trunc);
-    yaml.write(reinterpret_cast<const char*>(data), split - data);
-    std::ofstream image(dir / "map.pgm", std::ios::binary | std::ios::trunc);
-    if (split != data + size) image.write(reinterpret_cast<const char*>(split + 1), data + size - split - 1);
-  }
+  const auto yaml_size = static_cast<std::size_t>(split - data);
+  const std::size_t separator = split == data + size ? 0 : 1;  // no NUL: an empty image
+  faultnav::fuzz::write_bytes(dir / "map.yaml", data, yaml_size);
+  faultnav::fuzz::write_bytes(dir / "map.pgm", split + separator, size - yaml_size - separator);
   try {
     const auto map = faultnav::load_occupancy_grid(dir / "map.yaml");
     (void)map;

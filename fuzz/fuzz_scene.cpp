@@ -1,26 +1,17 @@
 // libFuzzer target: the scene YAML loader (through a file, as users call it) and the world.
-#include <unistd.h>
-
 #include <cstddef>
 #include <cstdint>
 #include <filesystem>
-#include <fstream>
 #include <string>
 
 #include "faultnav/robot/error.hpp"
 #include "faultnav/scene/scenario.hpp"
+#include "fuzz_files.hpp"
 
 extern "C" int LLVMFuzzerTestOneInput(const std::uint8_t* data, std::size_t size) {
-  static const std::filesystem::path dir = [] {
-    auto d = std::filesystem::temp_directory_path() / ("faultnav_fuzz_scene_" + std::to_string(::getpid()));
-    std::filesystem::create_directories(d);
-    return d;
-  }();
+  static const std::filesystem::path dir = faultnav::fuzz::process_directory("scene");
   const auto path = dir / "scene.yaml";
-  {
-    std::ofstream out(path, std::ios::binary | std::ios::trunc);
-    out.write(reinterpret_cast<const char*>(data), static_cast<std::streamsize>(size));
-  }
+  faultnav::fuzz::write_bytes(path, data, size);
   try {
     faultnav::ScenarioOverrides overrides;
     overrides.validate_missions = false;  // checked below, against the default robot
