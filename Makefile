@@ -13,10 +13,12 @@ PYTHON ?= $(shell test -x /usr/bin/python3 && echo /usr/bin/python3 || echo pyth
 all: build
 
 deps:
-	@bash scripts/install-deps.sh
+	@bash scripts/install-deps.sh test
 
+# Everything: the libraries, the CLI, the tests, the benchmarks and the Python package.
 configure: deps
-	cmake -S . -B $(BUILD_DIR) -DCMAKE_BUILD_TYPE=Release $(CMAKE_FLAGS)
+	cmake -S . -B $(BUILD_DIR) -DCMAKE_BUILD_TYPE=Release -DFAULTNAV_BUILD_TESTS=ON -DFAULTNAV_BUILD_BENCHMARKS=ON -UFAULTNAV_BUILD_PYTHON \
+	  $(CMAKE_FLAGS)
 
 build: configure
 	cmake --build $(BUILD_DIR) -j$(JOBS)
@@ -48,7 +50,13 @@ consumer:
 	    $(PYTHON) $(CURDIR)/tests/consumer_python/check_install.py $(CURDIR)/$(BUILD_DIR)/stage; \
 	fi
 
-demo: build
+# The demo installs and builds only what it runs: the CLI and the libraries under it. A later
+# `make test` in the same build directory turns the tests back on and keeps what was built.
+demo:
+	@bash scripts/install-deps.sh demo
+	cmake -S . -B $(BUILD_DIR) -DCMAKE_BUILD_TYPE=Release -DFAULTNAV_BUILD_TESTS=OFF -DFAULTNAV_BUILD_BENCHMARKS=OFF \
+	  -DFAULTNAV_BUILD_PYTHON=OFF $(CMAKE_FLAGS)
+	cmake --build $(BUILD_DIR) -j$(JOBS) --target faultnav_cli
 	bash scripts/demo.sh $(BUILD_DIR)/cli/faultnav $(DEMO_OUT)
 
 # Unit tests under AddressSanitizer + UndefinedBehaviorSanitizer.

@@ -3,15 +3,22 @@
 # runs only then). Safe to call before every build.
 set -euo pipefail
 
-packages=(
+# `demo`: what building and running the CLI needs; `test` (the default): that, and what the
+# tests, benchmarks, references and the Python package need.
+set_name=${1:-test}
+demo_packages=(
   build-essential cmake pkg-config
   libeigen3-dev libyaml-cpp-dev libfmt-dev libcli11-dev nlohmann-json3-dev
   libompl-dev libfcl-dev libccd-dev libassimp-dev libcairo2-dev libpolyclipping-dev libsdformat-dev libtinyxml2-dev
   # Debian's OMPL CMake config names these Boost libraries without depending on them.
   libboost-serialization-dev libboost-filesystem-dev libboost-system-dev
+)
+test_packages=(
   libgtest-dev libgmock-dev libbenchmark-dev
   # GPL reference implementation: tests and benchmarks only, never linked into the library.
   libfuzzylite-dev
+  # The Octave fuzzy-logic-toolkit's evalfis: the reference for Octave's .fis hedges (tests only).
+  octave-fuzzy-logic-toolkit
   # ompl_benchmark_statistics: turns `faultnav bench` logs into Planner Arena's database (tested).
   ompl-demos python3
   # The Python package (pybind11) and its tests and examples.
@@ -19,6 +26,11 @@ packages=(
   # The cluster recipes' tests: a throw-away Slurm cluster, and GNU parallel.
   slurm-wlm munge parallel
 )
+case "$set_name" in
+  demo) packages=("${demo_packages[@]}") ;;
+  test) packages=("${demo_packages[@]}" "${test_packages[@]}") ;;
+  *) echo "install-deps: unknown set '$set_name' (demo or test)" >&2; exit 2 ;;
+esac
 
 missing=()
 for p in "${packages[@]}"; do

@@ -87,7 +87,14 @@ endif()
 # fuzzylite is GPL: the reference in tests and benchmarks only, never linked into the library.
 find_package(PkgConfig REQUIRED)
 pkg_check_modules(FUZZYLITE REQUIRED IMPORTED_TARGET fuzzylite)
-faultnav_add_test(test_fuzzy SOURCES test_fuzzy.cpp LIBS faultnav::fuzzy PkgConfig::FUZZYLITE)
+faultnav_add_test(test_fuzzy SOURCES test_fuzzy.cpp test_fuzzy_hedges.cpp LIBS faultnav::fuzzy PkgConfig::FUZZYLITE fmt::fmt)
+# `fis eval` against the Octave fuzzy-logic-toolkit's evalfis on random hedged systems (its
+# tip calculator is also checked in test_fuzzy against stored evalfis values); exit 77 without Octave.
+if(FAULTNAV_BUILD_CLI AND Python_Interpreter_FOUND AND NOT FAULTNAV_SANITIZE)
+  add_test(NAME octave.evalfis
+           COMMAND ${Python_EXECUTABLE} ${CMAKE_CURRENT_SOURCE_DIR}/octave/check_evalfis.py $<TARGET_FILE:faultnav_cli> 10 200)
+  set_tests_properties(octave.evalfis PROPERTIES LABELS reference SKIP_RETURN_CODE 77 TIMEOUT 300)
+endif()
 faultnav_add_test(test_planner SOURCES test_closed_loop.cpp test_route_tracker.cpp test_safety_guard.cpp
   LIBS faultnav::planner)
 faultnav_add_test(test_ompl

@@ -162,6 +162,19 @@ TEST(Cli, FisEvalPrintsFullPrecisionRows) {
   EXPECT_EQ(run("fis eval " + source("tests/data/garbage.stl") + " < /dev/null").exit_code, 2);
 }
 
+// The Octave toolkit's example as it ships: hedged rules read, written back with the hedges,
+// and evaluated as Octave's evalfis gives at (1, 1) and (10, 10) (tests/data/octave/).
+TEST(Cli, FisShowAndEvalOctaveHedges) {
+  const std::string fis = source("tests/data/octave/sugeno_tip_calculator.fis");
+  const auto shown = run("fis show " + fis);
+  ASSERT_EQ(shown.exit_code, 0) << shown.out;
+  EXPECT_NE(shown.out.find("1.30 1.30, 1.30 1.20 1 (1) : 1"), std::string::npos) << shown.out;
+  EXPECT_NE(shown.out.find("2.40 2.40, 3 3.20 3.30 (1) : 1"), std::string::npos) << shown.out;
+  const auto evaluated = shell("printf '1 1\\n10 10\\n' | " + std::string(FAULTNAV_CLI) + " fis eval " + fis);
+  ASSERT_EQ(evaluated.exit_code, 0) << evaluated.out;
+  EXPECT_EQ(evaluated.out.substr(0, evaluated.out.find('\n')), "10 10 12.5");
+}
+
 std::size_t count(const std::string& text, const std::string& what) {
   std::size_t n = 0;
   for (auto pos = text.find(what); pos != std::string::npos; pos = text.find(what, pos + 1)) ++n;

@@ -236,19 +236,32 @@ FuzzyOutput read_output(const FisParser& p, int o, int num_inputs) {
   });
 }
 
-// Whitespace-separated integer term indices ("1 -2 0").
-std::vector<int> read_indices(const FisParser& p, const std::string& part, int line, const char* what) {
-  std::vector<int> v;
+struct TermIndices {
+  std::vector<int> indices;
+  std::vector<double> hedges;  // empty when none is hedged
+};
+
+// Whitespace-separated term indices ("1 -2.3 0"): the whole part names the term (negative =
+// NOT), the fraction rounded to two digits is Octave's hedge, a tenth of its exponent.
+TermIndices read_indices(const FisParser& p, const std::string& part, int line, const char* what) {
+  TermIndices out;
   std::istringstream in(part);
   std::string item;
+  bool hedged = false;
   while (in >> item) {
     const double d = p.number(item, line, what);
-    if (d != std::floor(d) || std::abs(d) > 1e6) {
-      p.fail(line, fmt::format("{} index '{}' is not an integer term index", what, item));
+    const double whole = std::trunc(std::abs(d));
+    const double hundredths = std::round(100.0 * (std::abs(d) - whole));
+    if (whole > 1e6 || hundredths >= 100.0) {
+      p.fail(line, fmt::format("{} index '{}' is not a term index (with a two-digit hedge fraction)", what, item));
     }
-    v.push_back(static_cast<int>(d));
+    const int index = static_cast<int>(whole);
+    out.indices.push_back(d < 0 ? -index : index);
+    out.hedges.push_back(index == 0 ? hedge::none : hundredths / 10.0);  // Octave ignores a hedge on 0
+    hedged = hedged || out.hedges.back() != hedge::none;
   }
-  return v;
+  if (!hedged) out.hedges.clear();
+  return out;
 }
 
 // "a1 a2 ..., c1 c2 ... (w) : k"
@@ -263,8 +276,12 @@ FuzzyRule read_rule(const FisParser& p, const Line& line, int num_inputs, int nu
     p.fail(line.number, fmt::format("rule '{}' must look like 'a1 a2, c1 (weight) : connection'", t));
   }
   FuzzyRule rule;
-  rule.antecedents = read_indices(p, t.substr(0, comma), line.number, "antecedent");
-  rule.consequents = read_indices(p, t.substr(comma + 1, open - comma - 1), line.number, "consequent");
+  auto antecedents = read_indices(p, t.substr(0, comma), line.number, "antecedent");
+  auto consequents = read_indices(p, t.substr(comma + 1, open - comma - 1), line.number, "consequent");
+  rule.antecedents = std::move(antecedents.indices);
+  rule.antecedent_hedges = std::move(antecedents.hedges);
+  rule.consequents = std::move(consequents.indices);
+  rule.consequent_hedges = std::move(consequents.hedges);
   rule.weight = p.number(trim(t.substr(open + 1, close - open - 1)), line.number, "weight");
   const double connection = p.number(trim(t.substr(colon + 1)), line.number, "connection");
   if (connection != 1.0 && connection != 2.0) p.fail(line.number, "connection must be 1 (AND) or 2 (OR)");
@@ -274,6 +291,12 @@ FuzzyRule read_rule(const FisParser& p, const Line& line, int num_inputs, int nu
     p.fail(line.number, fmt::format("rule needs {} antecedents and {} consequents", num_inputs, num_outputs));
   }
   return rule;
+}
+
+// A term index as Octave writes it: "2", "-2", "1.3" (extremely), "-1.05" (not somewhat).
+std::string format_index(int index, double hedge_exponent) {
+  if (hedge_exponent == hedge::none) return fmt::format("{}", index);
+  return fmt::format("{}{:.2f}", index < 0 ? "-" : "", std::abs(index) + hedge_exponent / 10.0);
 }
 
 }  // namespace
@@ -335,9 +358,11 @@ std::string format_fis(const SugenoSystem& s) {
   out += "\n[Rules]\n";
   for (const auto& r : s.rules) {
     std::string line;
-    for (const int a : r.antecedents) line += fmt::format("{} ", a);
+    for (std::size_t i = 0; i < r.antecedents.size(); ++i)
+      line += fmt::format("{} ", format_index(r.antecedents[i], r.antecedent_hedge(i)));
     line.back() = ',';
-    for (const int c : r.consequents) line += fmt::format(" {}", c);
+    for (std::size_t o = 0; o < r.consequents.size(); ++o)
+      line += fmt::format(" {}", format_index(r.consequents[o], r.consequent_hedge(o)));
     line += fmt::format(" ({}) : {}\n", num(r.weight), r.use_or ? 2 : 1);
     out += line;
   }

@@ -10,151 +10,6 @@
 #include "faultnav/robot/error.hpp"
 
 namespace faultnav {
-namespace {
-
-void validate_terms(const FuzzyInput& input, std::string_view source) {
-  for (const auto& mf : input.terms) {
-    const auto where = fmt::format("{}: input '{}' term '{}'", source, input.name, mf.name);
-    if (mf.params.size() != parameter_count(mf.kind)) {
-      throw Error(fmt::format("{}: {} needs {} parameters, got {}", where, to_string(mf.kind), parameter_count(mf.kind),
-                              mf.params.size()));
-    }
-    for (const double v : mf.params) {
-      if (!std::isfinite(v)) throw Error(fmt::format("{}: parameters must be finite", where));
-    }
-    const auto& p = mf.params;
-    bool ok = true;
-    switch (mf.kind) {
-      case MembershipKind::trimf: ok = p[0] <= p[1] && p[1] <= p[2] && p[0] < p[2]; break;
-      case MembershipKind::trapmf: ok = p[0] <= p[1] && p[1] <= p[2] && p[2] <= p[3] && p[0] < p[3]; break;
-      case MembershipKind::gaussmf: ok = p[0] != 0.0; break;
-      case MembershipKind::gauss2mf: ok = p[0] != 0.0 && p[2] != 0.0; break;
-      case MembershipKind::gbellmf: ok = p[0] != 0.0; break;
-      case MembershipKind::smf:
-      case MembershipKind::zmf: ok = p[0] < p[1]; break;
-      case MembershipKind::pimf: ok = p[0] < p[1] && p[2] < p[3]; break;
-      case MembershipKind::rampmf: ok = p[0] != p[1]; break;
-      default: break;
-    }
-    if (!ok)
-      throw Error(
-          fmt::format("{}: parameters {} are not ordered/valid for {}", where, fmt::join(p, " "), to_string(mf.kind)));
-  }
-}
-
-}  // namespace
-
-namespace {
-constexpr std::array<std::string_view, 7> kAndNames{"min",
-                                                    "prod",
-                                                    "algebraic_product",
-                                                    "einstein_product",
-                                                    "hamacher_product",
-                                                    "bounded_difference",
-                                                    "drastic_product"};
-constexpr std::array<std::string_view, 7> kOrNames{"max",          "probor",      "algebraic_sum", "einstein_sum",
-                                                   "hamacher_sum", "bounded_sum", "drastic_sum"};
-
-template <typename Method, std::size_t N>
-std::optional<Method> parse_method(const std::array<std::string_view, N>& names, std::string_view name) {
-  for (std::size_t i = 0; i < N; ++i) {
-    if (names[i] == name) return static_cast<Method>(i);
-  }
-  return std::nullopt;
-}
-}  // namespace
-
-std::string_view to_string(AndMethod method) {
-  return kAndNames.at(static_cast<std::size_t>(method));
-}
-std::string_view to_string(OrMethod method) {
-  return kOrNames.at(static_cast<std::size_t>(method));
-}
-std::optional<AndMethod> parse_and_method(std::string_view name) {
-  return parse_method<AndMethod>(kAndNames, name);
-}
-std::optional<OrMethod> parse_or_method(std::string_view name) {
-  return parse_method<OrMethod>(kOrNames, name);
-}
-
-double conjunction(AndMethod method, double a, double b) {
-  switch (method) {
-    case AndMethod::min: return std::min(a, b);
-    case AndMethod::prod:
-    case AndMethod::algebraic_product: return a * b;
-    case AndMethod::einstein_product: return (a * b) / (2.0 - (a + b - a * b));
-    case AndMethod::hamacher_product: return a + b == 0.0 ? 0.0 : (a * b) / (a + b - a * b);
-    case AndMethod::bounded_difference: return std::max(0.0, a + b - 1.0);
-    case AndMethod::drastic_product: return std::max(a, b) == 1.0 ? std::min(a, b) : 0.0;
-  }
-  return 0.0;
-}
-
-double disjunction(OrMethod method, double a, double b) {
-  switch (method) {
-    case OrMethod::max: return std::max(a, b);
-    case OrMethod::probor:
-    case OrMethod::algebraic_sum: return a + b - a * b;
-    case OrMethod::einstein_sum: return (a + b) / (1.0 + a * b);
-    case OrMethod::hamacher_sum: {
-      // As the dual of the product, 1 − T(1 − a, 1 − b): the textbook (a + b − 2ab) / (1 − ab)
-      // cancels catastrophically near a or b = 1 (S(1 − ε, 1) comes out 2 or 0.5, not 1).
-      const double x = 1.0 - a, y = 1.0 - b;
-      return x + y == 0.0 ? 1.0 : 1.0 - (x * y) / (x + y - x * y);
-    }
-    case OrMethod::bounded_sum: return std::min(1.0, a + b);
-    case OrMethod::drastic_sum: return std::min(a, b) == 0.0 ? std::max(a, b) : 1.0;
-  }
-  return 1.0;
-}
-
-void validate(const SugenoSystem& s, std::string_view source) {
-  if (s.inputs.empty()) throw Error(fmt::format("{}: the system has no inputs", source));
-  if (s.outputs.empty()) throw Error(fmt::format("{}: the system has no outputs", source));
-  for (const auto& in : s.inputs) {
-    if (!(std::isfinite(in.range_min) && std::isfinite(in.range_max) && in.range_min < in.range_max)) {
-      throw Error(fmt::format("{}: input '{}' Range must be finite with min < max", source, in.name));
-    }
-    // An input without terms (MATLAB's NumMFs=0) only feeds linear outputs; rules name it 0.
-    validate_terms(in, source);
-  }
-  for (const auto& out : s.outputs) {
-    if (!(std::isfinite(out.range_min) && std::isfinite(out.range_max) && out.range_min <= out.range_max)) {
-      throw Error(fmt::format("{}: output '{}' Range must be finite with min <= max", source, out.name));
-    }
-    for (const auto& t : out.terms) {
-      const std::size_t want = t.linear ? s.inputs.size() + 1 : 1;
-      if (t.coefficients.size() != want) {
-        throw Error(fmt::format("{}: output '{}' term '{}' ({}) needs {} parameters, got {}", source, out.name, t.name,
-                                t.linear ? "linear" : "constant", want, t.coefficients.size()));
-      }
-      for (const double v : t.coefficients) {
-        if (!std::isfinite(v))
-          throw Error(fmt::format("{}: output '{}' term '{}' has a non-finite parameter", source, out.name, t.name));
-      }
-    }
-  }
-  for (std::size_t r = 0; r < s.rules.size(); ++r) {
-    const auto& rule = s.rules[r];
-    const auto where = fmt::format("{}: rule {}", source, r + 1);
-    if (rule.antecedents.size() != s.inputs.size() || rule.consequents.size() != s.outputs.size()) {
-      throw Error(fmt::format("{}: needs {} input and {} output indices", where, s.inputs.size(), s.outputs.size()));
-    }
-    for (std::size_t i = 0; i < s.inputs.size(); ++i) {
-      if (std::abs(static_cast<long long>(rule.antecedents[i])) > static_cast<long long>(s.inputs[i].terms.size())) {
-        throw Error(fmt::format("{}: input {} names term {}, but '{}' has {}", where, i + 1, rule.antecedents[i],
-                                s.inputs[i].name, s.inputs[i].terms.size()));
-      }
-    }
-    for (std::size_t o = 0; o < s.outputs.size(); ++o) {
-      if (rule.consequents[o] < 0 || rule.consequents[o] > static_cast<int>(s.outputs[o].terms.size())) {
-        throw Error(fmt::format("{}: output {} names term {}, but '{}' has {}", where, o + 1, rule.consequents[o],
-                                s.outputs[o].name, s.outputs[o].terms.size()));
-      }
-    }
-    if (!(rule.weight >= 0.0 && rule.weight <= 1.0)) throw Error(fmt::format("{}: weight must be in [0, 1]", where));
-  }
-}
 
 SugenoEngine::SugenoEngine(SugenoSystem system) : system_(std::move(system)) {
   validate(system_, system_.name.empty() ? "fuzzy system" : system_.name);
@@ -195,22 +50,7 @@ SugenoEngine::SugenoEngine(SugenoSystem system) : system_(std::move(system)) {
     }
     sorted_supports_.push_back(std::move(ss));
   }
-  std::vector<std::size_t> first_output_term;
-  for (const auto& out : system_.outputs) {
-    first_output_term.push_back(output_terms_.size());
-    for (const auto& t : out.terms) {
-      output_terms_.push_back({t.linear, t.coefficients.back(), linear_coefficients_.size()});
-      if (t.linear)
-        linear_coefficients_.insert(linear_coefficients_.end(), t.coefficients.begin(), t.coefficients.end());
-    }
-  }
-  for (const auto& rule : system_.rules) {
-    rule_weight_.push_back(rule.weight);
-    for (std::size_t o = 0; o < system_.outputs.size(); ++o) {
-      const int c = rule.consequents[o];
-      consequent_.push_back(c == 0 ? -1 : static_cast<int>(first_output_term[o]) + c - 1);
-    }
-  }
+  compile_consequents();
   std::size_t tuples = 1;
   for (std::size_t i = n; i-- > 0;) {
     radix_[i] = system_.inputs[i].terms.size() + 1;
@@ -223,8 +63,10 @@ SugenoEngine::SugenoEngine(SugenoSystem system) : system_(std::move(system)) {
   std::vector<std::vector<std::size_t>> buckets(tuples <= kMaxTuples ? tuples : 0);
   for (std::size_t r = 0; r < system_.rules.size(); ++r) {
     const auto& rule = system_.rules[r];
-    const bool indexable = !buckets.empty() && !rule.use_or &&
-                           std::all_of(rule.antecedents.begin(), rule.antecedents.end(), [](int a) { return a >= 0; });
+    const bool indexable =
+        !buckets.empty() && !rule.use_or &&
+        std::all_of(rule.antecedents.begin(), rule.antecedents.end(), [](int a) { return a >= 0; }) &&
+        std::all_of(rule.antecedent_hedges.begin(), rule.antecedent_hedges.end(), [](double h) { return h == 0.0; });
     if (!indexable) {
       scanned_rules_.push_back(r);
       continue;
@@ -239,6 +81,36 @@ SugenoEngine::SugenoEngine(SugenoSystem system) : system_(std::move(system)) {
   bucket_start_.assign(buckets.size() + 1, 0);
   for (std::size_t k = 0; k < buckets.size(); ++k) bucket_start_[k + 1] = bucket_start_[k] + buckets[k].size();
   for (const auto& b : buckets) bucket_rules_.insert(bucket_rules_.end(), b.begin(), b.end());
+}
+
+void SugenoEngine::compile_consequents() {
+  std::vector<std::size_t> first_output_term;
+  for (const auto& out : system_.outputs) {
+    first_output_term.push_back(output_terms_.size());
+    for (const auto& t : out.terms) {
+      output_terms_.push_back({t.linear, t.coefficients.back(), linear_coefficients_.size()});
+      if (t.linear)
+        linear_coefficients_.insert(linear_coefficients_.end(), t.coefficients.begin(), t.coefficients.end());
+    }
+  }
+  for (const auto& rule : system_.rules) {
+    rule_weight_.push_back(rule.weight);
+    bool modifies = false;
+    for (std::size_t o = 0; o < system_.outputs.size(); ++o) {
+      const int c = std::abs(rule.consequents[o]);
+      consequent_.push_back(c == 0 ? -1 : static_cast<int>(first_output_term[o]) + c - 1);
+      consequent_hedge_.push_back(rule.consequent_hedge(o));
+      consequent_negated_.push_back(rule.consequents[o] < 0 ? 1 : 0);
+      modifies = modifies || consequent_hedge_.back() != hedge::none || consequent_negated_.back() != 0;
+    }
+    rule_modifies_consequent_.push_back(modifies ? 1 : 0);
+  }
+}
+
+// The Octave toolkit's singleton height of a hedged or negated consequent.
+double SugenoEngine::consequent_height(std::size_t rule_output, double strength) const {
+  const double height = apply_consequent_hedge(strength, consequent_hedge_[rule_output]);
+  return consequent_negated_[rule_output] != 0 ? 1.0 - height : height;
 }
 
 double SugenoEngine::evaluate(span<const double> inputs) const {
@@ -352,9 +224,11 @@ void SugenoEngine::fire(std::size_t rule, double strength, Workspace& ws) const 
   if (w == 0.0) return;
   const std::size_t n = system_.inputs.size();
   const std::size_t m = system_.outputs.size();
+  const bool modified = rule_modifies_consequent_[rule] != 0;
   for (std::size_t o = 0; o < m; ++o) {
     const int c = consequent_[rule * m + o];
     if (c < 0) continue;
+    const double height = modified ? consequent_height(rule * m + o, w) : w;
     const CompiledOutputTerm& term = output_terms_[static_cast<std::size_t>(c)];
     double z = term.constant;
     if (term.linear) {
@@ -363,8 +237,8 @@ void SugenoEngine::fire(std::size_t rule, double strength, Workspace& ws) const 
       for (std::size_t i = 0; i < n; ++i) z += k[i] * ws.x[i];
       z += k[n];
     }
-    ws.numerator[o] += w * z;
-    ws.denominator[o] += w;
+    ws.numerator[o] += height * z;
+    ws.denominator[o] += height;
   }
 }
 
@@ -433,7 +307,7 @@ void SugenoEngine::fire_indexed_rules(Workspace& ws) const {
   }
 }
 
-// Scanned rules: OR, negations, or tables too large to index.
+// Scanned rules: OR, negations, hedges, or tables too large to index.
 void SugenoEngine::fire_scanned_rules(Workspace& ws) const {
   for (const std::size_t r : scanned_rules_) {
     const auto& rule = system_.rules[r];
@@ -443,8 +317,9 @@ void SugenoEngine::fire_scanned_rules(Workspace& ws) const {
       const int a = rule.antecedents[i];
       if (a == 0) continue;
       any_term = true;
-      double v = ws.mu[term_offset_[i] + static_cast<std::size_t>(std::abs(a)) - 1];
-      if (a < 0) v = 1.0 - v;
+      double v = apply_antecedent_hedge(ws.mu[term_offset_[i] + static_cast<std::size_t>(std::abs(a)) - 1],
+                                        rule.antecedent_hedge(i));
+      if (a < 0) v = 1.0 - v;  // after the hedge, as Octave's evalmf
       strength =
           rule.use_or ? disjunction(system_.or_method, strength, v) : conjunction(system_.and_method, strength, v);
     }

@@ -1,14 +1,15 @@
 #pragma once
 //! Zero- and first-order Sugeno fuzzy inference, as MATLAB's evalfis computes it.
 //!
-//! Rule firing: AND by min or product, OR by max or probabilistic OR, negated antecedents
-//! (1 − μ) and "don't care" (0), times the rule weight. Output: weighted average (wtaver) or
-//! weighted sum (wtsum) of the rule outputs (constant, or linear in the inputs). Inputs are
-//! saturated to their ranges, as current MATLAB does. When no rule fires the output is the
-//! middle of its range, as MATLAB's evalfis returns (with a warning there).
+//! Rule firing: AND by min or product, OR by max or probabilistic OR (or the Octave toolkit's
+//! T- and S-norms), negated antecedents (1 − μ), Octave's hedges and "don't care" (0), times
+//! the rule weight; consequents may be hedged or negated as the Octave toolkit evaluates them. Output: weighted average
+//! (wtaver) or weighted sum (wtsum) of the rule outputs (constant, or linear in the inputs). Inputs are saturated to
+//! their ranges, as current MATLAB does. When no rule fires the output is the middle of its range, as MATLAB's evalfis
+//! returns (with a warning there).
 //!
-//! Evaluation does not visit every rule: rules with AND, no negation and no rule-dependent
-//! structure are indexed by their term tuple, and only the tuples of terms whose μ > 0 are
+//! Evaluation does not visit every rule: rules with AND, no negation, no antecedent hedge and
+//! no rule-dependent structure are indexed by their term tuple, and only the tuples of terms whose μ > 0 are
 //! looked up (with triangle/trapezoid terms, at most 2 per input fire). Other rules are
 //! evaluated one by one.
 
@@ -43,12 +44,41 @@ struct FuzzyOutput {
   std::vector<SugenoTerm> terms;
 };
 
+//! Octave's hedges, as exponents: a term's degree μ becomes μ^e in an antecedent, a rule's
+//! strength w becomes w^(1/e) in a Sugeno consequent, then NOT (1 − ·) where the index is
+//! negative; 0 = no hedge. A .fis index carries e/10 as its fraction: 1.05 somewhat term 1
+//! (e = 0.5), 1.2 very (2), 1.3 extremely (3), 1.4 very very (4); any two-digit fraction f
+//! gives e = 10 f, so e is a multiple of 0.1 below 10.
+namespace hedge {
+inline constexpr double none = 0.0;
+inline constexpr double somewhat = 0.5;
+inline constexpr double very = 2.0;
+inline constexpr double extremely = 3.0;
+inline constexpr double very_very = 4.0;
+}  // namespace hedge
+
 struct FuzzyRule {
   std::vector<int> antecedents;  //!< per input: term index 1…n, 0 = don't care, −k = NOT term k
-  std::vector<int> consequents;  //!< per output: term index 1…n, 0 = none (MATLAB's 1-based)
+  std::vector<int> consequents;  //!< per output: term index 1…n, 0 = none, −k = NOT term k (1-based)
   double weight = 1.0;
   bool use_or = false;  //!< connection: false = AND (1), true = OR (2)
+  //! Per input, the hedge exponent of its term (see faultnav::hedge); empty = no hedges.
+  std::vector<double> antecedent_hedges;
+  //! Per output, the hedge exponent of its term; empty = no hedges.
+  std::vector<double> consequent_hedges;
+
+  [[nodiscard]] double antecedent_hedge(std::size_t input) const {
+    return antecedent_hedges.empty() ? hedge::none : antecedent_hedges[input];
+  }
+  [[nodiscard]] double consequent_hedge(std::size_t output) const {
+    return consequent_hedges.empty() ? hedge::none : consequent_hedges[output];
+  }
 };
+
+//! μ under the antecedent hedge `exponent` (μ^e; μ itself for 0).
+[[nodiscard]] double apply_antecedent_hedge(double degree, double exponent);
+//! A rule's strength under the consequent hedge `exponent` (w^(1/e); w itself for 0).
+[[nodiscard]] double apply_consequent_hedge(double strength, double exponent);
 
 //! MATLAB's AND methods (min, prod) and the Octave fuzzy-logic-toolkit's T-norms.
 enum class AndMethod {
@@ -114,6 +144,8 @@ class SugenoEngine {
   [[nodiscard]] double membership(std::size_t term, double x) const;
   void fuzzify(span<const double> raw_inputs, Workspace& ws) const;
   void fire(std::size_t rule, double strength, Workspace& ws) const;
+  [[nodiscard]] double consequent_height(std::size_t rule_output, double strength) const;
+  void compile_consequents();
   bool collect_firing_terms(std::size_t input, std::size_t& used, Workspace& ws) const;
   void fire_indexed_rules(Workspace& ws) const;
   void fire_scanned_rules(Workspace& ws) const;
@@ -145,6 +177,10 @@ class SugenoEngine {
   std::vector<double> linear_coefficients_;
   std::vector<int> consequent_;  // rule × output → index into output_terms_, −1 = none
   std::vector<double> rule_weight_;
+  // Hedged or negated consequents (Octave): per rule whether any, per rule × output how.
+  std::vector<char> rule_modifies_consequent_;
+  std::vector<double> consequent_hedge_;
+  std::vector<char> consequent_negated_;
   // Inputs whose terms are all trimf/trapmf with supports ordered alike at both ends: the
   // firing terms are a contiguous run found by binary search, so others are not evaluated.
   struct SortedSupports {
