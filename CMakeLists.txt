@@ -6,6 +6,9 @@ option(FAULTNAV_BUILD_BENCHMARKS "Build the Google Benchmark binaries" ${PROJECT
 option(FAULTNAV_BUILD_CLI "Build the faultnav command-line tool" ${PROJECT_IS_TOP_LEVEL})
 option(FAULTNAV_SANITIZE "Build with -fsanitize=address,undefined" OFF)
 option(FAULTNAV_BUILD_FUZZERS "Build the libFuzzer targets in fuzz/ (clang)" OFF)
+# Each library (and the CLI's) compiled as one translation unit: its sources share the parse of
+# OMPL, Eigen and Boost headers, which is most of a build (make demo: 218 s -> see docs/ci.md).
+option(FAULTNAV_UNITY_BUILD "Compile each faultnav library as one translation unit" ON)
 # Shared by default: a shared library keeps its private dependencies (FCL, assimp, cairo,
 # yaml-cpp) out of what find_package(faultnav) asks of a consumer.
 option(BUILD_SHARED_LIBS "Build the faultnav libraries as shared libraries" ON)
@@ -29,7 +32,7 @@ configure_file(cmake/version.hpp.in ${PROJECT_BINARY_DIR}/include/faultnav/versi
 install(FILES ${PROJECT_BINARY_DIR}/include/faultnav/version.hpp DESTINATION ${CMAKE_INSTALL_INCLUDEDIR}/faultnav)
 
 # Modules in dependency order: each links only those before it.
-set(FAULTNAV_MODULES robot collision scene fuzzy planner ompl)
+set(FAULTNAV_MODULES core robot collision scene fuzzy planner ompl)
 foreach(module IN LISTS FAULTNAV_MODULES)
   add_subdirectory(${module})
 endforeach()
@@ -40,7 +43,7 @@ add_library(faultnav::faultnav ALIAS faultnav)
 target_include_directories(faultnav INTERFACE $<BUILD_INTERFACE:${PROJECT_SOURCE_DIR}/include>
                                               $<INSTALL_INTERFACE:${CMAKE_INSTALL_INCLUDEDIR}>)
 install(FILES include/faultnav/faultnav.hpp DESTINATION ${CMAKE_INSTALL_INCLUDEDIR}/faultnav)
-target_link_libraries(faultnav INTERFACE faultnav::robot faultnav::collision faultnav::scene faultnav::fuzzy
+target_link_libraries(faultnav INTERFACE faultnav::core faultnav::robot faultnav::collision faultnav::scene faultnav::fuzzy
                                          faultnav::planner faultnav::ompl)
 
 if(FAULTNAV_BUILD_CLI)

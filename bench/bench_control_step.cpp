@@ -12,6 +12,7 @@
 #include "faultnav/ompl/hybrid_planner.hpp"
 #include "faultnav/ompl/ompl_problem.hpp"
 #include "faultnav/planner/closed_loop.hpp"
+#include "faultnav/planner/safety_guard.hpp"
 
 namespace {
 
@@ -36,20 +37,37 @@ struct Paper : LoadedScene {
   Paper() : LoadedScene("paper.yaml") {}
 };
 
+// Args: 0 no fault, 1 wheels 2+4 failed; then 0 without the safety layer, 1 with it (as the
+// closed loop calls it: the command, then up to `halvings` halved commands, checked).
 void BM_ControlStep(benchmark::State& state) {
   const Paper p;
   // Replay the states of a real run so the step sees free space, walls and turns.
   RunOptions options;
-  const RunResult run = run_closed_loop(p.model, p.world, p.rules, p.scenario.missions[0],
-                                        FaultSet::parse(state.range(0) ? "24" : "none"), {}, options);
+  const FaultSet faults = FaultSet::parse(state.range(0) ? "24" : "none");
+  const RunResult run = run_closed_loop(p.model, p.world, p.rules, p.scenario.missions[0], faults, {}, options);
   FaultTolerantController controller(p.model, p.rules, options.controller, &p.world);
-  controller.set_known_faults(FaultSet::parse(state.range(0) ? "24" : "none"));
+  controller.set_known_faults(faults);
+  const SafetyGuard guard(p.model, p.world, options.safety);  // as the closed loop builds it
+  const bool guarded = state.range(1) != 0;
   const Eigen::Vector2d goal = p.scenario.missions[0].goal;
   std::size_t i = 0;
+  std::size_t withheld = 0;
   for (auto _ : state) {
     const RobotState& s = run.trajectory[i++ % run.trajectory.size()].state;
     const NearestObstacle nearest = p.world.nearest(s.pose);
-    const ControlCommand cmd = controller.compute(s, goal, nearest);
+    ControlCommand cmd = controller.compute(s, goal, nearest);
+    if (guarded) {
+      int halving = 0;
+      while (halving <= options.safety.halvings &&
+             !guard.command_is_safe(s, cmd.torques_Nm, faults, options.control_period_s, nearest.distance_m)) {
+        cmd.torques_Nm *= 0.5;
+        ++halving;
+      }
+      if (halving > options.safety.halvings) {
+        cmd.torques_Nm.setZero();
+        ++withheld;
+      }
+    }
     RobotState next = s;
     for (int k = 0; k < 2; ++k) {
       next = integrate_rk4(p.model, next, cmd.torques_Nm, 0.01);
@@ -57,19 +75,24 @@ void BM_ControlStep(benchmark::State& state) {
     }
     benchmark::DoNotOptimize(next);
   }
-  state.SetLabel(state.range(0) ? "faults 24" : "no fault");
+  state.counters["withheld"] = static_cast<double>(withheld) / static_cast<double>(std::max<std::size_t>(i, 1));
+  state.SetLabel(std::string(state.range(0) ? "faults 24" : "no fault") + (guarded ? ", guard on" : ", guard off"));
 }
-BENCHMARK(BM_ControlStep)->Arg(0)->Arg(1)->Unit(benchmark::kMicrosecond);
+BENCHMARK(BM_ControlStep)->ArgsProduct({{0, 1}, {0, 1}})->Unit(benchmark::kMicrosecond);
 
+// The whole paper run (no fault), with and without the safety layer (arg 1 / 0); the layer is
+// switched off here only, as a benchmark switch.
 void BM_WholeRun(benchmark::State& state) {
   const Paper p;
   RunOptions options;
   options.record_trajectory = false;
+  options.safety.enabled = state.range(0) != 0;
   for (auto _ : state) {
     benchmark::DoNotOptimize(run_closed_loop(p.model, p.world, p.rules, p.scenario.missions[0], {}, {}, options));
   }
+  state.SetLabel(state.range(0) ? "guard on" : "guard off");
 }
-BENCHMARK(BM_WholeRun)->Unit(benchmark::kMillisecond);
+BENCHMARK(BM_WholeRun)->Arg(0)->Arg(1)->Unit(benchmark::kMillisecond);
 
 void BM_WholeRunRecorded(benchmark::State& state) {
   const Paper p;

@@ -15,8 +15,8 @@
 
 #include <CLI/CLI.hpp>
 
-#include "faultnav/robot/error.hpp"
-#include "faultnav/robot/text_input.hpp"
+#include "faultnav/core/error.hpp"
+#include "faultnav/core/text_input.hpp"
 
 namespace faultnav::cli {
 RobotParameters robot_from_option(const std::string& robot_file) {

@@ -8,7 +8,7 @@
 #include <string>
 #include <vector>
 
-#include "faultnav/robot/data_dir.hpp"
+#include "faultnav/core/data_dir.hpp"
 #include "faultnav/robot/fault_detection.hpp"
 #include "faultnav/robot/mecanum_dynamics.hpp"
 #include "faultnav/robot/robot_parameters.hpp"

@@ -27,9 +27,9 @@
 
 #include "bench.hpp"
 #include "commands.hpp"
+#include "faultnav/core/error.hpp"
+#include "faultnav/core/text_input.hpp"
 #include "faultnav/ompl/planner_benchmark.hpp"
-#include "faultnav/robot/error.hpp"
-#include "faultnav/robot/text_input.hpp"
 #include "plot.hpp"
 #include "run_support.hpp"
 
@@ -240,7 +240,7 @@ SummaryRow summarize(const std::string& name, const ExperimentRecord& e, const P
   return row;
 }
 
-constexpr const char* kMarkdownHeader =
+constexpr const char* kBenchMarkdownHeader =
     "| experiment | faults | planner | runs | solved | executes under faults | median time [s] | "
     "median time, solved [s] | median path [m] | median min clearance [m] | median effort [N²m²s] | "
     "median time to goal [s] | collisions | time, solved: quartiles [s] |\n"
@@ -256,7 +256,7 @@ std::string markdown_row(const SummaryRow& r) {
       std::isfinite(r.q25_solved_time) ? fmt::format("{:.3g}–{:.3g}", r.q25_solved_time, r.q75_solved_time) : "-");
 }
 
-constexpr const char* kCsvHeader =
+constexpr const char* kBenchCsvHeader =
     "experiment,map,faults,state,planner,log_name,runs,solved,executes_under_faults,median_time_s,"
     "median_solved_time_s,median_path_length_m,median_min_clearance_m,median_control_effort,"
     "median_time_to_goal_s,collisions,q25_solved_time_s,q75_solved_time_s,parameters\n";
@@ -337,8 +337,8 @@ nlohmann::json write_results(const std::filesystem::path& out, bool print) {
       total_runs += p.runs.size();
     }
   }
-  std::string md = kMarkdownHeader;
-  std::string csv = kCsvHeader;
+  std::string md = kBenchMarkdownHeader;
+  std::string csv = kBenchCsvHeader;
   nlohmann::json summary = nlohmann::json::array();
   for (const SummaryRow& r : rows) {
     md += markdown_row(r);

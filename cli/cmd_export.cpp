@@ -10,7 +10,7 @@
 
 #include "cli_common.hpp"
 #include "commands.hpp"
-#include "faultnav/robot/error.hpp"
+#include "faultnav/core/error.hpp"
 #include "plot.hpp"
 
 namespace faultnav::cli {

@@ -11,8 +11,9 @@
 #include <iostream>
 #include <nlohmann/json.hpp>
 
+#include "bench.hpp"  // quantile
 #include "commands.hpp"
-#include "faultnav/robot/error.hpp"
+#include "faultnav/core/error.hpp"
 #include "plot.hpp"
 #include "run_support.hpp"
 
@@ -45,13 +46,6 @@ struct SweepPoint {
   int reached = 0;
   int closed_loop_false_alarms = 0;
 };
-
-double median(std::vector<double> v) {
-  if (v.empty()) return std::nan("");
-  std::sort(v.begin(), v.end());
-  const std::size_t n = v.size();
-  return n % 2 == 1 ? v[n / 2] : 0.5 * (v[n / 2 - 1] + v[n / 2]);
-}
 
 double maximum(const std::vector<double>& v) {
   return v.empty() ? std::nan("") : *std::max_element(v.begin(), v.end());
@@ -136,16 +130,16 @@ void measure_latency(SweepPoint& p, const LoadedMap& loaded, const MecanumModel&
   }
 }
 
-constexpr const char* kCsvHeader =
+constexpr const char* kSweepCsvHeader =
     "noise_std,residual_std_Nm,threshold_Nm,debounce_samples,simulated_hours,false_alarms,false_alarms_per_hour,"
     "expected_false_alarms_per_hour,median_latency_s,max_latency_s,missed,runs,reached,closed_loop_false_alarms\n";
-constexpr const char* kMarkdownHeader =
+constexpr const char* kSweepMarkdownHeader =
     "| σ [N·m, A] | r* [N·m] | debounce | false alarms / h (simulated) | expected / h | latency median / max [ms] | "
     "missed | reached |\n"
     "|---:|---:|---:|---:|---:|---:|---:|---:|\n";
 
 nlohmann::json json_row(const SweepPoint& p, double residual_std_Nm) {
-  const double med = median(p.latencies_s);
+  const double med = quantile(p.latencies_s, 0.5);
   const double worst = maximum(p.latencies_s);
   return {{"noise_std", p.fdi.torque_noise_std_Nm},
           {"current_noise_std_A", p.fdi.current_noise_std_A},
@@ -165,7 +159,7 @@ nlohmann::json json_row(const SweepPoint& p, double residual_std_Nm) {
 }
 
 std::string csv_row(const SweepPoint& p, double residual_std_Nm) {
-  const double med = median(p.latencies_s);
+  const double med = quantile(p.latencies_s, 0.5);
   const double worst = maximum(p.latencies_s);
   return fmt::format(
       "{},{:.6g},{},{},{},{},{:.6g},{:.6g},{},{},{},{},{},{}\n", p.fdi.torque_noise_std_Nm, residual_std_Nm,
@@ -177,7 +171,7 @@ std::string csv_row(const SweepPoint& p, double residual_std_Nm) {
 std::string markdown_row(const SweepPoint& p) {
   return fmt::format("| {} | {} | {} | {:.3g} | {:.2g} | {} / {} | {} | {}/{} |\n", p.fdi.torque_noise_std_Nm,
                      p.fdi.residual_threshold_Nm, p.fdi.debounce_samples, p.simulated.per_hour(), p.expected_per_hour,
-                     ms(median(p.latencies_s)), ms(maximum(p.latencies_s)), p.missed, p.reached, p.runs);
+                     ms(quantile(p.latencies_s, 0.5)), ms(maximum(p.latencies_s)), p.missed, p.reached, p.runs);
 }
 
 // One chart per debounce: log10 expected false alarms per hour and median latency over r*,
@@ -202,7 +196,7 @@ void write_fdi_charts(const std::filesystem::path& out, const std::vector<SweepP
         if (p.fdi.torque_noise_std_Nm != sigma || p.fdi.debounce_samples != static_cast<int>(d)) continue;
         sa.x.push_back(p.fdi.residual_threshold_Nm);
         sa.y.push_back(std::max(-6.0, std::log10(std::max(p.expected_per_hour, 1e-300))));
-        const double med = median(p.latencies_s);
+        const double med = quantile(p.latencies_s, 0.5);
         if (!std::isnan(med)) {
           sl.x.push_back(p.fdi.residual_threshold_Nm);
           sl.y.push_back(1000 * med);
@@ -264,8 +258,8 @@ int run_fdi_sweep(const FdiSweepOptions& options) {
   });
 
   nlohmann::json all = nlohmann::json::array();
-  std::string csv = kCsvHeader;
-  std::string table = kMarkdownHeader;
+  std::string csv = kSweepCsvHeader;
+  std::string table = kSweepMarkdownHeader;
   for (const auto& p : points) {
     const double residual_std_Nm = residual_noise_std_Nm(p.fdi, torque_constant_NmA);
     all.push_back(json_row(p, residual_std_Nm));

@@ -11,7 +11,7 @@
 #include "cli_common.hpp"
 #include "commands.hpp"
 #include "faultnav/fuzzy/fis_io.hpp"
-#include "faultnav/robot/error.hpp"
+#include "faultnav/core/error.hpp"
 
 namespace faultnav::cli {
 namespace {

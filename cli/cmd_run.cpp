@@ -10,7 +10,7 @@
 
 #include "commands.hpp"
 #include "faultnav/ompl/hybrid_planner.hpp"
-#include "faultnav/robot/error.hpp"
+#include "faultnav/core/error.hpp"
 #include "plot.hpp"
 #include "run_support.hpp"
 

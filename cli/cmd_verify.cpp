@@ -17,7 +17,7 @@
 #include <thread>
 
 #include "commands.hpp"
-#include "faultnav/robot/error.hpp"
+#include "faultnav/core/error.hpp"
 #include "run_support.hpp"
 #include "verify.hpp"
 

@@ -11,7 +11,7 @@
 #include <functional>
 #include <limits>
 
-#include "faultnav/robot/error.hpp"
+#include "faultnav/core/error.hpp"
 
 namespace faultnav::cli {
 namespace {

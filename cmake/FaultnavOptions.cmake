@@ -24,7 +24,7 @@ function(faultnav_add_module name)
   # $ORIGIN: an installed module finds the modules it links beside itself, wherever the
   # prefix is (an executable's RUNPATH covers its direct dependencies only).
   set_target_properties(faultnav_${name} PROPERTIES EXPORT_NAME ${name} POSITION_INDEPENDENT_CODE ON
-                                                    INSTALL_RPATH "$ORIGIN")
+                                                    INSTALL_RPATH "$ORIGIN" UNITY_BUILD ${FAULTNAV_UNITY_BUILD})
   target_include_directories(faultnav_${name} PUBLIC
     $<BUILD_INTERFACE:${CMAKE_CURRENT_SOURCE_DIR}/include>
     $<INSTALL_INTERFACE:${CMAKE_INSTALL_INCLUDEDIR}>)

@@ -15,3 +15,5 @@ faultnav_add_module(collision SOURCES
   src/capped_fill.cpp
   src/vertical_line.cpp)
 target_link_libraries(faultnav_collision PUBLIC faultnav::robot PRIVATE fcl PkgConfig::POLYCLIPPING fmt::fmt)
+# Its Impl holds file-local types: GCC warns (-Wsubobject-linkage) once it is included into a unity file.
+set_source_files_properties(src/collision_world.cpp PROPERTIES SKIP_UNITY_BUILD_INCLUSION ON)

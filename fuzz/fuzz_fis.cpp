@@ -5,7 +5,7 @@
 #include <vector>
 
 #include "faultnav/fuzzy/fis_io.hpp"
-#include "faultnav/robot/error.hpp"
+#include "faultnav/core/error.hpp"
 
 extern "C" int LLVMFuzzerTestOneInput(const std::uint8_t* data, std::size_t size) {
   try {

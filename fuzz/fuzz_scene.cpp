@@ -4,7 +4,7 @@
 #include <filesystem>
 #include <string>
 
-#include "faultnav/robot/error.hpp"
+#include "faultnav/core/error.hpp"
 #include "faultnav/scene/scenario.hpp"
 #include "fuzz_files.hpp"
 

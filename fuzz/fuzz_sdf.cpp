@@ -6,7 +6,7 @@
 #include <filesystem>
 #include <string>
 
-#include "faultnav/robot/error.hpp"
+#include "faultnav/core/error.hpp"
 #include "faultnav/scene/sdf_world.hpp"
 #include "fuzz_files.hpp"
 

@@ -5,4 +5,4 @@ faultnav_add_module(fuzzy SOURCES
   src/validate.cpp
   src/sugeno.cpp
   src/fis_io.cpp)
-target_link_libraries(faultnav_fuzzy PUBLIC faultnav::robot PRIVATE fmt::fmt)
+target_link_libraries(faultnav_fuzzy PUBLIC faultnav::core PRIVATE fmt::fmt)

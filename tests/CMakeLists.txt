@@ -7,18 +7,24 @@ include(GoogleTest)
 # build, so `ctest -L sanitize` selects the sanitizer run. (One label each: gtest_discover_tests
 # does not pass a list through PROPERTIES.)
 function(faultnav_add_test name)
-  cmake_parse_arguments(ARG "" "" "SOURCES;LIBS" ${ARGN})
+  cmake_parse_arguments(ARG "" "LABEL" "SOURCES;LIBS" ${ARGN})
   add_executable(${name} ${ARG_SOURCES})
   faultnav_apply_build_options(${name})
   target_compile_definitions(${name} PRIVATE FAULTNAV_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
   target_include_directories(${name} PRIVATE ${CMAKE_CURRENT_SOURCE_DIR})
   target_link_libraries(${name} PRIVATE ${ARG_LIBS} GTest::gtest_main)
-  if(FAULTNAV_SANITIZE)
+  if(ARG_LABEL)
+    set(label ${ARG_LABEL})  # not "sanitize": runs too long instrumented
+  elseif(FAULTNAV_SANITIZE)
     set(label sanitize)
   else()
     set(label unit)
   endif()
-  gtest_discover_tests(${name} PROPERTIES LABELS ${label} DISCOVERY_TIMEOUT 60)
+  if(ARG_LABEL)
+    gtest_discover_tests(${name} PROPERTIES LABELS ${label} PROCESSORS 2 DISCOVERY_TIMEOUT 60)
+  else()
+    gtest_discover_tests(${name} PROPERTIES LABELS ${label} DISCOVERY_TIMEOUT 60)
+  endif()
 endfunction()
 
 faultnav_add_test(test_robot
@@ -101,6 +107,9 @@ faultnav_add_test(test_ompl
   SOURCES test_ompl_validity.cpp test_ompl_planners.cpp test_maps.cpp test_robot_family.cpp
           test_nearest_point_grid.cpp
   LIBS faultnav::ompl)
+# Random robots (label family): FAULTNAV_TEST_CASES robots, 200 by default.
+faultnav_add_test(test_random_robots SOURCES test_random_robots.cpp
+                  LIBS faultnav::scene faultnav::planner fmt::fmt Threads::Threads LABEL family)
 # The route tree's private nearest-point grid is tested directly.
 target_include_directories(test_ompl PRIVATE ${PROJECT_SOURCE_DIR}/ompl/src)
 

@@ -4,7 +4,7 @@
 #include <filesystem>
 #include <string>
 
-#include "faultnav/robot/error.hpp"
+#include "faultnav/core/error.hpp"
 #include "faultnav/scene/sdf_world.hpp"
 #include "test_support.hpp"
 

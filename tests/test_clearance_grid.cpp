@@ -4,7 +4,7 @@
 #include <limits>
 
 #include "faultnav/collision/clearance_grid.hpp"
-#include "faultnav/robot/error.hpp"
+#include "faultnav/core/error.hpp"
 #include "planar_reference.hpp"
 #include "test_support.hpp"
 

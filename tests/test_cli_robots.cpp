@@ -34,14 +34,16 @@ TEST(CliRobots, YoubotRunsEveryCommandWithNoStepFlag) {
   ASSERT_EQ(rows.size(), 2U);
   for (const auto& row : rows) {  // cRRT within its 2 s may or may not solve: it must run
     EXPECT_EQ(row.at("runs").get<int>(), 1) << row.dump();
-    if (row.at("planner") == "fuzzy") EXPECT_EQ(row.at("success_rate").get<double>(), 1.0) << row.dump();
+    if (row.at("planner") == "fuzzy") {
+      EXPECT_EQ(row.at("success_rate").get<double>(), 1.0) << row.dump();
+    }
   }
 }
 
 TEST(CliRobots, IntegrationStepIsCheckedAgainstTheRobot) {
   const auto shorter = run_cli("run " + kPaper + kYoubot + " --faults 24 --integration-step 0.005 --json");
   ASSERT_EQ(shorter.exit_code, 0) << shorter.out;
-  for (const std::string command :
+  for (const std::string& command :
        {"run " + kPaper, "verify " + kPaper, "bench " + kPaper + " --runs 1 --faults none"}) {
     const auto refused = run_cli(command + kYoubot + " --integration-step 0.02");
     EXPECT_EQ(refused.exit_code, 2) << command << ": " << refused.out;

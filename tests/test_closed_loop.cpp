@@ -5,7 +5,7 @@
 
 #include "faultnav/fuzzy/fis_io.hpp"
 #include "faultnav/planner/closed_loop.hpp"
-#include "faultnav/robot/error.hpp"
+#include "faultnav/core/error.hpp"
 #include "test_support.hpp"
 
 namespace faultnav {

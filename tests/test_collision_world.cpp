@@ -6,7 +6,7 @@
 #include "faultnav/collision/clearance_grid.hpp"
 #include "faultnav/collision/collision_world.hpp"
 #include "faultnav/collision/planar_distance.hpp"
-#include "faultnav/robot/error.hpp"
+#include "faultnav/core/error.hpp"
 #include "faultnav/robot/mecanum_kinematics.hpp"
 #include "faultnav/robot/robot_parameters.hpp"
 #include "faultnav/scene/scenario.hpp"

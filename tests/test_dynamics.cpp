@@ -7,7 +7,7 @@
 #include <cmath>
 #include <numbers>
 
-#include "faultnav/robot/error.hpp"
+#include "faultnav/core/error.hpp"
 #include "faultnav/robot/mecanum_dynamics.hpp"
 #include "test_support.hpp"
 

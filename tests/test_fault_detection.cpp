@@ -2,7 +2,7 @@
 
 #include <cmath>
 
-#include "faultnav/robot/error.hpp"
+#include "faultnav/core/error.hpp"
 #include "faultnav/robot/fault_detection.hpp"
 
 namespace faultnav {

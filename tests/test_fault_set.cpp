@@ -2,7 +2,7 @@
 
 #include <set>
 
-#include "faultnav/robot/error.hpp"
+#include "faultnav/core/error.hpp"
 #include "faultnav/robot/fault_set.hpp"
 #include "faultnav/robot/mecanum_dynamics.hpp"
 

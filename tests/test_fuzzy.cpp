@@ -11,7 +11,7 @@
 #include <memory>
 
 #include "faultnav/fuzzy/fis_io.hpp"
-#include "faultnav/robot/error.hpp"
+#include "faultnav/core/error.hpp"
 #include "test_support.hpp"
 
 namespace faultnav {

@@ -12,7 +12,7 @@
 #include <sstream>
 
 #include "faultnav/fuzzy/fis_io.hpp"
-#include "faultnav/robot/error.hpp"
+#include "faultnav/core/error.hpp"
 #include "test_support.hpp"
 
 namespace faultnav {

@@ -10,7 +10,7 @@
 
 #include "faultnav/collision/collision_world.hpp"
 #include "faultnav/collision/height_band.hpp"
-#include "faultnav/robot/error.hpp"
+#include "faultnav/core/error.hpp"
 #include "faultnav/scene/scenario.hpp"
 #include "planar_reference.hpp"
 #include "test_support.hpp"

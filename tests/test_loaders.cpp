@@ -1,7 +1,7 @@
 #include <gtest/gtest.h>
 
 #include "faultnav/collision/collision_world.hpp"
-#include "faultnav/robot/error.hpp"
+#include "faultnav/core/error.hpp"
 #include "faultnav/scene/mesh_loader.hpp"
 #include "faultnav/scene/occupancy_grid.hpp"
 #include "faultnav/scene/scenario.hpp"

@@ -13,7 +13,7 @@
 #include "faultnav/ompl/fuzzy_planner.hpp"
 #include "faultnav/ompl/hybrid_planner.hpp"
 #include "faultnav/ompl/ompl_problem.hpp"
-#include "faultnav/robot/error.hpp"
+#include "faultnav/core/error.hpp"
 #include "test_support.hpp"
 
 namespace faultnav {

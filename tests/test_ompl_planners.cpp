@@ -17,7 +17,7 @@
 #include "faultnav/ompl/fuzzy_planner.hpp"
 #include "faultnav/ompl/ompl_problem.hpp"
 #include "faultnav/ompl/planner_benchmark.hpp"
-#include "faultnav/robot/error.hpp"
+#include "faultnav/core/error.hpp"
 #include "test_support.hpp"
 
 namespace faultnav {

@@ -9,9 +9,9 @@
 #include <filesystem>
 #include <memory>
 
+#include "faultnav/core/error.hpp"
 #include "faultnav/ompl/hybrid_planner.hpp"
 #include "faultnav/planner/closed_loop.hpp"
-#include "faultnav/robot/error.hpp"
 #include "faultnav/robot/robot_scale.hpp"
 #include "faultnav/scene/scenario.hpp"
 #include "test_support.hpp"
@@ -55,6 +55,7 @@ TEST(RobotScale, DefaultsFollowSizeSpeedAndTorque) {
   big.wheel_radius_m *= 3.0;  // τ_max r / μ_k: three times the top speed
   big.max_wheel_torque_Nm = 40.0;
   big.wheel_friction_Nms *= 4.0;  // with 4 × τ_max, the same 3 × speed
+  big.mass_kg = 40.0;             // light enough to brake from it (the speed scale is not braking-limited)
   const RobotScale scale = robot_scale(big);
   EXPECT_DOUBLE_EQ(scale.length, 2.0);
   EXPECT_DOUBLE_EQ(scale.speed, 3.0);
@@ -76,6 +77,21 @@ TEST(RobotScale, DefaultsFollowSizeSpeedAndTorque) {
   // A wheel speed limit caps the speed scale.
   big.max_wheel_speed_radps = 5.0;  // 5 × 0.3 m = 1.5 m/s
   EXPECT_DOUBLE_EQ(robot_scale(big).speed, 1.5);
+}
+
+// A robot that reaches three times the omniRob's speed but accelerates as the omniRob does is
+// driven only as fast as it can brake: speed √(1 × length), not 3 (decelerations scale by
+// speed² / length, and its brakes do not).
+TEST(RobotScale, ASluggishRobotIsDrivenAsFastAsItCanBrake) {
+  RobotParameters fast;
+  fast.wheel_friction_Nms /= 3.0;  // τ_max r / μ_k: three times the top speed, same torque and mass
+  const RobotScale scale = robot_scale(fast);
+  EXPECT_DOUBLE_EQ(scale.length, 1.0);
+  EXPECT_DOUBLE_EQ(scale.speed, 1.0);
+  fast.footprint_length_m *= 4.0;  // four times as long (and so farther to brake in): speed 2
+  fast.footprint_width_m *= 4.0;
+  EXPECT_NEAR(robot_scale(fast).speed, 2.0, 1e-12);
+  EXPECT_NEAR(robot_size(fast).speed_mps, 3.0 * robot_size(RobotParameters{}).speed_mps, 1e-12);
 }
 
 TEST(RobotFamily, SpansTheSizesTheIssueAsksFor) {

@@ -2,7 +2,7 @@
 
 #include <regex>
 
-#include "faultnav/robot/error.hpp"
+#include "faultnav/core/error.hpp"
 #include "faultnav/robot/robot_parameters.hpp"
 #include "test_support.hpp"
 

@@ -8,7 +8,7 @@
 
 #include "faultnav/planner/safety_guard.hpp"
 #include "faultnav/robot/allocation.hpp"
-#include "faultnav/robot/error.hpp"
+#include "faultnav/core/error.hpp"
 #include "test_support.hpp"
 
 namespace faultnav {

@@ -15,7 +15,7 @@
 #include <map>
 #include <set>
 
-#include "faultnav/robot/error.hpp"
+#include "faultnav/core/error.hpp"
 #include "faultnav/scene/sdf_world.hpp"
 #include "sdf_test_support.hpp"
 #include "test_support.hpp"

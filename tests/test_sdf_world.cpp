@@ -8,7 +8,7 @@
 #include <numbers>
 
 #include "faultnav/collision/collision_world.hpp"
-#include "faultnav/robot/error.hpp"
+#include "faultnav/core/error.hpp"
 #include "faultnav/scene/scenario.hpp"
 #include "faultnav/scene/sdf_world.hpp"
 #include "sdf_test_support.hpp"

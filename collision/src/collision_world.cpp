@@ -15,8 +15,8 @@
 #include "faultnav/collision/clearance_grid.hpp"
 #include "faultnav/collision/height_band.hpp"
 #include "faultnav/collision/planar_distance.hpp"
-#include "faultnav/robot/error.hpp"
-#include "faultnav/robot/field_checks.hpp"
+#include "faultnav/core/error.hpp"
+#include "faultnav/core/field_checks.hpp"
 #include "faultnav/robot/mecanum_kinematics.hpp"
 
 namespace faultnav {

@@ -9,8 +9,8 @@
 #include <map>
 #include <sstream>
 
-#include "faultnav/robot/error.hpp"
-#include "faultnav/robot/text_input.hpp"
+#include "faultnav/core/error.hpp"
+#include "faultnav/core/text_input.hpp"
 
 namespace faultnav {
 namespace {

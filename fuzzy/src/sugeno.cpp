@@ -7,7 +7,7 @@
 #include <cmath>
 #include <limits>
 
-#include "faultnav/robot/error.hpp"
+#include "faultnav/core/error.hpp"
 
 namespace faultnav {
 

@@ -5,7 +5,7 @@
 #include <cmath>
 
 #include "faultnav/fuzzy/sugeno.hpp"
-#include "faultnav/robot/error.hpp"
+#include "faultnav/core/error.hpp"
 
 namespace faultnav {
 namespace {

@@ -18,8 +18,8 @@
 
 #include "faultnav/collision/clearance_grid.hpp"
 #include "faultnav/ompl/ompl_problem.hpp"
-#include "faultnav/robot/error.hpp"
-#include "faultnav/robot/text_input.hpp"
+#include "faultnav/core/error.hpp"
+#include "faultnav/core/text_input.hpp"
 
 namespace faultnav {
 

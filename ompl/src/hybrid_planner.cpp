@@ -21,8 +21,8 @@
 
 #include "faultnav/collision/clearance_grid.hpp"
 #include "faultnav/ompl/ompl_problem.hpp"
-#include "faultnav/robot/error.hpp"
-#include "faultnav/robot/field_checks.hpp"
+#include "faultnav/core/error.hpp"
+#include "faultnav/core/field_checks.hpp"
 #include "faultnav/robot/robot_scale.hpp"
 #include "nearest_point_grid.hpp"
 

@@ -4,8 +4,8 @@
 
 #include <cmath>
 
-#include "faultnav/robot/error.hpp"
-#include "faultnav/robot/field_checks.hpp"
+#include "faultnav/core/error.hpp"
+#include "faultnav/core/field_checks.hpp"
 #include "faultnav/robot/mecanum_kinematics.hpp"
 
 namespace faultnav {

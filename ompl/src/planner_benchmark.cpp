@@ -32,7 +32,7 @@
 
 #include "faultnav/ompl/fuzzy_planner.hpp"
 #include "faultnav/ompl/ompl_problem.hpp"
-#include "faultnav/robot/error.hpp"
+#include "faultnav/core/error.hpp"
 
 namespace faultnav {
 

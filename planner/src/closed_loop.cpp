@@ -9,8 +9,8 @@
 
 #include "faultnav/collision/clearance_grid.hpp"
 #include "faultnav/planner/route_tracker.hpp"
-#include "faultnav/robot/error.hpp"
-#include "faultnav/robot/field_checks.hpp"
+#include "faultnav/core/error.hpp"
+#include "faultnav/core/field_checks.hpp"
 
 namespace faultnav {
 

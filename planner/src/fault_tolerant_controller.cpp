@@ -7,9 +7,9 @@
 #include <numbers>
 
 #include "faultnav/fuzzy/fis_io.hpp"
-#include "faultnav/robot/data_dir.hpp"
-#include "faultnav/robot/error.hpp"
-#include "faultnav/robot/field_checks.hpp"
+#include "faultnav/core/data_dir.hpp"
+#include "faultnav/core/error.hpp"
+#include "faultnav/core/field_checks.hpp"
 
 namespace faultnav {
 

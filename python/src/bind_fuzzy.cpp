@@ -4,7 +4,7 @@
 
 #include "bindings.hpp"
 #include "faultnav/fuzzy/fis_io.hpp"
-#include "faultnav/robot/error.hpp"
+#include "faultnav/core/error.hpp"
 
 namespace faultnav::python {
 namespace {

@@ -4,7 +4,7 @@
 
 #include "bindings.hpp"
 #include "fault_report.hpp"
-#include "faultnav/robot/data_dir.hpp"
+#include "faultnav/core/data_dir.hpp"
 #include "faultnav/robot/fault_set.hpp"
 #include "faultnav/robot/mecanum_dynamics.hpp"
 

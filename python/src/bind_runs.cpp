@@ -6,7 +6,7 @@
 
 #include "bench.hpp"
 #include "bindings.hpp"
-#include "faultnav/robot/error.hpp"
+#include "faultnav/core/error.hpp"
 #include "run_support.hpp"
 #include "verify.hpp"
 

@@ -3,7 +3,7 @@
 #include <fmt/format.h>
 
 #include "bindings.hpp"
-#include "faultnav/robot/error.hpp"
+#include "faultnav/core/error.hpp"
 
 namespace faultnav::python {
 namespace {

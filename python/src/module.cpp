@@ -4,7 +4,7 @@
 #include <ompl/util/RandomNumbers.h>
 
 #include "bindings.hpp"
-#include "faultnav/robot/error.hpp"
+#include "faultnav/core/error.hpp"
 
 namespace faultnav::python {
 

@@ -5,8 +5,8 @@
 #include <cmath>
 #include <numbers>
 
-#include "faultnav/robot/error.hpp"
-#include "faultnav/robot/field_checks.hpp"
+#include "faultnav/core/error.hpp"
+#include "faultnav/core/field_checks.hpp"
 
 namespace faultnav {
 

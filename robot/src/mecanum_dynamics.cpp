@@ -7,7 +7,7 @@
 #include <algorithm>
 #include <cmath>
 
-#include "faultnav/robot/error.hpp"
+#include "faultnav/core/error.hpp"
 
 namespace faultnav {
 

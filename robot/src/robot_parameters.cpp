@@ -1,7 +1,7 @@
 #include "faultnav/robot/robot_parameters.hpp"
 
 #include "faultnav/robot/mecanum_dynamics.hpp"
-#include "faultnav/robot/data_dir.hpp"
+#include "faultnav/core/data_dir.hpp"
 
 #include <fmt/format.h>
 #include <yaml-cpp/yaml.h>
@@ -12,9 +12,9 @@
 #include <map>
 #include <sstream>
 
-#include "faultnav/robot/error.hpp"
-#include "faultnav/robot/field_checks.hpp"
-#include "faultnav/robot/text_input.hpp"
+#include "faultnav/core/error.hpp"
+#include "faultnav/core/field_checks.hpp"
+#include "faultnav/core/text_input.hpp"
 
 namespace faultnav {
 namespace {

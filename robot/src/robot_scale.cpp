@@ -12,13 +12,17 @@ RobotSize robot_size(const RobotParameters& robot) {
   if (robot.max_wheel_speed_radps > 0.0) {
     size.speed_mps = std::min(size.speed_mps, robot.max_wheel_speed_radps * robot.wheel_radius_m);
   }
+  const double r = robot.wheel_radius_m;
+  size.acceleration_mps2 = 4.0 * robot.max_wheel_torque_Nm / (r * robot.mass_kg + 4.0 * robot.wheel_inertia_kgm2 / r);
   return size;
 }
 
 RobotScale robot_scale(const RobotParameters& robot) {
   const RobotSize size = robot_size(robot);
   const RobotSize reference = robot_size(RobotParameters{});
-  return {size.length_m / reference.length_m, size.speed_mps / reference.speed_mps};
+  const double length = size.length_m / reference.length_m;
+  const double braking_speed = std::sqrt(size.acceleration_mps2 / reference.acceleration_mps2 * length);
+  return {length, std::min(size.speed_mps / reference.speed_mps, braking_speed)};
 }
 
 FdiParameters fdi_parameters_for(const RobotParameters& robot) {

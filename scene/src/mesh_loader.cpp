@@ -9,7 +9,7 @@
 #include <cmath>
 #include <functional>
 
-#include "faultnav/robot/error.hpp"
+#include "faultnav/core/error.hpp"
 
 namespace faultnav {
 namespace {

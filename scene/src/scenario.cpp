@@ -7,7 +7,7 @@
 
 #include <Eigen/Geometry>
 
-#include "faultnav/robot/field_checks.hpp"
+#include "faultnav/core/field_checks.hpp"
 #include "faultnav/scene/mesh_loader.hpp"
 #include "faultnav/scene/occupancy_grid.hpp"
 #include "yaml_fields.hpp"
@@ -392,8 +392,10 @@ Scene load_scene(const std::filesystem::path& path, const ScenarioOverrides& ove
 
 HeightBand height_band(const Scenario& scenario, const RobotParameters& robot) {
   HeightBand band;
-  band.min_obstacle_height_m = scenario.min_obstacle_height_m.value_or(band.min_obstacle_height_m);
   band.max_obstacle_height_m = scenario.max_obstacle_height_m.value_or(robot.footprint_height_m);
+  // What a robot drives over: 5 cm, or half its height for one lower than 10 cm.
+  band.min_obstacle_height_m =
+      scenario.min_obstacle_height_m.value_or(std::min(band.min_obstacle_height_m, 0.5 * band.max_obstacle_height_m));
   validate(band, scenario.source.string());
   return band;
 }

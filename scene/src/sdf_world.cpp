@@ -4,7 +4,7 @@
 
 #include <cstring>
 
-#include "faultnav/robot/error.hpp"
+#include "faultnav/core/error.hpp"
 #include "sdf/frame_scope.hpp"
 #include "sdf/model_library.hpp"
 #include "sdf/sdformat_check.hpp"

@@ -10,8 +10,8 @@
 #include <string>
 #include <vector>
 
-#include "faultnav/robot/error.hpp"
-#include "faultnav/robot/text_input.hpp"
+#include "faultnav/core/error.hpp"
+#include "faultnav/core/text_input.hpp"
 
 namespace faultnav::detail {
 

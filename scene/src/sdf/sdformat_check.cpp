@@ -7,7 +7,7 @@
 
 #include <string>
 
-#include "faultnav/robot/error.hpp"
+#include "faultnav/core/error.hpp"
 
 namespace faultnav::sdf_detail {
 

@@ -4,7 +4,7 @@
 
 #include <algorithm>
 
-#include "faultnav/robot/error.hpp"
+#include "faultnav/core/error.hpp"
 #include "faultnav/scene/mesh_loader.hpp"
 #include "primitive_meshes.hpp"
 

@@ -7,7 +7,7 @@
 #include <cstring>
 #include <numbers>
 
-#include "faultnav/robot/error.hpp"
+#include "faultnav/core/error.hpp"
 
 namespace faultnav::sdf_detail {
 namespace {

@@ -7,14 +7,14 @@
 //! table tops above it do not. Distances are planar.
 
 #include <memory>
-#include "faultnav/robot/span.hpp"
+#include "faultnav/core/span.hpp"
 #include <vector>
 
 #include <Eigen/Core>
 
 #include "faultnav/collision/geometry.hpp"
 #include "faultnav/collision/height_band.hpp"
-#include "faultnav/robot/pose.hpp"
+#include "faultnav/core/pose.hpp"
 
 namespace faultnav {
 

@@ -7,7 +7,7 @@
 //! against about 1 µs here (bench_collision). FCL's broadphase still culls the candidates.
 
 #include <cmath>
-#include "faultnav/robot/span.hpp"
+#include "faultnav/core/span.hpp"
 
 #include <Eigen/Core>
 

@@ -17,7 +17,7 @@
 #include <optional>
 #include <string>
 #include <vector>
-#include "faultnav/robot/span.hpp"
+#include "faultnav/core/span.hpp"
 
 #include "faultnav/fuzzy/membership.hpp"
 

@@ -10,7 +10,7 @@
 #include "faultnav/planner/fault_tolerant_controller.hpp"
 #include "faultnav/robot/drive_kinematics.hpp"
 #include "faultnav/robot/fault_set.hpp"
-#include "faultnav/robot/pose.hpp"
+#include "faultnav/core/pose.hpp"
 #include "faultnav/scene/scenario.hpp"
 
 namespace faultnav {

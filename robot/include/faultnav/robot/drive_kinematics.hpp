@@ -7,7 +7,7 @@
 
 #include "faultnav/robot/fault_set.hpp"
 #include "faultnav/robot/mecanum_dynamics.hpp"
-#include "faultnav/robot/pose.hpp"
+#include "faultnav/core/pose.hpp"
 
 namespace faultnav {
 

@@ -8,7 +8,7 @@
 
 #include <Eigen/Core>
 
-#include "faultnav/robot/pose.hpp"
+#include "faultnav/core/pose.hpp"
 
 namespace faultnav {
 

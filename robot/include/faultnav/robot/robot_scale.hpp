@@ -15,15 +15,18 @@ namespace faultnav {
 
 //! The two figures the scaling uses.
 struct RobotSize {
-  double length_m = 0.0;   //!< half the footprint's diagonal: the radius the robot sweeps turning
-  double speed_mps = 0.0;  //!< steady top speed straight ahead on four wheels
+  double length_m = 0.0;           //!< half the footprint's diagonal: the radius the robot sweeps turning
+  double speed_mps = 0.0;          //!< steady top speed straight ahead on four wheels
+  double acceleration_mps2 = 0.0;  //!< from rest straight ahead, all four wheels at τ_max
 };
 
 //! length_m = ½ √(L² + W²); speed_mps = τ_max r / μ_k (the friction torque balances τ_max),
-//! at most ω_max r when the wheel speed is limited.
+//! at most ω_max r when the wheel speed is limited; acceleration_mps2 = 4 τ_max / (r m + 4 I_ω / r).
 [[nodiscard]] RobotSize robot_size(const RobotParameters& robot);
 
-//! A robot's size over the reference's: both 1 for the omniRob.
+//! A robot's size over the reference's: both 1 for the omniRob. `speed` is the top speed's ratio,
+//! but at most √(acceleration ratio × length ratio): decelerations scale by speed² / length, so
+//! a robot that cannot brake as hard as its top speed asks is driven as fast as it can brake.
 struct RobotScale {
   double length = 1.0;
   double speed = 1.0;

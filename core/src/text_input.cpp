@@ -1,4 +1,4 @@
-#include "faultnav/robot/text_input.hpp"
+#include "faultnav/core/text_input.hpp"
 
 #include <fmt/format.h>
 
@@ -6,7 +6,7 @@
 #include <fstream>
 #include <sstream>
 
-#include "faultnav/robot/error.hpp"
+#include "faultnav/core/error.hpp"
 
 namespace faultnav {
 

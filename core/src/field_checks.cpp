@@ -1,10 +1,10 @@
-#include "faultnav/robot/field_checks.hpp"
+#include "faultnav/core/field_checks.hpp"
 
 #include <fmt/format.h>
 
 #include <cmath>
 
-#include "faultnav/robot/error.hpp"
+#include "faultnav/core/error.hpp"
 
 namespace faultnav {
 

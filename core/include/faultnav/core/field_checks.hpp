@@ -4,7 +4,7 @@
 
 #include <string_view>
 
-#include "faultnav/robot/pose.hpp"
+#include "faultnav/core/pose.hpp"
 
 namespace faultnav {
 

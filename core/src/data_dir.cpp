@@ -1,11 +1,11 @@
-#include "faultnav/robot/data_dir.hpp"
+#include "faultnav/core/data_dir.hpp"
 
 #include <dlfcn.h>
 #include <fmt/format.h>
 
 #include <cstdlib>
 
-#include "faultnav/robot/error.hpp"
+#include "faultnav/core/error.hpp"
 
 namespace faultnav {
 namespace {
