@@ -29,6 +29,10 @@ function(faultnav_add_module name)
     $<BUILD_INTERFACE:${CMAKE_CURRENT_SOURCE_DIR}/include>
     $<INSTALL_INTERFACE:${CMAKE_INSTALL_INCLUDEDIR}>)
   faultnav_apply_build_options(faultnav_${name})
+  # A shared library's own calls to its own functions go through the PLT and are never inlined
+  # unless GCC may assume no other library replaces them (clang assumes it already): the Sugeno
+  # engine's 36-rule inference took 121 ns with the calls, 96 ns without (one bench_fuzzy run each).
+  target_compile_options(faultnav_${name} PRIVATE $<$<CXX_COMPILER_ID:GNU>:-fno-semantic-interposition>)
   install(TARGETS faultnav_${name} EXPORT faultnavTargets
     ARCHIVE DESTINATION ${CMAKE_INSTALL_LIBDIR}
     LIBRARY DESTINATION ${CMAKE_INSTALL_LIBDIR})

@@ -9,6 +9,9 @@
 
 #include "faultnav/core/error.hpp"
 
+// The per-term and per-rule helpers of the hot path: GCC does not inline them on its own.
+#define FAULTNAV_ALWAYS_INLINE [[gnu::always_inline]] inline
+
 namespace faultnav {
 
 SugenoEngine::SugenoEngine(SugenoSystem system) : system_(std::move(system)) {
@@ -165,7 +168,7 @@ struct StackScratch {  // not initialised on purpose
 };
 }  // namespace
 
-double SugenoEngine::membership(std::size_t t, double xi) const {
+FAULTNAV_ALWAYS_INLINE double SugenoEngine::membership(std::size_t t, double xi) const {
   const CompiledTerm& term = terms_[t];
   if (term.piecewise_linear) {
     // Branch-free trimf/trapmf: the textbook values to an ulp.
@@ -218,7 +221,7 @@ void SugenoEngine::fuzzify(span<const double> raw_inputs, Workspace& ws) const {
   }
 }
 
-void SugenoEngine::fire(std::size_t rule, double strength, Workspace& ws) const {
+FAULTNAV_ALWAYS_INLINE void SugenoEngine::fire(std::size_t rule, double strength, Workspace& ws) const {
   ++ws.rules_weighed;
   const double w = strength * rule_weight_[rule];
   if (w == 0.0) return;
@@ -244,7 +247,7 @@ void SugenoEngine::fire(std::size_t rule, double strength, Workspace& ws) const 
 
 // Lists input i's firing terms in ws.active (after "don't care" where a rule uses it); false
 // when none fires, so no indexed rule can.
-bool SugenoEngine::collect_firing_terms(std::size_t i, std::size_t& used, Workspace& ws) const {
+FAULTNAV_ALWAYS_INLINE bool SugenoEngine::collect_firing_terms(std::size_t i, std::size_t& used, Workspace& ws) const {
   const std::size_t* offset = term_offset_.data();
   ws.begin[i] = used;
   if (dont_care_used_[i]) ws.active[used++] = 0;

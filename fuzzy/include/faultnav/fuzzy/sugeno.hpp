@@ -13,6 +13,7 @@
 //! looked up (with triangle/trapezoid terms, at most 2 per input fire). Other rules are
 //! evaluated one by one.
 
+#include <algorithm>
 #include <array>
 #include <optional>
 #include <string>
@@ -105,8 +106,38 @@ enum class OrMethod { max, probor, algebraic_sum, einstein_sum, hamacher_sum, bo
 //! a = b = 0) and (a + b − 2ab) / (1 − ab) (computed as 1 − T(1 − a, 1 − b), exact at 1); bounded max(0, a + b − 1) and
 //! min(1, a + b); drastic min(a, b) when max(a, b) = 1 else 0, and max(a, b) when
 //! min(a, b) = 0 else 1. Rules with more antecedents fold them from the left.
-[[nodiscard]] double conjunction(AndMethod method, double a, double b);
-[[nodiscard]] double disjunction(OrMethod method, double a, double b);
+//! (Inline: the engine folds them per rule.)
+[[nodiscard]] inline double conjunction(AndMethod method, double a, double b) {
+  switch (method) {
+    case AndMethod::min: return std::min(a, b);
+    case AndMethod::prod:
+    case AndMethod::algebraic_product: return a * b;
+    case AndMethod::einstein_product: return (a * b) / (2.0 - (a + b - a * b));
+    case AndMethod::hamacher_product: return a + b == 0.0 ? 0.0 : (a * b) / (a + b - a * b);
+    case AndMethod::bounded_difference: return std::max(0.0, a + b - 1.0);
+    case AndMethod::drastic_product: return std::max(a, b) == 1.0 ? std::min(a, b) : 0.0;
+  }
+  return 0.0;
+}
+
+[[nodiscard]] inline double disjunction(OrMethod method, double a, double b) {
+  switch (method) {
+    case OrMethod::max: return std::max(a, b);
+    case OrMethod::probor:
+    case OrMethod::algebraic_sum: return a + b - a * b;
+    case OrMethod::einstein_sum: return (a + b) / (1.0 + a * b);
+    case OrMethod::hamacher_sum: {
+      // As the dual of the product, 1 − T(1 − a, 1 − b): the textbook (a + b − 2ab) / (1 − ab)
+      // cancels catastrophically near a or b = 1 (S(1 − ε, 1) comes out 2 or 0.5, not 1).
+      const double x = 1.0 - a, y = 1.0 - b;
+      return x + y == 0.0 ? 1.0 : 1.0 - (x * y) / (x + y - x * y);
+    }
+    case OrMethod::bounded_sum: return std::min(1.0, a + b);
+    case OrMethod::drastic_sum: return std::min(a, b) == 0.0 ? std::max(a, b) : 1.0;
+  }
+  return 1.0;
+}
+
 enum class DefuzzMethod { wtaver, wtsum };
 
 struct SugenoSystem {
