@@ -395,7 +395,7 @@ HeightBand height_band(const Scenario& scenario, const RobotParameters& robot) {
   band.max_obstacle_height_m = scenario.max_obstacle_height_m.value_or(robot.footprint_height_m);
   // What a robot drives over: 5 cm, or half its height for one lower than 10 cm.
   band.min_obstacle_height_m =
-      scenario.min_obstacle_height_m.value_or(std::min(band.min_obstacle_height_m, 0.5 * band.max_obstacle_height_m));
+      scenario.min_obstacle_height_m.value_or(std::min(band.min_obstacle_height_m, 0.5 * robot.footprint_height_m));
   validate(band, scenario.source.string());
   return band;
 }
