@@ -7,7 +7,7 @@ option(FAULTNAV_BUILD_CLI "Build the faultnav command-line tool" ${PROJECT_IS_TO
 option(FAULTNAV_SANITIZE "Build with -fsanitize=address,undefined" OFF)
 option(FAULTNAV_BUILD_FUZZERS "Build the libFuzzer targets in fuzz/ (clang)" OFF)
 # Each library (and the CLI's) compiled as one translation unit: its sources share the parse of
-# OMPL, Eigen and Boost headers, which is most of a build (make demo: 218 s -> see docs/ci.md).
+# OMPL, Eigen and Boost headers, which is most of a build (make demo 233 s -> 192 s, docs/ci.md).
 option(FAULTNAV_UNITY_BUILD "Compile each faultnav library as one translation unit" ON)
 # Shared by default: a shared library keeps its private dependencies (FCL, assimp, cairo,
 # yaml-cpp) out of what find_package(faultnav) asks of a consumer.
