@@ -32,7 +32,7 @@ configure_file(cmake/version.hpp.in ${PROJECT_BINARY_DIR}/include/faultnav/versi
 install(FILES ${PROJECT_BINARY_DIR}/include/faultnav/version.hpp DESTINATION ${CMAKE_INSTALL_INCLUDEDIR}/faultnav)
 
 # Modules in dependency order: each links only those before it.
-set(FAULTNAV_MODULES core robot collision scene fuzzy planner ompl)
+set(FAULTNAV_MODULES core robot collision route scene fuzzy planner ompl)
 foreach(module IN LISTS FAULTNAV_MODULES)
   add_subdirectory(${module})
 endforeach()
@@ -43,7 +43,7 @@ add_library(faultnav::faultnav ALIAS faultnav)
 target_include_directories(faultnav INTERFACE $<BUILD_INTERFACE:${PROJECT_SOURCE_DIR}/include>
                                               $<INSTALL_INTERFACE:${CMAKE_INSTALL_INCLUDEDIR}>)
 install(FILES include/faultnav/faultnav.hpp DESTINATION ${CMAKE_INSTALL_INCLUDEDIR}/faultnav)
-target_link_libraries(faultnav INTERFACE faultnav::core faultnav::robot faultnav::collision faultnav::scene faultnav::fuzzy
+target_link_libraries(faultnav INTERFACE faultnav::core faultnav::robot faultnav::collision faultnav::route faultnav::scene faultnav::fuzzy
                                          faultnav::planner faultnav::ompl)
 
 if(FAULTNAV_BUILD_CLI)

@@ -106,7 +106,7 @@ nlohmann::json result_json(const RunResult& r, const Mission& mission, FaultSet 
       {"collisions", r.collisions},
       {"boundary_violations", r.boundary_violations},
       {"path_length_m", r.path_length_m},
-      {"min_clearance_m", r.min_clearance_m},
+      {"min_clearance_m", r.min_clearance_m ? nlohmann::json(*r.min_clearance_m) : nlohmann::json(nullptr)},
       {"time_to_goal_s", r.reached ? nlohmann::json(r.time_to_goal_s) : nlohmann::json(nullptr)},
       {"time_s", r.time_s},
       {"control_effort_N2m2s", r.control_effort_N2m2s},
@@ -200,9 +200,11 @@ int run_one(const RunCommandOptions& options) {
     std::cout << summary.dump(2) << "\n";
   } else {
     std::cout << fmt::format(
-        "{}: faults {} ({}): {} - {}\n  path {:.2f} m, min clearance {:.3f} m, {} steps, {:.3f} s wall\n",
+        "{}: faults {} ({}): {} - {}\n  path {:.2f} m, min clearance {}, {} steps, {:.3f} s wall\n",
         loaded.scenario.name, result.faults.to_string(), to_string(result.paper_state), to_string(result.outcome),
-        result.message, result.path_length_m, result.min_clearance_m, result.steps, result.wall_time_s);
+        result.message, result.path_length_m,
+        result.min_clearance_m ? fmt::format("{:.3f} m", *result.min_clearance_m) : "none (nothing driven)",
+        result.steps, result.wall_time_s);
     for (const auto& d : result.fdi.detections) {
       std::cout << (d.latency_s()
                         ? fmt::format("  FDI: wheel {} failed at {:.2f} s, detected after {:.0f} ms\n", d.wheel,
@@ -293,10 +295,12 @@ int run_sweep(const SweepOptions& options) {
     }
     const std::string time_to_goal = r.reached ? fmt::format("{:.1f}", r.time_to_goal_s) : "-";
     table +=
-        fmt::format("| {} | {} | {} | {:.2f} | {:.3f} | {} | {:.0f} |\n", set.to_string(), to_string(r.paper_state),
-                    to_string(r.outcome), r.path_length_m, r.min_clearance_m, time_to_goal, 1000 * latency);
-    csv += fmt::format("{},{},{},{},{:.4f},{:.4f},{},{:.4f},{},{}\n", set.to_string(), to_string(r.paper_state),
-                       to_string(r.outcome), r.reached, r.path_length_m, r.min_clearance_m,
+        fmt::format("| {} | {} | {} | {:.2f} | {} | {} | {:.0f} |\n", set.to_string(), to_string(r.paper_state),
+                    to_string(r.outcome), r.path_length_m,
+                    r.min_clearance_m ? fmt::format("{:.3f}", *r.min_clearance_m) : "-", time_to_goal, 1000 * latency);
+    csv += fmt::format("{},{},{},{},{:.4f},{},{},{:.4f},{},{}\n", set.to_string(), to_string(r.paper_state),
+                       to_string(r.outcome), r.reached, r.path_length_m,
+                       r.min_clearance_m ? fmt::format("{:.4f}", *r.min_clearance_m) : "",
                        r.reached ? fmt::format("{:.3f}", r.time_to_goal_s) : "", latency, r.collisions,
                        r.boundary_violations);
     all.push_back(j);

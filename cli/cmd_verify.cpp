@@ -34,7 +34,7 @@ struct VerifyCase {
   std::string outcome;
   std::string message;
   double path_length_m = 0.0;
-  double min_clearance_m = 0.0;
+  std::optional<double> min_clearance_m;  // none: nothing was driven
   double wall_time_s = 0.0;
   std::string state;
   // FDI: the longest detection latency, wheels never reported, healthy wheels reported
@@ -184,7 +184,7 @@ nlohmann::json case_json(const VerifyCase& c, const LoadedVerifyMap& map) {
           {"outcome", c.outcome},
           {"message", c.message},
           {"path_length_m", c.path_length_m},
-          {"min_clearance_m", c.min_clearance_m},
+          {"min_clearance_m", c.min_clearance_m ? nlohmann::json(*c.min_clearance_m) : nlohmann::json()},
           {"wall_time_s", c.wall_time_s},
           {"fdi_latency_s", c.fdi_latency_s ? nlohmann::json(*c.fdi_latency_s) : nlohmann::json()},
           {"fdi_missed", c.fdi_missed},
@@ -288,10 +288,11 @@ void print_verify_table(const VerifyReport& report) {
                            mission_width, "faults", "state", "outcome", "path [m]", "clear [m]", "time [s]", "result");
   for (const auto& c : report.cases) {
     std::cout << fmt::format(
-        "{:<{}} {:<{}} {:<7} {:<5} {:<15} {:>9.2f} {:>10.3f} {:>8.3f}  {}\n", c["map_name"].get<std::string>(),
+        "{:<{}} {:<{}} {:<7} {:<5} {:<15} {:>9.2f} {:>10} {:>8.3f}  {}\n", c["map_name"].get<std::string>(),
         map_width, c["mission"].get<std::string>(), mission_width, c["faults_name"].get<std::string>(),
         c["state"].get<std::string>(), c["outcome"].get<std::string>(), c["path_length_m"].get<double>(),
-        c["min_clearance_m"].get<double>(), c["wall_time_s"].get<double>(),
+        c["min_clearance_m"].is_null() ? "-" : fmt::format("{:.3f}", c["min_clearance_m"].get<double>()),
+        c["wall_time_s"].get<double>(),
         c["passed"].get<bool>() ? "PASS" : "FAIL: " + c["message"].get<std::string>());
   }
   std::cout << fmt::format("{} passed, {} failed\n", report.cases.size() - report.failures, report.failures);

@@ -103,15 +103,19 @@ if(FAULTNAV_BUILD_CLI AND Python_Interpreter_FOUND AND NOT FAULTNAV_SANITIZE)
 endif()
 faultnav_add_test(test_planner SOURCES test_closed_loop.cpp test_route_tracker.cpp test_safety_guard.cpp
   LIBS faultnav::planner)
+# route/'s algorithms one by one, through its private headers.
+faultnav_add_test(test_route
+  SOURCES test_route_parameters.cpp test_radix_heap.cpp test_nearest_point_grid.cpp test_guide_route.cpp
+          test_passages.cpp test_pivot_tree.cpp test_route_smoothing.cpp test_pivot_lattice.cpp
+          test_route_planner.cpp
+  LIBS faultnav::route)
+target_include_directories(test_route PRIVATE ${PROJECT_SOURCE_DIR}/route/src)
 faultnav_add_test(test_ompl
   SOURCES test_ompl_validity.cpp test_ompl_planners.cpp test_maps.cpp test_robot_family.cpp
-          test_nearest_point_grid.cpp
   LIBS faultnav::ompl)
 # Random robots (label family): FAULTNAV_TEST_CASES robots, 200 by default.
 faultnav_add_test(test_random_robots SOURCES test_random_robots.cpp
                   LIBS faultnav::scene faultnav::planner fmt::fmt Threads::Threads LABEL family)
-# The route tree's private nearest-point grid is tested directly.
-target_include_directories(test_ompl PRIVATE ${PROJECT_SOURCE_DIR}/ompl/src)
 
 if(FAULTNAV_BUILD_CLI)
   find_package(nlohmann_json 3 REQUIRED)
@@ -159,6 +163,11 @@ if(Python_Interpreter_FOUND)
   add_test(NAME readme.examples COMMAND ${Python_EXECUTABLE} ${CMAKE_CURRENT_SOURCE_DIR}/check_readme_examples.py
                                         ${PROJECT_SOURCE_DIR})
   set_tests_properties(readme.examples PROPERTIES LABELS unit)
+  # The size rules (functions <= 60 lines, files <= 500) over the library sources, and the
+  # checker itself on a too long function and file.
+  add_test(NAME lint.sizes COMMAND ${Python_EXECUTABLE} ${PROJECT_SOURCE_DIR}/scripts/check_sizes.py ${PROJECT_SOURCE_DIR})
+  add_test(NAME lint.sizes.self_test COMMAND ${Python_EXECUTABLE} ${PROJECT_SOURCE_DIR}/scripts/check_sizes.py --self-test)
+  set_tests_properties(lint.sizes lint.sizes.self_test PROPERTIES LABELS unit)
 endif()
 
 # Every public header compiles on its own (it includes what it uses) and twice (its guard),

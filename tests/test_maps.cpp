@@ -118,13 +118,13 @@ TEST(Maps, ScaleMapIsLargeAndLoadsQuickly) {
 TEST(Hybrid, RouteParametersAreChecked) {
   HybridOptions h;
   EXPECT_NO_THROW(validate(h, "test"));
-  h.route.goal_bias = 0.8;  // with seed_bias 0.3: more than every sample
+  h.route.tree.goal_bias = 0.8;  // with seed_bias 0.3: more than every sample
   EXPECT_THROW(validate(h, "test"), Error);
   h = {};
-  h.route.tree_min_hop_m = 6.0;  // above tree_max_hop_m
+  h.route.tree.min_hop_m = 6.0;  // above max_hop_m
   EXPECT_THROW(validate(h, "test"), Error);
   RouteParameters bad;
-  bad.passage_spacing_m = std::nan("");
+  bad.passages.spacing_m = std::nan("");
   const LoadedMap m = load("u_trap");
   EXPECT_THROW(
       (void)plan_route(m.world, m.scenario.missions[0].start, m.scenario.missions[0].goal, 0.5, 0.3, 1.0, nullptr, bad),
@@ -322,7 +322,7 @@ TEST(Hybrid, TheSampleBudgetNotTheTimeLimitDecidesTheRoute) {
   const DriveKinematics k = route_drive_kinematics(m.model, faults);
   const auto plan = [&](long samples, double limit_s) {
     RouteParameters p;
-    p.tree_samples = samples;
+    p.tree.samples = samples;
     auto route = plan_route(m.world, mission.start, mission.goal, m.scenario.goal_tolerance_m,
                             route_clearance_m(faults, HybridOptions{}), limit_s, &k, p);
     if (!route) ADD_FAILURE() << samples << " samples, " << limit_s << " s: no route";
@@ -335,7 +335,7 @@ TEST(Hybrid, TheSampleBudgetNotTheTimeLimitDecidesTheRoute) {
   };
   const auto small_budget = plan(10000, 20.0);
   EXPECT_TRUE(same(small_budget, plan(10000, 80.0)));
-  EXPECT_FALSE(same(small_budget, plan(RouteParameters{}.tree_samples, 20.0)));
+  EXPECT_FALSE(same(small_budget, plan(RouteParameters{}.tree.samples, 20.0)));
 }
 
 // The 1.5 m AGV on a shipped map, with the options derived from it.
@@ -381,7 +381,7 @@ int reversals(const DriveKinematics& k, const std::vector<Pose2>& route) {
 // few degrees between short drives), and the route is drivable with the margin.
 TEST(Hybrid, AnOffsetPivotShufflesWhereItHasNoRoomToTurn) {
   const AgvMap maze("maze");
-  const double margin_m = maze.options.route.smallest_margin_offset_pivot_m - 1e-6;
+  const double margin_m = maze.options.route.margins.smallest_offset_pivot_m - 1e-6;
   for (const char* text : {"12", "23"}) {
     SCOPED_TRACE(text);
     const FaultSet faults = FaultSet::parse(text);
@@ -397,7 +397,7 @@ TEST(Hybrid, AnOffsetPivotShufflesWhereItHasNoRoomToTurn) {
   // Without the shuffle search (a budget of one expansion) there is no route: the pivot tree
   // alone fails.
   RouteParameters tree_only = maze.options.route;
-  tree_only.lattice_expansions = 1;
+  tree_only.shuffle.expansions = 1;
   EXPECT_FALSE(maze.route(FaultSet::parse("12"), tree_only, margin_m).has_value());
 }
 
@@ -407,22 +407,22 @@ TEST(Hybrid, AnOffsetPivotShufflesWhereItHasNoRoomToTurn) {
 TEST(Hybrid, ADiagonalDriveWiderThanTheDoorZigZagsThroughIt) {
   const AgvMap office("office");
   const auto route =
-      office.route(FaultSet::parse("13"), office.options.route, office.options.route.lattice_smallest_margin_m - 1e-6);
+      office.route(FaultSet::parse("13"), office.options.route, office.options.route.shuffle.smallest_margin_m - 1e-6);
   EXPECT_TRUE(route.has_value());
 }
 
 // The shuffle search's tuning is checked with the rest.
 TEST(Hybrid, ShuffleParametersAreChecked) {
   const std::vector<void (*)(RouteParameters&)> changes{
-      [](RouteParameters& p) { p.lattice_heading_bins = 4; },
-      [](RouteParameters& p) { p.lattice_step_m = 0.0; },
-      [](RouteParameters& p) { p.lattice_cell_m = -0.1; },
-      [](RouteParameters& p) { p.lattice_heuristic_weight = 0.5; },
-      [](RouteParameters& p) { p.lattice_cusp_cost_m = std::nan(""); },
-      [](RouteParameters& p) { p.lattice_budget_factor = 0.0; },
-      [](RouteParameters& p) { p.lattice_expansions = 0; },
-      [](RouteParameters& p) { p.tree_samples = -1; },
-      [](RouteParameters& p) { p.lattice_smallest_margin_m = -0.05; },
+      [](RouteParameters& p) { p.shuffle.heading_bins = 4; },
+      [](RouteParameters& p) { p.shuffle.step_m = 0.0; },
+      [](RouteParameters& p) { p.shuffle.cell_m = -0.1; },
+      [](RouteParameters& p) { p.shuffle.heuristic_weight = 0.5; },
+      [](RouteParameters& p) { p.shuffle.cusp_cost_m = std::nan(""); },
+      [](RouteParameters& p) { p.shuffle.budget_factor = 0.0; },
+      [](RouteParameters& p) { p.shuffle.expansions = 0; },
+      [](RouteParameters& p) { p.tree.samples = -1; },
+      [](RouteParameters& p) { p.shuffle.smallest_margin_m = -0.05; },
   };
   for (std::size_t i = 0; i < changes.size(); ++i) {
     RouteParameters p;
@@ -432,20 +432,66 @@ TEST(Hybrid, ShuffleParametersAreChecked) {
   EXPECT_NO_THROW(validate(RouteParameters{}, "test"));
 }
 
+// A 10 x 6 m room split by a wall at x = 5 with a 0.6 m door: narrower than the robot.
+CollisionWorld narrow_door_world(const RobotParameters& robot) {
+  std::vector<Obstacle> walls;
+  walls.push_back({"lower", BoxObstacle{5.0, 1.35, 0.3, 2.7, 0.0, 0.0, 1.0}});
+  walls.push_back({"upper", BoxObstacle{5.0, 4.65, 0.3, 2.7, 0.0, 0.0, 1.0}});
+  return CollisionWorld(Bounds2{0.0, 0.0, 10.0, 6.0}, std::move(walls),
+                        Footprint{robot.footprint_length_m, robot.footprint_width_m});
+}
+
 // A door narrower than the robot: no fault set gets through, and the planner says so.
 TEST(Hybrid, NoRouteThroughADoorNarrowerThanTheRobot) {
   const LoadedMap m = load("paper");
-  std::vector<Obstacle> walls;
-  walls.push_back({"lower", BoxObstacle{5.0, 1.35, 0.3, 2.7, 0.0, 0.0, 1.0}});
-  walls.push_back({"upper", BoxObstacle{5.0, 4.65, 0.3, 2.7, 0.0, 0.0, 1.0}});  // a 0.6 m door
   const RobotParameters& robot = m.model.parameters();
-  const CollisionWorld world(Bounds2{0.0, 0.0, 10.0, 6.0}, std::move(walls),
-                             Footprint{robot.footprint_length_m, robot.footprint_width_m});
+  const CollisionWorld world = narrow_door_world(robot);
   for (const char* text : {"none", "24", "12"}) {
     SCOPED_TRACE(text);
     const DriveKinematics k = route_drive_kinematics(m.model, FaultSet::parse(text));
     EXPECT_FALSE(plan_route(world, {2.0, 3.0, 0.0}, {8.0, 3.0}, 0.3, 0.3, 0.2, &k).has_value());
   }
+}
+
+// A mission with no route from its start ends as no_route, saying where the way is narrowest;
+// it drives nowhere, so it reports no clearance (not 0, which would read as contact), as an
+// uncontrollable fault set does.
+TEST(Hybrid, AMissionWithNoRouteReportsNoClearance) {
+  const LoadedMap m = load("paper");
+  const RobotParameters& robot = m.model.parameters();
+  const CollisionWorld world = narrow_door_world(robot);
+  Mission mission;
+  mission.start = {2.0, 3.0, 0.0};
+  mission.goal = {8.0, 3.0};
+  RunOptions o = default_run_options(robot);
+  o.goal_tolerance_m = 0.3;
+  HybridOptions h = hybrid_options_for(robot);
+  h.route_time_s = 0.2;
+  const HybridRunResult r = run_hybrid(m.model, world, rules(), mission, FaultSet{}, {}, o, h);
+  EXPECT_EQ(r.run.outcome, Outcome::no_route);
+  EXPECT_NE(r.run.message.find("narrowest passage on the way is at (4."), std::string::npos) << r.run.message;
+  EXPECT_NE(r.run.message.find("keeps at most 0.000 m and needs 0.030 m"), std::string::npos) << r.run.message;
+  EXPECT_EQ(r.run.steps, 0);
+  EXPECT_FALSE(r.run.min_clearance_m.has_value());
+  const RunResult three = run_closed_loop(m.model, world, rules(), mission, FaultSet::parse("123"), {}, o);
+  EXPECT_EQ(three.outcome, Outcome::uncontrollable);
+  EXPECT_FALSE(three.min_clearance_m.has_value());
+}
+
+// The caller's stop request (an OMPL termination condition) ends a route search at once: the
+// run is cancelled, not stuck.
+TEST(Hybrid, AStopRequestCancelsTheRouteSearch) {
+  const AgvMap maze("maze");
+  const Mission& mission = maze.scenario.missions.at(0);
+  const MecanumModel model(maze.robot);
+  RunOptions o = run_options_for(maze.scenario, default_run_options(maze.robot));
+  int polls = 0;
+  o.stop_requested = [&polls] { return ++polls > 20; };
+  const auto begin = std::chrono::steady_clock::now();
+  const HybridRunResult r = run_hybrid(model, maze.world, rules(), mission, FaultSet::parse("12"), {}, o, maze.options);
+  const double seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - begin).count();
+  EXPECT_EQ(r.run.outcome, Outcome::cancelled) << r.run.message;
+  EXPECT_LT(seconds, 2.0);  // the same search runs for seconds unstopped (Hybrid.AnOffsetPivotShuffles...)
 }
 
 // Through door_world from one side to the other, checking what every door run must show:

@@ -85,9 +85,23 @@ ClearanceGrid::ClearanceGrid(const CollisionWorld& world, double resolution_m)
   if (!std::isfinite(resolution_m) || resolution_m <= 0.0) {
     throw Error(fmt::format("clearance grid: resolution must be a finite positive number, got {}", resolution_m));
   }
-  // Discs about as wide as the footprint, along its longer side: a 1.2 m x 0.7 m footprint
-  // takes two of radius 0.46 m, where one would need its 0.69 m circumradius.
-  const Footprint& footprint = world.footprint();
+  cover_footprint(world.footprint());
+  const double columns = std::ceil(bounds_.width_m() / resolution_m);
+  const double rows = std::ceil(bounds_.height_m() / resolution_m);
+  if (!(columns * rows <= static_cast<double>(1 << 26))) {
+    throw Error(fmt::format("clearance grid: {} x {} cells at {} m is too many", columns, rows, resolution_m));
+  }
+  columns_ = std::max(1, static_cast<int>(columns));
+  rows_ = std::max(1, static_cast<int>(rows));
+  clearance_m_.assign(static_cast<std::size_t>(columns_) * static_cast<std::size_t>(rows_),
+                      std::numeric_limits<float>::infinity());
+  mark_obstacle_cells(world);
+  transform_distances();
+}
+
+// Discs about as wide as the footprint, along its longer side: a 1.2 m x 0.7 m footprint
+// takes two of radius 0.46 m, where one would need its 0.69 m circumradius.
+void ClearanceGrid::cover_footprint(const Footprint& footprint) {
   const double long_m = std::max(footprint.length_m, footprint.width_m);
   const double short_m = std::min(footprint.length_m, footprint.width_m);
   const int discs = std::max(1, static_cast<int>(std::ceil(long_m / short_m - 1e-9)));
@@ -97,16 +111,10 @@ ClearanceGrid::ClearanceGrid(const CollisionWorld& world, double resolution_m)
   const Eigen::Vector2d along =
       footprint.length_m >= footprint.width_m ? Eigen::Vector2d::UnitX() : Eigen::Vector2d::UnitY();
   for (int i = 0; i < discs; ++i) disc_centres_m_.push_back((-0.5 * long_m + (i + 0.5) * piece_m) * along);
-  const double columns = std::ceil(bounds_.width_m() / resolution_m);
-  const double rows = std::ceil(bounds_.height_m() / resolution_m);
-  if (!(columns * rows <= static_cast<double>(1 << 26))) {
-    throw Error(fmt::format("clearance grid: {} x {} cells at {} m is too many", columns, rows, resolution_m));
-  }
-  columns_ = std::max(1, static_cast<int>(columns));
-  rows_ = std::max(1, static_cast<int>(rows));
-  constexpr float kInf = std::numeric_limits<float>::infinity();
-  clearance_m_.assign(static_cast<std::size_t>(columns_) * static_cast<std::size_t>(rows_), kInf);
-  // Every cell an obstacle's ground polygon touches is an obstacle cell (distance 0).
+}
+
+// Every cell an obstacle's ground polygon touches is an obstacle cell (distance 0).
+void ClearanceGrid::mark_obstacle_cells(const CollisionWorld& world) {
   const auto clamp_column = [&](double x) {
     return std::clamp(static_cast<int>(std::floor((x - bounds_.x_min_m) / resolution_m_)), 0, columns_ - 1);
   };
@@ -132,7 +140,10 @@ ClearanceGrid::ClearanceGrid(const CollisionWorld& world, double resolution_m)
       }
     }
   }
-  // Squared distances in cells: columns, then rows.
+}
+
+// Squared distances in cells (columns, then rows), then metres, capped by the boundary.
+void ClearanceGrid::transform_distances() {
   const std::size_t longest = static_cast<std::size_t>(std::max(columns_, rows_));
   std::vector<int> v(longest);
   std::vector<double> z(longest + 1);

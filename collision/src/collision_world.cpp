@@ -415,7 +415,7 @@ double CollisionWorld::best_clearance_at(const Eigen::Vector2d& position_m) cons
 
 MotionCheck check_motion(const CollisionWorld& world, const Pose2& a, const Pose2& b, double min_clearance_m) {
   if (!is_finite(a) || !is_finite(b) || !std::isfinite(min_clearance_m)) return {};  // not free
-  const double circumradius = 0.5 * std::hypot(world.footprint().length_m, world.footprint().width_m);
+  const double circumradius = world.footprint().circumradius_m();
   // Upper bound on how far any footprint point moves per unit of the motion parameter.
   const double sweep =
       std::hypot(b.x_m - a.x_m, b.y_m - a.y_m) + circumradius * std::abs(wrap_angle(b.theta_rad - a.theta_rad));

@@ -16,10 +16,13 @@ namespace faultnav {
 
 SugenoEngine::SugenoEngine(SugenoSystem system) : system_(std::move(system)) {
   validate(system_, system_.name.empty() ? "fuzzy system" : system_.name);
-  const std::size_t n = system_.inputs.size();
-  radix_.resize(n);
-  stride_.resize(n);
-  dont_care_used_.assign(n, false);
+  compile_terms();
+  sort_supports();
+  compile_consequents();
+  index_rules();
+}
+
+void SugenoEngine::compile_terms() {
   term_offset_.push_back(0);
   for (const auto& in : system_.inputs) {
     for (const auto& mf : in.terms) {
@@ -35,6 +38,12 @@ SugenoEngine::SugenoEngine(SugenoSystem system) : system_(std::move(system)) {
     }
     term_offset_.push_back(terms_.size());
   }
+}
+
+// Per input, its terms by where their supports start, where that also orders their ends (then
+// the terms a value falls in are found by bisection).
+void SugenoEngine::sort_supports() {
+  const std::size_t n = system_.inputs.size();
   for (std::size_t i = 0; i < n; ++i) {
     SortedSupports ss;
     ss.usable = true;
@@ -53,7 +62,13 @@ SugenoEngine::SugenoEngine(SugenoSystem system) : system_(std::move(system)) {
     }
     sorted_supports_.push_back(std::move(ss));
   }
-  compile_consequents();
+}
+
+void SugenoEngine::index_rules() {
+  const std::size_t n = system_.inputs.size();
+  radix_.resize(n);
+  stride_.resize(n);
+  dont_care_used_.assign(n, false);
   std::size_t tuples = 1;
   for (std::size_t i = n; i-- > 0;) {
     radix_[i] = system_.inputs[i].terms.size() + 1;

@@ -23,6 +23,9 @@
 #include "faultnav/collision/height_band.hpp"
 #include "faultnav/collision/planar_distance.hpp"
 
+#include "faultnav/route/route_parameters.hpp"
+#include "faultnav/route/route_planner.hpp"
+
 #include "faultnav/scene/mesh_loader.hpp"
 #include "faultnav/scene/occupancy_grid.hpp"
 #include "faultnav/scene/scenario.hpp"

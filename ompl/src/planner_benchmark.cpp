@@ -224,11 +224,10 @@ void validate_planner_parameters(const BenchmarkProblem& problem, const std::vec
   }
 }
 
-ExperimentRecord run_benchmark_experiment(const BenchmarkProblem& problem, const std::vector<std::string>& planners,
-                                          double time_limit_s, int run_index, double memory_limit_mb) {
-  if (!(time_limit_s > 0.0) || !std::isfinite(time_limit_s)) {
-    throw Error(fmt::format("benchmark: time limit must be positive, got {}", time_limit_s));
-  }
+namespace {
+
+// The record's header: the experiment, the machine, the limits and the problem's parameters.
+ExperimentRecord new_record(const BenchmarkProblem& problem, double time_limit_s, double memory_limit_mb) {
   ExperimentRecord record;
   record.name = experiment_name(problem.map_name, problem.faults, problem.planner_parameters);
   record.host = ompl::machine::getHostname();
@@ -245,81 +244,100 @@ ExperimentRecord run_benchmark_experiment(const BenchmarkProblem& problem, const
   for (const auto& [parameter, value] : problem.planner_parameters) {
     record.parameters["planner parameter " + parameter + " TEXT"] = value;
   }
+  return record;
+}
 
+void add_planners(ompl::tools::Benchmark& benchmark, const std::vector<std::string>& names,
+                  const ob::SpaceInformationPtr& si, const BenchmarkProblem& problem) {
+  for (const auto& name : names) benchmark.addPlanner(make_planner(name, si, problem));
+}
+
+// The geometric planners' runs, each path also driven by the fuzzy controller under the faults.
+void run_geometric(ExperimentRecord& record, const BenchmarkProblem& problem, const std::vector<std::string>& names,
+                   const ompl::tools::Benchmark::Request& request, int run_index) {
+  auto setup = make_geometric_setup(problem.world, problem.mission, problem.goal_tolerance_m);
+  ompl::tools::Benchmark benchmark(*setup, record.name);
+  add_planners(benchmark, names, setup->getSpaceInformation(), problem);
+  benchmark.setPostRunEvent([&](const ob::PlannerPtr&, ompl::tools::Benchmark::RunProperties& run) {
+    set_property(run, "executes under faults BOOLEAN", false);
+    if (!setup->haveSolutionPath()) return;
+    og::PathGeometric& path = setup->getSolutionPath();  // simplified by the Benchmark
+    std::vector<Pose2> poses;
+    for (const ob::State* s : path.getStates()) poses.push_back(pose_of(*setup->getStateSpace(), s));
+    add_geometry_metrics(*problem.world, poses, run);
+    if (!setup->haveExactSolutionPath()) return;
+    // Can the robot with these faults drive it? The fuzzy controller follows its vertices.
+    Mission follow = problem.mission;
+    for (std::size_t i = 1; i + 1 < poses.size(); ++i) follow.via_m.emplace_back(poses[i].x_m, poses[i].y_m);
+    RunOptions options = default_run_options(problem.model->parameters());
+    options.goal_tolerance_m = problem.goal_tolerance_m;
+    options.max_sim_time_s = problem.max_drive_time_s;
+    options.time_limit_fits_mission = problem.drive_time_fits_mission;
+    options.record_trajectory = false;
+    options.integration_step_s = problem.integration_step_s;
+    options.plant_model = problem.plant_model;
+    const RunResult driven =
+        run_closed_loop(*problem.model, *problem.world, *problem.rules, follow, problem.faults, {}, options);
+    const bool executes = driven.reached && driven.collisions == 0 && driven.boundary_violations == 0;
+    set_property(run, "executes under faults BOOLEAN", executes);
+    run["executed path length m REAL"] = real(driven.path_length_m);
+    run["control effort REAL"] = real(executes ? driven.control_effort_N2m2s : std::nan(""));
+    run["time to goal s REAL"] = real(executes ? driven.time_to_goal_s : std::nan(""));
+  });
+  benchmark.benchmark(request);
+  collect(record, benchmark.getRecordedExperimentData(), names, run_index);
+}
+
+// The kinodynamic planners' runs, with the torques their solutions really apply.
+void run_control(ExperimentRecord& record, const BenchmarkProblem& problem, const std::vector<std::string>& names,
+                 const ompl::tools::Benchmark::Request& request, int run_index) {
+  KinodynamicSettings settings;
+  settings.max_integration_step_s = problem.integration_step_s;
+  auto setup = make_control_setup(problem.model, problem.world, problem.mission, problem.faults,
+                                  problem.goal_tolerance_m, settings);
+  ompl::tools::Benchmark benchmark(*setup, record.name);
+  add_planners(benchmark, names, setup->getSpaceInformation(), problem);
+  benchmark.setPostRunEvent([&](const ob::PlannerPtr&, ompl::tools::Benchmark::RunProperties& run) {
+    set_property(run, "executes under faults BOOLEAN", false);
+    if (!setup->haveSolutionPath()) return;
+    // Every propagation step of the solution, with the torques it really applies.
+    oc::PathControl path(setup->getSolutionPath());
+    path.interpolate();
+    const auto si = setup->getSpaceInformation();
+    const auto* propagator = static_cast<const WheelTorquePropagator*>(si->getStatePropagator().get());
+    std::vector<Pose2> poses;
+    for (const ob::State* s : path.getStates()) poses.push_back(pose_of(*setup->getStateSpace(), s));
+    double effort = 0.0;
+    for (std::size_t i = 0; i < path.getControlCount(); ++i) {
+      const WheelVector applied = propagator->applied_torques(robot_state_of(path.getState(i)), path.getControl(i));
+      effort += applied.squaredNorm() * path.getControlDuration(i);
+    }
+    add_geometry_metrics(*problem.world, poses, run);
+    run["control effort REAL"] = real(effort);
+    const bool exact = setup->haveExactSolutionPath();
+    run["time to goal s REAL"] = real(exact ? path.length() : std::nan(""));
+    set_property(run, "executes under faults BOOLEAN", exact && run["collisions INTEGER"] == "0");
+    run["solution smoothness REAL"] = real(path.asGeometric().smoothness());
+  });
+  benchmark.benchmark(request);
+  collect(record, benchmark.getRecordedExperimentData(), names, run_index);
+}
+
+}  // namespace
+
+ExperimentRecord run_benchmark_experiment(const BenchmarkProblem& problem, const std::vector<std::string>& planners,
+                                          double time_limit_s, int run_index, double memory_limit_mb) {
+  if (!(time_limit_s > 0.0) || !std::isfinite(time_limit_s)) {
+    throw Error(fmt::format("benchmark: time limit must be positive, got {}", time_limit_s));
+  }
+  ExperimentRecord record = new_record(problem, time_limit_s, memory_limit_mb);
   std::vector<std::string> geometric_names;
   std::vector<std::string> control_names;
   for (const auto& name : planners) (is_geometric_planner(name) ? geometric_names : control_names).push_back(name);
   // The Benchmark's request: one run, no console file, OMPL's own simplification.
   const ompl::tools::Benchmark::Request request(time_limit_s, memory_limit_mb, 1, 0.05, false, false, true);
-
-  if (!geometric_names.empty()) {
-    auto setup = make_geometric_setup(problem.world, problem.mission, problem.goal_tolerance_m);
-    ompl::tools::Benchmark benchmark(*setup, record.name);
-    for (const auto& name : geometric_names)
-      benchmark.addPlanner(make_planner(name, setup->getSpaceInformation(), problem));
-    benchmark.setPostRunEvent([&](const ob::PlannerPtr&, ompl::tools::Benchmark::RunProperties& run) {
-      set_property(run, "executes under faults BOOLEAN", false);
-      if (!setup->haveSolutionPath()) return;
-      og::PathGeometric& path = setup->getSolutionPath();  // simplified by the Benchmark
-      std::vector<Pose2> poses;
-      for (const ob::State* s : path.getStates()) poses.push_back(pose_of(*setup->getStateSpace(), s));
-      add_geometry_metrics(*problem.world, poses, run);
-      if (!setup->haveExactSolutionPath()) return;
-      // Can the robot with these faults drive it? The fuzzy controller follows its vertices.
-      Mission follow = problem.mission;
-      for (std::size_t i = 1; i + 1 < poses.size(); ++i) follow.via_m.emplace_back(poses[i].x_m, poses[i].y_m);
-      RunOptions options = default_run_options(problem.model->parameters());
-      options.goal_tolerance_m = problem.goal_tolerance_m;
-      options.max_sim_time_s = problem.max_drive_time_s;
-      options.time_limit_fits_mission = problem.drive_time_fits_mission;
-      options.record_trajectory = false;
-      options.integration_step_s = problem.integration_step_s;
-      options.plant_model = problem.plant_model;
-      const RunResult driven =
-          run_closed_loop(*problem.model, *problem.world, *problem.rules, follow, problem.faults, {}, options);
-      const bool executes = driven.reached && driven.collisions == 0 && driven.boundary_violations == 0;
-      set_property(run, "executes under faults BOOLEAN", executes);
-      run["executed path length m REAL"] = real(driven.path_length_m);
-      run["control effort REAL"] = real(executes ? driven.control_effort_N2m2s : std::nan(""));
-      run["time to goal s REAL"] = real(executes ? driven.time_to_goal_s : std::nan(""));
-    });
-    benchmark.benchmark(request);
-    collect(record, benchmark.getRecordedExperimentData(), geometric_names, run_index);
-  }
-
-  if (!control_names.empty()) {
-    KinodynamicSettings settings;
-    settings.max_integration_step_s = problem.integration_step_s;
-    auto setup = make_control_setup(problem.model, problem.world, problem.mission, problem.faults,
-                                    problem.goal_tolerance_m, settings);
-    ompl::tools::Benchmark benchmark(*setup, record.name);
-    for (const auto& name : control_names)
-      benchmark.addPlanner(make_planner(name, setup->getSpaceInformation(), problem));
-    benchmark.setPostRunEvent([&](const ob::PlannerPtr&, ompl::tools::Benchmark::RunProperties& run) {
-      set_property(run, "executes under faults BOOLEAN", false);
-      if (!setup->haveSolutionPath()) return;
-      // Every propagation step of the solution, with the torques it really applies.
-      oc::PathControl path(setup->getSolutionPath());
-      path.interpolate();
-      const auto si = setup->getSpaceInformation();
-      const auto* propagator = static_cast<const WheelTorquePropagator*>(si->getStatePropagator().get());
-      std::vector<Pose2> poses;
-      for (const ob::State* s : path.getStates()) poses.push_back(pose_of(*setup->getStateSpace(), s));
-      double effort = 0.0;
-      for (std::size_t i = 0; i < path.getControlCount(); ++i) {
-        const WheelVector applied = propagator->applied_torques(robot_state_of(path.getState(i)), path.getControl(i));
-        effort += applied.squaredNorm() * path.getControlDuration(i);
-      }
-      add_geometry_metrics(*problem.world, poses, run);
-      run["control effort REAL"] = real(effort);
-      const bool exact = setup->haveExactSolutionPath();
-      run["time to goal s REAL"] = real(exact ? path.length() : std::nan(""));
-      set_property(run, "executes under faults BOOLEAN", exact && run["collisions INTEGER"] == "0");
-      run["solution smoothness REAL"] = real(path.asGeometric().smoothness());
-    });
-    benchmark.benchmark(request);
-    collect(record, benchmark.getRecordedExperimentData(), control_names, run_index);
-  }
+  if (!geometric_names.empty()) run_geometric(record, problem, geometric_names, request, run_index);
+  if (!control_names.empty()) run_control(record, problem, control_names, request, run_index);
   // Keep the command-line order of planners.
   std::vector<PlannerRuns> ordered;
   for (const auto& name : planners) {

@@ -23,6 +23,7 @@ std::string_view to_string(Outcome outcome) {
     case Outcome::timeout: return "timeout";
     case Outcome::uncontrollable: return "uncontrollable";
     case Outcome::cancelled: return "cancelled";
+    case Outcome::no_route: return "no_route";
   }
   return "?";
 }
@@ -139,7 +140,7 @@ class ClosedLoop {
         guard_(model, world, options.safety),
         substeps_(
             std::max(1, static_cast<int>(std::ceil(options.control_period_s / options.integration_step_s - 1e-9)))),
-        footprint_radius_m_(0.5 * std::hypot(world.footprint().length_m, world.footprint().width_m)),
+        footprint_radius_m_(world.footprint().circumradius_m()),
         // Far from every obstacle the exact query is skipped (see RunOptions::exact_obstacle_distance).
         grid_(options.exact_obstacle_distance ? nullptr : &world.clearance_grid()),
         state_{mission.start, options.start_twist},
@@ -149,7 +150,6 @@ class ClosedLoop {
   // `result` carries what was known before the start (the fault sets); the run fills the rest.
   RunResult run(RunResult result) && {
     result_ = std::move(result);
-    result_.min_clearance_m = std::numeric_limits<double>::infinity();
     reserve_trajectory();
     while (step()) {
       t_ += options_.control_period_s;
@@ -158,7 +158,6 @@ class ClosedLoop {
     result_.time_s = t_;
     result_.final_state = state_;
     result_.fdi = make_fdi_report(detector_, initial_, schedule_);
-    if (!std::isfinite(result_.min_clearance_m)) result_.min_clearance_m = 0.0;
     return std::move(result_);
   }
 
@@ -178,7 +177,7 @@ class ClosedLoop {
     const FaultSet actual = faults_at(initial_, schedule_, t_);
     if (!options_.use_fdi) controller_.set_known_faults(actual);
     const NearestObstacle nearest = sense();
-    result_.min_clearance_m = std::min(result_.min_clearance_m, nearest.distance_m);
+    result_.min_clearance_m = std::min(result_.min_clearance_m.value_or(kForever), nearest.distance_m);
     const double goal_distance = (mission_.goal - Eigen::Vector2d(state_.pose.x_m, state_.pose.y_m)).norm();
     if (ended(goal_distance)) return false;
     // A wheel the route was not planned for: brake with the wheels left, then hand back for a

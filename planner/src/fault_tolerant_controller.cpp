@@ -129,62 +129,65 @@ void FaultTolerantController::set_known_faults(FaultSet faults) {
       params_.speed_margin * steady_top_speed(*model_, allocation_, BodyVector(lateral.x(), lateral.y(), 1.0)));
 }
 
+// The robot does not follow a command at once, and an under-actuated one cannot follow it
+// exactly: predict with the mean of the current twist and the steady twist the healthy wheels
+// really produce for the candidate (e.g. an S4 robot skids sideways as it turns).
+double FaultTolerantController::predicted_clearance(const RobotState& state, const BodyVector& candidate,
+                                                    double clearance) const {
+  const BodyVector twist = 0.5 * (to_vector(state.twist) + kinematics_.realizable * candidate);
+  Pose2 p = state.pose;
+  constexpr int kSteps = 5;
+  const double dt = params_.look_ahead_time_s / kSteps;
+  for (int k = 0; k < kSteps; ++k) {
+    const Eigen::Vector3d w = body_to_world(p.theta_rad, twist);
+    p = {p.x_m + dt * w.x(), p.y_m + dt * w.y(), p.theta_rad + dt * w.z()};
+  }
+  return world_ == nullptr ? clearance : world_->clearance(p);
+}
+
+// Escape: the realizable move that opens the most clearance: back or forth along the drive
+// axis, turning, or — where the wheels allow — sideways.
+BodyVector FaultTolerantController::escape_move(const RobotState& state, const Eigen::Vector2d& drive,
+                                                double clearance) const {
+  const double v = params_.escape_speed_fraction * speed_cap_mps_;
+  const double w = params_.escape_speed_fraction * yaw_cap_radps_;
+  const Eigen::Vector2d side(-drive.y(), drive.x());
+  const Eigen::Vector2d& lateral = kinematics_.turn_lateral_mps_per_radps;
+  std::vector<BodyVector> moves;
+  for (const double sv : {-1.0, 1.0}) {
+    for (const double sw : {-1.0, 0.0, 1.0}) {
+      moves.emplace_back(sv * v * drive.x() + sw * w * lateral.x(), sv * v * drive.y() + sw * w * lateral.y(), sw * w);
+    }
+    const BodyVector sideways(sv * v * side.x(), sv * v * side.y(), 0.0);
+    if ((kinematics_.realizable * sideways - sideways).norm() < 1e-6 * v) moves.push_back(sideways);
+    moves.emplace_back(sv * w * lateral.x(), sv * w * lateral.y(), sv * w);
+  }
+  BodyVector best = BodyVector::Zero();
+  double best_clearance = clearance;
+  for (const auto& m : moves) {
+    const double ahead = predicted_clearance(state, m, clearance);
+    if (ahead > best_clearance) {
+      best_clearance = ahead;
+      best = m;
+    }
+  }
+  return best;
+}
+
 BodyVector FaultTolerantController::safe_twist(const RobotState& state, const BodyVector& desired,
                                                const Eigen::Vector2d& drive, double clearance) {
   // Turning swings the footprint's corners by |ω| R, and an under-actuated robot skids; so
   // near an obstacle the command is simulated kinematically over a short horizon and checked.
-  // The robot does not follow a command at once, and an under-actuated one cannot follow it
-  // exactly: predict with the mean of the current twist and the steady twist the healthy
-  // wheels really produce for the candidate (e.g. an S4 robot skids sideways as it turns).
-  const BodyVector current = to_vector(state.twist);
-  const auto predicted_clearance = [&](const BodyVector& candidate) {
-    const BodyVector twist = 0.5 * (current + kinematics_.realizable * candidate);
-    Pose2 p = state.pose;
-    constexpr int kSteps = 5;
-    const double dt = params_.look_ahead_time_s / kSteps;
-    for (int k = 0; k < kSteps; ++k) {
-      const Eigen::Vector3d w = body_to_world(p.theta_rad, twist);
-      p = {p.x_m + dt * w.x(), p.y_m + dt * w.y(), p.theta_rad + dt * w.z()};
-    }
-    return world_ == nullptr ? clearance : world_->clearance(p);
-  };
   const double floor_m = std::min(clearance, params_.stop_margin_m);
   const auto safe = [&](const BodyVector& c) {
-    const double ahead = predicted_clearance(c);
+    const double ahead = predicted_clearance(state, c, clearance);
     return ahead >= floor_m && (ahead >= clearance || ahead >= params_.stop_margin_m);
   };
-  // Escape: when neither the command, nor a slower one, nor turning in place is safe, move for
-  // a while (ignoring the fuzzy command) the realizable way that opens the most clearance:
-  // back or forth along the drive axis, turning, or — where the wheels allow — sideways.
-  const auto escape = [&]() {
-    const double v = params_.escape_speed_fraction * speed_cap_mps_;
-    const double w = params_.escape_speed_fraction * yaw_cap_radps_;
-    const Eigen::Vector2d side(-drive.y(), drive.x());
-    std::vector<BodyVector> moves;
-    for (const double sv : {-1.0, 1.0}) {
-      for (const double sw : {-1.0, 0.0, 1.0}) {
-        moves.emplace_back(sv * v * drive.x() + sw * w * kinematics_.turn_lateral_mps_per_radps.x(),
-                           sv * v * drive.y() + sw * w * kinematics_.turn_lateral_mps_per_radps.y(), sw * w);
-      }
-      const BodyVector sideways(sv * v * side.x(), sv * v * side.y(), 0.0);
-      if ((kinematics_.realizable * sideways - sideways).norm() < 1e-6 * v) moves.push_back(sideways);
-      moves.emplace_back(sv * w * kinematics_.turn_lateral_mps_per_radps.x(),
-                         sv * w * kinematics_.turn_lateral_mps_per_radps.y(), sv * w);
-    }
-    BodyVector best = BodyVector::Zero();
-    double best_clearance = clearance;
-    for (const auto& m : moves) {
-      const double ahead = predicted_clearance(m);
-      if (ahead > best_clearance) {
-        best_clearance = ahead;
-        best = m;
-      }
-    }
-    return best;
-  };
+  // When neither the command, nor a slower one, nor turning in place is safe, escape for a
+  // while, ignoring the fuzzy command.
   if (escape_steps_ > 0) {
     --escape_steps_;
-    return escape();
+    return escape_move(state, drive, clearance);
   }
   for (const BodyVector& c : {desired, BodyVector(0.5 * desired.x(), 0.5 * desired.y(), desired.z()),
                               BodyVector(desired.z() * kinematics_.turn_lateral_mps_per_radps.x(),
@@ -192,7 +195,53 @@ BodyVector FaultTolerantController::safe_twist(const RobotState& state, const Bo
     if (safe(c)) return c;
   }
   escape_steps_ = params_.escape_steps;
-  return escape();
+  return escape_move(state, drive, clearance);
+}
+
+// The obstacle-avoidance rule base's repulsion and gain into `cmd`, with the deadlock breaker;
+// the obstacle's angle from the drive direction (0 when out of range).
+double FaultTolerantController::add_repulsion(const NearestObstacle& nearest, double drive_angle, ControlCommand& cmd) {
+  if (nearest.distance_m > params_.influence_range_m) {
+    avoid_side_ = 0.0;
+    return 0.0;
+  }
+  const double obstacle_angle = wrap_angle(nearest.bearing_rad - drive_angle);
+  const std::array<double, 3> oa_in{cmd.angle_to_goal_rad, nearest.distance_m / params_.rule_length_unit_m,
+                                    obstacle_angle};
+  cmd.repulsion = rules_->obstacle_avoidance.evaluate(oa_in);
+  cmd.mu = params_.repulsion_gain;
+  // Deadlock breaker: with an obstacle in front, the rules pass it on the goal's side, so
+  // their output changes sign as the goal crosses the drive axis and can cancel the
+  // attraction exactly. The side chosen first is kept until the obstacle is out of range.
+  if (std::abs(obstacle_angle) < params_.frontal_angle_rad && nearest.distance_m < params_.frontal_range_m) {
+    if (avoid_side_ == 0.0) avoid_side_ = cmd.repulsion < 0.0 ? -1.0 : 1.0;
+    cmd.repulsion = avoid_side_ * std::max(std::abs(cmd.repulsion), params_.frontal_minimum);
+  }
+  return obstacle_angle;
+}
+
+// Speed: slower near the goal, when steering hard, and with an obstacle close ahead.
+double FaultTolerantController::speed_for(const ControlCommand& cmd, double steering, double obstacle_angle,
+                                          const NearestObstacle& nearest) const {
+  const double goal_factor =
+      std::clamp(cmd.distance_to_goal_m / params_.goal_slow_radius_m, params_.slowest_speed_fraction, 1.0);
+  const double turn_factor = std::max(params_.slowest_speed_fraction, 1.0 - params_.turn_slowdown * std::abs(steering));
+  // Approaching an obstacle, the closing speed v cos(φ_o) is limited to what can still stop
+  // short of it, k (D_O − margin): the rule bases steer, this keeps a late turn from touching,
+  // while driving along a wall beside the robot stays free. (Skids are left to the look-ahead.)
+  double obstacle_factor = 1.0;
+  if (cmd.mu > 0.0) {
+    const double closing = std::cos(obstacle_angle);
+    if (closing > params_.closing_cosine_threshold) {
+      const double stop_speed = params_.approach_gain_per_s * (nearest.distance_m - params_.stop_margin_m) / closing;
+      obstacle_factor = std::clamp(stop_speed / std::max(speed_cap_mps_, 1e-9), 0.0, 1.0);
+    }
+  }
+  // As the paper's flow chart starts: face the goal first (turn on the spot, or about the
+  // point the healthy wheels turn around) when it lies well off the drive direction and no
+  // obstacle is near; after a fault switches the drive direction this re-aligns too.
+  const double align_factor = (cmd.mu == 0.0 && std::abs(cmd.angle_to_goal_rad) > params_.align_angle_rad) ? 0.0 : 1.0;
+  return speed_cap_mps_ * goal_factor * turn_factor * obstacle_factor * align_factor;
 }
 
 ControlCommand FaultTolerantController::compute(const RobotState& state, const Eigen::Vector2d& goal,
@@ -216,45 +265,9 @@ ControlCommand FaultTolerantController::compute(const RobotState& state, const E
 
   const std::array<double, 2> rtg_in{cmd.angle_to_goal_rad, cmd.distance_to_goal_m / params_.rule_length_unit_m};
   cmd.attraction = rules_->run_to_goal.evaluate(rtg_in);
-  double obstacle_angle = 0.0;
-  if (nearest.distance_m <= params_.influence_range_m) {
-    obstacle_angle = wrap_angle(nearest.bearing_rad - drive_angle);
-    const std::array<double, 3> oa_in{cmd.angle_to_goal_rad, nearest.distance_m / params_.rule_length_unit_m,
-                                      obstacle_angle};
-    cmd.repulsion = rules_->obstacle_avoidance.evaluate(oa_in);
-    cmd.mu = params_.repulsion_gain;
-    // Deadlock breaker: with an obstacle in front, the rules pass it on the goal's side, so
-    // their output changes sign as the goal crosses the drive axis and can cancel the
-    // attraction exactly. The side chosen first is kept until the obstacle is out of range.
-    if (std::abs(obstacle_angle) < params_.frontal_angle_rad && nearest.distance_m < params_.frontal_range_m) {
-      if (avoid_side_ == 0.0) avoid_side_ = cmd.repulsion < 0.0 ? -1.0 : 1.0;
-      cmd.repulsion = avoid_side_ * std::max(std::abs(cmd.repulsion), params_.frontal_minimum);
-    }
-  } else {
-    avoid_side_ = 0.0;
-  }
+  const double obstacle_angle = add_repulsion(nearest, drive_angle, cmd);
   const double steering = std::clamp(cmd.attraction + cmd.mu * cmd.repulsion, -1.0, 1.0);
-
-  // Speed: slower near the goal, when steering hard, and with an obstacle close ahead.
-  const double goal_factor =
-      std::clamp(cmd.distance_to_goal_m / params_.goal_slow_radius_m, params_.slowest_speed_fraction, 1.0);
-  const double turn_factor = std::max(params_.slowest_speed_fraction, 1.0 - params_.turn_slowdown * std::abs(steering));
-  // Approaching an obstacle, the closing speed v cos(φ_o) is limited to what can still stop
-  // short of it, k (D_O − margin): the rule bases steer, this keeps a late turn from touching,
-  // while driving along a wall beside the robot stays free. (Skids are left to the look-ahead.)
-  double obstacle_factor = 1.0;
-  if (cmd.mu > 0.0) {
-    const double closing = std::cos(obstacle_angle);
-    if (closing > params_.closing_cosine_threshold) {
-      const double stop_speed = params_.approach_gain_per_s * (nearest.distance_m - params_.stop_margin_m) / closing;
-      obstacle_factor = std::clamp(stop_speed / std::max(speed_cap_mps_, 1e-9), 0.0, 1.0);
-    }
-  }
-  // As the paper's flow chart starts: face the goal first (turn on the spot, or about the
-  // point the healthy wheels turn around) when it lies well off the drive direction and no
-  // obstacle is near; after a fault switches the drive direction this re-aligns too.
-  const double align_factor = (cmd.mu == 0.0 && std::abs(cmd.angle_to_goal_rad) > params_.align_angle_rad) ? 0.0 : 1.0;
-  const double speed = speed_cap_mps_ * goal_factor * turn_factor * obstacle_factor * align_factor;
+  const double speed = speed_for(cmd, steering, obstacle_angle, nearest);
   const double yaw_rate = steering * yaw_cap_radps_;
   cmd.desired_twist = BodyVector(speed * d.x() + yaw_rate * kinematics_.turn_lateral_mps_per_radps.x(),
                                  speed * d.y() + yaw_rate * kinematics_.turn_lateral_mps_per_radps.y(), yaw_rate);

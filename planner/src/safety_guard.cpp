@@ -39,7 +39,7 @@ SafetyGuard::SafetyGuard(const MecanumModel& model, const CollisionWorld& world,
       world_(&world),
       params_(params),
       step_s_(std::min(params.coast_step_s, model.max_stable_step_s())),
-      footprint_radius_m_(0.5 * std::hypot(world.footprint().length_m, world.footprint().width_m)) {
+      footprint_radius_m_(world.footprint().circumradius_m()) {
   // Coasting, M ξ' = −D ξ − C(ξ) ξ and C does no work, so the kinetic energy ½ ξᵀMξ falls at
   // least at twice the smallest generalized eigenvalue μ of (D, M).
   const Eigen::GeneralizedSelfAdjointEigenSolver<Eigen::Matrix3d> solver(model.body_damping_matrix(),

@@ -256,9 +256,10 @@ class RunResult:
 
     def __repr__(self) -> str:
         s = self._summary
+        clearance = "None" if s["min_clearance_m"] is None else f"{s['min_clearance_m']:.3f}"
         return (
             f"RunResult(outcome='{s['outcome']}', faults={s['faults']}, path_length_m={s['path_length_m']:.2f}, "
-            f"min_clearance_m={s['min_clearance_m']:.3f}, steps={s['steps']})"
+            f"min_clearance_m={clearance}, steps={s['steps']})"
         )
 
 

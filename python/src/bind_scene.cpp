@@ -79,8 +79,21 @@ py::dict query(const CollisionWorld& world, const PoseArray& poses) {
   return out;
 }
 
-void bind_world(py::module_& m) {
-  using World = std::shared_ptr<CollisionWorld>;
+py::list obstacle_polygons(const CollisionWorld& w) {
+  py::list polygons;
+  for (const auto& piece : w.ground_polygons()) {
+    py::array_t<double> xy({static_cast<py::ssize_t>(piece.size()), py::ssize_t{2}});
+    auto out = xy.mutable_unchecked<2>();
+    for (std::size_t i = 0; i < piece.size(); ++i) {
+      out(static_cast<py::ssize_t>(i), 0) = piece[i].x();
+      out(static_cast<py::ssize_t>(i), 1) = piece[i].y();
+    }
+    polygons.append(xy);
+  }
+  return polygons;
+}
+
+void bind_motion_check(py::module_& m) {
   py::class_<MotionCheck>(m, "MotionCheck", "Result of World.check_motion")
       .def_readonly("free", &MotionCheck::free)
       .def_readonly("last_free_fraction", &MotionCheck::last_free_fraction)
@@ -89,6 +102,11 @@ void bind_world(py::module_& m) {
         return fmt::format("MotionCheck(free={}, last_free_fraction={})", c.free ? "True" : "False",
                            c.last_free_fraction);
       });
+}
+
+void bind_world(py::module_& m) {
+  using World = std::shared_ptr<CollisionWorld>;
+  bind_motion_check(m);
   py::class_<CollisionWorld, World>(m, "World", "The obstacles read through the robot's height band, with the bounds")
       .def("query", &query, py::arg("poses"),
            "For an (N, 3) array of poses x, y, theta [m, m, rad], as `faultnav query` computes each: a dict "
@@ -127,19 +145,7 @@ void bind_world(py::module_& m) {
                              })
       .def(
           "obstacle_polygons",
-          [](const CollisionWorld& w) {
-            py::list polygons;
-            for (const auto& piece : w.ground_polygons()) {
-              py::array_t<double> xy({static_cast<py::ssize_t>(piece.size()), py::ssize_t{2}});
-              auto out = xy.mutable_unchecked<2>();
-              for (std::size_t i = 0; i < piece.size(); ++i) {
-                out(static_cast<py::ssize_t>(i), 0) = piece[i].x();
-                out(static_cast<py::ssize_t>(i), 1) = piece[i].y();
-              }
-              polygons.append(xy);
-            }
-            return polygons;
-          },
+          &obstacle_polygons,
           "The obstacles' slices through the height band as convex (k, 2) vertex arrays (k = 2: a wall "
           "face seen edge-on), the pieces the queries use: what to draw")
       .def_property_readonly("obstacle_names", [](const CollisionWorld& w) {

@@ -23,6 +23,23 @@ Eigen::Matrix3d up_axis_rotation(char up_axis, const std::string& source) {
   }
 }
 
+// Triangles, finite vertices, and an extent in the ground plane.
+void check_extent(const TriangleMesh& mesh, const std::string& source) {
+  if (mesh.triangles.empty()) throw Error(fmt::format("{}: mesh has no (non-degenerate) triangles", source));
+  Eigen::Vector3d lo = Eigen::Vector3d::Constant(INFINITY);
+  Eigen::Vector3d hi = Eigen::Vector3d::Constant(-INFINITY);
+  for (const auto& v : mesh.vertices) {
+    if (!v.allFinite()) throw Error(fmt::format("{}: mesh has non-finite vertex coordinates", source));
+    lo = lo.cwiseMin(v);
+    hi = hi.cwiseMax(v);
+  }
+  const Eigen::Vector3d extent = hi - lo;
+  if (std::max(extent.x(), extent.y()) <= 1e-9) {
+    throw Error(
+        fmt::format("{}: mesh is degenerate: it has no extent in the ground plane (is up_axis right?)", source));
+  }
+}
+
 }  // namespace
 
 TriangleMesh load_mesh(const std::filesystem::path& path, const MeshPlacement& placement) {
@@ -74,19 +91,7 @@ TriangleMesh load_mesh(const std::filesystem::path& path, const MeshPlacement& p
   if (!placement.submesh.empty() && mesh.triangles.empty()) {
     throw Error(fmt::format("{}: no submesh named '{}'", source, placement.submesh));
   }
-  if (mesh.triangles.empty()) throw Error(fmt::format("{}: mesh has no (non-degenerate) triangles", source));
-  Eigen::Vector3d lo = Eigen::Vector3d::Constant(INFINITY);
-  Eigen::Vector3d hi = Eigen::Vector3d::Constant(-INFINITY);
-  for (const auto& v : mesh.vertices) {
-    if (!v.allFinite()) throw Error(fmt::format("{}: mesh has non-finite vertex coordinates", source));
-    lo = lo.cwiseMin(v);
-    hi = hi.cwiseMax(v);
-  }
-  const Eigen::Vector3d extent = hi - lo;
-  if (std::max(extent.x(), extent.y()) <= 1e-9) {
-    throw Error(
-        fmt::format("{}: mesh is degenerate: it has no extent in the ground plane (is up_axis right?)", source));
-  }
+  check_extent(mesh, source);
   return mesh;
 }
 

@@ -120,57 +120,55 @@ GrayImage read_png(const std::filesystem::path& path) {
   return image;
 }
 
-}  // namespace
+// The map_server YAML's fields, checked.
+struct MapFields {
+  std::string image_name;
+  double resolution = 0.0;
+  std::vector<double> origin;
+  double occupied_thresh = 0.65;
+  bool negate = false;
+  std::string mode = "trinary";
+};
 
-OccupancyGridMap load_occupancy_grid(const std::filesystem::path& yaml_path, double wall_height_m) {
-  const detail::YamlFile file(yaml_path.string());
-  const YAML::Node root = file.load();
+MapFields read_map_fields(const detail::YamlFile& file, const YAML::Node& root) {
   if (!root.IsMap()) throw Error(fmt::format("{}: expected a ROS map_server mapping", file.source()));
-  const std::string image_name = file.text(root["image"], "image");
-  const double resolution = file.positive(root["resolution"], "resolution");
-  const auto origin = file.numbers(root["origin"], "origin", 3, 3);
-  const double occupied_thresh =
-      root["occupied_thresh"] ? file.number(root["occupied_thresh"], "occupied_thresh") : 0.65;
-  const bool negate = root["negate"] ? file.number(root["negate"], "negate") != 0.0 : false;
-  const std::string mode = root["mode"] ? file.text(root["mode"], "mode") : "trinary";
-  if (occupied_thresh < 0.0 || occupied_thresh > 1.0)
+  MapFields f;
+  f.image_name = file.text(root["image"], "image");
+  f.resolution = file.positive(root["resolution"], "resolution");
+  f.origin = file.numbers(root["origin"], "origin", 3, 3);
+  if (root["occupied_thresh"]) f.occupied_thresh = file.number(root["occupied_thresh"], "occupied_thresh");
+  if (root["negate"]) f.negate = file.number(root["negate"], "negate") != 0.0;
+  if (root["mode"]) f.mode = file.text(root["mode"], "mode");
+  if (f.occupied_thresh < 0.0 || f.occupied_thresh > 1.0)
     file.fail(root["occupied_thresh"], "occupied_thresh", "must be in [0, 1]");
   // free_thresh only separates free from unknown (both drivable here) but a value above
   // occupied_thresh means the thresholds were swapped.
   if (root["free_thresh"]) {
     const double free_thresh = file.number(root["free_thresh"], "free_thresh");
-    if (free_thresh < 0.0 || free_thresh > occupied_thresh) {
+    if (free_thresh < 0.0 || free_thresh > f.occupied_thresh) {
       file.fail(root["free_thresh"], "free_thresh",
-                fmt::format("must be in [0, occupied_thresh = {}], got {}", occupied_thresh, free_thresh));
+                fmt::format("must be in [0, occupied_thresh = {}], got {}", f.occupied_thresh, free_thresh));
     }
   }
-  if (mode != "trinary" && mode != "scale" && mode != "raw")
+  if (f.mode != "trinary" && f.mode != "scale" && f.mode != "raw")
     file.fail(root["mode"], "mode", "must be trinary, scale or raw");
+  return f;
+}
 
-  std::filesystem::path image_path = image_name;
-  if (image_path.is_relative()) image_path = yaml_path.parent_path() / image_path;
-  std::error_code ec;
-  if (!std::filesystem::is_regular_file(image_path, ec)) {
-    throw Error(fmt::format("{}: field 'image': {} not found", file.source(), image_path.string()));
-  }
-  const std::string ext = image_path.extension().string();
-  const GrayImage image = (ext == ".png" || ext == ".PNG") ? read_png(image_path) : read_pgm(image_path);
-
-  OccupancyGridMap map;
-  map.width_cells = image.width;
-  map.height_cells = image.height;
-  map.resolution_m = resolution;
+// The occupied cells as boxes: greedy rectangles, runs along rows extended upward while the
+// next row has the same run.
+void add_occupied_boxes(const GrayImage& image, const MapFields& f, double wall_height_m, const std::string& name,
+                        OccupancyGridMap& map) {
   const auto occupied = [&](int col, int row_from_bottom) {
     const unsigned char v =
         image.pixels[static_cast<std::size_t>(image.height - 1 - row_from_bottom) * image.width + col];
-    if (mode == "raw") return v != 255 && v / 100.0 > occupied_thresh;  // raw: percent, 255 unknown
-    const double p = negate ? v / 255.0 : (255.0 - v) / 255.0;
-    return p > occupied_thresh;
+    if (f.mode == "raw") return v != 255 && v / 100.0 > f.occupied_thresh;  // raw: percent, 255 unknown
+    const double p = f.negate ? v / 255.0 : (255.0 - v) / 255.0;
+    return p > f.occupied_thresh;
   };
-  // Greedy rectangles: runs along rows, extended upward while the next row has the same run.
   std::vector<char> used(image.pixels.size(), 0);
   const auto cell = [&](int c, int r) -> char& { return used[static_cast<std::size_t>(r) * image.width + c]; };
-  const double yaw = origin[2];
+  const double yaw = f.origin[2];
   const double cy = std::cos(yaw);
   const double sy = std::sin(yaw);
   for (int r = 0; r < image.height; ++r) {
@@ -191,24 +189,46 @@ OccupancyGridMap load_occupancy_grid(const std::filesystem::path& yaml_path, dou
       }
       map.occupied_cells += static_cast<std::size_t>(c_end - c + 1) * (r_end - r + 1);
       // Cell (c, r) covers [c, c+1) × [r, r+1) in grid units from the origin (rotated by yaw).
-      const double lx = 0.5 * (c + c_end + 1) * resolution;
-      const double ly = 0.5 * (r + r_end + 1) * resolution;
+      const double lx = 0.5 * (c + c_end + 1) * f.resolution;
+      const double ly = 0.5 * (r + r_end + 1) * f.resolution;
       BoxObstacle box;
-      box.center_x_m = origin[0] + cy * lx - sy * ly;
-      box.center_y_m = origin[1] + sy * lx + cy * ly;
-      box.length_m = (c_end - c + 1) * resolution;
-      box.width_m = (r_end - r + 1) * resolution;
+      box.center_x_m = f.origin[0] + cy * lx - sy * ly;
+      box.center_y_m = f.origin[1] + sy * lx + cy * ly;
+      box.length_m = (c_end - c + 1) * f.resolution;
+      box.width_m = (r_end - r + 1) * f.resolution;
       box.yaw_rad = yaw;
       box.height_m = wall_height_m;
-      map.obstacles.push_back({fmt::format("{}[{},{}]", image_path.filename().string(), c, r), box});
+      map.obstacles.push_back({fmt::format("{}[{},{}]", name, c, r), box});
     }
   }
+}
+
+}  // namespace
+
+OccupancyGridMap load_occupancy_grid(const std::filesystem::path& yaml_path, double wall_height_m) {
+  const detail::YamlFile file(yaml_path.string());
+  const MapFields fields = read_map_fields(file, file.load());
+  std::filesystem::path image_path = fields.image_name;
+  if (image_path.is_relative()) image_path = yaml_path.parent_path() / image_path;
+  std::error_code ec;
+  if (!std::filesystem::is_regular_file(image_path, ec)) {
+    throw Error(fmt::format("{}: field 'image': {} not found", file.source(), image_path.string()));
+  }
+  const std::string ext = image_path.extension().string();
+  const GrayImage image = (ext == ".png" || ext == ".PNG") ? read_png(image_path) : read_pgm(image_path);
+
+  OccupancyGridMap map;
+  map.width_cells = image.width;
+  map.height_cells = image.height;
+  map.resolution_m = fields.resolution;
+  add_occupied_boxes(image, fields, wall_height_m, image_path.filename().string(), map);
   // The grid's area, rotated by the origin's yaw.
+  const double yaw = fields.origin[2];
   BoxObstacle area;
-  area.length_m = image.width * resolution;
-  area.width_m = image.height * resolution;
-  area.center_x_m = origin[0] + cy * 0.5 * area.length_m - sy * 0.5 * area.width_m;
-  area.center_y_m = origin[1] + sy * 0.5 * area.length_m + cy * 0.5 * area.width_m;
+  area.length_m = image.width * fields.resolution;
+  area.width_m = image.height * fields.resolution;
+  area.center_x_m = fields.origin[0] + std::cos(yaw) * 0.5 * area.length_m - std::sin(yaw) * 0.5 * area.width_m;
+  area.center_y_m = fields.origin[1] + std::sin(yaw) * 0.5 * area.length_m + std::cos(yaw) * 0.5 * area.width_m;
   area.yaw_rad = yaw;
   map.extent = planar_extent(Obstacle{"grid", area});
   return map;

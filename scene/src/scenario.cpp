@@ -225,6 +225,60 @@ void read_obstacle_shape(const ObstacleContext& context, const YAML::Node& node,
   }
 }
 
+// `bounds`, or the obstacles' extent with a metre's margin.
+void read_bounds(const YAML::Node& root, const YamlFile& f, Scenario& s) {
+  if (root["bounds"]) {
+    const auto b = f.numbers(root["bounds"], "bounds", 4, 4);
+    s.bounds = {b[0], b[1], b[2], b[3]};
+    if (!(s.bounds.x_max_m > s.bounds.x_min_m && s.bounds.y_max_m > s.bounds.y_min_m)) {
+      f.fail(root["bounds"], "bounds", "must be [x_min, y_min, x_max, y_max] with max > min");
+    }
+  } else if (!s.obstacles.empty()) {
+    s.bounds = with_margin(extent_of(s.obstacles), 1.0);
+  } else {
+    f.fail(root, "bounds", "is required when there are no obstacles");
+  }
+}
+
+// `start` and `goal` (mission "main"), then `missions`.
+void read_missions(const YAML::Node& root, const YamlFile& f, Scenario& s) {
+  if (root["start"] || root["goal"]) {
+    if (!root["start"]) f.fail(root, "start", "is required with goal");
+    if (!root["goal"]) f.fail(root, "goal", "is required with start");
+    s.missions.push_back({"main", read_start(f, root["start"], "start"), read_goal(f, root["goal"], "goal"), ""});
+  }
+  if (root["missions"]) {
+    const YAML::Node list = root["missions"];
+    if (!list.IsSequence()) f.fail(list, "missions", "must be a list");
+    for (std::size_t i = 0; i < list.size(); ++i) {
+      const std::string field = fmt::format("missions[{}]", i);
+      if (!list[i].IsMap()) f.fail(list[i], field, "must be a mapping {name, start, goal}");
+      Mission m;
+      m.source_field = field;
+      m.name = list[i]["name"] ? f.text(list[i]["name"], field + ".name") : fmt::format("mission{}", i + 1);
+      m.start = read_start(f, list[i]["start"], field + ".start");
+      m.goal = read_goal(f, list[i]["goal"], field + ".goal");
+      s.missions.push_back(m);
+    }
+  }
+}
+
+// `faults` and `fault_schedule`.
+void read_fault_fields(const YAML::Node& root, const YamlFile& f, Scenario& s) {
+  if (root["faults"]) s.initial_faults = read_faults(f, root["faults"], "faults");
+  if (root["fault_schedule"]) {
+    const YAML::Node list = root["fault_schedule"];
+    if (!list.IsSequence()) f.fail(list, "fault_schedule", "must be a list of {time_s, wheels}");
+    for (std::size_t i = 0; i < list.size(); ++i) {
+      const std::string field = fmt::format("fault_schedule[{}]", i);
+      if (!list[i].IsMap()) f.fail(list[i], field, "must be a mapping {time_s, wheels}");
+      const double t = f.number(list[i]["time_s"], field + ".time_s");
+      if (t < 0) f.fail(list[i]["time_s"], field + ".time_s", "must be >= 0");
+      s.fault_schedule.push_back({t, read_faults(f, list[i]["wheels"], field + ".wheels")});
+    }
+  }
+}
+
 Scenario load_scene_yaml(const std::filesystem::path& path, const YAML::Node& root, const YamlFile& f,
                          const SdfOptions& sdf) {
   Scenario s;
@@ -264,48 +318,9 @@ Scenario load_scene_yaml(const std::filesystem::path& path, const YAML::Node& ro
     for (std::size_t i = 0; i < root["obstacles"].size(); ++i)
       read_obstacle(context, root["obstacles"][i], i, s.obstacles);
   }
-  if (root["bounds"]) {
-    const auto b = f.numbers(root["bounds"], "bounds", 4, 4);
-    s.bounds = {b[0], b[1], b[2], b[3]};
-    if (!(s.bounds.x_max_m > s.bounds.x_min_m && s.bounds.y_max_m > s.bounds.y_min_m)) {
-      f.fail(root["bounds"], "bounds", "must be [x_min, y_min, x_max, y_max] with max > min");
-    }
-  } else if (!s.obstacles.empty()) {
-    s.bounds = with_margin(extent_of(s.obstacles), 1.0);
-  } else {
-    f.fail(root, "bounds", "is required when there are no obstacles");
-  }
-  if (root["start"] || root["goal"]) {
-    if (!root["start"]) f.fail(root, "start", "is required with goal");
-    if (!root["goal"]) f.fail(root, "goal", "is required with start");
-    s.missions.push_back({"main", read_start(f, root["start"], "start"), read_goal(f, root["goal"], "goal"), ""});
-  }
-  if (root["missions"]) {
-    const YAML::Node list = root["missions"];
-    if (!list.IsSequence()) f.fail(list, "missions", "must be a list");
-    for (std::size_t i = 0; i < list.size(); ++i) {
-      const std::string field = fmt::format("missions[{}]", i);
-      if (!list[i].IsMap()) f.fail(list[i], field, "must be a mapping {name, start, goal}");
-      Mission m;
-      m.source_field = field;
-      m.name = list[i]["name"] ? f.text(list[i]["name"], field + ".name") : fmt::format("mission{}", i + 1);
-      m.start = read_start(f, list[i]["start"], field + ".start");
-      m.goal = read_goal(f, list[i]["goal"], field + ".goal");
-      s.missions.push_back(m);
-    }
-  }
-  if (root["faults"]) s.initial_faults = read_faults(f, root["faults"], "faults");
-  if (root["fault_schedule"]) {
-    const YAML::Node list = root["fault_schedule"];
-    if (!list.IsSequence()) f.fail(list, "fault_schedule", "must be a list of {time_s, wheels}");
-    for (std::size_t i = 0; i < list.size(); ++i) {
-      const std::string field = fmt::format("fault_schedule[{}]", i);
-      if (!list[i].IsMap()) f.fail(list[i], field, "must be a mapping {time_s, wheels}");
-      const double t = f.number(list[i]["time_s"], field + ".time_s");
-      if (t < 0) f.fail(list[i]["time_s"], field + ".time_s", "must be >= 0");
-      s.fault_schedule.push_back({t, read_faults(f, list[i]["wheels"], field + ".wheels")});
-    }
-  }
+  read_bounds(root, f, s);
+  read_missions(root, f, s);
+  read_fault_fields(root, f, s);
   return s;
 }
 

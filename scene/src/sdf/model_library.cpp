@@ -112,34 +112,42 @@ std::optional<Shape> ModelLibrary::read_shape(const XmlSource& source, const tin
     s.dims = Eigen::Vector3d(v[0], v[1], v[2]);
     if (!(s.dims.norm() > 0.0)) source.fail(*normal, "the plane's normal is zero");
   } else if (kind == "mesh") {
-    const auto* uri = g->FirstChildElement("uri");
-    if (uri == nullptr) source.fail(*g, "has no <uri>");
-    const std::string text = XmlSource::text(*uri);
-    const Lookup found = is_remote_uri(text) ? Lookup{} : find_file(text, source.path(), paths_);
-    if (!found.found) {
-      const std::string miss = is_remote_uri(text) ? fmt::format("'{}' cannot be fetched offline", text)
-                                                   : found.describe_miss(text);
-      if (!options_.skip_missing_models) source.fail(*uri, fmt::format("mesh of {}: {}", where, miss));
-      diagnostics_.warn("missing_mesh", fmt::format("{}: mesh of {} skipped: {}", source.where(*uri), where, miss));
-      diagnostics_.skipped(text);
-      return std::nullopt;
-    }
-    s.kind = ShapeKind::mesh;
-    s.mesh.file = *found.found;
-    if (const auto* scale = g->FirstChildElement("scale")) {
-      const auto v = source.numbers(*scale, 3);
-      if (std::any_of(v.begin(), v.end(), [](double x) { return !(x > 0.0); })) source.fail(*scale, "scale must be > 0");
-      s.mesh.scale = Eigen::Vector3d(v[0], v[1], v[2]);
-    }
-    if (const auto* submesh = g->FirstChildElement("submesh")) {
-      s.mesh.submesh = child_text(*submesh, "name");
-      s.mesh.center_submesh = source.child_bool(*submesh, "center", false);
-    }
+    return read_mesh_shape(source, *g, where);
   } else if (kind == "heightmap") {
     source.fail(*g, fmt::format("{}: <heightmap> terrain is not supported (export it as a mesh)", where));
   } else {
     source.fail(*g, fmt::format("{}: <{}> geometry is not supported{}", where, kind,
                                 kind == "polyline" ? " (give it as a mesh)" : ""));
+  }
+  return s;
+}
+
+// A mesh geometry: its file found as Gazebo finds it, or skipped with a warning where asked.
+std::optional<Shape> ModelLibrary::read_mesh_shape(const XmlSource& source, const tinyxml2::XMLElement& g,
+                                                   const std::string& where) {
+  Shape s;
+  const auto* uri = g.FirstChildElement("uri");
+  if (uri == nullptr) source.fail(g, "has no <uri>");
+  const std::string text = XmlSource::text(*uri);
+  const Lookup found = is_remote_uri(text) ? Lookup{} : find_file(text, source.path(), paths_);
+  if (!found.found) {
+    const std::string miss = is_remote_uri(text) ? fmt::format("'{}' cannot be fetched offline", text)
+                                                 : found.describe_miss(text);
+    if (!options_.skip_missing_models) source.fail(*uri, fmt::format("mesh of {}: {}", where, miss));
+    diagnostics_.warn("missing_mesh", fmt::format("{}: mesh of {} skipped: {}", source.where(*uri), where, miss));
+    diagnostics_.skipped(text);
+    return std::nullopt;
+  }
+  s.kind = ShapeKind::mesh;
+  s.mesh.file = *found.found;
+  if (const auto* scale = g.FirstChildElement("scale")) {
+    const auto v = source.numbers(*scale, 3);
+    if (std::any_of(v.begin(), v.end(), [](double x) { return !(x > 0.0); })) source.fail(*scale, "scale must be > 0");
+    s.mesh.scale = Eigen::Vector3d(v[0], v[1], v[2]);
+  }
+  if (const auto* submesh = g.FirstChildElement("submesh")) {
+    s.mesh.submesh = child_text(*submesh, "name");
+    s.mesh.center_submesh = source.child_bool(*submesh, "center", false);
   }
   return s;
 }

@@ -41,6 +41,8 @@ class ModelLibrary {
   std::vector<ScopeMember> members_of(const XmlSource& source, const tinyxml2::XMLElement& model);
   std::optional<Shape> read_shape(const XmlSource& source, const tinyxml2::XMLElement& geometry,
                                   const std::string& where);
+  std::optional<Shape> read_mesh_shape(const XmlSource& source, const tinyxml2::XMLElement& geometry,
+                                       const std::string& where);
   std::optional<CollisionSpec> read_collision(const XmlSource& source, const tinyxml2::XMLElement& collision,
                                               const std::string& prefix);
   void check_link(const XmlSource& source, const tinyxml2::XMLElement& link, const std::string& name);

@@ -61,6 +61,7 @@ class ClearanceGrid {
   //! footprint may touch an obstacle or leave the bounds. It is at most
   //! footprint_bound_slack_m() below the exact value.
   [[nodiscard]] double footprint_clearance_lower_bound_m(const Pose2& pose) const;
+
   //! How far footprint_clearance_lower_bound_m() may fall below the exact clearance: a disc's
   //! radius less the depth of its centre inside the footprint, plus 4·error_bound_m() (the
   //! value's error, the cell centre's offset, twice). 0.16 m + 4·error for the omniRob.
@@ -69,6 +70,10 @@ class ClearanceGrid {
   }
 
  private:
+  void cover_footprint(const Footprint& footprint);
+  void mark_obstacle_cells(const CollisionWorld& world);
+  void transform_distances();
+
   Bounds2 bounds_;
   double resolution_m_ = 0.0;
   int columns_ = 0;

@@ -6,8 +6,8 @@
 //! reaches into the band blocks with its exact outline there, floors below it and lintels or
 //! table tops above it do not. Distances are planar.
 
+#include <cmath>
 #include <memory>
-#include "faultnav/core/span.hpp"
 #include <vector>
 
 #include <Eigen/Core>
@@ -15,6 +15,7 @@
 #include "faultnav/collision/geometry.hpp"
 #include "faultnav/collision/height_band.hpp"
 #include "faultnav/core/pose.hpp"
+#include "faultnav/core/span.hpp"
 
 namespace faultnav {
 
@@ -22,6 +23,8 @@ namespace faultnav {
 struct Footprint {
   double length_m = 1.2;  //!< along body x
   double width_m = 0.7;   //!< along body y
+  //! Half the diagonal: how far a corner is from the centre, so the room any heading needs.
+  [[nodiscard]] double circumradius_m() const { return 0.5 * std::hypot(length_m, width_m); }
 };
 
 //! The nearest obstacle to the footprint at a pose (the boundary counts as one).

@@ -176,7 +176,10 @@ class SugenoEngine {
   void fuzzify(span<const double> raw_inputs, Workspace& ws) const;
   void fire(std::size_t rule, double strength, Workspace& ws) const;
   [[nodiscard]] double consequent_height(std::size_t rule_output, double strength) const;
+  void compile_terms();
+  void sort_supports();
   void compile_consequents();
+  void index_rules();
   bool collect_firing_terms(std::size_t input, std::size_t& used, Workspace& ws) const;
   void fire_indexed_rules(Workspace& ws) const;
   void fire_scanned_rules(Workspace& ws) const;

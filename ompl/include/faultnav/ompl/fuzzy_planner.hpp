@@ -19,6 +19,7 @@
 #include <memory>
 #include <optional>
 #include <string>
+#include <utility>
 
 #include <ompl/base/Path.h>
 #include <ompl/base/Planner.h>
@@ -71,6 +72,7 @@ class FuzzyPlanner : public ompl::base::Planner {
   [[nodiscard]] const MecanumModel& model() const { return *model_; }
 
  private:
+  [[nodiscard]] std::optional<std::pair<Eigen::Vector2d, double>> goal_target() const;
   void declare_parameters();
   void declare_tuning_parameters();
   template <typename T>

@@ -18,7 +18,10 @@
 
 namespace faultnav {
 
-enum class Outcome { reached, collision, out_of_bounds, stuck, timeout, uncontrollable, cancelled };
+//! How a run ended. `no_route`: the hybrid planner found no route from where the robot stood
+//! (its message says where the way is narrowest and what the robot needs there); `stuck`: the
+//! robot stopped making progress.
+enum class Outcome { reached, collision, out_of_bounds, stuck, timeout, uncontrollable, cancelled, no_route };
 [[nodiscard]] std::string_view to_string(Outcome outcome);
 
 //! The simulated time a run may take when neither the scene nor the caller says [s].
@@ -118,8 +121,9 @@ struct RunResult {
   int boundary_violations = 0;
   double path_length_m = 0.0;
   //! Least footprint clearance over the control periods: exact when it is within d_o; beyond,
-  //! unless exact_obstacle_distance, a lower bound (the robot never came within d_o).
-  double min_clearance_m = 0.0;
+  //! unless exact_obstacle_distance, a lower bound (the robot never came within d_o). None when
+  //! no period was simulated (an uncontrollable fault set, a mission with no route).
+  std::optional<double> min_clearance_m;
   double time_s = 0.0;                //!< simulated time at the end
   double time_to_goal_s = -1.0;       //!< −1 when not reached
   double control_effort_N2m2s = 0.0;  //!< ∫ Σ τ_i² dt

@@ -152,6 +152,12 @@ class FaultTolerantController {
   const MecanumModel* model_;
   const FuzzyRuleBases* rules_;
   const CollisionWorld* world_;
+  [[nodiscard]] double predicted_clearance(const RobotState& state, const BodyVector& candidate,
+                                           double clearance) const;
+  [[nodiscard]] BodyVector escape_move(const RobotState& state, const Eigen::Vector2d& drive, double clearance) const;
+  double add_repulsion(const NearestObstacle& nearest, double drive_angle, ControlCommand& cmd);
+  [[nodiscard]] double speed_for(const ControlCommand& cmd, double steering, double obstacle_angle,
+                                 const NearestObstacle& nearest) const;
   [[nodiscard]] BodyVector safe_twist(const RobotState& state, const BodyVector& desired, const Eigen::Vector2d& drive,
                                       double clearance);
   // The twist loop: desired twist → allocated, saturated wheel torques.

@@ -1,0 +1,102 @@
+#include "passages.hpp"
+
+#include <algorithm>
+#include <cmath>
+#include <numbers>
+
+#include "pivot_motion.hpp"
+
+namespace faultnav::detail {
+
+namespace {
+
+// The most clearance the footprint keeps at `q` with its drive axis along `direction`.
+double aligned_clearance(const CollisionWorld& world, const DriveKinematics& k, const Eigen::Vector2d& q,
+                         double direction) {
+  double best = 0.0;
+  for (const double sign : {1.0, -1.0}) {
+    if (!k.reversible && sign != k.preferred_sign) continue;
+    best =
+        std::max(best, world.clearance(pose_with_point_at(q, wrap_angle(direction - k.drive_angle_rad(sign)), k.pivot_m)));
+  }
+  return best;
+}
+
+struct BestLine {
+  double clearance_m = -1.0;
+  Eigen::Vector2d point;
+  double direction_rad;
+};
+
+// Lines within ±4 turn steps and ±5 offset steps of (centre, direction), each judged by its
+// least clearance over ±0.4 m (the line, not the point: a spot next to a door must find the
+// line through it); `best` keeps the best so far.
+void search_lines(const CollisionWorld& world, const DriveKinematics& k, const Eigen::Vector2d& centre,
+                  double direction, double turn_step_rad, double offset_step_m, BestLine& best) {
+  constexpr int kTurnSteps = 4;
+  constexpr int kOffsetSteps = 5;
+  for (int turn = -kTurnSteps; turn <= kTurnSteps; ++turn) {
+    const double d = direction + turn * turn_step_rad;
+    const Eigen::Vector2d normal(-std::sin(d), std::cos(d));
+    const Eigen::Vector2d along(std::cos(d), std::sin(d));
+    for (int offset = -kOffsetSteps; offset <= kOffsetSteps; ++offset) {
+      const Eigen::Vector2d q = centre + offset * offset_step_m * normal;
+      double v = std::numeric_limits<double>::infinity();
+      for (int t = -2; t <= 2 && v > best.clearance_m; ++t) {
+        v = std::min(v, aligned_clearance(world, k, q + 0.2 * t * along, d));
+      }
+      if (v > best.clearance_m) best = {v, q, d};
+    }
+  }
+}
+
+}  // namespace
+
+Passages find_passages(const CollisionWorld& world, const DriveKinematics& k, const std::vector<Pose2>& guide,
+                       double margin_m, const PassageParameters& parameters) {
+  const double turn_radius = turn_radius_m(world.footprint(), k.pivot_m);
+  Passages out;
+  constexpr double kDegree_rad = std::numbers::pi / 180.0;
+  for (std::size_t i = 1; i < guide.size(); ++i) {
+    const Eigen::Vector2d a(guide[i - 1].x_m, guide[i - 1].y_m);
+    const Eigen::Vector2d b(guide[i].x_m, guide[i].y_m);
+    const double length = (b - a).norm();
+    if (length < 1e-6) continue;
+    const double route_direction = std::atan2(b.y() - a.y(), b.x() - a.x());
+    for (double s = 0.0; s < length; s += parameters.spacing_m) {
+      const Eigen::Vector2d c = a + (b - a) * (s / length);
+      if (aligned_clearance(world, k, c, route_direction) >= margin_m + parameters.room_m) continue;
+      // A coarse search (±20°, ±0.5 m), then a fine one around its best (±4°, ±0.1 m).
+      BestLine best{-1.0, c, route_direction};
+      search_lines(world, k, c, route_direction, 5.0 * kDegree_rad, 0.1, best);
+      const Eigen::Vector2d coarse_point = best.point;
+      search_lines(world, k, coarse_point, best.direction_rad, 1.0 * kDegree_rad, 0.02, best);
+      if (best.clearance_m < out.bottleneck_m) {
+        out.bottleneck_m = best.clearance_m;
+        out.bottleneck_point = best.point;
+      }
+      if (best.clearance_m < margin_m) continue;
+      const Eigen::Vector2d along(std::cos(best.direction_rad), std::sin(best.direction_rad));
+      // Also where the robot has room to turn onto the line: its footprint's farthest corner
+      // from the pivot (1.18 m for S3/S4, whose pivot is off centre) plus some.
+      for (const double t : {-1.0, 0.0, 1.0}) out.seeds.push_back(best.point + t * along);
+      for (const double t : {turn_radius + 0.3, turn_radius + 1.0}) {
+        out.seeds.push_back(best.point + t * along);
+        out.seeds.push_back(best.point - t * along);
+      }
+    }
+  }
+  return out;
+}
+
+double best_line_clearance(const CollisionWorld& world, const DriveKinematics& k, const Eigen::Vector2d& point) {
+  constexpr double kDegree_rad = std::numbers::pi / 180.0;
+  BestLine best{-1.0, point, 0.0};
+  // Each search covers ±8° of its direction in 2° steps: 20 of them, 9° apart, the half turn
+  // (the other half where the robot may only drive one way).
+  const int searches = k.reversible ? 20 : 40;
+  for (int i = 0; i < searches; ++i) search_lines(world, k, point, i * 9.0 * kDegree_rad, 2.0 * kDegree_rad, 0.02, best);
+  return best.clearance_m;
+}
+
+}  // namespace faultnav::detail

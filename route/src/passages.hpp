@@ -1,0 +1,36 @@
+#pragma once
+// Where a drivable route must thread through.
+
+#include <Eigen/Core>
+#include <limits>
+#include <vector>
+
+#include "faultnav/collision/collision_world.hpp"
+#include "faultnav/robot/drive_kinematics.hpp"
+#include "faultnav/route/route_parameters.hpp"
+
+namespace faultnav::detail {
+
+// Along a route that may take any heading (the guide route), the tight spots — where the robot
+// driving along it would keep less than `margin_m` + PassageParameters::room_m — are searched
+// for the line (direction within ±20°, offset within ±0.5 m, then refined to 1° and 2 cm) that
+// keeps the most clearance over ±0.4 m of its length. Points on that line before, in and after
+// the spot, up to where the robot can turn onto it, make samples for the pivot tree; the
+// smallest such clearance is the bottleneck, which tells which margin is worth trying at all.
+struct Passages {
+  std::vector<Eigen::Vector2d> seeds;
+  double bottleneck_m = std::numeric_limits<double>::infinity();
+  // Where the bottleneck is (the point on its best line), when there is one.
+  Eigen::Vector2d bottleneck_point = Eigen::Vector2d::Zero();
+};
+
+[[nodiscard]] Passages find_passages(const CollisionWorld& world, const DriveKinematics& k,
+                                     const std::vector<Pose2>& guide, double margin_m,
+                                     const PassageParameters& parameters);
+
+// The most clearance the footprint keeps over ±0.4 m of any line through `point` (within
+// ±0.1 m of it), driving along it with its drive axis: what a passage there leaves the robot.
+[[nodiscard]] double best_line_clearance(const CollisionWorld& world, const DriveKinematics& k,
+                                         const Eigen::Vector2d& point);
+
+}  // namespace faultnav::detail

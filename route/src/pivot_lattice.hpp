@@ -1,0 +1,76 @@
+#pragma once
+// Where the pivot tree finds no route, the robot may still get through by shuffling, as a car
+// parks: the 1.5 m AGV's S3/S4 pivot, 0.88 m off centre, sweeps a 3.05 m circle in a full turn,
+// but its body fits across the maze's 2 m corridors, and a few degrees of turn at a time with
+// short drives between turn it there. Random samples almost never line up such a sequence; a
+// hybrid A* over the pivot's position and heading whose edges are the follower's own motions
+// (turn about the pivot by a few heading steps, drive one step either way) searches them
+// systematically. It is complete at its resolution but slower than the tree where the tree
+// finds a route, so the route planner tries it last.
+
+#include <cstdint>
+#include <functional>
+#include <optional>
+#include <queue>
+#include <unordered_map>
+#include <utility>
+#include <vector>
+
+#include "faultnav/collision/clearance_grid.hpp"
+#include "faultnav/route/route_parameters.hpp"
+#include "pivot_motion.hpp"
+#include "search_limit.hpp"
+
+namespace faultnav::detail {
+
+class PivotLattice {
+ public:
+  // `motion` must outlive the lattice.
+  PivotLattice(const PivotMotion& motion, const ShuffleParameters& parameters);
+
+  // The pivot path from `start` to a node whose centre is within the tolerance of the goal;
+  // nothing when none is found within `max_expansions` or before the limit.
+  [[nodiscard]] std::optional<std::vector<PivotNode>> search(const Pose2& start, long max_expansions,
+                                                             const SearchLimit& limit) const;
+
+  // The centre's weighted grid distance left to the goal (infinite: the centre cannot get
+  // there at this margin, whatever the heading): the search's heuristic, before its weight.
+  [[nodiscard]] double grid_distance_m(const Eigen::Vector2d& centre) const;
+
+ private:
+  struct Node {
+    Eigen::Vector2d pivot;
+    double heading_rad;
+    int bin;
+    double cost;
+    int parent;
+    double sign;  // of the drive that arrived here; 0 at the start
+  };
+  using OpenList = std::priority_queue<std::pair<double, int>, std::vector<std::pair<double, int>>, std::greater<>>;
+  using BestCosts = std::unordered_map<std::uint64_t, double>;
+
+  void expand(const Node& node, int index, std::vector<Node>& nodes, BestCosts& best, OpenList& open) const;
+  [[nodiscard]] std::optional<Node> drive_from(const Node& node, int index, int bin, double heading_rad, double turn_rad,
+                                               double sign) const;
+  [[nodiscard]] int clear_turn_steps(const Node& node, int direction, int most) const;
+  [[nodiscard]] bool quickly_clear(const Pose2& from, double sweep_m) const;
+  [[nodiscard]] double turn_sweep_m(double turn_rad) const;
+  [[nodiscard]] bool turn_clear(const Eigen::Vector2d& pivot, double from_rad, double to_rad) const;
+  [[nodiscard]] bool drive_clear(const Eigen::Vector2d& from, const Eigen::Vector2d& to, double heading_rad) const;
+  [[nodiscard]] Eigen::Vector2d centre(const Node& n) const;
+  [[nodiscard]] int bin_of(double heading_rad) const;
+  [[nodiscard]] std::uint64_t key(const Node& n) const;
+  [[nodiscard]] double estimate(const Node& n) const;
+  void distance_to_goal();
+
+  const PivotMotion& motion_;
+  const ClearanceGrid& grid_;
+  ShuffleParameters parameters_;
+  double heading_step_rad_;
+  double turn_radius_m_ = 0.0;
+  double circumradius_m_ = 0.0;
+  std::vector<int> turns_;
+  std::vector<float> goal_distance_m_;
+};
+
+}  // namespace faultnav::detail

@@ -1,0 +1,74 @@
+#pragma once
+// The route follower's motions, as the route planner checks them: turn about the pivot, then
+// drive the pivot straight with the drive axis along the way (DriveKinematics).
+
+#include <Eigen/Core>
+#include <optional>
+#include <vector>
+
+#include "faultnav/collision/collision_world.hpp"
+#include "faultnav/robot/drive_kinematics.hpp"
+
+namespace faultnav::detail {
+
+// Turns are checked in chords of at most this.
+inline constexpr double kTurnChord_rad = 0.1;
+
+[[nodiscard]] int turn_chords(double turn_rad);
+
+// Turning about a body point: the pose sequence, checked chord by chord. A chord of angle δ
+// strays at most |p| δ²/8 from the arc, which the margin absorbs.
+[[nodiscard]] bool turn_is_clear(const CollisionWorld& world, const Eigen::Vector2d& pivot_world,
+                                 const Eigen::Vector2d& pivot_body, double from_rad, double to_rad, double margin_m);
+
+// Driving the pivot straight from `from` to `to` facing `heading_rad` first: the turn there,
+// then the straight drive. Returns the heading it drives with, or nothing when not clear.
+[[nodiscard]] std::optional<double> drive_is_clear(const CollisionWorld& world, const DriveKinematics& k,
+                                                   const Eigen::Vector2d& from, double heading_rad,
+                                                   const Eigen::Vector2d& to, double margin_m);
+
+// The footprint's farthest corner from a body point: the radius it sweeps turning about it.
+[[nodiscard]] double turn_radius_m(const Footprint& footprint, const Eigen::Vector2d& pivot_body);
+
+// A pivot position with the heading the robot arrives there with; `parent` indexes the node
+// it came from (-1: none), in a tree or a search.
+struct PivotNode {
+  Eigen::Vector2d pivot;
+  double heading_rad;
+  int parent;
+};
+
+// The motions of one robot towards one goal at one margin, on which the pivot tree, the
+// smoothers and the shuffle search agree. The world must outlive it.
+class PivotMotion {
+ public:
+  PivotMotion(const CollisionWorld& world, const DriveKinematics& kinematics, const Eigen::Vector2d& goal,
+              double tolerance_m, double margin_m)
+      : world_(world), k_(kinematics), goal_(goal), tolerance_m_(tolerance_m), margin_m_(margin_m) {}
+
+  // The heading the robot drives `from` → `to` with, or nothing where that is not clear.
+  [[nodiscard]] std::optional<double> clear(const PivotNode& from, const Eigen::Vector2d& to) const {
+    return drive_is_clear(world_, k_, from.pivot, from.heading_rad, to, margin_m_);
+  }
+  // Whether the centre is within the tolerance of the goal.
+  [[nodiscard]] bool at_goal(const Eigen::Vector2d& pivot, double heading_rad) const;
+  // Where the pivot must stop, driving from `from`, for the centre to be at the goal.
+  [[nodiscard]] Eigen::Vector2d goal_pivot_from(const PivotNode& from) const;
+  // The poses of the nodes.
+  [[nodiscard]] std::vector<Pose2> poses(const std::vector<PivotNode>& nodes) const;
+
+  [[nodiscard]] const CollisionWorld& world() const { return world_; }
+  [[nodiscard]] const DriveKinematics& kinematics() const { return k_; }
+  [[nodiscard]] const Eigen::Vector2d& goal() const { return goal_; }
+  [[nodiscard]] double tolerance_m() const { return tolerance_m_; }
+  [[nodiscard]] double margin_m() const { return margin_m_; }
+
+ private:
+  const CollisionWorld& world_;
+  DriveKinematics k_;
+  Eigen::Vector2d goal_;
+  double tolerance_m_;
+  double margin_m_;
+};
+
+}  // namespace faultnav::detail

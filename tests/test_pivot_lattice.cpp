@@ -1,0 +1,75 @@
+// The shuffle search on hand-drawn corridors: a robot whose offset pivot sweeps a circle wider
+// than the corridor still turns in it by shuffling, every step clear by an independent check;
+// where its body cannot turn across the corridor at all, there is no path; and its grid
+// distance is the corridor's length around a wall.
+
+#include <gtest/gtest.h>
+
+#include <chrono>
+
+#include "pivot_lattice.hpp"
+#include "route_test_support.hpp"
+
+namespace faultnav {
+namespace {
+
+// A 1.5 × 0.9 m body driving along body y about a pivot 0.88 m off centre: a turn in place
+// sweeps a 3.4 m circle.
+DriveKinematics offset_pivot() { return test::drive_along_y_about(0.88); }
+
+// A corridor along x, `width_m` wide, 8 m long.
+test::BoxWorld corridor(double width_m) {
+  return {Bounds2{0.0, 0.0, 8.0, width_m}, {}, Footprint{1.5, 0.9}};
+}
+
+std::optional<std::vector<detail::PivotNode>> search(const detail::PivotMotion& motion, const Pose2& start,
+                                                     long expansions) {
+  const detail::PivotLattice lattice(motion, ShuffleParameters{});
+  return lattice.search(start, expansions, detail::SearchLimit::after(120.0));
+}
+
+// Facing along the corridor (body y across it) it must turn a quarter turn to drive along it.
+TEST(PivotLattice, ShufflesRoundInACorridorNarrowerThanItsTurn) {
+  const test::BoxWorld w = corridor(2.0);
+  const CollisionWorld world = w.world();
+  const DriveKinematics k = offset_pivot();
+  const Pose2 start{1.5, 1.0, 0.0};
+  ASSERT_GT(world.clearance(start), 0.1);
+  const detail::PivotMotion motion(world, k, {6.0, 1.0}, 0.3, 0.05);
+  const auto path = search(motion, start, ShuffleParameters{}.expansions);
+  ASSERT_TRUE(path.has_value());
+  const std::vector<Pose2> poses = motion.poses(*path);
+  EXPECT_GT(poses.size(), 5U);  // not one turn and a drive: it has no room for that
+  for (std::size_t i = 1; i < poses.size(); ++i) {
+    EXPECT_GE(w.route_step_clearance(k, poses[i - 1], poses[i]), motion.margin_m() - 1e-3) << i;
+  }
+  EXPECT_TRUE(motion.at_goal((*path).back().pivot, (*path).back().heading_rad));
+}
+
+// 1.2 m: the body is 1.5 m long, so it can never stand across the corridor and drive along it.
+TEST(PivotLattice, NoPathWhereTheBodyCannotTurnAcross) {
+  const test::BoxWorld w = corridor(1.2);
+  const CollisionWorld world = w.world();
+  const DriveKinematics k = offset_pivot();
+  const detail::PivotMotion motion(world, k, {6.0, 0.6}, 0.3, 0.05);
+  EXPECT_FALSE(search(motion, {1.5, 0.6, 0.0}, ShuffleParameters{}.expansions).has_value());
+}
+
+// Around a wall: the grid distance is at least the way round its end, and not much more.
+TEST(PivotLattice, GridDistanceGoesRoundWalls) {
+  const test::BoxWorld w{Bounds2{0.0, 0.0, 10.0, 8.0}, {{4.9, 0.0, 5.1, 5.0}}, Footprint{1.2, 0.7}};
+  const CollisionWorld world = w.world();
+  const DriveKinematics k = test::drive_along_x();
+  const detail::PivotMotion motion(world, k, {8.0, 1.0}, 0.3, 0.05);
+  const detail::PivotLattice lattice(motion, ShuffleParameters{});
+  const double round_the_end = 2.0 * std::hypot(3.0, 4.0);  // via the wall's end at (5, 5)
+  const double d = lattice.grid_distance_m({2.0, 1.0});
+  EXPECT_GE(d, round_the_end);
+  EXPECT_LE(d, round_the_end + 1.5);
+  EXPECT_NEAR(lattice.grid_distance_m({8.0, 3.0}), 2.0, 0.1);
+  // Inside the wall: no way.
+  EXPECT_TRUE(std::isinf(lattice.grid_distance_m({5.0, 2.0})));
+}
+
+}  // namespace
+}  // namespace faultnav
