@@ -1,9 +1,10 @@
 # What every module shares and none owns: faultnav::Error, span, the field checks of every
-# validate(), text input, the shipped-data lookup, planar pose types, and the generated
+# validate() and the parameter tables they read, text input, the shipped-data lookup, planar pose types, and the generated
 # version header.
 faultnav_add_module(core SOURCES
   src/text_input.cpp
   src/field_checks.cpp
+  src/parameter_table.cpp
   src/data_dir.cpp)
 target_link_libraries(faultnav_core PRIVATE fmt::fmt ${CMAKE_DL_LIBS})
 # data_dir(): where the shipped data is, relative to the installed library and absolute.

@@ -112,7 +112,7 @@ faultnav_add_test(test_route
 target_include_directories(test_route PRIVATE ${PROJECT_SOURCE_DIR}/route/src)
 faultnav_add_test(test_ompl
   SOURCES test_ompl_validity.cpp test_ompl_planners.cpp test_maps.cpp test_robot_family.cpp
-  LIBS faultnav::ompl)
+  LIBS faultnav::ompl fmt::fmt)
 # Random robots (label family): FAULTNAV_TEST_CASES robots, 200 by default.
 faultnav_add_test(test_random_robots SOURCES test_random_robots.cpp
                   LIBS faultnav::scene faultnav::planner fmt::fmt Threads::Threads LABEL family)

@@ -13,6 +13,9 @@
 #include <ompl/util/Console.h>
 #include <chrono>
 #include <cmath>
+#include <tuple>
+
+#include <fmt/format.h>
 
 #include "faultnav/ompl/fuzzy_planner.hpp"
 #include "faultnav/ompl/ompl_problem.hpp"
@@ -204,6 +207,56 @@ TEST(FuzzyPlanner, TuningValuesAreParameters) {
 }
 
 // setParam answers false on a bad value and keeps the old one; it never throws out of OMPL.
+// The route planner's table, entry by entry: each finite end of its range (or the value just
+// inside an open one) is accepted, the value just beyond it refused, and NaN refused, by
+// validate() and by the planner's OMPL parameter alike; every entry is an OMPL parameter.
+// (Around each value, the fields it is related to are set so that the relation holds.)
+TEST(FuzzyPlanner, RouteParameterTableIsWhatValidateAndSetParamCheck) {
+  ompl::msg::setLogLevel(ompl::msg::LOG_NONE);
+  const auto& p = paper();
+  auto setup = make_geometric_setup(p.world, p.scenario.missions[0], 0.5);
+  FuzzyPlanner planner(setup->getSpaceInformation(), p.model, p.world, p.rules);
+  const auto table = route_parameter_table();
+  ASSERT_EQ(table.size(), 24U);
+  for (const Parameter<RouteParameters>& e : table) {
+    SCOPED_TRACE(std::string(e.name));
+    ASSERT_TRUE(planner.params().hasParam(std::string(e.ompl_name)));
+    const double step = e.kind == UnitKind::count ? 1.0 : 0.0;
+    std::vector<std::pair<double, bool>> values{{std::nan(""), false}};
+    for (const auto& [end, open, away] : {std::tuple{e.range.lowest, e.range.lowest_open, -1.0},
+                                          std::tuple{e.range.highest, e.range.highest_open, 1.0}}) {
+      if (std::isinf(end)) {
+        values.emplace_back(away * 1e6, away > 0);  // any finite value that way
+        continue;
+      }
+      // Just inside an open end; not the next double, a denormal that no text parser reads.
+      const double inside = open ? end - away * std::max(1e-12, 1e-12 * std::abs(end)) : end;
+      const double beyond = step > 0.0 ? end + away * step : (open ? end : std::nextafter(end, away * INFINITY));
+      values.emplace_back(inside, true);
+      values.emplace_back(beyond, false);
+    }
+    for (const auto& [value, accepted] : values) {
+      RouteParameters r;
+      r.tree.goal_bias = r.tree.seed_bias = 0.0;
+      e.set(r, value);
+      if (e.name == "tree.min_hop_m") r.tree.max_hop_m = std::max(value, 1.0);
+      if (e.name == "tree.max_hop_m") r.tree.min_hop_m = std::min(value, 1.0);
+      bool valid = true;
+      try {
+        validate(r, "test");
+      } catch (const Error&) {
+        valid = false;
+      }
+      EXPECT_EQ(valid, accepted) << "validate, " << value;
+      EXPECT_EQ(planner.params().setParam(std::string(e.ompl_name), fmt::format("{}", value)), accepted)
+          << "setParam, " << value;
+      if (accepted) {
+        EXPECT_EQ(e.get(planner.hybrid_options().route), value);
+      }
+    }
+  }
+}
+
 TEST(FuzzyPlanner, SetParamRefusesBadValues) {
   ompl::msg::setLogLevel(ompl::msg::LOG_ERROR);
   const auto& p = paper();

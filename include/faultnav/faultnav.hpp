@@ -11,6 +11,7 @@
 #include "faultnav/robot/fault_detection.hpp"
 #include "faultnav/robot/fault_set.hpp"
 #include "faultnav/core/field_checks.hpp"
+#include "faultnav/core/parameter_table.hpp"
 #include "faultnav/robot/mecanum_dynamics.hpp"
 #include "faultnav/robot/mecanum_kinematics.hpp"
 #include "faultnav/core/pose.hpp"

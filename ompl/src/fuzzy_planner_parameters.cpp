@@ -28,9 +28,6 @@ bool positive(double v) {
 bool non_negative(double v) {
   return std::isfinite(v) && v >= 0.0;
 }
-bool at_least_one(double v) {
-  return v >= 1.0 && std::isfinite(v);
-}
 bool fraction(double v) {
   return std::isfinite(v) && v > 0.0 && v <= 1.0;
 }
@@ -143,27 +140,6 @@ std::vector<Tuning> hybrid_tunings(HybridOptions& h) {
       {"reduced_mobility_clearance", &h.reduced_mobility_clearance_m, non_negative, "0.0:0.1:1.5"},
       {"hybrid_stuck_time", &h.stuck_time_s, positive, "5:5:60"},
       {"hybrid_influence_range", &h.influence_range_m, positive, "0.5:0.1:3.0"},
-      {"route_smallest_margin", &h.route.margins.smallest_m, positive, "0.01:0.01:0.1"},
-      {"route_smallest_margin_offset_pivot", &h.route.margins.smallest_offset_pivot_m, positive, "0.01:0.01:0.1"},
-      {"route_room_fraction", &h.route.margins.room_fraction, fraction, "0.5:0.1:1.0"},
-      {"route_last_budget_factor", &h.route.margins.last_budget_factor, positive, "1:1:8"},
-      {"route_tree_budget_fraction", &h.route.tree.budget_fraction, fraction, "0.5:0.1:1.0"},
-      {"route_tree_hop_fraction", &h.route.tree.hop_fraction, positive, "0.05:0.05:0.3"},
-      {"route_tree_min_hop", &h.route.tree.min_hop_m, positive, "0.5:0.5:3"},
-      {"route_tree_max_hop", &h.route.tree.max_hop_m, positive, "2:1:10"},
-      {"route_goal_bias", &h.route.tree.goal_bias, non_negative, "0.0:0.05:0.5"},
-      {"route_seed_bias", &h.route.tree.seed_bias, non_negative, "0.0:0.1:0.8"},
-      {"route_preferred_extra_room", &h.route.guide.preferred_extra_room_m, non_negative, "0.0:0.25:2.0"},
-      {"route_tight_cost_factor", &h.route.guide.tight_cost_factor, non_negative, "0:1:10"},
-      {"route_passage_spacing", &h.route.passages.spacing_m, positive, "0.25:0.25:2.0"},
-      {"route_passage_room", &h.route.passages.room_m, non_negative, "0.0:0.1:1.0"},
-      {"route_lattice_step", &h.route.shuffle.step_m, positive, "0.05:0.05:0.5"},
-      {"route_lattice_cell", &h.route.shuffle.cell_m, positive, "0.05:0.05:0.5"},
-      {"route_lattice_turn_cost", &h.route.shuffle.turn_cost, non_negative, "0:0.5:4"},
-      {"route_lattice_cusp_cost", &h.route.shuffle.cusp_cost_m, non_negative, "0:0.5:4"},
-      {"route_lattice_heuristic_weight", &h.route.shuffle.heuristic_weight, at_least_one, "1:1:10"},
-      {"route_lattice_smallest_margin", &h.route.shuffle.smallest_margin_m, positive, "0.01:0.01:0.1"},
-      {"route_lattice_budget_factor", &h.route.shuffle.budget_factor, positive, "1:1:8"},
   };
 }
 
@@ -201,25 +177,31 @@ void FuzzyPlanner::declare_tuning_parameters() {
         return true;
       },
       [&h] { return h.max_replans; });
-  add_param<int>(
-      "route_lattice_heading_bins",
-      [&h](const int& v) {
-        if (v < 8 || v > 65536) return false;
-        h.route.shuffle.heading_bins = v;
-        return true;
-      },
-      [&h] { return h.route.shuffle.heading_bins; });
-  // The searches' budgets are counts (see TreeParameters::samples).
-  for (auto [name, field] : {std::pair<const char*, long*>{"route_tree_samples", &h.route.tree.samples},
-                             std::pair<const char*, long*>{"route_lattice_expansions", &h.route.shuffle.expansions}}) {
-    add_param<int>(
-        name,
-        [field](const int& v) {
-          if (v < 1) return false;
-          *field = v;
+  declare_route_parameters();
+}
+
+// The route planner's, from its table (route_parameter_table()).
+void FuzzyPlanner::declare_route_parameters() {
+  RouteParameters& r = hybrid_options_.route;
+  // A count is an int parameter, the rest double; both store what the table accepts.
+  const auto declare = [this, &r](auto type, const Parameter<RouteParameters>& e) {
+    using T = decltype(type);
+    add_param<T>(
+        std::string(e.ompl_name),
+        [&r, e](const T& v) {
+          if (!parameter_accepts(e.kind, e.range, v)) return false;
+          e.set(r, v);
           return true;
         },
-        [field] { return static_cast<int>(*field); });
+        [&r, e] { return static_cast<T>(e.get(r)); });
+  };
+  for (const Parameter<RouteParameters>& e : route_parameter_table()) {
+    if (e.kind == UnitKind::count) {
+      declare(int{}, e);
+    } else {
+      declare(double{}, e);
+    }
+    if (!e.suggestion.empty()) params_[std::string(e.ompl_name)].setRangeSuggestion(std::string(e.suggestion));
   }
 }
 

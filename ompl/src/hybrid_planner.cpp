@@ -26,13 +26,12 @@ namespace og = ompl::geometric;
 HybridOptions hybrid_options_for(const RobotParameters& robot) {
   HybridOptions o;
   const RobotScale scale = robot_scale(robot);
-  RouteParameters& r = o.route;
-  for (double* distance :
-       {&o.full_mobility_clearance_m, &o.reduced_mobility_clearance_m, &o.via_spacing_m, &o.via_radius_m,
-        &o.influence_range_m, &r.margins.smallest_m, &r.margins.smallest_offset_pivot_m, &r.tree.min_hop_m,
-        &r.tree.max_hop_m, &r.guide.preferred_extra_room_m, &r.passages.spacing_m, &r.passages.room_m,
-        &r.shuffle.step_m, &r.shuffle.cell_m, &r.shuffle.cusp_cost_m, &r.shuffle.smallest_margin_m}) {
+  for (double* distance : {&o.full_mobility_clearance_m, &o.reduced_mobility_clearance_m, &o.via_spacing_m,
+                           &o.via_radius_m, &o.influence_range_m}) {
     *distance = scale.distance_m(*distance);
+  }
+  for (const Parameter<RouteParameters>& e : route_parameter_table()) {
+    if (e.kind == UnitKind::length) e.set(o.route, scale.distance_m(e.get(o.route)));
   }
   o.stuck_time_s = scale.time_s(o.stuck_time_s);
   return o;

@@ -2,61 +2,95 @@
 
 #include <fmt/format.h>
 
+#include <array>
+#include <limits>
+#include <string>
+
 #include "faultnav/core/error.hpp"
-#include "faultnav/core/field_checks.hpp"
 
 namespace faultnav {
 
 namespace {
 
-void validate_margins(const MarginParameters& p, std::string_view source) {
-  require_positive(p.smallest_m, source, "route.margins.smallest_m");
-  require_positive(p.smallest_offset_pivot_m, source, "route.margins.smallest_offset_pivot_m");
-  require_positive(p.room_fraction, source, "route.margins.room_fraction");
-  require_positive(p.last_budget_factor, source, "route.margins.last_budget_factor");
-  if (p.room_fraction > 1.0) throw Error(fmt::format("{}: field 'route.margins.room_fraction' must be <= 1", source));
-}
+constexpr double kInf = std::numeric_limits<double>::infinity();
+constexpr double kMostCount = 2147483647.0;  // an OMPL int parameter's largest value
 
-void validate_tree(const TreeParameters& p, std::string_view source) {
-  if (p.samples < 1) throw Error(fmt::format("{}: field 'route.tree.samples' must be >= 1", source));
-  require_positive(p.budget_fraction, source, "route.tree.budget_fraction");
-  require_positive(p.hop_fraction, source, "route.tree.hop_fraction");
-  require_positive(p.min_hop_m, source, "route.tree.min_hop_m");
-  require_positive(p.max_hop_m, source, "route.tree.max_hop_m");
-  require_non_negative(p.goal_bias, source, "route.tree.goal_bias");
-  require_non_negative(p.seed_bias, source, "route.tree.seed_bias");
-  if (p.budget_fraction > 1.0 || p.goal_bias + p.seed_bias > 1.0 || p.min_hop_m > p.max_hop_m) {
-    throw Error(fmt::format(
-        "{}: route.tree: need budget_fraction <= 1, goal_bias + seed_bias <= 1 and min_hop_m <= max_hop_m", source));
-  }
-}
+constexpr ParameterRange positive{0.0, kInf, true, true};
+constexpr ParameterRange non_negative{0.0, kInf, false, true};
+constexpr ParameterRange unit_fraction{0.0, 1.0, true, false};      // (0, 1]
+constexpr ParameterRange closed_fraction{0.0, 1.0, false, false};   // [0, 1]
+constexpr ParameterRange at_least_one{1.0, kInf, false, true};
 
-void validate_shuffle(const ShuffleParameters& p, std::string_view source) {
-  if (p.expansions < 1) throw Error(fmt::format("{}: field 'route.shuffle.expansions' must be >= 1", source));
-  require_positive(p.step_m, source, "route.shuffle.step_m");
-  require_positive(p.cell_m, source, "route.shuffle.cell_m");
-  require_non_negative(p.turn_cost, source, "route.shuffle.turn_cost");
-  require_non_negative(p.cusp_cost_m, source, "route.shuffle.cusp_cost_m");
-  require_positive(p.budget_factor, source, "route.shuffle.budget_factor");
-  require_positive(p.smallest_margin_m, source, "route.shuffle.smallest_margin_m");
-  if (p.heading_bins < 8 || p.heading_bins > 65536) {
-    throw Error(fmt::format("{}: field 'route.shuffle.heading_bins' must be in 8..65536", source));
-  }
-  if (!(p.heuristic_weight >= 1.0)) {
-    throw Error(fmt::format("{}: field 'route.shuffle.heuristic_weight' must be >= 1", source));
-  }
-}
+// Reads and writes one field of RouteParameters through its path.
+#define FAULTNAV_FIELD(path)                                                          \
+  [](const RouteParameters& p) { return static_cast<double>(p.path); },              \
+      [](RouteParameters& p, double v) { p.path = static_cast<decltype(p.path)>(v); }
+
+const std::array<Parameter<RouteParameters>, 24> kTable{{
+    {"margins.smallest_m", "route_smallest_margin", UnitKind::length, positive, "0.01:0.01:0.1",
+     "a tracked route's margin halves down to this", FAULTNAV_FIELD(margins.smallest_m)},
+    {"margins.smallest_offset_pivot_m", "route_smallest_margin_offset_pivot", UnitKind::length, positive,
+     "0.01:0.01:0.1", "the same for an offset pivot (S3/S4)", FAULTNAV_FIELD(margins.smallest_offset_pivot_m)},
+    {"margins.room_fraction", "route_room_fraction", UnitKind::fraction, unit_fraction, "0.5:0.1:1.0",
+     "the margin is at most this x the start's and goal's room", FAULTNAV_FIELD(margins.room_fraction)},
+    {"margins.last_budget_factor", "route_last_budget_factor", UnitKind::factor, positive, "1:1:8",
+     "the budgets at the smallest margin, x the others", FAULTNAV_FIELD(margins.last_budget_factor)},
+    {"guide.preferred_extra_room_m", "route_preferred_extra_room", UnitKind::length, non_negative, "0.0:0.25:2.0",
+     "guide cells with less than the turning room plus this cost more", FAULTNAV_FIELD(guide.preferred_extra_room_m)},
+    {"guide.tight_cost_factor", "route_tight_cost_factor", UnitKind::factor, non_negative, "0:1:10",
+     "a tight guide cell costs up to 1 + this per metre", FAULTNAV_FIELD(guide.tight_cost_factor)},
+    {"passages.spacing_m", "route_passage_spacing", UnitKind::length, positive, "0.25:0.25:2.0",
+     "the guide route is probed for passages this far apart", FAULTNAV_FIELD(passages.spacing_m)},
+    {"passages.room_m", "route_passage_room", UnitKind::length, non_negative, "0.0:0.1:1.0",
+     "a probe with less than the margin plus this is a passage", FAULTNAV_FIELD(passages.room_m)},
+    {"tree.samples", "route_tree_samples", UnitKind::count, {1.0, kMostCount}, "",
+     "the pivot tree's samples per margin", FAULTNAV_FIELD(tree.samples)},
+    {"tree.budget_fraction", "route_tree_budget_fraction", UnitKind::fraction, unit_fraction, "0.5:0.1:1.0",
+     "of each try's time limit, for the pivot tree", FAULTNAV_FIELD(tree.budget_fraction)},
+    {"tree.hop_fraction", "route_tree_hop_fraction", UnitKind::factor, positive, "0.05:0.05:0.3",
+     "tree hops: this x the map's diagonal, within the hop bounds", FAULTNAV_FIELD(tree.hop_fraction)},
+    {"tree.min_hop_m", "route_tree_min_hop", UnitKind::length, positive, "0.5:0.5:3", "the shortest tree hop",
+     FAULTNAV_FIELD(tree.min_hop_m)},
+    {"tree.max_hop_m", "route_tree_max_hop", UnitKind::length, positive, "2:1:10", "the longest tree hop",
+     FAULTNAV_FIELD(tree.max_hop_m)},
+    {"tree.goal_bias", "route_goal_bias", UnitKind::fraction, closed_fraction, "0.0:0.05:0.5",
+     "fraction of tree samples aimed at the goal", FAULTNAV_FIELD(tree.goal_bias)},
+    {"tree.seed_bias", "route_seed_bias", UnitKind::fraction, closed_fraction, "0.0:0.1:0.8",
+     "fraction of tree samples on approach lines, escape lines and passages", FAULTNAV_FIELD(tree.seed_bias)},
+    {"shuffle.heading_bins", "route_lattice_heading_bins", UnitKind::count, {8.0, 65536.0}, "",
+     "the shuffle search's heading steps per turn", FAULTNAV_FIELD(shuffle.heading_bins)},
+    {"shuffle.step_m", "route_lattice_step", UnitKind::length, positive, "0.05:0.05:0.5",
+     "the shuffle search's drive per edge", FAULTNAV_FIELD(shuffle.step_m)},
+    {"shuffle.cell_m", "route_lattice_cell", UnitKind::length, positive, "0.05:0.05:0.5",
+     "pivot positions closer than this are one shuffle state", FAULTNAV_FIELD(shuffle.cell_m)},
+    {"shuffle.turn_cost", "route_lattice_turn_cost", UnitKind::factor, non_negative, "0:0.5:4",
+     "cost per metre the farthest corner sweeps turning", FAULTNAV_FIELD(shuffle.turn_cost)},
+    {"shuffle.cusp_cost_m", "route_lattice_cusp_cost", UnitKind::length, non_negative, "0:0.5:4",
+     "cost of reversing the drive", FAULTNAV_FIELD(shuffle.cusp_cost_m)},
+    {"shuffle.heuristic_weight", "route_lattice_heuristic_weight", UnitKind::factor, at_least_one, "1:1:10",
+     "x the centre's grid distance to the goal", FAULTNAV_FIELD(shuffle.heuristic_weight)},
+    {"shuffle.smallest_margin_m", "route_lattice_smallest_margin", UnitKind::length, positive, "0.01:0.01:0.1",
+     "a shuffle keeps at least this where the start and goal leave room", FAULTNAV_FIELD(shuffle.smallest_margin_m)},
+    {"shuffle.expansions", "route_lattice_expansions", UnitKind::count, {1.0, kMostCount}, "",
+     "the shuffle search's node expansions", FAULTNAV_FIELD(shuffle.expansions)},
+    {"shuffle.budget_factor", "route_lattice_budget_factor", UnitKind::factor, positive, "1:1:8",
+     "the shuffle search's time limit, x the time per margin", FAULTNAV_FIELD(shuffle.budget_factor)},
+}};
+
+#undef FAULTNAV_FIELD
 
 }  // namespace
 
+span<const Parameter<RouteParameters>> route_parameter_table() { return kTable; }
+
 void validate(const RouteParameters& p, std::string_view source) {
-  validate_margins(p.margins, source);
-  require_non_negative(p.guide.preferred_extra_room_m, source, "route.guide.preferred_extra_room_m");
-  require_non_negative(p.guide.tight_cost_factor, source, "route.guide.tight_cost_factor");
-  require_positive(p.passages.spacing_m, source, "route.passages.spacing_m");
-  require_non_negative(p.passages.room_m, source, "route.passages.room_m");
-  validate_tree(p.tree, source);
-  validate_shuffle(p.shuffle, source);
+  for (const Parameter<RouteParameters>& e : kTable) {
+    check_parameter(e.kind, e.range, e.get(p), source, "route." + std::string(e.name));
+  }
+  // Relations between fields, which the table's ranges cannot say.
+  if (p.tree.goal_bias + p.tree.seed_bias > 1.0 || p.tree.min_hop_m > p.tree.max_hop_m) {
+    throw Error(fmt::format("{}: route.tree: need goal_bias + seed_bias <= 1 and min_hop_m <= max_hop_m", source));
+  }
 }
 
 }  // namespace faultnav

@@ -75,6 +75,7 @@ class FuzzyPlanner : public ompl::base::Planner {
   [[nodiscard]] std::optional<std::pair<Eigen::Vector2d, double>> goal_target() const;
   void declare_parameters();
   void declare_tuning_parameters();
+  void declare_route_parameters();
   template <typename T>
   void add_param(const std::string& name, std::function<bool(const T&)> set, std::function<T()> get);
   std::shared_ptr<const MecanumModel> model_;

@@ -5,6 +5,9 @@
 
 #include <string_view>
 
+#include "faultnav/core/parameter_table.hpp"
+#include "faultnav/core/span.hpp"
+
 namespace faultnav {
 
 //! The margin schedule: the margin starts at the fault set's clearance and halves (or jumps to
@@ -79,7 +82,13 @@ struct RouteParameters {
   ShuffleParameters shuffle;
 };
 
-//! Throws faultnav::Error naming the field (`route.tree.samples`, ...).
+//! Every field of RouteParameters, once: its path, OMPL name, unit kind, range and doc line.
+//! validate(), the robot scaling of its lengths (hybrid_options_for) and the fuzzy planner's
+//! OMPL parameters read it.
+[[nodiscard]] span<const Parameter<RouteParameters>> route_parameter_table();
+
+//! Throws faultnav::Error naming the field (`route.tree.samples`, ...): each field in its
+//! table range, and goal_bias + seed_bias <= 1, min_hop_m <= max_hop_m.
 void validate(const RouteParameters& parameters, std::string_view source);
 
 }  // namespace faultnav

@@ -1,0 +1,47 @@
+#pragma once
+//! A parameter struct's fields described once: name, unit kind, range and doc line. Its
+//! validate(), the robot scaling of its lengths, its OMPL parameter declarations and its tests
+//! all read the one table.
+
+#include <string>
+#include <string_view>
+
+namespace faultnav {
+
+//! What a field measures, which says how it scales with the robot (robot_scale.hpp).
+enum class UnitKind { length, speed, time, rate, fraction, count, factor };
+[[nodiscard]] std::string_view to_string(UnitKind kind);
+
+//! An interval of allowed values; an open end excludes its bound, an infinite end means any
+//! finite value that way.
+struct ParameterRange {
+  double lowest = 0.0;
+  double highest = 0.0;
+  bool lowest_open = false;
+  bool highest_open = false;
+  [[nodiscard]] bool contains(double value) const;
+  [[nodiscard]] std::string to_string() const;  //!< "(0, 1]", "[8, 65536]", "(0, inf)"
+};
+
+//! One field of `Struct`: read and written through `get` and `set` (a count is stored as an
+//! integer, so `set` rounds nothing: a count's value must already be whole).
+template <typename Struct>
+struct Parameter {
+  std::string_view name;       //!< its path in the struct, e.g. "tree.samples"
+  std::string_view ompl_name;  //!< its OMPL parameter name, e.g. "route_tree_samples"
+  UnitKind kind;
+  ParameterRange range;
+  std::string_view suggestion;  //!< OMPL range suggestion for a sweep, "lo:step:hi"
+  std::string_view doc;
+  double (*get)(const Struct&);
+  void (*set)(Struct&, double);
+};
+
+//! Whether `value` is allowed: finite, in the range, and whole for a count.
+[[nodiscard]] bool parameter_accepts(UnitKind kind, const ParameterRange& range, double value);
+
+//! Throws faultnav::Error "{source}: field '{field}' must be ... , got {value}" unless accepted.
+void check_parameter(UnitKind kind, const ParameterRange& range, double value, std::string_view source,
+                     std::string_view field);
+
+}  // namespace faultnav
