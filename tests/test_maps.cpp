@@ -211,12 +211,14 @@ TEST(Hybrid, DriveKinematicsTurnAboutAStillPivotAndDriveAlongARealizableAxis) {
   }
 }
 
-// A wall with a 1.5 m door between start and goal: a diagonally driving (S5) omniRob sweeps
-// 1.34 m, so it passes only straight through the middle, with its body at 45°.
-CollisionWorld door_world(const RobotParameters& robot) {
+// A 10 x 6 m room split by a 0.3 m wall at x = 5 with a door centred on y = 3. At 1.5 m (the
+// default) a diagonally driving (S5) omniRob, which sweeps 1.34 m, passes only straight through
+// the middle, with its body at 45°.
+CollisionWorld door_world(const RobotParameters& robot, double door_m = 1.5) {
+  const double jamb_m = 3.0 - 0.5 * door_m;  // each wall piece's length
   std::vector<Obstacle> walls;
-  walls.push_back({"lower", BoxObstacle{5.0, 1.125, 0.3, 2.25, 0.0, 0.0, 1.0}});
-  walls.push_back({"upper", BoxObstacle{5.0, 4.875, 0.3, 2.25, 0.0, 0.0, 1.0}});
+  walls.push_back({"lower", BoxObstacle{5.0, 0.5 * jamb_m, 0.3, jamb_m, 0.0, 0.0, 1.0}});
+  walls.push_back({"upper", BoxObstacle{5.0, 6.0 - 0.5 * jamb_m, 0.3, jamb_m, 0.0, 0.0, 1.0}});
   return CollisionWorld(Bounds2{0.0, 0.0, 10.0, 6.0}, std::move(walls),
                         Footprint{robot.footprint_length_m, robot.footprint_width_m});
 }
@@ -432,20 +434,11 @@ TEST(Hybrid, ShuffleParametersAreChecked) {
   EXPECT_NO_THROW(validate(RouteParameters{}, "test"));
 }
 
-// A 10 x 6 m room split by a wall at x = 5 with a 0.6 m door: narrower than the robot.
-CollisionWorld narrow_door_world(const RobotParameters& robot) {
-  std::vector<Obstacle> walls;
-  walls.push_back({"lower", BoxObstacle{5.0, 1.35, 0.3, 2.7, 0.0, 0.0, 1.0}});
-  walls.push_back({"upper", BoxObstacle{5.0, 4.65, 0.3, 2.7, 0.0, 0.0, 1.0}});
-  return CollisionWorld(Bounds2{0.0, 0.0, 10.0, 6.0}, std::move(walls),
-                        Footprint{robot.footprint_length_m, robot.footprint_width_m});
-}
-
 // A door narrower than the robot: no fault set gets through, and the planner says so.
 TEST(Hybrid, NoRouteThroughADoorNarrowerThanTheRobot) {
   const LoadedMap m = load("paper");
   const RobotParameters& robot = m.model.parameters();
-  const CollisionWorld world = narrow_door_world(robot);
+  const CollisionWorld world = door_world(robot, 0.6);  // narrower than the robot
   for (const char* text : {"none", "24", "12"}) {
     SCOPED_TRACE(text);
     const DriveKinematics k = route_drive_kinematics(m.model, FaultSet::parse(text));
@@ -459,7 +452,7 @@ TEST(Hybrid, NoRouteThroughADoorNarrowerThanTheRobot) {
 TEST(Hybrid, AMissionWithNoRouteReportsNoClearance) {
   const LoadedMap m = load("paper");
   const RobotParameters& robot = m.model.parameters();
-  const CollisionWorld world = narrow_door_world(robot);
+  const CollisionWorld world = door_world(robot, 0.6);  // narrower than the robot
   Mission mission;
   mission.start = {2.0, 3.0, 0.0};
   mission.goal = {8.0, 3.0};

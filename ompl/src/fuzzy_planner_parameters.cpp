@@ -161,22 +161,19 @@ void FuzzyPlanner::declare_tuning_parameters() {
       params_[t.name].setRangeSuggestion(t.range);
     }
   }
-  add_param<int>(
-      "escape_steps",
-      [&c](const int& v) {
-        if (v < 1 || v > 100000) return false;
-        c.escape_steps = v;
-        return true;
-      },
-      [&c] { return c.escape_steps; });
-  add_param<int>(
-      "max_replans",
-      [&h](const int& v) {
-        if (v < 0 || v > 1000) return false;
-        h.max_replans = v;
-        return true;
-      },
-      [&h] { return h.max_replans; });
+  // Whole numbers in [lowest, highest].
+  const auto add_count = [this](const char* name, int& field, int lowest, int highest) {
+    add_param<int>(
+        name,
+        [&field, lowest, highest](const int& v) {
+          if (v < lowest || v > highest) return false;
+          field = v;
+          return true;
+        },
+        [&field] { return field; });
+  };
+  add_count("escape_steps", c.escape_steps, 1, 100000);
+  add_count("max_replans", h.max_replans, 0, 1000);
   declare_route_parameters();
 }
 
