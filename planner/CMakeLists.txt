@@ -3,6 +3,9 @@ faultnav_add_module(planner SOURCES
   src/fault_tolerant_controller.cpp
   src/route_tracker.cpp
   src/safety_guard.cpp
+  src/fault_monitor.cpp
+  src/progress_monitor.cpp
+  src/mission_runner.cpp
   src/closed_loop.cpp)
 target_link_libraries(faultnav_planner PUBLIC faultnav::scene faultnav::fuzzy PRIVATE fmt::fmt)
 install(DIRECTORY rules DESTINATION ${CMAKE_INSTALL_DATADIR}/faultnav/planner)

@@ -102,6 +102,7 @@ if(FAULTNAV_BUILD_CLI AND Python_Interpreter_FOUND AND NOT FAULTNAV_SANITIZE)
   set_tests_properties(octave.evalfis PROPERTIES LABELS reference SKIP_RETURN_CODE 77 TIMEOUT 300)
 endif()
 faultnav_add_test(test_planner SOURCES test_closed_loop.cpp test_route_tracker.cpp test_safety_guard.cpp
+  test_mission_runner.cpp
   LIBS faultnav::planner)
 # route/'s algorithms one by one, through its private headers.
 faultnav_add_test(test_route

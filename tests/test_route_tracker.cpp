@@ -6,6 +6,7 @@
 #include <cmath>
 #include <numbers>
 
+#include "faultnav/core/error.hpp"
 #include "faultnav/planner/route_tracker.hpp"
 #include "test_support.hpp"
 
@@ -100,6 +101,32 @@ TEST(RouteTracker, OnlyAFaultTheRouteWasNotPlannedForBrakes) {
   const ControlCommand brake = tracker.command(controller, moving, world.nearest(moving.pose));
   EXPECT_EQ(brake.torques_Nm, controller.hold(moving).torques_Nm);
   EXPECT_GT(brake.torques_Nm.norm(), 0.0);  // moving: the brake acts
+}
+
+TEST(RouteTracker, TrackingScalesWithTheRobot) {
+  const RouteTracking reference;
+  const RouteTracking t = scaled(reference, RobotScale{2.0, 0.5});
+  EXPECT_DOUBLE_EQ(t.look_ahead_m, 2.0 * reference.look_ahead_m);
+  EXPECT_DOUBLE_EQ(t.arrival_tolerance_m, reference.arrival_tolerance_m);  // the route's checks do not scale
+  EXPECT_DOUBLE_EQ(t.rest_speed_mps, 0.5 * reference.rest_speed_mps);
+  EXPECT_DOUBLE_EQ(t.rest_yaw_rate_radps, 0.25 * reference.rest_yaw_rate_radps);
+  EXPECT_DOUBLE_EQ(t.longest_brake_s, 4.0 * reference.longest_brake_s);
+  EXPECT_DOUBLE_EQ(t.heading_tolerance_rad, reference.heading_tolerance_rad);  // an angle
+  RouteTracking bad;
+  bad.look_ahead_m = 0.0;
+  EXPECT_THROW(validate(bad, "test"), Error);
+}
+
+TEST(RouteTracker, ABrakeEndsAtRestOrAfterTheLongestBrake) {
+  TrackedRoute route;
+  route.poses = {{0, 0, 0}, {5, 0, 0}};
+  RouteTracker tracker(omnirob(), mission_to({8, 0}), &route, 1.0);
+  tracker.brake_on_unplanned_faults(FaultSet::parse("1"), 1.0);
+  ASSERT_EQ(tracker.phase(), RouteTracker::Phase::brake);
+  EXPECT_FALSE(tracker.brake_finished({0.5, 0.0, 0.0}, 2.0));
+  EXPECT_TRUE(tracker.brake_finished({0.001, 0.0, 0.001}, 2.0));
+  EXPECT_FALSE(tracker.brake_finished({0.0, 0.0, 0.1}, 2.0));  // still turning
+  EXPECT_TRUE(tracker.brake_finished({0.5, 0.0, 0.0}, 1.0 + route.tracking.longest_brake_s + 0.01));
 }
 
 }  // namespace

@@ -37,6 +37,9 @@
 #include "faultnav/fuzzy/sugeno.hpp"
 
 #include "faultnav/planner/closed_loop.hpp"
+#include "faultnav/planner/fault_monitor.hpp"
+#include "faultnav/planner/mission_runner.hpp"
+#include "faultnav/planner/progress_monitor.hpp"
 #include "faultnav/planner/route_tracker.hpp"
 #include "faultnav/planner/fault_tolerant_controller.hpp"
 

@@ -14,6 +14,7 @@
 #include <limits>
 
 #include "faultnav/ompl/ompl_problem.hpp"
+#include "faultnav/planner/mission_runner.hpp"
 #include "faultnav/core/error.hpp"
 #include "faultnav/core/field_checks.hpp"
 #include "faultnav/robot/robot_scale.hpp"
@@ -34,6 +35,7 @@ HybridOptions hybrid_options_for(const RobotParameters& robot) {
     if (e.kind == UnitKind::length) e.set(o.route, scale.distance_m(e.get(o.route)));
   }
   o.stuck_time_s = scale.time_s(o.stuck_time_s);
+  o.tracking = scaled(o.tracking, scale);
   return o;
 }
 
@@ -46,6 +48,7 @@ void validate(const HybridOptions& o, std::string_view source) {
   require_non_negative(o.full_mobility_clearance_m, source, "full_mobility_clearance_m");
   require_non_negative(o.reduced_mobility_clearance_m, source, "reduced_mobility_clearance_m");
   validate(o.route, source);
+  validate(o.tracking, source);
   if (o.max_replans < 0 || o.max_replans > 1000)
     throw Error(fmt::format("{}: field 'max_replans' must be in 0..1000", source));
 }
@@ -122,14 +125,6 @@ std::optional<std::vector<Pose2>> plan_route(const CollisionWorld& world, const 
 
 namespace {
 
-double planar_length_m(const std::vector<Pose2>& route) {
-  double length = 0.0;
-  for (std::size_t i = 1; i < route.size(); ++i) {
-    length += std::hypot(route[i].x_m - route[i - 1].x_m, route[i].y_m - route[i - 1].y_m);
-  }
-  return length;
-}
-
 // Points every `spacing` along the route after its start, without the goal (the mission's).
 std::vector<Eigen::Vector2d> via_points(const std::vector<Pose2>& route, double spacing) {
   std::vector<Eigen::Vector2d> via;
@@ -143,102 +138,70 @@ std::vector<Eigen::Vector2d> via_points(const std::vector<Pose2>& route, double 
   return via;
 }
 
-void append_leg(RunResult& total, const RunResult& leg, double offset_s) {
-  for (TrajectorySample s : leg.trajectory) {
-    s.time_s += offset_s;
-    total.trajectory.push_back(s);
-  }
-  total.path_length_m += leg.path_length_m;
-  total.collisions += leg.collisions;
-  total.boundary_violations += leg.boundary_violations;
-  total.safety_stops += leg.safety_stops;
-  total.control_effort_N2m2s += leg.control_effort_N2m2s;
-  total.steps += leg.steps;
-  total.wall_time_s += leg.wall_time_s;
-  if (leg.min_clearance_m) {
-    total.min_clearance_m =
-        std::min(total.min_clearance_m.value_or(std::numeric_limits<double>::infinity()), *leg.min_clearance_m);
-  }
-  total.fdi.false_alarms += leg.fdi.false_alarms;
-  for (FdiReport::Detection d : leg.fdi.detections) {
-    d.fault_time_s += offset_s;
-    if (d.detection_time_s) *d.detection_time_s += offset_s;
-    const auto earlier = std::find_if(total.fdi.detections.begin(), total.fdi.detections.end(),
-                                      [&](const FdiReport::Detection& e) { return e.wheel == d.wheel; });
-    if (earlier == total.fdi.detections.end()) {
-      total.fdi.detections.push_back(d);
-    } else if (!earlier->detection_time_s && d.detection_time_s) {
-      // A wheel that failed before this leg and was not reported in the earlier ones: its
-      // latency counts from when it failed.
-      earlier->detection_time_s = d.detection_time_s;
-    }
-  }
-}
-
-// A leg's run options: from where the robot stands at `elapsed`, until the mission's limit.
-RunOptions leg_options(const RunOptions& options, const HybridOptions& hybrid, const RobotState& current,
-                       double elapsed, double limit_s) {
+// The whole mission's run options: route legs see obstacles within the hybrid's d_o, pass its
+// via points within its radius and re-plan after its stuck time.
+RunOptions mission_options(const RunOptions& options, const HybridOptions& hybrid) {
   RunOptions o = options;
   o.via_radius_m = hybrid.via_radius_m;
   o.controller.influence_range_m = std::min(o.controller.influence_range_m, hybrid.influence_range_m);
-  o.start_twist = current.twist;
-  o.clock_start_s = options.clock_start_s + elapsed;
   o.stuck_time_s = hybrid.stuck_time_s;
-  o.max_sim_time_s = std::max(limit_s - elapsed, o.control_period_s);
-  o.time_limit_fits_mission = false;  // fitted to the route
   return o;
 }
 
-// The fault events after `elapsed`, on a clock that starts there.
-std::vector<FaultEvent> events_after(const std::vector<FaultEvent>& schedule, double elapsed) {
-  std::vector<FaultEvent> later;
-  for (const auto& e : schedule) {
-    if (e.time_s > elapsed) later.push_back({e.time_s - elapsed, e.wheels});
+// What the next leg steers by: the route itself, or via points along it.
+LegGuidance guidance_for(const std::vector<Pose2>& route, FaultSet planned_for, const HybridOptions& hybrid) {
+  LegGuidance guidance;
+  if (hybrid.track_route) {
+    guidance.route = TrackedRoute{route, planned_for, hybrid.tracking};
+  } else {
+    guidance.via_m = via_points(route, hybrid.via_spacing_m);
   }
-  return later;
+  return guidance;
 }
 
-// The next leg's route from where the robot stands, for the faults `now`; the time it takes
-// goes to out.planning_time_s. Without one, the run's outcome and message say why.
+// The next leg's route from where the robot stands, for the faults reported by now; the time
+// it takes goes to out.planning_time_s. Without one, the mission ends and says why.
 std::optional<std::vector<Pose2>> plan_leg(const MecanumModel& model, const CollisionWorld& world,
-                                           const Mission& mission, const RobotState& current, FaultSet now,
-                                           const RunOptions& options, const HybridOptions& hybrid,
-                                           HybridRunResult& out) {
+                                           const Mission& mission, MissionRunner& runner, const RunOptions& options,
+                                           const HybridOptions& hybrid, HybridRunResult& out) {
   const auto planning_start = std::chrono::steady_clock::now();
-  const DriveKinematics kinematics = route_drive_kinematics(model, now);
-  const double clearance_m = route_clearance_m(now, hybrid);
+  const FaultSet known = runner.known_faults();
+  const Pose2 from = runner.state().pose;
+  const double clearance_m = route_clearance_m(known, hybrid);
   RouteReport report;
   std::optional<std::vector<Pose2>> route;
   if (hybrid.track_route) {
-    const RouteRequest request{current.pose,        mission.goal,         options.goal_tolerance_m, clearance_m,
-                               hybrid.route_time_s, ompl::RNG::getSeed(), options.stop_requested};
-    route = plan_drivable_route(world, kinematics, request, hybrid.route, &report);
+    const RouteRequest request{from, mission.goal, options.goal_tolerance_m, clearance_m, hybrid.route_time_s,
+                               ompl::RNG::getSeed(), options.stop_requested};
+    route = plan_drivable_route(world, route_drive_kinematics(model, known), request, hybrid.route, &report);
   } else {
-    route = plan_route(world, current.pose, mission.goal, options.goal_tolerance_m, clearance_m, hybrid.route_time_s,
-                       nullptr, hybrid.route, options.stop_requested);
+    route = plan_route(world, from, mission.goal, options.goal_tolerance_m, clearance_m, hybrid.route_time_s, nullptr,
+                       hybrid.route, options.stop_requested);
   }
   out.planning_time_s += std::chrono::duration<double>(std::chrono::steady_clock::now() - planning_start).count();
   if (!route && options.stop_requested && options.stop_requested()) {
-    out.run.outcome = Outcome::cancelled;
-    out.run.message = "cancelled while planning a route";
-    return std::nullopt;
-  }
-  if (!route) {
-    out.run.outcome = Outcome::no_route;
-    out.run.message = fmt::format("no route to the goal from ({:.2f}, {:.2f}) with faults {}: {}", current.pose.x_m,
-                                  current.pose.y_m, now.to_string(),
-                                  hybrid.track_route ? report.explanation() : "RRTConnect found none in its time");
+    runner.end(Outcome::cancelled, "cancelled while planning a route");
+  } else if (!route) {
+    runner.end(Outcome::no_route,
+               fmt::format("no route to the goal from ({:.2f}, {:.2f}) with faults {}: {}", from.x_m, from.y_m,
+                           known.to_string(),
+                           hybrid.track_route ? report.explanation() : "RRTConnect found none in its time"));
   }
   return route;
 }
 
-// The whole drive's totals, once the last leg has ended.
-void finish(HybridRunResult& out, double elapsed, const RobotState& current) {
-  RunResult& total = out.run;
-  if (out.replans > 0) total.message += fmt::format(" (after {} re-plan{})", out.replans, out.replans == 1 ? "" : "s");
-  total.time_s = elapsed;
-  total.final_state = current;
-  total.wall_time_s += out.planning_time_s;
+// Whether a leg that ended `end` gets another route; counts the re-plan.
+bool replan_after(LegEnd end, const MissionRunner& runner, const RunOptions& options, const HybridOptions& hybrid,
+                  HybridRunResult& out) {
+  if (end == LegEnd::mission_over || runner.time_left_s() <= options.control_period_s) return false;
+  // A detection re-plans for the wheels left (at most 4 times); being stuck uses up a re-plan.
+  if (end == LegEnd::route_invalidated) {
+    ++out.fault_replans;
+    return true;
+  }
+  if (out.replans >= hybrid.max_replans) return false;
+  ++out.replans;
+  return true;
 }
 
 }  // namespace
@@ -248,49 +211,25 @@ HybridRunResult run_hybrid(const MecanumModel& model, const CollisionWorld& worl
                            const RunOptions& options, const HybridOptions& hybrid) {
   validate(options, "run options");
   validate(hybrid, "hybrid options");
+  validate_mission(mission, schedule);
   HybridRunResult out;
-  RunResult& total = out.run;
-  const FaultSet final_faults = faults_at(initial, schedule, std::numeric_limits<double>::infinity());
-  total.faults = final_faults;
-  total.paper_state = classify(final_faults);
-  if (!analyze(model, final_faults).controllable) {
-    // The closed loop refuses it with its message; nothing to plan for.
-    total = run_closed_loop(model, world, rules, mission, initial, schedule, options);
+  if (auto refused = refuse_uncontrollable(model, initial, schedule)) {
+    out.run = *std::move(refused);
     return out;
   }
-  RobotState current{mission.start, options.start_twist};
-  double elapsed = 0.0;
-  double limit_s = options.max_sim_time_s;  // grows with each route when it fits the mission
-  for (int attempt = 0;; ++attempt) {
-    const FaultSet now = faults_at(initial, schedule, elapsed);
-    const auto route = plan_leg(model, world, mission, current, now, options, hybrid, out);
+  MissionRunner runner(model, world, rules, mission, initial, schedule, mission_options(options, hybrid));
+  for (;;) {
+    const FaultSet known = runner.known_faults();
+    const auto route = plan_leg(model, world, mission, runner, options, hybrid, out);
     if (!route) break;
     out.routes.push_back(*route);
-    limit_s = std::max(limit_s, elapsed + time_limit_s(model, options, now, planar_length_m(*route)));
-    Mission leg = mission;
-    leg.start = current.pose;
-    leg.via_m = via_points(*route, hybrid.via_spacing_m);
-    RunOptions o = leg_options(options, hybrid, current, elapsed, limit_s);
-    o.seed = options.seed + static_cast<std::uint64_t>(attempt);
-    if (hybrid.track_route) o.tracked_route = TrackedRoute{*route, now};
-    const RunResult r = run_closed_loop(model, world, rules, leg, now, events_after(schedule, elapsed), o);
-    append_leg(total, r, elapsed);
-    if (r.reached) total.time_to_goal_s = elapsed + r.time_to_goal_s;
-    elapsed += r.time_s;
-    current = r.final_state;
-    total.outcome = r.outcome;
-    total.reached = r.reached;
-    total.message = r.reached ? fmt::format("reached the goal at t = {:.2f} s", total.time_to_goal_s) : r.message;
-    if (r.outcome != Outcome::stuck || o.max_sim_time_s <= o.control_period_s) break;
-    // A new fault re-plans for the wheels left (at most 4 times); being stuck uses up a re-plan.
-    if (!r.route_invalidated) {
-      if (out.replans >= hybrid.max_replans) break;
-      ++out.replans;
-    } else {
-      ++out.fault_replans;
-    }
+    const LegEnd end = runner.drive_leg(guidance_for(*route, known, hybrid));
+    if (!replan_after(end, runner, options, hybrid, out)) break;
   }
-  finish(out, elapsed, current);
+  out.run = std::move(runner).finish();
+  if (out.replans > 0) {
+    out.run.message += fmt::format(" (after {} re-plan{})", out.replans, out.replans == 1 ? "" : "s");
+  }
   return out;
 }
 

@@ -2,9 +2,27 @@
 
 #include <cmath>
 
+#include "faultnav/core/field_checks.hpp"
 #include "faultnav/robot/mecanum_kinematics.hpp"
 
 namespace faultnav {
+
+void validate(const RouteTracking& t, std::string_view source) {
+  require_positive(t.look_ahead_m, source, "tracking.look_ahead_m");
+  require_positive(t.heading_tolerance_rad, source, "tracking.heading_tolerance_rad");
+  require_positive(t.arrival_tolerance_m, source, "tracking.arrival_tolerance_m");
+  require_positive(t.rest_speed_mps, source, "tracking.rest_speed_mps");
+  require_positive(t.rest_yaw_rate_radps, source, "tracking.rest_yaw_rate_radps");
+  require_positive(t.longest_brake_s, source, "tracking.longest_brake_s");
+}
+
+RouteTracking scaled(RouteTracking t, const RobotScale& scale) {
+  t.look_ahead_m = scale.distance_m(t.look_ahead_m);
+  t.rest_speed_mps = scale.speed_mps(t.rest_speed_mps);
+  t.rest_yaw_rate_radps = scale.rate_per_s(t.rest_yaw_rate_radps);
+  t.longest_brake_s = scale.time_s(t.longest_brake_s);
+  return t;  // the heading tolerance is an angle; the arrival tolerance is how far the route's checks are off
+}
 
 RouteTracker::RouteTracker(const MecanumModel& model, const Mission& mission, const TrackedRoute* route,
                            double via_radius_m)
@@ -38,7 +56,7 @@ Eigen::Vector2d RouteTracker::segment_start(std::size_t i) const {
 }
 
 bool RouteTracker::heading_reached(double heading_rad, const Pose2& pose) const {
-  return std::abs(wrap_angle(heading_rad - pose.theta_rad)) <= route_->heading_tolerance_rad;
+  return std::abs(wrap_angle(heading_rad - pose.theta_rad)) <= route_->tracking.heading_tolerance_rad;
 }
 
 double RouteTracker::advance_target(const Pose2& pose) {
@@ -58,6 +76,13 @@ void RouteTracker::brake_on_unplanned_faults(FaultSet known_faults, double time_
   brake_start_s_ = time_s;
 }
 
+bool RouteTracker::brake_finished(const Twist2& twist, double time_s) const {
+  const RouteTracking& t = route_->tracking;
+  const bool at_rest = std::hypot(twist.vx_mps, twist.vy_mps) < t.rest_speed_mps &&
+                       std::abs(twist.omega_radps) < t.rest_yaw_rate_radps;
+  return at_rest || time_s - brake_start_s_ > t.longest_brake_s;
+}
+
 void RouteTracker::advance_phase(const Pose2& pose) {
   for (bool advanced = true; advanced && route_ != nullptr && phase_ != Phase::done && phase_ != Phase::brake;) {
     advanced = false;
@@ -69,7 +94,7 @@ void RouteTracker::advance_phase(const Pose2& pose) {
       const Eigen::Vector2d along = points_[segment_] - from;
       const double length = along.norm();
       const double left = length > 1e-9 ? length - (reference_point(pose) - from).dot(along / length) : 0.0;
-      if (left <= route_->arrival_tolerance_m) {
+      if (left <= route_->tracking.arrival_tolerance_m) {
         phase_ = Phase::turn_at_vertex;
         advanced = true;
       }
@@ -87,7 +112,7 @@ ControlCommand RouteTracker::command(FaultTolerantController& controller, const 
     case Phase::turn_to_segment: return controller.turn_to(state, drives_[segment_].heading_rad);
     case Phase::drive:
       return controller.follow_segment(state, segment_start(segment_), points_[segment_], drives_[segment_].sign,
-                                       route_->look_ahead_m);
+                                       route_->tracking.look_ahead_m);
     case Phase::turn_at_vertex: return controller.turn_to(state, route_->poses[segment_ + 1].theta_rad);
     case Phase::brake: return controller.hold(state);
     case Phase::done: break;

@@ -167,4 +167,21 @@ bool SafetyGuard::command_is_safe(const RobotState& state, const WheelVector& co
     if (extra == 0) return true;
   }
 }
+GuardedCommand SafetyGuard::guard(const RobotState& state, const WheelVector& commanded, FaultSet believed_failed,
+                                  double period_s, double clearance_m) const {
+  GuardedCommand out;
+  out.torques_Nm = commanded;
+  if (!params_.enabled) return out;
+  for (int halving = 0; halving <= params_.halvings; ++halving, out.torques_Nm *= 0.5) {
+    if (command_is_safe(state, out.torques_Nm, believed_failed, period_s, clearance_m)) {
+      out.cut = halving > 0;
+      return out;
+    }
+  }
+  out.torques_Nm.setZero();
+  out.cut = true;
+  out.withheld = true;
+  return out;
+}
+
 }  // namespace faultnav

@@ -17,6 +17,7 @@
 #include <vector>
 
 #include "faultnav/planner/closed_loop.hpp"
+#include "faultnav/planner/route_tracker.hpp"
 #include "faultnav/route/route_parameters.hpp"
 #include "faultnav/route/route_planner.hpp"
 
@@ -37,15 +38,16 @@ struct HybridOptions {
   //! Plan routes for the fault set's drive kinematics and track them (turn, drive straight,
   //! turn); false: route any SE(2) way and steer the fuzzy controller to via points on it.
   bool track_route = true;
-  RouteParameters route;  //!< the route planner's own tuning
+  RouteParameters route;   //!< the route planner's own tuning
+  RouteTracking tracking;  //!< how a route is tracked (track_route)
 };
 
 //! Throws faultnav::Error naming the field.
 void validate(const HybridOptions& options, std::string_view source);
 
 //! HybridOptions{} (tuned on the omniRob) for `robot`: margins, via spacing and radius, d_o,
-//! tree hops, room and passage distances × its length scale, the stuck time × its time scale
-//! (see robot_scale.hpp). Planning budgets and time limits stay.
+//! tree hops, room and passage distances × its length scale, the stuck time × its time scale,
+//! the route tracking scaled (see robot_scale.hpp). Planning budgets and time limits stay.
 [[nodiscard]] HybridOptions hybrid_options_for(const RobotParameters& robot);
 
 //! The clearance the route keeps for a fault set (see the file comment).
@@ -74,7 +76,10 @@ struct HybridRunResult {
   std::vector<std::vector<Pose2>> routes;  //!< every route planned, in order
 };
 
-//! Drives the mission with route guidance. Outcomes as run_closed_loop's; `stuck` only when
+//! Drives the mission with route guidance, one MissionRunner leg per route. Each route is
+//! planned for the faults the FDI has reported when it is planned (FaultMonitor), and re-planned
+//! from where the robot stands when a detection arrives that the route was not planned for, or
+//! when the robot gets stuck. Outcomes as run_closed_loop's; `stuck` only when
 //! the re-plans are used up; `no_route` when no route is found from where the robot stands (the
 //! message says where the way is narrowest and what the robot needs there: RouteReport);
 //! `cancelled` when RunOptions::stop_requested ends a route search or a leg.

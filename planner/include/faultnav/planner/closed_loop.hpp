@@ -11,7 +11,6 @@
 #include <vector>
 
 #include "faultnav/planner/fault_tolerant_controller.hpp"
-#include "faultnav/planner/route_tracker.hpp"
 #include "faultnav/planner/safety_guard.hpp"
 #include "faultnav/robot/fault_detection.hpp"
 #include "faultnav/scene/scenario.hpp"
@@ -52,19 +51,14 @@ struct RunOptions {
   double stuck_time_s = 30.0;     //!< stuck: the goal distance has not improved by
   double stuck_progress_m = 0.5;  //!< stuck_progress_m within stuck_time_s
   double goal_tolerance_m = 0.5;
-  Twist2 start_twist;          //!< the robot's body twist at the start (at rest by default)
-  double clock_start_s = 0.0;  //!< simulated time of the start, for the times in messages (a leg of a longer drive)
-  double via_radius_m = 1.0;   //!< a via point counts as passed within this distance
+  Twist2 start_twist;         //!< the robot's body twist at the start (at rest by default)
+  double via_radius_m = 1.0;  //!< a via point counts as passed within this distance
   bool record_trajectory = true;
   //! false: where the world's clearance grid bounds the footprint's clearance above d_o, that
   //! bound stands in for the exact nearest-obstacle query (the controller reads no more than
   //! "beyond d_o" there, so the drive is the same, in about a third less time); the trajectory
   //! then holds the bound and a NaN bearing at those periods. true: the exact query every period.
   bool exact_obstacle_distance = false;
-  //! When set, the robot tracks it (via points are ignored). When the FDI reports a fault the
-  //! route was not planned for, the robot brakes to rest (at most 10 s) and the run ends `stuck`
-  //! with RunResult::route_invalidated, for a new route from there.
-  std::optional<TrackedRoute> tracked_route;
   //! The robot simulated, when it differs from the one the controller believes in (the model
   //! passed to run_closed_loop): a heavier load, other friction, weaker motors. Null: the same.
   //! Its footprint must be the believed one, which the collision world was built for.
@@ -133,17 +127,25 @@ struct RunResult {
   long safety_stops = 0;
   double wall_time_s = 0.0;
   FdiReport fdi;
-  RobotState final_state;          //!< where the run ended (after the last recorded sample)
-  bool route_invalidated = false;  //!< a new fault made the tracked route undrivable
+  RobotState final_state;  //!< where the run ended (after the last recorded sample)
   std::vector<TrajectorySample> trajectory;
 };
 
-//! Runs one mission. Faults `initial` are present from t = 0, `schedule` adds more. A fault set
-//! that is (or becomes) uncontrollable is refused before starting: outcome uncontrollable.
-//! Throws faultnav::Error naming the field, before starting, on bad options (validate) or a
-//! non-finite start, goal, via point, start twist or fault time.
+//! Throws faultnav::Error naming the field on a non-finite start, goal, via point or fault time.
+void validate_mission(const Mission& mission, const std::vector<FaultEvent>& schedule);
+
+//! Runs one mission with the fuzzy controller steering to its via points and then its goal (one
+//! leg of a MissionRunner). Faults `initial` are present from t = 0, `schedule` adds more. A
+//! fault set that is (or becomes) uncontrollable is refused before starting: outcome
+//! uncontrollable. Throws faultnav::Error naming the field, before starting, on bad options
+//! (validate) or a non-finite start, goal, via point, start twist or fault time.
 [[nodiscard]] RunResult run_closed_loop(const MecanumModel& model, const CollisionWorld& world,
                                         const FuzzyRuleBases& rules, const Mission& mission, FaultSet initial,
                                         const std::vector<FaultEvent>& schedule, const RunOptions& options);
+
+//! The result of a run refused because the fault set `initial` and `schedule` end in is not
+//! controllable (outcome uncontrollable, with why); none when it is controllable.
+[[nodiscard]] std::optional<RunResult> refuse_uncontrollable(const MecanumModel& model, FaultSet initial,
+                                                             const std::vector<FaultEvent>& schedule);
 
 }  // namespace faultnav

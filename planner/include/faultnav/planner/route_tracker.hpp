@@ -3,6 +3,7 @@
 //! goal, or a tracked route (turn, drive a segment, turn) and then the goal.
 
 #include <cstddef>
+#include <string_view>
 #include <vector>
 
 #include <Eigen/Core>
@@ -10,25 +11,39 @@
 #include "faultnav/planner/fault_tolerant_controller.hpp"
 #include "faultnav/robot/drive_kinematics.hpp"
 #include "faultnav/robot/fault_set.hpp"
+#include "faultnav/robot/robot_scale.hpp"
 #include "faultnav/core/pose.hpp"
 #include "faultnav/scene/scenario.hpp"
 
 namespace faultnav {
 
-//! A route for the robot to track instead of steering to via points (the hybrid planner's
-//! routes for a known fault set): poses joined the way DriveKinematics drives — turn about the
-//! pivot, drive straight, turn — as plan_route checks them.
-struct TrackedRoute {
-  std::vector<Pose2> poses;   //!< the first is where the robot starts
-  FaultSet faults;            //!< the fault set the route was planned for
+//! How a route is tracked (tuned on the omniRob; RouteTracking::scaled for another robot).
+struct RouteTracking {
   double look_ahead_m = 0.4;  //!< pure-pursuit distance along the segment
   double heading_tolerance_rad = 0.03;
+  //! A segment ends this close to its end. Not scaled with the robot: the route was checked
+  //! turning at the vertex itself, and every centimetre short of it is off the checked route
+  //! (at 3.8 cm, the 1.5 m AGV's S5 zig-zag through the office's doors did not get through).
   double arrival_tolerance_m = 0.03;
   //! Braking for a fault the route was not planned for ends at rest (below both rates) or
-  //! after longest_brake_s; then the run hands the route back.
+  //! after longest_brake_s; then the leg hands the route back.
   double rest_speed_mps = 0.01;
   double rest_yaw_rate_radps = 0.01;
   double longest_brake_s = 10.0;
+};
+
+//! Throws faultnav::Error naming the field.
+void validate(const RouteTracking& tracking, std::string_view source);
+//! The look-ahead, rest speeds and longest brake of `tracking` scaled to a robot (see robot_scale.hpp).
+[[nodiscard]] RouteTracking scaled(RouteTracking tracking, const RobotScale& scale);
+
+//! A route for the robot to track instead of steering to via points (the hybrid planner's
+//! routes for the fault set the FDI has reported): poses joined the way DriveKinematics drives —
+//! turn about the pivot, drive straight, turn — as plan_route checks them.
+struct TrackedRoute {
+  std::vector<Pose2> poses;  //!< the first is where the robot starts
+  FaultSet faults;           //!< the fault set the route was planned for
+  RouteTracking tracking;
 };
 
 //! Progress is the distance left along the route (to the current target, then point to point
@@ -49,6 +64,9 @@ class RouteTracker {
   //! Brakes (Phase::brake from `time_s`) when `known_faults` has a wheel the tracked route was
   //! not planned for.
   void brake_on_unplanned_faults(FaultSet known_faults, double time_s);
+  //! Braking (Phase::brake) has brought the robot with `twist` to rest, or has lasted the longest
+  //! brake by `time_s`: the route is handed back.
+  [[nodiscard]] bool brake_finished(const Twist2& twist, double time_s) const;
   //! Advances the turn / drive / turn sequence as far as the robot at `pose` already is.
   void advance_phase(const Pose2& pose);
   //! This period's command: the tracking manoeuvre, a brake, or the fuzzy controller to the target.

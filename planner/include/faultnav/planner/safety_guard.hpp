@@ -39,6 +39,13 @@ void validate(const SafetyParameters& params, std::string_view source);
 //! The distances and times of `params` scaled to a robot (see robot_scale.hpp).
 [[nodiscard]] SafetyParameters scaled(SafetyParameters params, const RobotScale& scale);
 
+//! What the guard let through of a command.
+struct GuardedCommand {
+  WheelVector torques_Nm = WheelVector::Zero();
+  bool cut = false;       //!< halved or withheld
+  bool withheld = false;  //!< no torque at all: the wheels coast
+};
+
 class SafetyGuard {
  public:
   SafetyGuard(const MecanumModel& model, const CollisionWorld& world, SafetyParameters params);
@@ -50,6 +57,11 @@ class SafetyGuard {
   //! do not come closer than `clearance_m`, the clearance now: with the wheels the controller
   //! believes failed given none, and with any other wheels failed too (unreported faults).
   [[nodiscard]] bool command_is_safe(const RobotState& state, const WheelVector& commanded, FaultSet believed_failed,
+                                     double period_s, double clearance_m) const;
+
+  //! `commanded`, or the first of its halvings (SafetyParameters::halvings) that
+  //! command_is_safe passes, or no torque; `commanded` unchanged when the guard is off.
+  [[nodiscard]] GuardedCommand guard(const RobotState& state, const WheelVector& commanded, FaultSet believed_failed,
                                      double period_s, double clearance_m) const;
 
   //! How far any footprint point can still move while coasting from `twist`: an upper bound for
