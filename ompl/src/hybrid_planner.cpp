@@ -155,6 +155,7 @@ LegGuidance guidance_for(const std::vector<Pose2>& route, FaultSet planned_for, 
     guidance.route = TrackedRoute{route, planned_for, hybrid.tracking};
   } else {
     guidance.via_m = via_points(route, hybrid.via_spacing_m);
+    guidance.via_planned_for = planned_for;
   }
   return guidance;
 }

@@ -104,7 +104,9 @@ RunResult run_closed_loop(const MecanumModel& model, const CollisionWorld& world
   validate_mission(mission, schedule);
   if (auto refused = refuse_uncontrollable(model, initial, schedule)) return *std::move(refused);
   MissionRunner runner(model, world, rules, mission, initial, schedule, options);
-  runner.drive_leg(LegGuidance{mission.via_m, std::nullopt});
+  LegGuidance guidance;
+  guidance.via_m = mission.via_m;
+  runner.drive_leg(guidance);
   return std::move(runner).finish();
 }
 

@@ -37,7 +37,7 @@ RunOptions checked(const MecanumModel& model, const Mission& mission, const std:
 
 }  // namespace
 
-// The plant, the monitors, the controller and the current leg's tracker, stepped one control
+// The plant, the monitors, and the current leg's controller and tracker, stepped one control
 // period at a time.
 class MissionRunner::Simulation {
  public:
@@ -48,8 +48,8 @@ class MissionRunner::Simulation {
         plant_(simulated(model, options)),
         world_(world),
         mission_(mission),
+        rules_(rules),
         options_(options),
-        controller_(model, rules, options.controller, &world),
         // One torque constant: the robot's, for the simulated motors and the residual alike
         // (the plant's motors when it differs: a wrong K shows up as a residual bias).
         monitor_(options.fdi, model.parameters().torque_constant_NmA, plant_.parameters().torque_constant_NmA,
@@ -65,7 +65,6 @@ class MissionRunner::Simulation {
         wall_start_(std::chrono::steady_clock::now()) {
     result_.faults = monitor_.final_faults();
     result_.paper_state = classify(result_.faults);
-    controller_.set_known_faults(monitor_.known());
   }
 
   LegEnd drive(const LegGuidance& guidance) {
@@ -106,6 +105,11 @@ class MissionRunner::Simulation {
     leg_mission_.start = state_.pose;
     leg_mission_.via_m = guidance.via_m;
     route_ = guidance.route;
+    via_planned_for_ = guidance.via_planned_for;
+    // A controller per leg, told what the monitor knows: the avoidance side and escape
+    // manoeuvre it kept for the last leg's targets do not carry over to new guidance.
+    controller_.emplace(model_, rules_, options_.controller, &world_);
+    controller_->set_known_faults(monitor_.known());
     tracker_.emplace(model_, leg_mission_, route_ ? &*route_ : nullptr, options_.via_radius_m);
     progress_.start_leg(t_);
     const FaultSet planned_for = route_ ? route_->faults : monitor_.final_faults();
@@ -134,7 +138,7 @@ class MissionRunner::Simulation {
   // One control period; false once the leg has ended.
   bool step() {
     monitor_.begin_period(t_);
-    if (!monitor_.uses_fdi()) controller_.set_known_faults(monitor_.known());
+    if (!monitor_.uses_fdi()) controller_->set_known_faults(monitor_.known());
     const FaultSet actual = monitor_.actual(t_);
     const NearestObstacle nearest = sense();
     result_.min_clearance_m = std::min(result_.min_clearance_m.value_or(kForever), nearest.distance_m);
@@ -142,22 +146,23 @@ class MissionRunner::Simulation {
     if (ended(goal_distance)) return false;
     // A wheel the route was not planned for: brake with the wheels left, then hand back for a
     // new route from where the robot stands (planned from rest, it is tracked from rest).
-    tracker_->brake_on_unplanned_faults(controller_.known_faults(), t_);
-    if (tracker_->phase() == RouteTracker::Phase::brake && tracker_->brake_finished(state_.twist, t_)) {
-      hand_back_invalidated_route();
+    tracker_->brake_on_unplanned_faults(controller_->known_faults(), t_);
+    if ((tracker_->phase() == RouteTracker::Phase::brake && tracker_->brake_finished(state_.twist, t_)) ||
+        via_points_outdated()) {
+      hand_back_invalidated_guidance();
       return false;
     }
     tracker_->advance_phase(state_.pose);
-    ControlCommand cmd = tracker_->command(controller_, state_, nearest);
+    ControlCommand cmd = tracker_->command(*controller_, state_, nearest);
     if (!guarded(cmd, nearest)) return false;
     const WheelVector applied = applied_torques(plant_, cmd.torques_Nm, state_.twist, actual);
     monitor_.observe(cmd.torques_Nm, t_);
-    if (monitor_.uses_fdi() && monitor_.known() != controller_.known_faults()) {
-      controller_.set_known_faults(monitor_.known());
+    if (monitor_.uses_fdi() && monitor_.known() != controller_->known_faults()) {
+      controller_->set_known_faults(monitor_.known());
     }
     if (options_.record_trajectory) {
       result_.trajectory.push_back({t_, state_, cmd.torques_Nm, applied, nearest.distance_m, nearest.bearing_rad,
-                                    goal_distance, cmd.attraction, cmd.repulsion, actual, controller_.known_faults()});
+                                    goal_distance, cmd.attraction, cmd.repulsion, actual, controller_->known_faults()});
     }
     return integrate_period(applied, nearest);
   }
@@ -212,7 +217,7 @@ class MissionRunner::Simulation {
   // leg ended.
   bool guarded(ControlCommand& cmd, const NearestObstacle& nearest) {
     const GuardedCommand verdict =
-        guard_.guard(state_, cmd.torques_Nm, controller_.known_faults(), options_.control_period_s, nearest.distance_m);
+        guard_.guard(state_, cmd.torques_Nm, controller_->known_faults(), options_.control_period_s, nearest.distance_m);
     cmd.torques_Nm = verdict.torques_Nm;
     if (verdict.cut) ++result_.safety_stops;
     if (!verdict.withheld || !tracker_->tracking() || !guard_.coast_is_safe(state_, 0.0) ||
@@ -226,11 +231,17 @@ class MissionRunner::Simulation {
     return false;
   }
 
-  void hand_back_invalidated_route() {
+  // Via points planned for fewer faults than the FDI now reports.
+  bool via_points_outdated() const {
+    return !route_ && via_planned_for_ && (controller_->known_faults().mask() & ~via_planned_for_->mask()) != 0;
+  }
+
+  void hand_back_invalidated_guidance() {
     end_ = LegEnd::route_invalidated;
+    const FaultSet planned_for = route_ ? route_->faults : *via_planned_for_;
     finish(Outcome::stuck, fmt::format("the FDI reported faults {} at t = {:.2f} s: the route for {} no longer fits",
-                                       controller_.known_faults().to_string(), tracker_->brake_start_s(),
-                                       route_->faults.to_string()));
+                                       controller_->known_faults().to_string(), route_ ? tracker_->brake_start_s() : t_,
+                                       planned_for.to_string()));
   }
 
   // RK4 over the period's substeps; false when the robot left the bounds, hit an obstacle or
@@ -285,8 +296,9 @@ class MissionRunner::Simulation {
   const MecanumModel& plant_;  // what is simulated
   const CollisionWorld& world_;
   const Mission& mission_;
+  const FuzzyRuleBases& rules_;
   RunOptions options_;
-  FaultTolerantController controller_;
+  std::optional<FaultTolerantController> controller_;
   FaultMonitor monitor_;
   ProgressMonitor progress_;
   SafetyGuard guard_;
@@ -295,6 +307,7 @@ class MissionRunner::Simulation {
   const ClearanceGrid* grid_;
   Mission leg_mission_;
   std::optional<TrackedRoute> route_;
+  std::optional<FaultSet> via_planned_for_;
   std::optional<RouteTracker> tracker_;
   RobotState state_;
   RunResult result_;

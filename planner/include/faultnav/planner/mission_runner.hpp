@@ -23,7 +23,13 @@ namespace faultnav {
 //! What one leg steers by.
 struct LegGuidance {
   std::vector<Eigen::Vector2d> via_m;  //!< steer to these in turn, then to the goal
-  std::optional<TrackedRoute> route;   //!< or track this route (via_m is ignored), then steer to the goal
+  //! The faults via_m were planned for: a report of another wheel ends the leg
+  //! (LegEnd::route_invalidated) for guidance planned anew. None: the via points stand whatever
+  //! the FDI reports (the mission's own via points).
+  std::optional<FaultSet> via_planned_for;
+  //! Or track this route (the via points are ignored), then steer to the goal. A report of a
+  //! wheel it was not planned for brakes the robot to rest and ends the leg.
+  std::optional<TrackedRoute> route;
 };
 
 //! How a leg ended.
@@ -31,7 +37,7 @@ enum class LegEnd {
   mission_over,       //!< the mission has its outcome: reached, collision, out_of_bounds, timeout, cancelled
   stuck,              //!< no progress along the guidance within RunOptions::stuck_time_s
   guard_stopped,      //!< on a tracked route the safety layer stopped the robot: it did not follow the route
-  route_invalidated,  //!< the FDI reported a wheel the route was not planned for; the robot braked to rest
+  route_invalidated,  //!< the FDI reported a wheel the guidance was not planned for (a tracked route: braked to rest)
 };
 
 class MissionRunner {
