@@ -36,10 +36,6 @@ struct BenchOptions {
   std::string plant_robot_file;              // --plant-robot: simulated where a closed loop drives
 };
 
-//! The q-quantile (0 ≤ q ≤ 1) of the finite values, interpolated between order statistics as
-//! numpy's and R's default: q = 0.5 is the median. NaN when there are none.
-[[nodiscard]] double quantile(std::vector<double> values, double q);
-
 //! Runs the sweep (one worker process per unit), writes logs, summary and plots into out_dir and
 //! returns the summary rows (summary.json). Throws faultnav::Error on bad input or failed units.
 [[nodiscard]] nlohmann::json bench_sweep(const BenchOptions& options);

@@ -11,7 +11,7 @@
 #include <iostream>
 #include <nlohmann/json.hpp>
 
-#include "bench.hpp"  // quantile
+#include "bench_statistics.hpp"
 #include "commands.hpp"
 #include "faultnav/core/error.hpp"
 #include "plot.hpp"

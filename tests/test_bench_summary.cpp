@@ -6,7 +6,7 @@
 #include <cmath>
 #include <limits>
 
-#include "bench.hpp"
+#include "bench_statistics.hpp"
 
 namespace faultnav::cli {
 namespace {
