@@ -9,6 +9,7 @@
 
 #include "faultnav/collision/clearance_grid.hpp"
 #include "faultnav/core/error.hpp"
+#include "faultnav/core/field_checks.hpp"
 #include "faultnav/planner/fault_monitor.hpp"
 #include "faultnav/planner/progress_monitor.hpp"
 
