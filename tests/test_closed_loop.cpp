@@ -6,29 +6,13 @@
 #include "faultnav/fuzzy/fis_io.hpp"
 #include "faultnav/planner/closed_loop.hpp"
 #include "faultnav/core/error.hpp"
+#include "paper_map.hpp"
 #include "test_support.hpp"
 
 namespace faultnav {
 namespace {
 
-struct PaperMap {
-  Scenario scenario = load_scenario(test::source_path("maps/paper.yaml"));
-  RobotParameters robot = load_robot_parameters(scenario.robot_file);
-  MecanumModel model{robot};
-  CollisionWorld world = make_collision_world(scenario, robot);
-  FuzzyRuleBases rules = FuzzyRuleBases::load(test::source_path("planner/rules"));
-  RunResult run(FaultSet initial, const std::vector<FaultEvent>& schedule = {}, std::uint64_t seed = 1) const {
-    RunOptions o;
-    o.seed = seed;
-    o.goal_tolerance_m = scenario.goal_tolerance_m;
-    return run_closed_loop(model, world, rules, scenario.missions[0], initial, schedule, o);
-  }
-};
-
-const PaperMap& paper() {
-  static const PaperMap map;
-  return map;
-}
+using test::paper;
 
 // Re-checks every recorded state with the collision world, independently of the loop.
 void expect_collision_free(const RunResult& r, const CollisionWorld& world) {

@@ -11,24 +11,13 @@
 #include "faultnav/planner/mission_runner.hpp"
 #include "faultnav/planner/progress_monitor.hpp"
 #include "faultnav/robot/allocation.hpp"
+#include "paper_map.hpp"
 #include "test_support.hpp"
 
 namespace faultnav {
 namespace {
 
-struct PaperMap {
-  Scenario scenario = load_scenario(test::source_path("maps/paper.yaml"));
-  RobotParameters robot = load_robot_parameters(scenario.robot_file);
-  MecanumModel model{robot};
-  CollisionWorld world = make_collision_world(scenario, robot);
-  FuzzyRuleBases rules = FuzzyRuleBases::load(test::source_path("planner/rules"));
-  const Mission& mission() const { return scenario.missions[0]; }
-};
-
-const PaperMap& paper() {
-  static const PaperMap map;
-  return map;
-}
+using test::paper;
 
 // A straight route ahead of the paper map's start, planned for a healthy robot (it drives along
 // body x, which the paper map's start faces).
