@@ -1,6 +1,7 @@
 # The paper's fault-tolerant controller and the closed loop; no OMPL.
 faultnav_add_module(planner SOURCES
   src/fault_tolerant_controller.cpp
+  src/controller_parameters.cpp
   src/route_tracker.cpp
   src/safety_guard.cpp
   src/fault_monitor.cpp

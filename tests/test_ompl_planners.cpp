@@ -211,39 +211,38 @@ TEST(FuzzyPlanner, TuningValuesAreParameters) {
 // inside an open one) is accepted, the value just beyond it refused, and NaN refused, by
 // validate() and by the planner's OMPL parameter alike; every entry is an OMPL parameter.
 // (Around each value, the fields it is related to are set so that the relation holds.)
-TEST(FuzzyPlanner, RouteParameterTableIsWhatValidateAndSetParamCheck) {
-  ompl::msg::setLogLevel(ompl::msg::LOG_NONE);
-  const auto& p = paper();
-  auto setup = make_geometric_setup(p.world, p.scenario.missions[0], 0.5);
-  FuzzyPlanner planner(setup->getSpaceInformation(), p.model, p.world, p.rules);
-  const auto table = route_parameter_table();
-  ASSERT_EQ(table.size(), 24U);
-  for (const Parameter<RouteParameters>& e : table) {
+// Values at each end of a table entry's range, and just beyond it, with whether they belong.
+template <typename Struct>
+std::vector<std::pair<double, bool>> range_probes(const Parameter<Struct>& e) {
+  const bool whole = e.kind == UnitKind::count || e.kind == UnitKind::periods;
+  std::vector<std::pair<double, bool>> values{{std::nan(""), false}};
+  for (const auto& [end, open, away] : {std::tuple{e.range.lowest, e.range.lowest_open, -1.0},
+                                        std::tuple{e.range.highest, e.range.highest_open, 1.0}}) {
+    if (std::isinf(end)) {
+      values.emplace_back(away * 1e6, away > 0);  // any finite value that way
+      continue;
+    }
+    // Just inside an open end; not the next double, a denormal that no text parser reads.
+    const double inside = open ? end - away * std::max(1e-12, 1e-12 * std::abs(end)) : end;
+    const double beyond = whole ? end + away : (open ? end : std::nextafter(end, away * INFINITY));
+    values.emplace_back(inside, true);
+    values.emplace_back(beyond, false);
+  }
+  return values;
+}
+
+// Every entry's ends accepted and beyond refused, by validate() and setParam alike; an accepted
+// value is the one the planner then holds. `prepare` sets up a struct for the value (relations).
+template <typename Struct, typename Prepare, typename Held>
+void expect_table_checked(span<const Parameter<Struct>> table, FuzzyPlanner& planner, Prepare prepare, Held held) {
+  for (const Parameter<Struct>& e : table) {
     SCOPED_TRACE(std::string(e.name));
     ASSERT_TRUE(planner.params().hasParam(std::string(e.ompl_name)));
-    const double step = e.kind == UnitKind::count ? 1.0 : 0.0;
-    std::vector<std::pair<double, bool>> values{{std::nan(""), false}};
-    for (const auto& [end, open, away] : {std::tuple{e.range.lowest, e.range.lowest_open, -1.0},
-                                          std::tuple{e.range.highest, e.range.highest_open, 1.0}}) {
-      if (std::isinf(end)) {
-        values.emplace_back(away * 1e6, away > 0);  // any finite value that way
-        continue;
-      }
-      // Just inside an open end; not the next double, a denormal that no text parser reads.
-      const double inside = open ? end - away * std::max(1e-12, 1e-12 * std::abs(end)) : end;
-      const double beyond = step > 0.0 ? end + away * step : (open ? end : std::nextafter(end, away * INFINITY));
-      values.emplace_back(inside, true);
-      values.emplace_back(beyond, false);
-    }
-    for (const auto& [value, accepted] : values) {
-      RouteParameters r;
-      r.tree.goal_bias = r.tree.seed_bias = 0.0;
-      e.set(r, value);
-      if (e.name == "tree.min_hop_m") r.tree.max_hop_m = std::max(value, 1.0);
-      if (e.name == "tree.max_hop_m") r.tree.min_hop_m = std::min(value, 1.0);
+    for (const auto& [value, accepted] : range_probes(e)) {
+      Struct s = prepare(e, value);
       bool valid = true;
       try {
-        validate(r, "test");
+        validate(s, "test");
       } catch (const Error&) {
         valid = false;
       }
@@ -251,10 +250,61 @@ TEST(FuzzyPlanner, RouteParameterTableIsWhatValidateAndSetParamCheck) {
       EXPECT_EQ(planner.params().setParam(std::string(e.ompl_name), fmt::format("{}", value)), accepted)
           << "setParam, " << value;
       if (accepted) {
-        EXPECT_EQ(e.get(planner.hybrid_options().route), value);
+        EXPECT_EQ(e.get(held()), value);
       }
     }
   }
+}
+
+TEST(FuzzyPlanner, RouteParameterTableIsWhatValidateAndSetParamCheck) {
+  ompl::msg::setLogLevel(ompl::msg::LOG_NONE);
+  const auto& p = paper();
+  auto setup = make_geometric_setup(p.world, p.scenario.missions[0], 0.5);
+  FuzzyPlanner planner(setup->getSpaceInformation(), p.model, p.world, p.rules);
+  ASSERT_EQ(route_parameter_table().size(), 24U);
+  const auto prepare = [](const Parameter<RouteParameters>& e, double value) {
+    RouteParameters r;
+    r.tree.goal_bias = r.tree.seed_bias = 0.0;
+    e.set(r, value);
+    if (e.name == "tree.min_hop_m") r.tree.max_hop_m = std::max(value, 1.0);
+    if (e.name == "tree.max_hop_m") r.tree.min_hop_m = std::min(value, 1.0);
+    return r;
+  };
+  expect_table_checked(route_parameter_table(), planner, prepare,
+                       [&planner]() -> const RouteParameters& { return planner.hybrid_options().route; });
+}
+
+TEST(FuzzyPlanner, ControllerParameterTableIsWhatValidateAndSetParamCheck) {
+  ompl::msg::setLogLevel(ompl::msg::LOG_NONE);
+  const auto& p = paper();
+  auto setup = make_geometric_setup(p.world, p.scenario.missions[0], 0.5);
+  FuzzyPlanner planner(setup->getSpaceInformation(), p.model, p.world, p.rules);
+  ASSERT_EQ(controller_parameter_table().size(), 27U);  // every field of ControllerParameters
+  const auto prepare = [](const Parameter<ControllerParameters>& e, double value) {
+    ControllerParameters c;
+    e.set(c, value);
+    return c;
+  };
+  expect_table_checked(controller_parameter_table(), planner, prepare,
+                       [&planner]() -> const ControllerParameters& { return planner.run_options().controller; });
+  // 0 starts closing_cosine_threshold's range: both accept it.
+  EXPECT_TRUE(planner.params().setParam("closing_cosine_threshold", "0"));
+}
+
+TEST(ControllerParameters, ScalingFollowsEachFieldsUnitKind) {
+  const RobotScale scale{2.0, 0.5};
+  const ControllerParameters reference;
+  const ControllerParameters s = scaled(reference, scale);
+  EXPECT_DOUBLE_EQ(s.influence_range_m, 2.0 * reference.influence_range_m);               // length
+  EXPECT_DOUBLE_EQ(s.max_speed_mps, 0.5 * reference.max_speed_mps);                       // speed
+  EXPECT_DOUBLE_EQ(s.look_ahead_time_s, 4.0 * reference.look_ahead_time_s);               // time
+  EXPECT_DOUBLE_EQ(s.heading_gain_per_s, 0.25 * reference.heading_gain_per_s);            // rate
+  EXPECT_DOUBLE_EQ(s.segment_stop_deceleration_mps2, 0.125 * reference.segment_stop_deceleration_mps2);
+  EXPECT_EQ(s.escape_steps, 4 * reference.escape_steps);                                   // control periods
+  EXPECT_DOUBLE_EQ(s.frontal_angle_rad, reference.frontal_angle_rad);                     // angle
+  EXPECT_DOUBLE_EQ(s.speed_margin, reference.speed_margin);                               // fraction
+  EXPECT_DOUBLE_EQ(s.repulsion_gain, reference.repulsion_gain);                           // factor
+  EXPECT_EQ(scaled(reference, RobotScale{0.01, 1.0}).escape_steps, 1);                    // at least one period
 }
 
 TEST(FuzzyPlanner, SetParamRefusesBadValues) {

@@ -14,6 +14,9 @@ std::string_view to_string(UnitKind kind) {
     case UnitKind::speed: return "speed";
     case UnitKind::time: return "time";
     case UnitKind::rate: return "rate";
+    case UnitKind::deceleration: return "deceleration";
+    case UnitKind::angle: return "angle";
+    case UnitKind::periods: return "periods";
     case UnitKind::fraction: return "fraction";
     case UnitKind::count: return "count";
     case UnitKind::factor: return "factor";
@@ -32,15 +35,19 @@ std::string ParameterRange::to_string() const {
   return fmt::format("{}{}, {}{}", lowest_open ? '(' : '[', bound(lowest), bound(highest), highest_open ? ')' : ']');
 }
 
+namespace {
+bool is_whole(UnitKind kind) { return kind == UnitKind::count || kind == UnitKind::periods; }
+}  // namespace
+
 bool parameter_accepts(UnitKind kind, const ParameterRange& range, double value) {
-  return std::isfinite(value) && range.contains(value) && (kind != UnitKind::count || value == std::floor(value));
+  return std::isfinite(value) && range.contains(value) && (!is_whole(kind) || value == std::floor(value));
 }
 
 void check_parameter(UnitKind kind, const ParameterRange& range, double value, std::string_view source,
                      std::string_view field) {
   if (parameter_accepts(kind, range, value)) return;
   throw Error(fmt::format("{}: field '{}' must be {}in {}, got {}", source, field,
-                          kind == UnitKind::count ? "a whole number " : "a finite number ", range.to_string(), value));
+                          is_whole(kind) ? "a whole number " : "a finite number ", range.to_string(), value));
 }
 
 }  // namespace faultnav

@@ -28,9 +28,6 @@ bool positive(double v) {
 bool non_negative(double v) {
   return std::isfinite(v) && v >= 0.0;
 }
-bool fraction(double v) {
-  return std::isfinite(v) && v > 0.0 && v <= 1.0;
-}
 
 // Setters for CheckedParam: store the value (when it passes `check`).
 std::function<bool(const double&)> assign_if(bool (*check)(double), double& field) {
@@ -101,35 +98,9 @@ struct Tuning {
   const char* range;
 };
 
-// The controller's and the closed loop's, under each field's name less the unit.
-std::vector<Tuning> controller_tunings(RunOptions& options) {
-  ControllerParameters& c = options.controller;
-  return {
-      {"max_speed", &c.max_speed_mps, positive, "0.1:0.1:2.0"},
-      {"max_yaw_rate", &c.max_yaw_rate_radps, positive, "0.1:0.1:2.0"},
-      {"goal_slow_radius", &c.goal_slow_radius_m, positive, "0.5:0.5:5.0"},
-      {"slowest_speed_fraction", &c.slowest_speed_fraction, fraction, "0.05:0.05:0.5"},
-      {"turn_slowdown", &c.turn_slowdown, non_negative, "0.0:0.1:1.0"},
-      {"segment_turn_slowdown", &c.segment_turn_slowdown_per_rad, non_negative, "0.0:0.5:3.0"},
-      {"segment_slowest_speed_fraction", &c.segment_slowest_speed_fraction, fraction, "0.05:0.05:0.5"},
-      {"closing_cosine_threshold", &c.closing_cosine_threshold, fraction, "0.0:0.05:0.5"},
-      {"twist_gain", &c.twist_gain_per_s, positive, "1:1:10"},
-      {"speed_margin", &c.speed_margin, fraction, "0.5:0.1:1.0"},
-      {"reverse_angle", &c.reverse_angle_rad, positive, "1.6:0.2:3.1"},
-      {"approach_gain", &c.approach_gain_per_s, positive, "0.2:0.2:2.0"},
-      {"stop_margin", &c.stop_margin_m, non_negative, "0.0:0.02:0.2"},
-      {"look_ahead_range", &c.look_ahead_range_m, non_negative, "0.2:0.2:2.0"},
-      {"look_ahead_time", &c.look_ahead_time_s, positive, "0.1:0.1:1.0"},
-      {"frontal_angle", &c.frontal_angle_rad, positive, "0.4:0.2:1.6"},
-      {"frontal_range", &c.frontal_range_m, non_negative, "0.5:0.25:2.0"},
-      {"frontal_minimum", &c.frontal_minimum, non_negative, "0.0:0.1:1.0"},
-      {"escape_speed_fraction", &c.escape_speed_fraction, positive, "0.1:0.1:1.0"},
-      {"align_angle", &c.align_angle_rad, positive, "0.2:0.1:1.5"},
-      {"segment_stop_deceleration", &c.segment_stop_deceleration_mps2, positive, "0.1:0.1:1.0"},
-      {"heading_gain", &c.heading_gain_per_s, positive, "0.5:0.5:5.0"},
-      {"offset_pivot_yaw_rate", &c.offset_pivot_yaw_rate_radps, positive, "0.05:0.05:0.5"},
-      {"stuck_progress", &options.stuck_progress_m, positive, "0.1:0.1:2.0"},
-  };
+// The closed loop's (the controller's come from its table).
+std::vector<Tuning> run_tunings(RunOptions& options) {
+  return {{"stuck_progress", &options.stuck_progress_m, positive, "0.1:0.1:2.0"}};
 }
 
 // The hybrid planner's and its route planner's.
@@ -150,50 +121,21 @@ void FuzzyPlanner::add_param(const std::string& name, std::function<bool(const T
   params_.add(std::make_shared<CheckedParam<T>>(name, std::move(set), std::move(get)));
 }
 
-// Every tuning value of the controller and the hybrid planner, so that a benchmark can sweep it.
-void FuzzyPlanner::declare_tuning_parameters() {
-  ControllerParameters& c = options_.controller;
-  HybridOptions& h = hybrid_options_;
-  for (const auto& tunings : {controller_tunings(options_), hybrid_tunings(hybrid_options_)}) {
-    for (const Tuning& t : tunings) {
-      double* field = t.field;
-      add_param<double>(t.name, assign_if(t.check, *field), [field] { return *field; });
-      params_[t.name].setRangeSuggestion(t.range);
-    }
-  }
-  // Whole numbers in [lowest, highest].
-  const auto add_count = [this](const char* name, int& field, int lowest, int highest) {
-    add_param<int>(
-        name,
-        [&field, lowest, highest](const int& v) {
-          if (v < lowest || v > highest) return false;
-          field = v;
-          return true;
-        },
-        [&field] { return field; });
-  };
-  add_count("escape_steps", c.escape_steps, 1, 100000);
-  add_count("max_replans", h.max_replans, 0, 1000);
-  declare_route_parameters();
-}
-
-// The route planner's, from its table (route_parameter_table()).
-void FuzzyPlanner::declare_route_parameters() {
-  RouteParameters& r = hybrid_options_.route;
-  // A count is an int parameter, the rest double; both store what the table accepts.
-  const auto declare = [this, &r](auto type, const Parameter<RouteParameters>& e) {
+template <typename Struct>
+void FuzzyPlanner::declare_table(span<const Parameter<Struct>> table, Struct& target) {
+  const auto declare = [this, &target](auto type, const Parameter<Struct>& e) {
     using T = decltype(type);
     add_param<T>(
         std::string(e.ompl_name),
-        [&r, e](const T& v) {
+        [&target, e](const T& v) {
           if (!parameter_accepts(e.kind, e.range, v)) return false;
-          e.set(r, v);
+          e.set(target, v);
           return true;
         },
-        [&r, e] { return static_cast<T>(e.get(r)); });
+        [&target, e] { return static_cast<T>(e.get(target)); });
   };
-  for (const Parameter<RouteParameters>& e : route_parameter_table()) {
-    if (e.kind == UnitKind::count) {
+  for (const Parameter<Struct>& e : table) {
+    if (e.kind == UnitKind::count || e.kind == UnitKind::periods) {
       declare(int{}, e);
     } else {
       declare(double{}, e);
@@ -202,6 +144,27 @@ void FuzzyPlanner::declare_route_parameters() {
   }
 }
 
+// Every tuning value of the controller and the hybrid planner, so that a benchmark can sweep it.
+void FuzzyPlanner::declare_tuning_parameters() {
+  for (const auto& tunings : {run_tunings(options_), hybrid_tunings(hybrid_options_)}) {
+    for (const Tuning& t : tunings) {
+      double* field = t.field;
+      add_param<double>(t.name, assign_if(t.check, *field), [field] { return *field; });
+      params_[t.name].setRangeSuggestion(t.range);
+    }
+  }
+  int& replans = hybrid_options_.max_replans;
+  add_param<int>(
+      "max_replans",
+      [&replans](const int& v) {
+        if (v < 0 || v > 1000) return false;
+        replans = v;
+        return true;
+      },
+      [&replans] { return replans; });
+  declare_table(controller_parameter_table(), options_.controller);
+  declare_table(route_parameter_table(), hybrid_options_.route);
+}
 
 void FuzzyPlanner::declare_parameters() {
   // The parameters live in RunOptions; each setter checks its value, so that setParam returns
@@ -217,10 +180,6 @@ void FuzzyPlanner::declare_parameters() {
         }
       },
       [this] { return faults_.to_string(); });
-  add_param<double>("influence_range", assign_if(positive, options_.controller.influence_range_m),
-                    [this] { return options_.controller.influence_range_m; });
-  add_param<double>("repulsion_gain", assign_if(non_negative, options_.controller.repulsion_gain),
-                    [this] { return options_.controller.repulsion_gain; });
   add_param<double>("control_period", assign_if(positive, options_.control_period_s),
                     [this] { return options_.control_period_s; });
   add_param<bool>("use_fdi", assign_to(options_.use_fdi), [this] { return options_.use_fdi; });
@@ -248,8 +207,6 @@ void FuzzyPlanner::declare_parameters() {
   declare_tuning_parameters();
   params_["hybrid"].setRangeSuggestion("0,1");
   params_["exact_obstacle_distance"].setRangeSuggestion("0,1");
-  params_["influence_range"].setRangeSuggestion("0.5:0.1:5.0");
-  params_["repulsion_gain"].setRangeSuggestion("0.0:0.1:3.0");
   params_["control_period"].setRangeSuggestion("0.005:0.005:0.1");
   params_["use_fdi"].setRangeSuggestion("0,1");
   params_["max_sim_time"].setRangeSuggestion("10:10:3600");

@@ -13,56 +13,6 @@
 
 namespace faultnav {
 
-void validate(const ControllerParameters& p, std::string_view source) {
-  require_positive(p.influence_range_m, source, "influence_range_m");
-  require_non_negative(p.repulsion_gain, source, "repulsion_gain");
-  require_positive(p.max_speed_mps, source, "max_speed_mps");
-  require_positive(p.max_yaw_rate_radps, source, "max_yaw_rate_radps");
-  require_positive(p.goal_slow_radius_m, source, "goal_slow_radius_m");
-  require_fraction(p.slowest_speed_fraction, source, "slowest_speed_fraction");
-  require_non_negative(p.turn_slowdown, source, "turn_slowdown");
-  require_non_negative(p.segment_turn_slowdown_per_rad, source, "segment_turn_slowdown_per_rad");
-  require_fraction(p.segment_slowest_speed_fraction, source, "segment_slowest_speed_fraction");
-  require_fraction(p.closing_cosine_threshold, source, "closing_cosine_threshold");
-  require_positive(p.twist_gain_per_s, source, "twist_gain_per_s");
-  require_positive(p.speed_margin, source, "speed_margin");
-  if (p.speed_margin > 1.0) throw Error(fmt::format("{}: field 'speed_margin' must be <= 1", source));
-  require_positive(p.reverse_angle_rad, source, "reverse_angle_rad");
-  require_positive(p.approach_gain_per_s, source, "approach_gain_per_s");
-  require_non_negative(p.stop_margin_m, source, "stop_margin_m");
-  require_non_negative(p.look_ahead_range_m, source, "look_ahead_range_m");
-  require_positive(p.look_ahead_time_s, source, "look_ahead_time_s");
-  require_positive(p.frontal_angle_rad, source, "frontal_angle_rad");
-  require_non_negative(p.frontal_range_m, source, "frontal_range_m");
-  require_non_negative(p.frontal_minimum, source, "frontal_minimum");
-  if (p.escape_steps < 1 || p.escape_steps > 100000) {
-    throw Error(fmt::format("{}: field 'escape_steps' must be in 1..100000, got {}", source, p.escape_steps));
-  }
-  require_positive(p.escape_speed_fraction, source, "escape_speed_fraction");
-  require_positive(p.align_angle_rad, source, "align_angle_rad");
-  require_positive(p.segment_stop_deceleration_mps2, source, "segment_stop_deceleration_mps2");
-  require_positive(p.heading_gain_per_s, source, "heading_gain_per_s");
-  require_positive(p.offset_pivot_yaw_rate_radps, source, "offset_pivot_yaw_rate_radps");
-  require_positive(p.rule_length_unit_m, source, "rule_length_unit_m");
-}
-
-ControllerParameters scaled(ControllerParameters p, const RobotScale& s) {
-  for (double* distance : {&p.influence_range_m, &p.goal_slow_radius_m, &p.stop_margin_m, &p.look_ahead_range_m,
-                           &p.frontal_range_m, &p.rule_length_unit_m}) {
-    *distance = s.distance_m(*distance);
-  }
-  p.max_speed_mps = s.speed_mps(p.max_speed_mps);
-  for (double* rate : {&p.max_yaw_rate_radps, &p.twist_gain_per_s, &p.approach_gain_per_s, &p.heading_gain_per_s,
-                       &p.offset_pivot_yaw_rate_radps}) {
-    *rate = s.rate_per_s(*rate);
-  }
-  p.look_ahead_time_s = s.time_s(p.look_ahead_time_s);
-  // Control periods of an escape: a time.
-  p.escape_steps = std::max(1, static_cast<int>(std::lround(s.time_s(p.escape_steps))));
-  p.segment_stop_deceleration_mps2 = s.deceleration_mps2(p.segment_stop_deceleration_mps2);
-  return p;
-}
-
 ControllerParameters controller_parameters_for(const RobotParameters& robot) {
   return scaled(ControllerParameters{}, robot_scale(robot));
 }

@@ -12,19 +12,14 @@ namespace faultnav {
 
 namespace {
 
-constexpr double kInf = std::numeric_limits<double>::infinity();
+using parameter_ranges::at_least_one;
+using parameter_ranges::closed_fraction;
+using parameter_ranges::non_negative;
+using parameter_ranges::positive;
+using parameter_ranges::unit_fraction;
 constexpr double kMostCount = 2147483647.0;  // an OMPL int parameter's largest value
 
-constexpr ParameterRange positive{0.0, kInf, true, true};
-constexpr ParameterRange non_negative{0.0, kInf, false, true};
-constexpr ParameterRange unit_fraction{0.0, 1.0, true, false};      // (0, 1]
-constexpr ParameterRange closed_fraction{0.0, 1.0, false, false};   // [0, 1]
-constexpr ParameterRange at_least_one{1.0, kInf, false, true};
-
-// Reads and writes one field of RouteParameters through its path.
-#define FAULTNAV_FIELD(path)                                                          \
-  [](const RouteParameters& p) { return static_cast<double>(p.path); },              \
-      [](RouteParameters& p, double v) { p.path = static_cast<decltype(p.path)>(v); }
+#define FAULTNAV_FIELD(path) FAULTNAV_PARAMETER_FIELD(RouteParameters, path)
 
 const std::array<Parameter<RouteParameters>, 24> kTable{{
     {"margins.smallest_m", "route_smallest_margin", UnitKind::length, positive, "0.01:0.01:0.1",

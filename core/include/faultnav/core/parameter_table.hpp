@@ -3,13 +3,16 @@
 //! validate(), the robot scaling of its lengths, its OMPL parameter declarations and its tests
 //! all read the one table.
 
+#include <limits>
 #include <string>
 #include <string_view>
 
 namespace faultnav {
 
-//! What a field measures, which says how it scales with the robot (robot_scale.hpp).
-enum class UnitKind { length, speed, time, rate, fraction, count, factor };
+//! What a field measures, which says how it scales with the robot (robot_scale.hpp): lengths
+//! × λ, speeds × ν, times × λ/ν, rates × ν/λ, decelerations × ν²/λ; `periods` is a count of
+//! control periods, so a time (rounded, at least 1); angles, fractions, counts and factors stay.
+enum class UnitKind { length, speed, time, rate, deceleration, angle, fraction, count, periods, factor };
 [[nodiscard]] std::string_view to_string(UnitKind kind);
 
 //! An interval of allowed values; an open end excludes its bound, an infinite end means any
@@ -22,6 +25,16 @@ struct ParameterRange {
   [[nodiscard]] bool contains(double value) const;
   [[nodiscard]] std::string to_string() const;  //!< "(0, 1]", "[8, 65536]", "(0, inf)"
 };
+
+//! The ranges most fields have.
+namespace parameter_ranges {
+inline constexpr double kUnbounded = std::numeric_limits<double>::infinity();
+inline constexpr ParameterRange positive{0.0, kUnbounded, true, true};         //!< (0, inf)
+inline constexpr ParameterRange non_negative{0.0, kUnbounded, false, true};    //!< [0, inf)
+inline constexpr ParameterRange unit_fraction{0.0, 1.0, true, false};          //!< (0, 1]
+inline constexpr ParameterRange closed_fraction{0.0, 1.0, false, false};       //!< [0, 1]
+inline constexpr ParameterRange at_least_one{1.0, kUnbounded, false, true};    //!< [1, inf)
+}  // namespace parameter_ranges
 
 //! One field of `Struct`: read and written through `get` and `set` (a count is stored as an
 //! integer, so `set` rounds nothing: a count's value must already be whole).
@@ -37,7 +50,12 @@ struct Parameter {
   void (*set)(Struct&, double);
 };
 
-//! Whether `value` is allowed: finite, in the range, and whole for a count.
+//! The `get` and `set` of a Parameter<Struct> for the field at `path` (a member, or a nested one).
+#define FAULTNAV_PARAMETER_FIELD(Struct, path)                            \
+  [](const Struct& p) { return static_cast<double>(p.path); },          \
+      [](Struct& p, double v) { p.path = static_cast<decltype(p.path)>(v); }
+
+//! Whether `value` is allowed: finite, in the range, and whole for a count (or periods).
 [[nodiscard]] bool parameter_accepts(UnitKind kind, const ParameterRange& range, double value);
 
 //! Throws faultnav::Error "{source}: field '{field}' must be ... , got {value}" unless accepted.

@@ -75,7 +75,10 @@ class FuzzyPlanner : public ompl::base::Planner {
   [[nodiscard]] std::optional<std::pair<Eigen::Vector2d, double>> goal_target() const;
   void declare_parameters();
   void declare_tuning_parameters();
-  void declare_route_parameters();
+  //! One OMPL parameter per entry of `table` (a count is an int parameter, the rest double),
+  //! whose setter stores into `target` what the table's range accepts.
+  template <typename Struct>
+  void declare_table(span<const Parameter<Struct>> table, Struct& target);
   template <typename T>
   void add_param(const std::string& name, std::function<bool(const T&)> set, std::function<T()> get);
   std::shared_ptr<const MecanumModel> model_;

@@ -20,6 +20,8 @@
 #include <filesystem>
 
 #include "faultnav/collision/collision_world.hpp"
+#include "faultnav/core/parameter_table.hpp"
+#include "faultnav/core/span.hpp"
 #include "faultnav/fuzzy/sugeno.hpp"
 #include "faultnav/robot/allocation.hpp"
 #include "faultnav/robot/drive_kinematics.hpp"
@@ -74,14 +76,22 @@ struct ControllerParameters {
   double rule_length_unit_m = 1.0;
 };
 
-//! Every dimensional field of `params` scaled to a robot of `scale` (see robot_scale.hpp);
-//! angles, fractions and the repulsion gain stay.
+//! Every field of ControllerParameters, once: its name, OMPL name, unit kind, range and doc line.
+//! validate(), scaled() and the fuzzy planner's OMPL parameters read it.
+[[nodiscard]] span<const Parameter<ControllerParameters>> controller_parameter_table();
+
+//! `reference` (a value tuned on the omniRob) scaled to a robot of `scale` as its kind says
+//! (UnitKind).
+[[nodiscard]] double scaled_value(UnitKind kind, double reference, const RobotScale& scale);
+
+//! Every dimensional field of `params` scaled to a robot of `scale` by its kind in
+//! controller_parameter_table(); angles, fractions and factors stay.
 [[nodiscard]] ControllerParameters scaled(ControllerParameters params, const RobotScale& scale);
 
 //! The defaults for `robot`: ControllerParameters{} (tuned on the omniRob) scaled to it.
 [[nodiscard]] ControllerParameters controller_parameters_for(const RobotParameters& robot);
 
-//! Throws faultnav::Error naming the field when a parameter is NaN, negative or zero.
+//! Throws faultnav::Error naming the field when a parameter is outside its table range.
 void validate(const ControllerParameters& params, std::string_view source);
 
 //! The controller's speed cap along the drive direction with `faults` failed: max_speed_mps,
