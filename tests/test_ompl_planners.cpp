@@ -18,6 +18,7 @@
 #include <fmt/format.h>
 
 #include "faultnav/ompl/fuzzy_planner.hpp"
+#include "faultnav/ompl/hybrid_planner.hpp"
 #include "faultnav/ompl/ompl_problem.hpp"
 #include "faultnav/ompl/planner_benchmark.hpp"
 #include "faultnav/core/error.hpp"
@@ -289,6 +290,21 @@ TEST(FuzzyPlanner, ControllerParameterTableIsWhatValidateAndSetParamCheck) {
                        [&planner]() -> const ControllerParameters& { return planner.run_options().controller; });
   // 0 starts closing_cosine_threshold's range: both accept it.
   EXPECT_TRUE(planner.params().setParam("closing_cosine_threshold", "0"));
+}
+
+TEST(FuzzyPlanner, HybridParameterTableIsWhatValidateAndSetParamCheck) {
+  ompl::msg::setLogLevel(ompl::msg::LOG_NONE);
+  const auto& p = paper();
+  auto setup = make_geometric_setup(p.world, p.scenario.missions[0], 0.5);
+  FuzzyPlanner planner(setup->getSpaceInformation(), p.model, p.world, p.rules);
+  ASSERT_EQ(hybrid_parameter_table().size(), 8U);  // every number of HybridOptions but its nested structs
+  const auto prepare = [](const Parameter<HybridOptions>& e, double value) {
+    HybridOptions h;
+    e.set(h, value);
+    return h;
+  };
+  expect_table_checked(hybrid_parameter_table(), planner, prepare,
+                       [&planner]() -> const HybridOptions& { return planner.hybrid_options(); });
 }
 
 TEST(ControllerParameters, ScalingFollowsEachFieldsUnitKind) {

@@ -17,6 +17,7 @@ std::string_view to_string(UnitKind kind) {
     case UnitKind::deceleration: return "deceleration";
     case UnitKind::angle: return "angle";
     case UnitKind::periods: return "periods";
+    case UnitKind::compute_time: return "compute_time";
     case UnitKind::fraction: return "fraction";
     case UnitKind::count: return "count";
     case UnitKind::factor: return "factor";

@@ -25,9 +25,6 @@ namespace {
 bool positive(double v) {
   return std::isfinite(v) && v > 0.0;
 }
-bool non_negative(double v) {
-  return std::isfinite(v) && v >= 0.0;
-}
 
 // Setters for CheckedParam: store the value (when it passes `check`).
 std::function<bool(const double&)> assign_if(bool (*check)(double), double& field) {
@@ -103,17 +100,6 @@ std::vector<Tuning> run_tunings(RunOptions& options) {
   return {{"stuck_progress", &options.stuck_progress_m, positive, "0.1:0.1:2.0"}};
 }
 
-// The hybrid planner's and its route planner's.
-std::vector<Tuning> hybrid_tunings(HybridOptions& h) {
-  return {
-      {"route_time", &h.route_time_s, positive, "1:1:30"},
-      {"full_mobility_clearance", &h.full_mobility_clearance_m, non_negative, "0.0:0.1:1.0"},
-      {"reduced_mobility_clearance", &h.reduced_mobility_clearance_m, non_negative, "0.0:0.1:1.5"},
-      {"hybrid_stuck_time", &h.stuck_time_s, positive, "5:5:60"},
-      {"hybrid_influence_range", &h.influence_range_m, positive, "0.5:0.1:3.0"},
-  };
-}
-
 }  // namespace
 
 template <typename T>
@@ -146,23 +132,13 @@ void FuzzyPlanner::declare_table(span<const Parameter<Struct>> table, Struct& ta
 
 // Every tuning value of the controller and the hybrid planner, so that a benchmark can sweep it.
 void FuzzyPlanner::declare_tuning_parameters() {
-  for (const auto& tunings : {run_tunings(options_), hybrid_tunings(hybrid_options_)}) {
-    for (const Tuning& t : tunings) {
-      double* field = t.field;
-      add_param<double>(t.name, assign_if(t.check, *field), [field] { return *field; });
-      params_[t.name].setRangeSuggestion(t.range);
-    }
+  for (const Tuning& t : run_tunings(options_)) {
+    double* field = t.field;
+    add_param<double>(t.name, assign_if(t.check, *field), [field] { return *field; });
+    params_[t.name].setRangeSuggestion(t.range);
   }
-  int& replans = hybrid_options_.max_replans;
-  add_param<int>(
-      "max_replans",
-      [&replans](const int& v) {
-        if (v < 0 || v > 1000) return false;
-        replans = v;
-        return true;
-      },
-      [&replans] { return replans; });
   declare_table(controller_parameter_table(), options_.controller);
+  declare_table(hybrid_parameter_table(), hybrid_options_);
   declare_table(route_parameter_table(), hybrid_options_.route);
 }
 

@@ -8,6 +8,7 @@
 #include <ompl/util/RandomNumbers.h>
 
 #include <algorithm>
+#include <array>
 #include <chrono>
 #include <cmath>
 #include <cstdint>
@@ -24,33 +25,52 @@ namespace faultnav {
 namespace ob = ompl::base;
 namespace og = ompl::geometric;
 
+namespace {
+
+namespace ranges = parameter_ranges;
+
+#define FAULTNAV_FIELD(path) FAULTNAV_PARAMETER_FIELD(HybridOptions, path)
+
+const std::array<Parameter<HybridOptions>, 8> kTable{{
+    {"route_time_s", "route_time", UnitKind::compute_time, ranges::positive, "1:1:30",
+     "wall-clock limit per margin tried; the searches stop at their budgets first", FAULTNAV_FIELD(route_time_s)},
+    {"max_replans", "max_replans", UnitKind::count, {0.0, 1000.0}, "", "re-plans after the first route",
+     FAULTNAV_FIELD(max_replans)},
+    {"full_mobility_clearance_m", "full_mobility_clearance", UnitKind::length, ranges::non_negative, "0.0:0.1:1.0",
+     "route margin for S1/S2", FAULTNAV_FIELD(full_mobility_clearance_m)},
+    {"reduced_mobility_clearance_m", "reduced_mobility_clearance", UnitKind::length, ranges::non_negative, "0.0:0.1:1.5",
+     "route margin for S3/S4/S5", FAULTNAV_FIELD(reduced_mobility_clearance_m)},
+    {"stuck_time_s", "hybrid_stuck_time", UnitKind::time, ranges::positive, "5:5:60",
+     "re-plan after this long without progress", FAULTNAV_FIELD(stuck_time_s)},
+    {"via_spacing_m", "hybrid_via_spacing", UnitKind::length, ranges::positive, "0.5:0.5:3.0",
+     "(track_route false) via points this far apart on the route", FAULTNAV_FIELD(via_spacing_m)},
+    {"via_radius_m", "hybrid_via_radius", UnitKind::length, ranges::positive, "0.2:0.2:2.0",
+     "(track_route false) a via point counts as passed within this", FAULTNAV_FIELD(via_radius_m)},
+    {"influence_range_m", "hybrid_influence_range", UnitKind::length, ranges::positive, "0.5:0.1:3.0",
+     "d_o while following a route that already keeps clearance", FAULTNAV_FIELD(influence_range_m)},
+}};
+
+#undef FAULTNAV_FIELD
+
+}  // namespace
+
+span<const Parameter<HybridOptions>> hybrid_parameter_table() { return kTable; }
+
 HybridOptions hybrid_options_for(const RobotParameters& robot) {
   HybridOptions o;
   const RobotScale scale = robot_scale(robot);
-  for (double* distance : {&o.full_mobility_clearance_m, &o.reduced_mobility_clearance_m, &o.via_spacing_m,
-                           &o.via_radius_m, &o.influence_range_m}) {
-    *distance = scale.distance_m(*distance);
-  }
+  for (const Parameter<HybridOptions>& e : kTable) e.set(o, scaled_value(e.kind, e.get(o), scale));
   for (const Parameter<RouteParameters>& e : route_parameter_table()) {
     if (e.kind == UnitKind::length) e.set(o.route, scale.distance_m(e.get(o.route)));
   }
-  o.stuck_time_s = scale.time_s(o.stuck_time_s);
   o.tracking = scaled(o.tracking, scale);
   return o;
 }
 
 void validate(const HybridOptions& o, std::string_view source) {
-  require_positive(o.route_time_s, source, "route_time_s");
-  require_positive(o.stuck_time_s, source, "stuck_time_s");
-  require_positive(o.via_spacing_m, source, "via_spacing_m");
-  require_positive(o.via_radius_m, source, "via_radius_m");
-  require_positive(o.influence_range_m, source, "influence_range_m");
-  require_non_negative(o.full_mobility_clearance_m, source, "full_mobility_clearance_m");
-  require_non_negative(o.reduced_mobility_clearance_m, source, "reduced_mobility_clearance_m");
+  for (const Parameter<HybridOptions>& e : kTable) check_parameter(e.kind, e.range, e.get(o), source, e.name);
   validate(o.route, source);
   validate(o.tracking, source);
-  if (o.max_replans < 0 || o.max_replans > 1000)
-    throw Error(fmt::format("{}: field 'max_replans' must be in 0..1000", source));
 }
 
 double route_clearance_m(FaultSet faults, const HybridOptions& options) {

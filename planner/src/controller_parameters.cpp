@@ -100,7 +100,8 @@ double scaled_value(UnitKind kind, double reference, const RobotScale& s) {
     case UnitKind::angle:
     case UnitKind::fraction:
     case UnitKind::count:
-    case UnitKind::factor: break;
+    case UnitKind::factor:
+    case UnitKind::compute_time: break;
   }
   return reference;
 }

@@ -11,8 +11,9 @@ namespace faultnav {
 
 //! What a field measures, which says how it scales with the robot (robot_scale.hpp): lengths
 //! × λ, speeds × ν, times × λ/ν, rates × ν/λ, decelerations × ν²/λ; `periods` is a count of
-//! control periods, so a time (rounded, at least 1); angles, fractions, counts and factors stay.
-enum class UnitKind { length, speed, time, rate, deceleration, angle, fraction, count, periods, factor };
+//! control periods, so a time (rounded, at least 1); `compute_time` is wall-clock seconds of
+//! computation, not the robot's; it, angles, fractions, counts and factors stay.
+enum class UnitKind { length, speed, time, rate, deceleration, angle, fraction, count, periods, factor, compute_time };
 [[nodiscard]] std::string_view to_string(UnitKind kind);
 
 //! An interval of allowed values; an open end excludes its bound, an infinite end means any

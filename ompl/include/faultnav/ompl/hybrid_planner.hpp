@@ -42,6 +42,10 @@ struct HybridOptions {
   RouteTracking tracking;  //!< how a route is tracked (track_route)
 };
 
+//! Every number of HybridOptions but its nested structs, once: name, OMPL name, unit kind, range,
+//! doc line. validate(), hybrid_options_for and the fuzzy planner's OMPL parameters read it.
+[[nodiscard]] span<const Parameter<HybridOptions>> hybrid_parameter_table();
+
 //! Throws faultnav::Error naming the field.
 void validate(const HybridOptions& options, std::string_view source);
 
