@@ -38,7 +38,7 @@ struct Paper : LoadedScene {
 };
 
 // Args: 0 no fault, 1 wheels 2+4 failed; then 0 without the safety layer, 1 with it (as the
-// closed loop calls it: the command, then up to `halvings` halved commands, checked).
+// closed loop calls it: SafetyGuard::guard, the command and its halvings).
 void BM_ControlStep(benchmark::State& state) {
   const Paper p;
   // Replay the states of a real run so the step sees free space, walls and turns.
@@ -57,16 +57,9 @@ void BM_ControlStep(benchmark::State& state) {
     const NearestObstacle nearest = p.world.nearest(s.pose);
     ControlCommand cmd = controller.compute(s, goal, nearest);
     if (guarded) {
-      int halving = 0;
-      while (halving <= options.safety.halvings &&
-             !guard.command_is_safe(s, cmd.torques_Nm, faults, options.control_period_s, nearest.distance_m)) {
-        cmd.torques_Nm *= 0.5;
-        ++halving;
-      }
-      if (halving > options.safety.halvings) {
-        cmd.torques_Nm.setZero();
-        ++withheld;
-      }
+      const GuardedCommand verdict = guard.guard(s, cmd.torques_Nm, faults, options.control_period_s, nearest.distance_m);
+      cmd.torques_Nm = verdict.torques_Nm;
+      withheld += verdict.withheld ? 1 : 0;
     }
     RobotState next = s;
     for (int k = 0; k < 2; ++k) {

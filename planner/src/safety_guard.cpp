@@ -6,6 +6,7 @@
 #include <algorithm>
 #include <cmath>
 #include <cstdint>
+#include <limits>
 
 #include "faultnav/collision/clearance_grid.hpp"
 #include "faultnav/core/error.hpp"
@@ -60,8 +61,8 @@ SafetyGuard::SafetyGuard(const MecanumModel& model, const CollisionWorld& world,
   // Every wheel at ±τ_max, each pushing every body axis its most, through |M⁻¹ J⁻ᵀ|; friction
   // only slows the twist (D_b is diagonal and positive for a Mecanum base, as M_b is).
   const Eigen::Matrix<double, 3, 4> force_map = model.inverse_jacobian().transpose();
-  max_twist_change_ = (model.body_mass_matrix().inverse() * force_map).cwiseAbs() *
-                      WheelVector::Constant(model.parameters().max_wheel_torque_Nm);
+  twist_change_per_torque_ = (model.body_mass_matrix().inverse() * force_map).cwiseAbs();
+  max_twist_change_ = twist_change_per_torque_ * WheelVector::Constant(model.parameters().max_wheel_torque_Nm);
   linear_mass_kg_ = std::min(model.body_mass_matrix()(0, 0), model.body_mass_matrix()(1, 1));
 }
 
@@ -80,13 +81,15 @@ double SafetyGuard::coast_reach_m(const Twist2& twist) const {
   return params_.coast_stretch * std::sqrt(energy * reach_weight_) / decay_rate_per_s_;
 }
 
-bool SafetyGuard::clear_for_any_command(const RobotState& state, double period_s, double floor_m) const {
-  // Whatever the wheels do for one period, each twist component changes by at most
-  // max_twist_change_ × period and the footprint moves at most its speed then × period; a coast
-  // from there reaches no farther than from that larger twist. Far from obstacles this settles
-  // the check for every fault set at once.
+bool SafetyGuard::clear_for_command(const RobotState& state, const WheelVector& commanded, double period_s,
+                                    double floor_m, double clearance_m) const {
+  // Whichever wheels fail, each applies at most its commanded torque (and at most τ_max), so
+  // each twist component changes by at most |M⁻¹ J⁻ᵀ| |τ| × period, and the footprint moves at
+  // most its speed then × period; a coast from there reaches no farther than from that larger
+  // twist. Away from obstacles this settles the check for every fault set at once.
   const Twist2& v = state.twist;
-  Eigen::Vector3d change = period_s * max_twist_change_;
+  const WheelVector torque_bound_Nm = commanded.cwiseAbs().cwiseMin(model_->parameters().max_wheel_torque_Nm);
+  Eigen::Vector3d change = period_s * (twist_change_per_torque_ * torque_bound_Nm);
   // The rotating frame turns (v_x, v_y) at ω: m |ω| |v| more force on each.
   const double coriolis = model_->parameters().mass_kg * std::abs(v.omega_radps) * std::hypot(v.vx_mps, v.vy_mps) /
                           linear_mass_kg_ * period_s;
@@ -96,8 +99,16 @@ bool SafetyGuard::clear_for_any_command(const RobotState& state, double period_s
                      std::abs(v.omega_radps) + change.z()};
   const double travel_m =
       (std::hypot(upper.vx_mps, upper.vy_mps) + std::abs(upper.omega_radps) * footprint_radius_m_) * period_s;
-  const double bound = world_->clearance_grid().footprint_clearance_lower_bound_m(state.pose);
+  // `clearance_m` (the sensed clearance, exact or the grid's bound) is at least the grid's bound.
+  const double bound = std::max(clearance_m, world_->clearance_grid().footprint_clearance_lower_bound_m(state.pose));
   return bound - travel_m - coast_reach_m(upper) >= floor_m;
+}
+
+double SafetyGuard::footprint_displacement_m(const Pose2& from, const Pose2& to) const {
+  // A point at radius ≤ R moves at most |Δp| + R |Δθ|; the clearance, a distance, changes by at
+  // most the farthest any footprint point moved.
+  return std::hypot(to.x_m - from.x_m, to.y_m - from.y_m) +
+         footprint_radius_m_ * std::abs(std::remainder(to.theta_rad - from.theta_rad, 2.0 * M_PI));
 }
 
 bool SafetyGuard::at_rest(const Twist2& twist) const {
@@ -105,18 +116,35 @@ bool SafetyGuard::at_rest(const Twist2& twist) const {
          params_.rest_speed_mps;
 }
 
-bool SafetyGuard::coast_is_safe(RobotState state, double floor_m) const {
+bool SafetyGuard::coast_is_safe(RobotState state, double floor_m) const { return coast_is_safe(state, floor_m, 0.0); }
+
+bool SafetyGuard::coast_is_safe(RobotState state, double floor_m, double clearance_bound_m) const {
   const WheelVector no_torque = WheelVector::Zero();
   // The predicted coast stops short of a longer real one by up to (stretch − 1) × its path.
   double extra_m = 0.0;
+  // The last exact clearance and where it was measured: the clearance moves by at most the
+  // footprint's displacement since, so it brackets the clearance now.
+  double measured_m = std::numeric_limits<double>::quiet_NaN();
+  Pose2 measured_at;
   for (double t = 0.0;; t += step_s_) {
-    // The grid's lower bound settles most checks without an exact query.
     const double reach = coast_reach_m(state.twist);
-    const double bound = world_->clearance_grid().footprint_clearance_lower_bound_m(state.pose);
-    if (bound - reach - extra_m >= floor_m) return true;
-    const double clearance = world_->clearance(state.pose);
-    if (clearance - extra_m < floor_m) return false;
-    if (clearance - reach - extra_m >= floor_m || at_rest(state.twist)) return true;
+    const double moved_m = std::isnan(measured_m) ? 0.0 : footprint_displacement_m(measured_at, state.pose);
+    // The grid's lower bound, the caller's (at the start) or the last measurement's settle most
+    // checks without an exact query; they give the verdict the exact clearance would.
+    const double lower = std::max({clearance_bound_m, measured_m - moved_m,
+                                   world_->clearance_grid().footprint_clearance_lower_bound_m(state.pose)});
+    clearance_bound_m = 0.0;
+    if (lower - reach - extra_m >= floor_m) return true;
+    const bool clear_now = lower - extra_m >= floor_m;
+    if (clear_now && at_rest(state.twist)) return true;
+    // Clear now, and not clear of the whole coast yet even at the bracket's top: go on.
+    const bool undecided = clear_now && measured_m + moved_m - reach - extra_m < floor_m;
+    if (!undecided) {
+      measured_m = world_->clearance(state.pose);
+      measured_at = state.pose;
+      if (measured_m - extra_m < floor_m) return false;
+      if (measured_m - reach - extra_m >= floor_m || at_rest(state.twist)) return true;
+    }
     if (t >= params_.longest_coast_s) return false;
     const Twist2& v = state.twist;
     extra_m += (params_.coast_stretch - 1.0) * step_s_ *
@@ -132,7 +160,7 @@ bool SafetyGuard::command_is_safe(const RobotState& state, const WheelVector& co
   // Inside the margin (a drift, a wrong model) moving away is still allowed; 1 % of the
   // clearance is left for the prediction's own error.
   const double floor_m = std::min(params_.margin_m, 0.99 * clearance_m);
-  if (clear_for_any_command(state, period_s, floor_m)) return true;
+  if (clear_for_command(state, commanded, period_s, floor_m, clearance_m)) return true;
   // The wheels may have failed beyond what the controller believes (the FDI has not reported
   // them yet, or never will): the command is safe only if it is for every such set. A wheel
   // commanded no torque fails the same either way, so only the others are tried.
@@ -155,7 +183,9 @@ bool SafetyGuard::command_is_safe(const RobotState& state, const WheelVector& co
         coast_reach_m(delta) +
         0.5 * period_s * (std::hypot(delta.vx_mps, delta.vy_mps) + footprint_radius_m_ * delta.omega_radps) +
         speed / linear_decay_per_s_ * (delta.omega_radps / yaw_decay_per_s_ + period_s * delta.omega_radps);
-    if (coast_is_safe(next, floor_m + spread_m)) return true;
+    if (coast_is_safe(next, floor_m + spread_m, clearance_m - footprint_displacement_m(state.pose, next.pose))) {
+      return true;
+    }
   }
   for (std::uint8_t extra = may_fail;; extra = static_cast<std::uint8_t>((extra - 1) & may_fail)) {
     const FaultSet failed = FaultSet::from_mask(static_cast<std::uint8_t>(believed_failed.mask() | extra));
@@ -163,7 +193,7 @@ bool SafetyGuard::command_is_safe(const RobotState& state, const WheelVector& co
     for (int k = 0; k < steps; ++k) {
       next = integrate_rk4(*model_, next, applied_torques(*model_, commanded, next.twist, failed), h);
     }
-    if (!coast_is_safe(next, floor_m)) return false;
+    if (!coast_is_safe(next, floor_m, clearance_m - footprint_displacement_m(state.pose, next.pose))) return false;
     if (extra == 0) return true;
   }
 }

@@ -72,7 +72,11 @@ class SafetyGuard {
 
  private:
   [[nodiscard]] bool at_rest(const Twist2& twist) const;
-  [[nodiscard]] bool clear_for_any_command(const RobotState& state, double period_s, double floor_m) const;
+  [[nodiscard]] bool clear_for_command(const RobotState& state, const WheelVector& commanded, double period_s,
+                                       double floor_m, double clearance_m) const;
+  //! coast_is_safe, knowing the clearance at `state` is at least `clearance_bound_m`.
+  [[nodiscard]] bool coast_is_safe(RobotState state, double floor_m, double clearance_bound_m) const;
+  [[nodiscard]] double footprint_displacement_m(const Pose2& from, const Pose2& to) const;
 
   const MecanumModel* model_;
   const CollisionWorld* world_;
@@ -80,6 +84,7 @@ class SafetyGuard {
   double step_s_;
   double footprint_radius_m_;
   double decay_rate_per_s_;  // kinetic energy decays at least as e^{-2 μ t} while coasting
+  Eigen::Matrix<double, 3, 4> twist_change_per_torque_ = Eigen::Matrix<double, 3, 4>::Zero();  // |M⁻¹ J⁻ᵀ|
   Eigen::Vector3d max_twist_change_ = Eigen::Vector3d::Zero();  // per second, any torques, per body axis
   double linear_mass_kg_ = 0.0;
   double reach_weight_ = 0.0;  // wᵀ M⁻¹ w, w = (1, 1, R)
