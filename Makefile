@@ -8,6 +8,11 @@ CMAKE_FLAGS ?=
 # Debian's interpreter: the one python3-numpy and pybind11-dev are built for.
 PYTHON ?= $(shell test -x /usr/bin/python3 && echo /usr/bin/python3 || echo python3)
 
+# Ninja for a new build directory when it is installed: it compiles every library's sources at
+# once, where Make's generator builds one library target after the other. A build directory
+# keeps the generator it was made with.
+generator = $$(test -f $(1)/CMakeCache.txt || ! command -v ninja > /dev/null || echo -G Ninja)
+
 .PHONY: all deps configure build test demo sanitize consumer bench clean
 
 all: build
@@ -17,7 +22,7 @@ deps:
 
 # Everything: the libraries, the CLI, the tests, the benchmarks and the Python package.
 configure: deps
-	cmake -S . -B $(BUILD_DIR) -DCMAKE_BUILD_TYPE=Release -DFAULTNAV_BUILD_TESTS=ON -DFAULTNAV_BUILD_BENCHMARKS=ON -UFAULTNAV_BUILD_PYTHON \
+	cmake -S . -B $(BUILD_DIR) $(call generator,$(BUILD_DIR)) -DCMAKE_BUILD_TYPE=Release -DFAULTNAV_BUILD_TESTS=ON -DFAULTNAV_BUILD_BENCHMARKS=ON -UFAULTNAV_BUILD_PYTHON \
 	  $(CMAKE_FLAGS)
 
 build: configure
@@ -54,14 +59,14 @@ consumer:
 # `make test` in the same build directory turns the tests back on and keeps what was built.
 demo:
 	@bash scripts/install-deps.sh demo
-	cmake -S . -B $(BUILD_DIR) -DCMAKE_BUILD_TYPE=Release -DFAULTNAV_BUILD_TESTS=OFF -DFAULTNAV_BUILD_BENCHMARKS=OFF \
+	cmake -S . -B $(BUILD_DIR) $(call generator,$(BUILD_DIR)) -DCMAKE_BUILD_TYPE=Release -DFAULTNAV_BUILD_TESTS=OFF -DFAULTNAV_BUILD_BENCHMARKS=OFF \
 	  -DFAULTNAV_BUILD_PYTHON=OFF $(CMAKE_FLAGS)
 	cmake --build $(BUILD_DIR) -j$(JOBS) --target faultnav_cli
 	bash scripts/demo.sh $(BUILD_DIR)/cli/faultnav $(DEMO_OUT)
 
 # Unit tests under AddressSanitizer + UndefinedBehaviorSanitizer.
 sanitize: deps
-	cmake -S . -B $(SANITIZE_DIR) -DCMAKE_BUILD_TYPE=RelWithDebInfo -DFAULTNAV_SANITIZE=ON \
+	cmake -S . -B $(SANITIZE_DIR) $(call generator,$(SANITIZE_DIR)) -DCMAKE_BUILD_TYPE=RelWithDebInfo -DFAULTNAV_SANITIZE=ON \
 	  -DFAULTNAV_BUILD_BENCHMARKS=OFF $(CMAKE_FLAGS)
 	cmake --build $(SANITIZE_DIR) -j$(JOBS)
 	ASAN_OPTIONS=detect_leaks=1:abort_on_error=1 UBSAN_OPTIONS=print_stacktrace=1:halt_on_error=1 \

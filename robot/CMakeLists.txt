@@ -8,3 +8,6 @@ faultnav_add_module(robot SOURCES
   src/fault_detection.cpp
   src/robot_scale.cpp)
 target_link_libraries(faultnav_robot PUBLIC faultnav::core Eigen3::Eigen PRIVATE yaml-cpp fmt::fmt)
+# Eigen's eigen-solver and orthogonal decomposition take most of this target's compile time: in
+# their own translation units they compile beside the rest.
+set_source_files_properties(src/mecanum_dynamics.cpp src/allocation.cpp PROPERTIES SKIP_UNITY_BUILD_INCLUSION ON)

@@ -7,7 +7,7 @@ set -euo pipefail
 # tests, benchmarks, references and the Python package need.
 set_name=${1:-test}
 demo_packages=(
-  build-essential cmake pkg-config
+  build-essential cmake ninja-build pkg-config
   libeigen3-dev libyaml-cpp-dev libfmt-dev libcli11-dev nlohmann-json3-dev
   libompl-dev libfcl-dev libccd-dev libassimp-dev libcairo2-dev libpolyclipping-dev libsdformat-dev libtinyxml2-dev
   # Debian's OMPL CMake config names these Boost libraries without depending on them.

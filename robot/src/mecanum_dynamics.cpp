@@ -29,10 +29,11 @@ MecanumModel::MecanumModel(const RobotParameters& params) : params_(params) {
   // bound (the full-range property test measured 240× in 500 steps at h·|λ| = 2.5, and
   // 1 % overshoots at 1.0). h·|λ| ≤ 0.5 keeps E within its physical bound over the whole
   // allowed parameter range, and still allows 77 ms steps for the omniRob.
-  // The translational modes have eigenvalues −λ ± iω_z, so bound by their modulus.
-  const Eigen::Vector3cd rates = (mass_body_inverse_ * damping_body_).eigenvalues();
-  double fastest_damping = 0.0;
-  for (const auto& rate : rates) fastest_damping = std::max(fastest_damping, std::abs(rate));
+  // The translational modes have eigenvalues −λ ± iω_z, so bound by their modulus. M⁻¹D's own
+  // eigenvalues λ are real (M symmetric positive definite, D symmetric): those of (D, M).
+  const Eigen::GeneralizedSelfAdjointEigenSolver<Eigen::Matrix3d> rates(damping_body_, mass_body_,
+                                                                        Eigen::EigenvaluesOnly);
+  const double fastest_damping = rates.eigenvalues().cwiseAbs().maxCoeff();
   max_stable_step_s_ = 0.5 / std::hypot(fastest_damping, max_yaw_rate_radps_);
   if (max_stable_step_s_ < kShortestStableStep_s) {
     throw Error(fmt::format(
