@@ -100,6 +100,26 @@ std::filesystem::path write_temp_fis(const SugenoSystem& system, const std::stri
   return path;
 }
 
+// A tuple of one plain rule (weight 1, constant consequents) is fired from its constants, the
+// others rule by rule: with two outputs, a tuple filed twice, weights below 1, linear and missing
+// consequents beside them, both against fuzzylite.
+TEST(Sugeno, OneRuleConstantTuplesAndTheGeneralPathMatchFuzzylite) {
+  auto system = load_fis(test::source_path("tests/data/all_terms.fis"));
+  FuzzyRule plain = system.rules.front();
+  plain.weight = 1.0;
+  plain.antecedents = {2, 3, 1};
+  plain.consequents = {1, 1};
+  system.rules.push_back(plain);
+  plain.antecedents = {4, 1, 3};
+  plain.consequents = {3, 1};
+  system.rules.push_back(plain);
+  plain.antecedents = {3, 3, 3};
+  system.rules.push_back(plain);
+  plain.consequents = {1, 1};  // the same tuple again
+  system.rules.push_back(plain);
+  compare_with_fuzzylite(write_temp_fis(system, "constant_tuples").string(), test::case_count(20000));
+}
+
 // The Octave fuzzy-logic-toolkit's T-norms and S-norms, every pair, against fuzzylite's (which
 // reads the same names from a .fis): AND rules (indexed) and OR/NOT rules (scanned) alike.
 TEST(Sugeno, OctaveTNormsAndSNormsMatchFuzzylite) {

@@ -20,6 +20,7 @@ SugenoEngine::SugenoEngine(SugenoSystem system) : system_(std::move(system)) {
   sort_supports();
   compile_consequents();
   index_rules();
+  summarize_constant_buckets();
 }
 
 void SugenoEngine::compile_terms() {
@@ -99,6 +100,27 @@ void SugenoEngine::index_rules() {
   bucket_start_.assign(buckets.size() + 1, 0);
   for (std::size_t k = 0; k < buckets.size(); ++k) bucket_start_[k + 1] = bucket_start_[k] + buckets[k].size();
   for (const auto& b : buckets) bucket_rules_.insert(bucket_rules_.end(), b.begin(), b.end());
+}
+
+// A tuple filed with exactly one rule of weight 1 whose consequents are unmodified constants,
+// one per output (the usual table of a Sugeno controller): firing it adds strength × constant,
+// the same arithmetic fire() does, without looking the rule up.
+void SugenoEngine::summarize_constant_buckets() {
+  const std::size_t m = system_.outputs.size();
+  const std::size_t tuples = bucket_start_.empty() ? 0 : bucket_start_.size() - 1;
+  single_constant_bucket_.assign(tuples, 0);
+  bucket_constant_.assign(tuples * m, 0.0);
+  for (std::size_t k = 0; k < tuples; ++k) {
+    if (bucket_start_[k + 1] - bucket_start_[k] != 1) continue;
+    const std::size_t r = bucket_rules_[bucket_start_[k]];
+    bool simple = rule_weight_[r] == 1.0 && rule_modifies_consequent_[r] == 0;
+    for (std::size_t o = 0; o < m && simple; ++o) {
+      const int c = consequent_[r * m + o];
+      simple = c >= 0 && !output_terms_[static_cast<std::size_t>(c)].linear;
+      if (simple) bucket_constant_[k * m + o] = output_terms_[static_cast<std::size_t>(c)].constant;
+    }
+    single_constant_bucket_[k] = simple ? 1 : 0;
+  }
 }
 
 void SugenoEngine::compile_consequents() {
@@ -260,6 +282,16 @@ FAULTNAV_ALWAYS_INLINE void SugenoEngine::fire(std::size_t rule, double strength
   }
 }
 
+FAULTNAV_ALWAYS_INLINE void SugenoEngine::fire_constant_bucket(std::size_t key, double strength, Workspace& ws) const {
+  ++ws.rules_weighed;
+  if (strength == 0.0) return;
+  const std::size_t m = system_.outputs.size();
+  for (std::size_t o = 0; o < m; ++o) {
+    ws.numerator[o] += strength * bucket_constant_[key * m + o];
+    ws.denominator[o] += strength;
+  }
+}
+
 // Lists input i's firing terms in ws.active (after "don't care" where a rule uses it); false
 // when none fires, so no indexed rule can.
 FAULTNAV_ALWAYS_INLINE bool SugenoEngine::collect_firing_terms(std::size_t i, std::size_t& used, Workspace& ws) const {
@@ -313,7 +345,9 @@ void SugenoEngine::fire_indexed_rules(Workspace& ws) const {
       const double v = ws.mu[term_offset_[i] + term - 1];
       strength = conjunction(conjoin, strength, v);
     }
-    if (any_term) {  // a rule of only "don't care" never fires (as in MATLAB)
+    if (any_term && single_constant_bucket_[key] != 0) {
+      fire_constant_bucket(key, strength, ws);
+    } else if (any_term) {  // a rule of only "don't care" never fires (as in MATLAB)
       for (std::size_t k = bucket_start_[key]; k < bucket_start_[key + 1]; ++k) fire(bucket_rules_[k], strength, ws);
     }
     std::size_t i = n;

@@ -175,6 +175,8 @@ class SugenoEngine {
   [[nodiscard]] double membership(std::size_t term, double x) const;
   void fuzzify(span<const double> raw_inputs, Workspace& ws) const;
   void fire(std::size_t rule, double strength, Workspace& ws) const;
+  void fire_constant_bucket(std::size_t key, double strength, Workspace& ws) const;
+  void summarize_constant_buckets();
   [[nodiscard]] double consequent_height(std::size_t rule_output, double strength) const;
   void compile_terms();
   void sort_supports();
@@ -192,6 +194,8 @@ class SugenoEngine {
   std::vector<std::size_t> bucket_rules_;
   std::vector<std::size_t> scanned_rules_;
   std::vector<bool> dont_care_used_;  // per input: some indexed rule ignores it
+  std::vector<char> single_constant_bucket_;  // per tuple: one plain constant rule (summarize_constant_buckets)
+  std::vector<double> bucket_constant_;       // per tuple × output: that rule's constants
   // Flat copies for the hot path (no pointer chasing through nested vectors).
   struct CompiledTerm {
     MembershipKind kind;
