@@ -307,6 +307,48 @@ TEST(FuzzyPlanner, HybridParameterTableIsWhatValidateAndSetParamCheck) {
                        [&planner]() -> const HybridOptions& { return planner.hybrid_options(); });
 }
 
+TEST(FuzzyPlanner, SafetyAndTrackingTablesAreWhatValidateAndSetParamCheck) {
+  ompl::msg::setLogLevel(ompl::msg::LOG_NONE);
+  const auto& p = paper();
+  auto setup = make_geometric_setup(p.world, p.scenario.missions[0], 0.5);
+  FuzzyPlanner planner(setup->getSpaceInformation(), p.model, p.world, p.rules);
+  ASSERT_EQ(safety_parameter_table().size(), 6U);  // every number of SafetyParameters
+  expect_table_checked(
+      safety_parameter_table(), planner,
+      [](const Parameter<SafetyParameters>& e, double value) {
+        SafetyParameters s;
+        e.set(s, value);
+        return s;
+      },
+      [&planner]() -> const SafetyParameters& { return planner.run_options().safety; });
+  ASSERT_EQ(route_tracking_table().size(), 6U);  // every field of RouteTracking
+  expect_table_checked(
+      route_tracking_table(), planner,
+      [](const Parameter<RouteTracking>& e, double value) {
+        RouteTracking t;
+        e.set(t, value);
+        return t;
+      },
+      [&planner]() -> const RouteTracking& { return planner.hybrid_options().tracking; });
+}
+
+TEST(SafetyParameters, ScalingFollowsEachFieldsUnitKind) {
+  const RobotScale scale{2.0, 0.5};
+  const SafetyParameters reference;
+  const SafetyParameters s = scaled(reference, scale);
+  EXPECT_DOUBLE_EQ(s.margin_m, 2.0 * reference.margin_m);                // length
+  EXPECT_DOUBLE_EQ(s.longest_coast_s, 4.0 * reference.longest_coast_s);  // time
+  EXPECT_DOUBLE_EQ(s.rest_speed_mps, 0.5 * reference.rest_speed_mps);    // speed
+  EXPECT_DOUBLE_EQ(s.coast_stretch, reference.coast_stretch);            // factor
+  EXPECT_EQ(s.halvings, reference.halvings);                             // count
+  const RouteTracking tracking;
+  const RouteTracking t = scaled(tracking, scale);
+  EXPECT_DOUBLE_EQ(t.look_ahead_m, 2.0 * tracking.look_ahead_m);
+  EXPECT_DOUBLE_EQ(t.rest_yaw_rate_radps, 0.25 * tracking.rest_yaw_rate_radps);
+  EXPECT_DOUBLE_EQ(t.heading_tolerance_rad, tracking.heading_tolerance_rad);
+  EXPECT_DOUBLE_EQ(t.arrival_tolerance_m, tracking.arrival_tolerance_m);  // a length kept as tuned
+}
+
 TEST(ControllerParameters, ScalingFollowsEachFieldsUnitKind) {
   const RobotScale scale{2.0, 0.5};
   const ControllerParameters reference;

@@ -140,6 +140,8 @@ void FuzzyPlanner::declare_tuning_parameters() {
   declare_table(controller_parameter_table(), options_.controller);
   declare_table(hybrid_parameter_table(), hybrid_options_);
   declare_table(route_parameter_table(), hybrid_options_.route);
+  declare_table(route_tracking_table(), hybrid_options_.tracking);
+  declare_table(safety_parameter_table(), options_.safety);
 }
 
 void FuzzyPlanner::declare_parameters() {

@@ -1,27 +1,48 @@
 #include "faultnav/planner/route_tracker.hpp"
 
+#include <array>
 #include <cmath>
 
-#include "faultnav/core/field_checks.hpp"
 #include "faultnav/robot/mecanum_kinematics.hpp"
 
 namespace faultnav {
 
+namespace {
+
+#define FAULTNAV_FIELD(path) FAULTNAV_PARAMETER_FIELD(RouteTracking, path)
+
+const std::array<Parameter<RouteTracking>, 6> kTrackingTable{{
+    {"tracking.look_ahead_m", "tracking_look_ahead", UnitKind::length, parameter_ranges::positive, "0.1:0.1:1.0",
+     "pure-pursuit distance along the segment", FAULTNAV_FIELD(look_ahead_m)},
+    {"tracking.heading_tolerance_rad", "tracking_heading_tolerance", UnitKind::angle, parameter_ranges::positive,
+     "0.01:0.01:0.1", "a turn ends this close to its heading", FAULTNAV_FIELD(heading_tolerance_rad)},
+    {"tracking.arrival_tolerance_m", "tracking_arrival_tolerance", UnitKind::length, parameter_ranges::positive,
+     "0.01:0.01:0.05",
+     "a segment ends this close to its end; not scaled: the route was checked turning at the vertex itself",
+     FAULTNAV_FIELD(arrival_tolerance_m), false},
+    {"tracking.rest_speed_mps", "tracking_rest_speed", UnitKind::speed, parameter_ranges::positive, "0.005:0.005:0.05",
+     "a brake ends below this speed (and the rest yaw rate)", FAULTNAV_FIELD(rest_speed_mps)},
+    {"tracking.rest_yaw_rate_radps", "tracking_rest_yaw_rate", UnitKind::rate, parameter_ranges::positive,
+     "0.005:0.005:0.05", "and below this yaw rate", FAULTNAV_FIELD(rest_yaw_rate_radps)},
+    {"tracking.longest_brake_s", "tracking_longest_brake", UnitKind::time, parameter_ranges::positive, "2:2:20",
+     "or after this long; then the leg hands the route back", FAULTNAV_FIELD(longest_brake_s)},
+}};
+
+#undef FAULTNAV_FIELD
+
+}  // namespace
+
+span<const Parameter<RouteTracking>> route_tracking_table() { return kTrackingTable; }
+
 void validate(const RouteTracking& t, std::string_view source) {
-  require_positive(t.look_ahead_m, source, "tracking.look_ahead_m");
-  require_positive(t.heading_tolerance_rad, source, "tracking.heading_tolerance_rad");
-  require_positive(t.arrival_tolerance_m, source, "tracking.arrival_tolerance_m");
-  require_positive(t.rest_speed_mps, source, "tracking.rest_speed_mps");
-  require_positive(t.rest_yaw_rate_radps, source, "tracking.rest_yaw_rate_radps");
-  require_positive(t.longest_brake_s, source, "tracking.longest_brake_s");
+  for (const Parameter<RouteTracking>& e : kTrackingTable) check_parameter(e.kind, e.range, e.get(t), source, e.name);
 }
 
 RouteTracking scaled(RouteTracking t, const RobotScale& scale) {
-  t.look_ahead_m = scale.distance_m(t.look_ahead_m);
-  t.rest_speed_mps = scale.speed_mps(t.rest_speed_mps);
-  t.rest_yaw_rate_radps = scale.rate_per_s(t.rest_yaw_rate_radps);
-  t.longest_brake_s = scale.time_s(t.longest_brake_s);
-  return t;  // the heading tolerance is an angle; the arrival tolerance is how far the route's checks are off
+  for (const Parameter<RouteTracking>& e : kTrackingTable) {
+    if (e.scales_with_robot) e.set(t, scaled_value(e.kind, e.get(t), scale));
+  }
+  return t;
 }
 
 RouteTracker::RouteTracker(const MecanumModel& model, const Mission& mission, const TrackedRoute* route,

@@ -1,7 +1,5 @@
 #include "faultnav/planner/safety_guard.hpp"
 
-#include <fmt/format.h>
-
 #include <Eigen/Eigenvalues>
 #include <algorithm>
 #include <cmath>
@@ -9,31 +7,8 @@
 #include <limits>
 
 #include "faultnav/collision/clearance_grid.hpp"
-#include "faultnav/core/error.hpp"
-#include "faultnav/core/field_checks.hpp"
 
 namespace faultnav {
-
-void validate(const SafetyParameters& p, std::string_view source) {
-  require_non_negative(p.margin_m, source, "safety.margin_m");
-  require_positive(p.coast_step_s, source, "safety.coast_step_s");
-  require_positive(p.longest_coast_s, source, "safety.longest_coast_s");
-  require_positive(p.rest_speed_mps, source, "safety.rest_speed_mps");
-  if (p.halvings < 0 || p.halvings > 10) {
-    throw Error(fmt::format("{}: field 'safety.halvings' must be in 0..10, got {}", source, p.halvings));
-  }
-  if (!(p.coast_stretch >= 1.0) || p.coast_stretch > 10.0) {
-    throw Error(fmt::format("{}: field 'safety.coast_stretch' must be in [1, 10], got {}", source, p.coast_stretch));
-  }
-}
-
-SafetyParameters scaled(SafetyParameters p, const RobotScale& s) {
-  p.margin_m = s.distance_m(p.margin_m);
-  p.coast_step_s = s.time_s(p.coast_step_s);
-  p.longest_coast_s = s.time_s(p.longest_coast_s);
-  p.rest_speed_mps = s.speed_mps(p.rest_speed_mps);
-  return p;
-}
 
 SafetyGuard::SafetyGuard(const MecanumModel& model, const CollisionWorld& world, SafetyParameters params)
     : model_(&model),

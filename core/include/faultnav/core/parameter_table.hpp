@@ -49,6 +49,8 @@ struct Parameter {
   std::string_view doc;
   double (*get)(const Struct&);
   void (*set)(Struct&, double);
+  //! False for a field its kind would scale that must stay as tuned (say why in its doc).
+  bool scales_with_robot = true;
 };
 
 //! The `get` and `set` of a Parameter<Struct> for the field at `path` (a member, or a nested one).

@@ -32,9 +32,13 @@ struct RouteTracking {
   double longest_brake_s = 10.0;
 };
 
+//! Every field of RouteTracking, once: name, OMPL name, unit kind, range and doc line.
+//! validate(), scaled() and the fuzzy planner's OMPL parameters read it.
+[[nodiscard]] span<const Parameter<RouteTracking>> route_tracking_table();
 //! Throws faultnav::Error naming the field.
 void validate(const RouteTracking& tracking, std::string_view source);
-//! The look-ahead, rest speeds and longest brake of `tracking` scaled to a robot (see robot_scale.hpp).
+//! The look-ahead, rest speeds and longest brake of `tracking` scaled to a robot by their kinds
+//! in route_tracking_table() (the arrival tolerance stays; see robot_scale.hpp).
 [[nodiscard]] RouteTracking scaled(RouteTracking tracking, const RobotScale& scale);
 
 //! A route for the robot to track instead of steering to via points (the hybrid planner's

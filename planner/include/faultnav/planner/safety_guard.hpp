@@ -13,6 +13,8 @@
 #include <string_view>
 
 #include "faultnav/collision/collision_world.hpp"
+#include "faultnav/core/parameter_table.hpp"
+#include "faultnav/core/span.hpp"
 #include "faultnav/robot/fault_set.hpp"
 #include "faultnav/robot/mecanum_dynamics.hpp"
 #include "faultnav/robot/robot_scale.hpp"
@@ -33,10 +35,15 @@ struct SafetyParameters {
   int halvings = 2;
 };
 
+//! Every number of SafetyParameters, once: name, OMPL name, unit kind, range and doc line.
+//! validate(), scaled() and the fuzzy planner's OMPL parameters read it.
+[[nodiscard]] span<const Parameter<SafetyParameters>> safety_parameter_table();
+
 //! Throws faultnav::Error naming the field.
 void validate(const SafetyParameters& params, std::string_view source);
 
-//! The distances and times of `params` scaled to a robot (see robot_scale.hpp).
+//! The distances, times and speeds of `params` scaled to a robot by their kinds in
+//! safety_parameter_table() (see robot_scale.hpp).
 [[nodiscard]] SafetyParameters scaled(SafetyParameters params, const RobotScale& scale);
 
 //! What the guard let through of a command.
