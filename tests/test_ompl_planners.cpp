@@ -232,6 +232,14 @@ std::vector<std::pair<double, bool>> range_probes(const Parameter<Struct>& e) {
   return values;
 }
 
+// A default struct with one field set: the `prepare` of a table without relations.
+template <typename Struct>
+Struct with_value(const Parameter<Struct>& e, double value) {
+  Struct s;
+  e.set(s, value);
+  return s;
+}
+
 // Every entry's ends accepted and beyond refused, by validate() and setParam alike; an accepted
 // value is the one the planner then holds. `prepare` sets up a struct for the value (relations).
 template <typename Struct, typename Prepare, typename Held>
@@ -281,12 +289,7 @@ TEST(FuzzyPlanner, ControllerParameterTableIsWhatValidateAndSetParamCheck) {
   auto setup = make_geometric_setup(p.world, p.scenario.missions[0], 0.5);
   FuzzyPlanner planner(setup->getSpaceInformation(), p.model, p.world, p.rules);
   ASSERT_EQ(controller_parameter_table().size(), 27U);  // every field of ControllerParameters
-  const auto prepare = [](const Parameter<ControllerParameters>& e, double value) {
-    ControllerParameters c;
-    e.set(c, value);
-    return c;
-  };
-  expect_table_checked(controller_parameter_table(), planner, prepare,
+  expect_table_checked(controller_parameter_table(), planner, with_value<ControllerParameters>,
                        [&planner]() -> const ControllerParameters& { return planner.run_options().controller; });
   // 0 starts closing_cosine_threshold's range: both accept it.
   EXPECT_TRUE(planner.params().setParam("closing_cosine_threshold", "0"));
@@ -298,12 +301,7 @@ TEST(FuzzyPlanner, HybridParameterTableIsWhatValidateAndSetParamCheck) {
   auto setup = make_geometric_setup(p.world, p.scenario.missions[0], 0.5);
   FuzzyPlanner planner(setup->getSpaceInformation(), p.model, p.world, p.rules);
   ASSERT_EQ(hybrid_parameter_table().size(), 8U);  // every number of HybridOptions but its nested structs
-  const auto prepare = [](const Parameter<HybridOptions>& e, double value) {
-    HybridOptions h;
-    e.set(h, value);
-    return h;
-  };
-  expect_table_checked(hybrid_parameter_table(), planner, prepare,
+  expect_table_checked(hybrid_parameter_table(), planner, with_value<HybridOptions>,
                        [&planner]() -> const HybridOptions& { return planner.hybrid_options(); });
 }
 
@@ -313,23 +311,11 @@ TEST(FuzzyPlanner, SafetyAndTrackingTablesAreWhatValidateAndSetParamCheck) {
   auto setup = make_geometric_setup(p.world, p.scenario.missions[0], 0.5);
   FuzzyPlanner planner(setup->getSpaceInformation(), p.model, p.world, p.rules);
   ASSERT_EQ(safety_parameter_table().size(), 6U);  // every number of SafetyParameters
-  expect_table_checked(
-      safety_parameter_table(), planner,
-      [](const Parameter<SafetyParameters>& e, double value) {
-        SafetyParameters s;
-        e.set(s, value);
-        return s;
-      },
-      [&planner]() -> const SafetyParameters& { return planner.run_options().safety; });
+  expect_table_checked(safety_parameter_table(), planner, with_value<SafetyParameters>,
+                       [&planner]() -> const SafetyParameters& { return planner.run_options().safety; });
   ASSERT_EQ(route_tracking_table().size(), 6U);  // every field of RouteTracking
-  expect_table_checked(
-      route_tracking_table(), planner,
-      [](const Parameter<RouteTracking>& e, double value) {
-        RouteTracking t;
-        e.set(t, value);
-        return t;
-      },
-      [&planner]() -> const RouteTracking& { return planner.hybrid_options().tracking; });
+  expect_table_checked(route_tracking_table(), planner, with_value<RouteTracking>,
+                       [&planner]() -> const RouteTracking& { return planner.hybrid_options().tracking; });
 }
 
 TEST(SafetyParameters, ScalingFollowsEachFieldsUnitKind) {

@@ -57,9 +57,8 @@ const std::array<Parameter<HybridOptions>, 8> kTable{{
 span<const Parameter<HybridOptions>> hybrid_parameter_table() { return kTable; }
 
 HybridOptions hybrid_options_for(const RobotParameters& robot) {
-  HybridOptions o;
   const RobotScale scale = robot_scale(robot);
-  for (const Parameter<HybridOptions>& e : kTable) e.set(o, scaled_value(e.kind, e.get(o), scale));
+  HybridOptions o = scaled_by_table(hybrid_parameter_table(), HybridOptions{}, scale);
   for (const Parameter<RouteParameters>& e : route_parameter_table()) {
     if (e.kind == UnitKind::length) e.set(o.route, scale.distance_m(e.get(o.route)));
   }
@@ -68,7 +67,7 @@ HybridOptions hybrid_options_for(const RobotParameters& robot) {
 }
 
 void validate(const HybridOptions& o, std::string_view source) {
-  for (const Parameter<HybridOptions>& e : kTable) check_parameter(e.kind, e.range, e.get(o), source, e.name);
+  check_parameters(hybrid_parameter_table(), o, source);
   validate(o.route, source);
   validate(o.tracking, source);
 }

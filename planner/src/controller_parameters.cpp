@@ -86,7 +86,7 @@ const std::array<Parameter<ControllerParameters>, 27> kTable{{
 span<const Parameter<ControllerParameters>> controller_parameter_table() { return kTable; }
 
 void validate(const ControllerParameters& p, std::string_view source) {
-  for (const Parameter<ControllerParameters>& e : kTable) check_parameter(e.kind, e.range, e.get(p), source, e.name);
+  check_parameters(controller_parameter_table(), p, source);
 }
 
 double scaled_value(UnitKind kind, double reference, const RobotScale& s) {
@@ -107,8 +107,7 @@ double scaled_value(UnitKind kind, double reference, const RobotScale& s) {
 }
 
 ControllerParameters scaled(ControllerParameters p, const RobotScale& s) {
-  for (const Parameter<ControllerParameters>& e : kTable) e.set(p, scaled_value(e.kind, e.get(p), s));
-  return p;
+  return scaled_by_table(controller_parameter_table(), p, s);
 }
 
 }  // namespace faultnav

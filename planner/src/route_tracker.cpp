@@ -35,14 +35,11 @@ const std::array<Parameter<RouteTracking>, 6> kTrackingTable{{
 span<const Parameter<RouteTracking>> route_tracking_table() { return kTrackingTable; }
 
 void validate(const RouteTracking& t, std::string_view source) {
-  for (const Parameter<RouteTracking>& e : kTrackingTable) check_parameter(e.kind, e.range, e.get(t), source, e.name);
+  check_parameters(route_tracking_table(), t, source);
 }
 
 RouteTracking scaled(RouteTracking t, const RobotScale& scale) {
-  for (const Parameter<RouteTracking>& e : kTrackingTable) {
-    if (e.scales_with_robot) e.set(t, scaled_value(e.kind, e.get(t), scale));
-  }
-  return t;
+  return scaled_by_table(route_tracking_table(), t, scale);
 }
 
 RouteTracker::RouteTracker(const MecanumModel& model, const Mission& mission, const TrackedRoute* route,

@@ -36,14 +36,11 @@ const std::array<Parameter<SafetyParameters>, 6> kSafetyTable{{
 span<const Parameter<SafetyParameters>> safety_parameter_table() { return kSafetyTable; }
 
 void validate(const SafetyParameters& p, std::string_view source) {
-  for (const Parameter<SafetyParameters>& e : kSafetyTable) check_parameter(e.kind, e.range, e.get(p), source, e.name);
+  check_parameters(safety_parameter_table(), p, source);
 }
 
 SafetyParameters scaled(SafetyParameters p, const RobotScale& s) {
-  for (const Parameter<SafetyParameters>& e : kSafetyTable) {
-    if (e.scales_with_robot) e.set(p, scaled_value(e.kind, e.get(p), s));
-  }
-  return p;
+  return scaled_by_table(safety_parameter_table(), p, s);
 }
 
 }  // namespace faultnav

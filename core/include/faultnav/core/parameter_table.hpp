@@ -7,6 +7,8 @@
 #include <string>
 #include <string_view>
 
+#include "faultnav/core/span.hpp"
+
 namespace faultnav {
 
 //! What a field measures, which says how it scales with the robot (robot_scale.hpp): lengths
@@ -64,5 +66,11 @@ struct Parameter {
 //! Throws faultnav::Error "{source}: field '{field}' must be ... , got {value}" unless accepted.
 void check_parameter(UnitKind kind, const ParameterRange& range, double value, std::string_view source,
                      std::string_view field);
+
+//! check_parameter on each field of `value` that `table` describes.
+template <typename Struct>
+void check_parameters(span<const Parameter<Struct>> table, const Struct& value, std::string_view source) {
+  for (const Parameter<Struct>& e : table) check_parameter(e.kind, e.range, e.get(value), source, e.name);
+}
 
 }  // namespace faultnav

@@ -84,6 +84,15 @@ struct ControllerParameters {
 //! (UnitKind).
 [[nodiscard]] double scaled_value(UnitKind kind, double reference, const RobotScale& scale);
 
+//! Each field of `value` that `table` describes and that scales with the robot, scaled by its kind.
+template <typename Struct>
+[[nodiscard]] Struct scaled_by_table(span<const Parameter<Struct>> table, Struct value, const RobotScale& scale) {
+  for (const Parameter<Struct>& e : table) {
+    if (e.scales_with_robot) e.set(value, scaled_value(e.kind, e.get(value), scale));
+  }
+  return value;
+}
+
 //! Every dimensional field of `params` scaled to a robot of `scale` by its kind in
 //! controller_parameter_table(); angles, fractions and factors stay.
 [[nodiscard]] ControllerParameters scaled(ControllerParameters params, const RobotScale& scale);
