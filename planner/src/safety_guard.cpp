@@ -98,7 +98,8 @@ bool SafetyGuard::coast_is_safe(RobotState state, double floor_m, double clearan
   // The predicted coast stops short of a longer real one by up to (stretch − 1) × its path.
   double extra_m = 0.0;
   // The last exact clearance and where it was measured: the clearance moves by at most the
-  // footprint's displacement since, so it brackets the clearance now.
+  // footprint's displacement since, so it brackets the clearance now. NaN until the first
+  // query: std::max skips it (it is never the first element) and `undecided` is false then.
   double measured_m = std::numeric_limits<double>::quiet_NaN();
   Pose2 measured_at;
   for (double t = 0.0;; t += step_s_) {
