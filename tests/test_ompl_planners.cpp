@@ -13,6 +13,7 @@
 #include <ompl/util/Console.h>
 #include <chrono>
 #include <cmath>
+#include <memory>
 #include <tuple>
 
 #include <fmt/format.h>
@@ -154,13 +155,20 @@ TEST(FuzzyPlanner, ControlPlannerKeepsThePropagatorsFaultSet) {
   ompl::msg::setLogLevel(ompl::msg::LOG_WARN);
 }
 
+// The geometric fuzzy planner on the paper map, OMPL's log at `level`: the parameter tests'
+// planner (it keeps the space information alive).
+std::unique_ptr<FuzzyPlanner> paper_fuzzy_planner(ompl::msg::LogLevel level = ompl::msg::LOG_NONE) {
+  ompl::msg::setLogLevel(level);
+  const auto& p = paper();
+  auto setup = make_geometric_setup(p.world, p.scenario.missions[0], 0.5);
+  return std::make_unique<FuzzyPlanner>(setup->getSpaceInformation(), p.model, p.world, p.rules);
+}
+
 // Every tuning value of the controller and the hybrid planner is an OMPL parameter, so a
 // benchmark can sweep it; each reaches the field it names and refuses a bad value.
 TEST(FuzzyPlanner, TuningValuesAreParameters) {
-  ompl::msg::setLogLevel(ompl::msg::LOG_NONE);
-  const auto& p = paper();
-  auto setup = make_geometric_setup(p.world, p.scenario.missions[0], 0.5);
-  FuzzyPlanner planner(setup->getSpaceInformation(), p.model, p.world, p.rules);
+  const auto owned = paper_fuzzy_planner();
+  FuzzyPlanner& planner = *owned;
   auto& params = planner.params();
   EXPECT_TRUE(params.setParam("look_ahead_time", "0.7"));
   EXPECT_DOUBLE_EQ(planner.run_options().controller.look_ahead_time_s, 0.7);
@@ -266,10 +274,8 @@ void expect_table_checked(span<const Parameter<Struct>> table, FuzzyPlanner& pla
 }
 
 TEST(FuzzyPlanner, RouteParameterTableIsWhatValidateAndSetParamCheck) {
-  ompl::msg::setLogLevel(ompl::msg::LOG_NONE);
-  const auto& p = paper();
-  auto setup = make_geometric_setup(p.world, p.scenario.missions[0], 0.5);
-  FuzzyPlanner planner(setup->getSpaceInformation(), p.model, p.world, p.rules);
+  const auto owned = paper_fuzzy_planner();
+  FuzzyPlanner& planner = *owned;
   ASSERT_EQ(route_parameter_table().size(), 24U);
   const auto prepare = [](const Parameter<RouteParameters>& e, double value) {
     RouteParameters r;
@@ -284,10 +290,8 @@ TEST(FuzzyPlanner, RouteParameterTableIsWhatValidateAndSetParamCheck) {
 }
 
 TEST(FuzzyPlanner, ControllerParameterTableIsWhatValidateAndSetParamCheck) {
-  ompl::msg::setLogLevel(ompl::msg::LOG_NONE);
-  const auto& p = paper();
-  auto setup = make_geometric_setup(p.world, p.scenario.missions[0], 0.5);
-  FuzzyPlanner planner(setup->getSpaceInformation(), p.model, p.world, p.rules);
+  const auto owned = paper_fuzzy_planner();
+  FuzzyPlanner& planner = *owned;
   ASSERT_EQ(controller_parameter_table().size(), 27U);  // every field of ControllerParameters
   expect_table_checked(controller_parameter_table(), planner, with_value<ControllerParameters>,
                        [&planner]() -> const ControllerParameters& { return planner.run_options().controller; });
@@ -296,20 +300,16 @@ TEST(FuzzyPlanner, ControllerParameterTableIsWhatValidateAndSetParamCheck) {
 }
 
 TEST(FuzzyPlanner, HybridParameterTableIsWhatValidateAndSetParamCheck) {
-  ompl::msg::setLogLevel(ompl::msg::LOG_NONE);
-  const auto& p = paper();
-  auto setup = make_geometric_setup(p.world, p.scenario.missions[0], 0.5);
-  FuzzyPlanner planner(setup->getSpaceInformation(), p.model, p.world, p.rules);
+  const auto owned = paper_fuzzy_planner();
+  FuzzyPlanner& planner = *owned;
   ASSERT_EQ(hybrid_parameter_table().size(), 8U);  // every number of HybridOptions but its nested structs
   expect_table_checked(hybrid_parameter_table(), planner, with_value<HybridOptions>,
                        [&planner]() -> const HybridOptions& { return planner.hybrid_options(); });
 }
 
 TEST(FuzzyPlanner, SafetyAndTrackingTablesAreWhatValidateAndSetParamCheck) {
-  ompl::msg::setLogLevel(ompl::msg::LOG_NONE);
-  const auto& p = paper();
-  auto setup = make_geometric_setup(p.world, p.scenario.missions[0], 0.5);
-  FuzzyPlanner planner(setup->getSpaceInformation(), p.model, p.world, p.rules);
+  const auto owned = paper_fuzzy_planner();
+  FuzzyPlanner& planner = *owned;
   ASSERT_EQ(safety_parameter_table().size(), 6U);  // every number of SafetyParameters
   expect_table_checked(safety_parameter_table(), planner, with_value<SafetyParameters>,
                        [&planner]() -> const SafetyParameters& { return planner.run_options().safety; });
@@ -352,10 +352,8 @@ TEST(ControllerParameters, ScalingFollowsEachFieldsUnitKind) {
 }
 
 TEST(FuzzyPlanner, SetParamRefusesBadValues) {
-  ompl::msg::setLogLevel(ompl::msg::LOG_ERROR);
-  const auto& p = paper();
-  auto setup = make_geometric_setup(p.world, p.scenario.missions[0], 0.5);
-  FuzzyPlanner planner(setup->getSpaceInformation(), p.model, p.world, p.rules);
+  const auto owned = paper_fuzzy_planner(ompl::msg::LOG_ERROR);
+  FuzzyPlanner& planner = *owned;
   auto& params = planner.params();
   const double range = planner.run_options().controller.influence_range_m;
   for (const auto& [name, value] : std::vector<std::pair<std::string, std::string>>{{"faults", "5"},
