@@ -4,6 +4,7 @@ faultnav_add_module(planner SOURCES
   src/controller_parameters.cpp
   src/route_tracker.cpp
   src/safety_guard.cpp
+  src/run_parameters.cpp
   src/safety_parameters.cpp
   src/fault_monitor.cpp
   src/progress_monitor.cpp

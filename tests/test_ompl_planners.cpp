@@ -223,7 +223,7 @@ TEST(FuzzyPlanner, TuningValuesAreParameters) {
 // Values at each end of a table entry's range, and just beyond it, with whether they belong.
 template <typename Struct>
 std::vector<std::pair<double, bool>> range_probes(const Parameter<Struct>& e) {
-  const bool whole = e.kind == UnitKind::count || e.kind == UnitKind::periods;
+  const bool whole = e.kind == UnitKind::count || e.kind == UnitKind::periods || e.kind == UnitKind::flag;
   std::vector<std::pair<double, bool>> values{{std::nan(""), false}};
   for (const auto& [end, open, away] : {std::tuple{e.range.lowest, e.range.lowest_open, -1.0},
                                         std::tuple{e.range.highest, e.range.highest_open, 1.0}}) {
@@ -263,7 +263,10 @@ void expect_table_checked(span<const Parameter<Struct>> table, FuzzyPlanner& pla
       } catch (const Error&) {
         valid = false;
       }
-      EXPECT_EQ(valid, accepted) << "validate, " << value;
+      // A bool holds no value beyond a flag's range: setParam alone can refuse one.
+      if (accepted || e.kind != UnitKind::flag) {
+        EXPECT_EQ(valid, accepted) << "validate, " << value;
+      }
       EXPECT_EQ(planner.params().setParam(std::string(e.ompl_name), fmt::format("{}", value)), accepted)
           << "setParam, " << value;
       if (accepted) {
@@ -316,6 +319,40 @@ TEST(FuzzyPlanner, SafetyAndTrackingTablesAreWhatValidateAndSetParamCheck) {
   ASSERT_EQ(route_tracking_table().size(), 6U);  // every field of RouteTracking
   expect_table_checked(route_tracking_table(), planner, with_value<RouteTracking>,
                        [&planner]() -> const RouteTracking& { return planner.hybrid_options().tracking; });
+}
+
+TEST(FuzzyPlanner, RunAndFdiTablesAreWhatValidateAndSetParamCheck) {
+  const auto owned = paper_fuzzy_planner();
+  FuzzyPlanner& planner = *owned;
+  ASSERT_EQ(fdi_parameter_table().size(), 4U);  // every field of FdiParameters
+  expect_table_checked(fdi_parameter_table(), planner, with_value<FdiParameters>,
+                       [&planner]() -> const FdiParameters& { return planner.run_options().fdi; });
+  // Every number and switch of RunOptions but the run's inputs; the goal tolerance is the OMPL
+  // goal's threshold, so it is not a parameter (and is checked by validate() alone).
+  ASSERT_EQ(run_parameter_table().size(), 11U);
+  span<const Parameter<RunOptions>> table = run_parameter_table();
+  std::vector<Parameter<RunOptions>> declared;
+  for (const auto& e : table) {
+    if (e.ompl_name.empty()) {
+      EXPECT_EQ(e.name, "goal_tolerance_m");
+    } else {
+      declared.push_back(e);
+    }
+  }
+  // The relations: the sub-step fits in the period, the run in 1e8 periods.
+  const auto prepare = [](const Parameter<RunOptions>& e, double value) {
+    RunOptions o;
+    e.set(o, value);
+    if (e.name == "integration_step_s" && std::isfinite(value)) o.control_period_s = std::max(value, 0.02);
+    if (e.name == "control_period_s" && value > 0.0) o.max_sim_time_s = value * 1e6;
+    return o;
+  };
+  expect_table_checked(span<const Parameter<RunOptions>>(declared), planner, prepare,
+                       [&planner]() -> const RunOptions& { return planner.run_options(); });
+  // An explicit time limit is the limit.
+  ASSERT_TRUE(planner.params().setParam("time_limit_fits_mission", "1"));
+  ASSERT_TRUE(planner.params().setParam("max_sim_time", "50"));
+  EXPECT_FALSE(planner.run_options().time_limit_fits_mission);
 }
 
 TEST(SafetyParameters, ScalingFollowsEachFieldsUnitKind) {

@@ -21,6 +21,9 @@ std::string_view to_string(UnitKind kind) {
     case UnitKind::fraction: return "fraction";
     case UnitKind::count: return "count";
     case UnitKind::factor: return "factor";
+    case UnitKind::torque: return "torque";
+    case UnitKind::current: return "current";
+    case UnitKind::flag: return "flag";
   }
   return "?";
 }
@@ -37,7 +40,9 @@ std::string ParameterRange::to_string() const {
 }
 
 namespace {
-bool is_whole(UnitKind kind) { return kind == UnitKind::count || kind == UnitKind::periods; }
+bool is_whole(UnitKind kind) {
+  return kind == UnitKind::count || kind == UnitKind::periods || kind == UnitKind::flag;
+}
 }  // namespace
 
 bool parameter_accepts(UnitKind kind, const ParameterRange& range, double value) {
@@ -47,6 +52,9 @@ bool parameter_accepts(UnitKind kind, const ParameterRange& range, double value)
 void check_parameter(UnitKind kind, const ParameterRange& range, double value, std::string_view source,
                      std::string_view field) {
   if (parameter_accepts(kind, range, value)) return;
+  if (kind == UnitKind::flag) {
+    throw Error(fmt::format("{}: field '{}' must be 0 (false) or 1 (true), got {}", source, field, value));
+  }
   throw Error(fmt::format("{}: field '{}' must be {}in {}, got {}", source, field,
                           is_whole(kind) ? "a whole number " : "a finite number ", range.to_string(), value));
 }

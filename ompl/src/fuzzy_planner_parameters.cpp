@@ -22,19 +22,7 @@ namespace ob = ompl::base;
 
 namespace {
 
-bool positive(double v) {
-  return std::isfinite(v) && v > 0.0;
-}
-
-// Setters for CheckedParam: store the value (when it passes `check`).
-std::function<bool(const double&)> assign_if(bool (*check)(double), double& field) {
-  return [check, &field](const double& v) {
-    if (!check(v)) return false;
-    field = v;
-    return true;
-  };
-}
-
+// The setter of a bool OMPL parameter that any value passes.
 std::function<bool(const bool&)> assign_to(bool& field) {
   return [&field](const bool& v) {
     field = v;
@@ -88,18 +76,6 @@ class CheckedParam final : public ob::GenericParam {
   std::function<T()> get_;
 };
 
-struct Tuning {
-  const char* name;
-  double* field;
-  bool (*check)(double);
-  const char* range;
-};
-
-// The closed loop's (the controller's come from its table).
-std::vector<Tuning> run_tunings(RunOptions& options) {
-  return {{"stuck_progress", &options.stuck_progress_m, positive, "0.1:0.1:2.0"}};
-}
-
 }  // namespace
 
 template <typename T>
@@ -121,7 +97,10 @@ void FuzzyPlanner::declare_table(span<const Parameter<Struct>> table, Struct& ta
         [&target, e] { return static_cast<T>(e.get(target)); });
   };
   for (const Parameter<Struct>& e : table) {
-    if (e.kind == UnitKind::count || e.kind == UnitKind::periods) {
+    if (e.ompl_name.empty()) continue;  // a value the planner takes from the problem, not a parameter
+    if (e.kind == UnitKind::flag) {
+      declare(bool{}, e);
+    } else if (e.kind == UnitKind::count || e.kind == UnitKind::periods) {
       declare(int{}, e);
     } else {
       declare(double{}, e);
@@ -130,13 +109,11 @@ void FuzzyPlanner::declare_table(span<const Parameter<Struct>> table, Struct& ta
   }
 }
 
-// Every tuning value of the controller and the hybrid planner, so that a benchmark can sweep it.
+// Every tuning value of the run, the controller and the hybrid planner, so that a benchmark can
+// sweep it.
 void FuzzyPlanner::declare_tuning_parameters() {
-  for (const Tuning& t : run_tunings(options_)) {
-    double* field = t.field;
-    add_param<double>(t.name, assign_if(t.check, *field), [field] { return *field; });
-    params_[t.name].setRangeSuggestion(t.range);
-  }
+  declare_table(run_parameter_table(), options_);
+  declare_table(fdi_parameter_table(), options_.fdi);
   declare_table(controller_parameter_table(), options_.controller);
   declare_table(hybrid_parameter_table(), hybrid_options_);
   declare_table(route_parameter_table(), hybrid_options_.route);
@@ -158,9 +135,6 @@ void FuzzyPlanner::declare_parameters() {
         }
       },
       [this] { return faults_.to_string(); });
-  add_param<double>("control_period", assign_if(positive, options_.control_period_s),
-                    [this] { return options_.control_period_s; });
-  add_param<bool>("use_fdi", assign_to(options_.use_fdi), [this] { return options_.use_fdi; });
   add_param<unsigned int>(
       "seed",
       [this](unsigned int v) {
@@ -168,27 +142,9 @@ void FuzzyPlanner::declare_parameters() {
         return true;
       },
       [this] { return static_cast<unsigned int>(options_.seed); });
-  // An explicit time limit is the limit: it no longer grows to fit the mission.
-  add_param<double>(
-      "max_sim_time",
-      [this](const double& v) {
-        if (!positive(v)) return false;
-        options_.max_sim_time_s = v;
-        options_.time_limit_fits_mission = false;
-        return true;
-      },
-      [this] { return options_.max_sim_time_s; });
-  add_param<double>("stuck_time", assign_if(positive, options_.stuck_time_s), [this] { return options_.stuck_time_s; });
   add_param<bool>("hybrid", assign_to(hybrid_), [this] { return hybrid_; });
-  add_param<bool>("exact_obstacle_distance", assign_to(options_.exact_obstacle_distance),
-                  [this] { return options_.exact_obstacle_distance; });
   declare_tuning_parameters();
   params_["hybrid"].setRangeSuggestion("0,1");
-  params_["exact_obstacle_distance"].setRangeSuggestion("0,1");
-  params_["control_period"].setRangeSuggestion("0.005:0.005:0.1");
-  params_["use_fdi"].setRangeSuggestion("0,1");
-  params_["max_sim_time"].setRangeSuggestion("10:10:3600");
-  params_["stuck_time"].setRangeSuggestion("5:5:120");
 }
 
 }  // namespace faultnav

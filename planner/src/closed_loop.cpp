@@ -35,44 +35,11 @@ RunOptions run_options_for(const Scenario& scenario, RunOptions options) {
   return options;
 }
 
-RunOptions default_run_options(const RobotParameters& robot) {
-  RunOptions o;
-  const RobotScale scale = robot_scale(robot);
-  o.controller = scaled(o.controller, scale);
-  o.fdi = fdi_parameters_for(robot);
-  o.safety = scaled(o.safety, scale);
-  o.stuck_time_s = scale.time_s(o.stuck_time_s);
-  o.stuck_progress_m = scale.distance_m(o.stuck_progress_m);
-  o.via_radius_m = scale.distance_m(o.via_radius_m);
-  return o;
-}
-
 double time_limit_s(const MecanumModel& model, const RunOptions& options, FaultSet faults, double route_length_m) {
   if (!options.time_limit_fits_mission) return options.max_sim_time_s;
   const double speed_mps = drive_speed_cap_mps(model, options.controller, faults);
   if (!(speed_mps > 0.0)) return options.max_sim_time_s;
   return std::max(options.max_sim_time_s, options.time_limit_margin * route_length_m / speed_mps);
-}
-
-void validate(const RunOptions& o, std::string_view source) {
-  validate(o.controller, source);
-  validate(o.fdi, source);
-  validate(o.safety, source);
-  require_positive(o.control_period_s, source, "control_period_s");
-  require_non_negative(o.integration_step_s, source, "integration_step_s");
-  require_positive(o.max_sim_time_s, source, "max_sim_time_s");
-  require_positive(o.time_limit_margin, source, "time_limit_margin");
-  require_positive(o.stuck_time_s, source, "stuck_time_s");
-  require_positive(o.stuck_progress_m, source, "stuck_progress_m");
-  require_positive(o.goal_tolerance_m, source, "goal_tolerance_m");
-  require_positive(o.via_radius_m, source, "via_radius_m");
-  require_finite(o.start_twist, source, "start_twist");
-  if (o.integration_step_s > o.control_period_s) {
-    throw Error(fmt::format("{}: integration_step_s ({}) must not exceed control_period_s ({})", source,
-                            o.integration_step_s, o.control_period_s));
-  }
-  if (o.max_sim_time_s / o.control_period_s > 1e8)
-    throw Error(fmt::format("{}: max_sim_time_s / control_period_s is over 1e8 steps", source));
 }
 
 // A non-finite start, goal, via point or fault time is refused before the loop starts: the

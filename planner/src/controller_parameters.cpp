@@ -101,7 +101,10 @@ double scaled_value(UnitKind kind, double reference, const RobotScale& s) {
     case UnitKind::fraction:
     case UnitKind::count:
     case UnitKind::factor:
-    case UnitKind::compute_time: break;
+    case UnitKind::compute_time:
+    case UnitKind::torque:
+    case UnitKind::current:
+    case UnitKind::flag: break;
   }
   return reference;
 }

@@ -2,22 +2,37 @@
 
 #include <fmt/format.h>
 
+#include <array>
 #include <cmath>
 #include <numbers>
 
 #include "faultnav/core/error.hpp"
-#include "faultnav/core/field_checks.hpp"
 
 namespace faultnav {
 
-void validate(const FdiParameters& p, std::string_view source) {
-  require_non_negative(p.torque_noise_std_Nm, source, "torque_noise_std_Nm");
-  require_non_negative(p.current_noise_std_A, source, "current_noise_std_A");
-  require_positive(p.residual_threshold_Nm, source, "residual_threshold_Nm");
-  if (p.debounce_samples < 1 || p.debounce_samples > 10000) {
-    throw Error(fmt::format("{}: field 'debounce_samples' must be in 1..10000, got {}", source, p.debounce_samples));
-  }
-}
+namespace {
+
+#define FAULTNAV_FIELD(path) FAULTNAV_PARAMETER_FIELD(FdiParameters, path)
+
+// Torques and currents are sized to the motors by fdi_parameters_for, not by the robot's scale.
+const std::array<Parameter<FdiParameters>, 4> kFdiTable{{
+    {"fdi.torque_noise_std_Nm", "fdi_torque_noise", UnitKind::torque, parameter_ranges::non_negative, "0:0.1:1",
+     "sigma of the simulated torque sensor [N m]", FAULTNAV_FIELD(torque_noise_std_Nm)},
+    {"fdi.current_noise_std_A", "fdi_current_noise", UnitKind::current, parameter_ranges::non_negative, "0:0.1:1",
+     "sigma of the simulated current sensor [A]", FAULTNAV_FIELD(current_noise_std_A)},
+    {"fdi.residual_threshold_Nm", "fdi_threshold", UnitKind::torque, parameter_ranges::positive, "0.5:0.5:5",
+     "r*: a wheel whose residual reaches this is a fault candidate [N m]", FAULTNAV_FIELD(residual_threshold_Nm)},
+    {"fdi.debounce_samples", "fdi_debounce", UnitKind::count, {1.0, 10000.0}, "1:1:10",
+     "consecutive samples over r* before a fault is reported", FAULTNAV_FIELD(debounce_samples)},
+}};
+
+#undef FAULTNAV_FIELD
+
+}  // namespace
+
+span<const Parameter<FdiParameters>> fdi_parameter_table() { return kFdiTable; }
+
+void validate(const FdiParameters& p, std::string_view source) { check_parameters(fdi_parameter_table(), p, source); }
 
 namespace {
 void require_torque_constant(double torque_constant_NmA) {

@@ -14,8 +14,25 @@ namespace faultnav {
 //! What a field measures, which says how it scales with the robot (robot_scale.hpp): lengths
 //! × λ, speeds × ν, times × λ/ν, rates × ν/λ, decelerations × ν²/λ; `periods` is a count of
 //! control periods, so a time (rounded, at least 1); `compute_time` is wall-clock seconds of
-//! computation, not the robot's; it, angles, fractions, counts and factors stay.
-enum class UnitKind { length, speed, time, rate, deceleration, angle, fraction, count, periods, factor, compute_time };
+//! computation, not the robot's; it, angles, fractions, counts and factors stay. Torques and
+//! currents are sized to the robot's motors (fdi_parameters_for), not by its size and speed.
+//! A `flag` is a switch, 0 (false) or 1 (true).
+enum class UnitKind {
+  length,
+  speed,
+  time,
+  rate,
+  deceleration,
+  angle,
+  fraction,
+  count,
+  periods,
+  factor,
+  compute_time,
+  torque,
+  current,
+  flag
+};
 [[nodiscard]] std::string_view to_string(UnitKind kind);
 
 //! An interval of allowed values; an open end excludes its bound, an infinite end means any
@@ -37,6 +54,7 @@ inline constexpr ParameterRange non_negative{0.0, kUnbounded, false, true};    /
 inline constexpr ParameterRange unit_fraction{0.0, 1.0, true, false};          //!< (0, 1]
 inline constexpr ParameterRange closed_fraction{0.0, 1.0, false, false};       //!< [0, 1]
 inline constexpr ParameterRange at_least_one{1.0, kUnbounded, false, true};    //!< [1, inf)
+inline constexpr ParameterRange switch_values{0.0, 1.0, false, false};         //!< a flag: 0 or 1
 }  // namespace parameter_ranges
 
 //! One field of `Struct`: read and written through `get` and `set` (a count is stored as an
@@ -60,7 +78,7 @@ struct Parameter {
   [](const Struct& p) { return static_cast<double>(p.path); },          \
       [](Struct& p, double v) { p.path = static_cast<decltype(p.path)>(v); }
 
-//! Whether `value` is allowed: finite, in the range, and whole for a count (or periods).
+//! Whether `value` is allowed: finite, in the range, and whole for a count, periods or a flag.
 [[nodiscard]] bool parameter_accepts(UnitKind kind, const ParameterRange& range, double value);
 
 //! Throws faultnav::Error "{source}: field '{field}' must be ... , got {value}" unless accepted.

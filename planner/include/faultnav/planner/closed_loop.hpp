@@ -68,7 +68,11 @@ struct RunOptions {
   std::function<bool()> stop_requested;
 };
 
-//! Throws faultnav::Error naming the field.
+//! RunOptions' own numbers and switches described once (its nested structs have their own
+//! tables): what validate(), default_run_options and the fuzzy planner's OMPL parameters read.
+[[nodiscard]] span<const Parameter<RunOptions>> run_parameter_table();
+
+//! Throws faultnav::Error naming the field: the tables' ranges, then the relations between fields.
 void validate(const RunOptions& options, std::string_view source);
 //! RunOptions::plant_model must keep the believed robot's footprint (the collision world's);
 //! throws faultnav::Error otherwise.

@@ -12,6 +12,7 @@
 #include <random>
 #include <vector>
 
+#include "faultnav/core/parameter_table.hpp"
 #include "faultnav/robot/fault_set.hpp"
 #include "faultnav/robot/mecanum_kinematics.hpp"
 
@@ -32,7 +33,10 @@ constexpr bool operator==(const FdiParameters& a, const FdiParameters& b) {
 }
 constexpr bool operator!=(const FdiParameters& a, const FdiParameters& b) { return !(a == b); }
 
-//! Throws faultnav::Error naming `source` on a bad field.
+//! FdiParameters described once: what validate() and the fuzzy planner's OMPL parameters read.
+[[nodiscard]] span<const Parameter<FdiParameters>> fdi_parameter_table();
+
+//! Throws faultnav::Error naming `source` and the field when one is outside its table range.
 void validate(const FdiParameters& params, std::string_view source);
 
 //! One sample of the motor sensors.
