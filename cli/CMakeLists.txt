@@ -8,7 +8,8 @@ find_package(Threads REQUIRED)
 # module run the same code.
 add_library(faultnav_app STATIC cli_common.cpp cmd_faults.cpp cmd_map.cpp cmd_run.cpp cmd_fis.cpp cmd_verify.cpp
                                 cmd_fdi.cpp cmd_bench.cpp bench_records.cpp bench_statistics.cpp
-                                bench_writers.cpp bench_sweep_plan.cpp bench_worker_pool.cpp cmd_export.cpp plot.cpp)
+                                bench_writers.cpp bench_sweep_plan.cpp bench_worker_pool.cpp cmd_export.cpp cmd_params.cpp
+                                parameter_catalog.cpp plot.cpp)
 set_target_properties(faultnav_app PROPERTIES POSITION_INDEPENDENT_CODE ON UNITY_BUILD ${FAULTNAV_UNITY_BUILD})
 faultnav_apply_build_options(faultnav_app)
 target_include_directories(faultnav_app PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})

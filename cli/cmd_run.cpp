@@ -37,12 +37,15 @@ void RunCommandOptions::add_to(CLI::App& command) {
   add_plant_robot_option(command, plant_robot_file);
   command.add_flag("--no-fdi", no_fdi, "The controller knows the faults at once instead of detecting them");
   fdi.add_to(command);
+  add_param_option(command, params);
   command.add_flag("--json", json, "Print the result as JSON");
   command.add_flag("--quiet", quiet, "No progress on stderr");
 }
 
-RunOptions RunCommandOptions::run_options(const Scenario& scenario, const RobotParameters& robot) const {
-  RunOptions o = run_options_for(scenario, default_run_options(robot));
+RunSettings RunCommandOptions::settings(const Scenario& scenario, const RobotParameters& robot) const {
+  RunSettings settings = default_settings(robot);
+  RunOptions& o = settings.run;
+  o = run_options_for(scenario, o);
   if (max_sim_time_s) {
     o.max_sim_time_s = *max_sim_time_s;
     o.time_limit_fits_mission = false;  // the user said how long
@@ -54,12 +57,17 @@ RunOptions RunCommandOptions::run_options(const Scenario& scenario, const RobotP
   if (repulsion_gain) o.controller.repulsion_gain = *repulsion_gain;
   o.exact_obstacle_distance = true;  // the trajectory CSV and plots show the exact distance
   fdi.apply(o.fdi);
+  for (const auto& assignment : params) set_parameter(settings, assignment, "--param");
   o.plant_model = plant_model(plant_robot_file);
   if (o.plant_model) validate_plant(robot, o.plant_model->parameters(), "--plant-robot " + plant_robot_file);
-  o.integration_step_s = checked_integration_step(
-      integration_step_s, o.plant_model ? *o.plant_model : MecanumModel(robot), control_period_s);
+  if (integration_step_s || o.integration_step_s > 0.0) {
+    o.integration_step_s = checked_integration_step(integration_step_s.value_or(o.integration_step_s),
+                                                    o.plant_model ? *o.plant_model : MecanumModel(robot),
+                                                    o.control_period_s);
+  }
   validate(o, "command line");
-  return o;
+  validate(settings.hybrid, "command line");
+  return settings;
 }
 
 FaultEvent parse_fault_at(const std::string& text) {
@@ -74,13 +82,12 @@ FaultEvent parse_fault_at(const std::string& text) {
 
 RunResult drive(const std::string& planner, const MecanumModel& model, const CollisionWorld& world,
                 const FuzzyRuleBases& rules, const Mission& mission, FaultSet initial,
-                const std::vector<FaultEvent>& schedule, const RunOptions& options) {
+                const std::vector<FaultEvent>& schedule, const RunSettings& settings) {
   if (planner == "hybrid") {
-    return run_hybrid(model, world, rules, mission, initial, schedule, options, hybrid_options_for(model.parameters()))
-        .run;
+    return run_hybrid(model, world, rules, mission, initial, schedule, settings.run, settings.hybrid).run;
   }
   if (planner != "fuzzy") throw Error(fmt::format("--planner: '{}' is not fuzzy or hybrid", planner));
-  return run_closed_loop(model, world, rules, mission, initial, schedule, options);
+  return run_closed_loop(model, world, rules, mission, initial, schedule, settings.run);
 }
 
 FuzzyRuleBases load_rules(const std::string& rules_dir) {
@@ -185,11 +192,11 @@ int run_one(const RunCommandOptions& options) {
       options.faults.empty() ? loaded.scenario.initial_faults : FaultSet::parse(options.faults, "--faults");
   std::vector<FaultEvent> schedule = loaded.scenario.fault_schedule;
   for (const auto& text : options.fault_at) schedule.push_back(parse_fault_at(text));
-  const RunOptions run_options = options.run_options(loaded.scenario, loaded.robot);
+  const RunSettings settings = options.settings(loaded.scenario, loaded.robot);
   const FuzzyRuleBases rules = load_rules(options.rules_dir);
   const MecanumModel model(loaded.robot);
   const Mission& mission = loaded.scenario.missions[0];
-  const RunResult result = drive(options.planner, model, loaded.world, rules, mission, initial, schedule, run_options);
+  const RunResult result = drive(options.planner, model, loaded.world, rules, mission, initial, schedule, settings);
   const nlohmann::json summary = result_json(result, mission, initial, schedule);
   if (!options.out_dir.empty() && result.outcome != Outcome::uncontrollable) {
     const std::string title = fmt::format("{} - faults {} ({})", loaded.scenario.name, result.faults.to_string(),
@@ -255,7 +262,7 @@ int run_sweep(const SweepOptions& options) {
   const auto sets = parse_fault_list(options.fault_list);
   std::vector<FaultEvent> schedule;
   for (const auto& text : options.run.fault_at) schedule.push_back(parse_fault_at(text));
-  const RunOptions run_options = options.run.run_options(loaded.scenario, loaded.robot);
+  const RunSettings settings = options.run.settings(loaded.scenario, loaded.robot);
   const FuzzyRuleBases rules = load_rules(options.run.rules_dir);
   const MecanumModel model(loaded.robot);
   const Mission& mission = loaded.scenario.missions[0];
@@ -273,7 +280,7 @@ int run_sweep(const SweepOptions& options) {
   Progress progress(sets.size(), "sweep", options.run.quiet);
   for (std::size_t k = 0; k < sets.size(); ++k) {
     const FaultSet set = sets[k];
-    const RunResult r = drive(options.run.planner, model, loaded.world, rules, mission, set, schedule, run_options);
+    const RunResult r = drive(options.run.planner, model, loaded.world, rules, mission, set, schedule, settings);
     nlohmann::json j = result_json(r, mission, set, schedule);
     double latency = 0.0;
     for (const auto& d : r.fdi.detections) latency = std::max(latency, d.latency_s().value_or(0.0));

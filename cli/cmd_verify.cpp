@@ -133,7 +133,9 @@ void run_case(VerifyCase& c, const LoadedVerifyMap& map, const FuzzyRuleBases& r
     c.message = c.invalid;
     return;
   }
-  RunOptions o = run_options_for(map.scenario, default_run_options(map.robot));
+  RunSettings settings = default_settings(map.robot);
+  RunOptions& o = settings.run;
+  o = run_options_for(map.scenario, o);
   if (options.max_sim_time_s) {
     o.max_sim_time_s = *options.max_sim_time_s;
     o.time_limit_fits_mission = false;  // the user said how long
@@ -144,7 +146,7 @@ void run_case(VerifyCase& c, const LoadedVerifyMap& map, const FuzzyRuleBases& r
   o.integration_step_s = options.integration_step_s.value_or(0.0);  // checked in run_verify
   const Mission& mission = map.scenario.missions[c.mission];
   const RunResult r =
-      drive(options.planner, *map.model, *map.world, rules, mission, c.faults, map.scenario.fault_schedule, o);
+      drive(options.planner, *map.model, *map.world, rules, mission, c.faults, map.scenario.fault_schedule, settings);
   c.outcome = std::string(to_string(r.outcome));
   c.message = r.message;
   c.path_length_m = r.path_length_m;

@@ -19,5 +19,6 @@ void add_verify_commands(CLI::App& app, CommandRunner& runner);
 void add_fdi_commands(CLI::App& app, CommandRunner& runner);
 void add_bench_commands(CLI::App& app, CommandRunner& runner);
 void add_export_commands(CLI::App& app, CommandRunner& runner);
+void add_params_commands(CLI::App& app, CommandRunner& runner);
 
 }  // namespace faultnav::cli

@@ -29,6 +29,7 @@ int main(int argc, char** argv) {
   add_fdi_commands(app, runner);
   add_bench_commands(app, runner);
   add_export_commands(app, runner);
+  add_params_commands(app, runner);
   try {
     app.parse(argc, argv);
   } catch (const CLI::CallForHelp& e) {

@@ -9,6 +9,7 @@
 
 #include "cli_common.hpp"
 #include "faultnav/planner/closed_loop.hpp"
+#include "parameter_catalog.hpp"
 
 namespace CLI {
 class App;
@@ -34,9 +35,10 @@ struct RunCommandOptions {
   std::string plant_robot_file;             // --plant-robot: simulate this robot, control with --robot's
   std::optional<double> influence_range_m;  // unset: the robot's (default_run_options)
   std::optional<double> repulsion_gain;
+  std::vector<std::string> params;  // --param NAME=VALUE
   void add_to(CLI::App& command);
-  //! The robot's defaults (default_run_options), then the scene's, then the flags.
-  [[nodiscard]] RunOptions run_options(const Scenario& scenario, const RobotParameters& robot) const;
+  //! The robot's defaults (default_settings), then the scene's, then the flags, then --param.
+  [[nodiscard]] RunSettings settings(const Scenario& scenario, const RobotParameters& robot) const;
 };
 
 //! "all" (the 11 controllable sets, in the paper's order of states) or "none,1,24,…".
@@ -45,10 +47,10 @@ struct RunCommandOptions {
 [[nodiscard]] FaultEvent parse_fault_at(const std::string& text);
 [[nodiscard]] FuzzyRuleBases load_rules(const std::string& rules_dir);
 //! Drives a mission with the named planner: "fuzzy" (the paper's controller alone) or
-//! "hybrid" (route guidance, faultnav/ompl/hybrid_planner.hpp).
+//! "hybrid" (route guidance, faultnav/ompl/hybrid_planner.hpp, with settings.hybrid).
 [[nodiscard]] RunResult drive(const std::string& planner, const MecanumModel& model, const CollisionWorld& world,
                               const FuzzyRuleBases& rules, const Mission& mission, FaultSet initial,
-                              const std::vector<FaultEvent>& schedule, const RunOptions& options);
+                              const std::vector<FaultEvent>& schedule, const RunSettings& settings);
 [[nodiscard]] nlohmann::json result_json(const RunResult& result, const Mission& mission, FaultSet initial,
                                          const std::vector<FaultEvent>& schedule);
 //! trajectory.csv, path/torques/error plots (PNG and SVG) and result.json into `dir`.

@@ -120,7 +120,7 @@ faultnav_add_test(test_random_robots SOURCES test_random_robots.cpp
 
 if(FAULTNAV_BUILD_CLI)
   find_package(nlohmann_json 3 REQUIRED)
-  faultnav_add_test(test_cli SOURCES test_cli.cpp test_bad_input.cpp test_cli_robots.cpp LIBS faultnav::scene nlohmann_json::nlohmann_json)
+  faultnav_add_test(test_cli SOURCES test_cli.cpp test_bad_input.cpp test_cli_robots.cpp test_cli_params.cpp LIBS faultnav::scene nlohmann_json::nlohmann_json)
   target_compile_definitions(test_cli PRIVATE FAULTNAV_CLI="$<TARGET_FILE:faultnav_cli>")
   add_dependencies(test_cli faultnav_cli)
   faultnav_add_test(test_app SOURCES test_bench_summary.cpp LIBS faultnav_app)

@@ -50,9 +50,9 @@ const std::array<Parameter<RunOptions>, 11> kRunTable{{
     {"via_radius_m", "via_radius", UnitKind::length, parameter_ranges::positive, "0.5:0.25:2",
      "a mission's via point counts as passed within this distance", FAULTNAV_FIELD(via_radius_m)},
     {"use_fdi", "use_fdi", UnitKind::flag, parameter_ranges::switch_values, "0,1",
-     "1: the controller learns of faults from the FDI; 0: at once", FAULTNAV_FIELD(use_fdi)},
+     "true: the controller learns of faults from the FDI; false: at once", FAULTNAV_FIELD(use_fdi)},
     {"exact_obstacle_distance", "exact_obstacle_distance", UnitKind::flag, parameter_ranges::switch_values, "0,1",
-     "1: the exact nearest-obstacle query every period; 0: the clearance grid's bound where it is beyond d_o",
+     "true: the exact nearest-obstacle query every period; false: the clearance grid's bound where it is beyond d_o",
      FAULTNAV_FIELD(exact_obstacle_distance)},
 }};
 

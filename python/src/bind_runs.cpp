@@ -106,7 +106,7 @@ py::tuple run(const Scene& scene, const RunArguments& a) {
   o.no_fdi = !a.fdi;
   o.plant_robot_file = a.plant_robot_file;
   o.integration_step_s = a.integration_step_s;
-  const RunOptions options = o.run_options(scene.scenario, scene.robot);
+  const cli::RunSettings options = o.settings(scene.scenario, scene.robot);
   const FaultSet initial = a.faults.empty() ? scene.scenario.initial_faults : FaultSet::parse(a.faults, "faults");
   std::vector<FaultEvent> schedule = scene.scenario.fault_schedule;
   for (const auto& text : a.fault_at) schedule.push_back(cli::parse_fault_at(text));
