@@ -75,7 +75,7 @@ void MapOptions::add_map_flags(CLI::App& command) {
 }
 
 ScenarioOverrides MapOptions::overrides() const {
-  ScenarioOverrides o;
+  ScenarioOverrides o = given;
   if (!start.empty()) {
     const auto v = parse_numbers(start, "--start", 2, 3);
     o.start = Pose2{v[0], v[1], v.size() == 3 ? v[2] : 0.0};
@@ -102,9 +102,9 @@ ScenarioOverrides MapOptions::overrides() const {
     if (!std::filesystem::is_directory(dir, ec)) throw Error(fmt::format("--model-path: '{}' is not a directory", dir));
     o.sdf.model_paths.emplace_back(dir);
   }
-  o.sdf.exclude_models = exclude_models;
-  o.sdf.skip_missing_models = skip_missing_models;
-  o.sdf.strict = strict_sdf;
+  o.sdf.exclude_models.insert(o.sdf.exclude_models.end(), exclude_models.begin(), exclude_models.end());
+  o.sdf.skip_missing_models = o.sdf.skip_missing_models || skip_missing_models;
+  o.sdf.strict = o.sdf.strict || strict_sdf;
   return o;
 }
 

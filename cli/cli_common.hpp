@@ -48,6 +48,8 @@ struct MapOptions {
   bool strict_sdf = false;
   std::string robot_file;
   bool print_warnings = true;  // what loading passed over, on stderr
+  //! Overrides a library caller (Python) gives as values; the flags' text, where given, goes over them.
+  ScenarioOverrides given;
   void add_to(CLI::App& command, bool map_required = true);
   //! The flags that place or read a map (--start, --goal, --bounds, the band, SDF model paths),
   //! for commands with their own MAP and --robot arguments.

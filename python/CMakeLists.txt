@@ -3,7 +3,7 @@
 # tests); `cmake --install` puts it in <prefix>/lib/python3/dist-packages/faultnav.
 
 pybind11_add_module(_faultnav MODULE NO_EXTRAS src/module.cpp src/bind_robot.cpp src/bind_scene.cpp src/bind_runs.cpp
-                    src/bind_fuzzy.cpp)
+                    src/bind_fuzzy.cpp src/bind_parameters.cpp)
 faultnav_apply_build_options(_faultnav)
 target_link_libraries(_faultnav PRIVATE faultnav_app)
 set(FAULTNAV_PYTHON_PACKAGE_DIR ${CMAKE_CURRENT_BINARY_DIR}/faultnav)

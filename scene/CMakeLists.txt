@@ -10,6 +10,7 @@ faultnav_add_module(scene SOURCES
   src/mesh_loader.cpp
   src/occupancy_grid.cpp
   src/scenario.cpp
+  src/scenario_overrides.cpp
   src/sdf_world.cpp
   src/sdf/frame_scope.cpp
   src/sdf/model_library.cpp

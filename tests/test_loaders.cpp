@@ -166,6 +166,39 @@ TEST(Scenario, PaperMapLoadsAndIsValid) {
   EXPECT_TRUE(blocked);
 }
 
+TEST(Scenario, OverridesAreCheckedBeforeTheyAreUsed) {
+  const std::string paper = test::source_path("maps/paper.yaml");
+  const auto refused = [&](const ScenarioOverrides& o) {
+    std::string scenario_error = error_of([&] { (void)load_scenario(paper, o); });
+    EXPECT_EQ(scenario_error, error_of([&] { (void)load_scene(paper, o); }));
+    return scenario_error;
+  };
+  ScenarioOverrides o;
+  o.start = Pose2{std::nan(""), 10.0, 0.0};
+  EXPECT_NE(refused(o).find("start"), std::string::npos);
+  o = {};
+  o.goal = Eigen::Vector2d(35.0, INFINITY);
+  EXPECT_NE(refused(o).find("goal must be finite"), std::string::npos);
+  o = {};
+  o.bounds = Bounds2{10, 10, 5, 50};
+  EXPECT_NE(refused(o).find("bounds need finite x_min < x_max"), std::string::npos);
+  o.bounds = Bounds2{0, 0, 45, std::nan("")};
+  EXPECT_NE(refused(o).find("bounds"), std::string::npos);
+  o = {};
+  o.min_obstacle_height_m = -0.1;
+  EXPECT_NE(refused(o).find("min_obstacle_height"), std::string::npos);
+  o = {};
+  o.max_obstacle_height_m = 0.0;
+  EXPECT_NE(refused(o).find("max_obstacle_height"), std::string::npos);
+  o = {};
+  o.sdf.model_paths = {"/nonexistent/models"};
+  EXPECT_NE(refused(o).find("model path '/nonexistent/models' is not a directory"), std::string::npos);
+  o = {};
+  o.bounds = Bounds2{0, 0, 45, 45};
+  o.max_obstacle_height_m = 1.0;
+  EXPECT_NO_THROW((void)load_scene(paper, o));
+}
+
 TEST(Scenario, MissionChecksCanBeLeftToTheCaller) {
   const auto dir = std::filesystem::temp_directory_path() / "faultnav_scene_unchecked";
   std::filesystem::create_directories(dir);

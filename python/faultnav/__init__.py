@@ -21,30 +21,48 @@ import numpy as np
 
 from . import _faultnav
 from ._faultnav import (
+    ControllerParameters,
     Error,
+    FdiParameters,
     FisEngine,
+    HybridOptions,
     MotionCheck,
     RobotParameters,
+    RouteParameters,
+    RouteTracking,
+    RunOptions,
+    SafetyParameters,
     Scene,
     World,
     data_dir,
+    default_run_options,
     find_data_file,
+    hybrid_options_for,
 )
 from . import fis
 
 __all__ = [
+    "ControllerParameters",
     "Error",
     "FaultSet",
+    "FdiParameters",
     "FisEngine",
+    "HybridOptions",
     "MotionCheck",
     "RobotParameters",
+    "RouteParameters",
+    "RouteTracking",
+    "RunOptions",
     "RunResult",
+    "SafetyParameters",
     "Scene",
     "World",
     "bench",
     "data_dir",
+    "default_run_options",
     "fault_table",
     "find_data_file",
+    "hybrid_options_for",
     "fis",
     "load_map",
     "load_robot",
@@ -59,24 +77,22 @@ PathLike = Union[str, "os.PathLike[str]"]
 Numbers = Union[str, Sequence[float], np.ndarray]
 
 
-def _numbers(value: Optional[Numbers], name: str) -> str:
-    """A coordinate argument in the CLI's form "a,b,c" (repr keeps every digit), "" when None."""
+def _floats(value: Optional[Numbers], name: str) -> Optional[list]:
+    """A coordinate argument as floats ("a,b,c" is split at the commas), None when None."""
     if value is None:
-        return ""
-    if isinstance(value, str):
-        return value
+        return None
     try:
-        items = [float(v) for v in np.asarray(value, dtype=float).ravel()]
+        items = value.split(",") if isinstance(value, str) else np.asarray(value, dtype=float).ravel()
+        return [float(v) for v in items]
     except (TypeError, ValueError) as e:
         raise Error(f"{name}: expected numbers, got {value!r}") from e
-    return ",".join(repr(v) for v in items)
 
 
-def _height(value: Optional[float], name: str) -> str:
+def _height(value: Optional[float], name: str) -> Optional[float]:
     if value is None:
-        return ""
+        return None
     try:
-        return repr(float(value))
+        return float(value)
     except (TypeError, ValueError) as e:
         raise Error(f"{name}: expected a number of metres, got {value!r}") from e
 
@@ -93,28 +109,26 @@ def _paths(values: Optional[Iterable[PathLike]]) -> list:
     return [os.fspath(v) for v in values]
 
 
-def _map_flags(
+def _overrides(
     start: Optional[Numbers] = None,
     goal: Optional[Numbers] = None,
     bounds: Optional[Numbers] = None,
-    robot: Optional[PathLike] = None,
     min_obstacle_height: Optional[float] = None,
     max_obstacle_height: Optional[float] = None,
     model_paths: Optional[Iterable[PathLike]] = None,
     exclude_models: Optional[Iterable[str]] = None,
     skip_missing_models: bool = False,
-) -> dict:
-    return {
-        "start": _numbers(start, "--start"),
-        "goal": _numbers(goal, "--goal"),
-        "bounds": _numbers(bounds, "--bounds"),
-        "robot": _path(robot),
-        "min_obstacle_height": _height(min_obstacle_height, "--min-obstacle-height"),
-        "max_obstacle_height": _height(max_obstacle_height, "--max-obstacle-height"),
-        "model_paths": _paths(model_paths),
-        "exclude_models": [str(m) for m in (exclude_models or [])],
-        "skip_missing_models": bool(skip_missing_models),
-    }
+) -> "_faultnav._Overrides":
+    return _faultnav._Overrides(
+        start=_floats(start, "start"),
+        goal=_floats(goal, "goal"),
+        bounds=_floats(bounds, "bounds"),
+        min_obstacle_height=_height(min_obstacle_height, "min_obstacle_height"),
+        max_obstacle_height=_height(max_obstacle_height, "max_obstacle_height"),
+        model_paths=_paths(model_paths),
+        exclude_models=[str(m) for m in (exclude_models or [])],
+        skip_missing_models=bool(skip_missing_models),
+    )
 
 
 def load_map(
@@ -137,15 +151,15 @@ def load_map(
     (required for a bare mesh, else they override the map's). robot: a robot YAML (default: the
     map's, else the shipped omniRob). The height band (min/max_obstacle_height [m]) and the SDF
     options (model_paths, exclude_models, skip_missing_models) are the CLI's flags of the same
-    names. The missions' starts and goals are checked against the world. What loading passed over
+    names; each is checked (a bounds box with x_min < x_max, a band floor >= 0, model paths that
+    exist). The missions' starts and goals are checked against the world. What loading passed over
     (an SDF include that does not resolve) is issued as a Python warning and kept in
     Scene.warnings.
     """
-    flags = _map_flags(
-        start, goal, bounds, robot, min_obstacle_height, max_obstacle_height, model_paths, exclude_models,
-        skip_missing_models,
+    overrides = _overrides(
+        start, goal, bounds, min_obstacle_height, max_obstacle_height, model_paths, exclude_models, skip_missing_models
     )
-    scene = _faultnav.load_map(os.fspath(path), **flags)
+    scene = _faultnav.load_map(os.fspath(path), overrides, _path(robot))
     for message in scene.warnings:
         warnings.warn(f"faultnav: {message}", stacklevel=2)
     return scene
@@ -263,17 +277,28 @@ class RunResult:
         )
 
 
-def _fault_event(event: Union[str, Tuple[float, Union[str, int, Iterable[int]]]]) -> str:
-    if isinstance(event, str):
-        return event
+def _fault_set(wheels: Union[str, int, Iterable[int], "FaultSet"], name: str) -> "_faultnav._FaultSetCore":
     try:
-        time_s, wheels = event
+        if isinstance(wheels, int) and not isinstance(wheels, bool):
+            wheels = [wheels]
+        return FaultSet(wheels)._core
+    except Error as e:
+        raise Error(f"{name}: {e}") from e
+
+
+def _fault_event(event: Union[str, Tuple[float, Union[str, int, Iterable[int]]]]) -> tuple:
+    """(time_s, wheels) or the CLI's "T:W"."""
+    try:
+        time_s, wheels = event.split(":", 1) if isinstance(event, str) else event
         time_s = float(time_s)
     except (TypeError, ValueError) as e:
-        raise Error(f"--fault-at: {event!r} must be (time_s, wheels), e.g. (12.5, '1')") from e
-    if not isinstance(wheels, str):
-        wheels = str(FaultSet([wheels] if isinstance(wheels, int) else wheels))
-    return f"{time_s!r}:{wheels}"
+        raise Error(f"fault_at: {event!r} must be (time_s, wheels), e.g. (12.5, '1'), or '12.5:1'") from e
+    if not np.isfinite(time_s) or time_s < 0.0:
+        raise Error(f"fault_at: time {time_s} must be finite and >= 0")
+    core = _fault_set(wheels, "fault_at")
+    if core.mask == 0:
+        raise Error(f"fault_at: {event!r} names no wheel")
+    return (time_s, core)
 
 
 def _scene(scene: Union[Scene, PathLike]) -> Scene:
@@ -285,8 +310,39 @@ def _max_time(value: Optional[float]) -> Optional[float]:
         return None
     value = float(value)
     if not np.isfinite(value) or value <= 0.0:
-        raise Error(f"--max-time: must be a finite positive number of seconds, got {value}")
+        raise Error(f"max_time_s: must be a finite positive number of seconds, got {value}")
     return value
+
+
+def _index(value: int, name: str) -> int:
+    if isinstance(value, bool) or not isinstance(value, (int, np.integer)) or value < 0:
+        raise Error(f"{name}: must be a non-negative integer, got {value!r}")
+    return int(value)
+
+
+def _planner(planner: str) -> str:
+    if planner not in ("fuzzy", "hybrid"):
+        raise Error(f"planner: '{planner}' is not fuzzy or hybrid")
+    return planner
+
+
+def _run_options(
+    scene: Scene, options: Optional[RunOptions], overrides: Mapping[str, Any], controller: Mapping[str, Any]
+) -> RunOptions:
+    """options (else the scene's robot's defaults, with the exact obstacle distance in the
+    trajectory as `faultnav run` records it) with the arguments given set over it."""
+    if options is None:
+        result = RunOptions.for_scene(scene)
+        result.exact_obstacle_distance = True
+    else:
+        result = options.copy()
+    for name, value in overrides.items():
+        if value is not None:
+            setattr(result, name, value)
+    for name, value in controller.items():
+        if value is not None:
+            setattr(result.controller, name, value)
+    return result
 
 
 def run(
@@ -296,61 +352,65 @@ def run(
     fault_at: Iterable[Union[str, Tuple[float, Union[str, int]]]] = (),
     mission: int = 0,
     *,
-    seed: int = 1,
+    options: Optional[RunOptions] = None,
+    hybrid_options: Optional[HybridOptions] = None,
+    seed: Optional[int] = None,
     max_time_s: Optional[float] = None,
-    control_period_s: float = 0.02,
+    control_period_s: Optional[float] = None,
     influence_range_m: Optional[float] = None,
     repulsion_gain: Optional[float] = None,
-    fdi: bool = True,
+    fdi: Optional[bool] = None,
     rules: Optional[PathLike] = None,
     out: Optional[PathLike] = None,
-    plant_robot: Optional[PathLike] = None,
+    plant_robot: Optional[Union[PathLike, RobotParameters]] = None,
     integration_step_s: Optional[float] = None,
 ) -> RunResult:
-    """Drives one mission of the scene, as ``faultnav run``.
+    """Drives one mission of the scene on the library's closed loop, as ``faultnav run``.
 
     faults: wheels failed from the start ("24", "none", FaultSet, [2, 4]); None: the map's.
     planner: "fuzzy" (the paper's controller) or "hybrid" (route guidance, re-planned when stuck).
     fault_at: wheels failing during the run, [(12.5, "1"), ...] or ["12.5:1"], added to the map's
-    schedule. mission: index into scene.missions. seed: sensor noise. max_time_s: time-out
-    (default: the map's time_limit_s, else 600 s, longer for a long mission). influence_range_m:
-    d_o (default: DEFAULT_INFLUENCE_RANGE_M, the omniRob's, scaled to the scene's robot);
-    repulsion_gain: alpha (default DEFAULT_REPULSION_GAIN).
-    fdi=False: the controller knows the faults at once. rules: a directory with the two .fis
-    files. out: also write the CLI's trajectory.csv, plots and result.json there. plant_robot:
-    a robot YAML simulated instead of the scene's robot, which the controller still believes in
-    (model error: mass, friction, torque; same footprint), as ``--plant-robot``.
-    integration_step_s: the simulation's RK4 sub-step, as ``--integration-step`` (default: follow
-    the robot).
+    schedule. mission: index into scene.missions.
+    options: a RunOptions to run with (default: RunOptions.for_scene(scene), the robot's defaults
+    with the scene's goal tolerance and time limit); hybrid_options: a HybridOptions for the
+    hybrid planner (default: HybridOptions.for_scene(scene)). Their attributes are the parameter
+    tables' (docs/parameters.md), each checked against its range when set.
+    The other keywords set one value over options: seed (sensor noise), max_time_s (time-out;
+    RunOptions.max_sim_time_s), control_period_s, integration_step_s (the RK4 sub-step; 0: follow
+    the robot), influence_range_m (d_o) and repulsion_gain (alpha) of options.controller, fdi
+    (False: the controller knows the faults at once; RunOptions.use_fdi). rules: a directory with
+    the two .fis files. out: also write the CLI's trajectory.csv, plots and result.json there.
+    plant_robot: a robot (YAML path or RobotParameters) simulated instead of the scene's robot,
+    which the controller still believes in (model error: mass, friction, torque; same footprint).
     """
-    if planner not in ("fuzzy", "hybrid"):
-        raise Error(f"--planner: '{planner}' is not fuzzy or hybrid")
-    if isinstance(seed, bool) or int(seed) != seed or seed < 0:
-        raise Error(f"--seed: must be a non-negative integer, got {seed!r}")
-    if isinstance(mission, bool) or int(mission) != mission or mission < 0:
-        raise Error(f"mission: must be a non-negative index, got {mission!r}")
-    if faults is None:
-        fault_text = ""
-    elif isinstance(faults, (str, FaultSet)):
-        fault_text = str(faults)
-    else:
-        fault_text = str(FaultSet(faults))
-    summary, trajectory = _faultnav.run(
-        _scene(scene),
-        planner=planner,
-        faults=fault_text,
-        fault_at=[_fault_event(e) for e in fault_at],
-        mission=int(mission),
-        seed=int(seed),
-        max_time_s=_max_time(max_time_s),
-        control_period_s=float(control_period_s),
-        influence_range_m=None if influence_range_m is None else float(influence_range_m),
-        repulsion_gain=None if repulsion_gain is None else float(repulsion_gain),
-        fdi=bool(fdi),
+    scene = _scene(scene)
+    opts = _run_options(
+        scene,
+        options,
+        {
+            "seed": None if seed is None else _index(seed, "seed"),
+            "max_sim_time_s": _max_time(max_time_s),
+            "control_period_s": control_period_s,
+            "integration_step_s": integration_step_s,
+            "use_fdi": None if fdi is None else bool(fdi),
+        },
+        {"influence_range_m": influence_range_m, "repulsion_gain": repulsion_gain},
+    )
+    initial = _fault_set(scene.faults if faults is None else faults, "faults")
+    schedule = [_fault_event(e) for e in scene.fault_schedule] + [_fault_event(e) for e in fault_at]
+    if plant_robot is not None and not isinstance(plant_robot, RobotParameters):
+        plant_robot = load_robot(plant_robot)
+    summary, trajectory = _faultnav.drive(
+        scene,
+        planner=_planner(planner),
+        mission=_index(mission, "mission"),
+        faults=initial,
+        schedule=schedule,
+        options=opts,
+        hybrid=HybridOptions.for_scene(scene) if hybrid_options is None else hybrid_options,
         rules=_path(rules),
+        plant_robot=plant_robot,
         out=_path(out),
-        plant_robot=_path(plant_robot),
-        integration_step_s=_step(integration_step_s),
     )
     return RunResult(summary, trajectory)
 
@@ -361,7 +421,7 @@ def _step(value: Optional[float]) -> Optional[float]:
     try:
         return float(value)
     except (TypeError, ValueError) as e:
-        raise Error(f"--integration-step: expected a number of seconds, got {value!r}") from e
+        raise Error(f"integration_step_s: expected a number of seconds, got {value!r}") from e
 
 
 def _fault_list(faults: Union[str, Iterable[Union[str, FaultSet]]]) -> str:
@@ -403,14 +463,13 @@ def verify(
     the robot simulated while the controller believes each map's (or ``robot``), as
     ``--plant-robot``. integration_step_s: as ``--integration-step`` (default: follow the robot).
     """
-    if planner not in ("fuzzy", "hybrid"):
-        raise Error(f"--planner: '{planner}' is not fuzzy or hybrid")
     return _faultnav.verify(
         _paths(maps),
-        flags=_map_flags(robot=robot, **map_options),
+        overrides=_overrides(**map_options),
+        robot=_path(robot),
         faults=_fault_list(faults),
-        planner=planner,
-        jobs=_positive_int(jobs, "--jobs", 256),
+        planner=_planner(planner),
+        jobs=_positive_int(jobs, "jobs", 256),
         seed=int(seed),
         max_time_s=_max_time(max_time_s),
         rules=_path(rules),
@@ -434,6 +493,7 @@ def bench(
     shard: str = "1/1",
     seed: int = 1,
     progress: bool = False,
+    robot: Optional[PathLike] = None,
     **map_options: Any,
 ) -> list:
     """The benchmark of ``faultnav bench``: the fuzzy planner against OMPL's geometric and
@@ -448,13 +508,14 @@ def bench(
         planners = ",".join(planners)
     return _faultnav.bench(
         _paths(maps),
-        flags=_map_flags(**map_options),
+        overrides=_overrides(**map_options),
+        robot=_path(robot),
         planners=planners,
         faults=_fault_list(faults),
-        runs=_positive_int(runs, "--runs", 100000),
+        runs=_positive_int(runs, "runs", 100000),
         time_s=float(time_s),
         memory_mb=float(memory_mb),
-        jobs=_positive_int(jobs, "--jobs", 256),
+        jobs=_positive_int(jobs, "jobs", 256),
         out=os.fspath(out),
         shard=str(shard),
         seed=int(seed),

@@ -7,6 +7,7 @@
 #include "bench.hpp"
 #include "bindings.hpp"
 #include "faultnav/core/error.hpp"
+#include "faultnav/ompl/hybrid_planner.hpp"
 #include "run_support.hpp"
 #include "verify.hpp"
 
@@ -74,54 +75,55 @@ py::dict trajectory_columns(const RunResult& r) {
   return out;
 }
 
-struct RunArguments {
+// A run on the library's types: the options as the caller built them (RunOptions.for_scene and
+// its attributes), the fault sets and events as FaultSet values.
+struct DriveRequest {
   std::string planner;
-  std::string faults;  // empty: the scene's
-  std::vector<std::string> fault_at;
   std::size_t mission = 0;
-  std::uint64_t seed = 1;
-  std::optional<double> max_sim_time_s;
-  double control_period_s = 0.02;
-  std::optional<double> influence_range_m;
-  std::optional<double> repulsion_gain;
-  bool fdi = true;
-  std::string rules_dir;
+  FaultSet initial;
+  std::vector<FaultEvent> schedule;
+  RunOptions options;
+  HybridOptions hybrid;
+  std::string rules_dir;  // empty: the shipped rules
+  std::optional<RobotParameters> plant_robot;
   std::string out_dir;
-  std::string plant_robot_file;  // empty: the simulated robot is the scene's
-  std::optional<double> integration_step_s;  // unset: follow the robot
 };
 
-py::tuple run(const Scene& scene, const RunArguments& a) {
-  if (a.mission >= scene.scenario.missions.size()) {
-    throw Error(fmt::format("mission: {} is not a mission of {} (it has {})", a.mission, scene.scenario.source.string(),
+RunResult drive_request(const Scene& scene, DriveRequest& r) {
+  if (r.planner != "fuzzy" && r.planner != "hybrid") {
+    throw Error(fmt::format("planner: '{}' is not fuzzy or hybrid", r.planner));
+  }
+  if (r.mission >= scene.scenario.missions.size()) {
+    throw Error(fmt::format("mission: {} is not a mission of {} (it has {})", r.mission, scene.scenario.source.string(),
                             scene.scenario.missions.size()));
   }
-  cli::RunCommandOptions o;
-  o.planner = a.planner;
-  o.seed = a.seed;
-  o.max_sim_time_s = a.max_sim_time_s;
-  o.control_period_s = a.control_period_s;
-  o.influence_range_m = a.influence_range_m;
-  o.repulsion_gain = a.repulsion_gain;
-  o.no_fdi = !a.fdi;
-  o.plant_robot_file = a.plant_robot_file;
-  o.integration_step_s = a.integration_step_s;
-  const cli::RunSettings options = o.settings(scene.scenario, scene.robot);
-  const FaultSet initial = a.faults.empty() ? scene.scenario.initial_faults : FaultSet::parse(a.faults, "faults");
-  std::vector<FaultEvent> schedule = scene.scenario.fault_schedule;
-  for (const auto& text : a.fault_at) schedule.push_back(cli::parse_fault_at(text));
-  const FuzzyRuleBases rules = cli::load_rules(a.rules_dir);
-  const Mission& mission = scene.scenario.missions[a.mission];
+  if (r.plant_robot) {
+    validate_plant(scene.robot, *r.plant_robot, "plant_robot");
+    r.options.plant_model = std::make_shared<const MecanumModel>(*r.plant_robot);
+  }
+  validate(r.options, "RunOptions");
+  validate(r.hybrid, "HybridOptions");
+  const FuzzyRuleBases rules = r.rules_dir.empty() ? FuzzyRuleBases::load_shipped() : FuzzyRuleBases::load(r.rules_dir);
+  const MecanumModel model(scene.robot);
+  const Mission& mission = scene.scenario.missions[r.mission];
+  if (r.planner == "hybrid") {
+    return run_hybrid(model, *scene.world, rules, mission, r.initial, r.schedule, r.options, r.hybrid).run;
+  }
+  return run_closed_loop(model, *scene.world, rules, mission, r.initial, r.schedule, r.options);
+}
+
+py::tuple drive(const Scene& scene, DriveRequest request) {
   RunResult result;
   nlohmann::json summary;
   {
     const py::gil_scoped_release release;
-    result = cli::drive(a.planner, MecanumModel(scene.robot), *scene.world, rules, mission, initial, schedule, options);
-    summary = cli::result_json(result, mission, initial, schedule);
-    if (!a.out_dir.empty() && result.outcome != Outcome::uncontrollable) {
+    result = drive_request(scene, request);
+    const Mission& mission = scene.scenario.missions[request.mission];
+    summary = cli::result_json(result, mission, request.initial, request.schedule);
+    if (!request.out_dir.empty() && result.outcome != Outcome::uncontrollable) {
       const std::string title = fmt::format("{} - faults {} ({})", scene.scenario.name, result.faults.to_string(),
                                             to_string(result.paper_state));
-      cli::write_run_files(a.out_dir, title, *scene.world, mission, result, summary);
+      cli::write_run_files(request.out_dir, title, *scene.world, mission, result, summary);
     }
   }
   return py::make_tuple(to_python(summary), trajectory_columns(result));
@@ -129,33 +131,26 @@ py::tuple run(const Scene& scene, const RunArguments& a) {
 
 void bind_run(py::module_& m) {
   m.def(
-      "run",
-      [](const Scene& scene, const std::string& planner, const std::string& faults,
-         const std::vector<std::string>& fault_at, std::size_t mission, std::uint64_t seed,
-         std::optional<double> max_sim_time_s, double control_period_s, std::optional<double> influence_range_m,
-         std::optional<double> repulsion_gain, bool fdi, const std::string& rules, const std::string& out,
-         const std::string& plant_robot, std::optional<double> integration_step_s) {
-        return run(scene, {planner, faults, fault_at, mission, seed, max_sim_time_s, control_period_s,
-                           influence_range_m, repulsion_gain, fdi, rules, out, plant_robot, integration_step_s});
+      "drive",
+      [](const Scene& scene, const std::string& planner, std::size_t mission, FaultSet initial,
+         const std::vector<std::pair<double, FaultSet>>& schedule, const RunOptions& options,
+         const HybridOptions& hybrid, const std::string& rules, std::optional<RobotParameters> plant_robot,
+         const std::string& out) {
+        DriveRequest r{planner, mission, initial, {}, options, hybrid, rules, std::move(plant_robot), out};
+        for (const auto& [time_s, wheels] : schedule) r.schedule.push_back({time_s, wheels});
+        return drive(scene, std::move(r));
       },
-      py::arg("scene"), py::arg("planner"), py::arg("faults"), py::arg("fault_at"), py::arg("mission"), py::arg("seed"),
-      py::arg("max_time_s"), py::arg("control_period_s"), py::arg("influence_range_m"), py::arg("repulsion_gain"),
-      py::arg("fdi"), py::arg("rules"), py::arg("out"), py::arg("plant_robot"), py::arg("integration_step_s"));
+      py::arg("scene"), py::arg("planner"), py::arg("mission"), py::arg("faults"), py::arg("schedule"),
+      py::arg("options"), py::arg("hybrid"), py::arg("rules"), py::arg("plant_robot"), py::arg("out"),
+      "One mission on the library's closed loop (fuzzy) or hybrid planner: (result JSON, trajectory columns)");
   m.attr("DEFAULT_INFLUENCE_RANGE_M") = ControllerParameters{}.influence_range_m;
   m.attr("DEFAULT_REPULSION_GAIN") = ControllerParameters{}.repulsion_gain;
 }
 
-cli::MapOptions map_flags(const py::dict& flags) {
+cli::MapOptions map_options(const ScenarioOverrides& overrides, const std::string& robot_file) {
   cli::MapOptions o;
-  o.start = flags["start"].cast<std::string>();
-  o.goal = flags["goal"].cast<std::string>();
-  o.bounds = flags["bounds"].cast<std::string>();
-  o.min_obstacle_height = flags["min_obstacle_height"].cast<std::string>();
-  o.max_obstacle_height = flags["max_obstacle_height"].cast<std::string>();
-  o.model_paths = flags["model_paths"].cast<std::vector<std::string>>();
-  o.exclude_models = flags["exclude_models"].cast<std::vector<std::string>>();
-  o.skip_missing_models = flags["skip_missing_models"].cast<bool>();
-  o.robot_file = flags["robot"].cast<std::string>();
+  o.given = overrides;
+  o.robot_file = robot_file;
   o.print_warnings = false;
   return o;
 }
@@ -163,16 +158,16 @@ cli::MapOptions map_flags(const py::dict& flags) {
 void bind_verify(py::module_& m) {
   m.def(
       "verify",
-      [](const std::vector<std::string>& maps, const py::dict& flags, const std::string& faults,
-         const std::string& planner, int jobs, std::uint64_t seed, std::optional<double> max_sim_time_s,
+      [](const std::vector<std::string>& maps, const ScenarioOverrides& overrides, const std::string& robot,
+         const std::string& faults, const std::string& planner, int jobs, std::uint64_t seed, std::optional<double> max_sim_time_s,
          const std::string& rules, const std::string& junit, bool progress, const std::string& plant_robot,
          std::optional<double> integration_step_s) {
         cli::VerifyOptions o;
         o.plant_robot_file = plant_robot;
         o.integration_step_s = integration_step_s;
         o.maps = maps;
-        o.map_flags = map_flags(flags);
-        o.robot_file = o.map_flags.robot_file;
+        o.map_flags = map_options(overrides, robot);
+        o.robot_file = robot;
         o.faults = faults;
         o.planner = planner;
         o.jobs = jobs;
@@ -189,7 +184,8 @@ void bind_verify(py::module_& m) {
         }
         return to_python(report.cases);
       },
-      py::arg("maps"), py::arg("flags"), py::arg("faults"), py::arg("planner"), py::arg("jobs"), py::arg("seed"),
+      py::arg("maps"), py::arg("overrides"), py::arg("robot"), py::arg("faults"), py::arg("planner"), py::arg("jobs"),
+      py::arg("seed"),
       py::arg("max_time_s"), py::arg("rules"), py::arg("junit"), py::arg("progress"), py::arg("plant_robot"),
       py::arg("integration_step_s"));
 }
@@ -197,12 +193,13 @@ void bind_verify(py::module_& m) {
 void bind_bench(py::module_& m) {
   m.def(
       "bench",
-      [](const std::vector<std::string>& maps, const py::dict& flags, const std::string& planners,
+      [](const std::vector<std::string>& maps, const ScenarioOverrides& overrides, const std::string& robot,
+         const std::string& planners,
          const std::string& faults, int runs, double time_s, double memory_mb, int jobs, const std::string& out,
          const std::string& shard, std::uint64_t seed, bool progress) {
         cli::BenchOptions o;
         o.maps = maps;
-        o.map_flags = map_flags(flags);
+        o.map_flags = map_options(overrides, robot);
         o.planners = planners;
         o.faults = faults;
         o.runs = runs;
@@ -221,7 +218,7 @@ void bind_bench(py::module_& m) {
         }
         return to_python(summary);
       },
-      py::arg("maps"), py::arg("flags"), py::arg("planners"), py::arg("faults"), py::arg("runs"), py::arg("time_s"),
+      py::arg("maps"), py::arg("overrides"), py::arg("robot"), py::arg("planners"), py::arg("faults"), py::arg("runs"), py::arg("time_s"),
       py::arg("memory_mb"), py::arg("jobs"), py::arg("out"), py::arg("shard"), py::arg("seed"), py::arg("progress"));
   m.attr("DEFAULT_BENCH_PLANNERS") = cli::kDefaultPlanners;
 }

@@ -155,13 +155,56 @@ void bind_world(py::module_& m) {
       });
 }
 
-Scene load(const cli::MapOptions& options) {
-  cli::LoadedMap loaded = [&] {
+Scene load(const std::string& path, const ScenarioOverrides& overrides, const std::string& robot_file) {
+  faultnav::Scene loaded = [&] {
     const py::gil_scoped_release release;
-    return cli::load_map(options);
+    return load_scene(path, overrides, robot_file);
   }();
   return {std::move(loaded.scenario), std::move(loaded.robot),
           std::make_shared<CollisionWorld>(std::move(loaded.world))};
+}
+
+using Numbers = std::optional<std::vector<double>>;
+
+std::vector<double> counted(const std::vector<double>& v, std::string_view what, std::size_t lowest,
+                            std::size_t highest, std::string_view form) {
+  if (v.size() < lowest || v.size() > highest) {
+    throw Error(fmt::format("{}: expected {}, got {} numbers", what, form, v.size()));
+  }
+  return v;
+}
+
+// The typed overrides of load_map's keyword arguments (checked by faultnav::validate on load).
+ScenarioOverrides make_overrides(const Numbers& start, const Numbers& goal, const Numbers& bounds,
+                                 std::optional<double> min_height_m, std::optional<double> max_height_m,
+                                 const std::vector<std::string>& model_paths,
+                                 const std::vector<std::string>& exclude_models, bool skip_missing_models) {
+  ScenarioOverrides o;
+  if (start) {
+    const auto v = counted(*start, "start", 2, 3, "(x, y) or (x, y, theta)");
+    o.start = Pose2{v[0], v[1], v.size() == 3 ? v[2] : 0.0};
+  }
+  if (goal) {
+    const auto v = counted(*goal, "goal", 2, 2, "(x, y)");
+    o.goal = Eigen::Vector2d(v[0], v[1]);
+  }
+  if (bounds) {
+    const auto v = counted(*bounds, "bounds", 4, 4, "(x_min, y_min, x_max, y_max)");
+    o.bounds = Bounds2{v[0], v[1], v[2], v[3]};
+  }
+  o.min_obstacle_height_m = min_height_m;
+  o.max_obstacle_height_m = max_height_m;
+  for (const auto& dir : model_paths) o.sdf.model_paths.emplace_back(dir);
+  o.sdf.exclude_models = exclude_models;
+  o.sdf.skip_missing_models = skip_missing_models;
+  return o;
+}
+
+void bind_overrides(py::module_& m) {
+  py::class_<ScenarioOverrides>(m, "_Overrides", "What load_map's keyword arguments put over a map's own")
+      .def(py::init(&make_overrides), py::arg("start"), py::arg("goal"), py::arg("bounds"),
+           py::arg("min_obstacle_height"), py::arg("max_obstacle_height"), py::arg("model_paths"),
+           py::arg("exclude_models"), py::arg("skip_missing_models"));
 }
 
 void bind_scene_class(py::module_& m) {
@@ -199,29 +242,15 @@ void bind_scene_class(py::module_& m) {
 void bind_scene(py::module_& m) {
   bind_world(m);
   bind_scene_class(m);
+  bind_overrides(m);
   m.def(
       "load_map",
-      [](const std::string& path, const std::string& start, const std::string& goal, const std::string& bounds,
-         const std::string& robot, const std::string& min_height, const std::string& max_height,
-         const std::vector<std::string>& model_paths, const std::vector<std::string>& exclude_models,
-         bool skip_missing_models) {
-        cli::MapOptions o;
-        o.map_file = path;
-        o.start = start;
-        o.goal = goal;
-        o.bounds = bounds;
-        o.robot_file = robot;
-        o.min_obstacle_height = min_height;
-        o.max_obstacle_height = max_height;
-        o.model_paths = model_paths;
-        o.exclude_models = exclude_models;
-        o.skip_missing_models = skip_missing_models;
-        o.print_warnings = false;  // Scene.warnings; the package turns them into Python warnings
-        return load(o);
+      [](const std::string& path, const ScenarioOverrides& overrides, const std::string& robot) {
+        return load(path, overrides, robot);
       },
-      py::arg("path"), py::arg("start"), py::arg("goal"), py::arg("bounds"), py::arg("robot"),
-      py::arg("min_obstacle_height"), py::arg("max_obstacle_height"), py::arg("model_paths"), py::arg("exclude_models"),
-      py::arg("skip_missing_models"));
+      py::arg("path"), py::arg("overrides"), py::arg("robot"),
+      "A map as load_scene loads it: the overrides put over its own, its robot (robot, the map's, or the "
+      "shipped one), its missions checked against the world");
 }
 
 }  // namespace faultnav::python

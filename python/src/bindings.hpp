@@ -29,5 +29,6 @@ void bind_robot(py::module_& m);
 void bind_scene(py::module_& m);
 void bind_runs(py::module_& m);
 void bind_fuzzy(py::module_& m);
+void bind_parameters(py::module_& m);
 
 }  // namespace faultnav::python

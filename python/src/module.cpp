@@ -55,4 +55,5 @@ PYBIND11_MODULE(_faultnav, m) {
   fp::bind_scene(m);
   fp::bind_runs(m);
   fp::bind_fuzzy(m);
+  fp::bind_parameters(m);
 }

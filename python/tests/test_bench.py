@@ -37,10 +37,10 @@ def test_bench_returns_the_summary_it_writes(tmp_path, cli):
     [
         ({"planners": "fuzzy,NoSuchPlanner"}, "--planners"),
         ({"faults": "123"}, "not controllable"),
-        ({"runs": 0}, "--runs"),
+        ({"runs": 0}, "runs"),
         ({"time_s": -1}, "--time"),
         ({"shard": "3/2"}, "--shard"),
-        ({"jobs": 0}, "--jobs"),
+        ({"jobs": 0}, "jobs"),
     ],
 )
 def test_bad_bench_arguments_raise_faultnav_error(tmp_path, kwargs, message):

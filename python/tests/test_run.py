@@ -94,17 +94,19 @@ def test_out_writes_the_cli_files(paper, tmp_path):
     [
         ({"faults": "5"}, "faults"),
         ({"faults": "12x"}, "faults"),
-        ({"planner": "astar"}, "--planner"),
-        ({"fault_at": [(-1.0, "1")]}, "--fault-at"),
-        ({"fault_at": ["12.5"]}, "--fault-at"),
-        ({"fault_at": [(1.0,)]}, "--fault-at"),
+        ({"planner": "astar"}, "planner"),
+        ({"fault_at": [(-1.0, "1")]}, "fault_at"),
+        ({"fault_at": ["12.5"]}, "fault_at"),
+        ({"fault_at": [(1.0,)]}, "fault_at"),
+        ({"fault_at": [(1.0, "none")]}, "fault_at"),
         ({"mission": 3}, "mission"),
         ({"mission": -1}, "mission"),
-        ({"seed": -2}, "--seed"),
-        ({"max_time_s": math.nan}, "--max-time"),
-        ({"max_time_s": -5}, "--max-time"),
+        ({"seed": -2}, "seed"),
+        ({"max_time_s": math.nan}, "max_time_s"),
+        ({"max_time_s": -5}, "max_time_s"),
         ({"control_period_s": 0.0}, "control_period_s"),
         ({"influence_range_m": math.nan}, "influence_range_m"),
+        ({"repulsion_gain": "strong"}, "repulsion_gain"),
         ({"rules": "/nonexistent/rules"}, "/nonexistent/rules"),
     ],
 )
@@ -129,7 +131,7 @@ def test_plant_robot_simulates_another_robot(paper, tmp_path):
     assert model_error.time_to_goal_s > base.time_to_goal_s
     cases = faultnav.verify(PAPER, faults="none", plant_robot=heavier)
     assert cases[0]["passed"]
-    with pytest.raises(faultnav.Error, match="--plant-robot"):
+    with pytest.raises(faultnav.Error, match="nothere.yaml"):
         faultnav.run(paper, faults="none", plant_robot=tmp_path / "nothere.yaml")
 
 
@@ -140,7 +142,7 @@ def test_integration_step_follows_the_robot():
     result = faultnav.run(youbot, faults="24")
     assert result.reached and result.collisions == 0
     assert faultnav.run(youbot, faults="24", integration_step_s=0.005).reached
-    with pytest.raises(faultnav.Error, match="--integration-step: .*stable RK4 step"):
+    with pytest.raises(faultnav.Error, match="integration step 0.02 s exceeds the stable RK4 step"):
         faultnav.run(youbot, faults="24", integration_step_s=0.02)
     cases = faultnav.verify(PAPER, faults="none", robot=source("robot/kuka_youbot_base_like.yaml"))
     assert cases[0]["passed"]

@@ -133,15 +133,17 @@ def test_robot_argument_changes_the_footprint(tmp_path):
     "args, kwargs, message",
     [
         (("/nonexistent/map.yaml",), {}, "/nonexistent/map.yaml"),
-        ((source("maps/paper.yaml"),), {"start": (1, 2, 3, 4)}, "--start"),
-        ((source("maps/paper.yaml"),), {"start": "a,b"}, "--start"),
+        ((source("maps/paper.yaml"),), {"start": (1, 2, 3, 4)}, "start: expected"),
+        ((source("maps/paper.yaml"),), {"start": "a,b"}, "start: expected numbers"),
+        ((source("maps/paper.yaml"),), {"start": (math.nan, 2.0)}, "start"),
         ((source("maps/paper.yaml"),), {"start": (20.6, 22.0, 0.0)}, "start"),  # inside wall_1
-        ((source("maps/paper.yaml"),), {"bounds": (10, 10, 5, 5)}, "--bounds"),
-        ((source("maps/paper.yaml"),), {"max_obstacle_height": -1}, "--max-obstacle-height"),
-        ((source("maps/paper.yaml"),), {"min_obstacle_height": "x"}, "--min-obstacle-height"),
+        ((source("maps/paper.yaml"),), {"bounds": (10, 10, 5, 5)}, "bounds need finite x_min < x_max"),
+        ((source("maps/paper.yaml"),), {"max_obstacle_height": -1}, "max_obstacle_height"),
+        ((source("maps/paper.yaml"),), {"min_obstacle_height": "x"}, "min_obstacle_height"),
+        ((source("maps/paper.yaml"),), {"min_obstacle_height": -0.5}, "min_obstacle_height"),
         ((source("maps/paper.yaml"),), {"robot": "/nonexistent/robot.yaml"}, "robot.yaml"),
-        ((source("meshes/paper_wall_1.stl"),), {"goal": (1, 2, 3)}, "--goal"),
-        ((source("maps/house.world"),), {"model_paths": ["/nonexistent"]}, "--model-path"),
+        ((source("meshes/paper_wall_1.stl"),), {"goal": (1, 2, 3)}, "goal: expected"),
+        ((source("maps/house.world"),), {"model_paths": ["/nonexistent"]}, "model path '/nonexistent'"),
     ],
 )
 def test_bad_input_raises_faultnav_error(args, kwargs, message):

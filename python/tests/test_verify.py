@@ -47,9 +47,9 @@ def test_verify_map_options_apply_to_every_map():
     [
         (("/nonexistent.yaml",), {}, "/nonexistent.yaml"),
         ((PAPER,), {"faults": "9"}, "--faults"),
-        ((PAPER,), {"planner": "rrt"}, "--planner"),
-        ((PAPER,), {"jobs": 0}, "--jobs"),
-        ((PAPER,), {"max_time_s": 0}, "--max-time"),
+        ((PAPER,), {"planner": "rrt"}, "planner"),
+        ((PAPER,), {"jobs": 0}, "jobs"),
+        ((PAPER,), {"max_time_s": 0}, "max_time_s"),
         ((PAPER,), {"robot": "/nonexistent/robot.yaml"}, "robot.yaml"),
         ((source("meshes/paper_wall_1.stl"),), {}, "no start/goal mission"),
     ],

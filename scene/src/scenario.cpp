@@ -389,6 +389,7 @@ RobotParameters scenario_robot(const Scenario& scenario, const std::filesystem::
 }
 
 Scenario load_scenario(const std::filesystem::path& path, const ScenarioOverrides& overrides) {
+  validate(overrides, path.string());
   Scenario scenario = read_scenario(path, overrides);
   if (overrides.validate_missions && !scenario.missions.empty()) {
     validate_missions(scenario, make_collision_world(scenario, scenario_robot(scenario)));
@@ -398,6 +399,7 @@ Scenario load_scenario(const std::filesystem::path& path, const ScenarioOverride
 
 Scene load_scene(const std::filesystem::path& path, const ScenarioOverrides& overrides,
                  const std::filesystem::path& robot_file) {
+  validate(overrides, path.string());
   Scenario scenario = read_scenario(path, overrides);
   RobotParameters robot = scenario_robot(scenario, robot_file);
   CollisionWorld world = make_collision_world(scenario, robot);

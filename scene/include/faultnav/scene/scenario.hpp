@@ -89,6 +89,11 @@ struct ScenarioOverrides {
   bool validate_missions = true;
 };
 
+//! Throws faultnav::Error naming `source` and the field: a non-finite start or goal, bounds that
+//! are not finite or not min < max, a negative band floor or non-positive ceiling, a model path
+//! that is not a directory. load_scenario and load_scene call it.
+void validate(const ScenarioOverrides& overrides, std::string_view source);
+
 //! A scenario with the robot it is planned for and that robot's collision world.
 struct Scene {
   Scenario scenario;
