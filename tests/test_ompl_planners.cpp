@@ -355,6 +355,33 @@ TEST(FuzzyPlanner, RunAndFdiTablesAreWhatValidateAndSetParamCheck) {
   EXPECT_FALSE(planner.run_options().time_limit_fits_mission);
 }
 
+TEST(KinodynamicSettings, TableIsWhatValidateChecks) {
+  ASSERT_EQ(kinodynamic_settings_table().size(), 5U);  // every field
+  for (const Parameter<KinodynamicSettings>& e : kinodynamic_settings_table()) {
+    SCOPED_TRACE(std::string(e.name));
+    EXPECT_TRUE(e.ompl_name.empty());  // a setup's, not a planner's
+    for (const auto& [value, accepted] : range_probes(e)) {
+      const bool whole = e.kind == UnitKind::count;
+      if (whole && !std::isfinite(value)) continue;  // an unsigned field cannot hold it
+      KinodynamicSettings k;
+      k.min_control_steps = 1;
+      k.max_control_steps = 1000000;
+      e.set(k, whole ? std::max(value, 0.0) : value);  // unsigned: -1 is held as 0, refused alike
+      bool valid = true;
+      try {
+        validate(k, "test");
+      } catch (const Error&) {
+        valid = false;
+      }
+      EXPECT_EQ(valid, accepted) << value;
+    }
+  }
+  KinodynamicSettings inverted;
+  inverted.min_control_steps = 10;
+  inverted.max_control_steps = 9;
+  EXPECT_THROW(validate(inverted, "test"), Error);
+}
+
 TEST(SafetyParameters, ScalingFollowsEachFieldsUnitKind) {
   const RobotScale scale{2.0, 0.5};
   const SafetyParameters reference;

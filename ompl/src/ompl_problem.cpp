@@ -7,6 +7,7 @@
 #include <ompl/base/spaces/SE2StateSpace.h>
 #include <ompl/control/spaces/RealVectorControlSpace.h>
 
+#include <array>
 #include <cmath>
 #include <limits>
 #include <numbers>
@@ -156,12 +157,35 @@ ob::OptimizationObjectivePtr first_solution_objective(const ob::SpaceInformation
 
 }  // namespace
 
+namespace {
+
+#define FAULTNAV_FIELD(path) FAULTNAV_PARAMETER_FIELD(KinodynamicSettings, path)
+
+// Set up once per problem, not by a planner: no OMPL parameter names.
+const std::array<Parameter<KinodynamicSettings>, 5> kKinodynamicTable{{
+    {"propagation_step_s", "", UnitKind::time, parameter_ranges::positive, "",
+     "the control planners' propagation step (the closed loop's control period)", FAULTNAV_FIELD(propagation_step_s),
+     false},
+    {"min_control_steps", "", UnitKind::count, {1.0, 1e6}, "", "fewest propagation steps a control is held",
+     FAULTNAV_FIELD(min_control_steps)},
+    {"max_control_steps", "", UnitKind::count, {1.0, 1e6}, "", "most propagation steps a control is held",
+     FAULTNAV_FIELD(max_control_steps)},
+    {"max_integration_step_s", "", UnitKind::time, parameter_ranges::non_negative, "",
+     "RK4 sub-step of the propagator; 0: follow the robot", FAULTNAV_FIELD(max_integration_step_s), false},
+    {"projection_cell_m", "", UnitKind::length, parameter_ranges::positive, "",
+     "cell of the planar projection KPIECE, EST and PDST grid by", FAULTNAV_FIELD(projection_cell_m)},
+}};
+
+#undef FAULTNAV_FIELD
+
+}  // namespace
+
+span<const Parameter<KinodynamicSettings>> kinodynamic_settings_table() { return kKinodynamicTable; }
+
 void validate(const KinodynamicSettings& settings, std::string_view source) {
-  require_positive(settings.propagation_step_s, source, "propagation_step_s");
-  require_non_negative(settings.max_integration_step_s, source, "max_integration_step_s");
-  require_positive(settings.projection_cell_m, source, "projection_cell_m");
-  if (settings.min_control_steps < 1 || settings.max_control_steps < settings.min_control_steps) {
-    throw Error(fmt::format("{}: fields 'min_control_steps' ({}) and 'max_control_steps' ({}) need 1 <= min <= max",
+  check_parameters(kinodynamic_settings_table(), settings, source);
+  if (settings.max_control_steps < settings.min_control_steps) {
+    throw Error(fmt::format("{}: fields 'min_control_steps' ({}) and 'max_control_steps' ({}) need min <= max",
                             source, settings.min_control_steps, settings.max_control_steps));
   }
 }

@@ -13,6 +13,7 @@
 #include <ompl/control/StatePropagator.h>
 #include <ompl/geometric/SimpleSetup.h>
 
+#include "faultnav/core/parameter_table.hpp"
 #include "faultnav/ompl/ompl_validity.hpp"
 #include "faultnav/robot/fault_set.hpp"
 #include "faultnav/robot/mecanum_dynamics.hpp"
@@ -92,8 +93,11 @@ struct KinodynamicSettings {
 //! SE(2) with its position bounded by `bounds` (the space of every faultnav setup).
 [[nodiscard]] std::shared_ptr<ompl::base::SE2StateSpace> planar_space(const Bounds2& bounds);
 
-//! Throws faultnav::Error naming the field: steps and cell not finite and positive, or
-//! min_control_steps not in 1..max_control_steps.
+//! KinodynamicSettings described once: what validate() reads.
+[[nodiscard]] span<const Parameter<KinodynamicSettings>> kinodynamic_settings_table();
+
+//! Throws faultnav::Error naming the field: one outside its table range, or min_control_steps
+//! above max_control_steps.
 void validate(const KinodynamicSettings& settings, std::string_view source);
 
 //! SE(2) over the world's bounds with faultnav's validity and motion checkers, start and a
