@@ -19,6 +19,7 @@ struct BenchOptions {
   MapOptions map_flags;  // --start/--goal/--bounds, band and SDF flags, for every MAP
   std::string planners = kDefaultPlanners;
   std::string faults = "all";
+  std::vector<FaultSet> fault_sets;  // given as values (Python); empty: `faults` is parsed
   int runs = 10;
   double time_s = 5.0;
   double memory_mb = 4096.0;

@@ -90,7 +90,7 @@ std::vector<std::map<std::string, std::string>> parameter_combinations(const std
 
 std::vector<Experiment> bench_experiments(const BenchOptions& options, const std::vector<std::string>& planners) {
   const auto combinations = parameter_combinations(options.params);
-  const auto sets = parse_fault_list(options.faults);
+  const auto sets = options.fault_sets.empty() ? parse_fault_list(options.faults) : options.fault_sets;
   const auto rules = std::make_shared<const FuzzyRuleBases>(load_rules(""));
   std::vector<Experiment> experiments;
   for (const auto& map_file : options.maps) {

@@ -9,8 +9,8 @@
 #include <sstream>
 
 #include "commands.hpp"
-#include "faultnav/ompl/hybrid_planner.hpp"
 #include "faultnav/core/error.hpp"
+#include "faultnav/ompl/hybrid_planner.hpp"
 #include "plot.hpp"
 #include "run_support.hpp"
 
@@ -61,9 +61,9 @@ RunSettings RunCommandOptions::settings(const Scenario& scenario, const RobotPar
   o.plant_model = plant_model(plant_robot_file);
   if (o.plant_model) validate_plant(robot, o.plant_model->parameters(), "--plant-robot " + plant_robot_file);
   if (integration_step_s || o.integration_step_s > 0.0) {
-    o.integration_step_s = checked_integration_step(integration_step_s.value_or(o.integration_step_s),
-                                                    o.plant_model ? *o.plant_model : MecanumModel(robot),
-                                                    o.control_period_s);
+    o.integration_step_s =
+        checked_integration_step(integration_step_s.value_or(o.integration_step_s),
+                                 o.plant_model ? *o.plant_model : MecanumModel(robot), o.control_period_s);
   }
   validate(o, "command line");
   validate(settings.hybrid, "command line");
@@ -305,11 +305,10 @@ int run_sweep(const SweepOptions& options) {
         fmt::format("| {} | {} | {} | {:.2f} | {} | {} | {:.0f} |\n", set.to_string(), to_string(r.paper_state),
                     to_string(r.outcome), r.path_length_m,
                     r.min_clearance_m ? fmt::format("{:.3f}", *r.min_clearance_m) : "-", time_to_goal, 1000 * latency);
-    csv += fmt::format("{},{},{},{},{:.4f},{},{},{:.4f},{},{}\n", set.to_string(), to_string(r.paper_state),
-                       to_string(r.outcome), r.reached, r.path_length_m,
-                       r.min_clearance_m ? fmt::format("{:.4f}", *r.min_clearance_m) : "",
-                       r.reached ? fmt::format("{:.3f}", r.time_to_goal_s) : "", latency, r.collisions,
-                       r.boundary_violations);
+    csv += fmt::format(
+        "{},{},{},{},{:.4f},{},{},{:.4f},{},{}\n", set.to_string(), to_string(r.paper_state), to_string(r.outcome),
+        r.reached, r.path_length_m, r.min_clearance_m ? fmt::format("{:.4f}", *r.min_clearance_m) : "",
+        r.reached ? fmt::format("{:.3f}", r.time_to_goal_s) : "", latency, r.collisions, r.boundary_violations);
     all.push_back(j);
     progress.finished(fmt::format("faults {}: {}", set.to_string(), to_string(r.outcome)));
   }

@@ -4,8 +4,8 @@
 
 #include <fmt/format.h>
 
-#include <algorithm>
 #include <CLI/CLI.hpp>
+#include <algorithm>
 
 #include <atomic>
 #include <chrono>
@@ -203,7 +203,7 @@ VerifyReport verify_maps(const VerifyOptions& options) {
         fmt::format("--max-time: must be a finite positive number of seconds, got {}", *options.max_sim_time_s));
   }
   // Explicit S6 sets are kept (and fail as uncontrollable); "all" is the 11 controllable ones.
-  const std::vector<FaultSet> sets = parse_fault_list(options.faults);
+  const std::vector<FaultSet> sets = options.fault_sets.empty() ? parse_fault_list(options.faults) : options.fault_sets;
   const FuzzyRuleBases rules = load_rules(options.rules_dir);
   FdiParameters checked;
   options.fdi.apply(checked);  // a bad flag fails before any map loads
@@ -290,12 +290,11 @@ void print_verify_table(const VerifyReport& report) {
                            mission_width, "faults", "state", "outcome", "path [m]", "clear [m]", "time [s]", "result");
   for (const auto& c : report.cases) {
     std::cout << fmt::format(
-        "{:<{}} {:<{}} {:<7} {:<5} {:<15} {:>9.2f} {:>10} {:>8.3f}  {}\n", c["map_name"].get<std::string>(),
-        map_width, c["mission"].get<std::string>(), mission_width, c["faults_name"].get<std::string>(),
+        "{:<{}} {:<{}} {:<7} {:<5} {:<15} {:>9.2f} {:>10} {:>8.3f}  {}\n", c["map_name"].get<std::string>(), map_width,
+        c["mission"].get<std::string>(), mission_width, c["faults_name"].get<std::string>(),
         c["state"].get<std::string>(), c["outcome"].get<std::string>(), c["path_length_m"].get<double>(),
         c["min_clearance_m"].is_null() ? "-" : fmt::format("{:.3f}", c["min_clearance_m"].get<double>()),
-        c["wall_time_s"].get<double>(),
-        c["passed"].get<bool>() ? "PASS" : "FAIL: " + c["message"].get<std::string>());
+        c["wall_time_s"].get<double>(), c["passed"].get<bool>() ? "PASS" : "FAIL: " + c["message"].get<std::string>());
   }
   std::cout << fmt::format("{} passed, {} failed\n", report.cases.size() - report.failures, report.failures);
 }

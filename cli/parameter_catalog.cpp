@@ -60,7 +60,9 @@ RunSettings default_settings(const RobotParameters& robot) {
   return {default_run_options(robot), hybrid_options_for(robot)};
 }
 
-std::vector<CatalogEntry> parameter_catalog() { return all_tables(); }
+std::vector<CatalogEntry> parameter_catalog() {
+  return all_tables();
+}
 
 void set_parameter(RunSettings& settings, const std::string& assignment, std::string_view flag) {
   const auto equals = assignment.find('=');
@@ -69,16 +71,15 @@ void set_parameter(RunSettings& settings, const std::string& assignment, std::st
   }
   const std::string name = assignment.substr(0, equals);
   const std::vector<CatalogEntry> catalog = parameter_catalog();
-  const auto entry = std::find_if(catalog.begin(), catalog.end(), [&](const CatalogEntry& e) {
-    return !e.ompl_name.empty() && e.ompl_name == name;
-  });
+  const auto entry = std::find_if(catalog.begin(), catalog.end(),
+                                  [&](const CatalogEntry& e) { return !e.ompl_name.empty() && e.ompl_name == name; });
   if (entry == catalog.end()) {
     throw Error(fmt::format("{}: '{}' is not a parameter (`faultnav params` lists them)", flag, name));
   }
   const auto value = parse_value(*entry, assignment.substr(equals + 1));
   if (!value || !parameter_accepts(entry->kind, entry->range, *value)) {
-    const std::string expected = entry->kind == UnitKind::flag ? "true or false"
-                                                               : fmt::format("a number in {}", entry->range.to_string());
+    const std::string expected =
+        entry->kind == UnitKind::flag ? "true or false" : fmt::format("a number in {}", entry->range.to_string());
     throw Error(fmt::format("{}: {} must be {}, got '{}'", flag, name, expected, assignment.substr(equals + 1)));
   }
   entry->set(settings, *value);

@@ -32,8 +32,8 @@ struct RunCommandOptions {
   std::optional<double> max_sim_time_s;  // unset: the map's time_limit_s, else kDefaultMaxSimTime_s
   double control_period_s = 0.02;
   std::optional<double> integration_step_s;  // unset: follow the robot
-  std::string plant_robot_file;             // --plant-robot: simulate this robot, control with --robot's
-  std::optional<double> influence_range_m;  // unset: the robot's (default_run_options)
+  std::string plant_robot_file;              // --plant-robot: simulate this robot, control with --robot's
+  std::optional<double> influence_range_m;   // unset: the robot's (default_run_options)
   std::optional<double> repulsion_gain;
   std::vector<std::string> params;  // --param NAME=VALUE
   void add_to(CLI::App& command);

@@ -16,6 +16,7 @@ struct VerifyOptions {
   MapOptions map_flags;  // --start/--goal/--bounds, band and SDF flags, for every MAP
   FdiFlags fdi;          // --fdi-threshold, --fdi-debounce, --sensor-noise
   std::string faults = "all";
+  std::vector<FaultSet> fault_sets;  // given as values (Python); empty: `faults` is parsed
   std::string planner = "fuzzy";
   std::string junit;
   std::string robot_file;
@@ -26,7 +27,7 @@ struct VerifyOptions {
   int jobs = 1;
   std::uint64_t seed = 1;
   std::optional<double> integration_step_s;  // unset: follow the robot
-  std::optional<double> max_sim_time_s;  // unset: each map's time_limit_s, else kDefaultMaxSimTime_s
+  std::optional<double> max_sim_time_s;      // unset: each map's time_limit_s, else kDefaultMaxSimTime_s
 };
 
 struct VerifyReport {

@@ -18,11 +18,11 @@
 
 #include <fmt/format.h>
 
+#include "faultnav/core/error.hpp"
 #include "faultnav/ompl/fuzzy_planner.hpp"
 #include "faultnav/ompl/hybrid_planner.hpp"
 #include "faultnav/ompl/ompl_problem.hpp"
 #include "faultnav/ompl/planner_benchmark.hpp"
-#include "faultnav/core/error.hpp"
 #include "test_support.hpp"
 
 namespace faultnav {
@@ -403,16 +403,16 @@ TEST(ControllerParameters, ScalingFollowsEachFieldsUnitKind) {
   const RobotScale scale{2.0, 0.5};
   const ControllerParameters reference;
   const ControllerParameters s = scaled(reference, scale);
-  EXPECT_DOUBLE_EQ(s.influence_range_m, 2.0 * reference.influence_range_m);               // length
-  EXPECT_DOUBLE_EQ(s.max_speed_mps, 0.5 * reference.max_speed_mps);                       // speed
-  EXPECT_DOUBLE_EQ(s.look_ahead_time_s, 4.0 * reference.look_ahead_time_s);               // time
-  EXPECT_DOUBLE_EQ(s.heading_gain_per_s, 0.25 * reference.heading_gain_per_s);            // rate
+  EXPECT_DOUBLE_EQ(s.influence_range_m, 2.0 * reference.influence_range_m);     // length
+  EXPECT_DOUBLE_EQ(s.max_speed_mps, 0.5 * reference.max_speed_mps);             // speed
+  EXPECT_DOUBLE_EQ(s.look_ahead_time_s, 4.0 * reference.look_ahead_time_s);     // time
+  EXPECT_DOUBLE_EQ(s.heading_gain_per_s, 0.25 * reference.heading_gain_per_s);  // rate
   EXPECT_DOUBLE_EQ(s.segment_stop_deceleration_mps2, 0.125 * reference.segment_stop_deceleration_mps2);
-  EXPECT_EQ(s.escape_steps, 4 * reference.escape_steps);                                   // control periods
-  EXPECT_DOUBLE_EQ(s.frontal_angle_rad, reference.frontal_angle_rad);                     // angle
-  EXPECT_DOUBLE_EQ(s.speed_margin, reference.speed_margin);                               // fraction
-  EXPECT_DOUBLE_EQ(s.repulsion_gain, reference.repulsion_gain);                           // factor
-  EXPECT_EQ(scaled(reference, RobotScale{0.01, 1.0}).escape_steps, 1);                    // at least one period
+  EXPECT_EQ(s.escape_steps, 4 * reference.escape_steps);                // control periods
+  EXPECT_DOUBLE_EQ(s.frontal_angle_rad, reference.frontal_angle_rad);   // angle
+  EXPECT_DOUBLE_EQ(s.speed_margin, reference.speed_margin);             // fraction
+  EXPECT_DOUBLE_EQ(s.repulsion_gain, reference.repulsion_gain);         // factor
+  EXPECT_EQ(scaled(reference, RobotScale{0.01, 1.0}).escape_steps, 1);  // at least one period
 }
 
 TEST(FuzzyPlanner, SetParamRefusesBadValues) {

@@ -35,7 +35,9 @@ bool ParameterRange::contains(double value) const {
 }
 
 std::string ParameterRange::to_string() const {
-  const auto bound = [](double v) { return std::isinf(v) ? std::string(v > 0 ? "inf" : "-inf") : fmt::format("{}", v); };
+  const auto bound = [](double v) {
+    return std::isinf(v) ? std::string(v > 0 ? "inf" : "-inf") : fmt::format("{}", v);
+  };
   return fmt::format("{}{}, {}{}", lowest_open ? '(' : '[', bound(lowest), bound(highest), highest_open ? ')' : ']');
 }
 

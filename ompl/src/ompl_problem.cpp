@@ -166,9 +166,19 @@ const std::array<Parameter<KinodynamicSettings>, 5> kKinodynamicTable{{
     {"propagation_step_s", "", UnitKind::time, parameter_ranges::positive, "",
      "the control planners' propagation step (the closed loop's control period)", FAULTNAV_FIELD(propagation_step_s),
      false},
-    {"min_control_steps", "", UnitKind::count, {1.0, 1e6}, "", "fewest propagation steps a control is held",
+    {"min_control_steps",
+     "",
+     UnitKind::count,
+     {1.0, 1e6},
+     "",
+     "fewest propagation steps a control is held",
      FAULTNAV_FIELD(min_control_steps)},
-    {"max_control_steps", "", UnitKind::count, {1.0, 1e6}, "", "most propagation steps a control is held",
+    {"max_control_steps",
+     "",
+     UnitKind::count,
+     {1.0, 1e6},
+     "",
+     "most propagation steps a control is held",
      FAULTNAV_FIELD(max_control_steps)},
     {"max_integration_step_s", "", UnitKind::time, parameter_ranges::non_negative, "",
      "RK4 sub-step of the propagator; 0: follow the robot", FAULTNAV_FIELD(max_integration_step_s), false},
@@ -180,13 +190,15 @@ const std::array<Parameter<KinodynamicSettings>, 5> kKinodynamicTable{{
 
 }  // namespace
 
-span<const Parameter<KinodynamicSettings>> kinodynamic_settings_table() { return kKinodynamicTable; }
+span<const Parameter<KinodynamicSettings>> kinodynamic_settings_table() {
+  return kKinodynamicTable;
+}
 
 void validate(const KinodynamicSettings& settings, std::string_view source) {
   check_parameters(kinodynamic_settings_table(), settings, source);
   if (settings.max_control_steps < settings.min_control_steps) {
-    throw Error(fmt::format("{}: fields 'min_control_steps' ({}) and 'max_control_steps' ({}) need min <= max",
-                            source, settings.min_control_steps, settings.max_control_steps));
+    throw Error(fmt::format("{}: fields 'min_control_steps' ({}) and 'max_control_steps' ({}) need min <= max", source,
+                            settings.min_control_steps, settings.max_control_steps));
   }
 }
 

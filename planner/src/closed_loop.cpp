@@ -6,9 +6,9 @@
 #include <limits>
 #include <vector>
 
-#include "faultnav/planner/mission_runner.hpp"
 #include "faultnav/core/error.hpp"
 #include "faultnav/core/field_checks.hpp"
+#include "faultnav/planner/mission_runner.hpp"
 
 namespace faultnav {
 

@@ -36,8 +36,7 @@ const std::array<Parameter<ControllerParameters>, 27> kTable{{
     {"segment_turn_slowdown_per_rad", "segment_turn_slowdown", UnitKind::factor, non_negative, "0.0:0.5:3.0",
      "on a route segment, this x |heading error| off the speed", FAULTNAV_FIELD(segment_turn_slowdown_per_rad)},
     {"segment_slowest_speed_fraction", "segment_slowest_speed_fraction", UnitKind::fraction, closed_fraction,
-     "0.05:0.05:0.5", "on a route segment the speed stays above this",
-     FAULTNAV_FIELD(segment_slowest_speed_fraction)},
+     "0.05:0.05:0.5", "on a route segment the speed stays above this", FAULTNAV_FIELD(segment_slowest_speed_fraction)},
     {"closing_cosine_threshold", "closing_cosine_threshold", UnitKind::fraction, closed_fraction, "0.0:0.05:0.5",
      "the closing-speed limit acts on obstacles with a bearing cosine above this",
      FAULTNAV_FIELD(closing_cosine_threshold)},
@@ -59,12 +58,17 @@ const std::array<Parameter<ControllerParameters>, 27> kTable{{
      FAULTNAV_FIELD(look_ahead_time_s)},
     {"frontal_angle_rad", "frontal_angle", UnitKind::angle, positive, "0.4:0.2:1.6",
      "an obstacle within +- this of the drive direction is in front", FAULTNAV_FIELD(frontal_angle_rad)},
-    {"frontal_range_m", "frontal_range", UnitKind::length, non_negative, "0.5:0.25:2.0",
-     "and within this distance", FAULTNAV_FIELD(frontal_range_m)},
+    {"frontal_range_m", "frontal_range", UnitKind::length, non_negative, "0.5:0.25:2.0", "and within this distance",
+     FAULTNAV_FIELD(frontal_range_m)},
     {"frontal_minimum", "frontal_minimum", UnitKind::factor, non_negative, "0.0:0.1:1.0",
      "the obstacle controller's least output for an obstacle in front", FAULTNAV_FIELD(frontal_minimum)},
-    {"escape_steps", "escape_steps", UnitKind::periods, {1.0, 100000.0}, "",
-     "control periods an escape manoeuvre lasts", FAULTNAV_FIELD(escape_steps)},
+    {"escape_steps",
+     "escape_steps",
+     UnitKind::periods,
+     {1.0, 100000.0},
+     "",
+     "control periods an escape manoeuvre lasts",
+     FAULTNAV_FIELD(escape_steps)},
     {"escape_speed_fraction", "escape_speed_fraction", UnitKind::fraction, positive, "0.1:0.1:1.0",
      "of the top speed and yaw rate, while escaping", FAULTNAV_FIELD(escape_speed_fraction)},
     {"align_angle_rad", "align_angle", UnitKind::angle, positive, "0.2:0.1:1.5",
@@ -83,7 +87,9 @@ const std::array<Parameter<ControllerParameters>, 27> kTable{{
 
 }  // namespace
 
-span<const Parameter<ControllerParameters>> controller_parameter_table() { return kTable; }
+span<const Parameter<ControllerParameters>> controller_parameter_table() {
+  return kTable;
+}
 
 void validate(const ControllerParameters& p, std::string_view source) {
   check_parameters(controller_parameter_table(), p, source);

@@ -19,7 +19,9 @@ namespace {
 #define FAULTNAV_FIELD(path) FAULTNAV_PARAMETER_FIELD(RunOptions, path)
 
 // An explicit time limit is the limit: setting it stops it growing to fit the mission.
-double get_max_sim_time(const RunOptions& o) { return o.max_sim_time_s; }
+double get_max_sim_time(const RunOptions& o) {
+  return o.max_sim_time_s;
+}
 void set_max_sim_time(RunOptions& o, double v) {
   o.max_sim_time_s = v;
   o.time_limit_fits_mission = false;
@@ -60,7 +62,9 @@ const std::array<Parameter<RunOptions>, 11> kRunTable{{
 
 }  // namespace
 
-span<const Parameter<RunOptions>> run_parameter_table() { return kRunTable; }
+span<const Parameter<RunOptions>> run_parameter_table() {
+  return kRunTable;
+}
 
 void validate(const RunOptions& o, std::string_view source) {
   validate(o.controller, source);

@@ -424,10 +424,14 @@ def _step(value: Optional[float]) -> Optional[float]:
         raise Error(f"integration_step_s: expected a number of seconds, got {value!r}") from e
 
 
-def _fault_list(faults: Union[str, Iterable[Union[str, FaultSet]]]) -> str:
+def _fault_list(faults: Union[str, Iterable[Union[str, FaultSet]]]) -> list:
+    """ "all" (the 11 controllable sets), "none,1,24" or a list of fault sets, as FaultSet values."""
     if isinstance(faults, str):
-        return faults
-    return ",".join(str(f) for f in faults)
+        faults = CONTROLLABLE_FAULT_SETS if faults == "all" else faults.split(",")
+    sets = [_fault_set(f.strip() if isinstance(f, str) else f, "faults") for f in faults]
+    if not sets:
+        raise Error("faults: names no fault set")
+    return sets
 
 
 def _positive_int(value: int, name: str, top: int) -> int:

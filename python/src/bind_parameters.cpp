@@ -56,7 +56,8 @@ struct StructTable {
   }
   [[nodiscard]] py::dict to_dict(const Struct& s) const {
     py::dict d;
-    for (const Parameter<Struct>& e : table) d[py::str(attribute_name(e.name, prefix))] = value_object(e.kind, e.get(s));
+    for (const Parameter<Struct>& e : table)
+      d[py::str(attribute_name(e.name, prefix))] = value_object(e.kind, e.get(s));
     return d;
   }
   [[nodiscard]] py::list describe() const {
@@ -93,10 +94,10 @@ py::class_<Struct> bind_table_struct(py::module_& m, const StructTable<Struct>& 
           "to_dict", [t](const Struct& s) -> py::dict { return t.to_dict(s); }, "Every table value, by attribute name")
       .def_static(
           "parameters", [t]() -> py::list { return t.describe(); },
-                  "Each attribute's name, OMPL name, unit kind, range, scaling and meaning (docs/parameters.md)")
+          "Each attribute's name, OMPL name, unit kind, range, scaling and meaning (docs/parameters.md)")
       .def(
           "validate", [t](const Struct& s) -> void { validate(s, t.class_name); },
-           "Raises faultnav.Error naming the field when one is out of range or two disagree")
+          "Raises faultnav.Error naming the field when one is out of range or two disagree")
       .def("copy", [](const Struct& s) -> Struct { return s; })
       .def("__copy__", [](const Struct& s) -> Struct { return s; })
       .def(
@@ -131,7 +132,8 @@ void bind_run_options(py::module_& m) {
       .def_static(
           "for_scene",
           [](const Scene& scene) { return run_options_for(scene.scenario, default_run_options(scene.robot)); },
-          py::arg("scene"), "The scene's robot's defaults (default_run_options), with its goal tolerance and time limit");
+          py::arg("scene"),
+          "The scene's robot's defaults (default_run_options), with its goal tolerance and time limit");
   m.def("default_run_options", &default_run_options, py::arg("robot"),
         "RunOptions() scaled to the robot: the controller's distances and times, the FDI sized to its motors");
   m.def(

@@ -159,16 +159,16 @@ void bind_verify(py::module_& m) {
   m.def(
       "verify",
       [](const std::vector<std::string>& maps, const ScenarioOverrides& overrides, const std::string& robot,
-         const std::string& faults, const std::string& planner, int jobs, std::uint64_t seed, std::optional<double> max_sim_time_s,
-         const std::string& rules, const std::string& junit, bool progress, const std::string& plant_robot,
-         std::optional<double> integration_step_s) {
+         const std::vector<FaultSet>& faults, const std::string& planner, int jobs, std::uint64_t seed,
+         std::optional<double> max_sim_time_s, const std::string& rules, const std::string& junit, bool progress,
+         const std::string& plant_robot, std::optional<double> integration_step_s) {
         cli::VerifyOptions o;
         o.plant_robot_file = plant_robot;
         o.integration_step_s = integration_step_s;
         o.maps = maps;
         o.map_flags = map_options(overrides, robot);
         o.robot_file = robot;
-        o.faults = faults;
+        o.fault_sets = faults;
         o.planner = planner;
         o.jobs = jobs;
         o.seed = seed;
@@ -185,23 +185,21 @@ void bind_verify(py::module_& m) {
         return to_python(report.cases);
       },
       py::arg("maps"), py::arg("overrides"), py::arg("robot"), py::arg("faults"), py::arg("planner"), py::arg("jobs"),
-      py::arg("seed"),
-      py::arg("max_time_s"), py::arg("rules"), py::arg("junit"), py::arg("progress"), py::arg("plant_robot"),
-      py::arg("integration_step_s"));
+      py::arg("seed"), py::arg("max_time_s"), py::arg("rules"), py::arg("junit"), py::arg("progress"),
+      py::arg("plant_robot"), py::arg("integration_step_s"));
 }
 
 void bind_bench(py::module_& m) {
   m.def(
       "bench",
       [](const std::vector<std::string>& maps, const ScenarioOverrides& overrides, const std::string& robot,
-         const std::string& planners,
-         const std::string& faults, int runs, double time_s, double memory_mb, int jobs, const std::string& out,
-         const std::string& shard, std::uint64_t seed, bool progress) {
+         const std::string& planners, const std::vector<FaultSet>& faults, int runs, double time_s, double memory_mb,
+         int jobs, const std::string& out, const std::string& shard, std::uint64_t seed, bool progress) {
         cli::BenchOptions o;
         o.maps = maps;
         o.map_flags = map_options(overrides, robot);
         o.planners = planners;
-        o.faults = faults;
+        o.fault_sets = faults;
         o.runs = runs;
         o.time_s = time_s;
         o.memory_mb = memory_mb;
@@ -218,8 +216,9 @@ void bind_bench(py::module_& m) {
         }
         return to_python(summary);
       },
-      py::arg("maps"), py::arg("overrides"), py::arg("robot"), py::arg("planners"), py::arg("faults"), py::arg("runs"), py::arg("time_s"),
-      py::arg("memory_mb"), py::arg("jobs"), py::arg("out"), py::arg("shard"), py::arg("seed"), py::arg("progress"));
+      py::arg("maps"), py::arg("overrides"), py::arg("robot"), py::arg("planners"), py::arg("faults"), py::arg("runs"),
+      py::arg("time_s"), py::arg("memory_mb"), py::arg("jobs"), py::arg("out"), py::arg("shard"), py::arg("seed"),
+      py::arg("progress"));
   m.attr("DEFAULT_BENCH_PLANNERS") = cli::kDefaultPlanners;
 }
 

@@ -143,11 +143,9 @@ void bind_world(py::module_& m) {
                              [](const CollisionWorld& w) {
                                return py::make_tuple(w.band().min_obstacle_height_m, w.band().max_obstacle_height_m);
                              })
-      .def(
-          "obstacle_polygons",
-          &obstacle_polygons,
-          "The obstacles' slices through the height band as convex (k, 2) vertex arrays (k = 2: a wall "
-          "face seen edge-on), the pieces the queries use: what to draw")
+      .def("obstacle_polygons", &obstacle_polygons,
+           "The obstacles' slices through the height band as convex (k, 2) vertex arrays (k = 2: a wall "
+           "face seen edge-on), the pieces the queries use: what to draw")
       .def_property_readonly("obstacle_names", [](const CollisionWorld& w) {
         std::vector<std::string> names;
         for (const auto& o : w.obstacles()) names.push_back(o.name);

@@ -46,7 +46,8 @@ def test_verify_map_options_apply_to_every_map():
     "args, kwargs, message",
     [
         (("/nonexistent.yaml",), {}, "/nonexistent.yaml"),
-        ((PAPER,), {"faults": "9"}, "--faults"),
+        ((PAPER,), {"faults": "9"}, "faults"),
+        ((PAPER,), {"faults": []}, "faults: names no fault set"),
         ((PAPER,), {"planner": "rrt"}, "planner"),
         ((PAPER,), {"jobs": 0}, "jobs"),
         ((PAPER,), {"max_time_s": 0}, "max_time_s"),

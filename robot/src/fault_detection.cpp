@@ -22,17 +22,26 @@ const std::array<Parameter<FdiParameters>, 4> kFdiTable{{
      "sigma of the simulated current sensor [A]", FAULTNAV_FIELD(current_noise_std_A)},
     {"fdi.residual_threshold_Nm", "fdi_threshold", UnitKind::torque, parameter_ranges::positive, "0.5:0.5:5",
      "r*: a wheel whose residual reaches this is a fault candidate [N m]", FAULTNAV_FIELD(residual_threshold_Nm)},
-    {"fdi.debounce_samples", "fdi_debounce", UnitKind::count, {1.0, 10000.0}, "1:1:10",
-     "consecutive samples over r* before a fault is reported", FAULTNAV_FIELD(debounce_samples)},
+    {"fdi.debounce_samples",
+     "fdi_debounce",
+     UnitKind::count,
+     {1.0, 10000.0},
+     "1:1:10",
+     "consecutive samples over r* before a fault is reported",
+     FAULTNAV_FIELD(debounce_samples)},
 }};
 
 #undef FAULTNAV_FIELD
 
 }  // namespace
 
-span<const Parameter<FdiParameters>> fdi_parameter_table() { return kFdiTable; }
+span<const Parameter<FdiParameters>> fdi_parameter_table() {
+  return kFdiTable;
+}
 
-void validate(const FdiParameters& p, std::string_view source) { check_parameters(fdi_parameter_table(), p, source); }
+void validate(const FdiParameters& p, std::string_view source) {
+  check_parameters(fdi_parameter_table(), p, source);
+}
 
 namespace {
 void require_torque_constant(double torque_constant_NmA) {

@@ -18,8 +18,8 @@ void validate(const ScenarioOverrides& o, std::string_view source) {
   }
   if (o.bounds) {
     const Bounds2& b = *o.bounds;
-    const bool finite = std::isfinite(b.x_min_m) && std::isfinite(b.y_min_m) && std::isfinite(b.x_max_m) &&
-                        std::isfinite(b.y_max_m);
+    const bool finite =
+        std::isfinite(b.x_min_m) && std::isfinite(b.y_min_m) && std::isfinite(b.x_max_m) && std::isfinite(b.y_max_m);
     if (!finite || !(b.x_max_m > b.x_min_m && b.y_max_m > b.y_min_m)) {
       throw Error(fmt::format("{}: bounds need finite x_min < x_max and y_min < y_max, got ({}, {}, {}, {})", source,
                               b.x_min_m, b.y_min_m, b.x_max_m, b.y_max_m));

@@ -49,12 +49,12 @@ struct ParameterRange {
 //! The ranges most fields have.
 namespace parameter_ranges {
 inline constexpr double kUnbounded = std::numeric_limits<double>::infinity();
-inline constexpr ParameterRange positive{0.0, kUnbounded, true, true};         //!< (0, inf)
-inline constexpr ParameterRange non_negative{0.0, kUnbounded, false, true};    //!< [0, inf)
-inline constexpr ParameterRange unit_fraction{0.0, 1.0, true, false};          //!< (0, 1]
-inline constexpr ParameterRange closed_fraction{0.0, 1.0, false, false};       //!< [0, 1]
-inline constexpr ParameterRange at_least_one{1.0, kUnbounded, false, true};    //!< [1, inf)
-inline constexpr ParameterRange switch_values{0.0, 1.0, false, false};         //!< a flag: 0 or 1
+inline constexpr ParameterRange positive{0.0, kUnbounded, true, true};       //!< (0, inf)
+inline constexpr ParameterRange non_negative{0.0, kUnbounded, false, true};  //!< [0, inf)
+inline constexpr ParameterRange unit_fraction{0.0, 1.0, true, false};        //!< (0, 1]
+inline constexpr ParameterRange closed_fraction{0.0, 1.0, false, false};     //!< [0, 1]
+inline constexpr ParameterRange at_least_one{1.0, kUnbounded, false, true};  //!< [1, inf)
+inline constexpr ParameterRange switch_values{0.0, 1.0, false, false};       //!< a flag: 0 or 1
 }  // namespace parameter_ranges
 
 //! One field of `Struct`: read and written through `get` and `set` (a count is stored as an
@@ -74,8 +74,8 @@ struct Parameter {
 };
 
 //! The `get` and `set` of a Parameter<Struct> for the field at `path` (a member, or a nested one).
-#define FAULTNAV_PARAMETER_FIELD(Struct, path)                            \
-  [](const Struct& p) { return static_cast<double>(p.path); },          \
+#define FAULTNAV_PARAMETER_FIELD(Struct, path)                 \
+  [](const Struct& p) { return static_cast<double>(p.path); }, \
       [](Struct& p, double v) { p.path = static_cast<decltype(p.path)>(v); }
 
 //! Whether `value` is allowed: finite, in the range, and whole for a count, periods or a flag.

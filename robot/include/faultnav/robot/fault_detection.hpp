@@ -31,7 +31,9 @@ constexpr bool operator==(const FdiParameters& a, const FdiParameters& b) {
   return a.torque_noise_std_Nm == b.torque_noise_std_Nm && a.current_noise_std_A == b.current_noise_std_A &&
          a.residual_threshold_Nm == b.residual_threshold_Nm && a.debounce_samples == b.debounce_samples;
 }
-constexpr bool operator!=(const FdiParameters& a, const FdiParameters& b) { return !(a == b); }
+constexpr bool operator!=(const FdiParameters& a, const FdiParameters& b) {
+  return !(a == b);
+}
 
 //! FdiParameters described once: what validate() and the fuzzy planner's OMPL parameters read.
 [[nodiscard]] span<const Parameter<FdiParameters>> fdi_parameter_table();
@@ -88,7 +90,9 @@ struct FaultEvent {
 constexpr bool operator==(const FaultEvent& a, const FaultEvent& b) {
   return a.time_s == b.time_s && a.wheels == b.wheels;
 }
-constexpr bool operator!=(const FaultEvent& a, const FaultEvent& b) { return !(a == b); }
+constexpr bool operator!=(const FaultEvent& a, const FaultEvent& b) {
+  return !(a == b);
+}
 
 //! The wheels that have actually failed at time t.
 [[nodiscard]] FaultSet faults_at(FaultSet initial, const std::vector<FaultEvent>& events, double time_s);
