@@ -142,6 +142,7 @@ void run_case(VerifyCase& c, const LoadedVerifyMap& map, const FuzzyRuleBases& r
   }
   o.seed = options.seed;
   options.fdi.apply(o.fdi);  // the flags over the robot's defaults
+  for (const auto& assignment : options.params) set_parameter(settings, assignment, "--param");
   o.plant_model = plant;
   o.integration_step_s = options.integration_step_s.value_or(0.0);  // checked in run_verify
   const Mission& mission = map.scenario.missions[c.mission];
@@ -207,6 +208,10 @@ VerifyReport verify_maps(const VerifyOptions& options) {
   const FuzzyRuleBases rules = load_rules(options.rules_dir);
   FdiParameters checked;
   options.fdi.apply(checked);  // a bad flag fails before any map loads
+  RunSettings checked_settings;
+  for (const auto& assignment : options.params) set_parameter(checked_settings, assignment, "--param");
+  validate(checked_settings.run, "--param");
+  validate(checked_settings.hybrid, "--param");
   const std::shared_ptr<const MecanumModel> plant = plant_model(options.plant_robot_file);
   std::vector<LoadedVerifyMap> maps;
   std::vector<VerifyCase> cases;
@@ -331,6 +336,7 @@ void add_verify_commands(CLI::App& app, CommandRunner& runner) {
   verify->add_option("--rules", options->rules_dir, "Directory with the .fis rule bases");
   verify->add_option("--seed", options->seed, "Sensor-noise seed")->check(non_negative_integer());
   options->fdi.add_to(*verify);
+  add_param_option(*verify, options->params);
   add_plant_robot_option(*verify, options->plant_robot_file);
   add_integration_step_option(*verify, options->integration_step_s);
   verify->add_option(

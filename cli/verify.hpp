@@ -28,6 +28,7 @@ struct VerifyOptions {
   std::uint64_t seed = 1;
   std::optional<double> integration_step_s;  // unset: follow the robot
   std::optional<double> max_sim_time_s;      // unset: each map's time_limit_s, else kDefaultMaxSimTime_s
+  std::vector<std::string> params;           // --param NAME=VALUE, over each map's robot's defaults
 };
 
 struct VerifyReport {

@@ -70,6 +70,24 @@ TEST(CliParams, ParamSetsAValueOverTheFlags) {
   EXPECT_EQ(known["path_length_m"], run_json("run " + map + " --faults 24 --no-fdi")["path_length_m"]);
 }
 
+TEST(CliParams, VerifySetsParamsOnEveryCase) {
+  const std::string map = source_path("maps/paper.yaml");
+  const auto cases = [&](const std::string& extra) {
+    const CommandResult r = run_cli("verify " + map + " --faults 24 --json --quiet " + extra);
+    EXPECT_EQ(r.exit_code, 0) << r.out;
+    return nlohmann::json::parse(r.out.substr(r.out.find('[')));
+  };
+  const auto base = cases("");
+  const auto wider = cases("--param influence_range=1.2");
+  ASSERT_EQ(base.size(), 1U);
+  ASSERT_EQ(wider.size(), 1U);
+  EXPECT_TRUE(wider[0]["passed"].get<bool>());
+  EXPECT_NE(base[0]["path_length_m"], wider[0]["path_length_m"]);
+  const CommandResult bad = run_cli("verify " + map + " --faults 24 --param use_fdi=2");
+  EXPECT_EQ(bad.exit_code, 2) << bad.out;
+  EXPECT_NE(bad.out.find("--param: use_fdi must be true or false"), std::string::npos) << bad.out;
+}
+
 TEST(CliParams, BadParamsExitTwoNamingTheParameter) {
   const std::string map = source_path("maps/paper.yaml");
   for (const auto& [args, message] :

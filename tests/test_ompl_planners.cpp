@@ -248,6 +248,17 @@ Struct with_value(const Parameter<Struct>& e, double value) {
   return s;
 }
 
+// Whether validate() accepts `s`.
+template <typename Struct>
+bool validates(const Struct& s) {
+  try {
+    validate(s, "test");
+  } catch (const Error&) {
+    return false;
+  }
+  return true;
+}
+
 // Every entry's ends accepted and beyond refused, by validate() and setParam alike; an accepted
 // value is the one the planner then holds. `prepare` sets up a struct for the value (relations).
 template <typename Struct, typename Prepare, typename Held>
@@ -256,13 +267,7 @@ void expect_table_checked(span<const Parameter<Struct>> table, FuzzyPlanner& pla
     SCOPED_TRACE(std::string(e.name));
     ASSERT_TRUE(planner.params().hasParam(std::string(e.ompl_name)));
     for (const auto& [value, accepted] : range_probes(e)) {
-      Struct s = prepare(e, value);
-      bool valid = true;
-      try {
-        validate(s, "test");
-      } catch (const Error&) {
-        valid = false;
-      }
+      const bool valid = validates(prepare(e, value));
       // A bool holds no value beyond a flag's range: setParam alone can refuse one.
       if (accepted || e.kind != UnitKind::flag) {
         EXPECT_EQ(valid, accepted) << "validate, " << value;
@@ -367,13 +372,7 @@ TEST(KinodynamicSettings, TableIsWhatValidateChecks) {
       k.min_control_steps = 1;
       k.max_control_steps = 1000000;
       e.set(k, whole ? std::max(value, 0.0) : value);  // unsigned: -1 is held as 0, refused alike
-      bool valid = true;
-      try {
-        validate(k, "test");
-      } catch (const Error&) {
-        valid = false;
-      }
-      EXPECT_EQ(valid, accepted) << value;
+      EXPECT_EQ(validates(k), accepted) << value;
     }
   }
   KinodynamicSettings inverted;
