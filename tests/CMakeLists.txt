@@ -116,7 +116,7 @@ faultnav_add_test(test_ompl
   LIBS faultnav::ompl fmt::fmt)
 # Random robots (label family): FAULTNAV_TEST_CASES robots, 200 by default.
 faultnav_add_test(test_random_robots SOURCES test_random_robots.cpp
-                  LIBS faultnav::scene faultnav::planner fmt::fmt Threads::Threads LABEL family)
+                  LIBS faultnav::scene faultnav::planner faultnav::ompl fmt::fmt Threads::Threads LABEL family)
 
 if(FAULTNAV_BUILD_CLI)
   find_package(nlohmann_json 3 REQUIRED)

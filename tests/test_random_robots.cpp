@@ -1,6 +1,8 @@
 // Random robots, as a property test: robots drawn from physically plausible ranges drive the
-// paper map scaled to their size under three drawn controllable fault sets with the FDI on. FAULTNAV_TEST_CASES sets
-// the number of robots (default 200) and FAULTNAV_TEST_SEED the seed, as in the other property tests.
+// paper map scaled to their size under three drawn controllable fault sets with the FDI on, with
+// the paper's controller alone and with the hybrid planner. FAULTNAV_TEST_CASES sets the number
+// of robots (default 200) and FAULTNAV_TEST_SEED the seed (the robots' and the route search's),
+// as in the other property tests.
 
 #include <fmt/format.h>
 #include <gtest/gtest.h>
@@ -12,6 +14,9 @@
 #include <thread>
 #include <vector>
 
+#include <ompl/util/RandomNumbers.h>
+
+#include "faultnav/ompl/hybrid_planner.hpp"
 #include "faultnav/planner/closed_loop.hpp"
 #include "faultnav/robot/robot_scale.hpp"
 #include "faultnav/scene/scenario.hpp"
@@ -89,7 +94,10 @@ std::string describe(const RobotParameters& r, FaultSet faults) {
                      r.wheel_friction_Nms, r.wheel_inertia_kgm2, faults.to_string());
 }
 
-void drive(const Draw& draw, const FuzzyRuleBases& rules, const std::filesystem::path& directory, Outcomes& out) {
+enum class Planner { fuzzy, hybrid };
+
+void drive(const Draw& draw, Planner planner, const FuzzyRuleBases& rules, const std::filesystem::path& directory,
+           Outcomes& out) {
   const RobotParameters& robot = draw.robot;
   const MecanumModel model(robot);
   const Scenario scenario = scaled_paper_map(robot_scale(robot).length, directory);
@@ -97,7 +105,11 @@ void drive(const Draw& draw, const FuzzyRuleBases& rules, const std::filesystem:
   RunOptions options = run_options_for(scenario, default_run_options(robot));
   options.record_trajectory = false;
   for (const FaultSet faults : draw.faults) {
-    const RunResult r = run_closed_loop(model, world, rules, scenario.missions[0], faults, {}, options);
+    const Mission& mission = scenario.missions[0];
+    const RunResult r =
+        planner == Planner::hybrid
+            ? run_hybrid(model, world, rules, mission, faults, {}, options, hybrid_options_for(robot)).run
+            : run_closed_loop(model, world, rules, mission, faults, {}, options);
     bool safe = r.collisions == 0 && r.boundary_violations == 0 && r.fdi.false_alarms == 0;
     for (const auto& d : r.fdi.detections) safe = safe && d.detection_time_s.has_value();
     ++out.runs;
@@ -109,28 +121,31 @@ void drive(const Draw& draw, const FuzzyRuleBases& rules, const std::filesystem:
   }
 }
 
-// Every run safe: no collision, no boundary violation, every failed wheel detected, no false
-// alarm. Reaching: measured 571 of 600 runs at the default seed (the misses are stuck runs, 25
-// of them with wheels 2 and 4 failed, listed in the output); the test holds the rate at 93 %.
-TEST(RandomRobots, EachDrivesTheScaledPaperMapSafelyUnderThreeFaultSets) {
+std::vector<Draw> draw_robots() {
   test::Random rnd(test::seed());
   const int robots = test::case_count(200);
   std::vector<Draw> draws;
   for (int k = 0; k < robots; ++k) {
     Draw d{draw_robot(rnd, k), {}};
-    ASSERT_NO_THROW(validate(d.robot, d.robot.name));
+    validate(d.robot, d.robot.name);
     for (auto& f : d.faults) f = FaultSet::parse(kFaultSets[static_cast<std::size_t>(rnd.integer(0, 9))]);
     draws.push_back(d);
   }
+  return draws;
+}
+
+// Every robot's three runs with `planner`, on two worker threads (each with its own robots'
+// worlds and results); the unsafe runs are test failures, the others not reached are printed.
+Outcomes drive_all(const std::vector<Draw>& draws, Planner planner) {
   const FuzzyRuleBases rules = FuzzyRuleBases::load_shipped();
   const auto directory = std::filesystem::temp_directory_path() / "faultnav_random_robots";
   std::filesystem::create_directories(directory);
-  // Two workers, each with its own robots' worlds and results.
   std::array<Outcomes, 2> outcomes;
   std::vector<std::thread> workers;
   for (std::size_t w = 0; w < outcomes.size(); ++w) {
     workers.emplace_back([&, w] {
-      for (std::size_t k = w; k < draws.size(); k += outcomes.size()) drive(draws[k], rules, directory, outcomes[w]);
+      for (std::size_t k = w; k < draws.size(); k += outcomes.size())
+        drive(draws[k], planner, rules, directory, outcomes[w]);
     });
   }
   for (auto& t : workers) t.join();
@@ -143,9 +158,27 @@ TEST(RandomRobots, EachDrivesTheScaledPaperMapSafelyUnderThreeFaultSets) {
   }
   for (const auto& u : all.unsafe) ADD_FAILURE() << u;
   for (const auto& n : all.not_reached) std::printf("not reached: %s\n", n.c_str());
-  std::printf("%d robots, %d runs: %d reached, %zu unsafe\n", robots, all.runs, all.reached, all.unsafe.size());
-  EXPECT_EQ(all.runs, 3 * robots);
+  std::printf("%zu robots, %d runs: %d reached, %zu unsafe\n", draws.size(), all.runs, all.reached, all.unsafe.size());
+  EXPECT_EQ(all.runs, static_cast<int>(3 * draws.size()));
+  return all;
+}
+
+// The paper's controller alone: every run safe (no collision, no boundary violation, every
+// failed wheel detected, no false alarm). It reaches 571 of 600 at the default seed (the misses
+// stop with no progress, 25 of them with wheels 2 and 4 failed); the test holds it at 93 %.
+TEST(RandomRobots, EachDrivesTheScaledPaperMapSafelyUnderThreeFaultSets) {
+  const Outcomes all = drive_all(draw_robots(), Planner::fuzzy);
   EXPECT_GE(all.reached, 0.93 * all.runs);
+}
+
+// The hybrid planner (routes for the reported faults, tracked under the same guard): every run
+// safe. It reaches 600 of 600 at the default seed and at seed 1, 599 at seeds 2 and 3 (each miss
+// a robot with wheels 2 and 3 failed, still driving at the 600 s limit); the test
+// holds it at 99 %.
+TEST(RandomRobots, TheHybridPlannerReachesTheGoalsSafely) {
+  ompl::RNG::setSeed(static_cast<std::uint_fast32_t>(test::seed()));  // the route search's draws
+  const Outcomes all = drive_all(draw_robots(), Planner::hybrid);
+  EXPECT_GE(all.reached, 0.99 * all.runs);
 }
 
 }  // namespace
