@@ -94,6 +94,20 @@ std::string describe(const RobotParameters& r, FaultSet faults) {
                      r.wheel_friction_Nms, r.wheel_inertia_kgm2, faults.to_string());
 }
 
+// The robot as a robot file beside the scaled maps, so that a miss can be rerun with the CLI.
+std::filesystem::path write_robot_file(const RobotParameters& r, const std::filesystem::path& directory) {
+  const auto path = directory / (r.name + ".yaml");
+  std::ofstream(path) << fmt::format(
+      "name: {}\nfootprint_length_m: {:.17g}\nfootprint_width_m: {:.17g}\nfootprint_height_m: {:.17g}\n"
+      "wheel_radius_m: {:.17g}\nhalf_track_m: {:.17g}\nhalf_wheelbase_m: {:.17g}\nmass_kg: {:.17g}\n"
+      "yaw_inertia_kgm2: {:.17g}\nwheel_inertia_kgm2: {:.17g}\nwheel_friction_Nms: {:.17g}\n"
+      "max_wheel_torque_Nm: {:.17g}\nmax_wheel_speed_radps: {:.17g}\ntorque_constant_NmA: {:.17g}\n",
+      r.name, r.footprint_length_m, r.footprint_width_m, r.footprint_height_m, r.wheel_radius_m, r.half_track_m,
+      r.half_wheelbase_m, r.mass_kg, r.yaw_inertia_kgm2, r.wheel_inertia_kgm2, r.wheel_friction_Nms,
+      r.max_wheel_torque_Nm, r.max_wheel_speed_radps, r.torque_constant_NmA);
+  return path;
+}
+
 enum class Planner { fuzzy, hybrid };
 
 void drive(const Draw& draw, Planner planner, const FuzzyRuleBases& rules, const std::filesystem::path& directory,
@@ -117,7 +131,11 @@ void drive(const Draw& draw, Planner planner, const FuzzyRuleBases& rules, const
     const std::string what = describe(robot, faults) + ": " + r.message;
     if (!safe)
       out.unsafe.push_back(fmt::format("{}; collisions {}, false alarms {}", what, r.collisions, r.fdi.false_alarms));
-    if (r.outcome != Outcome::reached) out.not_reached.push_back(what);
+    if (r.outcome != Outcome::reached) {
+      out.not_reached.push_back(fmt::format("{} (faultnav run {} --robot {} --faults {}{})", what,
+                                            scenario.source.string(), write_robot_file(robot, directory).string(),
+                                            faults.to_string(), planner == Planner::hybrid ? " --planner hybrid" : ""));
+    }
   }
 }
 
