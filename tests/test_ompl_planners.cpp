@@ -267,10 +267,11 @@ void expect_table_checked(span<const Parameter<Struct>> table, FuzzyPlanner& pla
     SCOPED_TRACE(std::string(e.name));
     ASSERT_TRUE(planner.params().hasParam(std::string(e.ompl_name)));
     for (const auto& [value, accepted] : range_probes(e)) {
-      const bool valid = validates(prepare(e, value));
-      // A bool holds no value beyond a flag's range: setParam alone can refuse one.
-      if (accepted || e.kind != UnitKind::flag) {
-        EXPECT_EQ(valid, accepted) << "validate, " << value;
+      // A bool holds no value beyond a flag's range, and an integer field no NaN: setParam alone
+      // can refuse those (storing NaN in an integer is undefined).
+      const bool whole = e.kind == UnitKind::count || e.kind == UnitKind::periods || e.kind == UnitKind::flag;
+      if (!(whole && std::isnan(value)) && (accepted || e.kind != UnitKind::flag)) {
+        EXPECT_EQ(validates(prepare(e, value)), accepted) << "validate, " << value;
       }
       EXPECT_EQ(planner.params().setParam(std::string(e.ompl_name), fmt::format("{}", value)), accepted)
           << "setParam, " << value;
