@@ -33,11 +33,11 @@ SafetyGuard::SafetyGuard(const MecanumModel& model, const CollisionWorld& world,
   separable_ = diagonal_xy_equal(m) && diagonal_xy_equal(d);
   linear_decay_per_s_ = d(0, 0) / m(0, 0);
   yaw_decay_per_s_ = d(2, 2) / m(2, 2);
-  // Every wheel at ±τ_max, each pushing every body axis its most, through |M⁻¹ J⁻ᵀ|; friction
-  // only slows the twist (D_b is diagonal and positive for a Mecanum base, as M_b is).
+  chassis_mass_share_ = model.parameters().mass_kg / m(0, 0);
+  // How much each wheel's torque can push each body axis, |M⁻¹ J⁻ᵀ|; friction only slows the
+  // twist (D_b is diagonal and positive for a Mecanum base, as M_b is).
   const Eigen::Matrix<double, 3, 4> force_map = model.inverse_jacobian().transpose();
   twist_change_per_torque_ = (model.body_mass_matrix().inverse() * force_map).cwiseAbs();
-  max_twist_change_ = twist_change_per_torque_ * WheelVector::Constant(model.parameters().max_wheel_torque_Nm);
   linear_mass_kg_ = std::min(model.body_mass_matrix()(0, 0), model.body_mass_matrix()(1, 1));
 }
 
@@ -94,6 +94,7 @@ bool SafetyGuard::at_rest(const Twist2& twist) const {
 bool SafetyGuard::coast_is_safe(RobotState state, double floor_m) const { return coast_is_safe(state, floor_m, 0.0); }
 
 bool SafetyGuard::coast_is_safe(RobotState state, double floor_m, double clearance_bound_m) const {
+  if (separable_) return closed_form_coast_is_safe(state, floor_m, clearance_bound_m);
   const WheelVector no_torque = WheelVector::Zero();
   // The predicted coast stops short of a longer real one by up to (stretch − 1) × its path.
   double extra_m = 0.0;
@@ -129,6 +130,97 @@ bool SafetyGuard::coast_is_safe(RobotState state, double floor_m, double clearan
   }
 }
 
+bool SafetyGuard::closed_form_coast_is_safe(const RobotState& start, double floor_m, double clearance_bound_m) const {
+  // With M_b and D_b separable (coast_reach_m), ω = ω₀e^{−bt} and the world-frame velocity V
+  // keeps |V₀|e^{−at} while it turns by (1 − κ) of the heading change (κ = m / M_l: the Coriolis
+  // force acts on the chassis, the wheels' inertia adds to M_l). The pose below takes V as not
+  // turning, which puts the position off by at most `turn` × the distance driven.
+  const double a = linear_decay_per_s_;
+  const double b = yaw_decay_per_s_;
+  const Twist2& v = start.twist;
+  const double cos_theta = std::cos(start.pose.theta_rad);
+  const double sin_theta = std::sin(start.pose.theta_rad);
+  const Eigen::Vector2d velocity(cos_theta * v.vx_mps - sin_theta * v.vy_mps, sin_theta * v.vx_mps + cos_theta * v.vy_mps);
+  const double linear_speed = velocity.norm();
+  const double yaw_speed = footprint_radius_m_ * std::abs(v.omega_radps);  // of the farthest footprint point
+  const double turn = std::abs(1.0 - chassis_mass_share_) * std::abs(v.omega_radps) / b;
+  // The real footprint is this far from the predicted one per metre driven: the stretch, the turn.
+  const double off_per_m = params_.coast_stretch - 1.0 + turn;
+  const double whole_m = linear_speed / a + yaw_speed / b;
+  const double slower_decay = std::min(a, b);
+  double t = 0.0;
+  for (int sample = 0; sample < kMostCoastSamples; ++sample) {
+    const double linear_left = std::exp(-a * t);
+    const double yaw_left = std::exp(-b * t);
+    const double driven_m = linear_speed * (1.0 - linear_left) / a + yaw_speed * (1.0 - yaw_left) / b;
+    const double speed_mps = linear_speed * linear_left + yaw_speed * yaw_left;
+    const Pose2 pose{start.pose.x_m + velocity.x() * (1.0 - linear_left) / a,
+                     start.pose.y_m + velocity.y() * (1.0 - linear_left) / a,
+                     start.pose.theta_rad + v.omega_radps * (1.0 - yaw_left) / b};
+    const double off_m = off_per_m * driven_m;
+    const double rest_m = params_.coast_stretch * (whole_m - driven_m);
+    double clearance = std::max(clearance_bound_m, world_->clearance_grid().footprint_clearance_lower_bound_m(pose));
+    if (clearance - off_m - rest_m >= floor_m) return true;
+    // At the start the caller's bound is often room enough to step from; after a step it is not.
+    if (sample > 0 || clearance - off_m <= floor_m) {
+      clearance = world_->clearance(pose);
+      if (clearance - off_m < floor_m) return false;
+      if (clearance - off_m - rest_m >= floor_m || speed_mps < params_.rest_speed_mps) return true;
+    }
+    if (t >= params_.longest_coast_s) return false;
+    // Not settled at the start: a coast along a wall is then most often settled at its end.
+    if (sample == 0 && end_misses_floor(start, velocity, whole_m * off_per_m, floor_m)) return false;
+    // Every pose until the footprint has moved `step_m` keeps the floor: the clearance falls by
+    // at most the distance moved, and the offset grows by off_per_m of it. The footprint's
+    // speed decays at least at the slower rate c, so it moves at most speed (1 − e^{−cΔt}) / c.
+    const double step_m = (clearance - off_m - floor_m) / (1.0 + off_per_m);
+    const double share = slower_decay * step_m / speed_mps;
+    if (share >= 1.0) return true;  // the rest of the coast is shorter than the step
+    t -= std::log1p(-share) / slower_decay;
+    clearance_bound_m = clearance - step_m;
+  }
+  return false;  // grazing: the floor is approached without being settled
+}
+
+bool SafetyGuard::end_misses_floor(const RobotState& start, const Eigen::Vector2d& velocity, double off_m,
+                                   double floor_m) const {
+  const Pose2 end{start.pose.x_m + velocity.x() / linear_decay_per_s_, start.pose.y_m + velocity.y() / linear_decay_per_s_,
+                  start.pose.theta_rad + start.twist.omega_radps / yaw_decay_per_s_};
+  return world_->clearance(end) - off_m < floor_m;
+}
+
+bool SafetyGuard::middle_coast_is_safe(const RobotState& state, const WheelVector& commanded, FaultSet believed_failed,
+                                       std::uint8_t may_fail, double period_s, double floor_m,
+                                       double clearance_m) const {
+  // One coast for every fault set at once: each wheel that may fail applies its torque or none,
+  // so each differs by at most half its torque from applying half of it. That middle motion, with
+  // the floor raised by how far any set's coast can end up from it: the twist differs by at most
+  // Δξ (the half torques for a period), which coasts at most reach(Δξ) farther, plus the position
+  // and heading gained meanwhile.
+  const int steps = std::max(1, static_cast<int>(std::ceil(period_s / model_->max_stable_step_s())));
+  const double h = period_s / steps;
+  WheelVector half_Nm = WheelVector::Zero();
+  WheelVector share = WheelVector::Ones();
+  for (int w = 0; w < 4; ++w) {
+    if (((may_fail >> w) & 1u) == 0) continue;
+    half_Nm[w] = 0.5 * std::min(std::abs(commanded[w]), model_->parameters().max_wheel_torque_Nm);
+    share[w] = 0.5;
+  }
+  RobotState next = state;
+  for (int k = 0; k < steps; ++k) {
+    const WheelVector applied = applied_torques(*model_, commanded, next.twist, believed_failed);
+    next = integrate_rk4(*model_, next, applied.cwiseProduct(share), h);
+  }
+  const Eigen::Vector3d change = period_s * (twist_change_per_torque_ * half_Nm);
+  const Twist2 delta{change.x(), change.y(), change.z()};
+  const double speed = std::hypot(next.twist.vx_mps, next.twist.vy_mps);
+  const double spread_m =
+      coast_reach_m(delta) +
+      0.5 * period_s * (std::hypot(delta.vx_mps, delta.vy_mps) + footprint_radius_m_ * delta.omega_radps) +
+      speed / linear_decay_per_s_ * (delta.omega_radps / yaw_decay_per_s_ + period_s * delta.omega_radps);
+  return coast_is_safe(next, floor_m + spread_m, clearance_m - footprint_displacement_m(state.pose, next.pose));
+}
+
 bool SafetyGuard::command_is_safe(const RobotState& state, const WheelVector& commanded, FaultSet believed_failed,
                                   double period_s, double clearance_m) const {
   const int steps = std::max(1, static_cast<int>(std::ceil(period_s / model_->max_stable_step_s())));
@@ -144,24 +236,9 @@ bool SafetyGuard::command_is_safe(const RobotState& state, const WheelVector& co
   for (int w = 0; w < 4; ++w) {
     if (!believed_failed.failed(w + 1) && commanded[w] != 0.0) may_fail |= static_cast<std::uint8_t>(1u << w);
   }
-  if (separable_ && may_fail != 0) {
-    // First the believed fault set with the floor raised by how far any other set's coast can
-    // end up from it: the twist differs by at most Δξ (dropped torques for a period), which
-    // coasts at most reach(Δξ) farther, plus the position and heading it gains meanwhile.
-    RobotState next = state;
-    for (int k = 0; k < steps; ++k) {
-      next = integrate_rk4(*model_, next, applied_torques(*model_, commanded, next.twist, believed_failed), h);
-    }
-    const Eigen::Vector3d change = period_s * max_twist_change_;
-    const Twist2 delta{change.x(), change.y(), change.z()};
-    const double speed = std::hypot(next.twist.vx_mps, next.twist.vy_mps);
-    const double spread_m =
-        coast_reach_m(delta) +
-        0.5 * period_s * (std::hypot(delta.vx_mps, delta.vy_mps) + footprint_radius_m_ * delta.omega_radps) +
-        speed / linear_decay_per_s_ * (delta.omega_radps / yaw_decay_per_s_ + period_s * delta.omega_radps);
-    if (coast_is_safe(next, floor_m + spread_m, clearance_m - footprint_displacement_m(state.pose, next.pose))) {
-      return true;
-    }
+  if (separable_ && may_fail != 0 &&
+      middle_coast_is_safe(state, commanded, believed_failed, may_fail, period_s, floor_m, clearance_m)) {
+    return true;
   }
   for (std::uint8_t extra = may_fail;; extra = static_cast<std::uint8_t>((extra - 1) & may_fail)) {
     const FaultSet failed = FaultSet::from_mask(static_cast<std::uint8_t>(believed_failed.mask() | extra));

@@ -10,6 +10,7 @@
 //! allocation would not. A wrong mass or friction lengthens the coast, which
 //! SafetyParameters::coast_stretch allows for (see `--plant-robot`).
 
+#include <cstdint>
 #include <string_view>
 
 #include "faultnav/collision/collision_world.hpp"
@@ -85,6 +86,16 @@ class SafetyGuard {
                                        double floor_m, double clearance_m) const;
   //! coast_is_safe, knowing the clearance at `state` is at least `clearance_bound_m`.
   [[nodiscard]] bool coast_is_safe(RobotState state, double floor_m, double clearance_bound_m) const;
+  //! coast_is_safe for a separable model, in closed form and sampled where the clearance last
+  //! measured runs out (no prediction steps).
+  [[nodiscard]] bool closed_form_coast_is_safe(const RobotState& start, double floor_m, double clearance_bound_m) const;
+  //! The closed-form coast's last pose is closer than `floor_m` + `off_m` to an obstacle.
+  [[nodiscard]] bool end_misses_floor(const RobotState& start, const Eigen::Vector2d& velocity, double off_m,
+                                      double floor_m) const;
+  //! command_is_safe for every fault set at once, by a bound (separable models); false is no verdict.
+  [[nodiscard]] bool middle_coast_is_safe(const RobotState& state, const WheelVector& commanded, FaultSet believed_failed,
+                                          std::uint8_t may_fail, double period_s, double floor_m,
+                                          double clearance_m) const;
   [[nodiscard]] double footprint_displacement_m(const Pose2& from, const Pose2& to) const;
 
   const MecanumModel* model_;
@@ -94,12 +105,13 @@ class SafetyGuard {
   double footprint_radius_m_;
   double decay_rate_per_s_;  // kinetic energy decays at least as e^{-2 μ t} while coasting
   Eigen::Matrix<double, 3, 4> twist_change_per_torque_ = Eigen::Matrix<double, 3, 4>::Zero();  // |M⁻¹ J⁻ᵀ|
-  Eigen::Vector3d max_twist_change_ = Eigen::Vector3d::Zero();  // per second, any torques, per body axis
   double linear_mass_kg_ = 0.0;
   double reach_weight_ = 0.0;  // wᵀ M⁻¹ w, w = (1, 1, R)
   bool separable_ = false;     // M_b, D_b diagonal, equal in x and y: |v| and ω decay apart
   double linear_decay_per_s_ = 0.0;
   double yaw_decay_per_s_ = 0.0;
+  double chassis_mass_share_ = 1.0;  // κ = m / M_l
+  static constexpr int kMostCoastSamples = 32;
 };
 
 }  // namespace faultnav
