@@ -33,7 +33,7 @@ faultnav_add_test(test_robot
   LIBS faultnav::robot)
 
 faultnav_add_test(test_collision
-  SOURCES test_collision_world.cpp test_clearance_grid.cpp test_loaders.cpp test_height_band.cpp
+  SOURCES test_collision_world.cpp test_clearance_grid.cpp test_local_clearance.cpp test_loaders.cpp test_height_band.cpp
           test_sdf_world.cpp test_sdf_gazebo.cpp
   LIBS faultnav::scene Threads::Threads sdformat12::sdformat12)
 

@@ -6,9 +6,9 @@
 #include <algorithm>
 #include <cmath>
 
+#include "faultnav/core/error.hpp"
 #include "faultnav/planner/safety_guard.hpp"
 #include "faultnav/robot/allocation.hpp"
-#include "faultnav/core/error.hpp"
 #include "test_support.hpp"
 
 namespace faultnav {
@@ -108,6 +108,52 @@ TEST(SafetyGuard, TheStretchCoversAPlantThatCoastsFarther) {
   const double stretched = closest_approach(SafetyParameters{}.coast_stretch);
   EXPECT_GT(stretched, 0.5 * SafetyParameters{}.margin_m);
   EXPECT_LT(closest_approach(1.0), stretched);
+}
+
+// The lowest clearance of a coast of `plant` from `s`, simulated finely for 12 s.
+double coast_min_clearance(const MecanumModel& plant, const CollisionWorld& world, RobotState s) {
+  double lowest = world.clearance(s.pose);
+  for (int k = 0; k < 2400; ++k) {
+    s = integrate_rk4(plant, s, WheelVector::Zero(), 0.005);
+    lowest = std::min(lowest, world.clearance(s.pose));
+  }
+  return lowest;
+}
+
+// coast_is_safe (in closed form for a Mecanum base) against finely simulated coasts: every coast
+// it passes keeps the floor, for the believed model and for a plant with 40 % less friction (it
+// coasts 1.67 times as far; the stretch allows 1.7); and it passes the coasts that stay clear
+// by the whole stretched path.
+TEST(SafetyGuard, ACoastItPassesKeepsTheFloor) {
+  const RobotParameters robot;
+  const MecanumModel model(robot);
+  RobotParameters slippery = robot;
+  slippery.wheel_friction_Nms *= 0.6;
+  const MecanumModel plant(slippery);
+  const CollisionWorld world = walled_world(robot);
+  const SafetyGuard guard(model, world, SafetyParameters{});
+  const double floor_m = SafetyParameters{}.margin_m;
+  test::Random random(5);
+  int passed = 0;
+  int refused = 0;
+  for (int i = 0; i < test::case_count(300); ++i) {
+    const RobotState s{{random.uniform(8.5, 11.3), random.uniform(4.0, 16.0), random.uniform(-3.2, 3.2)},
+                       {random.uniform(-1.5, 1.5), random.uniform(-1.5, 1.5), random.uniform(-2.0, 2.0)}};
+    if (world.clearance(s.pose) < floor_m) continue;
+    const bool safe = guard.coast_is_safe(s, floor_m);
+    const double believed_low = coast_min_clearance(model, world, s);
+    if (safe) {
+      ++passed;
+      EXPECT_GE(believed_low, floor_m) << "case " << i;
+      EXPECT_GE(coast_min_clearance(plant, world, s), floor_m) << "case " << i;
+    } else {
+      ++refused;
+      // The whole stretched path fits in the clearance: nothing can refuse it.
+      EXPECT_LT(world.clearance(s.pose) - guard.coast_reach_m(s.twist), floor_m) << "case " << i;
+    }
+  }
+  EXPECT_GT(passed, test::case_count(300) / 10);
+  EXPECT_GT(refused, test::case_count(300) / 10);
 }
 
 TEST(SafetyGuard, BadParametersAreRefused) {

@@ -23,6 +23,7 @@ namespace faultnav {
 namespace {
 
 constexpr double kInfinity = std::numeric_limits<double>::infinity();
+constexpr std::size_t kLinearGatherParts = 32;  // ground_polygons_near scans this many parts itself
 
 fcl::Transform3d planar_transform(double x, double y, double z, double yaw) {
   fcl::Transform3d tf = fcl::Transform3d::Identity();
@@ -123,6 +124,20 @@ bool contact_callback(fcl::CollisionObjectd* a, fcl::CollisionObjectd* b, void* 
   const auto& part = (*query->parts)[reinterpret_cast<std::uintptr_t>(other->getUserData())];
   query->contact = rectangle_polygon_separation(*query->footprint, part.polygon()).overlap;
   return query->contact;
+}
+
+struct GatherQuery {
+  const fcl::CollisionObjectd* region = nullptr;
+  const std::vector<PlanarPart>* parts = nullptr;
+  std::vector<span<const Eigen::Vector2d>> found;
+};
+
+// Broadphase callback that keeps every part whose box overlaps the region's, with no narrowphase.
+bool gather_callback(fcl::CollisionObjectd* a, fcl::CollisionObjectd* b, void* data) {
+  auto* query = static_cast<GatherQuery*>(data);
+  const fcl::CollisionObjectd* other = a == query->region ? b : a;
+  query->found.push_back((*query->parts)[reinterpret_cast<std::uintptr_t>(other->getUserData())].polygon());
+  return false;
 }
 
 std::shared_ptr<fcl::Boxd> aabb_box(const PlanarPart& part, fcl::Transform3d& at) {
@@ -275,6 +290,33 @@ std::vector<span<const Eigen::Vector2d>> CollisionWorld::ground_polygons() const
   out.reserve(impl_->parts.size());
   for (const PlanarPart& part : impl_->parts) out.push_back(part.polygon());
   return out;
+}
+
+std::vector<span<const Eigen::Vector2d>> CollisionWorld::ground_polygons_near(const Eigen::Vector2d& centre_m,
+                                                                              double radius_m) const {
+  if (impl_->parts.empty() || !(radius_m >= 0.0) || !centre_m.allFinite()) return {};
+  if (impl_->parts.size() <= kLinearGatherParts) {
+    // A few parts: their boxes directly, cheaper than building the query object.
+    std::vector<span<const Eigen::Vector2d>> found;
+    for (const PlanarPart& part : impl_->parts) {
+      Eigen::Vector2d lo = part.vertices[0];
+      Eigen::Vector2d hi = lo;
+      for (const auto& v : part.polygon()) {
+        lo = lo.cwiseMin(v);
+        hi = hi.cwiseMax(v);
+      }
+      if (((lo - centre_m).array() <= radius_m).all() && ((centre_m - hi).array() <= radius_m).all()) {
+        found.push_back(part.polygon());
+      }
+    }
+    return found;
+  }
+  // A box of side 2 radius_m at the centre, at the robot's height: the region as FCL sees it.
+  RobotObject region(fcl::Vector3d(2.0 * radius_m, 2.0 * radius_m, impl_->robot_sides.z()),
+                           Pose2{centre_m.x(), centre_m.y(), 0.0}, 1.0, 0.0);
+  GatherQuery query{&region, &impl_->parts, {}};
+  impl_->distance_manager.collide(&region, &query, gather_callback);
+  return std::move(query.found);
 }
 
 namespace {

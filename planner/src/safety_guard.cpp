@@ -5,8 +5,10 @@
 #include <cmath>
 #include <cstdint>
 #include <limits>
+#include <optional>
 
 #include "faultnav/collision/clearance_grid.hpp"
+#include "faultnav/robot/mecanum_kinematics.hpp"
 
 namespace faultnav {
 
@@ -56,8 +58,7 @@ double SafetyGuard::coast_reach_m(const Twist2& twist) const {
   return params_.coast_stretch * std::sqrt(energy * reach_weight_) / decay_rate_per_s_;
 }
 
-bool SafetyGuard::clear_for_command(const RobotState& state, const WheelVector& commanded, double period_s,
-                                    double floor_m, double clearance_m) const {
+double SafetyGuard::command_reach_m(const RobotState& state, const WheelVector& commanded, double period_s) const {
   // Whichever wheels fail, each applies at most its commanded torque (and at most τ_max), so
   // each twist component changes by at most |M⁻¹ J⁻ᵀ| |τ| × period, and the footprint moves at
   // most its speed then × period; a coast from there reaches no farther than from that larger
@@ -74,16 +75,29 @@ bool SafetyGuard::clear_for_command(const RobotState& state, const WheelVector& 
                      std::abs(v.omega_radps) + change.z()};
   const double travel_m =
       (std::hypot(upper.vx_mps, upper.vy_mps) + std::abs(upper.omega_radps) * footprint_radius_m_) * period_s;
-  // `clearance_m` (the sensed clearance, exact or the grid's bound) is at least the grid's bound.
-  const double bound = std::max(clearance_m, world_->clearance_grid().footprint_clearance_lower_bound_m(state.pose));
-  return bound - travel_m - coast_reach_m(upper) >= floor_m;
+  return travel_m + coast_reach_m(upper);
+}
+
+bool SafetyGuard::clear_for_command(const RobotState& state, const WheelVector& commanded, double period_s,
+                                    double floor_m, double clearance_m) const {
+  // `clearance_m` (the sensed clearance, exact or the grid's bound) is most often at least the
+  // grid's bound, so the grid is asked only when it alone falls short.
+  const double reach_m = command_reach_m(state, commanded, period_s);
+  if (clearance_m - reach_m >= floor_m) return true;
+  return world_->clearance_grid().footprint_clearance_lower_bound_m(state.pose) - reach_m >= floor_m;
+}
+
+LocalClearance SafetyGuard::near(const RobotState& state, double reach_m) const {
+  // Twice the reach: the coasts checked stay well inside, so the world is rarely asked itself.
+  return {*world_, Eigen::Vector2d(state.pose.x_m, state.pose.y_m),
+          footprint_radius_m_ + params_.margin_m + 2.0 * reach_m};
 }
 
 double SafetyGuard::footprint_displacement_m(const Pose2& from, const Pose2& to) const {
   // A point at radius ≤ R moves at most |Δp| + R |Δθ|; the clearance, a distance, changes by at
   // most the farthest any footprint point moved.
   return std::hypot(to.x_m - from.x_m, to.y_m - from.y_m) +
-         footprint_radius_m_ * std::abs(std::remainder(to.theta_rad - from.theta_rad, 2.0 * M_PI));
+         footprint_radius_m_ * std::abs(wrap_angle(to.theta_rad - from.theta_rad));
 }
 
 bool SafetyGuard::at_rest(const Twist2& twist) const {
@@ -91,10 +105,13 @@ bool SafetyGuard::at_rest(const Twist2& twist) const {
          params_.rest_speed_mps;
 }
 
-bool SafetyGuard::coast_is_safe(RobotState state, double floor_m) const { return coast_is_safe(state, floor_m, 0.0); }
+bool SafetyGuard::coast_is_safe(RobotState state, double floor_m) const {
+  return coast_is_safe(state, floor_m, 0.0, near(state, coast_reach_m(state.twist)));
+}
 
-bool SafetyGuard::coast_is_safe(RobotState state, double floor_m, double clearance_bound_m) const {
-  if (separable_) return closed_form_coast_is_safe(state, floor_m, clearance_bound_m);
+bool SafetyGuard::coast_is_safe(RobotState state, double floor_m, double clearance_bound_m,
+                                const LocalClearance& local) const {
+  if (separable_) return closed_form_coast_is_safe(state, floor_m, clearance_bound_m, local);
   const WheelVector no_torque = WheelVector::Zero();
   // The predicted coast stops short of a longer real one by up to (stretch − 1) × its path.
   double extra_m = 0.0;
@@ -117,7 +134,7 @@ bool SafetyGuard::coast_is_safe(RobotState state, double floor_m, double clearan
     // Clear now, and not clear of the whole coast yet even at the bracket's top: go on.
     const bool undecided = clear_now && measured_m + moved_m - reach - extra_m < floor_m;
     if (!undecided) {
-      measured_m = world_->clearance(state.pose);
+      measured_m = local.clearance(state.pose);
       measured_at = state.pose;
       if (measured_m - extra_m < floor_m) return false;
       if (measured_m - reach - extra_m >= floor_m || at_rest(state.twist)) return true;
@@ -130,7 +147,8 @@ bool SafetyGuard::coast_is_safe(RobotState state, double floor_m, double clearan
   }
 }
 
-bool SafetyGuard::closed_form_coast_is_safe(const RobotState& start, double floor_m, double clearance_bound_m) const {
+bool SafetyGuard::closed_form_coast_is_safe(const RobotState& start, double floor_m, double clearance_bound_m,
+                                            const LocalClearance& local) const {
   // With M_b and D_b separable (coast_reach_m), ω = ω₀e^{−bt} and the world-frame velocity V
   // keeps |V₀|e^{−at} while it turns by (1 − κ) of the heading change (κ = m / M_l: the Coriolis
   // force acts on the chassis, the wheels' inertia adds to M_l). The pose below takes V as not
@@ -140,7 +158,8 @@ bool SafetyGuard::closed_form_coast_is_safe(const RobotState& start, double floo
   const Twist2& v = start.twist;
   const double cos_theta = std::cos(start.pose.theta_rad);
   const double sin_theta = std::sin(start.pose.theta_rad);
-  const Eigen::Vector2d velocity(cos_theta * v.vx_mps - sin_theta * v.vy_mps, sin_theta * v.vx_mps + cos_theta * v.vy_mps);
+  const Eigen::Vector2d velocity(cos_theta * v.vx_mps - sin_theta * v.vy_mps,
+                                 sin_theta * v.vx_mps + cos_theta * v.vy_mps);
   const double linear_speed = velocity.norm();
   const double yaw_speed = footprint_radius_m_ * std::abs(v.omega_radps);  // of the farthest footprint point
   const double turn = std::abs(1.0 - chassis_mass_share_) * std::abs(v.omega_radps) / b;
@@ -159,17 +178,21 @@ bool SafetyGuard::closed_form_coast_is_safe(const RobotState& start, double floo
                      start.pose.theta_rad + v.omega_radps * (1.0 - yaw_left) / b};
     const double off_m = off_per_m * driven_m;
     const double rest_m = params_.coast_stretch * (whole_m - driven_m);
-    double clearance = std::max(clearance_bound_m, world_->clearance_grid().footprint_clearance_lower_bound_m(pose));
-    if (clearance - off_m - rest_m >= floor_m) return true;
-    // At the start the caller's bound is often room enough to step from; after a step it is not.
+    // At the start the caller's bound or the grid's is often room enough to step from; after a
+    // step neither is (the exact clearance settles every case the grid would).
+    double clearance = clearance_bound_m;
+    if (sample == 0) {
+      clearance = std::max(clearance, world_->clearance_grid().footprint_clearance_lower_bound_m(pose));
+      if (clearance - off_m - rest_m >= floor_m) return true;
+    }
     if (sample > 0 || clearance - off_m <= floor_m) {
-      clearance = world_->clearance(pose);
+      clearance = local.clearance(pose);
       if (clearance - off_m < floor_m) return false;
       if (clearance - off_m - rest_m >= floor_m || speed_mps < params_.rest_speed_mps) return true;
     }
     if (t >= params_.longest_coast_s) return false;
     // Not settled at the start: a coast along a wall is then most often settled at its end.
-    if (sample == 0 && end_misses_floor(start, velocity, whole_m * off_per_m, floor_m)) return false;
+    if (sample == 0 && end_misses_floor(start, velocity, whole_m * off_per_m, floor_m, local)) return false;
     // Every pose until the footprint has moved `step_m` keeps the floor: the clearance falls by
     // at most the distance moved, and the offset grows by off_per_m of it. The footprint's
     // speed decays at least at the slower rate c, so it moves at most speed (1 − e^{−cΔt}) / c.
@@ -183,15 +206,16 @@ bool SafetyGuard::closed_form_coast_is_safe(const RobotState& start, double floo
 }
 
 bool SafetyGuard::end_misses_floor(const RobotState& start, const Eigen::Vector2d& velocity, double off_m,
-                                   double floor_m) const {
-  const Pose2 end{start.pose.x_m + velocity.x() / linear_decay_per_s_, start.pose.y_m + velocity.y() / linear_decay_per_s_,
+                                   double floor_m, const LocalClearance& local) const {
+  const Pose2 end{start.pose.x_m + velocity.x() / linear_decay_per_s_,
+                  start.pose.y_m + velocity.y() / linear_decay_per_s_,
                   start.pose.theta_rad + start.twist.omega_radps / yaw_decay_per_s_};
-  return world_->clearance(end) - off_m < floor_m;
+  return local.clearance(end) - off_m < floor_m;
 }
 
 bool SafetyGuard::middle_coast_is_safe(const RobotState& state, const WheelVector& commanded, FaultSet believed_failed,
-                                       std::uint8_t may_fail, double period_s, double floor_m,
-                                       double clearance_m) const {
+                                       std::uint8_t may_fail, double period_s, double floor_m, double clearance_m,
+                                       const LocalClearance& local) const {
   // One coast for every fault set at once: each wheel that may fail applies its torque or none,
   // so each differs by at most half its torque from applying half of it. That middle motion, with
   // the floor raised by how far any set's coast can end up from it: the twist differs by at most
@@ -218,17 +242,27 @@ bool SafetyGuard::middle_coast_is_safe(const RobotState& state, const WheelVecto
       coast_reach_m(delta) +
       0.5 * period_s * (std::hypot(delta.vx_mps, delta.vy_mps) + footprint_radius_m_ * delta.omega_radps) +
       speed / linear_decay_per_s_ * (delta.omega_radps / yaw_decay_per_s_ + period_s * delta.omega_radps);
-  return coast_is_safe(next, floor_m + spread_m, clearance_m - footprint_displacement_m(state.pose, next.pose));
+  return coast_is_safe(next, floor_m + spread_m, clearance_m - footprint_displacement_m(state.pose, next.pose), local);
+}
+
+double SafetyGuard::coast_floor_m(double clearance_m) const {
+  // Inside the margin (a drift, a wrong model) moving away is still allowed; 1 % of the
+  // clearance is left for the prediction's own error.
+  return std::min(params_.margin_m, 0.99 * clearance_m);
 }
 
 bool SafetyGuard::command_is_safe(const RobotState& state, const WheelVector& commanded, FaultSet believed_failed,
                                   double period_s, double clearance_m) const {
+  if (clear_for_command(state, commanded, period_s, coast_floor_m(clearance_m), clearance_m)) return true;
+  return command_is_safe_near(state, commanded, believed_failed, period_s, clearance_m,
+                              near(state, command_reach_m(state, commanded, period_s)));
+}
+
+bool SafetyGuard::command_is_safe_near(const RobotState& state, const WheelVector& commanded, FaultSet believed_failed,
+                                       double period_s, double clearance_m, const LocalClearance& local) const {
   const int steps = std::max(1, static_cast<int>(std::ceil(period_s / model_->max_stable_step_s())));
   const double h = period_s / steps;
-  // Inside the margin (a drift, a wrong model) moving away is still allowed; 1 % of the
-  // clearance is left for the prediction's own error.
-  const double floor_m = std::min(params_.margin_m, 0.99 * clearance_m);
-  if (clear_for_command(state, commanded, period_s, floor_m, clearance_m)) return true;
+  const double floor = coast_floor_m(clearance_m);
   // The wheels may have failed beyond what the controller believes (the FDI has not reported
   // them yet, or never will): the command is safe only if it is for every such set. A wheel
   // commanded no torque fails the same either way, so only the others are tried.
@@ -237,26 +271,37 @@ bool SafetyGuard::command_is_safe(const RobotState& state, const WheelVector& co
     if (!believed_failed.failed(w + 1) && commanded[w] != 0.0) may_fail |= static_cast<std::uint8_t>(1u << w);
   }
   if (separable_ && may_fail != 0 &&
-      middle_coast_is_safe(state, commanded, believed_failed, may_fail, period_s, floor_m, clearance_m)) {
+      middle_coast_is_safe(state, commanded, believed_failed, may_fail, period_s, floor, clearance_m, local)) {
     return true;
   }
-  for (std::uint8_t extra = may_fail;; extra = static_cast<std::uint8_t>((extra - 1) & may_fail)) {
+  // Every subset of may_fail, the believed set first: an unsafe command is most often unsafe with
+  // the wheels the controller drives, and one unsafe set settles it.
+  std::uint8_t extra = 0;
+  do {
     const FaultSet failed = FaultSet::from_mask(static_cast<std::uint8_t>(believed_failed.mask() | extra));
     RobotState next = state;
     for (int k = 0; k < steps; ++k) {
       next = integrate_rk4(*model_, next, applied_torques(*model_, commanded, next.twist, failed), h);
     }
-    if (!coast_is_safe(next, floor_m, clearance_m - footprint_displacement_m(state.pose, next.pose))) return false;
-    if (extra == 0) return true;
-  }
+    if (!coast_is_safe(next, floor, clearance_m - footprint_displacement_m(state.pose, next.pose), local)) return false;
+    extra = static_cast<std::uint8_t>((extra - may_fail) & may_fail);
+  } while (extra != 0);
+  return true;
 }
+
 GuardedCommand SafetyGuard::guard(const RobotState& state, const WheelVector& commanded, FaultSet believed_failed,
                                   double period_s, double clearance_m) const {
   GuardedCommand out;
   out.torques_Nm = commanded;
   if (!params_.enabled) return out;
+  std::optional<LocalClearance> local;  // gathered once, for the command's reach (its halvings reach less)
   for (int halving = 0; halving <= params_.halvings; ++halving, out.torques_Nm *= 0.5) {
-    if (command_is_safe(state, out.torques_Nm, believed_failed, period_s, clearance_m)) {
+    bool safe = clear_for_command(state, out.torques_Nm, period_s, coast_floor_m(clearance_m), clearance_m);
+    if (!safe) {
+      if (!local) local.emplace(near(state, command_reach_m(state, out.torques_Nm, period_s)));
+      safe = command_is_safe_near(state, out.torques_Nm, believed_failed, period_s, clearance_m, *local);
+    }
+    if (safe) {
       out.cut = halving > 0;
       return out;
     }

@@ -41,6 +41,8 @@ Eigen::Vector3d world_to_body(double theta_rad, const Eigen::Vector3d& world) {
 
 double wrap_angle(double angle_rad) {
   constexpr double two_pi = 2.0 * std::numbers::pi;
+  // std::remainder returns an angle already in (−π, π] unchanged; it is slow, and most are.
+  if (angle_rad > -std::numbers::pi && angle_rad <= std::numbers::pi) return angle_rad;
   double wrapped = std::remainder(angle_rad, two_pi);  // in [−π, π]
   if (wrapped <= -std::numbers::pi) wrapped += two_pi;
   return wrapped;

@@ -88,6 +88,10 @@ class CollisionWorld {
   //! Every obstacle's slice through the band as convex polygons (1 to kMaxPieceVertices vertices;
   //! a vertical face is a segment), the pieces the queries use. The spans live as long as the world.
   [[nodiscard]] std::vector<span<const Eigen::Vector2d>> ground_polygons() const;
+  //! Those of ground_polygons() whose bounding boxes reach within `radius_m` (per axis) of
+  //! `centre_m`: every other lies farther than `radius_m` from it. One broadphase query.
+  [[nodiscard]] std::vector<span<const Eigen::Vector2d>> ground_polygons_near(const Eigen::Vector2d& centre_m,
+                                                                              double radius_m) const;
   //! The point-clearance grid of this world at ClearanceGrid::default_resolution_m, built on
   //! first use (a few milliseconds; thread-safe) and kept, as the FCL trees are: planners that
   //! plan again and again on one map pay for it once.

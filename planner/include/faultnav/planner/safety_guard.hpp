@@ -14,6 +14,7 @@
 #include <string_view>
 
 #include "faultnav/collision/collision_world.hpp"
+#include "faultnav/collision/local_clearance.hpp"
 #include "faultnav/core/parameter_table.hpp"
 #include "faultnav/core/span.hpp"
 #include "faultnav/robot/fault_set.hpp"
@@ -25,7 +26,7 @@ namespace faultnav {
 struct SafetyParameters {
   bool enabled = true;
   double margin_m = 0.02;         //!< clearance a coast to rest must keep
-  double coast_step_s = 0.05;     //!< step of the coast's prediction (at most the model's stable step)
+  double coast_step_s = 0.05;     //!< step of the coast's prediction where it has no closed form
   double longest_coast_s = 10.0;  //!< a coast still moving after this is unsafe
   double rest_speed_mps = 0.005;  //!< below this (and its yaw rate over the footprint radius) the robot is at rest
   //! A coast is taken to go this much farther than the model predicts: a plant heavier or with
@@ -82,20 +83,31 @@ class SafetyGuard {
 
  private:
   [[nodiscard]] bool at_rest(const Twist2& twist) const;
+  [[nodiscard]] double coast_floor_m(double clearance_m) const;
+  //! How far any footprint point can move during `commanded` for a period and the coast after.
+  [[nodiscard]] double command_reach_m(const RobotState& state, const WheelVector& commanded, double period_s) const;
   [[nodiscard]] bool clear_for_command(const RobotState& state, const WheelVector& commanded, double period_s,
                                        double floor_m, double clearance_m) const;
+  //! The clearance near `state` for motions that reach at most `reach_m`.
+  [[nodiscard]] LocalClearance near(const RobotState& state, double reach_m) const;
+  //! command_is_safe past its first bound, with the clearance near the state.
+  [[nodiscard]] bool command_is_safe_near(const RobotState& state, const WheelVector& commanded,
+                                          FaultSet believed_failed, double period_s, double clearance_m,
+                                          const LocalClearance& local) const;
+  //! command_is_safe for every fault set at once, by a bound (separable models); false is no verdict.
+  [[nodiscard]] bool middle_coast_is_safe(const RobotState& state, const WheelVector& commanded,
+                                          FaultSet believed_failed, std::uint8_t may_fail, double period_s,
+                                          double floor_m, double clearance_m, const LocalClearance& local) const;
   //! coast_is_safe, knowing the clearance at `state` is at least `clearance_bound_m`.
-  [[nodiscard]] bool coast_is_safe(RobotState state, double floor_m, double clearance_bound_m) const;
+  [[nodiscard]] bool coast_is_safe(RobotState state, double floor_m, double clearance_bound_m,
+                                   const LocalClearance& local) const;
   //! coast_is_safe for a separable model, in closed form and sampled where the clearance last
   //! measured runs out (no prediction steps).
-  [[nodiscard]] bool closed_form_coast_is_safe(const RobotState& start, double floor_m, double clearance_bound_m) const;
+  [[nodiscard]] bool closed_form_coast_is_safe(const RobotState& start, double floor_m, double clearance_bound_m,
+                                               const LocalClearance& local) const;
   //! The closed-form coast's last pose is closer than `floor_m` + `off_m` to an obstacle.
   [[nodiscard]] bool end_misses_floor(const RobotState& start, const Eigen::Vector2d& velocity, double off_m,
-                                      double floor_m) const;
-  //! command_is_safe for every fault set at once, by a bound (separable models); false is no verdict.
-  [[nodiscard]] bool middle_coast_is_safe(const RobotState& state, const WheelVector& commanded, FaultSet believed_failed,
-                                          std::uint8_t may_fail, double period_s, double floor_m,
-                                          double clearance_m) const;
+                                      double floor_m, const LocalClearance& local) const;
   [[nodiscard]] double footprint_displacement_m(const Pose2& from, const Pose2& to) const;
 
   const MecanumModel* model_;
