@@ -22,6 +22,12 @@ CollisionWorld walled_world(const RobotParameters& robot) {
                         Footprint{robot.footprint_length_m, robot.footprint_width_m});
 }
 
+// The robot with 40 % less wheel friction: it coasts 1.67 times as far as `robot` predicts.
+MecanumModel slippery_plant(RobotParameters robot) {
+  robot.wheel_friction_Nms *= 0.6;
+  return MecanumModel(robot);
+}
+
 // The farthest any footprint corner travels while coasting never exceeds coast_reach_m.
 TEST(SafetyGuard, CoastReachBoundsTheCoast) {
   const RobotParameters robot;
@@ -85,9 +91,7 @@ TEST(SafetyGuard, FullTorqueAtAWallStopsShortOfIt) {
 TEST(SafetyGuard, TheStretchCoversAPlantThatCoastsFarther) {
   const RobotParameters robot;
   const MecanumModel believed(robot);
-  RobotParameters slippery = robot;
-  slippery.wheel_friction_Nms *= 0.6;
-  const MecanumModel plant(slippery);
+  const MecanumModel plant = slippery_plant(robot);
   const CollisionWorld world = walled_world(robot);
   const WheelVector forward = saturate_uniformly(allocation_matrix(believed, FaultSet{}) * BodyVector(1e4, 0.0, 0.0),
                                                  robot.max_wheel_torque_Nm);
@@ -127,9 +131,7 @@ double coast_min_clearance(const MecanumModel& plant, const CollisionWorld& worl
 TEST(SafetyGuard, ACoastItPassesKeepsTheFloor) {
   const RobotParameters robot;
   const MecanumModel model(robot);
-  RobotParameters slippery = robot;
-  slippery.wheel_friction_Nms *= 0.6;
-  const MecanumModel plant(slippery);
+  const MecanumModel plant = slippery_plant(robot);
   const CollisionWorld world = walled_world(robot);
   const SafetyGuard guard(model, world, SafetyParameters{});
   const double floor_m = SafetyParameters{}.margin_m;
