@@ -10,7 +10,9 @@
 
 #include <cstdlib>
 #include <filesystem>
+#include <random>
 #include <string>
+#include <vector>
 
 #include "faultnav/scene/scenario.hpp"
 #include "faultnav/scene/sdf_world.hpp"
@@ -76,6 +78,40 @@ void BM_SdformatRootLoad(benchmark::State& state) {
   state.counters["errors"] = static_cast<double>(errors);
 }
 BENCHMARK(BM_SdformatRootLoad)->Unit(benchmark::kMillisecond)->Iterations(3);
+
+// The omniRob's exact footprint clearance in the bookstore (the route searches' query), at poses
+// drawn in the free space near the shelves, where the many mesh pieces make it cost the most.
+const Scene& bookstore_omnirob_scene() {
+  static const Scene scene = [] {
+    ScenarioOverrides overrides;
+    overrides.validate_missions = false;
+    return load_scene(std::filesystem::path(FAULTNAV_SOURCE_DIR) / "tests" / "corpus" / "bookstore.yaml", overrides);
+  }();
+  return scene;
+}
+
+std::vector<Pose2> free_poses_near_walls(const CollisionWorld& world, std::size_t count) {
+  std::mt19937 rng(7);
+  const Bounds2& b = world.bounds();
+  std::uniform_real_distribution<double> x(b.x_min_m, b.x_max_m), y(b.y_min_m, b.y_max_m), t(-3.14, 3.14);
+  std::vector<Pose2> poses;
+  while (poses.size() < count) {
+    const Pose2 pose{x(rng), y(rng), t(rng)};
+    const double c = world.clearance(pose);
+    if (c > 0.0 && c < 0.3) poses.push_back(pose);
+  }
+  return poses;
+}
+
+void BM_BookstoreFootprintClearance(benchmark::State& state) {
+  if (skip_without_corpus(state)) return;
+  const CollisionWorld& world = bookstore_omnirob_scene().world;
+  const std::vector<Pose2> poses = free_poses_near_walls(world, 256);
+  std::size_t i = 0;
+  for (auto _ : state) benchmark::DoNotOptimize(world.clearance(poses[i++ % poses.size()]));
+  state.counters["parts"] = static_cast<double>(world.ground_polygons().size());
+}
+BENCHMARK(BM_BookstoreFootprintClearance)->Unit(benchmark::kMicrosecond);
 
 }  // namespace
 

@@ -14,7 +14,8 @@ faultnav_add_module(collision SOURCES
   src/cross_section.cpp
   src/capped_fill.cpp
   src/vertical_line.cpp
-  src/local_clearance.cpp)
+  src/local_clearance.cpp
+  src/motion_check.cpp)
 target_link_libraries(faultnav_collision PUBLIC faultnav::robot PRIVATE fcl PkgConfig::POLYCLIPPING fmt::fmt)
 # Its Impl holds file-local types: GCC warns (-Wsubobject-linkage) once it is included into a unity file.
 set_source_files_properties(src/collision_world.cpp PROPERTIES SKIP_UNITY_BUILD_INCLUSION ON)

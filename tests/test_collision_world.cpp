@@ -253,6 +253,43 @@ TEST(PlanarDistance, TheOnePassSeparationAgreesWithTheReference) {
   EXPECT_LT(overlaps, 1900);
 }
 
+// The skips of the nearest-obstacle query: a polygon called `beyond` a distance, or whose bounding
+// circle is farther than it, is no nearer; one that is nearer is measured as without the bound.
+TEST(PlanarDistance, ThePruningBoundsNeverSkipANearerPolygon) {
+  test::Random rnd(6);
+  int skipped = 0;
+  int measured = 0;
+  for (int n = 0; n < 4000; ++n) {
+    const BoxObstacle footprint = test::random_box(rnd, {-2, 2, -2, 2, 0.2, 2, 0.2, 2, 4});
+    const PlanarRectangle r{{footprint.center_x_m, footprint.center_y_m},
+                            footprint.yaw_rad,
+                            0.5 * footprint.length_m,
+                            0.5 * footprint.width_m};
+    const RectangleFrame frame(r);
+    const auto c = corners(test::random_box(rnd, {-4, 4, -4, 4, 0.01, 2, 0.01, 2, 4}));
+    const span<const Eigen::Vector2d> polygon(c.data(), static_cast<std::size_t>(rnd.integer(1, 4)));
+    const PlanarSeparation exact = rectangle_polygon_separation(frame, polygon);
+    const double distance_m = exact.overlap ? 0.0 : exact.distance.distance_m;
+    const double bound_m = distance_m + rnd.uniform(-0.5, 0.5);  // near the distance, either side
+    const PlanarSeparation bounded = rectangle_polygon_separation(frame, polygon, bound_m);
+    if (bounded.beyond) {
+      ++skipped;
+      ASSERT_GE(distance_m, bound_m - 1e-12) << n;
+    } else {
+      ++measured;
+      ASSERT_EQ(bounded.overlap, exact.overlap) << n;
+      if (!exact.overlap) {
+        ASSERT_EQ(bounded.distance.distance_m, distance_m) << n;
+      }
+    }
+    if (is_farther_than(frame, bounding_circle(polygon), bound_m)) {
+      ASSERT_GT(distance_m, bound_m) << n;
+    }
+  }
+  EXPECT_GT(skipped, 500);
+  EXPECT_GT(measured, 500);
+}
+
 }  // namespace
 }  // namespace faultnav
 

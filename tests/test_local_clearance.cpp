@@ -3,8 +3,12 @@
 
 #include <gtest/gtest.h>
 
+#include <algorithm>
+#include <cmath>
+
 #include "faultnav/collision/collision_world.hpp"
 #include "faultnav/collision/local_clearance.hpp"
+#include "faultnav/robot/mecanum_kinematics.hpp"
 #include "planar_reference.hpp"
 #include "test_support.hpp"
 
@@ -58,6 +62,55 @@ TEST(LocalClearance, KeepsOnlyThePartsNearTheCentre) {
   const Pose2 beside_far{25.0, 13.5, 0.0};
   EXPECT_EQ(local.clearance(beside_far), world.clearance(beside_far));
   EXPECT_NEAR(local.clearance(beside_far), 0.75, 1e-9);
+}
+
+
+// check_motion's conservative advancement as written with the world's own nearest query.
+MotionCheck reference_motion_check(const CollisionWorld& world, const Pose2& a, const Pose2& b, double min_m) {
+  const double sweep = std::hypot(b.x_m - a.x_m, b.y_m - a.y_m) +
+                       world.footprint().circumradius_m() * std::abs(wrap_angle(b.theta_rad - a.theta_rad));
+  MotionCheck result;
+  for (double t = 0.0;;) {
+    const NearestObstacle nearest = world.nearest(interpolate(a, b, t));
+    if (nearest.in_collision || nearest.distance_m < min_m) return result;
+    result.last_free_fraction = t;
+    if (t >= 1.0 || sweep <= 0.0) break;
+    t = std::min(1.0, t + 0.9 * nearest.distance_m / sweep);
+  }
+  return {true, 1.0};
+}
+
+// In a world of many parts check_motion asks the parts near the robot (gathered per window, or
+// once for a turn): the verdict and the last free fraction are those of the world's own queries.
+TEST(LocalClearance, MotionChecksKeepTheWorldsVerdicts) {
+  test::Random rnd(23);
+  std::vector<Obstacle> obstacles;  // small boxes, many: gaps about as wide as the robot
+  for (int i = 0; i < 300; ++i) {
+    obstacles.push_back({"box" + std::to_string(i), test::random_box(rnd, {2, 28, 2, 18, 0.1, 0.6, 0.1, 0.4, 3.2})});
+  }
+  const CollisionWorld world(Bounds2{0, 0, 30, 20}, std::move(obstacles), Footprint{0.9, 0.5});
+  ASSERT_GE(world.ground_polygon_count(), kLocalClearanceParts);
+  int free = 0;
+  int blocked = 0;
+  for (int c = 0; c < test::case_count(300); ++c) {
+    const Pose2 a{rnd.uniform(0, 30), rnd.uniform(0, 20), rnd.uniform(-4, 4)};
+    if (world.clearance(a) <= 0.0) continue;
+    const bool turn = c % 2 == 0;  // a turn on the spot, or a drive of up to 3 m
+    const Pose2 b = turn ? Pose2{a.x_m, a.y_m, a.theta_rad + rnd.uniform(-2, 2)}
+                         : Pose2{a.x_m + rnd.uniform(-3, 3), a.y_m + rnd.uniform(-3, 3), a.theta_rad + rnd.uniform(-0.5, 0.5)};
+    const double min_m = rnd.uniform(0.0, 0.05);
+    const MotionCheck expected = reference_motion_check(world, a, b, min_m);
+    const MotionCheck got = check_motion(world, a, b, min_m);
+    ASSERT_EQ(got.free, expected.free) << c;
+    ASSERT_EQ(got.last_free_fraction, expected.last_free_fraction) << c;
+    const LocalClearance local(world, {a.x_m, a.y_m}, 1.5 * world.footprint().circumradius_m());
+    const MotionCheck through_local = check_motion(local, a, b, min_m);
+    ASSERT_EQ(through_local.free, expected.free) << c;
+    ASSERT_EQ(through_local.last_free_fraction, expected.last_free_fraction) << c;
+    (expected.free ? free : blocked) += 1;
+  }
+  EXPECT_GT(free, 10);
+  EXPECT_GT(blocked, 10);
 }
 
 }  // namespace

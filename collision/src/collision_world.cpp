@@ -37,6 +37,7 @@ struct PlanarPart {
   std::array<Eigen::Vector2d, kMaxPieceVertices> vertices;
   std::uint8_t count = 0;
   int obstacle = 0;
+  BoundingCircle circle;
   [[nodiscard]] span<const Eigen::Vector2d> polygon() const { return {vertices.data(), count}; }
 };
 
@@ -92,7 +93,18 @@ bool distance_callback(fcl::CollisionObjectd* a, fcl::CollisionObjectd* b, void*
   auto* query = static_cast<DistanceQuery*>(data);
   const fcl::CollisionObjectd* other = a == query->robot ? b : a;
   const auto& part = (*query->parts)[reinterpret_cast<std::uintptr_t>(other->getUserData())];
-  const PlanarSeparation separation = rectangle_polygon_separation(*query->footprint, part.polygon());
+  // FCL's box test leaves many parts that are not near: the box of a turned footprint is much
+  // larger than the footprint. The slack keeps the skips exact: a part skipped could not be
+  // nearer even by rounding.
+  const double beat_m = query->best.distance_m + 1e-9;
+  const PlanarSeparation separation =
+      is_farther_than(*query->footprint, part.circle, beat_m)
+          ? PlanarSeparation{false, true, {}}
+          : rectangle_polygon_separation(*query->footprint, part.polygon(), beat_m);
+  if (separation.beyond) {
+    dist = query->best.distance_m;
+    return false;
+  }
   if (separation.overlap) {
     const Eigen::Vector2d& centre = query->footprint->rectangle().center;
     query->best = {0.0, centre, centre};
@@ -234,6 +246,7 @@ CollisionWorld::CollisionWorld(Bounds2 bounds, std::vector<Obstacle> obstacles, 
       PlanarPart part;
       std::copy(piece.begin(), piece.end(), part.vertices.begin());
       part.count = static_cast<std::uint8_t>(piece.size());
+      part.circle = bounding_circle(part.polygon());
       part.obstacle = static_cast<int>(i);
       impl_->parts.push_back(part);
     }
@@ -283,6 +296,10 @@ const ClearanceGrid& CollisionWorld::clearance_grid() const {
     impl_->grid = std::make_unique<ClearanceGrid>(*this, ClearanceGrid::default_resolution_m(impl_->bounds));
   });
   return *impl_->grid;
+}
+
+std::size_t CollisionWorld::ground_polygon_count() const {
+  return impl_->parts.size();
 }
 
 std::vector<span<const Eigen::Vector2d>> CollisionWorld::ground_polygons() const {
@@ -435,11 +452,6 @@ double CollisionWorld::clearance(const Pose2& pose) const {
   return nearest(pose).distance_m;
 }
 
-Pose2 interpolate(const Pose2& a, const Pose2& b, double t) {
-  return {a.x_m + t * (b.x_m - a.x_m), a.y_m + t * (b.y_m - a.y_m),
-          wrap_angle(a.theta_rad + t * wrap_angle(b.theta_rad - a.theta_rad))};
-}
-
 bool CollisionWorld::fits_at_some_heading(const Eigen::Vector2d& position_m) const {
   for (int k = 0; k < kPointHeadings; ++k) {
     if (is_valid({position_m.x(), position_m.y(), k * 2.0 * std::numbers::pi / kPointHeadings})) return true;
@@ -453,27 +465,6 @@ double CollisionWorld::best_clearance_at(const Eigen::Vector2d& position_m) cons
     best = std::max(best, clearance({position_m.x(), position_m.y(), k * 2.0 * std::numbers::pi / kPointHeadings}));
   }
   return best;
-}
-
-MotionCheck check_motion(const CollisionWorld& world, const Pose2& a, const Pose2& b, double min_clearance_m) {
-  if (!is_finite(a) || !is_finite(b) || !std::isfinite(min_clearance_m)) return {};  // not free
-  const double circumradius = world.footprint().circumradius_m();
-  // Upper bound on how far any footprint point moves per unit of the motion parameter.
-  const double sweep =
-      std::hypot(b.x_m - a.x_m, b.y_m - a.y_m) + circumradius * std::abs(wrap_angle(b.theta_rad - a.theta_rad));
-  MotionCheck result;
-  double t = 0.0;
-  while (true) {
-    const auto nearest = world.nearest(interpolate(a, b, t));
-    if (nearest.in_collision || nearest.distance_m < min_clearance_m) return result;
-    result.last_free_fraction = t;
-    if (t >= 1.0 || sweep <= 0.0) break;
-    // 0.9: approach a wall geometrically so that the last free pose ends up close to it.
-    t = std::min(1.0, t + 0.9 * nearest.distance_m / sweep);
-  }
-  result.free = true;
-  result.last_free_fraction = 1.0;
-  return result;
 }
 
 }  // namespace faultnav

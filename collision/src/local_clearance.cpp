@@ -14,7 +14,10 @@ LocalClearance::LocalClearance(const CollisionWorld& world, const Eigen::Vector2
     : world_(&world),
       centre_m_(centre_m),
       radius_m_(radius_m),
-      parts_(world.ground_polygons_near(centre_m, radius_m)) {}
+      parts_(world.ground_polygons_near(centre_m, radius_m)) {
+  circles_.reserve(parts_.size());
+  for (const auto& part : parts_) circles_.push_back(bounding_circle(part));
+}
 
 double LocalClearance::clearance(const Pose2& pose) const {
   if (!is_finite(pose)) return world_->clearance(pose);
@@ -34,8 +37,11 @@ double LocalClearance::clearance(const Pose2& pose) const {
   }
   if (best <= 0.0) return 0.0;
   const RectangleFrame frame({Eigen::Vector2d(pose.x_m, pose.y_m), pose.theta_rad, hl, hw}, c, s);
-  for (const auto& part : parts_) {
-    const PlanarSeparation separation = rectangle_polygon_separation(frame, part);
+  for (std::size_t i = 0; i < parts_.size(); ++i) {
+    // As the world's query skips them: parts that cannot be nearer, even by rounding.
+    if (is_farther_than(frame, circles_[i], best + 1e-9)) continue;
+    const PlanarSeparation separation = rectangle_polygon_separation(frame, parts_[i], best + 1e-9);
+    if (separation.beyond) continue;
     if (separation.overlap) return 0.0;
     best = std::min(best, separation.distance.distance_m);
   }

@@ -102,10 +102,49 @@ bool rectangle_polygon_overlap(const PlanarRectangle& r, span<const Eigen::Vecto
   return overlap_local(r, to_local(frame, polygon));
 }
 
-PlanarSeparation rectangle_polygon_separation(const RectangleFrame& frame, span<const Eigen::Vector2d> polygon) {
+BoundingCircle bounding_circle(span<const Eigen::Vector2d> polygon) {
+  if (polygon.empty()) return {};
+  Eigen::Vector2d lo = polygon[0];
+  Eigen::Vector2d hi = lo;
+  for (const auto& v : polygon) {
+    lo = lo.cwiseMin(v);
+    hi = hi.cwiseMax(v);
+  }
+  BoundingCircle circle{0.5 * (lo + hi), 0.0};
+  for (const auto& v : polygon) circle.radius_m = std::max(circle.radius_m, (v - circle.centre_m).norm());
+  circle.radius_m = circle.radius_m * (1.0 + 1e-12) + 1e-12;
+  return circle;
+}
+
+bool is_farther_than(const RectangleFrame& frame, const BoundingCircle& circle, double distance_m) {
+  const PlanarRectangle& r = frame.rectangle();
+  const Eigen::Vector2d c = frame.to_local(circle.centre_m);
+  const double dx = std::max(std::abs(c.x()) - r.half_length_m, 0.0);
+  const double dy = std::max(std::abs(c.y()) - r.half_width_m, 0.0);
+  const double reach = distance_m + circle.radius_m;
+  return dx * dx + dy * dy > reach * reach;
+}
+
+PlanarSeparation rectangle_polygon_separation(const RectangleFrame& frame, span<const Eigen::Vector2d> polygon,
+                                              double nearer_than_m) {
   const auto local = to_local(frame, polygon);
+  const PlanarRectangle& r = frame.rectangle();
+  // The gap between the rectangle and the polygon's box in the rectangle's frame: no point of
+  // the polygon is nearer, and where it is positive they are apart on one of the rectangle's axes.
+  Eigen::Vector2d lo = local[0];
+  Eigen::Vector2d hi = lo;
+  for (const auto& p : local) {
+    lo = lo.cwiseMin(p);
+    hi = hi.cwiseMax(p);
+  }
+  const double gap_x = std::max({lo.x() - r.half_length_m, -r.half_length_m - hi.x(), 0.0});
+  const double gap_y = std::max({lo.y() - r.half_width_m, -r.half_width_m - hi.y(), 0.0});
   PlanarSeparation out;
-  out.overlap = overlap_local(frame.rectangle(), local);
+  if (gap_x * gap_x + gap_y * gap_y >= nearer_than_m * nearer_than_m) {
+    out.beyond = true;
+    return out;
+  }
+  out.overlap = gap_x == 0.0 && gap_y == 0.0 && overlap_local(r, local);
   if (!out.overlap) out.distance = distance_local(frame, local);
   return out;
 }

@@ -3,6 +3,8 @@
 #include <algorithm>
 #include <cmath>
 
+#include "faultnav/collision/local_clearance.hpp"
+
 namespace faultnav::detail {
 
 int turn_chords(double turn_rad) {
@@ -15,10 +17,19 @@ bool turn_is_clear(const CollisionWorld& world, const Eigen::Vector2d& pivot_wor
   const int chords = turn_chords(turn);
   const double delta = turn / chords;
   const double sagitta = pivot_body.norm() * delta * delta / 8.0;
+  // The whole turn stays in one place: in a world of many parts, the parts near it are gathered
+  // once for every chord (the same verdicts, fewer broadphase queries).
+  std::optional<LocalClearance> local;
+  if (chords > 1 && world.ground_polygon_count() >= kLocalClearanceParts) {
+    const double circumradius = world.footprint().circumradius_m();
+    local.emplace(world, pivot_world, pivot_body.norm() + 1.5 * circumradius);
+  }
   Pose2 previous = pose_with_point_at(pivot_world, from_rad, pivot_body);
   for (int k = 1; k <= chords; ++k) {
     const Pose2 next = pose_with_point_at(pivot_world, from_rad + k * delta, pivot_body);
-    if (!check_motion(world, previous, next, margin_m + sagitta).free) return false;
+    const MotionCheck chord = local ? check_motion(*local, previous, next, margin_m + sagitta)
+                                    : check_motion(world, previous, next, margin_m + sagitta);
+    if (!chord.free) return false;
     previous = next;
   }
   return true;

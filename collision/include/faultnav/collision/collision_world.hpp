@@ -88,6 +88,8 @@ class CollisionWorld {
   //! Every obstacle's slice through the band as convex polygons (1 to kMaxPieceVertices vertices;
   //! a vertical face is a segment), the pieces the queries use. The spans live as long as the world.
   [[nodiscard]] std::vector<span<const Eigen::Vector2d>> ground_polygons() const;
+  //! ground_polygons().size(), without building the list.
+  [[nodiscard]] std::size_t ground_polygon_count() const;
   //! Those of ground_polygons() whose bounding boxes reach within `radius_m` (per axis) of
   //! `centre_m`: every other lies farther than `radius_m` from it. One broadphase query.
   [[nodiscard]] std::vector<span<const Eigen::Vector2d>> ground_polygons_near(const Eigen::Vector2d& centre_m,

@@ -7,9 +7,14 @@
 #include <vector>
 
 #include "faultnav/collision/collision_world.hpp"
+#include "faultnav/collision/planar_distance.hpp"
 #include "faultnav/core/span.hpp"
 
 namespace faultnav {
+
+//! A LocalClearance pays off in a world of many parts, for many queries in one place: below
+//! this many parts the world's own query is about as fast.
+inline constexpr std::size_t kLocalClearanceParts = 256;
 
 class LocalClearance {
  public:
@@ -21,12 +26,19 @@ class LocalClearance {
   [[nodiscard]] double clearance(const Pose2& pose) const;
 
   [[nodiscard]] std::size_t part_count() const { return parts_.size(); }
+  [[nodiscard]] const CollisionWorld& world() const { return *world_; }
 
  private:
   const CollisionWorld* world_;
   Eigen::Vector2d centre_m_;
   double radius_m_;
   std::vector<span<const Eigen::Vector2d>> parts_;
+  std::vector<BoundingCircle> circles_;  // one per part
 };
+
+//! check_motion (collision_world.hpp) with the clearances of `local`: the same verdict, for a
+//! motion that stays where `local` gathered (a turn on the spot), without a broadphase query a step.
+[[nodiscard]] MotionCheck check_motion(const LocalClearance& local, const Pose2& a, const Pose2& b,
+                                       double min_clearance_m = 1e-4);
 
 }  // namespace faultnav

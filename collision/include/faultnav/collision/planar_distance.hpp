@@ -7,6 +7,7 @@
 //! against about 1 µs here (bench_collision). FCL's broadphase still culls the candidates.
 
 #include <cmath>
+#include <limits>
 #include "faultnav/core/span.hpp"
 
 #include <Eigen/Core>
@@ -60,13 +61,29 @@ class RectangleFrame {
   double sin_;
 };
 
+//! A circle holding every vertex of a polygon: the cheapest test of whether it can be near.
+struct BoundingCircle {
+  Eigen::Vector2d centre_m = Eigen::Vector2d::Zero();
+  double radius_m = 0.0;
+};
+//! Centred on the polygon's bounding box, widened by a rounding allowance.
+[[nodiscard]] BoundingCircle bounding_circle(span<const Eigen::Vector2d> polygon);
+//! Whether every point of the circle is farther than `distance_m` from the rectangle.
+[[nodiscard]] bool is_farther_than(const RectangleFrame& frame, const BoundingCircle& circle, double distance_m);
+
 //! Overlap, or else the distance: rectangle_polygon_overlap and rectangle_polygon_distance in one
-//! pass over the polygon. `distance` is meaningful only without overlap.
+//! pass over the polygon. `distance` is meaningful only without overlap and when not `beyond`.
 struct PlanarSeparation {
   bool overlap = false;
+  //! The polygon's bounding box, in the rectangle's frame, is at least `nearer_than_m` away: the
+  //! polygon is not nearer than that, and nothing more was computed.
+  bool beyond = false;
   PlanarDistance distance;
 };
-[[nodiscard]] PlanarSeparation rectangle_polygon_separation(const RectangleFrame& frame,
-                                                            span<const Eigen::Vector2d> polygon);
+//! With `nearer_than_m` the caller's best distance so far: a polygon that cannot beat it costs a
+//! box test only (the nearest-obstacle query meets many of those among a mesh's pieces).
+[[nodiscard]] PlanarSeparation rectangle_polygon_separation(
+    const RectangleFrame& frame, span<const Eigen::Vector2d> polygon,
+    double nearer_than_m = std::numeric_limits<double>::infinity());
 
 }  // namespace faultnav
