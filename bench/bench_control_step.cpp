@@ -5,6 +5,7 @@
 
 #include <ompl/util/Console.h>
 
+#include <filesystem>
 #include <random>
 
 #include "faultnav/collision/clearance_grid.hpp"
@@ -192,6 +193,20 @@ void BM_OfficeDrivableRoute(benchmark::State& state) {
   drivable_route(state, Office(), 2.0);
 }
 BENCHMARK(BM_OfficeDrivableRoute)->Arg(0)->Arg(10)->Unit(benchmark::kMillisecond);
+
+// The omniRob in the AWS RoboMaker bookstore as its authors ship it (../shared/corpus, skipped
+// where absent), entrance to info desk, no fault: 3 657 planar parts from 6 282 collision
+// triangles, where the exact footprint queries are most of the planning time.
+void BM_BookstoreDrivableRoute(benchmark::State& state) {
+  const std::filesystem::path world =
+      std::filesystem::path(FAULTNAV_SOURCE_DIR) / ".." / "shared" / "corpus" / "aws-robomaker-bookstore-world";
+  if (!std::filesystem::exists(world)) {
+    state.SkipWithError(("no world corpus at " + world.string()).c_str());
+    return;
+  }
+  drivable_route(state, LoadedScene("../tests/corpus/bookstore.yaml"), 10.0);
+}
+BENCHMARK(BM_BookstoreDrivableRoute)->Arg(0)->Unit(benchmark::kMillisecond)->Iterations(3);
 
 // A small map where the kinodynamic planners are quick (50–100 ms): the goal 0.2 m from a wall.
 struct GoalNearWall : LoadedScene {

@@ -220,15 +220,16 @@ TEST(PlanarDistance, HandComputedCases) {
   EXPECT_FALSE(rectangle_polygon_overlap(r, near_miss));
 }
 
+PlanarRectangle rectangle_of(const BoxObstacle& box) {
+  return {{box.center_x_m, box.center_y_m}, box.yaw_rad, 0.5 * box.length_m, 0.5 * box.width_m};
+}
+
 TEST(PlanarDistance, TheOnePassSeparationAgreesWithTheReference) {
   test::Random rnd(5);
   int overlaps = 0;
   for (int n = 0; n < 2000; ++n) {
     const BoxObstacle footprint = test::random_box(rnd, {-2, 2, -2, 2, 0.2, 2, 0.2, 2, 4});
-    const PlanarRectangle r{{footprint.center_x_m, footprint.center_y_m},
-                            footprint.yaw_rad,
-                            0.5 * footprint.length_m,
-                            0.5 * footprint.width_m};
+    const PlanarRectangle r = rectangle_of(footprint);
     const auto c = corners(test::random_box(rnd, {-3, 3, -3, 3, 0.01, 2, 0.01, 2, 4}));
     const std::size_t count = static_cast<std::size_t>(rnd.integer(2, 4));  // a segment, a triangle, a box
     const span<const Eigen::Vector2d> polygon(c.data(), count);
@@ -261,10 +262,7 @@ TEST(PlanarDistance, ThePruningBoundsNeverSkipANearerPolygon) {
   int measured = 0;
   for (int n = 0; n < 4000; ++n) {
     const BoxObstacle footprint = test::random_box(rnd, {-2, 2, -2, 2, 0.2, 2, 0.2, 2, 4});
-    const PlanarRectangle r{{footprint.center_x_m, footprint.center_y_m},
-                            footprint.yaw_rad,
-                            0.5 * footprint.length_m,
-                            0.5 * footprint.width_m};
+    const PlanarRectangle r = rectangle_of(footprint);
     const RectangleFrame frame(r);
     const auto c = corners(test::random_box(rnd, {-4, 4, -4, 4, 0.01, 2, 0.01, 2, 4}));
     const span<const Eigen::Vector2d> polygon(c.data(), static_cast<std::size_t>(rnd.integer(1, 4)));

@@ -64,7 +64,6 @@ TEST(LocalClearance, KeepsOnlyThePartsNearTheCentre) {
   EXPECT_NEAR(local.clearance(beside_far), 0.75, 1e-9);
 }
 
-
 // check_motion's conservative advancement as written with the world's own nearest query.
 MotionCheck reference_motion_check(const CollisionWorld& world, const Pose2& a, const Pose2& b, double min_m) {
   const double sweep = std::hypot(b.x_m - a.x_m, b.y_m - a.y_m) +
@@ -96,8 +95,9 @@ TEST(LocalClearance, MotionChecksKeepTheWorldsVerdicts) {
     const Pose2 a{rnd.uniform(0, 30), rnd.uniform(0, 20), rnd.uniform(-4, 4)};
     if (world.clearance(a) <= 0.0) continue;
     const bool turn = c % 2 == 0;  // a turn on the spot, or a drive of up to 3 m
-    const Pose2 b = turn ? Pose2{a.x_m, a.y_m, a.theta_rad + rnd.uniform(-2, 2)}
-                         : Pose2{a.x_m + rnd.uniform(-3, 3), a.y_m + rnd.uniform(-3, 3), a.theta_rad + rnd.uniform(-0.5, 0.5)};
+    const Pose2 b =
+        turn ? Pose2{a.x_m, a.y_m, a.theta_rad + rnd.uniform(-2, 2)}
+             : Pose2{a.x_m + rnd.uniform(-3, 3), a.y_m + rnd.uniform(-3, 3), a.theta_rad + rnd.uniform(-0.5, 0.5)};
     const double min_m = rnd.uniform(0.0, 0.05);
     const MotionCheck expected = reference_motion_check(world, a, b, min_m);
     const MotionCheck got = check_motion(world, a, b, min_m);

@@ -97,10 +97,9 @@ bool distance_callback(fcl::CollisionObjectd* a, fcl::CollisionObjectd* b, void*
   // larger than the footprint. The slack keeps the skips exact: a part skipped could not be
   // nearer even by rounding.
   const double beat_m = query->best.distance_m + 1e-9;
-  const PlanarSeparation separation =
-      is_farther_than(*query->footprint, part.circle, beat_m)
-          ? PlanarSeparation{false, true, {}}
-          : rectangle_polygon_separation(*query->footprint, part.polygon(), beat_m);
+  const PlanarSeparation separation = is_farther_than(*query->footprint, part.circle, beat_m)
+                                          ? PlanarSeparation{false, true, {}}
+                                          : rectangle_polygon_separation(*query->footprint, part.polygon(), beat_m);
   if (separation.beyond) {
     dist = query->best.distance_m;
     return false;

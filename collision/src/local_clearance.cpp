@@ -11,10 +11,7 @@
 namespace faultnav {
 
 LocalClearance::LocalClearance(const CollisionWorld& world, const Eigen::Vector2d& centre_m, double radius_m)
-    : world_(&world),
-      centre_m_(centre_m),
-      radius_m_(radius_m),
-      parts_(world.ground_polygons_near(centre_m, radius_m)) {
+    : world_(&world), centre_m_(centre_m), radius_m_(radius_m), parts_(world.ground_polygons_near(centre_m, radius_m)) {
   circles_.reserve(parts_.size());
   for (const auto& part : parts_) circles_.push_back(bounding_circle(part));
 }
