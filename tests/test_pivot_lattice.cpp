@@ -6,6 +6,7 @@
 #include <gtest/gtest.h>
 
 #include <chrono>
+#include <random>
 
 #include "pivot_lattice.hpp"
 #include "route_test_support.hpp"
@@ -69,6 +70,43 @@ TEST(PivotLattice, GridDistanceGoesRoundWalls) {
   EXPECT_NEAR(lattice.grid_distance_m({8.0, 3.0}), 2.0, 0.1);
   // Inside the wall: no way.
   EXPECT_TRUE(std::isinf(lattice.grid_distance_m({5.0, 2.0})));
+}
+
+
+// In a world of many parts the lattice checks a node's turns and steps through the parts near it
+// (PlaceChecks): the same verdicts as each motion checked on the world alone.
+TEST(PivotLattice, ChecksNearANodeKeepTheWorldsVerdicts) {
+  test::BoxWorld w{Bounds2{0.0, 0.0, 30.0, 20.0}, {}, Footprint{1.2, 0.7}};
+  std::mt19937 rng(31);
+  std::uniform_real_distribution<double> x(1.0, 29.0), y(1.0, 19.0), size(0.1, 0.5), unit(-1.0, 1.0);
+  for (int i = 0; i < 300; ++i) {
+    const double cx = x(rng), cy = y(rng), hx = 0.5 * size(rng), hy = 0.5 * size(rng);
+    w.boxes.push_back({cx - hx, cy - hy, cx + hx, cy + hy});
+  }
+  const CollisionWorld world = w.world();
+  ASSERT_GE(world.ground_polygon_count(), kLocalClearanceParts);
+  const Eigen::Vector2d pivot_body(0.0, 0.4);
+  int clear_turns = 0;
+  int blocked_turns = 0;
+  for (int c = 0; c < 200; ++c) {
+    const Eigen::Vector2d pivot(x(rng), y(rng));
+    const double from = 3.0 * unit(rng);
+    const double to = from + 1.5 * unit(rng);
+    const double margin = 0.05 * (1.0 + unit(rng));
+    detail::PlaceChecks near(world, pivot, pivot_body.norm() + 0.5);
+    detail::PlaceChecks alone(world, pivot, pivot_body.norm() + 0.5, /*worth_gathering=*/false);
+    const bool turn = detail::turn_is_clear(alone, pivot, pivot_body, from, to, margin);
+    ASSERT_EQ(detail::turn_is_clear(near, pivot, pivot_body, from, to, margin), turn) << c;
+    (turn ? clear_turns : blocked_turns) += 1;
+    const Pose2 a = pose_with_point_at(pivot, from, pivot_body);
+    const Pose2 b = pose_with_point_at(pivot + 0.5 * Eigen::Vector2d(unit(rng), unit(rng)), from, pivot_body);
+    const MotionCheck expected = check_motion(world, a, b, margin);
+    const MotionCheck got = near.check(a, b, margin);
+    ASSERT_EQ(got.free, expected.free) << c;
+    ASSERT_EQ(got.last_free_fraction, expected.last_free_fraction) << c;
+  }
+  EXPECT_GT(clear_turns, 10);
+  EXPECT_GT(blocked_turns, 10);
 }
 
 }  // namespace

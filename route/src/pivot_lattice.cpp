@@ -57,8 +57,10 @@ std::optional<std::vector<PivotNode>> PivotLattice::search(const Pose2& start, l
 void PivotLattice::expand(const Node& node, int index, std::vector<Node>& nodes, BestCosts& best,
                           OpenList& open) const {
   const int widest = turns_.empty() ? 0 : *std::max_element(turns_.begin(), turns_.end());
-  const int left = clear_turn_steps(node, 1, widest);
-  const int right = clear_turn_steps(node, -1, widest);
+  // Every turn and step from this node keeps the centre within a step and the pivot's offset.
+  PlaceChecks checks(motion_.world(), node.pivot, motion_.kinematics().pivot_m.norm() + parameters_.step_m);
+  const int left = clear_turn_steps(checks, node, 1, widest);
+  const int right = clear_turn_steps(checks, node, -1, widest);
   const int bins = parameters_.heading_bins;
   for (const int j : turns_) {
     if (j > left || -j > right) continue;
@@ -70,9 +72,9 @@ void PivotLattice::expand(const Node& node, int index, std::vector<Node>& nodes,
     // steps, the scan has checked it; other turns (and the start's, off the steps) are
     // checked as the route will be.
     const bool scanned = node.parent >= 0 && turn_chords(std::abs(j) * heading_step_rad_) == std::abs(j);
-    if (turn > 1e-12 && !scanned && !turn_clear(node.pivot, node.heading_rad, heading)) continue;
+    if (turn > 1e-12 && !scanned && !turn_clear(checks, node.pivot, node.heading_rad, heading)) continue;
     for (const double sign : {1.0, -1.0}) {
-      const auto next = drive_from(node, index, bin, heading, turn, sign);
+      const auto next = drive_from(checks, node, index, bin, heading, turn, sign);
       if (!next) continue;
       const double h = estimate(*next);
       if (!std::isfinite(h)) continue;
@@ -88,28 +90,28 @@ void PivotLattice::expand(const Node& node, int index, std::vector<Node>& nodes,
 // One step of drive with sign `sign` after turning to `heading_rad`: a whole step, or where that
 // would come too close, a quarter step (a start a few centimetres from a wall has room for no
 // more); nothing where neither is clear or the robot may not drive that way.
-std::optional<PivotLattice::Node> PivotLattice::drive_from(const Node& node, int index, int bin, double heading_rad,
-                                                           double turn_rad, double sign) const {
+std::optional<PivotLattice::Node> PivotLattice::drive_from(PlaceChecks& checks, const Node& node, int index, int bin,
+                                                           double heading_rad, double turn_rad, double sign) const {
   const DriveKinematics& k = motion_.kinematics();
   if (!k.reversible && sign != k.preferred_sign) return std::nullopt;
   const double direction = heading_rad + k.drive_angle_rad(sign);
   const Eigen::Vector2d along(std::cos(direction), std::sin(direction));
   double drive_m = parameters_.step_m;
   Eigen::Vector2d to = node.pivot + drive_m * along;
-  if (!drive_clear(node.pivot, to, heading_rad)) {
+  if (!drive_clear(checks, node.pivot, to, heading_rad)) {
     drive_m = 0.25 * parameters_.step_m;
     to = node.pivot + drive_m * along;
-    if (!drive_clear(node.pivot, to, heading_rad)) return std::nullopt;
+    if (!drive_clear(checks, node.pivot, to, heading_rad)) return std::nullopt;
   }
   const bool cusp = node.sign != 0.0 && sign != node.sign;
-  const double cost = node.cost + drive_m + parameters_.turn_cost * turn_radius_m_ * turn_rad +
-                      (cusp ? parameters_.cusp_cost_m : 0.0);
+  const double cost =
+      node.cost + drive_m + parameters_.turn_cost * turn_radius_m_ * turn_rad + (cusp ? parameters_.cusp_cost_m : 0.0);
   return Node{to, heading_rad, bin, cost, index, sign};
 }
 
 // How many heading steps the robot at `node` can turn towards `direction` (±1), up to `most`:
 // step by step, so each arc is checked once for all the turns that pass over it.
-int PivotLattice::clear_turn_steps(const Node& node, int direction, int most) const {
+int PivotLattice::clear_turn_steps(PlaceChecks& checks, const Node& node, int direction, int most) const {
   if (quickly_clear(pose_with_point_at(node.pivot, node.heading_rad, motion_.kinematics().pivot_m),
                     turn_sweep_m((most + 1) * heading_step_rad_))) {
     return most;
@@ -117,7 +119,7 @@ int PivotLattice::clear_turn_steps(const Node& node, int direction, int most) co
   double from = node.heading_rad;
   for (int m = 1; m <= most; ++m) {
     const double to = (node.bin + direction * m) * heading_step_rad_;
-    if (!turn_clear(node.pivot, from, to)) return m - 1;
+    if (!turn_clear(checks, node.pivot, from, to)) return m - 1;
     from = to;
   }
   return most;
@@ -134,21 +136,23 @@ bool PivotLattice::quickly_clear(const Pose2& from, double sweep_m) const {
 // the sagitta turn_is_clear adds to the margin.
 double PivotLattice::turn_sweep_m(double turn_rad) const {
   const double pivot_offset_m = motion_.kinematics().pivot_m.norm();
-  return (pivot_offset_m + circumradius_m_) * std::abs(turn_rad) + pivot_offset_m * kTurnChord_rad * kTurnChord_rad / 8.0;
+  return (pivot_offset_m + circumradius_m_) * std::abs(turn_rad) +
+         pivot_offset_m * kTurnChord_rad * kTurnChord_rad / 8.0;
 }
 
-bool PivotLattice::turn_clear(const Eigen::Vector2d& pivot, double from_rad, double to_rad) const {
+bool PivotLattice::turn_clear(PlaceChecks& checks, const Eigen::Vector2d& pivot, double from_rad, double to_rad) const {
   const Eigen::Vector2d& pivot_body = motion_.kinematics().pivot_m;
   const double sweep = turn_sweep_m(wrap_angle(to_rad - from_rad));
   return quickly_clear(pose_with_point_at(pivot, from_rad, pivot_body), sweep) ||
-         turn_is_clear(motion_.world(), pivot, pivot_body, from_rad, to_rad, motion_.margin_m());
+         turn_is_clear(checks, pivot, pivot_body, from_rad, to_rad, motion_.margin_m());
 }
 
-bool PivotLattice::drive_clear(const Eigen::Vector2d& from, const Eigen::Vector2d& to, double heading_rad) const {
+bool PivotLattice::drive_clear(PlaceChecks& checks, const Eigen::Vector2d& from, const Eigen::Vector2d& to,
+                               double heading_rad) const {
   const Eigen::Vector2d& pivot_body = motion_.kinematics().pivot_m;
   const Pose2 a = pose_with_point_at(from, heading_rad, pivot_body);
   return quickly_clear(a, (to - from).norm()) ||
-         check_motion(motion_.world(), a, pose_with_point_at(to, heading_rad, pivot_body), motion_.margin_m()).free;
+         checks.check(a, pose_with_point_at(to, heading_rad, pivot_body), motion_.margin_m()).free;
 }
 
 Eigen::Vector2d PivotLattice::centre(const Node& n) const {

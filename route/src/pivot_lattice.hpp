@@ -50,13 +50,15 @@ class PivotLattice {
   using BestCosts = std::unordered_map<std::uint64_t, double>;
 
   void expand(const Node& node, int index, std::vector<Node>& nodes, BestCosts& best, OpenList& open) const;
-  [[nodiscard]] std::optional<Node> drive_from(const Node& node, int index, int bin, double heading_rad, double turn_rad,
-                                               double sign) const;
-  [[nodiscard]] int clear_turn_steps(const Node& node, int direction, int most) const;
+  [[nodiscard]] std::optional<Node> drive_from(PlaceChecks& checks, const Node& node, int index, int bin,
+                                               double heading_rad, double turn_rad, double sign) const;
+  [[nodiscard]] int clear_turn_steps(PlaceChecks& checks, const Node& node, int direction, int most) const;
   [[nodiscard]] bool quickly_clear(const Pose2& from, double sweep_m) const;
   [[nodiscard]] double turn_sweep_m(double turn_rad) const;
-  [[nodiscard]] bool turn_clear(const Eigen::Vector2d& pivot, double from_rad, double to_rad) const;
-  [[nodiscard]] bool drive_clear(const Eigen::Vector2d& from, const Eigen::Vector2d& to, double heading_rad) const;
+  [[nodiscard]] bool turn_clear(PlaceChecks& checks, const Eigen::Vector2d& pivot, double from_rad,
+                                double to_rad) const;
+  [[nodiscard]] bool drive_clear(PlaceChecks& checks, const Eigen::Vector2d& from, const Eigen::Vector2d& to,
+                                 double heading_rad) const;
   [[nodiscard]] Eigen::Vector2d centre(const Node& n) const;
   [[nodiscard]] int bin_of(double heading_rad) const;
   [[nodiscard]] std::uint64_t key(const Node& n) const;

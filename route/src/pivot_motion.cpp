@@ -3,36 +3,47 @@
 #include <algorithm>
 #include <cmath>
 
-#include "faultnav/collision/local_clearance.hpp"
-
 namespace faultnav::detail {
 
 int turn_chords(double turn_rad) {
   return std::max(1, static_cast<int>(std::ceil(std::abs(turn_rad) / kTurnChord_rad)));
 }
 
-bool turn_is_clear(const CollisionWorld& world, const Eigen::Vector2d& pivot_world, const Eigen::Vector2d& pivot_body,
+PlaceChecks::PlaceChecks(const CollisionWorld& world, const Eigen::Vector2d& centre_m, double reach_m,
+                         bool worth_gathering)
+    : world_(world),
+      centre_m_(centre_m),
+      // Parts up to half a circumradius from the footprint anywhere in reach are gathered.
+      radius_m_(reach_m + 1.5 * world.footprint().circumradius_m()),
+      scan_(worth_gathering && world.ground_polygon_count() >= kLocalClearanceParts) {}
+
+MotionCheck PlaceChecks::check(const Pose2& a, const Pose2& b, double min_clearance_m) {
+  if (!scan_) return check_motion(world_, a, b, min_clearance_m);
+  if (!local_) local_.emplace(world_, centre_m_, radius_m_);
+  return check_motion(*local_, a, b, min_clearance_m);
+}
+
+bool turn_is_clear(PlaceChecks& checks, const Eigen::Vector2d& pivot_world, const Eigen::Vector2d& pivot_body,
                    double from_rad, double to_rad, double margin_m) {
   const double turn = wrap_angle(to_rad - from_rad);
   const int chords = turn_chords(turn);
   const double delta = turn / chords;
   const double sagitta = pivot_body.norm() * delta * delta / 8.0;
-  // The whole turn stays in one place: in a world of many parts, the parts near it are gathered
-  // once for every chord (the same verdicts, fewer broadphase queries).
-  std::optional<LocalClearance> local;
-  if (chords > 1 && world.ground_polygon_count() >= kLocalClearanceParts) {
-    const double circumradius = world.footprint().circumradius_m();
-    local.emplace(world, pivot_world, pivot_body.norm() + 1.5 * circumradius);
-  }
   Pose2 previous = pose_with_point_at(pivot_world, from_rad, pivot_body);
   for (int k = 1; k <= chords; ++k) {
     const Pose2 next = pose_with_point_at(pivot_world, from_rad + k * delta, pivot_body);
-    const MotionCheck chord = local ? check_motion(*local, previous, next, margin_m + sagitta)
-                                    : check_motion(world, previous, next, margin_m + sagitta);
-    if (!chord.free) return false;
+    if (!checks.check(previous, next, margin_m + sagitta).free) return false;
     previous = next;
   }
   return true;
+}
+
+bool turn_is_clear(const CollisionWorld& world, const Eigen::Vector2d& pivot_world, const Eigen::Vector2d& pivot_body,
+                   double from_rad, double to_rad, double margin_m) {
+  // One chord takes a few steps: gathering would cost more than it saves.
+  const bool worth_gathering = turn_chords(wrap_angle(to_rad - from_rad)) > 1;
+  PlaceChecks checks(world, pivot_world, pivot_body.norm(), worth_gathering);
+  return turn_is_clear(checks, pivot_world, pivot_body, from_rad, to_rad, margin_m);
 }
 
 std::optional<double> drive_is_clear(const CollisionWorld& world, const DriveKinematics& k, const Eigen::Vector2d& from,
@@ -51,8 +62,8 @@ double turn_radius_m(const Footprint& footprint, const Eigen::Vector2d& pivot_bo
   const double x = 0.5 * footprint.length_m;
   const double y = 0.5 * footprint.width_m;
   double radius = 0.0;
-  for (const Eigen::Vector2d& corner : {Eigen::Vector2d(x, y), Eigen::Vector2d(-x, y), Eigen::Vector2d(-x, -y),
-                                       Eigen::Vector2d(x, -y)}) {
+  for (const Eigen::Vector2d& corner :
+       {Eigen::Vector2d(x, y), Eigen::Vector2d(-x, y), Eigen::Vector2d(-x, -y), Eigen::Vector2d(x, -y)}) {
     radius = std::max(radius, (corner - pivot_body).norm());
   }
   return radius;

@@ -7,6 +7,7 @@
 #include <vector>
 
 #include "faultnav/collision/collision_world.hpp"
+#include "faultnav/collision/local_clearance.hpp"
 #include "faultnav/robot/drive_kinematics.hpp"
 
 namespace faultnav::detail {
@@ -16,9 +17,32 @@ inline constexpr double kTurnChord_rad = 0.1;
 
 [[nodiscard]] int turn_chords(double turn_rad);
 
+// The exact checks of motions that all stay near one place (a turn on the spot, a lattice node's
+// turns and steps). In a world of many parts the parts near it are gathered at the first check
+// and scanned by every other; the verdicts are check_motion's on the world.
+class PlaceChecks {
+ public:
+  // Every motion checked keeps the footprint's centre within `reach_m` of `centre_m`; with
+  // `worth_gathering` false (a motion or two of a few steps) each check asks the world.
+  PlaceChecks(const CollisionWorld& world, const Eigen::Vector2d& centre_m, double reach_m,
+              bool worth_gathering = true);
+  [[nodiscard]] MotionCheck check(const Pose2& a, const Pose2& b, double min_clearance_m);
+  [[nodiscard]] const CollisionWorld& world() const { return world_; }
+
+ private:
+  const CollisionWorld& world_;
+  Eigen::Vector2d centre_m_;
+  double radius_m_;
+  bool scan_;
+  std::optional<LocalClearance> local_;
+};
+
 // Turning about a body point: the pose sequence, checked chord by chord. A chord of angle δ
 // strays at most |p| δ²/8 from the arc, which the margin absorbs.
 [[nodiscard]] bool turn_is_clear(const CollisionWorld& world, const Eigen::Vector2d& pivot_world,
+                                 const Eigen::Vector2d& pivot_body, double from_rad, double to_rad, double margin_m);
+// The same, with the checks of a place the turn stays in.
+[[nodiscard]] bool turn_is_clear(PlaceChecks& checks, const Eigen::Vector2d& pivot_world,
                                  const Eigen::Vector2d& pivot_body, double from_rad, double to_rad, double margin_m);
 
 // Driving the pivot straight from `from` to `to` facing `heading_rad` first: the turn there,
