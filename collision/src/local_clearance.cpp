@@ -5,50 +5,38 @@
 #include <limits>
 #include <utility>
 
-#include "faultnav/collision/clearance_grid.hpp"
 #include "faultnav/collision/planar_distance.hpp"
 #include "faultnav/core/field_checks.hpp"
 
 namespace faultnav {
+namespace {
+// Up to this many parts the order they are scanned in hardly matters.
+constexpr std::size_t kUnsortedParts = 32;
+}  // namespace
 
 LocalClearance::LocalClearance(const CollisionWorld& world, const Eigen::Vector2d& centre_m, double radius_m)
     : world_(&world), centre_m_(centre_m), radius_m_(radius_m), parts_(world.ground_polygons_near(centre_m, radius_m)) {
-  // Nearest the centre first: a query near the centre meets its nearest part early, and the
-  // rest are skipped by their circles.
+  circles_.reserve(parts_.size());
+  for (const auto& part : parts_) circles_.push_back(bounding_circle(part));
+  // Many parts: nearest the centre first, so that a query near the centre meets its nearest part
+  // early and skips the rest by their circles.
+  if (parts_.size() <= kUnsortedParts) return;
   std::vector<std::pair<double, std::size_t>> order;
   order.reserve(parts_.size());
-  std::vector<BoundingCircle> circles;
-  circles.reserve(parts_.size());
   for (std::size_t i = 0; i < parts_.size(); ++i) {
-    circles.push_back(bounding_circle(parts_[i]));
-    order.emplace_back((circles.back().centre_m - centre_m).norm() - circles.back().radius_m, i);
+    order.emplace_back((circles_[i].centre_m - centre_m).norm() - circles_[i].radius_m, i);
   }
   std::sort(order.begin(), order.end());
-  std::vector<span<const Eigen::Vector2d>> sorted;
-  sorted.reserve(parts_.size());
-  circles_.reserve(parts_.size());
+  std::vector<span<const Eigen::Vector2d>> parts;
+  std::vector<BoundingCircle> circles;
+  parts.reserve(parts_.size());
+  circles.reserve(parts_.size());
   for (const auto& [distance_m, i] : order) {
-    sorted.push_back(parts_[i]);
-    circles_.push_back(circles[i]);
+    parts.push_back(parts_[i]);
+    circles.push_back(circles_[i]);
   }
-  parts_ = std::move(sorted);
-  if (world.ground_polygon_count() >= kLocalClearanceParts) grid_ = &world.clearance_grid();
-}
-
-// No more than the footprint's clearance can be: the point clearance of footprint points (its
-// corners and the middles of its sides) as the grid bounds it from above (its value's error
-// and the point's offset from the cell centre, error_bound_m() each).
-double LocalClearance::grid_upper_bound_m(const Pose2& pose, double cos_yaw, double sin_yaw) const {
-  const double hl = 0.5 * world_->footprint().length_m;
-  const double hw = 0.5 * world_->footprint().width_m;
-  double bound = std::numeric_limits<double>::infinity();
-  for (const auto& [lx, ly] : {std::pair{hl, hw}, std::pair{-hl, hw}, std::pair{-hl, -hw}, std::pair{hl, -hw},
-                               std::pair{hl, 0.0}, std::pair{-hl, 0.0}, std::pair{0.0, hw}, std::pair{0.0, -hw}}) {
-    const Eigen::Vector2d point(pose.x_m + cos_yaw * lx - sin_yaw * ly, pose.y_m + sin_yaw * lx + cos_yaw * ly);
-    const auto [column, row] = grid_->cell(point);
-    bound = std::min(bound, grid_->clearance_m(column, row));
-  }
-  return bound + 2.0 * grid_->error_bound_m();
+  parts_ = std::move(parts);
+  circles_ = std::move(circles);
 }
 
 double LocalClearance::clearance(const Pose2& pose) const {
@@ -69,11 +57,9 @@ double LocalClearance::clearance(const Pose2& pose) const {
   }
   if (best <= 0.0) return 0.0;
   const RectangleFrame frame({Eigen::Vector2d(pose.x_m, pose.y_m), pose.theta_rad, hl, hw}, c, s);
-  // Parts farther than the grid's bound are not the nearest either.
-  const double bound_m = grid_ != nullptr ? std::max(grid_upper_bound_m(pose, c, s), 0.0) : best;
   for (std::size_t i = 0; i < parts_.size(); ++i) {
     // As the world's query skips them: parts that cannot be nearer, even by rounding.
-    const double beat_m = std::min(best, bound_m) + 1e-9;
+    const double beat_m = best + 1e-9;
     if (is_farther_than(frame, circles_[i], beat_m)) continue;
     const PlanarSeparation separation = rectangle_polygon_separation(frame, parts_[i], beat_m);
     if (separation.beyond) continue;

@@ -34,8 +34,6 @@ class LocalClearance {
   double radius_m_;
   std::vector<span<const Eigen::Vector2d>> parts_;
   std::vector<BoundingCircle> circles_;  // one per part
-  const ClearanceGrid* grid_ = nullptr;   // in a world of many parts: a first bound to prune by
-  [[nodiscard]] double grid_upper_bound_m(const Pose2& pose, double cos_yaw, double sin_yaw) const;
 };
 
 //! check_motion (collision_world.hpp) with the clearances of `local`: the same verdict, for a
