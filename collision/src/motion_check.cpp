@@ -94,6 +94,12 @@ MotionCheck check_motion(const CollisionWorld& world, const Pose2& a, const Pose
                  [&clearances](const Pose2& pose, double sweep_left_m) { return clearances.at(pose, sweep_left_m); });
 }
 
+MotionCheck check_motion_with(const CollisionWorld& world, const Pose2& a, const Pose2& b, double min_clearance_m,
+                              const std::function<double(const Pose2&)>& clearance) {
+  return advance(world, a, b, min_clearance_m,
+                 [&clearance](const Pose2& pose, double /*sweep_left_m*/) { return clearance(pose); });
+}
+
 MotionCheck check_motion(const LocalClearance& local, const Pose2& a, const Pose2& b, double min_clearance_m) {
   return advance(local.world(), a, b, min_clearance_m,
                  [&local](const Pose2& pose, double /*sweep_left_m*/) { return local.clearance(pose); });

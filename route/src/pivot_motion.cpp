@@ -20,7 +20,19 @@ PlaceChecks::PlaceChecks(const CollisionWorld& world, const Eigen::Vector2d& cen
 MotionCheck PlaceChecks::check(const Pose2& a, const Pose2& b, double min_clearance_m) {
   if (!scan_) return check_motion(world_, a, b, min_clearance_m);
   if (!local_) local_.emplace(world_, centre_m_, radius_m_);
-  return check_motion(*local_, a, b, min_clearance_m);
+  return check_motion_with(world_, a, b, min_clearance_m, [this](const Pose2& pose) { return clearance(pose); });
+}
+
+double PlaceChecks::clearance(const Pose2& pose) {
+  for (std::size_t i = 0; i < recent_count_; ++i) {
+    const auto& [seen, clearance_m] = recent_[i];
+    if (seen.x_m == pose.x_m && seen.y_m == pose.y_m && seen.theta_rad == pose.theta_rad) return clearance_m;
+  }
+  const double clearance_m = local_->clearance(pose);
+  recent_[recent_next_] = {pose, clearance_m};
+  recent_next_ = (recent_next_ + 1) % recent_.size();
+  recent_count_ = std::min(recent_count_ + 1, recent_.size());
+  return clearance_m;
 }
 
 bool turn_is_clear(PlaceChecks& checks, const Eigen::Vector2d& pivot_world, const Eigen::Vector2d& pivot_body,

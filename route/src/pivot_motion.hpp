@@ -3,6 +3,8 @@
 // drive the pivot straight with the drive axis along the way (DriveKinematics).
 
 #include <Eigen/Core>
+#include <array>
+#include <utility>
 #include <optional>
 #include <vector>
 
@@ -30,11 +32,18 @@ class PlaceChecks {
   [[nodiscard]] const CollisionWorld& world() const { return world_; }
 
  private:
+  [[nodiscard]] double clearance(const Pose2& pose);
+
   const CollisionWorld& world_;
   Eigen::Vector2d centre_m_;
   double radius_m_;
   bool scan_;
   std::optional<LocalClearance> local_;
+  // The last poses asked: a chord starts where the one before ended, and a node's steps start
+  // where its turns end.
+  std::array<std::pair<Pose2, double>, 4> recent_{};
+  std::size_t recent_count_ = 0;
+  std::size_t recent_next_ = 0;
 };
 
 // Turning about a body point: the pose sequence, checked chord by chord. A chord of angle δ

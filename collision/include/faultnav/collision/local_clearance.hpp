@@ -4,6 +4,7 @@
 //! by one broadphase query, and each clearance is then the exact planar distance to those parts
 //! and to the boundary, with no broadphase per query.
 
+#include <functional>
 #include <vector>
 
 #include "faultnav/collision/collision_world.hpp"
@@ -40,5 +41,10 @@ class LocalClearance {
 //! motion that stays where `local` gathered (a turn on the spot), without a broadphase query a step.
 [[nodiscard]] MotionCheck check_motion(const LocalClearance& local, const Pose2& a, const Pose2& b,
                                        double min_clearance_m = 1e-4);
+//! check_motion with each clearance from `clearance(pose)`, which must be
+//! `world.clearance(pose)`'s number (a LocalClearance, or one that remembers recent poses).
+[[nodiscard]] MotionCheck check_motion_with(const CollisionWorld& world, const Pose2& a, const Pose2& b,
+                                            double min_clearance_m,
+                                            const std::function<double(const Pose2&)>& clearance);
 
 }  // namespace faultnav
