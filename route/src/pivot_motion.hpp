@@ -4,8 +4,8 @@
 
 #include <Eigen/Core>
 #include <array>
-#include <utility>
 #include <optional>
+#include <utility>
 #include <vector>
 
 #include "faultnav/collision/collision_world.hpp"
