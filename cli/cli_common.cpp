@@ -129,18 +129,19 @@ void add_integration_step_option(CLI::App& command, std::optional<double>& step_
                      "into equal steps of at most 10 ms and its stable step; refused when longer than that)");
 }
 
-double checked_integration_step(const std::optional<double>& step_s, const MecanumModel& plant, double period_s) {
+double checked_integration_step(const std::optional<double>& step_s, const MecanumModel& plant, double period_s,
+                                std::string_view source) {
   if (!step_s) return 0.0;
   if (!std::isfinite(*step_s) || *step_s <= 0.0) {
-    throw Error(fmt::format("--integration-step: must be a finite positive number of seconds, got {}", *step_s));
+    throw Error(fmt::format("{}: must be a finite positive number of seconds, got {}", source, *step_s));
   }
   if (*step_s > period_s) {
-    throw Error(fmt::format("--integration-step: {:g} s exceeds the control period {:g} s", *step_s, period_s));
+    throw Error(fmt::format("{}: {:g} s exceeds the control period {:g} s", source, *step_s, period_s));
   }
   try {
     return integration_step_s(plant, period_s, *step_s);
   } catch (const Error& e) {
-    throw Error(fmt::format("--integration-step: {}", e.what()));
+    throw Error(fmt::format("{}: {}", source, e.what()));
   }
 }
 

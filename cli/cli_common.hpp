@@ -6,6 +6,7 @@
 #include <memory>
 #include <optional>
 #include <string>
+#include <string_view>
 #include <vector>
 
 #include "faultnav/core/data_dir.hpp"
@@ -68,9 +69,9 @@ void add_plant_robot_option(CLI::App& command, std::string& file);
 void add_integration_step_option(CLI::App& command, std::optional<double>& step_s);
 //! The step to put in RunOptions::integration_step_s: 0 (follow the robot) when unset, else the
 //! given step checked against the control period and the simulated robot's stable step.
-//! Throws faultnav::Error naming the flag.
+//! Throws faultnav::Error naming `source`, the flag or parameter the step was given with.
 [[nodiscard]] double checked_integration_step(const std::optional<double>& step_s, const MecanumModel& plant,
-                                              double period_s);
+                                              double period_s, std::string_view source = "--integration-step");
 
 struct FdiFlags {
   std::string threshold;  // r* [N·m]

@@ -63,7 +63,8 @@ RunSettings RunCommandOptions::settings(const Scenario& scenario, const RobotPar
   if (integration_step_s || o.integration_step_s > 0.0) {
     o.integration_step_s =
         checked_integration_step(integration_step_s.value_or(o.integration_step_s),
-                                 o.plant_model ? *o.plant_model : MecanumModel(robot), o.control_period_s);
+                                 o.plant_model ? *o.plant_model : MecanumModel(robot), o.control_period_s,
+                                 integration_step_s ? "--integration-step" : "--param integration_step");
   }
   validate(o, "command line");
   validate(settings.hybrid, "command line");

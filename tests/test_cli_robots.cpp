@@ -51,6 +51,11 @@ TEST(CliRobots, IntegrationStepIsCheckedAgainstTheRobot) {
               std::string::npos)
         << command << ": " << refused.out;
   }
+  // Set through --param, the message names that.
+  const auto through_param = run_cli("run " + kPaper + kYoubot + " --param integration_step=0.02");
+  EXPECT_EQ(through_param.exit_code, 2) << through_param.out;
+  EXPECT_NE(through_param.out.find("--param integration_step: integration step 0.02 s exceeds"), std::string::npos)
+      << through_param.out;
   const auto negative = run_cli("run " + kPaper + " --integration-step -1");
   EXPECT_EQ(negative.exit_code, 2) << negative.out;
   EXPECT_NE(negative.out.find("--integration-step"), std::string::npos) << negative.out;

@@ -1,4 +1,6 @@
+#include <algorithm>
 #include <cmath>
+#include <functional>
 #include <optional>
 
 #include "faultnav/collision/collision_world.hpp"
