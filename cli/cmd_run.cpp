@@ -57,14 +57,21 @@ RunSettings RunCommandOptions::settings(const Scenario& scenario, const RobotPar
   if (repulsion_gain) o.controller.repulsion_gain = *repulsion_gain;
   o.exact_obstacle_distance = true;  // the trajectory CSV and plots show the exact distance
   fdi.apply(o.fdi);
-  for (const auto& assignment : params) set_parameter(settings, assignment, "--param");
+  if (integration_step_s) o.integration_step_s = *integration_step_s;
+  // --param applies after the other flags, so its integration_step wins over --integration-step.
+  bool step_from_param = false;
+  for (const auto& assignment : params) {
+    set_parameter(settings, assignment, "--param");
+    step_from_param = step_from_param || assignment.rfind("integration_step=", 0) == 0;
+  }
   o.plant_model = plant_model(plant_robot_file);
   if (o.plant_model) validate_plant(robot, o.plant_model->parameters(), "--plant-robot " + plant_robot_file);
-  if (integration_step_s || o.integration_step_s > 0.0) {
-    o.integration_step_s =
-        checked_integration_step(integration_step_s.value_or(o.integration_step_s),
-                                 o.plant_model ? *o.plant_model : MecanumModel(robot), o.control_period_s,
-                                 integration_step_s ? "--integration-step" : "--param integration_step");
+  // integration_step=0 through --param follows the robot, as the default does.
+  if (step_from_param ? o.integration_step_s > 0.0 : integration_step_s.has_value()) {
+    o.integration_step_s = checked_integration_step(o.integration_step_s,
+                                                    o.plant_model ? *o.plant_model : MecanumModel(robot),
+                                                    o.control_period_s,
+                                                    step_from_param ? "--param integration_step" : "--integration-step");
   }
   validate(o, "command line");
   validate(settings.hybrid, "command line");
