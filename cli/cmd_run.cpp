@@ -68,10 +68,9 @@ RunSettings RunCommandOptions::settings(const Scenario& scenario, const RobotPar
   if (o.plant_model) validate_plant(robot, o.plant_model->parameters(), "--plant-robot " + plant_robot_file);
   // integration_step=0 through --param follows the robot, as the default does.
   if (step_from_param ? o.integration_step_s > 0.0 : integration_step_s.has_value()) {
-    o.integration_step_s = checked_integration_step(o.integration_step_s,
-                                                    o.plant_model ? *o.plant_model : MecanumModel(robot),
-                                                    o.control_period_s,
-                                                    step_from_param ? "--param integration_step" : "--integration-step");
+    o.integration_step_s = checked_integration_step(
+        o.integration_step_s, o.plant_model ? *o.plant_model : MecanumModel(robot), o.control_period_s,
+        step_from_param ? "--param integration_step" : "--integration-step");
   }
   validate(o, "command line");
   validate(settings.hybrid, "command line");
