@@ -68,8 +68,8 @@ double LocalClearance::clearance(const Pose2& pose) const {
   }
   // Every part left out is at least radius_m_ from the centre (less a rounding allowance); the
   // footprint is within its circumradius of the pose.
-  const double unseen_m = radius_m_ * (1.0 - 1e-12) - 1e-9 -
-                          std::hypot(pose.x_m - centre_m_.x(), pose.y_m - centre_m_.y()) - footprint.circumradius_m();
+  const double unseen_m = radius_m_ * (1.0 - 1e-12) - 1e-9 - (Eigen::Vector2d(pose.x_m, pose.y_m) - centre_m_).norm() -
+                          footprint.circumradius_m();
   return best <= unseen_m ? best : world_->clearance(pose);
 }
 

@@ -17,14 +17,29 @@ Eigen::Vector2d closest_on_segment(const Eigen::Vector2d& p, const Eigen::Vector
   return a + t * ab;
 }
 
-// The polygon in the rectangle's frame, where the rectangle is [−hl, hl] × [−hw, hw]. Scratch per
-// thread: the hot loop's queries allocate nothing.
-span<const Eigen::Vector2d> to_local(const RectangleFrame& frame, span<const Eigen::Vector2d> polygon) {
-  thread_local std::vector<Eigen::Vector2d> local;
-  local.resize(polygon.size());
-  for (std::size_t i = 0; i < polygon.size(); ++i) local[i] = frame.to_local(polygon[i]);
-  return local;
-}
+// The polygon in the rectangle's frame, where the rectangle is [−hl, hl] × [−hw, hw]: on the stack
+// when it is small (most parts are), else in scratch per thread. The hot loop's queries allocate
+// nothing.
+class LocalPolygon {
+ public:
+  LocalPolygon(const RectangleFrame& frame, span<const Eigen::Vector2d> polygon) {
+    Eigen::Vector2d* out = small_.data();
+    if (polygon.size() > small_.size()) {
+      thread_local std::vector<Eigen::Vector2d> large;
+      large.resize(polygon.size());
+      out = large.data();
+    }
+    for (std::size_t i = 0; i < polygon.size(); ++i) out[i] = frame.to_local(polygon[i]);
+    points_ = {out, polygon.size()};
+  }
+  LocalPolygon(const LocalPolygon&) = delete;
+  LocalPolygon& operator=(const LocalPolygon&) = delete;
+  [[nodiscard]] span<const Eigen::Vector2d> points() const { return points_; }
+
+ private:
+  std::array<Eigen::Vector2d, 16> small_;
+  span<const Eigen::Vector2d> points_;
+};
 
 // Separating axes: the rectangle's two and the polygon's edge normals.
 bool overlap_local(const PlanarRectangle& r, span<const Eigen::Vector2d> local) {
@@ -65,15 +80,21 @@ PlanarDistance distance_local(const RectangleFrame& frame, span<const Eigen::Vec
     }
   }
   // Rectangle corners against the polygon's edges.
-  const std::array<Eigen::Vector2d, 4> corners{Eigen::Vector2d(r.half_length_m, r.half_width_m),
-                                               Eigen::Vector2d(-r.half_length_m, r.half_width_m),
-                                               Eigen::Vector2d(-r.half_length_m, -r.half_width_m),
-                                               Eigen::Vector2d(r.half_length_m, -r.half_width_m)};
+  const std::array<Eigen::Vector2d, 4> corners{
+      Eigen::Vector2d(r.half_length_m, r.half_width_m), Eigen::Vector2d(-r.half_length_m, r.half_width_m),
+      Eigen::Vector2d(-r.half_length_m, -r.half_width_m), Eigen::Vector2d(r.half_length_m, -r.half_width_m)};
   const std::size_t n = local.size();
   const std::size_t edges = n < 2 ? 0 : (n == 2 ? 1 : n);
   for (std::size_t e = 0; e < edges; ++e) {
     const Eigen::Vector2d& a = local[e];
     const Eigen::Vector2d& b = local[(e + 1) % n];
+    // No point of the edge is nearer than the edge's box; the allowance keeps every skipped
+    // edge one whose computed distances would not have won either.
+    const double gap_x =
+        std::max({std::min(a.x(), b.x()) - r.half_length_m, -r.half_length_m - std::max(a.x(), b.x()), 0.0});
+    const double gap_y =
+        std::max({std::min(a.y(), b.y()) - r.half_width_m, -r.half_width_m - std::max(a.y(), b.y()), 0.0});
+    if (gap_x * gap_x + gap_y * gap_y > best2 * (1.0 + 1e-9)) continue;
     for (const auto& corner : corners) {
       const Eigen::Vector2d q = closest_on_segment(corner, a, b);
       const double d2 = (q - corner).squaredNorm();
@@ -94,12 +115,14 @@ PlanarDistance distance_local(const RectangleFrame& frame, span<const Eigen::Vec
 
 PlanarDistance rectangle_polygon_distance(const PlanarRectangle& r, span<const Eigen::Vector2d> polygon) {
   const RectangleFrame frame(r);
-  return distance_local(frame, to_local(frame, polygon));
+  const LocalPolygon local(frame, polygon);
+  return distance_local(frame, local.points());
 }
 
 bool rectangle_polygon_overlap(const PlanarRectangle& r, span<const Eigen::Vector2d> polygon) {
   const RectangleFrame frame(r);
-  return overlap_local(r, to_local(frame, polygon));
+  const LocalPolygon local(frame, polygon);
+  return overlap_local(r, local.points());
 }
 
 BoundingCircle bounding_circle(span<const Eigen::Vector2d> polygon) {
@@ -127,19 +150,24 @@ bool is_farther_than(const RectangleFrame& frame, const BoundingCircle& circle, 
 
 PlanarSeparation rectangle_polygon_separation(const RectangleFrame& frame, span<const Eigen::Vector2d> polygon,
                                               double nearer_than_m) {
-  const auto local = to_local(frame, polygon);
+  PlanarSeparation out;
+  if (polygon.empty()) {  // no material: nothing is nearer
+    out.beyond = true;
+    return out;
+  }
+  const LocalPolygon local_polygon(frame, polygon);
+  const span<const Eigen::Vector2d> local = local_polygon.points();
   const PlanarRectangle& r = frame.rectangle();
   // The gap between the rectangle and the polygon's box in the rectangle's frame: no point of
   // the polygon is nearer, and where it is positive they are apart on one of the rectangle's axes.
-  Eigen::Vector2d lo = local[0];
-  Eigen::Vector2d hi = lo;
+  Eigen::Vector2d lo = Eigen::Vector2d::Constant(std::numeric_limits<double>::infinity());
+  Eigen::Vector2d hi = -lo;
   for (const auto& p : local) {
     lo = lo.cwiseMin(p);
     hi = hi.cwiseMax(p);
   }
   const double gap_x = std::max({lo.x() - r.half_length_m, -r.half_length_m - hi.x(), 0.0});
   const double gap_y = std::max({lo.y() - r.half_width_m, -r.half_width_m - hi.y(), 0.0});
-  PlanarSeparation out;
   if (gap_x * gap_x + gap_y * gap_y >= nearer_than_m * nearer_than_m) {
     out.beyond = true;
     return out;

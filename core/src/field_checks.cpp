@@ -40,12 +40,4 @@ void require_finite(const Twist2& twist, std::string_view source, std::string_vi
   }
 }
 
-bool is_finite(const Pose2& pose) {
-  return std::isfinite(pose.x_m) && std::isfinite(pose.y_m) && std::isfinite(pose.theta_rad);
-}
-
-bool is_finite(const Twist2& twist) {
-  return std::isfinite(twist.vx_mps) && std::isfinite(twist.vy_mps) && std::isfinite(twist.omega_radps);
-}
-
 }  // namespace faultnav

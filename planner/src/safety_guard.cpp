@@ -1,6 +1,7 @@
 #include "faultnav/planner/safety_guard.hpp"
 
 #include <Eigen/Eigenvalues>
+#include <Eigen/Geometry>
 #include <algorithm>
 #include <cmath>
 #include <cstdint>
@@ -11,6 +12,13 @@
 #include "faultnav/robot/mecanum_kinematics.hpp"
 
 namespace faultnav {
+namespace {
+// |(x, y)| of speeds and in-world displacements, far from overflow (and an overflow to inf only
+// makes the guard more cautious): std::hypot's care for it cost a sixth of the guard's time.
+double planar_norm(double x, double y) {
+  return std::sqrt(x * x + y * y);
+}
+}  // namespace
 
 SafetyGuard::SafetyGuard(const MecanumModel& model, const CollisionWorld& world, SafetyParameters params)
     : model_(&model),
@@ -35,20 +43,23 @@ SafetyGuard::SafetyGuard(const MecanumModel& model, const CollisionWorld& world,
   separable_ = diagonal_xy_equal(m) && diagonal_xy_equal(d);
   linear_decay_per_s_ = d(0, 0) / m(0, 0);
   yaw_decay_per_s_ = d(2, 2) / m(2, 2);
+  linear_coast_s_ = 1.0 / linear_decay_per_s_;
+  yaw_coast_s_ = 1.0 / yaw_decay_per_s_;
   chassis_mass_share_ = model.parameters().mass_kg / m(0, 0);
   // How much each wheel's torque can push each body axis, |M⁻¹ J⁻ᵀ|; friction only slows the
   // twist (D_b is diagonal and positive for a Mecanum base, as M_b is).
   const Eigen::Matrix<double, 3, 4> force_map = model.inverse_jacobian().transpose();
   twist_change_per_torque_ = (model.body_mass_matrix().inverse() * force_map).cwiseAbs();
-  linear_mass_kg_ = std::min(model.body_mass_matrix()(0, 0), model.body_mass_matrix()(1, 1));
+  coriolis_mass_share_ =
+      model.parameters().mass_kg / std::min(model.body_mass_matrix()(0, 0), model.body_mass_matrix()(1, 1));
 }
 
 double SafetyGuard::coast_reach_m(const Twist2& twist) const {
   if (separable_) {
     // M_b and D_b diagonal with equal x and y entries (a Mecanum base): the Coriolis terms only
     // turn (v_x, v_y), so |v| and |ω| each decay at their own rate.
-    return params_.coast_stretch * (std::hypot(twist.vx_mps, twist.vy_mps) / linear_decay_per_s_ +
-                                    footprint_radius_m_ * std::abs(twist.omega_radps) / yaw_decay_per_s_);
+    return params_.coast_stretch * (planar_norm(twist.vx_mps, twist.vy_mps) * linear_coast_s_ +
+                                    footprint_radius_m_ * std::abs(twist.omega_radps) * yaw_coast_s_);
   }
   // A footprint point moves at most |v| + R|ω|, which is at most √(ξᵀMξ · wᵀM⁻¹w) with
   // w = (1, 1, R) by Cauchy-Schwarz (signs aside); that falls as e^{−μt}, so the path is at
@@ -67,22 +78,19 @@ double SafetyGuard::command_reach_m(const RobotState& state, const WheelVector& 
   const WheelVector torque_bound_Nm = commanded.cwiseAbs().cwiseMin(model_->parameters().max_wheel_torque_Nm);
   Eigen::Vector3d change = period_s * (twist_change_per_torque_ * torque_bound_Nm);
   // The rotating frame turns (v_x, v_y) at ω: m |ω| |v| more force on each.
-  const double coriolis = model_->parameters().mass_kg * std::abs(v.omega_radps) * std::hypot(v.vx_mps, v.vy_mps) /
-                          linear_mass_kg_ * period_s;
+  const double coriolis = coriolis_mass_share_ * std::abs(v.omega_radps) * planar_norm(v.vx_mps, v.vy_mps) * period_s;
   change.x() += coriolis;
   change.y() += coriolis;
   const Twist2 upper{std::abs(v.vx_mps) + change.x(), std::abs(v.vy_mps) + change.y(),
                      std::abs(v.omega_radps) + change.z()};
   const double travel_m =
-      (std::hypot(upper.vx_mps, upper.vy_mps) + std::abs(upper.omega_radps) * footprint_radius_m_) * period_s;
+      (planar_norm(upper.vx_mps, upper.vy_mps) + std::abs(upper.omega_radps) * footprint_radius_m_) * period_s;
   return travel_m + coast_reach_m(upper);
 }
 
-bool SafetyGuard::clear_for_command(const RobotState& state, const WheelVector& commanded, double period_s,
-                                    double floor_m, double clearance_m) const {
+bool SafetyGuard::clear_for_reach(const RobotState& state, double reach_m, double floor_m, double clearance_m) const {
   // `clearance_m` (the sensed clearance, exact or the grid's bound) is most often at least the
   // grid's bound, so the grid is asked only when it alone falls short.
-  const double reach_m = command_reach_m(state, commanded, period_s);
   if (clearance_m - reach_m >= floor_m) return true;
   return world_->clearance_grid().footprint_clearance_lower_bound_m(state.pose) - reach_m >= floor_m;
 }
@@ -96,12 +104,12 @@ LocalClearance SafetyGuard::near(const RobotState& state, double reach_m) const 
 double SafetyGuard::footprint_displacement_m(const Pose2& from, const Pose2& to) const {
   // A point at radius ≤ R moves at most |Δp| + R |Δθ|; the clearance, a distance, changes by at
   // most the farthest any footprint point moved.
-  return std::hypot(to.x_m - from.x_m, to.y_m - from.y_m) +
+  return planar_norm(to.x_m - from.x_m, to.y_m - from.y_m) +
          footprint_radius_m_ * std::abs(wrap_angle(to.theta_rad - from.theta_rad));
 }
 
 bool SafetyGuard::at_rest(const Twist2& twist) const {
-  return std::hypot(twist.vx_mps, twist.vy_mps) + std::abs(twist.omega_radps) * footprint_radius_m_ <
+  return planar_norm(twist.vx_mps, twist.vy_mps) + std::abs(twist.omega_radps) * footprint_radius_m_ <
          params_.rest_speed_mps;
 }
 
@@ -142,7 +150,7 @@ bool SafetyGuard::coast_is_safe(RobotState state, double floor_m, double clearan
     if (t >= params_.longest_coast_s) return false;
     const Twist2& v = state.twist;
     extra_m += (params_.coast_stretch - 1.0) * step_s_ *
-               (std::hypot(v.vx_mps, v.vy_mps) + footprint_radius_m_ * std::abs(v.omega_radps));
+               (planar_norm(v.vx_mps, v.vy_mps) + footprint_radius_m_ * std::abs(v.omega_radps));
     state = integrate_rk4(*model_, state, no_torque, step_s_);
   }
 }
@@ -155,36 +163,36 @@ bool SafetyGuard::closed_form_coast_is_safe(const RobotState& start, double floo
   // turning, which puts the position off by at most `turn` × the distance driven.
   const double a = linear_decay_per_s_;
   const double b = yaw_decay_per_s_;
+  const double a_s = linear_coast_s_;  // 1 / a
+  const double b_s = yaw_coast_s_;     // 1 / b
   const Twist2& v = start.twist;
-  const double cos_theta = std::cos(start.pose.theta_rad);
-  const double sin_theta = std::sin(start.pose.theta_rad);
-  const Eigen::Vector2d velocity(cos_theta * v.vx_mps - sin_theta * v.vy_mps,
-                                 sin_theta * v.vx_mps + cos_theta * v.vy_mps);
+  const Eigen::Vector2d velocity = Eigen::Rotation2Dd(start.pose.theta_rad) * Eigen::Vector2d(v.vx_mps, v.vy_mps);
   const double linear_speed = velocity.norm();
   const double yaw_speed = footprint_radius_m_ * std::abs(v.omega_radps);  // of the farthest footprint point
-  const double turn = std::abs(1.0 - chassis_mass_share_) * std::abs(v.omega_radps) / b;
+  const double turn = std::abs(1.0 - chassis_mass_share_) * std::abs(v.omega_radps) * b_s;
   // The real footprint is this far from the predicted one per metre driven: the stretch, the turn.
   const double off_per_m = params_.coast_stretch - 1.0 + turn;
-  const double whole_m = linear_speed / a + yaw_speed / b;
+  const double whole_m = linear_speed * a_s + yaw_speed * b_s;
   const double slower_decay = std::min(a, b);
+  double end_clearance_m = 0.0;  // measured before the first step
   double t = 0.0;
   for (int sample = 0; sample < kMostCoastSamples; ++sample) {
-    const double linear_left = std::exp(-a * t);
-    const double yaw_left = std::exp(-b * t);
-    const double driven_m = linear_speed * (1.0 - linear_left) / a + yaw_speed * (1.0 - yaw_left) / b;
+    const double linear_left = sample == 0 ? 1.0 : std::exp(-a * t);
+    const double yaw_left = sample == 0 ? 1.0 : std::exp(-b * t);
+    const double driven_m = linear_speed * (1.0 - linear_left) * a_s + yaw_speed * (1.0 - yaw_left) * b_s;
     const double speed_mps = linear_speed * linear_left + yaw_speed * yaw_left;
-    const Pose2 pose{start.pose.x_m + velocity.x() * (1.0 - linear_left) / a,
-                     start.pose.y_m + velocity.y() * (1.0 - linear_left) / a,
-                     start.pose.theta_rad + v.omega_radps * (1.0 - yaw_left) / b};
+    const Pose2 pose{start.pose.x_m + velocity.x() * (1.0 - linear_left) * a_s,
+                     start.pose.y_m + velocity.y() * (1.0 - linear_left) * a_s,
+                     start.pose.theta_rad + v.omega_radps * (1.0 - yaw_left) * b_s};
     const double off_m = off_per_m * driven_m;
     const double rest_m = params_.coast_stretch * (whole_m - driven_m);
     // At the start the caller's bound or the grid's is often room enough to step from; after a
-    // step neither is (the exact clearance settles every case the grid would).
-    double clearance = clearance_bound_m;
-    if (sample == 0) {
-      clearance = std::max(clearance, world_->clearance_grid().footprint_clearance_lower_bound_m(pose));
-      if (clearance - off_m - rest_m >= floor_m) return true;
-    }
+    // step neither is, but near the end the end's clearance is: the pose is within the rest of
+    // the predicted path, whole_m − driven_m, of the end (less a rounding allowance).
+    const double clearance_bound = sample == 0 ? world_->clearance_grid().footprint_clearance_lower_bound_m(pose)
+                                               : end_clearance_m - (whole_m - driven_m) * (1.0 + 1e-12) - 1e-9;
+    double clearance = std::max(clearance_bound_m, clearance_bound);
+    if (clearance - off_m - rest_m >= floor_m) return true;
     if (sample > 0 || clearance - off_m <= floor_m) {
       clearance = local.clearance(pose);
       if (clearance - off_m < floor_m) return false;
@@ -192,7 +200,10 @@ bool SafetyGuard::closed_form_coast_is_safe(const RobotState& start, double floo
     }
     if (t >= params_.longest_coast_s) return false;
     // Not settled at the start: a coast along a wall is then most often settled at its end.
-    if (sample == 0 && end_misses_floor(start, velocity, whole_m * off_per_m, floor_m, local)) return false;
+    if (sample == 0) {
+      end_clearance_m = end_clearance(start, velocity, local);
+      if (end_clearance_m - whole_m * off_per_m < floor_m) return false;
+    }
     // Every pose until the footprint has moved `step_m` keeps the floor: the clearance falls by
     // at most the distance moved, and the offset grows by off_per_m of it. The footprint's
     // speed decays at least at the slower rate c, so it moves at most speed (1 − e^{−cΔt}) / c.
@@ -205,12 +216,12 @@ bool SafetyGuard::closed_form_coast_is_safe(const RobotState& start, double floo
   return false;  // grazing: the floor is approached without being settled
 }
 
-bool SafetyGuard::end_misses_floor(const RobotState& start, const Eigen::Vector2d& velocity, double off_m,
-                                   double floor_m, const LocalClearance& local) const {
+double SafetyGuard::end_clearance(const RobotState& start, const Eigen::Vector2d& velocity,
+                                  const LocalClearance& local) const {
   const Pose2 end{start.pose.x_m + velocity.x() / linear_decay_per_s_,
                   start.pose.y_m + velocity.y() / linear_decay_per_s_,
                   start.pose.theta_rad + start.twist.omega_radps / yaw_decay_per_s_};
-  return local.clearance(end) - off_m < floor_m;
+  return local.clearance(end);
 }
 
 bool SafetyGuard::middle_coast_is_safe(const RobotState& state, const WheelVector& commanded, FaultSet believed_failed,
@@ -237,10 +248,10 @@ bool SafetyGuard::middle_coast_is_safe(const RobotState& state, const WheelVecto
   }
   const Eigen::Vector3d change = period_s * (twist_change_per_torque_ * half_Nm);
   const Twist2 delta{change.x(), change.y(), change.z()};
-  const double speed = std::hypot(next.twist.vx_mps, next.twist.vy_mps);
+  const double speed = planar_norm(next.twist.vx_mps, next.twist.vy_mps);
   const double spread_m =
       coast_reach_m(delta) +
-      0.5 * period_s * (std::hypot(delta.vx_mps, delta.vy_mps) + footprint_radius_m_ * delta.omega_radps) +
+      0.5 * period_s * (planar_norm(delta.vx_mps, delta.vy_mps) + footprint_radius_m_ * delta.omega_radps) +
       speed / linear_decay_per_s_ * (delta.omega_radps / yaw_decay_per_s_ + period_s * delta.omega_radps);
   return coast_is_safe(next, floor_m + spread_m, clearance_m - footprint_displacement_m(state.pose, next.pose), local);
 }
@@ -253,9 +264,9 @@ double SafetyGuard::coast_floor_m(double clearance_m) const {
 
 bool SafetyGuard::command_is_safe(const RobotState& state, const WheelVector& commanded, FaultSet believed_failed,
                                   double period_s, double clearance_m) const {
-  if (clear_for_command(state, commanded, period_s, coast_floor_m(clearance_m), clearance_m)) return true;
-  return command_is_safe_near(state, commanded, believed_failed, period_s, clearance_m,
-                              near(state, command_reach_m(state, commanded, period_s)));
+  const double reach_m = command_reach_m(state, commanded, period_s);
+  if (clear_for_reach(state, reach_m, coast_floor_m(clearance_m), clearance_m)) return true;
+  return command_is_safe_near(state, commanded, believed_failed, period_s, clearance_m, near(state, reach_m));
 }
 
 bool SafetyGuard::command_is_safe_near(const RobotState& state, const WheelVector& commanded, FaultSet believed_failed,
@@ -296,9 +307,10 @@ GuardedCommand SafetyGuard::guard(const RobotState& state, const WheelVector& co
   if (!params_.enabled) return out;
   std::optional<LocalClearance> local;  // gathered once, for the command's reach (its halvings reach less)
   for (int halving = 0; halving <= params_.halvings; ++halving, out.torques_Nm *= 0.5) {
-    bool safe = clear_for_command(state, out.torques_Nm, period_s, coast_floor_m(clearance_m), clearance_m);
+    const double reach_m = command_reach_m(state, out.torques_Nm, period_s);
+    bool safe = clear_for_reach(state, reach_m, coast_floor_m(clearance_m), clearance_m);
     if (!safe) {
-      if (!local) local.emplace(near(state, command_reach_m(state, out.torques_Nm, period_s)));
+      if (!local) local.emplace(near(state, reach_m));
       safe = command_is_safe_near(state, out.torques_Nm, believed_failed, period_s, clearance_m, *local);
     }
     if (safe) {

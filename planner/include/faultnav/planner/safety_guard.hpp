@@ -86,8 +86,8 @@ class SafetyGuard {
   [[nodiscard]] double coast_floor_m(double clearance_m) const;
   //! How far any footprint point can move during `commanded` for a period and the coast after.
   [[nodiscard]] double command_reach_m(const RobotState& state, const WheelVector& commanded, double period_s) const;
-  [[nodiscard]] bool clear_for_command(const RobotState& state, const WheelVector& commanded, double period_s,
-                                       double floor_m, double clearance_m) const;
+  //! The clearance (the caller's, else the grid's bound) leaves `floor_m` after moving `reach_m`.
+  [[nodiscard]] bool clear_for_reach(const RobotState& state, double reach_m, double floor_m, double clearance_m) const;
   //! The clearance near `state` for motions that reach at most `reach_m`.
   [[nodiscard]] LocalClearance near(const RobotState& state, double reach_m) const;
   //! command_is_safe past its first bound, with the clearance near the state.
@@ -105,9 +105,9 @@ class SafetyGuard {
   //! measured runs out (no prediction steps).
   [[nodiscard]] bool closed_form_coast_is_safe(const RobotState& start, double floor_m, double clearance_bound_m,
                                                const LocalClearance& local) const;
-  //! The closed-form coast's last pose is closer than `floor_m` + `off_m` to an obstacle.
-  [[nodiscard]] bool end_misses_floor(const RobotState& start, const Eigen::Vector2d& velocity, double off_m,
-                                      double floor_m, const LocalClearance& local) const;
+  //! The clearance at the closed-form coast's last pose.
+  [[nodiscard]] double end_clearance(const RobotState& start, const Eigen::Vector2d& velocity,
+                                     const LocalClearance& local) const;
   [[nodiscard]] double footprint_displacement_m(const Pose2& from, const Pose2& to) const;
 
   const MecanumModel* model_;
@@ -117,11 +117,13 @@ class SafetyGuard {
   double footprint_radius_m_;
   double decay_rate_per_s_;  // kinetic energy decays at least as e^{-2 μ t} while coasting
   Eigen::Matrix<double, 3, 4> twist_change_per_torque_ = Eigen::Matrix<double, 3, 4>::Zero();  // |M⁻¹ J⁻ᵀ|
-  double linear_mass_kg_ = 0.0;
-  double reach_weight_ = 0.0;  // wᵀ M⁻¹ w, w = (1, 1, R)
-  bool separable_ = false;     // M_b, D_b diagonal, equal in x and y: |v| and ω decay apart
+  double coriolis_mass_share_ = 0.0;  // m / min(M_xx, M_yy): the Coriolis force's share of the mass
+  double reach_weight_ = 0.0;         // wᵀ M⁻¹ w, w = (1, 1, R)
+  bool separable_ = false;            // M_b, D_b diagonal, equal in x and y: |v| and ω decay apart
   double linear_decay_per_s_ = 0.0;
   double yaw_decay_per_s_ = 0.0;
+  double linear_coast_s_ = 0.0;      // 1 / linear_decay_per_s_: multiplied on the hot path
+  double yaw_coast_s_ = 0.0;         // 1 / yaw_decay_per_s_
   double chassis_mass_share_ = 1.0;  // κ = m / M_l
   static constexpr int kMostCoastSamples = 32;
 };
