@@ -62,8 +62,8 @@ TEST(CliRobots, IntegrationStepIsCheckedAgainstTheRobot) {
   EXPECT_EQ(param_wins.exit_code, 2) << param_wins.out;
   EXPECT_NE(param_wins.out.find("--param integration_step: integration step 0.02 s exceeds"), std::string::npos)
       << param_wins.out;
-  const auto param_stable = run_cli("run " + kPaper + kYoubot +
-                                    " --faults 24 --integration-step 0.02 --param integration_step=0.005 --json");
+  const auto param_stable =
+      run_cli("run " + kPaper + kYoubot + " --faults 24 --integration-step 0.02 --param integration_step=0.005 --json");
   EXPECT_EQ(param_stable.exit_code, 0) << param_stable.out;
   const auto negative = run_cli("run " + kPaper + " --integration-step -1");
   EXPECT_EQ(negative.exit_code, 2) << negative.out;
