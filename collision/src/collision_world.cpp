@@ -140,14 +140,15 @@ bool contact_callback(fcl::CollisionObjectd* a, fcl::CollisionObjectd* b, void* 
 struct GatherQuery {
   const fcl::CollisionObjectd* region = nullptr;
   const std::vector<PlanarPart>* parts = nullptr;
-  std::vector<span<const Eigen::Vector2d>> found;
+  std::vector<GroundPart> found;
 };
 
 // Broadphase callback that keeps every part whose box overlaps the region's, with no narrowphase.
 bool gather_callback(fcl::CollisionObjectd* a, fcl::CollisionObjectd* b, void* data) {
   auto* query = static_cast<GatherQuery*>(data);
   const fcl::CollisionObjectd* other = a == query->region ? b : a;
-  query->found.push_back((*query->parts)[reinterpret_cast<std::uintptr_t>(other->getUserData())].polygon());
+  const PlanarPart& part = (*query->parts)[reinterpret_cast<std::uintptr_t>(other->getUserData())];
+  query->found.push_back({part.polygon(), part.circle});
   return false;
 }
 
@@ -310,10 +311,16 @@ std::vector<span<const Eigen::Vector2d>> CollisionWorld::ground_polygons() const
 
 std::vector<span<const Eigen::Vector2d>> CollisionWorld::ground_polygons_near(const Eigen::Vector2d& centre_m,
                                                                               double radius_m) const {
+  std::vector<span<const Eigen::Vector2d>> out;
+  for (const GroundPart& part : ground_parts_near(centre_m, radius_m)) out.push_back(part.polygon);
+  return out;
+}
+
+std::vector<GroundPart> CollisionWorld::ground_parts_near(const Eigen::Vector2d& centre_m, double radius_m) const {
   if (impl_->parts.empty() || !(radius_m >= 0.0) || !centre_m.allFinite()) return {};
   if (impl_->parts.size() <= kLinearGatherParts) {
     // A few parts: their boxes directly, cheaper than building the query object.
-    std::vector<span<const Eigen::Vector2d>> found;
+    std::vector<GroundPart> found;
     for (const PlanarPart& part : impl_->parts) {
       Eigen::Vector2d lo = part.vertices[0];
       Eigen::Vector2d hi = lo;
@@ -322,14 +329,14 @@ std::vector<span<const Eigen::Vector2d>> CollisionWorld::ground_polygons_near(co
         hi = hi.cwiseMax(v);
       }
       if (((lo - centre_m).array() <= radius_m).all() && ((centre_m - hi).array() <= radius_m).all()) {
-        found.push_back(part.polygon());
+        found.push_back({part.polygon(), part.circle});
       }
     }
     return found;
   }
   // A box of side 2 radius_m at the centre, at the robot's height: the region as FCL sees it.
   RobotObject region(fcl::Vector3d(2.0 * radius_m, 2.0 * radius_m, impl_->robot_sides.z()),
-                           Pose2{centre_m.x(), centre_m.y(), 0.0}, 1.0, 0.0);
+                     Pose2{centre_m.x(), centre_m.y(), 0.0}, 1.0, 0.0);
   GatherQuery query{&region, &impl_->parts, {}};
   impl_->distance_manager.collide(&region, &query, gather_callback);
   return std::move(query.found);

@@ -15,28 +15,20 @@ constexpr std::size_t kUnsortedParts = 32;
 }  // namespace
 
 LocalClearance::LocalClearance(const CollisionWorld& world, const Eigen::Vector2d& centre_m, double radius_m)
-    : world_(&world), centre_m_(centre_m), radius_m_(radius_m), parts_(world.ground_polygons_near(centre_m, radius_m)) {
-  circles_.reserve(parts_.size());
-  for (const auto& part : parts_) circles_.push_back(bounding_circle(part));
+    : world_(&world), centre_m_(centre_m), radius_m_(radius_m), parts_(world.ground_parts_near(centre_m, radius_m)) {
   // Many parts: nearest the centre first, so that a query near the centre meets its nearest part
   // early and skips the rest by their circles.
   if (parts_.size() <= kUnsortedParts) return;
   std::vector<std::pair<double, std::size_t>> order;
   order.reserve(parts_.size());
   for (std::size_t i = 0; i < parts_.size(); ++i) {
-    order.emplace_back((circles_[i].centre_m - centre_m).norm() - circles_[i].radius_m, i);
+    order.emplace_back((parts_[i].circle.centre_m - centre_m).norm() - parts_[i].circle.radius_m, i);
   }
   std::sort(order.begin(), order.end());
-  std::vector<span<const Eigen::Vector2d>> parts;
-  std::vector<BoundingCircle> circles;
+  std::vector<GroundPart> parts;
   parts.reserve(parts_.size());
-  circles.reserve(parts_.size());
-  for (const auto& [distance_m, i] : order) {
-    parts.push_back(parts_[i]);
-    circles.push_back(circles_[i]);
-  }
+  for (const auto& [distance_m, i] : order) parts.push_back(parts_[i]);
   parts_ = std::move(parts);
-  circles_ = std::move(circles);
 }
 
 double LocalClearance::clearance(const Pose2& pose) const {
@@ -60,8 +52,8 @@ double LocalClearance::clearance(const Pose2& pose) const {
   for (std::size_t i = 0; i < parts_.size(); ++i) {
     // As the world's query skips them: parts that cannot be nearer, even by rounding.
     const double beat_m = best + 1e-9;
-    if (is_farther_than(frame, circles_[i], beat_m)) continue;
-    const PlanarSeparation separation = rectangle_polygon_separation(frame, parts_[i], beat_m);
+    if (is_farther_than(frame, parts_[i].circle, beat_m)) continue;
+    const PlanarSeparation separation = rectangle_polygon_separation(frame, parts_[i].polygon, beat_m);
     if (separation.beyond) continue;
     if (separation.overlap) return 0.0;
     best = std::min(best, separation.distance.distance_m);

@@ -14,6 +14,7 @@
 
 #include "faultnav/collision/geometry.hpp"
 #include "faultnav/collision/height_band.hpp"
+#include "faultnav/collision/planar_distance.hpp"
 #include "faultnav/core/pose.hpp"
 #include "faultnav/core/span.hpp"
 
@@ -94,6 +95,8 @@ class CollisionWorld {
   //! `centre_m`: every other lies farther than `radius_m` from it. One broadphase query.
   [[nodiscard]] std::vector<span<const Eigen::Vector2d>> ground_polygons_near(const Eigen::Vector2d& centre_m,
                                                                               double radius_m) const;
+  //! ground_polygons_near, each with the bounding circle the world keeps for it.
+  [[nodiscard]] std::vector<GroundPart> ground_parts_near(const Eigen::Vector2d& centre_m, double radius_m) const;
   //! The point-clearance grid of this world at ClearanceGrid::default_resolution_m, built on
   //! first use (a few milliseconds; thread-safe) and kept, as the FCL trees are: planners that
   //! plan again and again on one map pay for it once.

@@ -33,8 +33,7 @@ class LocalClearance {
   const CollisionWorld* world_;
   Eigen::Vector2d centre_m_;
   double radius_m_;
-  std::vector<span<const Eigen::Vector2d>> parts_;
-  std::vector<BoundingCircle> circles_;  // one per part
+  std::vector<GroundPart> parts_;
 };
 
 //! check_motion (collision_world.hpp) with the clearances of `local`: the same verdict, for a

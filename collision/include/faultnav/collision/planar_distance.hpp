@@ -66,6 +66,11 @@ struct BoundingCircle {
   Eigen::Vector2d centre_m = Eigen::Vector2d::Zero();
   double radius_m = 0.0;
 };
+//! A planar piece of an obstacle with its bounding circle (CollisionWorld::ground_parts_near).
+struct GroundPart {
+  span<const Eigen::Vector2d> polygon;
+  BoundingCircle circle;
+};
 //! Centred on the polygon's bounding box, widened by a rounding allowance.
 [[nodiscard]] BoundingCircle bounding_circle(span<const Eigen::Vector2d> polygon);
 //! Whether every point of the circle is farther than `distance_m` from the rectangle.
