@@ -254,6 +254,40 @@ TEST(PlanarDistance, TheOnePassSeparationAgreesWithTheReference) {
   EXPECT_LT(overlaps, 1900);
 }
 
+// Polygons of many vertices (more than the 16 kept on the stack, and edges far from the
+// rectangle that the distance skips by their boxes) against the reference.
+TEST(PlanarDistance, ManyVertexPolygonsAgreeWithTheReference) {
+  test::Random rnd(7);
+  int measured = 0;
+  for (int n = 0; n < 1000; ++n) {
+    const BoxObstacle footprint = test::random_box(rnd, {-2, 2, -2, 2, 0.2, 2, 0.2, 2, 4});
+    const PlanarRectangle r = rectangle_of(footprint);
+    const int count = rnd.integer(5, 40);
+    const Eigen::Vector2d centre(rnd.uniform(-4, 4), rnd.uniform(-4, 4));
+    const double radius_m = rnd.uniform(0.05, 2.0);
+    const double phase = rnd.uniform(0, 6.28);
+    test::Polygon reference_polygon;
+    for (int k = 0; k < count; ++k) {
+      const double a = phase + 6.283185307179586 * k / count;
+      reference_polygon.push_back(centre + radius_m * Eigen::Vector2d(std::cos(a), std::sin(a)));
+    }
+    const span<const Eigen::Vector2d> polygon(reference_polygon.data(), reference_polygon.size());
+    const auto fc = corners(footprint);
+    const test::Polygon reference_rectangle(fc.begin(), fc.end());
+    const double reference_distance = test::distance(reference_rectangle, reference_polygon).distance;
+    if (std::abs(reference_distance) < 1e-9) continue;  // touching: either answer is right
+    const bool reference_overlap = test::overlap(reference_rectangle, reference_polygon);
+    const PlanarSeparation one_pass = rectangle_polygon_separation(RectangleFrame(r), polygon);
+    ASSERT_EQ(one_pass.overlap, reference_overlap) << n;
+    ASSERT_EQ(rectangle_polygon_overlap(r, polygon), reference_overlap) << n;
+    if (reference_overlap) continue;
+    ++measured;
+    ASSERT_NEAR(one_pass.distance.distance_m, reference_distance, 1e-9) << n;
+    ASSERT_NEAR(rectangle_polygon_distance(r, polygon).distance_m, reference_distance, 1e-9) << n;
+  }
+  EXPECT_GT(measured, 300);
+}
+
 // The skips of the nearest-obstacle query: a polygon called `beyond` a distance, or whose bounding
 // circle is farther than it, is no nearer; one that is nearer is measured as without the bound.
 TEST(PlanarDistance, ThePruningBoundsNeverSkipANearerPolygon) {

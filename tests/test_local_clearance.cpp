@@ -64,6 +64,25 @@ TEST(LocalClearance, KeepsOnlyThePartsNearTheCentre) {
   EXPECT_NEAR(local.clearance(beside_far), 0.75, 1e-9);
 }
 
+// The parts gathered come with the circles the world keeps: the same as computed from each polygon.
+TEST(LocalClearance, GatheredPartsCarryTheirBoundingCircles) {
+  test::Random rnd(12);
+  const CollisionWorld world = random_world(rnd, 300);
+  for (int n = 0; n < 50; ++n) {
+    const Eigen::Vector2d centre(rnd.uniform(0, 30), rnd.uniform(0, 20));
+    const double radius_m = rnd.uniform(0.5, 4.0);
+    const auto parts = world.ground_parts_near(centre, radius_m);
+    const auto polygons = world.ground_polygons_near(centre, radius_m);
+    ASSERT_EQ(parts.size(), polygons.size());
+    for (std::size_t i = 0; i < parts.size(); ++i) {
+      ASSERT_EQ(parts[i].polygon.data(), polygons[i].data());
+      const BoundingCircle circle = bounding_circle(parts[i].polygon);
+      ASSERT_EQ(parts[i].circle.centre_m, circle.centre_m);
+      ASSERT_EQ(parts[i].circle.radius_m, circle.radius_m);
+    }
+  }
+}
+
 // check_motion's conservative advancement as written with the world's own nearest query.
 MotionCheck reference_motion_check(const CollisionWorld& world, const Pose2& a, const Pose2& b, double min_m) {
   const double sweep = std::hypot(b.x_m - a.x_m, b.y_m - a.y_m) +

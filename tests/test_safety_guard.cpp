@@ -124,38 +124,91 @@ double coast_min_clearance(const MecanumModel& plant, const CollisionWorld& worl
   return lowest;
 }
 
-// coast_is_safe (in closed form for a Mecanum base) against finely simulated coasts: every coast
-// it passes keeps the floor, for the believed model and for a plant with 40 % less friction (it
-// coasts 1.67 times as far; the stretch allows 1.7); and it passes the coasts that stay clear
-// by the whole stretched path.
-TEST(SafetyGuard, ACoastItPassesKeepsTheFloor) {
+// Counts of the coasts coast_is_safe passed and refused.
+struct CoastVerdicts {
+  int passed = 0;
+  int refused = 0;
+};
+
+// coast_is_safe (in closed form for a Mecanum base) against finely simulated coasts from random
+// states in [x0, x1] × [y0, y1]: every coast it passes keeps the floor, for the believed model
+// and for a plant with 40 % less friction (it coasts 1.67 times as far; the stretch allows 1.7);
+// and it passes the coasts that stay clear by the whole stretched path.
+CoastVerdicts check_coasts(const CollisionWorld& world, const Bounds2& region, int seed) {
   const RobotParameters robot;
   const MecanumModel model(robot);
   const MecanumModel plant = slippery_plant(robot);
-  const CollisionWorld world = walled_world(robot);
   const SafetyGuard guard(model, world, SafetyParameters{});
   const double floor_m = SafetyParameters{}.margin_m;
-  test::Random random(5);
-  int passed = 0;
-  int refused = 0;
+  test::Random random(seed);
+  CoastVerdicts verdicts;
   for (int i = 0; i < test::case_count(300); ++i) {
-    const RobotState s{{random.uniform(8.5, 11.3), random.uniform(4.0, 16.0), random.uniform(-3.2, 3.2)},
+    const RobotState s{{random.uniform(region.x_min_m, region.x_max_m), random.uniform(region.y_min_m, region.y_max_m),
+                        random.uniform(-3.2, 3.2)},
                        {random.uniform(-1.5, 1.5), random.uniform(-1.5, 1.5), random.uniform(-2.0, 2.0)}};
     if (world.clearance(s.pose) < floor_m) continue;
-    const bool safe = guard.coast_is_safe(s, floor_m);
-    const double believed_low = coast_min_clearance(model, world, s);
-    if (safe) {
-      ++passed;
-      EXPECT_GE(believed_low, floor_m) << "case " << i;
+    if (guard.coast_is_safe(s, floor_m)) {
+      ++verdicts.passed;
+      EXPECT_GE(coast_min_clearance(model, world, s), floor_m) << "case " << i;
       EXPECT_GE(coast_min_clearance(plant, world, s), floor_m) << "case " << i;
     } else {
-      ++refused;
+      ++verdicts.refused;
       // The whole stretched path fits in the clearance: nothing can refuse it.
       EXPECT_LT(world.clearance(s.pose) - guard.coast_reach_m(s.twist), floor_m) << "case " << i;
     }
   }
-  EXPECT_GT(passed, test::case_count(300) / 10);
-  EXPECT_GT(refused, test::case_count(300) / 10);
+  return verdicts;
+}
+
+TEST(SafetyGuard, ACoastItPassesKeepsTheFloor) {
+  const CoastVerdicts verdicts = check_coasts(walled_world(RobotParameters{}), Bounds2{8.5, 4.0, 11.3, 16.0}, 5);
+  EXPECT_GT(verdicts.passed, test::case_count(300) / 10);
+  EXPECT_GT(verdicts.refused, test::case_count(300) / 10);
+}
+
+// Pillars in a wide room: a coast can pass one on its way and end far from every one, so the
+// clearance along it is least in the middle, not at either end.
+CollisionWorld pillar_world(const RobotParameters& robot) {
+  std::vector<Obstacle> pillars;
+  for (int i = 0; i < 2; ++i) {
+    pillars.push_back({"pillar" + std::to_string(i), BoxObstacle{15.0 + 10.0 * i, 20.0, 0.3, 0.3, 0.0, 0.0, 1.0}});
+  }
+  return CollisionWorld(Bounds2{0, 0, 40, 40}, std::move(pillars),
+                        Footprint{robot.footprint_length_m, robot.footprint_width_m});
+}
+
+TEST(SafetyGuard, ACoastPastPillarsKeepsTheFloor) {
+  const CoastVerdicts verdicts = check_coasts(pillar_world(RobotParameters{}), Bounds2{12.0, 17.0, 28.0, 23.0}, 6);
+  EXPECT_GT(verdicts.passed, test::case_count(300) / 10);
+  EXPECT_GT(verdicts.refused, test::case_count(300) / 20);
+}
+
+// Coasts aimed through a pillar a fifth of the way along their predicted path, from a start
+// clear of it, to an end far beyond it: every one that meets the pillar is refused, though the
+// coast's start and end are both clear.
+TEST(SafetyGuard, ACoastThroughAPillarIsRefused) {
+  RobotParameters robot;
+  robot.wheel_friction_Nms *= 0.05;  // coasts of metres: long enough to pass a pillar
+  const MecanumModel model(robot);
+  const CollisionWorld world = pillar_world(robot);
+  const SafetyGuard guard(model, world, SafetyParameters{});
+  const double floor_m = SafetyParameters{}.margin_m;
+  test::Random random(7);
+  int meeting = 0;
+  for (int i = 0; i < test::case_count(100); ++i) {
+    const Eigen::Vector2d pillar(random.integer(0, 1) == 0 ? 15.0 : 25.0, 20.0);
+    const double course = random.uniform(-3.2, 3.2);
+    const double yaw = random.uniform(-3.2, 3.2);
+    const double speed = random.uniform(0.8, 1.5);
+    const Twist2 twist{speed * std::cos(course - yaw), speed * std::sin(course - yaw), 0.0};
+    const double path_m = guard.coast_reach_m(twist) / SafetyParameters{}.coast_stretch;
+    const Eigen::Vector2d start = pillar - 0.2 * path_m * Eigen::Vector2d(std::cos(course), std::sin(course));
+    const RobotState s{{start.x(), start.y(), yaw}, twist};
+    if (world.clearance(s.pose) < floor_m || coast_min_clearance(model, world, s) >= floor_m) continue;
+    ++meeting;
+    EXPECT_FALSE(guard.coast_is_safe(s, floor_m)) << "case " << i;
+  }
+  EXPECT_GT(meeting, test::case_count(100) / 2);
 }
 
 TEST(SafetyGuard, BadParametersAreRefused) {
