@@ -224,16 +224,34 @@ PlanarRectangle rectangle_of(const BoxObstacle& box) {
   return {{box.center_x_m, box.center_y_m}, box.yaw_rad, 0.5 * box.length_m, 0.5 * box.width_m};
 }
 
+// A segment, a triangle or a box from a random box's corners; or a regular polygon of 5 to 40
+// vertices (beyond the 16 the distance keeps on the stack, with edges far from the rectangle
+// that it skips by their boxes).
+test::Polygon random_convex_polygon(test::Random& rnd) {
+  if (rnd.integer(0, 2) > 0) {
+    const auto c = corners(test::random_box(rnd, {-3, 3, -3, 3, 0.01, 2, 0.01, 2, 4}));
+    return test::Polygon(c.begin(), c.begin() + rnd.integer(2, 4));
+  }
+  const int count = rnd.integer(5, 40);
+  const Eigen::Vector2d centre(rnd.uniform(-4, 4), rnd.uniform(-4, 4));
+  const double radius_m = rnd.uniform(0.05, 2.0);
+  const double phase = rnd.uniform(0, 6.28);
+  test::Polygon polygon;
+  for (int k = 0; k < count; ++k) {
+    const double a = phase + 6.283185307179586 * k / count;
+    polygon.push_back(centre + radius_m * Eigen::Vector2d(std::cos(a), std::sin(a)));
+  }
+  return polygon;
+}
+
 TEST(PlanarDistance, TheOnePassSeparationAgreesWithTheReference) {
   test::Random rnd(5);
   int overlaps = 0;
-  for (int n = 0; n < 2000; ++n) {
+  for (int n = 0; n < 3000; ++n) {
     const BoxObstacle footprint = test::random_box(rnd, {-2, 2, -2, 2, 0.2, 2, 0.2, 2, 4});
     const PlanarRectangle r = rectangle_of(footprint);
-    const auto c = corners(test::random_box(rnd, {-3, 3, -3, 3, 0.01, 2, 0.01, 2, 4}));
-    const std::size_t count = static_cast<std::size_t>(rnd.integer(2, 4));  // a segment, a triangle, a box
-    const span<const Eigen::Vector2d> polygon(c.data(), count);
-    const test::Polygon reference_polygon(c.begin(), c.begin() + static_cast<std::ptrdiff_t>(count));
+    const test::Polygon reference_polygon = random_convex_polygon(rnd);
+    const span<const Eigen::Vector2d> polygon(reference_polygon.data(), reference_polygon.size());
     const auto fc = corners(footprint);
     const test::Polygon reference_rectangle(fc.begin(), fc.end());
     const PlanarSeparation one_pass = rectangle_polygon_separation(RectangleFrame(r), polygon);
@@ -250,42 +268,8 @@ TEST(PlanarDistance, TheOnePassSeparationAgreesWithTheReference) {
     ASSERT_NEAR((one_pass.distance.on_polygon - one_pass.distance.on_rectangle).norm(), reference_distance, 1e-9) << n;
     ASSERT_EQ(one_pass.distance.distance_m, rectangle_polygon_distance(r, polygon).distance_m) << n;
   }
-  EXPECT_GT(overlaps, 100);
-  EXPECT_LT(overlaps, 1900);
-}
-
-// Polygons of many vertices (more than the 16 kept on the stack, and edges far from the
-// rectangle that the distance skips by their boxes) against the reference.
-TEST(PlanarDistance, ManyVertexPolygonsAgreeWithTheReference) {
-  test::Random rnd(7);
-  int measured = 0;
-  for (int n = 0; n < 1000; ++n) {
-    const BoxObstacle footprint = test::random_box(rnd, {-2, 2, -2, 2, 0.2, 2, 0.2, 2, 4});
-    const PlanarRectangle r = rectangle_of(footprint);
-    const int count = rnd.integer(5, 40);
-    const Eigen::Vector2d centre(rnd.uniform(-4, 4), rnd.uniform(-4, 4));
-    const double radius_m = rnd.uniform(0.05, 2.0);
-    const double phase = rnd.uniform(0, 6.28);
-    test::Polygon reference_polygon;
-    for (int k = 0; k < count; ++k) {
-      const double a = phase + 6.283185307179586 * k / count;
-      reference_polygon.push_back(centre + radius_m * Eigen::Vector2d(std::cos(a), std::sin(a)));
-    }
-    const span<const Eigen::Vector2d> polygon(reference_polygon.data(), reference_polygon.size());
-    const auto fc = corners(footprint);
-    const test::Polygon reference_rectangle(fc.begin(), fc.end());
-    const double reference_distance = test::distance(reference_rectangle, reference_polygon).distance;
-    if (std::abs(reference_distance) < 1e-9) continue;  // touching: either answer is right
-    const bool reference_overlap = test::overlap(reference_rectangle, reference_polygon);
-    const PlanarSeparation one_pass = rectangle_polygon_separation(RectangleFrame(r), polygon);
-    ASSERT_EQ(one_pass.overlap, reference_overlap) << n;
-    ASSERT_EQ(rectangle_polygon_overlap(r, polygon), reference_overlap) << n;
-    if (reference_overlap) continue;
-    ++measured;
-    ASSERT_NEAR(one_pass.distance.distance_m, reference_distance, 1e-9) << n;
-    ASSERT_NEAR(rectangle_polygon_distance(r, polygon).distance_m, reference_distance, 1e-9) << n;
-  }
-  EXPECT_GT(measured, 300);
+  EXPECT_GT(overlaps, 150);
+  EXPECT_LT(overlaps, 2850);
 }
 
 // The skips of the nearest-obstacle query: a polygon called `beyond` a distance, or whose bounding
