@@ -126,6 +126,7 @@ nlohmann::json result_json(const RunResult& r, const Mission& mission, FaultSet 
       {"control_effort_N2m2s", r.control_effort_N2m2s},
       {"steps", r.steps},
       {"safety_stops", r.safety_stops},
+      {"safety_withheld", r.safety_withheld},
       {"wall_time_s", r.wall_time_s},
       {"state", std::string(to_string(r.paper_state))},
       {"faults", r.faults.wheels()},

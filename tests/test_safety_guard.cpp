@@ -5,6 +5,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <numbers>
 
 #include "faultnav/core/error.hpp"
 #include "faultnav/planner/safety_guard.hpp"
@@ -25,6 +26,14 @@ CollisionWorld walled_world(const RobotParameters& robot) {
 // The robot with 40 % less wheel friction: it coasts 1.67 times as far as `robot` predicts.
 MecanumModel slippery_plant(RobotParameters robot) {
   robot.wheel_friction_Nms *= 0.6;
+  return MecanumModel(robot);
+}
+
+// The robot with 60 % more chassis mass and yaw inertia: it coasts 1.56 times as far (1.51
+// times the turn), and its velocity turns less with its heading.
+MecanumModel heavy_plant(RobotParameters robot) {
+  robot.mass_kg *= 1.6;
+  robot.yaw_inertia_kgm2 *= 1.6;
   return MecanumModel(robot);
 }
 
@@ -131,13 +140,14 @@ struct CoastVerdicts {
 };
 
 // coast_is_safe (in closed form for a Mecanum base) against finely simulated coasts from random
-// states in [x0, x1] × [y0, y1]: every coast it passes keeps the floor, for the believed model
-// and for a plant with 40 % less friction (it coasts 1.67 times as far; the stretch allows 1.7);
-// and it passes the coasts that stay clear by the whole stretched path.
+// states in [x0, x1] × [y0, y1]: every coast it passes keeps the floor, for the believed model,
+// a plant with 40 % less friction (it coasts 1.67 times as far; the stretch allows 1.7) and a
+// heavier one; and it passes the coasts that stay clear by the whole stretched path.
 CoastVerdicts check_coasts(const CollisionWorld& world, const Bounds2& region, int seed) {
   const RobotParameters robot;
   const MecanumModel model(robot);
   const MecanumModel plant = slippery_plant(robot);
+  const MecanumModel heavy = heavy_plant(robot);
   const SafetyGuard guard(model, world, SafetyParameters{});
   const double floor_m = SafetyParameters{}.margin_m;
   test::Random random(seed);
@@ -151,6 +161,7 @@ CoastVerdicts check_coasts(const CollisionWorld& world, const Bounds2& region, i
       ++verdicts.passed;
       EXPECT_GE(coast_min_clearance(model, world, s), floor_m) << "case " << i;
       EXPECT_GE(coast_min_clearance(plant, world, s), floor_m) << "case " << i;
+      EXPECT_GE(coast_min_clearance(heavy, world, s), floor_m) << "case " << i;
     } else {
       ++verdicts.refused;
       // The whole stretched path fits in the clearance: nothing can refuse it.
@@ -180,7 +191,33 @@ CollisionWorld pillar_world(const RobotParameters& robot) {
 TEST(SafetyGuard, ACoastPastPillarsKeepsTheFloor) {
   const CoastVerdicts verdicts = check_coasts(pillar_world(RobotParameters{}), Bounds2{12.0, 17.0, 28.0, 23.0}, 6);
   EXPECT_GT(verdicts.passed, test::case_count(300) / 10);
-  EXPECT_GT(verdicts.refused, test::case_count(300) / 20);
+  EXPECT_GT(verdicts.refused, test::case_count(300) / 30);
+}
+
+// Coasts along the wall, a few centimetres off it, at up to 0.6 m/s, turning a little: the
+// stretch lengthens them along their line, so they pass, and every plant's coast keeps the
+// floor. An allowance for the stretch taken in any direction (0.7 × the path) refuses them all.
+TEST(SafetyGuard, ACoastAlongAWallIsPassed) {
+  const RobotParameters robot;
+  const MecanumModel model(robot);
+  const CollisionWorld world = walled_world(robot);
+  const SafetyGuard guard(model, world, SafetyParameters{});
+  const double floor_m = SafetyParameters{}.margin_m;
+  test::Random random(8);
+  const double half_width_m = 0.5 * robot.footprint_width_m;
+  for (int i = 0; i < test::case_count(50); ++i) {
+    const double side_m = random.uniform(0.05, 0.09);
+    const double speed = random.uniform(0.35, 0.6) * (random.integer(0, 1) == 0 ? 1.0 : -1.0);
+    // Heading along +y with the wall (x = 12) on the robot's right; the body moves along its x.
+    const RobotState s{{12.0 - side_m - half_width_m, 10.0, 0.5 * std::numbers::pi},
+                       {speed, 0.0, random.uniform(-0.01, 0.01)}};
+    const double path_m = guard.coast_reach_m(s.twist) / SafetyParameters{}.coast_stretch;
+    ASSERT_LT(world.clearance(s.pose) - 0.7 * path_m, floor_m) << "case " << i;  // the wide allowance refuses it
+    EXPECT_TRUE(guard.coast_is_safe(s, floor_m)) << "case " << i;
+    for (const MecanumModel& plant : {model, slippery_plant(robot), heavy_plant(robot)}) {
+      EXPECT_GE(coast_min_clearance(plant, world, s), floor_m) << "case " << i;
+    }
+  }
 }
 
 // Coasts aimed through a pillar a fifth of the way along their predicted path, from a start

@@ -221,6 +221,7 @@ class MissionRunner::Simulation {
         guard_.guard(state_, cmd.torques_Nm, controller_->known_faults(), options_.control_period_s, nearest.distance_m);
     cmd.torques_Nm = verdict.torques_Nm;
     if (verdict.cut) ++result_.safety_stops;
+    if (verdict.withheld) ++result_.safety_withheld;
     if (!verdict.withheld || !tracker_->tracking() || !guard_.coast_is_safe(state_, 0.0) ||
         guard_.coast_reach_m(state_.twist) > options_.safety.margin_m) {
       return true;

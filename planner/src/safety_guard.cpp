@@ -119,7 +119,10 @@ bool SafetyGuard::coast_is_safe(RobotState state, double floor_m) const {
 
 bool SafetyGuard::coast_is_safe(RobotState state, double floor_m, double clearance_bound_m,
                                 const LocalClearance& local) const {
-  if (separable_) return closed_form_coast_is_safe(state, floor_m, clearance_bound_m, local);
+  if (separable_) {
+    return line_coast_is_safe(state, floor_m, clearance_bound_m, local) ||
+           closed_form_coast_is_safe(state, floor_m, clearance_bound_m, local);
+  }
   const WheelVector no_torque = WheelVector::Zero();
   // The predicted coast stops short of a longer real one by up to (stretch − 1) × its path.
   double extra_m = 0.0;
@@ -214,6 +217,51 @@ bool SafetyGuard::closed_form_coast_is_safe(const RobotState& start, double floo
     clearance_bound_m = clearance - step_m;
   }
   return false;  // grazing: the floor is approached without being settled
+}
+
+bool SafetyGuard::line_coast_is_safe(const RobotState& start, double floor_m, double clearance_bound_m,
+                                     const LocalClearance& local) const {
+  // Every coast within the stretch (separable model) moves the centre along the line of its
+  // first velocity, at most coast_stretch × the predicted distance, with that velocity turned by
+  // at most (1 − κ) of the heading change, and the heading changed by at most coast_stretch ×
+  // the predicted change Φ. So a real pose at distance D along the line is within turn·D of the
+  // line, and its footprint within R·Φ/2 of the footprint at the middle heading: the footprint
+  // at D on the line with the middle heading, clear by the floor plus those, settles the coast.
+  // Along a wall that is far less than closed_form_coast_is_safe's allowance for the stretch,
+  // which it takes in any direction.
+  const Twist2& v = start.twist;
+  const Eigen::Vector2d velocity = Eigen::Rotation2Dd(start.pose.theta_rad) * Eigen::Vector2d(v.vx_mps, v.vy_mps);
+  const double speed_mps = velocity.norm();
+  const Eigen::Vector2d direction = speed_mps > 0.0 ? Eigen::Vector2d(velocity / speed_mps) : Eigen::Vector2d::Zero();
+  const double heading_range_rad = params_.coast_stretch * std::abs(v.omega_radps) * yaw_coast_s_;
+  const double heading_allowance_m = 0.5 * footprint_radius_m_ * heading_range_rad;
+  const double turn_per_m = std::abs(1.0 - chassis_mass_share_) * heading_range_rad;
+  const double length_m = params_.coast_stretch * speed_mps * linear_coast_s_;
+  const double heading_rad = start.pose.theta_rad + std::copysign(0.5 * heading_range_rad, v.omega_radps);
+  const auto pose_at = [&](double d_m) {
+    return Pose2{start.pose.x_m + direction.x() * d_m, start.pose.y_m + direction.y() * d_m, heading_rad};
+  };
+  const double end_floor_m = floor_m + heading_allowance_m + turn_per_m * length_m;
+  // The end first: a coast along a wall is most often settled there.
+  const double end_clearance_m = local.clearance(pose_at(length_m));
+  if (end_clearance_m < end_floor_m) return false;
+  // The caller's bound is for the start's heading, R·Φ/2 from the middle one.
+  double clearance_m = clearance_bound_m - heading_allowance_m;
+  double d_m = 0.0;
+  for (int sample = 0; sample < kMostCoastSamples; ++sample) {
+    // Each pose from d on is within the rest of the line of its end (less a rounding allowance).
+    if (end_clearance_m - (length_m - d_m) * (1.0 + 1e-12) - 1e-9 >= end_floor_m) return true;
+    const double floor_here_m = floor_m + heading_allowance_m + turn_per_m * d_m;
+    if (clearance_m - (length_m - d_m) < end_floor_m) clearance_m = local.clearance(pose_at(d_m));
+    if (clearance_m < floor_here_m) return false;
+    if (clearance_m - (length_m - d_m) >= end_floor_m) return true;
+    // Until the footprint has moved `step`, the clearance falls by at most that and the floor
+    // rises by turn_per_m of it.
+    const double step_m = (clearance_m - floor_here_m) / (1.0 + turn_per_m);
+    d_m += step_m;
+    clearance_m -= step_m;
+  }
+  return false;  // grazing: no verdict
 }
 
 double SafetyGuard::end_clearance(const RobotState& start, const Eigen::Vector2d& velocity,

@@ -129,6 +129,7 @@ struct RunResult {
   //! Control periods in which the safety layer cut the command (halved it, or withheld it and
   //! the wheels coasted).
   long safety_stops = 0;
+  long safety_withheld = 0;  //!< of those, periods withheld: no torque at all
   double wall_time_s = 0.0;
   FdiReport fdi;
   RobotState final_state;  //!< where the run ended (after the last recorded sample)

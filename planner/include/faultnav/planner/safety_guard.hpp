@@ -105,6 +105,10 @@ class SafetyGuard {
   //! measured runs out (no prediction steps).
   [[nodiscard]] bool closed_form_coast_is_safe(const RobotState& start, double floor_m, double clearance_bound_m,
                                                const LocalClearance& local) const;
+  //! coast_is_safe for a separable model, checked along the line of the coast's velocity to the
+  //! stretched distance with the allowance for its turn (sufficient, false is no verdict).
+  [[nodiscard]] bool line_coast_is_safe(const RobotState& start, double floor_m, double clearance_bound_m,
+                                        const LocalClearance& local) const;
   //! The clearance at the closed-form coast's last pose.
   [[nodiscard]] double end_clearance(const RobotState& start, const Eigen::Vector2d& velocity,
                                      const LocalClearance& local) const;
