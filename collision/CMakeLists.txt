@@ -15,6 +15,7 @@ faultnav_add_module(collision SOURCES
   src/capped_fill.cpp
   src/vertical_line.cpp
   src/local_clearance.cpp
+  src/part_grid.cpp
   src/motion_check.cpp)
 target_link_libraries(faultnav_collision PUBLIC faultnav::robot PRIVATE fcl PkgConfig::POLYCLIPPING fmt::fmt)
 # Its Impl holds file-local types: GCC warns (-Wsubobject-linkage) once it is included into a unity file.

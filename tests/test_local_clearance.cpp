@@ -83,6 +83,45 @@ TEST(LocalClearance, GatheredPartsCarryTheirBoundingCircles) {
   }
 }
 
+// The gather (ground_parts_near) returns each part whose box overlaps the query's square once,
+// and no other: small parts in many buckets, long walls across many, and a slab over most of the
+// world (tested on every query), against every part's box.
+TEST(LocalClearance, GathersExactlyThePartsWhoseBoxesOverlap) {
+  test::Random rnd(13);
+  std::vector<Obstacle> obstacles;
+  for (int i = 0; i < 3000; ++i) {
+    obstacles.push_back({"grain" + std::to_string(i), BoxObstacle{rnd.uniform(0, 30), rnd.uniform(0, 20), 0.05, 0.05,
+                                                                  rnd.uniform(-3, 3), 0.0, 1.0}});
+  }
+  obstacles.push_back({"wall", BoxObstacle{15.0, 3.0, 28.0, 0.2, 0.0, 0.0, 1.0}});
+  obstacles.push_back({"slanted wall", BoxObstacle{15.0, 12.0, 20.0, 0.2, 0.6, 0.0, 1.0}});
+  obstacles.push_back({"slab", BoxObstacle{15.0, 10.0, 25.0, 18.0, 0.0, 0.0, 1.0}});
+  const CollisionWorld world(Bounds2{0, 0, 30, 20}, std::move(obstacles), Footprint{0.9, 0.5});
+  const auto all = world.ground_polygons();
+  ASSERT_GE(all.size(), 3003u);
+  for (int n = 0; n < test::case_count(200); ++n) {
+    const Eigen::Vector2d centre(rnd.uniform(-2, 32), rnd.uniform(-2, 22));
+    const double radius_m = n % 10 == 0 ? 0.0 : rnd.uniform(0.0, 5.0);
+    std::vector<const Eigen::Vector2d*> expected;
+    for (const auto& polygon : all) {
+      Eigen::Vector2d lo = polygon[0];
+      Eigen::Vector2d hi = lo;
+      for (const auto& v : polygon) {
+        lo = lo.cwiseMin(v);
+        hi = hi.cwiseMax(v);
+      }
+      if (((lo - centre).array() <= radius_m).all() && ((centre - hi).array() <= radius_m).all()) {
+        expected.push_back(polygon.data());
+      }
+    }
+    std::vector<const Eigen::Vector2d*> found;
+    for (const GroundPart& part : world.ground_parts_near(centre, radius_m)) found.push_back(part.polygon.data());
+    std::sort(expected.begin(), expected.end());
+    std::sort(found.begin(), found.end());
+    ASSERT_EQ(found, expected) << "centre (" << centre.transpose() << "), radius " << radius_m;
+  }
+}
+
 // check_motion's conservative advancement as written with the world's own nearest query.
 MotionCheck reference_motion_check(const CollisionWorld& world, const Pose2& a, const Pose2& b, double min_m) {
   const double sweep = std::hypot(b.x_m - a.x_m, b.y_m - a.y_m) +

@@ -18,12 +18,12 @@
 #include "faultnav/core/error.hpp"
 #include "faultnav/core/field_checks.hpp"
 #include "faultnav/robot/mecanum_kinematics.hpp"
+#include "part_grid.hpp"
 
 namespace faultnav {
 namespace {
 
 constexpr double kInfinity = std::numeric_limits<double>::infinity();
-constexpr std::size_t kLinearGatherParts = 32;  // ground_polygons_near scans this many parts itself
 
 fcl::Transform3d planar_transform(double x, double y, double z, double yaw) {
   fcl::Transform3d tf = fcl::Transform3d::Identity();
@@ -137,30 +137,20 @@ bool contact_callback(fcl::CollisionObjectd* a, fcl::CollisionObjectd* b, void* 
   return query->contact;
 }
 
-struct GatherQuery {
-  const fcl::CollisionObjectd* region = nullptr;
-  const std::vector<PlanarPart>* parts = nullptr;
-  std::vector<GroundPart> found;
-};
-
-// Broadphase callback that keeps every part whose box overlaps the region's, with no narrowphase.
-bool gather_callback(fcl::CollisionObjectd* a, fcl::CollisionObjectd* b, void* data) {
-  auto* query = static_cast<GatherQuery*>(data);
-  const fcl::CollisionObjectd* other = a == query->region ? b : a;
-  const PlanarPart& part = (*query->parts)[reinterpret_cast<std::uintptr_t>(other->getUserData())];
-  query->found.push_back({part.polygon(), part.circle});
-  return false;
+// A part's box in the plane.
+detail::Box2 part_box(const PlanarPart& part) {
+  detail::Box2 box{part.vertices[0], part.vertices[0]};
+  for (const auto& v : part.polygon()) {
+    box.lo = box.lo.cwiseMin(v);
+    box.hi = box.hi.cwiseMax(v);
+  }
+  return box;
 }
 
 std::shared_ptr<fcl::Boxd> aabb_box(const PlanarPart& part, fcl::Transform3d& at) {
-  Eigen::Vector2d lo = part.vertices[0];
-  Eigen::Vector2d hi = lo;
-  for (const auto& v : part.polygon()) {
-    lo = lo.cwiseMin(v);
-    hi = hi.cwiseMax(v);
-  }
-  const Eigen::Vector2d size = (hi - lo).cwiseMax(1e-9);
-  at = planar_transform(0.5 * (lo.x() + hi.x()), 0.5 * (lo.y() + hi.y()), 0.5, 0.0);
+  const detail::Box2 box = part_box(part);
+  const Eigen::Vector2d size = (box.hi - box.lo).cwiseMax(1e-9);
+  at = planar_transform(0.5 * (box.lo.x() + box.hi.x()), 0.5 * (box.lo.y() + box.hi.y()), 0.5, 0.0);
   return std::make_shared<fcl::Boxd>(size.x(), size.y(), 1.0);
 }
 
@@ -177,6 +167,7 @@ struct CollisionWorld::Impl {
   std::vector<PlanarPart> parts;
   std::vector<std::unique_ptr<fcl::CollisionObjectd>> part_objects;
   fcl::DynamicAABBTreeCollisionManagerd distance_manager;
+  detail::PartGrid part_grid;  // the parts' boxes, for gathering the parts near a point
   fcl::Vector3d robot_sides = fcl::Vector3d::Zero();
   std::size_t triangles = 0;
   mutable std::once_flag grid_once;
@@ -265,6 +256,10 @@ CollisionWorld::CollisionWorld(Bounds2 bounds, std::vector<Obstacle> obstacles, 
   for (auto& o : impl_->part_objects) raw.push_back(o.get());
   impl_->distance_manager.registerObjects(raw);
   impl_->distance_manager.setup();
+  std::vector<detail::Box2> boxes;
+  boxes.reserve(impl_->parts.size());
+  for (const PlanarPart& part : impl_->parts) boxes.push_back(part_box(part));
+  impl_->part_grid = detail::PartGrid(std::move(boxes));
   impl_->obstacles = std::move(obstacles);
 }
 
@@ -318,28 +313,13 @@ std::vector<span<const Eigen::Vector2d>> CollisionWorld::ground_polygons_near(co
 
 std::vector<GroundPart> CollisionWorld::ground_parts_near(const Eigen::Vector2d& centre_m, double radius_m) const {
   if (impl_->parts.empty() || !(radius_m >= 0.0) || !centre_m.allFinite()) return {};
-  if (impl_->parts.size() <= kLinearGatherParts) {
-    // A few parts: their boxes directly, cheaper than building the query object.
-    std::vector<GroundPart> found;
-    for (const PlanarPart& part : impl_->parts) {
-      Eigen::Vector2d lo = part.vertices[0];
-      Eigen::Vector2d hi = lo;
-      for (const auto& v : part.polygon()) {
-        lo = lo.cwiseMin(v);
-        hi = hi.cwiseMax(v);
-      }
-      if (((lo - centre_m).array() <= radius_m).all() && ((centre_m - hi).array() <= radius_m).all()) {
-        found.push_back({part.polygon(), part.circle});
-      }
-    }
-    return found;
-  }
-  // A box of side 2 radius_m at the centre, at the robot's height: the region as FCL sees it.
-  RobotObject region(fcl::Vector3d(2.0 * radius_m, 2.0 * radius_m, impl_->robot_sides.z()),
-                     Pose2{centre_m.x(), centre_m.y(), 0.0}, 1.0, 0.0);
-  GatherQuery query{&region, &impl_->parts, {}};
-  impl_->distance_manager.collide(&region, &query, gather_callback);
-  return std::move(query.found);
+  const detail::Box2 region{centre_m.array() - radius_m, centre_m.array() + radius_m};
+  std::vector<GroundPart> found;
+  impl_->part_grid.for_each_overlapping(region, [&](std::uint32_t i) {
+    const PlanarPart& part = impl_->parts[i];
+    found.push_back({part.polygon(), part.circle});
+  });
+  return found;
 }
 
 namespace {
