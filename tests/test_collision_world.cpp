@@ -327,5 +327,21 @@ TEST(CollisionWorld, NonFinitePosesAreNowhere) {
   }
   EXPECT_TRUE(check_motion(world, {2, 2, 0}, {2, 3, 0}).free);
 }
+
+// A motion along a wall's face, touching it or a hair off it, with no clearance asked for: the
+// check ends (its steps do not shrink to nothing) and passes the hair's gap; one a hair into the
+// wall is not free.
+TEST(CollisionWorld, AMotionGrazingAWallEnds) {
+  const CollisionWorld world({0, 0, 10, 10}, {{"wall", BoxObstacle{5.5, 5, 1, 1, 0, 0, 1}}}, {1.2, 0.7});
+  const double touching_x = 5.0 - 0.6;  // the footprint's front on the wall's face at x = 5
+  for (const double gap_m : {0.0, 1e-12, 1e-7}) {
+    const MotionCheck grazing = check_motion(world, {touching_x - gap_m, 2, 0}, {touching_x - gap_m, 8, 0}, 0.0);
+    EXPECT_GT(grazing.last_free_fraction, (4.5 - 0.35 - 2.0) / 6.0 - 1e-5) << "gap " << gap_m;
+    if (gap_m > 0.0) {
+      EXPECT_TRUE(grazing.free) << "gap " << gap_m;
+    }
+  }
+  EXPECT_FALSE(check_motion(world, {touching_x + 1e-7, 2, 0}, {touching_x + 1e-7, 8, 0}, 0.0).free);
+}
 }  // namespace
 }  // namespace faultnav

@@ -13,6 +13,10 @@ namespace {
 
 // A gathering pays off when at least this many steps are left in its window.
 constexpr double kGatherSteps = 4.0;
+// The least step, in footprint travel: a motion that grazes an obstacle (touching it, or within
+// a few micrometres) would otherwise take ever shorter steps towards the touching pose and never
+// pass it. Between two free poses a step this short can hide at most this much penetration.
+constexpr double kLeastStep_m = 1e-5;
 
 // The clearances along one motion, each CollisionWorld::clearance's own number. In a world of
 // many parts (a real building's meshes) a tight motion takes many short steps: there the parts
@@ -81,7 +85,7 @@ MotionCheck advance(const CollisionWorld& world, const Pose2& a, const Pose2& b,
     result.last_free_fraction = t;
     if (t >= 1.0 || sweep <= 0.0) break;
     // 0.9: approach a wall geometrically so that the last free pose ends up close to it.
-    t = std::min(1.0, t + 0.9 * clearance / sweep);
+    t = std::min(1.0, t + std::max(0.9 * clearance, kLeastStep_m) / sweep);
   }
   result.free = true;
   result.last_free_fraction = 1.0;

@@ -56,7 +56,9 @@ struct MotionCheck {
 //! Checks the motion from a to b by conservative advancement: from each checked pose it steps no
 //! farther than the clearance allows (no footprint point moves more than the clearance, counting
 //! rotation by the footprint's circumradius), so no wall, however thin, can be crossed unseen.
-//! Poses closer than `min_clearance_m` to an obstacle or the boundary count as contact.
+//! Poses closer than `min_clearance_m` to an obstacle or the boundary count as contact. A step
+//! is at least 10 µm of footprint travel, so with `min_clearance_m` below that a motion that
+//! grazes an obstacle ends (free where no checked pose overlaps it).
 [[nodiscard]] MotionCheck check_motion(const CollisionWorld& world, const Pose2& a, const Pose2& b,
                                        double min_clearance_m = 1e-4);
 
