@@ -29,17 +29,28 @@ PivotLattice::PivotLattice(const PivotMotion& motion, const ShuffleParameters& p
 
 std::optional<std::vector<PivotNode>> PivotLattice::search(const Pose2& start, long max_expansions,
                                                            const SearchLimit& limit) const {
-  std::vector<Node> nodes{
-      {world_point(start, motion_.kinematics().pivot_m), start.theta_rad, bin_of(start.theta_rad), 0.0, -1, 0.0}};
+  std::vector<Node> nodes{{world_point(start, motion_.kinematics().pivot_m), start.theta_rad, 0.0,
+                           bin_of(start.theta_rad), -1, 0, 0, true}};
   OpenList open;
   BestCosts best_cost;
   open.emplace(estimate(nodes[0]), 0);
-  for (long expanded = 0; !open.empty() && expanded < max_expansions; ++expanded) {
-    if (expanded % 64 == 0 && limit.reached()) return std::nullopt;
+  // The budget counts expansions of checked nodes; the limit is polled per pop.
+  for (long expanded = 0, popped = 0; !open.empty() && expanded < max_expansions; ++popped) {
+    if (popped % 64 == 0 && limit.reached()) return std::nullopt;
     const auto [f, index] = open.top();
     open.pop();
-    const Node node = nodes[static_cast<std::size_t>(index)];
-    if (node.cost > best_cost.try_emplace(key(node), node.cost).first->second) continue;  // stale
+    Node node = nodes[static_cast<std::size_t>(index)];
+    // A state is claimed by the cheapest checked node that reaches it: a node costing more is stale.
+    const std::uint64_t state = key(node);
+    const auto claim = best_cost.find(state);
+    if (claim != best_cost.end() && (node.cost > claim->second || (!node.checked && node.cost >= claim->second))) {
+      continue;
+    }
+    if (!node.checked) {
+      if (!check_popped(node, nodes, best_cost, open)) continue;
+      nodes[static_cast<std::size_t>(index)].checked = true;
+    }
+    best_cost[state] = node.cost;
     if ((centre(node) - motion_.goal()).norm() <= motion_.tolerance_m()) {
       std::vector<PivotNode> path;
       for (int i = index; i >= 0; i = nodes[static_cast<std::size_t>(i)].parent) {
@@ -50,79 +61,103 @@ std::optional<std::vector<PivotNode>> PivotLattice::search(const Pose2& start, l
       return path;
     }
     expand(node, index, nodes, best_cost, open);
+    ++expanded;
   }
   return std::nullopt;
 }
 
+void PivotLattice::push(Node node, double estimate, std::vector<Node>& nodes, BestCosts& best, OpenList& open,
+                        std::uint64_t state) {
+  // An unchecked node claims nothing (it may be blocked), so it does not keep out the others;
+  // only a cheaper checked claim does.
+  const auto it = best.find(state);
+  if (it != best.end() && it->second <= node.cost + 1e-12) return;
+  if (node.checked) best[state] = node.cost;
+  nodes.push_back(node);
+  open.emplace(node.cost + estimate, static_cast<int>(nodes.size()) - 1);
+}
+
+// Every turn and one step either way, unchecked: a whole step, which check_popped shortens to a
+// quarter step where the whole one comes too close (a start a few centimetres from a wall has
+// room for no more).
 void PivotLattice::expand(const Node& node, int index, std::vector<Node>& nodes, BestCosts& best,
                           OpenList& open) const {
-  const int widest = turns_.empty() ? 0 : *std::max_element(turns_.begin(), turns_.end());
-  // Every turn and step from this node keeps the centre within a step and the pivot's offset.
-  PlaceChecks checks(motion_.world(), node.pivot, motion_.kinematics().pivot_m.norm() + parameters_.step_m);
-  const int left = clear_turn_steps(checks, node, 1, widest);
-  const int right = clear_turn_steps(checks, node, -1, widest);
+  const DriveKinematics& k = motion_.kinematics();
   const int bins = parameters_.heading_bins;
   for (const int j : turns_) {
-    if (j > left || -j > right) continue;
     const int bin = ((node.bin + j) % bins + bins) % bins;
     const double heading = bin * heading_step_rad_;
     const double turn = std::abs(wrap_angle(heading - node.heading_rad));
-    if (turn >= 0.5 * std::numbers::pi - 1e-6 && motion_.kinematics().reversible) continue;
-    // The route's check (turn_is_clear) cuts a turn into chords: where those are the scan's
-    // steps, the scan has checked it; other turns (and the start's, off the steps) are
-    // checked as the route will be.
-    const bool scanned = node.parent >= 0 && turn_chords(std::abs(j) * heading_step_rad_) == std::abs(j);
-    if (turn > 1e-12 && !scanned && !turn_clear(checks, node.pivot, node.heading_rad, heading)) continue;
+    if (turn >= 0.5 * std::numbers::pi - 1e-6 && k.reversible) continue;
     for (const double sign : {1.0, -1.0}) {
-      const auto next = drive_from(checks, node, index, bin, heading, turn, sign);
-      if (!next) continue;
-      const double h = estimate(*next);
-      if (!std::isfinite(h)) continue;
-      auto [it, inserted] = best.try_emplace(key(*next), next->cost);
-      if (!inserted && it->second <= next->cost + 1e-12) continue;
-      it->second = next->cost;
-      nodes.push_back(*next);
-      open.emplace(next->cost + h, static_cast<int>(nodes.size()) - 1);
+      if (!k.reversible && sign != k.preferred_sign) continue;
+      const double direction = heading + k.drive_angle_rad(sign);
+      const auto drive_sign = static_cast<std::int8_t>(sign > 0.0 ? 1 : -1);
+      const bool cusp = node.sign != 0 && drive_sign != node.sign;
+      const Node next{node.pivot + parameters_.step_m * Eigen::Vector2d(std::cos(direction), std::sin(direction)),
+                      heading,
+                      node.cost + parameters_.step_m + parameters_.turn_cost * turn_radius_m_ * turn +
+                          (cusp ? parameters_.cusp_cost_m : 0.0),
+                      bin,
+                      index,
+                      drive_sign,
+                      static_cast<std::int8_t>(j),
+                      false};
+      const double h = estimate(next);
+      if (std::isfinite(h)) push(next, h, nodes, best, open, key(next));
     }
   }
 }
 
-// One step of drive with sign `sign` after turning to `heading_rad`: a whole step, or where that
-// would come too close, a quarter step (a start a few centimetres from a wall has room for no
-// more); nothing where neither is clear or the robot may not drive that way.
-std::optional<PivotLattice::Node> PivotLattice::drive_from(PlaceChecks& checks, const Node& node, int index, int bin,
-                                                           double heading_rad, double turn_rad, double sign) const {
-  const DriveKinematics& k = motion_.kinematics();
-  if (!k.reversible && sign != k.preferred_sign) return std::nullopt;
-  const double direction = heading_rad + k.drive_angle_rad(sign);
-  const Eigen::Vector2d along(std::cos(direction), std::sin(direction));
-  double drive_m = parameters_.step_m;
-  Eigen::Vector2d to = node.pivot + drive_m * along;
-  if (!drive_clear(checks, node.pivot, to, heading_rad)) {
-    drive_m = 0.25 * parameters_.step_m;
-    to = node.pivot + drive_m * along;
-    if (!drive_clear(checks, node.pivot, to, heading_rad)) return std::nullopt;
+bool PivotLattice::check_popped(Node& node, std::vector<Node>& nodes, BestCosts& best, OpenList& open) const {
+  Node& parent = nodes[static_cast<std::size_t>(node.parent)];
+  // Every turn and step from the parent keeps the centre within a step and the pivot's offset.
+  PlaceChecks checks(motion_.world(), parent.pivot, motion_.kinematics().pivot_m.norm() + parameters_.step_m);
+  if (!turn_steps_clear(checks, parent, node.turn_steps)) return false;
+  // The route's check (turn_is_clear) cuts a turn into chords: where those are the scan's steps,
+  // the scan has checked it; other turns (and the start's, off the steps) are checked as the
+  // route will be.
+  const int steps = std::abs(node.turn_steps);
+  const bool scanned = parent.parent >= 0 && turn_chords(steps * heading_step_rad_) == steps;
+  const double turn = std::abs(wrap_angle(node.heading_rad - parent.heading_rad));
+  if (turn > 1e-12 && !scanned && !turn_clear(checks, parent.pivot, parent.heading_rad, node.heading_rad)) {
+    return false;
   }
-  const bool cusp = node.sign != 0.0 && sign != node.sign;
-  const double cost =
-      node.cost + drive_m + parameters_.turn_cost * turn_radius_m_ * turn_rad + (cusp ? parameters_.cusp_cost_m : 0.0);
-  return Node{to, heading_rad, bin, cost, index, sign};
+  if (drive_clear(checks, parent.pivot, node.pivot, node.heading_rad)) return true;
+  const Eigen::Vector2d quarter = parent.pivot + 0.25 * (node.pivot - parent.pivot);
+  if (drive_clear(checks, parent.pivot, quarter, node.heading_rad)) {
+    Node shorter = node;
+    shorter.pivot = quarter;
+    shorter.cost -= 0.75 * parameters_.step_m;
+    shorter.checked = true;
+    const double h = estimate(shorter);
+    if (std::isfinite(h)) push(shorter, h, nodes, best, open, key(shorter));
+  }
+  return false;
 }
 
-// How many heading steps the robot at `node` can turn towards `direction` (±1), up to `most`:
-// step by step, so each arc is checked once for all the turns that pass over it.
-int PivotLattice::clear_turn_steps(PlaceChecks& checks, const Node& node, int direction, int most) const {
-  if (quickly_clear(pose_with_point_at(node.pivot, node.heading_rad, motion_.kinematics().pivot_m),
-                    turn_sweep_m((most + 1) * heading_step_rad_))) {
-    return most;
+// Step by step, so each arc is checked once for all the turns that pass over it.
+bool PivotLattice::turn_steps_clear(PlaceChecks& checks, Node& parent, int steps) const {
+  if (steps == 0) return true;
+  const int direction = steps > 0 ? 1 : -1;
+  const std::size_t side = steps > 0 ? 0 : 1;
+  const int widest = turns_.empty() ? 0 : *std::max_element(turns_.begin(), turns_.end());
+  if (parent.clear_steps[side] == 0 && !parent.blocked[side] &&
+      quickly_clear(pose_with_point_at(parent.pivot, parent.heading_rad, motion_.kinematics().pivot_m),
+                    turn_sweep_m((widest + 1) * heading_step_rad_))) {
+    parent.clear_steps[side] = static_cast<std::int8_t>(widest);
   }
-  double from = node.heading_rad;
-  for (int m = 1; m <= most; ++m) {
-    const double to = (node.bin + direction * m) * heading_step_rad_;
-    if (!turn_clear(checks, node.pivot, from, to)) return m - 1;
-    from = to;
+  while (parent.clear_steps[side] < std::abs(steps) && !parent.blocked[side]) {
+    const int m = parent.clear_steps[side] + 1;
+    const double from = m == 1 ? parent.heading_rad : (parent.bin + direction * (m - 1)) * heading_step_rad_;
+    const double to = (parent.bin + direction * m) * heading_step_rad_;
+    if (turn_clear(checks, parent.pivot, from, to)) {
+      parent.clear_steps[side] = static_cast<std::int8_t>(m);
+    } else {
+      parent.blocked[side] = true;
+    }
   }
-  return most;
+  return parent.clear_steps[side] >= std::abs(steps);
 }
 
 // A motion whose every footprint point moves at most `sweep_m` is clear where the grid's lower

@@ -8,6 +8,7 @@
 // systematically. It is complete at its resolution but slower than the tree where the tree
 // finds a route, so the route planner tries it last.
 
+#include <array>
 #include <cstdint>
 #include <functional>
 #include <optional>
@@ -38,21 +39,34 @@ class PivotLattice {
   [[nodiscard]] double grid_distance_m(const Eigen::Vector2d& centre) const;
 
  private:
+  // A node is pushed before its turn and step are checked, and checked when it is popped: with
+  // the greedy heuristic most pushed nodes are never popped.
   struct Node {
     Eigen::Vector2d pivot;
     double heading_rad;
-    int bin;
     double cost;
+    int bin;
     int parent;
-    double sign;  // of the drive that arrived here; 0 at the start
+    std::int8_t sign;        // of the drive that arrived here (±1); 0 at the start
+    std::int8_t turn_steps;  // heading steps from the parent's heading (signed)
+    bool checked;            // its turn and step are clear
+    // Its own turns, as its children are checked: steps known clear per direction (left,
+    // right), and whether the next one is blocked. 48 bytes in all: a search keeps millions.
+    std::array<std::int8_t, 2> clear_steps{0, 0};
+    std::array<bool, 2> blocked{false, false};
   };
   using OpenList = std::priority_queue<std::pair<double, int>, std::vector<std::pair<double, int>>, std::greater<>>;
   using BestCosts = std::unordered_map<std::uint64_t, double>;
 
   void expand(const Node& node, int index, std::vector<Node>& nodes, BestCosts& best, OpenList& open) const;
-  [[nodiscard]] std::optional<Node> drive_from(PlaceChecks& checks, const Node& node, int index, int bin,
-                                               double heading_rad, double turn_rad, double sign) const;
-  [[nodiscard]] int clear_turn_steps(PlaceChecks& checks, const Node& node, int direction, int most) const;
+  // Pushes `node` where it is the cheapest way to its state so far.
+  static void push(Node node, double estimate, std::vector<Node>& nodes, BestCosts& best, OpenList& open,
+                   std::uint64_t state);
+  // Checks a popped node's turn and step: true when it stands as it is; false when it is
+  // blocked, or when a quarter step is clear instead (that node is pushed).
+  [[nodiscard]] bool check_popped(Node& node, std::vector<Node>& nodes, BestCosts& best, OpenList& open) const;
+  // Whether `parent` can turn `steps` heading steps (signed) step by step, extending what it knows.
+  [[nodiscard]] bool turn_steps_clear(PlaceChecks& checks, Node& parent, int steps) const;
   [[nodiscard]] bool quickly_clear(const Pose2& from, double sweep_m) const;
   [[nodiscard]] double turn_sweep_m(double turn_rad) const;
   [[nodiscard]] bool turn_clear(PlaceChecks& checks, const Eigen::Vector2d& pivot, double from_rad,
