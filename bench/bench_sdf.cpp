@@ -113,6 +113,23 @@ void BM_BookstoreFootprintClearance(benchmark::State& state) {
 }
 BENCHMARK(BM_BookstoreFootprintClearance)->Unit(benchmark::kMicrosecond);
 
+// Gathering the parts near the omniRob at the same poses, at the radius a motion check gathers
+// (LocalClearance: twice half the circumradius plus the circumradius).
+void BM_BookstoreGatherNear(benchmark::State& state) {
+  if (skip_without_corpus(state)) return;
+  const CollisionWorld& world = bookstore_omnirob_scene().world;
+  const std::vector<Pose2> poses = free_poses_near_walls(world, 256);
+  const double radius_m = 2.0 * world.footprint().circumradius_m();
+  std::size_t i = 0;
+  std::size_t parts = 0;
+  for (auto _ : state) {
+    const Pose2& p = poses[i++ % poses.size()];
+    parts += world.ground_parts_near(Eigen::Vector2d(p.x_m, p.y_m), radius_m).size();
+  }
+  state.counters["parts_per_gather"] = static_cast<double>(parts) / static_cast<double>(std::max<std::size_t>(1, i));
+}
+BENCHMARK(BM_BookstoreGatherNear)->Unit(benchmark::kMicrosecond);
+
 }  // namespace
 
 BENCHMARK_MAIN();

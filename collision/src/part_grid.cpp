@@ -52,9 +52,13 @@ PartGrid::PartGrid(std::vector<Box2> boxes) : boxes_(std::move(boxes)) {
     each_bucket(i, [&](std::size_t b) { ++start_[b + 1]; });
   }
   std::partial_sum(start_.begin(), start_.end(), start_.begin());
-  indices_.resize(start_.back());
+  entries_.resize(start_.back());
   std::vector<std::uint32_t> next(start_.begin(), start_.end() - 1);
-  for (const std::uint32_t i : bucketed) each_bucket(i, [&](std::size_t b) { indices_[next[b]++] = i; });
+  for (const std::uint32_t i : bucketed) {
+    const auto [c0, r0] = cell(boxes_[i].lo);
+    const Entry entry{i, static_cast<std::uint16_t>(c0), static_cast<std::uint16_t>(r0)};
+    each_bucket(i, [&](std::size_t b) { entries_[next[b]++] = entry; });
+  }
 }
 
 }  // namespace faultnav::detail

@@ -40,12 +40,15 @@ class PartGrid {
     for (int r = r0; r <= r1; ++r) {
       for (int c = c0; c <= c1; ++c) {
         const std::size_t bucket = static_cast<std::size_t>(r) * static_cast<std::size_t>(columns_) + c;
+        // A bucket inside the query holds only parts that overlap it.
+        const bool inside = c0 < c && c < c1 && r0 < r && r < r1;
         for (std::uint32_t k = start_[bucket]; k < start_[bucket + 1]; ++k) {
-          const std::uint32_t i = indices_[k];
+          const Entry& e = entries_[k];
           // A part in several buckets is reported from the first bucket the query shares with it.
-          const auto [pc, pr] = cell(boxes_[i].lo);
-          if ((c != std::max(c0, pc) || r != std::max(r0, pr)) || !boxes_[i].overlaps(query)) continue;
-          visit(i);
+          if (c != std::max(c0, static_cast<int>(e.first_column)) || r != std::max(r0, static_cast<int>(e.first_row))) {
+            continue;
+          }
+          if (inside || boxes_[e.part].overlaps(query)) visit(e.part);
         }
       }
     }
@@ -59,14 +62,21 @@ class PartGrid {
     return {clamp_to((p.x() - origin_.x()) / cell_m_, columns_), clamp_to((p.y() - origin_.y()) / cell_m_, rows_)};
   }
 
+  // A part in a bucket, with the first bucket it is in (at most 1025 a side: 16 bits each).
+  struct Entry {
+    std::uint32_t part;
+    std::uint16_t first_column;
+    std::uint16_t first_row;
+  };
+
   std::vector<Box2> boxes_;
   std::vector<std::uint32_t> large_;  // parts tested on every query
   Eigen::Vector2d origin_ = Eigen::Vector2d::Zero();
   double cell_m_ = 1.0;
   int columns_ = 0;
   int rows_ = 0;
-  std::vector<std::uint32_t> start_;  // bucket b holds indices_[start_[b], start_[b + 1])
-  std::vector<std::uint32_t> indices_;
+  std::vector<std::uint32_t> start_;  // bucket b holds entries_[start_[b], start_[b + 1])
+  std::vector<Entry> entries_;
 };
 
 }  // namespace faultnav::detail
