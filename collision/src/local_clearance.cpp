@@ -31,7 +31,7 @@ LocalClearance::LocalClearance(const CollisionWorld& world, const Eigen::Vector2
   parts_ = std::move(parts);
 }
 
-double LocalClearance::clearance(const Pose2& pose) const {
+double LocalClearance::clearance(const Pose2& pose, double cap_m) const {
   if (!is_finite(pose)) return world_->clearance(pose);
   const Footprint& footprint = world_->footprint();
   const double c = std::cos(pose.theta_rad);
@@ -41,7 +41,8 @@ double LocalClearance::clearance(const Pose2& pose) const {
   // The boundary: the nearest point of a convex footprint to a bounding line is a corner (the
   // corners as CollisionWorld::footprint_corners computes them, with this cos and sin).
   const Bounds2& b = world_->bounds();
-  double best = std::numeric_limits<double>::infinity();
+  // Parts no nearer than the cap cost a circle test only.
+  double best = cap_m;
   for (const auto& [lx, ly] : {std::pair{hl, hw}, std::pair{-hl, hw}, std::pair{-hl, -hw}, std::pair{hl, -hw}}) {
     const double x = pose.x_m + c * lx - s * ly;
     const double y = pose.y_m + s * lx + c * ly;
@@ -62,7 +63,7 @@ double LocalClearance::clearance(const Pose2& pose) const {
   // footprint is within its circumradius of the pose.
   const double unseen_m = radius_m_ * (1.0 - 1e-12) - 1e-9 - (Eigen::Vector2d(pose.x_m, pose.y_m) - centre_m_).norm() -
                           footprint.circumradius_m();
-  return best <= unseen_m ? best : world_->clearance(pose);
+  return best <= unseen_m ? best : std::min(cap_m, world_->clearance(pose));
 }
 
 }  // namespace faultnav

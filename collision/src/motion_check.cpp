@@ -30,8 +30,9 @@ class MotionClearance {
         window_m_(0.5 * world.footprint().circumradius_m()),
         scan_(world.ground_polygon_count() >= kLocalClearanceParts) {}
 
-  // `sweep_left_m`: how far a footprint point can still move on the motion.
-  double at(const Pose2& pose, double sweep_left_m) {
+  // `sweep_left_m`: how far a footprint point can still move on the motion; the clearance is
+  // needed only up to `cap_m`.
+  double at(const Pose2& pose, double sweep_left_m, double cap_m) {
     const Eigen::Vector2d position(pose.x_m, pose.y_m);
     if (!in_window(position) && scan_ && next_step_m_ > 0.0 &&
         std::min(sweep_left_m, window_m_) >= kGatherSteps * next_step_m_) {
@@ -39,7 +40,7 @@ class MotionClearance {
       centre_m_ = position;
       local_.emplace(world_, centre_m_, 2.0 * window_m_ + world_.footprint().circumradius_m());
     }
-    const double clearance = in_window(position) ? local_->clearance(pose) : world_.clearance(pose);
+    const double clearance = in_window(position) ? local_->clearance(pose, cap_m) : world_.clearance(pose);
     next_step_m_ = clearance < window_m_ ? 0.9 * clearance : 0.0;  // 0: not tight
     return clearance;
   }
@@ -66,7 +67,15 @@ Pose2 interpolate(const Pose2& a, const Pose2& b, double t) {
 
 namespace {
 
-// Conservative advancement with the clearance `at(pose, sweep_left_m)` gives.
+// A clearance beyond this changes nothing: it passes `min_clearance_m`, is not contact, and
+// steps to the motion's end (0.9 × it covers what is left).
+double clearance_cap(double sweep_left_m, double min_clearance_m) {
+  constexpr double kLeastCap_m = 1e-6;
+  return std::max({min_clearance_m, sweep_left_m / 0.9 * (1.0 + 1e-9), kLeastCap_m});
+}
+
+// Conservative advancement with the clearance `at(pose, sweep_left_m, cap_m)` gives: the exact
+// clearance where it is below cap_m, else at least cap_m.
 template <typename Clearance>
 MotionCheck advance(const CollisionWorld& world, const Pose2& a, const Pose2& b, double min_clearance_m,
                     Clearance&& at) {
@@ -79,7 +88,8 @@ MotionCheck advance(const CollisionWorld& world, const Pose2& a, const Pose2& b,
   double t = 0.0;
   while (true) {
     const Pose2 pose = interpolate(a, b, t);
-    const double clearance = at(pose, (1.0 - t) * sweep);
+    const double sweep_left_m = (1.0 - t) * sweep;
+    const double clearance = at(pose, sweep_left_m, clearance_cap(sweep_left_m, min_clearance_m));
     // At 0 only contact tells a touching pose from a valid one.
     if (clearance < min_clearance_m || (clearance <= 0.0 && world.nearest(pose).in_collision)) return result;
     result.last_free_fraction = t;
@@ -96,19 +106,22 @@ MotionCheck advance(const CollisionWorld& world, const Pose2& a, const Pose2& b,
 
 MotionCheck check_motion(const CollisionWorld& world, const Pose2& a, const Pose2& b, double min_clearance_m) {
   MotionClearance clearances(world);
-  return advance(world, a, b, min_clearance_m,
-                 [&clearances](const Pose2& pose, double sweep_left_m) { return clearances.at(pose, sweep_left_m); });
+  return advance(world, a, b, min_clearance_m, [&clearances](const Pose2& pose, double sweep_left_m, double cap_m) {
+    return clearances.at(pose, sweep_left_m, cap_m);
+  });
 }
 
 MotionCheck check_motion_with(const CollisionWorld& world, const Pose2& a, const Pose2& b, double min_clearance_m,
-                              const std::function<double(const Pose2&)>& clearance) {
-  return advance(world, a, b, min_clearance_m,
-                 [&clearance](const Pose2& pose, double /*sweep_left_m*/) { return clearance(pose); });
+                              const std::function<double(const Pose2&, double)>& clearance) {
+  return advance(world, a, b, min_clearance_m, [&clearance](const Pose2& pose, double /*sweep_left_m*/, double cap_m) {
+    return clearance(pose, cap_m);
+  });
 }
 
 MotionCheck check_motion(const LocalClearance& local, const Pose2& a, const Pose2& b, double min_clearance_m) {
-  return advance(local.world(), a, b, min_clearance_m,
-                 [&local](const Pose2& pose, double /*sweep_left_m*/) { return local.clearance(pose); });
+  return advance(
+      local.world(), a, b, min_clearance_m,
+      [&local](const Pose2& pose, double /*sweep_left_m*/, double cap_m) { return local.clearance(pose, cap_m); });
 }
 
 }  // namespace faultnav

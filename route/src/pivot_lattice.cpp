@@ -33,6 +33,7 @@ std::optional<std::vector<PivotNode>> PivotLattice::search(const Pose2& start, l
                            bin_of(start.theta_rad), -1, 0, 0, true}};
   OpenList open;
   BestCosts best_cost;
+  PlaceGathers gathers(motion_.world(), reach_m(), kGatherCell_m);
   open.emplace(estimate(nodes[0]), 0);
   // The budget counts expansions of checked nodes; the limit is polled per pop.
   for (long expanded = 0, popped = 0; !open.empty() && expanded < max_expansions; ++popped) {
@@ -40,17 +41,21 @@ std::optional<std::vector<PivotNode>> PivotLattice::search(const Pose2& start, l
     const auto [f, index] = open.top();
     open.pop();
     Node node = nodes[static_cast<std::size_t>(index)];
-    // A state is claimed by the cheapest checked node that reaches it: a node costing more is stale.
+    // A state is claimed by the cheapest checked node that reaches it: a node costing more is
+    // stale. A state is expanded once: with the weighted heuristic a cheaper way found later would
+    // make the route only a little shorter, and expanding it again costs a search most of its
+    // budget (in the bookstore four in five expansions were of states already expanded).
     const std::uint64_t state = key(node);
     const auto claim = best_cost.find(state);
-    if (claim != best_cost.end() && (node.cost > claim->second || (!node.checked && node.cost >= claim->second))) {
+    if (claim != best_cost.end() && (claim->second.expanded || node.cost > claim->second.cost ||
+                                     (!node.checked && node.cost >= claim->second.cost))) {
       continue;
     }
     if (!node.checked) {
-      if (!check_popped(node, nodes, best_cost, open)) continue;
+      if (!check_popped(node, nodes, best_cost, open, gathers)) continue;
       nodes[static_cast<std::size_t>(index)].checked = true;
     }
-    best_cost[state] = node.cost;
+    best_cost[state] = {node.cost, true};
     if ((centre(node) - motion_.goal()).norm() <= motion_.tolerance_m()) {
       std::vector<PivotNode> path;
       for (int i = index; i >= 0; i = nodes[static_cast<std::size_t>(i)].parent) {
@@ -71,8 +76,8 @@ void PivotLattice::push(Node node, double estimate, std::vector<Node>& nodes, Be
   // An unchecked node claims nothing (it may be blocked), so it does not keep out the others;
   // only a cheaper checked claim does.
   const auto it = best.find(state);
-  if (it != best.end() && it->second <= node.cost + 1e-12) return;
-  if (node.checked) best[state] = node.cost;
+  if (it != best.end() && (it->second.expanded || it->second.cost <= node.cost + 1e-12)) return;
+  if (node.checked) best[state] = {node.cost, false};
   nodes.push_back(node);
   open.emplace(node.cost + estimate, static_cast<int>(nodes.size()) - 1);
 }
@@ -109,10 +114,12 @@ void PivotLattice::expand(const Node& node, int index, std::vector<Node>& nodes,
   }
 }
 
-bool PivotLattice::check_popped(Node& node, std::vector<Node>& nodes, BestCosts& best, OpenList& open) const {
+bool PivotLattice::check_popped(Node& node, std::vector<Node>& nodes, BestCosts& best, OpenList& open,
+                                PlaceGathers& gathers) const {
   Node& parent = nodes[static_cast<std::size_t>(node.parent)];
-  // Every turn and step from the parent keeps the centre within a step and the pivot's offset.
-  PlaceChecks checks(motion_.world(), parent.pivot, motion_.kinematics().pivot_m.norm() + parameters_.step_m);
+  const LocalClearance* gathered = gathers.near(parent.pivot);
+  PlaceChecks checks = gathered != nullptr ? PlaceChecks(motion_.world(), *gathered)
+                                           : PlaceChecks(motion_.world(), parent.pivot, reach_m());
   if (!turn_steps_clear(checks, parent, node.turn_steps)) return false;
   // The route's check (turn_is_clear) cuts a turn into chords: where those are the scan's steps,
   // the scan has checked it; other turns (and the start's, off the steps) are checked as the
@@ -134,6 +141,11 @@ bool PivotLattice::check_popped(Node& node, std::vector<Node>& nodes, BestCosts&
     if (std::isfinite(h)) push(shorter, h, nodes, best, open, key(shorter));
   }
   return false;
+}
+
+// Every turn and step from a node keeps the centre within a step and the pivot's offset of it.
+double PivotLattice::reach_m() const {
+  return motion_.kinematics().pivot_m.norm() + parameters_.step_m;
 }
 
 // Step by step, so each arc is checked once for all the turns that pass over it.

@@ -24,6 +24,10 @@
 
 namespace faultnav::detail {
 
+// The parts near a node are gathered per cell of this size (PlaceGathers): a search visits
+// each cell many times, and a larger cell gathers more parts for every query.
+inline constexpr double kGatherCell_m = 0.25;
+
 class PivotLattice {
  public:
   // `motion` must outlive the lattice.
@@ -56,7 +60,12 @@ class PivotLattice {
     std::array<bool, 2> blocked{false, false};
   };
   using OpenList = std::priority_queue<std::pair<double, int>, std::vector<std::pair<double, int>>, std::greater<>>;
-  using BestCosts = std::unordered_map<std::uint64_t, double>;
+  // The cheapest checked node's cost per state, and whether the state has been expanded.
+  struct Claim {
+    double cost;
+    bool expanded;
+  };
+  using BestCosts = std::unordered_map<std::uint64_t, Claim>;
 
   void expand(const Node& node, int index, std::vector<Node>& nodes, BestCosts& best, OpenList& open) const;
   // Pushes `node` where it is the cheapest way to its state so far.
@@ -64,7 +73,9 @@ class PivotLattice {
                    std::uint64_t state);
   // Checks a popped node's turn and step: true when it stands as it is; false when it is
   // blocked, or when a quarter step is clear instead (that node is pushed).
-  [[nodiscard]] bool check_popped(Node& node, std::vector<Node>& nodes, BestCosts& best, OpenList& open) const;
+  [[nodiscard]] bool check_popped(Node& node, std::vector<Node>& nodes, BestCosts& best, OpenList& open,
+                                  PlaceGathers& gathers) const;
+  [[nodiscard]] double reach_m() const;
   // Whether `parent` can turn `steps` heading steps (signed) step by step, extending what it knows.
   [[nodiscard]] bool turn_steps_clear(PlaceChecks& checks, Node& parent, int steps) const;
   [[nodiscard]] bool quickly_clear(const Pose2& from, double sweep_m) const;

@@ -4,7 +4,11 @@
 
 #include <Eigen/Core>
 #include <array>
+#include <cstdint>
+#include <limits>
+#include <numbers>
 #include <optional>
+#include <unordered_map>
 #include <utility>
 #include <vector>
 
@@ -28,22 +32,47 @@ class PlaceChecks {
   // `worth_gathering` false (a motion or two of a few steps) each check asks the world.
   PlaceChecks(const CollisionWorld& world, const Eigen::Vector2d& centre_m, double reach_m,
               bool worth_gathering = true);
+  // With parts gathered elsewhere for every motion checked here (PlaceGathers).
+  PlaceChecks(const CollisionWorld& world, const LocalClearance& gathered);
   [[nodiscard]] MotionCheck check(const Pose2& a, const Pose2& b, double min_clearance_m);
   [[nodiscard]] const CollisionWorld& world() const { return world_; }
 
  private:
-  [[nodiscard]] double clearance(const Pose2& pose);
+  [[nodiscard]] double clearance(const Pose2& pose, double cap_m);
 
   const CollisionWorld& world_;
   Eigen::Vector2d centre_m_;
   double radius_m_;
   bool scan_;
-  std::optional<LocalClearance> local_;
+  std::optional<LocalClearance> owned_;
+  const LocalClearance* local_ = nullptr;  // owned_'s, or the one given
   // The last poses asked: a chord starts where the one before ended, and a node's steps start
   // where its turns end.
-  std::array<std::pair<Pose2, double>, 4> recent_{};
+  struct Seen {
+    Pose2 pose;
+    double clearance_m = 0.0;
+    double cap_m = 0.0;
+  };
+  std::array<Seen, 4> recent_{};
   std::size_t recent_count_ = 0;
   std::size_t recent_next_ = 0;
+};
+
+// Parts gathered once per square cell of the plane, for the PlaceChecks of every place in it
+// (a search's nodes): the search visits each cell many times. Nothing where the world has too
+// few parts for a gathering to pay off.
+class PlaceGathers {
+ public:
+  // Every motion checked keeps the footprint's centre within `reach_m` of its place.
+  PlaceGathers(const CollisionWorld& world, double reach_m, double cell_m);
+  [[nodiscard]] const LocalClearance* near(const Eigen::Vector2d& place_m);
+
+ private:
+  const CollisionWorld& world_;
+  double cell_m_;
+  double radius_m_;
+  bool scan_;
+  std::unordered_map<std::uint64_t, LocalClearance> cells_;
 };
 
 // Turning about a body point: the pose sequence, checked chord by chord. A chord of angle δ
@@ -59,6 +88,15 @@ class PlaceChecks {
 [[nodiscard]] std::optional<double> drive_is_clear(const CollisionWorld& world, const DriveKinematics& k,
                                                    const Eigen::Vector2d& from, double heading_rad,
                                                    const Eigen::Vector2d& to, double margin_m);
+
+// What is known of a node's turns about its pivot at one margin, per side (left, right): how
+// many whole chords (kTurnChord_rad each, from its heading) are clear, and the first one found
+// blocked. A tree's node is extended many times, each time with another turn, and every turn to
+// one side passes over the same chords.
+struct TurnMemo {
+  std::array<int, 2> clear_chords{0, 0};
+  std::array<int, 2> blocked_chord{std::numeric_limits<int>::max(), std::numeric_limits<int>::max()};
+};
 
 // The footprint's farthest corner from a body point: the radius it sweeps turning about it.
 [[nodiscard]] double turn_radius_m(const Footprint& footprint, const Eigen::Vector2d& pivot_body);
@@ -83,6 +121,8 @@ class PivotMotion {
   [[nodiscard]] std::optional<double> clear(const PivotNode& from, const Eigen::Vector2d& to) const {
     return drive_is_clear(world_, k_, from.pivot, from.heading_rad, to, margin_m_);
   }
+  // The same, with the node's turns checked through its memo.
+  [[nodiscard]] std::optional<double> clear(const PivotNode& from, const Eigen::Vector2d& to, TurnMemo& memo) const;
   // Whether the centre is within the tolerance of the goal.
   [[nodiscard]] bool at_goal(const Eigen::Vector2d& pivot, double heading_rad) const;
   // Where the pivot must stop, driving from `from`, for the centre to be at the goal.

@@ -40,6 +40,7 @@ std::optional<std::vector<PivotNode>> PivotTree::grow(const Pose2& start, const 
                                                       long max_samples, const SearchLimit& limit) {
   const std::vector<Eigen::Vector2d> samples = guide_samples(start, seeds);
   tree_.clear();
+  turns_.clear();
   pivots_.clear();
   add_node({world_point(start, motion_.kinematics().pivot_m), start.theta_rad, -1});
   UniformDraws draws(sample_seed(start));
@@ -117,6 +118,7 @@ std::vector<Eigen::Vector2d> PivotTree::guide_samples(const Pose2& start,
 
 void PivotTree::add_node(const PivotNode& node) {
   tree_.push_back(node);
+  turns_.emplace_back();
   pivots_.add(node.pivot);
 }
 
@@ -132,7 +134,7 @@ int PivotTree::extend(std::size_t nearest, const Eigen::Vector2d& sample) {
     if (gap < 1e-3) break;
     const Eigen::Vector2d target =
         gap > hop_m_ ? Eigen::Vector2d(from.pivot + (sample - from.pivot) * (hop_m_ / gap)) : sample;
-    const auto heading = motion_.clear(from, target);
+    const auto heading = motion_.clear(from, target, turns_[nearest]);
     if (!heading) break;
     add_node({target, *heading, static_cast<int>(nearest)});
     nearest = tree_.size() - 1;
@@ -142,7 +144,8 @@ int PivotTree::extend(std::size_t nearest, const Eigen::Vector2d& sample) {
   if (nearest + 1 == tree_.size() && tree_.size() > 1) {
     const PivotNode from = tree_[nearest];
     const Eigen::Vector2d target = motion_.goal_pivot_from(from);
-    if (const auto heading = motion_.clear(from, target); heading && motion_.at_goal(target, *heading)) {
+    if (const auto heading = motion_.clear(from, target, turns_[nearest]);
+        heading && motion_.at_goal(target, *heading)) {
       add_node({target, *heading, static_cast<int>(nearest)});
       return static_cast<int>(tree_.size()) - 1;
     }

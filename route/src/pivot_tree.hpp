@@ -28,8 +28,9 @@ class PivotTree {
   // Grows the tree from `start` until a node puts the centre at the goal, or `max_samples`
   // are drawn, or the limit is reached; the pivot path to that node. `seeds` are points worth
   // sampling (passages); approach lines to the goal and escape lines from the start are added.
-  [[nodiscard]] std::optional<std::vector<PivotNode>> grow(const Pose2& start, const std::vector<Eigen::Vector2d>& seeds,
-                                                           long max_samples, const SearchLimit& limit);
+  [[nodiscard]] std::optional<std::vector<PivotNode>> grow(const Pose2& start,
+                                                           const std::vector<Eigen::Vector2d>& seeds, long max_samples,
+                                                           const SearchLimit& limit);
 
   [[nodiscard]] double hop_m() const { return hop_m_; }
 
@@ -45,7 +46,8 @@ class PivotTree {
   std::uint64_t seed_;
   double hop_m_ = 1.0;
   std::vector<PivotNode> tree_;
-  NearestPointGrid pivots_;  // tree_'s pivots
+  std::vector<TurnMemo> turns_;  // tree_'s nodes' turns
+  NearestPointGrid pivots_;      // tree_'s pivots
 };
 
 }  // namespace faultnav::detail

@@ -5,6 +5,7 @@
 //! and to the boundary, with no broadphase per query.
 
 #include <functional>
+#include <limits>
 #include <vector>
 
 #include "faultnav/collision/collision_world.hpp"
@@ -24,7 +25,9 @@ class LocalClearance {
 
   //! CollisionWorld::clearance(pose), the same number: a part left out lies at least the radius
   //! from the centre, and where that could be nearer than the gathered parts the world is asked.
-  [[nodiscard]] double clearance(const Pose2& pose) const;
+  //! With a cap, min(clearance, cap_m): a caller that needs to know only whether the clearance
+  //! reaches the cap (a motion check's last step) skips every part farther than it by its circle.
+  [[nodiscard]] double clearance(const Pose2& pose, double cap_m = std::numeric_limits<double>::infinity()) const;
 
   [[nodiscard]] std::size_t part_count() const { return parts_.size(); }
   [[nodiscard]] const CollisionWorld& world() const { return *world_; }
@@ -40,10 +43,11 @@ class LocalClearance {
 //! motion that stays where `local` gathered (a turn on the spot), without a broadphase query a step.
 [[nodiscard]] MotionCheck check_motion(const LocalClearance& local, const Pose2& a, const Pose2& b,
                                        double min_clearance_m = 1e-4);
-//! check_motion with each clearance from `clearance(pose)`, which must be
-//! `world.clearance(pose)`'s number (a LocalClearance, or one that remembers recent poses).
+//! check_motion with each clearance from `clearance(pose, cap_m)`, which must be
+//! min(world.clearance(pose), cap_m) (a LocalClearance, or one that remembers recent poses): a
+//! clearance beyond the cap would not change the verdict.
 [[nodiscard]] MotionCheck check_motion_with(const CollisionWorld& world, const Pose2& a, const Pose2& b,
                                             double min_clearance_m,
-                                            const std::function<double(const Pose2&)>& clearance);
+                                            const std::function<double(const Pose2&, double)>& clearance);
 
 }  // namespace faultnav
