@@ -6,6 +6,7 @@
 #include <gtest/gtest.h>
 
 #include <chrono>
+#include <cmath>
 #include <random>
 
 #include "pivot_lattice.hpp"
@@ -16,7 +17,9 @@ namespace {
 
 // A 1.5 × 0.9 m body driving along body y about a pivot 0.88 m off centre: a turn in place
 // sweeps a 3.4 m circle.
-DriveKinematics offset_pivot() { return test::drive_along_y_about(0.88); }
+DriveKinematics offset_pivot() {
+  return test::drive_along_y_about(0.88);
+}
 
 // A corridor along x, `width_m` wide, 8 m long.
 test::BoxWorld corridor(double width_m) {
@@ -54,6 +57,38 @@ TEST(PivotLattice, NoPathWhereTheBodyCannotTurnAcross) {
   const DriveKinematics k = offset_pivot();
   const detail::PivotMotion motion(world, k, {6.0, 0.6}, 0.3, 0.05);
   EXPECT_FALSE(search(motion, {1.5, 0.6, 0.0}, ShuffleParameters{}.expansions).has_value());
+  // It says so because it ran out of poses to try, not out of budget.
+  const detail::PivotLattice lattice(motion, ShuffleParameters{});
+  detail::PivotLattice::Stats stats;
+  EXPECT_FALSE(
+      lattice.search({1.5, 0.6, 0.0}, ShuffleParameters{}.expansions, detail::SearchLimit::after(120.0), &stats));
+  EXPECT_TRUE(stats.exhausted);
+}
+
+// A 2 × 2 m room whose only way out is a 0.78 m gap: the centre's grid route passes it, the
+// 0.7 m wide robot at a 5 cm margin does not. The search tries each state of the room once and
+// then says that no path exists; within a budget of fewer expansions than the room's states it
+// cannot say that.
+TEST(PivotLattice, RunsOutOfPosesInAClosedRoomAfterEachStateOnce) {
+  const double gap_m = 0.78;
+  const test::BoxWorld w{Bounds2{0.0, 0.0, 5.0, 2.0},
+                         {{2.0, 0.0, 2.1, 1.0 - 0.5 * gap_m}, {2.0, 1.0 + 0.5 * gap_m, 2.1, 2.0}},
+                         Footprint{1.2, 0.7}};
+  const CollisionWorld world = w.world();
+  const detail::PivotMotion motion(world, test::drive_along_x(), {4.0, 1.0}, 0.3, 0.05);
+  const ShuffleParameters parameters;
+  const detail::PivotLattice lattice(motion, parameters);
+  ASSERT_TRUE(std::isfinite(lattice.grid_distance_m({1.0, 1.0})));  // the centre alone gets out
+  const double cells_across = std::ceil(2.0 / parameters.cell_m);
+  const auto room_states = static_cast<long>(cells_across * cells_across * parameters.heading_bins);
+  const Pose2 start{1.0, 1.0, 0.0};
+  detail::PivotLattice::Stats stats;
+  EXPECT_FALSE(lattice.search(start, room_states, detail::SearchLimit::after(120.0), &stats));
+  EXPECT_TRUE(stats.exhausted);
+  EXPECT_EQ(stats.expanded, stats.states_expanded);
+  EXPECT_GT(stats.expanded, 1000);  // it did search the room
+  EXPECT_FALSE(lattice.search(start, 100, detail::SearchLimit::after(120.0), &stats));
+  EXPECT_FALSE(stats.exhausted);
 }
 
 // Around a wall: the grid distance is at least the way round its end, and not much more.
@@ -71,7 +106,6 @@ TEST(PivotLattice, GridDistanceGoesRoundWalls) {
   // Inside the wall: no way.
   EXPECT_TRUE(std::isinf(lattice.grid_distance_m({5.0, 2.0})));
 }
-
 
 // In a world of many parts the lattice checks a node's turns and steps through the parts near it
 // (PlaceChecks): the same verdicts as each motion checked on the world alone.

@@ -65,6 +65,28 @@ TEST(RoutePlanner, NoRouteThroughATooNarrowDoorAndTheReportSaysWhere) {
       << report.explanation();
 }
 
+// A 2 × 2 m room whose way out is a 0.78 m gap: 4 cm a side for the 0.7 m wide robot, less than
+// the shuffle search's 5 cm. It tries every pose in the room, and the report says so.
+TEST(RoutePlanner, ASearchThatTriedEveryPoseSaysSo) {
+  const double gap_m = 0.78;
+  const test::BoxWorld w{Bounds2{0.0, 0.0, 5.0, 2.0},
+                         {{2.0, 0.0, 2.1, 1.0 - 0.5 * gap_m}, {2.0, 1.0 + 0.5 * gap_m, 2.1, 2.0}},
+                         Footprint{1.2, 0.7}};
+  RouteRequest request = through_the_door();
+  request.start = {1.0, 1.0, 0.0};
+  request.goal = {4.0, 1.0};
+  RouteParameters parameters;
+  parameters.tree.samples = 2000;  // the tree has no way to say it tried everything
+  parameters.margins.smallest_m = 0.05;
+  RouteReport report;
+  EXPECT_FALSE(plan_drivable_route(w.world(), test::drive_along_x(), request, parameters, &report));
+  EXPECT_TRUE(report.shuffle_exhausted);
+  EXPECT_FALSE(report.timed_out);
+  EXPECT_NE(report.explanation().find("tried every pose it reaches from here by turns of 5° and drives of 0.16 m"),
+            std::string::npos)
+      << report.explanation();
+}
+
 TEST(RoutePlanner, AWalledOffGoalIsReportedAsSuch) {
   const CollisionWorld world = door_world(0.3).world();  // narrower than the robot's narrow side
   RouteReport report;

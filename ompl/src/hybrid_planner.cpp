@@ -14,10 +14,10 @@
 #include <cstdint>
 #include <limits>
 
-#include "faultnav/ompl/ompl_problem.hpp"
-#include "faultnav/planner/mission_runner.hpp"
 #include "faultnav/core/error.hpp"
 #include "faultnav/core/field_checks.hpp"
+#include "faultnav/ompl/ompl_problem.hpp"
+#include "faultnav/planner/mission_runner.hpp"
 #include "faultnav/robot/robot_scale.hpp"
 
 namespace faultnav {
@@ -34,12 +34,17 @@ namespace ranges = parameter_ranges;
 const std::array<Parameter<HybridOptions>, 8> kTable{{
     {"route_time_s", "route_time", UnitKind::compute_time, ranges::positive, "1:1:30",
      "wall-clock limit per margin tried; the searches stop at their budgets first", FAULTNAV_FIELD(route_time_s)},
-    {"max_replans", "max_replans", UnitKind::count, {0.0, 1000.0}, "", "re-plans after the first route",
+    {"max_replans",
+     "max_replans",
+     UnitKind::count,
+     {0.0, 1000.0},
+     "",
+     "re-plans after the first route",
      FAULTNAV_FIELD(max_replans)},
     {"full_mobility_clearance_m", "full_mobility_clearance", UnitKind::length, ranges::non_negative, "0.0:0.1:1.0",
      "route margin for S1/S2", FAULTNAV_FIELD(full_mobility_clearance_m)},
-    {"reduced_mobility_clearance_m", "reduced_mobility_clearance", UnitKind::length, ranges::non_negative, "0.0:0.1:1.5",
-     "route margin for S3/S4/S5", FAULTNAV_FIELD(reduced_mobility_clearance_m)},
+    {"reduced_mobility_clearance_m", "reduced_mobility_clearance", UnitKind::length, ranges::non_negative,
+     "0.0:0.1:1.5", "route margin for S3/S4/S5", FAULTNAV_FIELD(reduced_mobility_clearance_m)},
     {"stuck_time_s", "hybrid_stuck_time", UnitKind::time, ranges::positive, "5:5:60",
      "re-plan after this long without progress", FAULTNAV_FIELD(stuck_time_s)},
     {"via_spacing_m", "hybrid_via_spacing", UnitKind::length, ranges::positive, "0.5:0.5:3.0",
@@ -54,7 +59,9 @@ const std::array<Parameter<HybridOptions>, 8> kTable{{
 
 }  // namespace
 
-span<const Parameter<HybridOptions>> hybrid_parameter_table() { return kTable; }
+span<const Parameter<HybridOptions>> hybrid_parameter_table() {
+  return kTable;
+}
 
 HybridOptions hybrid_options_for(const RobotParameters& robot) {
   const RobotScale scale = robot_scale(robot);
@@ -127,9 +134,9 @@ std::optional<std::vector<Pose2>> plan_route(const CollisionWorld& world, const 
                                              const RouteParameters& parameters,
                                              const std::function<bool()>& stop_requested) {
   if (kinematics != nullptr) {
-    return plan_drivable_route(
-        world, *kinematics,
-        {start, goal, tolerance_m, clearance_m, time_s, ompl::RNG::getSeed(), stop_requested}, parameters);
+    return plan_drivable_route(world, *kinematics,
+                               {start, goal, tolerance_m, clearance_m, time_s, ompl::RNG::getSeed(), stop_requested},
+                               parameters);
   }
   validate(parameters, "route parameters");
   // No margin beyond what the start and the roomiest goal heading have: they must be valid.
@@ -191,8 +198,13 @@ std::optional<std::vector<Pose2>> plan_leg(const MecanumModel& model, const Coll
   RouteReport report;
   std::optional<std::vector<Pose2>> route;
   if (hybrid.track_route) {
-    const RouteRequest request{from, mission.goal, options.goal_tolerance_m, clearance_m, hybrid.route_time_s,
-                               ompl::RNG::getSeed(), options.stop_requested};
+    const RouteRequest request{from,
+                               mission.goal,
+                               options.goal_tolerance_m,
+                               clearance_m,
+                               hybrid.route_time_s,
+                               ompl::RNG::getSeed(),
+                               options.stop_requested};
     route = plan_drivable_route(world, route_drive_kinematics(model, known), request, hybrid.route, &report);
   } else {
     route = plan_route(world, from, mission.goal, options.goal_tolerance_m, clearance_m, hybrid.route_time_s, nullptr,
@@ -208,6 +220,15 @@ std::optional<std::vector<Pose2>> plan_leg(const MecanumModel& model, const Coll
                            hybrid.track_route ? report.explanation() : "RRTConnect found none in its time"));
   }
   return route;
+}
+
+// Whether the robot stands where its leg began: a route planned from there again is the one the
+// safety layer just stopped (the planner is deterministic), and would be stopped again.
+bool stopped_where_it_began(LegEnd end, const Pose2& leg_start, const Pose2& now) {
+  constexpr double kStill_m = 0.05;
+  constexpr double kStill_rad = 0.05;
+  return end == LegEnd::guard_stopped && std::hypot(now.x_m - leg_start.x_m, now.y_m - leg_start.y_m) < kStill_m &&
+         std::abs(wrap_angle(now.theta_rad - leg_start.theta_rad)) < kStill_rad;
 }
 
 // Whether a leg that ended `end` gets another route; counts the re-plan.
@@ -243,7 +264,12 @@ HybridRunResult run_hybrid(const MecanumModel& model, const CollisionWorld& worl
     const auto route = plan_leg(model, world, mission, runner, options, hybrid, out);
     if (!route) break;
     out.routes.push_back(*route);
+    const Pose2 leg_start = runner.state().pose;
     const LegEnd end = runner.drive_leg(guidance_for(*route, known, hybrid));
+    if (stopped_where_it_began(end, leg_start, runner.state().pose)) {
+      runner.end(Outcome::stuck, runner.result().message + "; the route planned from there was stopped at its start");
+      break;
+    }
     if (!replan_after(end, runner, options, hybrid, out)) break;
   }
   out.run = std::move(runner).finish();

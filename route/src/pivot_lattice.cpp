@@ -28,7 +28,10 @@ PivotLattice::PivotLattice(const PivotMotion& motion, const ShuffleParameters& p
 }
 
 std::optional<std::vector<PivotNode>> PivotLattice::search(const Pose2& start, long max_expansions,
-                                                           const SearchLimit& limit) const {
+                                                           const SearchLimit& limit, Stats* stats) const {
+  Stats ignored;
+  Stats& out = stats != nullptr ? *stats : ignored;
+  out = {};
   std::vector<Node> nodes{{world_point(start, motion_.kinematics().pivot_m), start.theta_rad, 0.0,
                            bin_of(start.theta_rad), -1, 0, 0, true}};
   OpenList open;
@@ -36,7 +39,7 @@ std::optional<std::vector<PivotNode>> PivotLattice::search(const Pose2& start, l
   PlaceGathers gathers(motion_.world(), reach_m(), kGatherCell_m);
   open.emplace(estimate(nodes[0]), 0);
   // The budget counts expansions of checked nodes; the limit is polled per pop.
-  for (long expanded = 0, popped = 0; !open.empty() && expanded < max_expansions; ++popped) {
+  for (long popped = 0; !open.empty() && out.expanded < max_expansions; ++popped) {
     if (popped % 64 == 0 && limit.reached()) return std::nullopt;
     const auto [f, index] = open.top();
     open.pop();
@@ -55,7 +58,9 @@ std::optional<std::vector<PivotNode>> PivotLattice::search(const Pose2& start, l
       if (!check_popped(node, nodes, best_cost, open, gathers)) continue;
       nodes[static_cast<std::size_t>(index)].checked = true;
     }
-    best_cost[state] = {node.cost, true};
+    Claim& claimed = best_cost[state];
+    if (!claimed.expanded) ++out.states_expanded;
+    claimed = {node.cost, true};
     if ((centre(node) - motion_.goal()).norm() <= motion_.tolerance_m()) {
       std::vector<PivotNode> path;
       for (int i = index; i >= 0; i = nodes[static_cast<std::size_t>(i)].parent) {
@@ -66,8 +71,9 @@ std::optional<std::vector<PivotNode>> PivotLattice::search(const Pose2& start, l
       return path;
     }
     expand(node, index, nodes, best_cost, open);
-    ++expanded;
+    ++out.expanded;
   }
+  out.exhausted = open.empty();
   return std::nullopt;
 }
 

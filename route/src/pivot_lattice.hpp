@@ -33,10 +33,19 @@ class PivotLattice {
   // `motion` must outlive the lattice.
   PivotLattice(const PivotMotion& motion, const ShuffleParameters& parameters);
 
+  // How a search went.
+  struct Stats {
+    long expanded = 0;         // expansions (the budget counts these)
+    long states_expanded = 0;  // distinct states among them
+    // The search ended because no pose was left to try: then no path exists at the lattice's
+    // resolution, whatever the budget.
+    bool exhausted = false;
+  };
+
   // The pivot path from `start` to a node whose centre is within the tolerance of the goal;
   // nothing when none is found within `max_expansions` or before the limit.
   [[nodiscard]] std::optional<std::vector<PivotNode>> search(const Pose2& start, long max_expansions,
-                                                             const SearchLimit& limit) const;
+                                                             const SearchLimit& limit, Stats* stats = nullptr) const;
 
   // The centre's weighted grid distance left to the goal (infinite: the centre cannot get
   // there at this margin, whatever the heading): the search's heuristic, before its weight.

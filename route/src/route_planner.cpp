@@ -18,7 +18,9 @@ namespace {
 
 using detail::PivotMotion;
 
-long scaled(double factor, long count) { return static_cast<long>(std::ceil(factor * static_cast<double>(count))); }
+long scaled(double factor, long count) {
+  return static_cast<long>(std::ceil(factor * static_cast<double>(count)));
+}
 
 // The any-heading route itself, driven vertex to vertex by a robot that turns on the spot
 // (pivot at the centre): often drivable as it is, and then no tree is needed.
@@ -67,10 +69,12 @@ std::optional<std::vector<Pose2>> plan_with_tree(const PivotMotion& motion, cons
 
 // The shuffle search at one margin, its path straightened and shortcut.
 std::optional<std::vector<Pose2>> plan_shuffle(const PivotMotion& motion, const RouteRequest& request,
-                                               const ShuffleParameters& parameters, bool& timed_out) {
+                                               const ShuffleParameters& parameters, bool& timed_out, bool& exhausted) {
   const detail::PivotLattice lattice(motion, parameters);
   const auto limit = detail::SearchLimit::after(parameters.budget_factor * request.time_s, request.stop_requested);
-  const auto path = lattice.search(request.start, parameters.expansions, limit);
+  detail::PivotLattice::Stats stats;
+  const auto path = lattice.search(request.start, parameters.expansions, limit, &stats);
+  exhausted = stats.exhausted;
   timed_out = timed_out || limit.was_reached;
   if (!path) return std::nullopt;
   // 40 steps (6.4 m at the default step): enough to straighten a corridor's zig-zag, and
@@ -80,6 +84,17 @@ std::optional<std::vector<Pose2>> plan_shuffle(const PivotMotion& motion, const 
   return detail::shortcut(motion, straight ? *straight : *path);
 }
 
+// The shuffle search at the last margin: at least its own smallest margin, where the start and
+// goal leave room for that.
+std::optional<std::vector<Pose2>> last_shuffle(const CollisionWorld& world, const DriveKinematics& k,
+                                               const RouteRequest& request, const RouteParameters& parameters,
+                                               double margin_m, double room_m, bool& timed_out, bool& exhausted) {
+  const double shuffle_margin_m =
+      std::max(margin_m, std::min(parameters.shuffle.smallest_margin_m, parameters.margins.room_fraction * room_m));
+  const PivotMotion motion(world, k, request.goal, request.tolerance_m, shuffle_margin_m);
+  return plan_shuffle(motion, request, parameters.shuffle, timed_out, exhausted);
+}
+
 // Fills `report` for a request that found no route: the narrowest spot of the guide route at
 // the smallest margin, or, where there was none, of the one at no margin.
 void explain(const CollisionWorld& world, const DriveKinematics& k, const RouteRequest& request,
@@ -87,8 +102,11 @@ void explain(const CollisionWorld& world, const DriveKinematics& k, const RouteR
              RouteReport& report) {
   report.guide_found = guide.has_value();
   report.needed_clearance_m = smallest_margin_m;
+  report.shuffle_turn_deg = 360.0 / parameters.shuffle.heading_bins;
+  report.shuffle_step_m = parameters.shuffle.step_m;
   const Footprint& footprint = world.footprint();
-  report.swept_width_m = footprint.length_m * std::abs(k.drive_axis.y()) + footprint.width_m * std::abs(k.drive_axis.x());
+  report.swept_width_m =
+      footprint.length_m * std::abs(k.drive_axis.y()) + footprint.width_m * std::abs(k.drive_axis.x());
   if (!guide) {
     guide = detail::guide_route(world, world.clearance_grid(), k, request.start, request.goal,
                                 0.5 * request.tolerance_m, 0.0, parameters.guide);
@@ -120,9 +138,13 @@ std::string RouteReport::explanation() const {
   if (!centre_gets_through) {
     return "the goal is walled off for this footprint: even its narrow side finds no way through";
   }
-  const std::string searched =
-      timed_out ? "; the searches stopped at their time limit, so a slower route may exist"
-                : "; no turn sequence through it was found within the search budgets";
+  const std::string searched = timed_out ? "; the searches stopped at their time limit, so a slower route may exist"
+                               : shuffle_exhausted
+                                   ? fmt::format(
+                                         "; the shuffle search tried every pose it reaches from here by turns of {:g}° "
+                                         "and drives of {:g} m, and none gets through",
+                                         shuffle_turn_deg, shuffle_step_m)
+                                   : "; no turn sequence through it was found within the search budgets";
   return fmt::format(
       "the narrowest passage on the way is at ({:.2f}, {:.2f}), {:.2f} m from its middle to the nearest wall; "
       "driving straight through along its drive axis the robot sweeps {:.2f} m, keeps at most {:.3f} m and needs "
@@ -141,7 +163,8 @@ std::optional<std::vector<Pose2>> plan_drivable_route(const CollisionWorld& worl
   double margin = std::min(request.clearance_m, margins.room_fraction * room);
   // A tracked route is followed to a few centimetres, so the margin halves down to a few
   // centimetres but never to contact.
-  const double smallest_margin_m = kinematics.pivot_m.norm() > 1e-3 ? margins.smallest_offset_pivot_m : margins.smallest_m;
+  const double smallest_margin_m =
+      kinematics.pivot_m.norm() > 1e-3 ? margins.smallest_offset_pivot_m : margins.smallest_m;
   if (auto route = drive_straight(world, kinematics, request, margin)) return route;
   // A guide route on the clearance grid comes first: it is a relaxation (where there is none at
   // a margin, there is no drivable one either, and the margin shrinks at once), it takes
@@ -174,15 +197,13 @@ std::optional<std::vector<Pose2>> plan_drivable_route(const CollisionWorld& worl
       }
     }
     if (margin <= smallest_margin_m) {
-      std::optional<std::vector<Pose2>> route;
-      if (guide) {  // else not even the centre gets through
-        const double shuffle_margin_m =
-            std::max(margin, std::min(parameters.shuffle.smallest_margin_m, margins.room_fraction * room));
-        const PivotMotion shuffle_motion(world, kinematics, request.goal, request.tolerance_m, shuffle_margin_m);
-        route = plan_shuffle(shuffle_motion, request, parameters.shuffle, timed_out);
-      }
+      bool exhausted = false;
+      // Without a guide route not even the centre gets through.
+      auto route = guide ? last_shuffle(world, kinematics, request, parameters, margin, room, timed_out, exhausted)
+                         : std::nullopt;
       if (!route && report != nullptr) {
         report->timed_out = timed_out;
+        report->shuffle_exhausted = exhausted && !timed_out;
         explain(world, kinematics, request, parameters, guide, margin, *report);
       }
       return route;

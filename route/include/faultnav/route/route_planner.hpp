@@ -39,6 +39,11 @@ struct RouteReport {
   //! Whether a search stopped at its time limit (RouteRequest::time_s) rather than its budget:
   //! on a slow machine or a world with costly collision checks, a route may still exist.
   bool timed_out = false;
+  //! Whether the shuffle search, the last one, ended with no pose left to try: at its resolution
+  //! (turns of shuffle_turn_deg, drives of shuffle_step_m) no route exists, whatever the budgets.
+  bool shuffle_exhausted = false;
+  double shuffle_turn_deg = 0.0;
+  double shuffle_step_m = 0.0;
   //! One sentence for a user.
   [[nodiscard]] std::string explanation() const;
 };
