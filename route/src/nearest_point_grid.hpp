@@ -36,6 +36,7 @@ class NearestPointGrid {
     points_.clear();
     outside_.clear();
     for (auto& b : buckets_) b.clear();
+    occupied_ = {};
   }
 
   void add(const Eigen::Vector2d& p) {
@@ -43,6 +44,7 @@ class NearestPointGrid {
     points_.push_back(p);
     if (const auto c = cell_of(p)) {
       buckets_[bucket(c->first, c->second)].push_back(index);
+      occupied_.add(c->first, c->second);
     } else {
       outside_.push_back(index);
     }
@@ -62,9 +64,13 @@ class NearestPointGrid {
       for (std::size_t i = 0; i < points_.size(); ++i) best.offer(i, (points_[i] - q).squaredNorm());
       return best.index;
     }
-    const int rings = std::max(nx_, ny_);
-    for (int r = 0; r <= rings; ++r) {
-      scan_ring(c->first, c->second, r, q, best);
+    // Rings that miss the occupied cells' box are empty: a sample far from the tree starts at
+    // the box, and every ring is scanned only where it crosses the box.
+    const auto [cx, cy] = *c;
+    const int first = std::max({0, occupied_.x_lo - cx, cx - occupied_.x_hi, occupied_.y_lo - cy, cy - occupied_.y_hi});
+    const int last = std::max({cx - occupied_.x_lo, occupied_.x_hi - cx, cy - occupied_.y_lo, occupied_.y_hi - cy});
+    for (int r = first; r <= last; ++r) {
+      scan_ring(cx, cy, r, q, best);
       // Every point not yet scanned lies in a ring beyond r, at least r cells from q's cell.
       const double unscanned_m = r * cell_m_ * (1.0 - 1e-9);
       if (best.distance_sq < unscanned_m * unscanned_m) break;
@@ -102,21 +108,40 @@ class NearestPointGrid {
     for (const std::size_t i : buckets_[bucket(ix, iy)]) best.offer(i, (points_[i] - q).squaredNorm());
   }
 
-  // The cells at Chebyshev distance r from (cx, cy).
+  // The cells at Chebyshev distance r from (cx, cy), within the occupied box.
   void scan_ring(int cx, int cy, int r, const Eigen::Vector2d& q, Best& best) const {
     if (r == 0) {
       scan_cell(cx, cy, q, best);
       return;
     }
-    for (int ix = cx - r; ix <= cx + r; ++ix) {
-      scan_cell(ix, cy - r, q, best);
-      scan_cell(ix, cy + r, q, best);
+    const Box& o = occupied_;
+    const int x_from = std::max(cx - r, o.x_lo);
+    const int x_to = std::min(cx + r, o.x_hi);
+    for (const int iy : {cy - r, cy + r}) {
+      if (iy < o.y_lo || iy > o.y_hi) continue;
+      for (int ix = x_from; ix <= x_to; ++ix) scan_cell(ix, iy, q, best);
     }
-    for (int iy = cy - r + 1; iy <= cy + r - 1; ++iy) {
-      scan_cell(cx - r, iy, q, best);
-      scan_cell(cx + r, iy, q, best);
+    const int y_from = std::max(cy - r + 1, o.y_lo);
+    const int y_to = std::min(cy + r - 1, o.y_hi);
+    for (const int ix : {cx - r, cx + r}) {
+      if (ix < o.x_lo || ix > o.x_hi) continue;
+      for (int iy = y_from; iy <= y_to; ++iy) scan_cell(ix, iy, q, best);
     }
   }
+
+  // The box of the cells that hold points (empty: lo > hi).
+  struct Box {
+    int x_lo = std::numeric_limits<int>::max();
+    int x_hi = std::numeric_limits<int>::min() / 2;
+    int y_lo = std::numeric_limits<int>::max();
+    int y_hi = std::numeric_limits<int>::min() / 2;
+    void add(int ix, int iy) {
+      x_lo = std::min(x_lo, ix);
+      x_hi = std::max(x_hi, ix);
+      y_lo = std::min(y_lo, iy);
+      y_hi = std::max(y_hi, iy);
+    }
+  };
 
   double x0_;
   double y0_;
@@ -126,6 +151,7 @@ class NearestPointGrid {
   std::vector<Eigen::Vector2d> points_;
   std::vector<std::size_t> outside_;
   std::vector<std::vector<std::size_t>> buckets_;
+  Box occupied_;
 };
 
 }  // namespace faultnav::detail
