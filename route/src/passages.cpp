@@ -3,6 +3,9 @@
 #include <algorithm>
 #include <cmath>
 #include <numbers>
+#include <optional>
+
+#include "faultnav/collision/local_clearance.hpp"
 
 #include "pivot_motion.hpp"
 
@@ -10,16 +13,48 @@ namespace faultnav::detail {
 
 namespace {
 
+// The world's clearances near one spot, where a line search asks hundreds: from the parts
+// gathered there in a world of many parts (the same numbers, LocalClearance), else the world's.
+class SpotClearance {
+ public:
+  // The world's own, for a query or two.
+  explicit SpotClearance(const CollisionWorld& world) : world_(world) {}
+  // Every pose asked has its pivot within `reach_m` of `spot`.
+  SpotClearance(const CollisionWorld& world, const DriveKinematics& k, const Eigen::Vector2d& spot, double reach_m)
+      : world_(world) {
+    if (world.ground_polygon_count() >= kLocalClearanceParts) {
+      local_.emplace(world, spot, reach_m + k.pivot_m.norm() + 1.5 * world.footprint().circumradius_m());
+    }
+  }
+  [[nodiscard]] double operator()(const Pose2& pose) const {
+    return local_ ? local_->clearance(pose) : world_.clearance(pose);
+  }
+
+ private:
+  const CollisionWorld& world_;
+  std::optional<LocalClearance> local_;
+};
+
+// How far from the spot a passage's line search asks: the coarse search's ±0.5 m offsets and
+// ±0.4 m along, then the fine one's ±0.1 m and ±0.4 m around the coarse best.
+constexpr double kPassageSearchReach_m = 1.1;
+// best_line_clearance's: ±0.1 m offsets and ±0.4 m along.
+constexpr double kPointSearchReach_m = 0.45;
+
 // The most clearance the footprint keeps at `q` with its drive axis along `direction`.
-double aligned_clearance(const CollisionWorld& world, const DriveKinematics& k, const Eigen::Vector2d& q,
+double aligned_clearance(const SpotClearance& clearance, const DriveKinematics& k, const Eigen::Vector2d& q,
                          double direction) {
   double best = 0.0;
   for (const double sign : {1.0, -1.0}) {
     if (!k.reversible && sign != k.preferred_sign) continue;
-    best =
-        std::max(best, world.clearance(pose_with_point_at(q, wrap_angle(direction - k.drive_angle_rad(sign)), k.pivot_m)));
+    best = std::max(best, clearance(pose_with_point_at(q, wrap_angle(direction - k.drive_angle_rad(sign)), k.pivot_m)));
   }
   return best;
+}
+
+double aligned_clearance(const CollisionWorld& world, const DriveKinematics& k, const Eigen::Vector2d& q,
+                         double direction) {
+  return aligned_clearance(SpotClearance(world), k, q, direction);
 }
 
 struct BestLine {
@@ -31,7 +66,7 @@ struct BestLine {
 // Lines within ±4 turn steps and ±5 offset steps of (centre, direction), each judged by its
 // least clearance over ±0.4 m (the line, not the point: a spot next to a door must find the
 // line through it); `best` keeps the best so far.
-void search_lines(const CollisionWorld& world, const DriveKinematics& k, const Eigen::Vector2d& centre,
+void search_lines(const SpotClearance& clearance, const DriveKinematics& k, const Eigen::Vector2d& centre,
                   double direction, double turn_step_rad, double offset_step_m, BestLine& best) {
   constexpr int kTurnSteps = 4;
   constexpr int kOffsetSteps = 5;
@@ -43,7 +78,7 @@ void search_lines(const CollisionWorld& world, const DriveKinematics& k, const E
       const Eigen::Vector2d q = centre + offset * offset_step_m * normal;
       double v = std::numeric_limits<double>::infinity();
       for (int t = -2; t <= 2 && v > best.clearance_m; ++t) {
-        v = std::min(v, aligned_clearance(world, k, q + 0.2 * t * along, d));
+        v = std::min(v, aligned_clearance(clearance, k, q + 0.2 * t * along, d));
       }
       if (v > best.clearance_m) best = {v, q, d};
     }
@@ -68,9 +103,10 @@ Passages find_passages(const CollisionWorld& world, const DriveKinematics& k, co
       if (aligned_clearance(world, k, c, route_direction) >= margin_m + parameters.room_m) continue;
       // A coarse search (±20°, ±0.5 m), then a fine one around its best (±4°, ±0.1 m).
       BestLine best{-1.0, c, route_direction};
-      search_lines(world, k, c, route_direction, 5.0 * kDegree_rad, 0.1, best);
+      const SpotClearance clearance(world, k, c, kPassageSearchReach_m);
+      search_lines(clearance, k, c, route_direction, 5.0 * kDegree_rad, 0.1, best);
       const Eigen::Vector2d coarse_point = best.point;
-      search_lines(world, k, coarse_point, best.direction_rad, 1.0 * kDegree_rad, 0.02, best);
+      search_lines(clearance, k, coarse_point, best.direction_rad, 1.0 * kDegree_rad, 0.02, best);
       if (best.clearance_m < out.bottleneck_m) {
         out.bottleneck_m = best.clearance_m;
         out.bottleneck_point = best.point;
@@ -95,7 +131,10 @@ double best_line_clearance(const CollisionWorld& world, const DriveKinematics& k
   // Each search covers ±8° of its direction in 2° steps: 20 of them, 9° apart, the half turn
   // (the other half where the robot may only drive one way).
   const int searches = k.reversible ? 20 : 40;
-  for (int i = 0; i < searches; ++i) search_lines(world, k, point, i * 9.0 * kDegree_rad, 2.0 * kDegree_rad, 0.02, best);
+  const SpotClearance clearance(world, k, point, kPointSearchReach_m);
+  for (int i = 0; i < searches; ++i) {
+    search_lines(clearance, k, point, i * 9.0 * kDegree_rad, 2.0 * kDegree_rad, 0.02, best);
+  }
   return best.clearance_m;
 }
 
