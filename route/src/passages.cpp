@@ -2,6 +2,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <limits>
 #include <numbers>
 #include <optional>
 
@@ -26,8 +27,9 @@ class SpotClearance {
       local_.emplace(world, spot, reach_m + k.pivot_m.norm() + 1.5 * world.footprint().circumradius_m());
     }
   }
-  [[nodiscard]] double operator()(const Pose2& pose) const {
-    return local_ ? local_->clearance(pose) : world_.clearance(pose);
+  // min(clearance, cap_m)
+  [[nodiscard]] double operator()(const Pose2& pose, double cap_m) const {
+    return local_ ? local_->clearance(pose, cap_m) : std::min(world_.clearance(pose), cap_m);
   }
 
  private:
@@ -41,13 +43,16 @@ constexpr double kPassageSearchReach_m = 1.1;
 // best_line_clearance's: ±0.1 m offsets and ±0.4 m along.
 constexpr double kPointSearchReach_m = 0.45;
 
-// The most clearance the footprint keeps at `q` with its drive axis along `direction`.
+// The most clearance the footprint keeps at `q` with its drive axis along `direction`, up to
+// `cap_m` (min(that, cap_m): a line search needs no more than the least it has found).
 double aligned_clearance(const SpotClearance& clearance, const DriveKinematics& k, const Eigen::Vector2d& q,
-                         double direction) {
+                         double direction, double cap_m = std::numeric_limits<double>::infinity()) {
   double best = 0.0;
   for (const double sign : {1.0, -1.0}) {
     if (!k.reversible && sign != k.preferred_sign) continue;
-    best = std::max(best, clearance(pose_with_point_at(q, wrap_angle(direction - k.drive_angle_rad(sign)), k.pivot_m)));
+    best = std::max(
+        best, clearance(pose_with_point_at(q, wrap_angle(direction - k.drive_angle_rad(sign)), k.pivot_m), cap_m));
+    if (best >= cap_m) break;
   }
   return best;
 }
@@ -78,7 +83,7 @@ void search_lines(const SpotClearance& clearance, const DriveKinematics& k, cons
       const Eigen::Vector2d q = centre + offset * offset_step_m * normal;
       double v = std::numeric_limits<double>::infinity();
       for (int t = -2; t <= 2 && v > best.clearance_m; ++t) {
-        v = std::min(v, aligned_clearance(clearance, k, q + 0.2 * t * along, d));
+        v = std::min(v, aligned_clearance(clearance, k, q + 0.2 * t * along, d, v));
       }
       if (v > best.clearance_m) best = {v, q, d};
     }
