@@ -112,8 +112,9 @@ faultnav_add_test(test_route
   LIBS faultnav::route)
 target_include_directories(test_route PRIVATE ${PROJECT_SOURCE_DIR}/route/src)
 faultnav_add_test(test_ompl
-  SOURCES test_ompl_validity.cpp test_ompl_planners.cpp test_maps.cpp test_robot_family.cpp
+  SOURCES test_ompl_validity.cpp test_ompl_planners.cpp test_maps.cpp test_robot_family.cpp test_replan_policy.cpp
   LIBS faultnav::ompl fmt::fmt)
+target_include_directories(test_ompl PRIVATE ${PROJECT_SOURCE_DIR}/ompl/src)
 # Random robots (label family): FAULTNAV_TEST_CASES robots, 200 by default.
 faultnav_add_test(test_random_robots SOURCES test_random_robots.cpp
                   LIBS faultnav::scene faultnav::planner faultnav::ompl fmt::fmt Threads::Threads LABEL family)

@@ -1,5 +1,7 @@
 #include "faultnav/ompl/hybrid_planner.hpp"
 
+#include "replan_policy.hpp"
+
 #include <fmt/format.h>
 
 #include <ompl/base/spaces/SE2StateSpace.h>
@@ -222,15 +224,6 @@ std::optional<std::vector<Pose2>> plan_leg(const MecanumModel& model, const Coll
   return route;
 }
 
-// Whether the robot stands where its leg began: a route planned from there again is the one the
-// safety layer just stopped (the planner is deterministic), and would be stopped again.
-bool stopped_where_it_began(LegEnd end, const Pose2& leg_start, const Pose2& now) {
-  constexpr double kStill_m = 0.05;
-  constexpr double kStill_rad = 0.05;
-  return end == LegEnd::guard_stopped && std::hypot(now.x_m - leg_start.x_m, now.y_m - leg_start.y_m) < kStill_m &&
-         std::abs(wrap_angle(now.theta_rad - leg_start.theta_rad)) < kStill_rad;
-}
-
 // Whether a leg that ended `end` gets another route; counts the re-plan.
 bool replan_after(LegEnd end, const MissionRunner& runner, const RunOptions& options, const HybridOptions& hybrid,
                   HybridRunResult& out) {
@@ -266,7 +259,7 @@ HybridRunResult run_hybrid(const MecanumModel& model, const CollisionWorld& worl
     out.routes.push_back(*route);
     const Pose2 leg_start = runner.state().pose;
     const LegEnd end = runner.drive_leg(guidance_for(*route, known, hybrid));
-    if (stopped_where_it_began(end, leg_start, runner.state().pose)) {
+    if (detail::stopped_where_it_began(end, leg_start, runner.state().pose)) {
       runner.end(Outcome::stuck, runner.result().message + "; the route planned from there was stopped at its start");
       break;
     }
