@@ -43,6 +43,10 @@ TEST(LocalClearance, IsTheWorldsClearanceEverywhere) {
         ASSERT_EQ(local.clearance(pose), world.clearance(pose))
             << boxes << " boxes, centre (" << centre.transpose() << "), radius " << radius_m << ", pose " << pose.x_m
             << " " << pose.y_m << " " << pose.theta_rad;
+        // With a cap: the clearance where it is below the cap, else the cap.
+        const double cap_m = rnd.uniform(0.0, 1.5);
+        ASSERT_EQ(local.clearance(pose, cap_m), std::min(world.clearance(pose), cap_m))
+            << boxes << " boxes, cap " << cap_m << ", pose " << pose.x_m << " " << pose.y_m << " " << pose.theta_rad;
       }
     }
     EXPECT_GT(near_cases, 0);

@@ -102,11 +102,12 @@ std::optional<double> drive_is_clear(const CollisionWorld& world, const DriveKin
 
 namespace {
 
-// Whether turning by `turn_rad` from `from.heading_rad` is clear: its whole chords, at multiples
-// of kTurnChord_rad from the heading, as `memo` knows them or checked and recorded, then the
-// rest of the turn as one chord. Every turn of the node on one side shares its whole chords.
+// The whole chords a node's turns share (under kTurnChord_rad, so each is one chord).
 constexpr double kMemoChord_rad = 0.05;
 
+// Whether turning by `turn_rad` from `from.heading_rad` is clear: its whole chords, at multiples
+// of kMemoChord_rad from the heading, as `memo` knows them or checked and recorded, then the
+// rest of the turn as one chord. Every turn of the node to one side passes its whole chords.
 bool memo_turn_is_clear(const CollisionWorld& world, const DriveKinematics& k, const PivotNode& from, double turn_rad,
                         double margin_m, TurnMemo& memo) {
   const std::size_t side = turn_rad >= 0.0 ? 0 : 1;

@@ -34,6 +34,9 @@ class PlaceChecks {
               bool worth_gathering = true);
   // With parts gathered elsewhere for every motion checked here (PlaceGathers).
   PlaceChecks(const CollisionWorld& world, const LocalClearance& gathered);
+  // It may point into itself (the parts it gathered).
+  PlaceChecks(const PlaceChecks&) = delete;
+  PlaceChecks& operator=(const PlaceChecks&) = delete;
   [[nodiscard]] MotionCheck check(const Pose2& a, const Pose2& b, double min_clearance_m);
   [[nodiscard]] const CollisionWorld& world() const { return world_; }
 
@@ -90,7 +93,7 @@ class PlaceGathers {
                                                    const Eigen::Vector2d& to, double margin_m);
 
 // What is known of a node's turns about its pivot at one margin, per side (left, right): how
-// many whole chords (kTurnChord_rad each, from its heading) are clear, and the first one found
+// many whole chords (0.05 rad each, from its heading) are clear, and the first one found
 // blocked. A tree's node is extended many times, each time with another turn, and every turn to
 // one side passes over the same chords.
 struct TurnMemo {
