@@ -3,6 +3,7 @@
 faultnav_add_module(route SOURCES
   src/route_parameters.cpp
   src/pivot_motion.cpp
+  src/back_off.cpp
   src/guide_route.cpp
   src/passages.cpp
   src/pivot_tree.cpp

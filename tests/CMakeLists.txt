@@ -108,7 +108,7 @@ faultnav_add_test(test_planner SOURCES test_closed_loop.cpp test_route_tracker.c
 faultnav_add_test(test_route
   SOURCES test_route_parameters.cpp test_radix_heap.cpp test_nearest_point_grid.cpp test_guide_route.cpp
           test_passages.cpp test_pivot_tree.cpp test_route_smoothing.cpp test_pivot_lattice.cpp
-          test_route_planner.cpp
+          test_route_planner.cpp test_back_off.cpp
   LIBS faultnav::route)
 target_include_directories(test_route PRIVATE ${PROJECT_SOURCE_DIR}/route/src)
 faultnav_add_test(test_ompl

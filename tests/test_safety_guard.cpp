@@ -248,6 +248,34 @@ TEST(SafetyGuard, ACoastThroughAPillarIsRefused) {
   EXPECT_GT(meeting, test::case_count(100) / 2);
 }
 
+// A robot with two failed wheels, at rest just outside the margin facing a wall (where the layer
+// leaves it after a drift): backing straight away from the wall is let through, at every
+// clearance from inside the margin to twice it. Were a healthy wheel to fail too, the other
+// alone would turn the robot and swing a front corner a little closer: those sets need keep only
+// half the clearance, or the robot could never leave.
+TEST(SafetyGuard, ARobotStoppedAtAWallMayBackAway) {
+  const RobotParameters robot;
+  const MecanumModel model(robot);
+  const CollisionWorld world = walled_world(robot);
+  const SafetyParameters params;
+  const SafetyGuard guard(model, world, params);
+  const FaultSet failed = FaultSet::parse("14");
+  const WheelVector back =
+      saturate_uniformly(allocation_matrix(model, failed) * BodyVector(-1e4, 0.0, 0.0), robot.max_wheel_torque_Nm);
+  const double front_m = 0.5 * robot.footprint_length_m;
+  for (const double clearance_factor : {0.8, 1.05, 1.2, 1.5, 1.9}) {
+    const double clearance_m = clearance_factor * params.margin_m;
+    const RobotState s{{12.0 - front_m - clearance_m, 10.0, 0.0}, {}};
+    ASSERT_NEAR(world.clearance(s.pose), clearance_m, 1e-9);
+    const GuardedCommand verdict = guard.guard(s, back, failed, 0.02, clearance_m);
+    EXPECT_FALSE(verdict.withheld) << "clearance " << clearance_m;
+    // Driving on into the wall instead is withheld inside the margin.
+    if (clearance_factor < 1.0) {
+      EXPECT_TRUE(guard.guard(s, -back, failed, 0.02, clearance_m).withheld);
+    }
+  }
+}
+
 TEST(SafetyGuard, BadParametersAreRefused) {
   SafetyParameters p;
   p.margin_m = -0.1;

@@ -310,6 +310,13 @@ double SafetyGuard::coast_floor_m(double clearance_m) const {
   return std::min(params_.margin_m, 0.99 * clearance_m);
 }
 
+double SafetyGuard::unreported_floor_m(double clearance_m) const {
+  // Near a wall every command has a component that some single wheel failure turns towards it:
+  // the margin for those sets too would leave a robot that drifted there no way out. A wheel
+  // failing in the very period the robot backs away must still not touch the wall.
+  return std::min(params_.margin_m, 0.5 * clearance_m);
+}
+
 bool SafetyGuard::command_is_safe(const RobotState& state, const WheelVector& commanded, FaultSet believed_failed,
                                   double period_s, double clearance_m) const {
   const double reach_m = command_reach_m(state, commanded, period_s);
@@ -342,7 +349,10 @@ bool SafetyGuard::command_is_safe_near(const RobotState& state, const WheelVecto
     for (int k = 0; k < steps; ++k) {
       next = integrate_rk4(*model_, next, applied_torques(*model_, commanded, next.twist, failed), h);
     }
-    if (!coast_is_safe(next, floor, clearance_m - footprint_displacement_m(state.pose, next.pose), local)) return false;
+    const double set_floor = extra == 0 ? floor : unreported_floor_m(clearance_m);
+    if (!coast_is_safe(next, set_floor, clearance_m - footprint_displacement_m(state.pose, next.pose), local)) {
+      return false;
+    }
     extra = static_cast<std::uint8_t>((extra - may_fail) & may_fail);
   } while (extra != 0);
   return true;

@@ -6,6 +6,7 @@
 
 #include <fmt/format.h>
 
+#include "back_off.hpp"
 #include "guide_route.hpp"
 #include "passages.hpp"
 #include "pivot_lattice.hpp"
@@ -134,6 +135,30 @@ void explain(const CollisionWorld& world, const DriveKinematics& k, const RouteR
 
 }  // namespace
 
+namespace {
+
+// From a start too close to the walls for the smallest margin: a move away from them (which
+// never comes closer), then the route from there. Nothing where the start has the room or no
+// such move exists; the result of the planning from there otherwise, found or not.
+std::optional<std::optional<std::vector<Pose2>>> plan_after_back_off(const CollisionWorld& world,
+                                                                     const DriveKinematics& k,
+                                                                     const RouteRequest& request,
+                                                                     const RouteParameters& parameters,
+                                                                     double smallest_margin_m, RouteReport* report) {
+  const double room_m = smallest_margin_m / parameters.margins.room_fraction;
+  if (world.clearance(request.start) >= room_m) return std::nullopt;
+  const double reach_m = detail::turn_radius_m(world.footprint(), k.pivot_m);
+  const auto off = detail::back_off(world, k, request.start, room_m, reach_m);
+  if (!off) return std::nullopt;
+  RouteRequest from_off = request;
+  from_off.start = *off;
+  auto route = plan_drivable_route(world, k, from_off, parameters, report);
+  if (route) route->insert(route->begin(), request.start);
+  return route;
+}
+
+}  // namespace
+
 std::string RouteReport::explanation() const {
   if (!centre_gets_through) {
     return "the goal is walled off for this footprint: even its narrow side finds no way through";
@@ -158,13 +183,15 @@ std::optional<std::vector<Pose2>> plan_drivable_route(const CollisionWorld& worl
                                                       RouteReport* report) {
   validate(parameters, "route parameters");
   const MarginParameters& margins = parameters.margins;
-  // No margin beyond what the start and the roomiest goal heading have: they must be valid.
-  const double room = std::min(world.clearance(request.start), world.best_clearance_at(request.goal));
-  double margin = std::min(request.clearance_m, margins.room_fraction * room);
   // A tracked route is followed to a few centimetres, so the margin halves down to a few
   // centimetres but never to contact.
   const double smallest_margin_m =
       kinematics.pivot_m.norm() > 1e-3 ? margins.smallest_offset_pivot_m : margins.smallest_m;
+  if (auto after = plan_after_back_off(world, kinematics, request, parameters, smallest_margin_m, report))
+    return *after;
+  // No margin beyond what the start and the roomiest goal heading have: they must be valid.
+  const double room = std::min(world.clearance(request.start), world.best_clearance_at(request.goal));
+  double margin = std::min(request.clearance_m, margins.room_fraction * room);
   if (auto route = drive_straight(world, kinematics, request, margin)) return route;
   // A guide route on the clearance grid comes first: it is a relaxation (where there is none at
   // a margin, there is no drivable one either, and the margin shrinks at once), it takes

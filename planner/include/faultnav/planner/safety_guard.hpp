@@ -64,7 +64,8 @@ class SafetyGuard {
 
   //! `commanded` torques for `period_s`, then a coast, keep the margin, or (already inside it)
   //! do not come closer than `clearance_m`, the clearance now: with the wheels the controller
-  //! believes failed given none, and with any other wheels failed too (unreported faults).
+  //! believes failed given none, and with any other wheels failed too (unreported faults;
+  //! inside the margin these need keep only half of `clearance_m`).
   //! `clearance_m` must not exceed the true clearance (exact, or a lower bound such as the
   //! clearance grid's): the check starts from it.
   [[nodiscard]] bool command_is_safe(const RobotState& state, const WheelVector& commanded, FaultSet believed_failed,
@@ -84,6 +85,8 @@ class SafetyGuard {
  private:
   [[nodiscard]] bool at_rest(const Twist2& twist) const;
   [[nodiscard]] double coast_floor_m(double clearance_m) const;
+  //! The same for a fault set with more failed wheels than the believed one.
+  [[nodiscard]] double unreported_floor_m(double clearance_m) const;
   //! How far any footprint point can move during `commanded` for a period and the coast after.
   [[nodiscard]] double command_reach_m(const RobotState& state, const WheelVector& commanded, double period_s) const;
   //! The clearance (the caller's, else the grid's bound) leaves `floor_m` after moving `reach_m`.
