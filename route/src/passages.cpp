@@ -92,11 +92,9 @@ void search_lines(const SpotClearance& clearance, const DriveKinematics& k, cons
 
 }  // namespace
 
-Passages find_passages(const CollisionWorld& world, const DriveKinematics& k, const std::vector<Pose2>& guide,
-                       double margin_m, const PassageParameters& parameters) {
-  const double turn_radius = turn_radius_m(world.footprint(), k.pivot_m);
-  Passages out;
-  constexpr double kDegree_rad = std::numbers::pi / 180.0;
+PassageFinder::PassageFinder(const CollisionWorld& world, const DriveKinematics& k, const std::vector<Pose2>& guide,
+                             const PassageParameters& parameters)
+    : world_(world), k_(k), parameters_(parameters) {
   for (std::size_t i = 1; i < guide.size(); ++i) {
     const Eigen::Vector2d a(guide[i - 1].x_m, guide[i - 1].y_m);
     const Eigen::Vector2d b(guide[i].x_m, guide[i].y_m);
@@ -105,29 +103,51 @@ Passages find_passages(const CollisionWorld& world, const DriveKinematics& k, co
     const double route_direction = std::atan2(b.y() - a.y(), b.x() - a.x());
     for (double s = 0.0; s < length; s += parameters.spacing_m) {
       const Eigen::Vector2d c = a + (b - a) * (s / length);
-      if (aligned_clearance(world, k, c, route_direction) >= margin_m + parameters.room_m) continue;
-      // A coarse search (±20°, ±0.5 m), then a fine one around its best (±4°, ±0.1 m).
-      BestLine best{-1.0, c, route_direction};
-      const SpotClearance clearance(world, k, c, kPassageSearchReach_m);
-      search_lines(clearance, k, c, route_direction, 5.0 * kDegree_rad, 0.1, best);
-      const Eigen::Vector2d coarse_point = best.point;
-      search_lines(clearance, k, coarse_point, best.direction_rad, 1.0 * kDegree_rad, 0.02, best);
-      if (best.clearance_m < out.bottleneck_m) {
-        out.bottleneck_m = best.clearance_m;
-        out.bottleneck_point = best.point;
-      }
-      if (best.clearance_m < margin_m) continue;
-      const Eigen::Vector2d along(std::cos(best.direction_rad), std::sin(best.direction_rad));
-      // Also where the robot has room to turn onto the line: its footprint's farthest corner
-      // from the pivot (1.18 m for S3/S4, whose pivot is off centre) plus some.
-      for (const double t : {-1.0, 0.0, 1.0}) out.seeds.push_back(best.point + t * along);
-      for (const double t : {turn_radius + 0.3, turn_radius + 1.0}) {
-        out.seeds.push_back(best.point + t * along);
-        out.seeds.push_back(best.point - t * along);
-      }
+      spots_.push_back({c, route_direction, aligned_clearance(world, k, c, route_direction)});
+    }
+  }
+}
+
+void PassageFinder::search(Spot& spot) const {
+  constexpr double kDegree_rad = std::numbers::pi / 180.0;
+  // A coarse search (±20°, ±0.5 m), then a fine one around its best (±4°, ±0.1 m).
+  BestLine best{-1.0, spot.centre, spot.direction_rad};
+  const SpotClearance clearance(world_, k_, spot.centre, kPassageSearchReach_m);
+  search_lines(clearance, k_, spot.centre, spot.direction_rad, 5.0 * kDegree_rad, 0.1, best);
+  const Eigen::Vector2d coarse_point = best.point;
+  search_lines(clearance, k_, coarse_point, best.direction_rad, 1.0 * kDegree_rad, 0.02, best);
+  spot.searched = true;
+  spot.line_clearance_m = best.clearance_m;
+  spot.line_point = best.point;
+  spot.line_direction_rad = best.direction_rad;
+}
+
+Passages PassageFinder::at(double margin_m) {
+  const double turn_radius = turn_radius_m(world_.footprint(), k_.pivot_m);
+  Passages out;
+  for (Spot& spot : spots_) {
+    if (spot.aligned_clearance_m >= margin_m + parameters_.room_m) continue;
+    if (!spot.searched) search(spot);
+    if (spot.line_clearance_m < out.bottleneck_m) {
+      out.bottleneck_m = spot.line_clearance_m;
+      out.bottleneck_point = spot.line_point;
+    }
+    if (spot.line_clearance_m < margin_m) continue;
+    const Eigen::Vector2d along(std::cos(spot.line_direction_rad), std::sin(spot.line_direction_rad));
+    // Also where the robot has room to turn onto the line: its footprint's farthest corner
+    // from the pivot (1.18 m for S3/S4, whose pivot is off centre) plus some.
+    for (const double t : {-1.0, 0.0, 1.0}) out.seeds.push_back(spot.line_point + t * along);
+    for (const double t : {turn_radius + 0.3, turn_radius + 1.0}) {
+      out.seeds.push_back(spot.line_point + t * along);
+      out.seeds.push_back(spot.line_point - t * along);
     }
   }
   return out;
+}
+
+Passages find_passages(const CollisionWorld& world, const DriveKinematics& k, const std::vector<Pose2>& guide,
+                       double margin_m, const PassageParameters& parameters) {
+  return PassageFinder(world, k, guide, parameters).at(margin_m);
 }
 
 double best_line_clearance(const CollisionWorld& world, const DriveKinematics& k, const Eigen::Vector2d& point) {

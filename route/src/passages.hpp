@@ -28,6 +28,35 @@ struct Passages {
                                      const std::vector<Pose2>& guide, double margin_m,
                                      const PassageParameters& parameters);
 
+// find_passages for one guide route at every margin the route planner tries: each spot's line is
+// searched once (it does not depend on the margin; a smaller margin asks of fewer spots). The
+// world must outlive it.
+class PassageFinder {
+ public:
+  PassageFinder(const CollisionWorld& world, const DriveKinematics& k, const std::vector<Pose2>& guide,
+                const PassageParameters& parameters);
+  [[nodiscard]] Passages at(double margin_m);
+
+ private:
+  // A spot probed on the guide route, and the best line through it once searched.
+  struct Spot {
+    Eigen::Vector2d centre;
+    double direction_rad;
+    double aligned_clearance_m;  // driving straight along the guide there
+    bool searched = false;
+    double line_clearance_m = -1.0;
+    Eigen::Vector2d line_point = Eigen::Vector2d::Zero();
+    double line_direction_rad = 0.0;
+  };
+
+  void search(Spot& spot) const;
+
+  const CollisionWorld& world_;
+  DriveKinematics k_;
+  PassageParameters parameters_;
+  std::vector<Spot> spots_;
+};
+
 // The most clearance the footprint keeps over ±0.4 m of any line through `point` (within
 // ±0.1 m of it), driving along it with its drive axis: what a passage there leaves the robot.
 [[nodiscard]] double best_line_clearance(const CollisionWorld& world, const DriveKinematics& k,

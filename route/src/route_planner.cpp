@@ -85,6 +85,17 @@ std::optional<std::vector<Pose2>> plan_shuffle(const PivotMotion& motion, const 
   return detail::shortcut(motion, straight ? *straight : *path);
 }
 
+// The guide route at `margin` where none is known yet (one found at a larger margin keeps any
+// smaller one too, so it is planned once), and the passage finder along it.
+void find_guide(const CollisionWorld& world, const DriveKinematics& k, const RouteRequest& request, double margin_m,
+                const RouteParameters& parameters, std::optional<std::vector<Pose2>>& guide,
+                std::optional<detail::PassageFinder>& passage_finder) {
+  if (guide) return;
+  guide = detail::guide_route(world, world.clearance_grid(), k, request.start, request.goal, 0.5 * request.tolerance_m,
+                              margin_m, parameters.guide);
+  if (guide) passage_finder.emplace(world, k, *guide, parameters.passages);
+}
+
 // The shuffle search at the last margin: at least its own smallest margin, where the start and
 // goal leave room for that.
 std::optional<std::vector<Pose2>> last_shuffle(const CollisionWorld& world, const DriveKinematics& k,
@@ -199,19 +210,17 @@ std::optional<std::vector<Pose2>> plan_drivable_route(const CollisionWorld& worl
   // which margin they leave room for. One found at a larger margin keeps any smaller one too,
   // so it is planned once.
   std::optional<std::vector<Pose2>> guide;
+  std::optional<detail::PassageFinder> passage_finder;  // along the guide route
   bool timed_out = false;
   for (;;) {
     if (request.stop_requested && request.stop_requested()) return std::nullopt;  // no report: not searched
     // The last try gets longer: where only a tight route exists, finding it is slower.
     const double budget_factor = margin <= smallest_margin_m ? margins.last_budget_factor : 1.0;
     const PivotMotion motion(world, kinematics, request.goal, request.tolerance_m, margin);
-    if (!guide) {
-      guide = detail::guide_route(world, world.clearance_grid(), kinematics, request.start, request.goal,
-                                  0.5 * request.tolerance_m, margin, parameters.guide);
-    }
+    find_guide(world, kinematics, request, margin, parameters, guide, passage_finder);
     if (guide) {
       if (auto route = drive_as_is(world, kinematics, request.start, *guide, margin)) return route;
-      const detail::Passages passages = detail::find_passages(world, kinematics, *guide, margin, parameters.passages);
+      const detail::Passages passages = passage_finder->at(margin);
       if (passages.bottleneck_m < margin && margin > smallest_margin_m) {
         // Too tight somewhere on the way: skip straight to a margin the bottleneck leaves room
         // for (with room to hit the line: the search is on a grid).
