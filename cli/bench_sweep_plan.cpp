@@ -4,6 +4,7 @@
 #include <fmt/ranges.h>
 
 #include <algorithm>
+#include <array>
 #include <cmath>
 #include <filesystem>
 #include <fstream>
@@ -16,6 +17,9 @@
 #include "faultnav/core/text_input.hpp"
 #include "run_support.hpp"
 
+#include <sys/wait.h>
+#include <unistd.h>
+
 namespace faultnav::cli::bench {
 namespace {
 
@@ -26,6 +30,40 @@ std::vector<std::string> split(const std::string& text, char separator) {
     if (!item.empty()) items.push_back(item);
   }
   return items;
+}
+
+// Checking the planner parameters builds planners, and each draws a seed from OMPL's seed
+// generator. After that a worker's ompl::RNG::setSeed no longer moves ompl::RNG::getSeed() (OMPL
+// keeps the first seed), which seeds the hybrid planner's route search and is the seed a run's
+// record names: every run of a sweep would be the same run. So the check runs in a child process
+// and leaves this one's generator untouched; its message comes back through a pipe.
+void validate_in_child(const BenchmarkProblem& problem, const std::vector<std::string>& planners) {
+  int fds[2];
+  if (::pipe(fds) != 0) throw Error("bench: cannot create a pipe to check the planner parameters");
+  const pid_t pid = ::fork();
+  if (pid < 0) throw Error("bench: cannot fork to check the planner parameters");
+  if (pid == 0) {
+    ::close(fds[0]);
+    int code = 0;
+    try {
+      validate_planner_parameters(problem, planners);
+    } catch (const std::exception& e) {
+      const std::string message = e.what();
+      code = ::write(fds[1], message.data(), message.size()) >= 0 ? 2 : 3;
+    }
+    ::close(fds[1]);
+    ::_exit(code);
+  }
+  ::close(fds[1]);
+  std::string message;
+  std::array<char, 512> buffer{};
+  for (ssize_t n = 0; (n = ::read(fds[0], buffer.data(), buffer.size())) > 0;) message.append(buffer.data(), n);
+  ::close(fds[0]);
+  int status = 0;
+  ::waitpid(pid, &status, 0);
+  if (!WIFEXITED(status) || WEXITSTATUS(status) != 0) {
+    throw Error(message.empty() ? std::string("the planner parameter check failed") : message);
+  }
 }
 
 }  // namespace
@@ -124,7 +162,7 @@ std::vector<Experiment> bench_experiments(const BenchOptions& options, const std
         e.problem.integration_step_s = integration_step;
         e.problem.plant_model = plant;
         try {
-          validate_planner_parameters(e.problem, planners);
+          validate_in_child(e.problem, planners);
         } catch (const Error& error) {
           throw Error(fmt::format("--param: {}", error.what()));
         }

@@ -13,6 +13,7 @@
 #include <iterator>
 #include <map>
 #include <nlohmann/json.hpp>
+#include <set>
 #include <sstream>
 #include <string>
 #include <vector>
@@ -444,6 +445,13 @@ TEST(Cli, BenchSweepsPlannerParameters) {
   ASSERT_EQ(to_goal.count("max_speed=0.4"), 1U) << summary.dump();
   EXPECT_GT(to_goal["max_speed=0.4"], 1.3 * to_goal["max_speed=0.8"]);
   EXPECT_TRUE(std::filesystem::exists(out / "paper_faults_none_max_speed=0.4.log"));
+  // Each unit is seeded by its number (base seed 1), as without a sweep: the check of the
+  // parameters leaves OMPL's seed generator untouched.
+  std::set<std::uint64_t> seeds;
+  for (const auto& unit : std::filesystem::directory_iterator(out / "units")) {
+    seeds.insert(nlohmann::json::parse(std::ifstream(unit.path())).at("seed").get<std::uint64_t>());
+  }
+  EXPECT_EQ(seeds, (std::set<std::uint64_t>{1000004, 1000005}));
   for (const char* bad : {"max_speed", "max_speed=", "nonsense=1", "max_speed=-1", "speed_margin=2"}) {
     const auto b = run("bench " + source("maps/paper.yaml") + " --planners fuzzy --faults none --runs 1 --param " +
                        bad + " --quiet --out " + (out / "bad").string());
