@@ -23,8 +23,9 @@ struct RouteTracking {
   double heading_tolerance_rad = 0.03;
   //! A segment ends this close to its end. Not scaled with the robot: the route was checked
   //! turning at the vertex itself, and every centimetre short of it is off the checked route
-  //! (at 3.8 cm, the 1.5 m AGV's S5 zig-zag through the office's doors did not get through).
-  double arrival_tolerance_m = 0.03;
+  //! (at 3.8 cm, the 1.5 m AGV's S5 zig-zag through the office's doors did not get through; at
+  //! 3 cm, the safety layer stopped the omniRob's S5 zig-zags between the bookstore's shelves).
+  double arrival_tolerance_m = 0.02;
   //! Braking for a fault the route was not planned for ends at rest (below both rates) or
   //! after longest_brake_s; then the leg hands the route back.
   double rest_speed_mps = 0.01;
