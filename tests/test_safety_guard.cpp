@@ -252,7 +252,7 @@ TEST(SafetyGuard, ACoastThroughAPillarIsRefused) {
 // leaves it after a drift): backing straight away from the wall is let through, at every
 // clearance from inside the margin to twice it. Were a healthy wheel to fail too, the other
 // alone would turn the robot and swing a front corner a little closer: those sets need keep only
-// half the clearance, or the robot could never leave.
+// half the margin, or the robot could never leave.
 TEST(SafetyGuard, ARobotStoppedAtAWallMayBackAway) {
   const RobotParameters robot;
   const MecanumModel model(robot);

@@ -312,9 +312,11 @@ double SafetyGuard::coast_floor_m(double clearance_m) const {
 
 double SafetyGuard::unreported_floor_m(double clearance_m) const {
   // Near a wall every command has a component that some single wheel failure turns towards it:
-  // the margin for those sets too would leave a robot that drifted there no way out. A wheel
-  // failing in the very period the robot backs away must still not touch the wall.
-  return std::min(params_.margin_m, 0.5 * clearance_m);
+  // the margin for those sets too would leave a robot that drifted there no way out. Within
+  // twice the margin they keep half the margin instead, a fixed floor (half the clearance each
+  // period could creep to contact), and closer than that no less than the believed set.
+  const double margin_m = params_.margin_m;
+  return std::min({margin_m, std::max(0.5 * margin_m, clearance_m - margin_m), 0.99 * clearance_m});
 }
 
 bool SafetyGuard::command_is_safe(const RobotState& state, const WheelVector& commanded, FaultSet believed_failed,

@@ -65,8 +65,10 @@ struct ControllerParameters {
   int escape_steps = 60;               //!< control periods an escape manoeuvre lasts
   double escape_speed_fraction = 0.4;  //!< of the top speed and yaw rate, while escaping
   double align_angle_rad = 0.6;        //!< turn before driving when the goal is this far off
-  //! Following a route segment: stop at its end with this deceleration.
-  double segment_stop_deceleration_mps2 = 0.3;
+  //! Following a route segment: stop at its end with this deceleration. A vertex may be a few
+  //! centimetres from a wall; braking for it harder than the robot coasts makes the safety layer
+  //! withhold the drive (at 0.3, 1.2 % of the omniRob's periods from the bookstore's entrance).
+  double segment_stop_deceleration_mps2 = 0.2;
   //! Turning to a heading: yaw rate per radian of error, and the cap for a pivot off centre
   //! (S3/S4 turn about their pivot only in steady state; a slow turn keeps its drift small).
   double heading_gain_per_s = 2.0;

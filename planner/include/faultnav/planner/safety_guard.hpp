@@ -65,7 +65,7 @@ class SafetyGuard {
   //! `commanded` torques for `period_s`, then a coast, keep the margin, or (already inside it)
   //! do not come closer than `clearance_m`, the clearance now: with the wheels the controller
   //! believes failed given none, and with any other wheels failed too (unreported faults;
-  //! inside the margin these need keep only half of `clearance_m`).
+  //! within twice the margin these need keep only half the margin).
   //! `clearance_m` must not exceed the true clearance (exact, or a lower bound such as the
   //! clearance grid's): the check starts from it.
   [[nodiscard]] bool command_is_safe(const RobotState& state, const WheelVector& commanded, FaultSet believed_failed,
