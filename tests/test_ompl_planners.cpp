@@ -301,7 +301,7 @@ TEST(FuzzyPlanner, RouteParameterTableIsWhatValidateAndSetParamCheck) {
 TEST(FuzzyPlanner, ControllerParameterTableIsWhatValidateAndSetParamCheck) {
   const auto owned = paper_fuzzy_planner();
   FuzzyPlanner& planner = *owned;
-  ASSERT_EQ(controller_parameter_table().size(), 27U);  // every field of ControllerParameters
+  ASSERT_EQ(controller_parameter_table().size(), 28U);  // every field of ControllerParameters
   expect_table_checked(controller_parameter_table(), planner, with_value<ControllerParameters>,
                        [&planner]() -> const ControllerParameters& { return planner.run_options().controller; });
   // 0 starts closing_cosine_threshold's range: both accept it.

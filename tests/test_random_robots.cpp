@@ -199,5 +199,29 @@ TEST(RandomRobots, TheHybridPlannerReachesTheGoalsSafely) {
   EXPECT_GE(all.reached, 0.99 * all.runs);
 }
 
+// Two slippery robots the draws above made (their wheel friction slows the yaw rate at a fifth
+// of the twist loop's K, the omniRob's at 1.6 K): each must steer along its route, not swing off
+// it and coast into a wall. With the yaw's loop gain K alone (least_yaw_damping_factor 0) the
+// safety layer stopped both by a wall, and again at the start of the route planned from there.
+TEST(RandomRobots, SlipperyRobotsSteerAlongTheirRoutes) {
+  ompl::RNG::setSeed(20261214);  // the CLI's route-search seed, with which both were stopped
+  const FuzzyRuleBases rules = FuzzyRuleBases::load_shipped();
+  const auto directory = std::filesystem::temp_directory_path() / "faultnav_random_robots";
+  std::filesystem::create_directories(directory);
+  for (const auto& [name, faults] : {std::pair{"slippery_robot_1588", "14"}, std::pair{"slippery_robot_1670", "12"}}) {
+    const RobotParameters robot = load_robot_parameters(test::source_path(fmt::format("tests/data/{}.yaml", name)));
+    const MecanumModel model(robot);
+    const Scenario scenario = scaled_paper_map(robot_scale(robot).length, directory);
+    const CollisionWorld world = make_collision_world(scenario, robot);
+    RunOptions options = run_options_for(scenario, default_run_options(robot));
+    options.record_trajectory = false;
+    const RunResult r = run_hybrid(model, world, rules, scenario.missions[0], FaultSet::parse(faults), {}, options,
+                                   hybrid_options_for(robot))
+                            .run;
+    EXPECT_EQ(r.outcome, Outcome::reached) << robot.name << ", faults " << faults << ": " << r.message;
+    EXPECT_EQ(r.collisions, 0) << robot.name;
+  }
+}
+
 }  // namespace
 }  // namespace faultnav

@@ -18,7 +18,7 @@ using parameter_ranges::unit_fraction;
 
 #define FAULTNAV_FIELD(path) FAULTNAV_PARAMETER_FIELD(ControllerParameters, path)
 
-const std::array<Parameter<ControllerParameters>, 27> kTable{{
+const std::array<Parameter<ControllerParameters>, 28> kTable{{
     {"influence_range_m", "influence_range", UnitKind::length, positive, "0.5:0.1:5.0",
      "d_o: the obstacle controller acts within it", FAULTNAV_FIELD(influence_range_m)},
     {"repulsion_gain", "repulsion_gain", UnitKind::factor, non_negative, "0.0:0.1:3.0",
@@ -42,6 +42,9 @@ const std::array<Parameter<ControllerParameters>, 27> kTable{{
      FAULTNAV_FIELD(closing_cosine_threshold)},
     {"twist_gain_per_s", "twist_gain", UnitKind::rate, positive, "1:1:10", "K of the twist loop",
      FAULTNAV_FIELD(twist_gain_per_s)},
+    {"least_yaw_damping_factor", "least_yaw_damping", UnitKind::factor, non_negative, "0.0:0.25:1.0",
+     "where wheel friction slows the yaw rate at less than this x K, the yaw's K is raised by the difference",
+     FAULTNAV_FIELD(least_yaw_damping_factor)},
     {"speed_margin", "speed_margin", UnitKind::fraction, unit_fraction, "0.5:0.1:1.0",
      "of the fault set's top speed, used", FAULTNAV_FIELD(speed_margin)},
     {"reverse_angle_rad", "reverse_angle", UnitKind::angle, positive, "1.6:0.2:3.1",

@@ -6,10 +6,10 @@
 #include <cmath>
 #include <numbers>
 
-#include "faultnav/fuzzy/fis_io.hpp"
 #include "faultnav/core/data_dir.hpp"
 #include "faultnav/core/error.hpp"
 #include "faultnav/core/field_checks.hpp"
+#include "faultnav/fuzzy/fis_io.hpp"
 
 namespace faultnav {
 
@@ -42,6 +42,13 @@ FaultTolerantController::FaultTolerantController(const MecanumModel& model, cons
                                                  ControllerParameters params, const CollisionWorld* world)
     : model_(&model), rules_(&rules), world_(world), params_(params) {
   validate(params_, "controller parameters");
+  // Coasting, the yaw rate slows at (M⁻¹D)_θθ and the loop adds K. A robot with slippery wheels
+  // gets from the loop what its friction does not give, so that it steers as promptly. (Not the
+  // translations: an S3/S4 robot cannot correct its sideways drift, and the allocation turns a
+  // stronger pull on it into yaw.)
+  const double yaw_friction_rate = (model.body_mass_matrix().inverse() * model.body_damping_matrix())(2, 2);
+  const double k = params_.twist_gain_per_s;
+  twist_gain_per_s_ = {k, k, k + std::max(0.0, params_.least_yaw_damping_factor * k - yaw_friction_rate)};
   set_known_faults(FaultSet{});
 }
 
@@ -235,7 +242,7 @@ void FaultTolerantController::apply_twist_loop(const RobotState& state, ControlC
   const double m = model_->parameters().mass_kg;
   const BodyVector coriolis(-m * twist.z() * twist.y(), m * twist.z() * twist.x(), 0.0);
   const BodyVector force = model_->body_damping_matrix() * cmd.desired_twist + coriolis +
-                           model_->body_mass_matrix() * (params_.twist_gain_per_s * (cmd.desired_twist - twist));
+                           model_->body_mass_matrix() * twist_gain_per_s_.cwiseProduct(cmd.desired_twist - twist);
   cmd.torques_Nm = saturate_uniformly(allocation_ * force, model_->parameters().max_wheel_torque_Nm);
 }
 

@@ -48,7 +48,11 @@ struct ControllerParameters {
   //! ahead rather than beside the robot).
   double closing_cosine_threshold = 0.05;
   double twist_gain_per_s = 4.0;  //!< K of the twist loop
-  double speed_margin = 0.8;      //!< fraction of the fault set's top speed used
+  //! The twist loop settles the yaw rate at K plus the rate the wheel friction slows it by
+  //! ((M⁻¹D)_θθ); where the friction gives less than this × K, the yaw's K is raised by the
+  //! difference (every robot in robot/ has at least 1.57 K: slippery wheels steered too late).
+  double least_yaw_damping_factor = 0.5;
+  double speed_margin = 0.8;  //!< fraction of the fault set's top speed used
   //! Drive backwards (where the fault set may) when the goal lies this far off the drive axis.
   double reverse_angle_rad = 2.6;  // ~150°
   //! Toward an obstacle ahead, the closing speed is at most this × (D_O − stop_margin_m).
@@ -190,6 +194,8 @@ class FaultTolerantController {
   double direction_sign_ = 1.0;
   double speed_cap_mps_ = 0.0;
   double yaw_cap_radps_ = 0.0;
+  // The twist loop's gain per body axis: K, the yaw's raised where the wheel friction is low.
+  Eigen::Vector3d twist_gain_per_s_ = Eigen::Vector3d::Zero();
   double avoid_side_ = 0.0;  // −1 right, +1 left, 0 none: kept while an obstacle is ahead
   int escape_steps_ = 0;     // control periods left in an escape manoeuvre
 };
