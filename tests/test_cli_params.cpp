@@ -33,8 +33,8 @@ TEST(CliParams, JsonListsEveryTableEntryOnceWithItsRobotsDefault) {
   ASSERT_EQ(omnirob.exit_code, 0) << omnirob.out;
   const auto entries = nlohmann::json::parse(omnirob.out);
   // RunOptions 11, FdiParameters 4, ControllerParameters 28, SafetyParameters 6, HybridOptions 8,
-  // RouteTracking 6, RouteParameters 24.
-  ASSERT_EQ(entries.size(), 87U);
+  // RouteTracking 6, RouteParameters 26.
+  ASSERT_EQ(entries.size(), 89U);
   std::set<std::string> names;
   for (const auto& e : entries) {
     const auto name = e["ompl_name"].get<std::string>();
@@ -42,7 +42,7 @@ TEST(CliParams, JsonListsEveryTableEntryOnceWithItsRobotsDefault) {
       EXPECT_TRUE(names.insert(name).second) << name << " twice";
     }
   }
-  EXPECT_EQ(names.size(), 86U);  // all but the goal tolerance, which is the goal region's
+  EXPECT_EQ(names.size(), 88U);  // all but the goal tolerance, which is the goal region's
   const CommandResult agv = run_cli("params --json --robot " + source_path("robot/heavy_agv.yaml"));
   ASSERT_EQ(agv.exit_code, 0) << agv.out;
   const auto scaled = nlohmann::json::parse(agv.out);

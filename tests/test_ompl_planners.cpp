@@ -285,7 +285,7 @@ void expect_table_checked(span<const Parameter<Struct>> table, FuzzyPlanner& pla
 TEST(FuzzyPlanner, RouteParameterTableIsWhatValidateAndSetParamCheck) {
   const auto owned = paper_fuzzy_planner();
   FuzzyPlanner& planner = *owned;
-  ASSERT_EQ(route_parameter_table().size(), 24U);
+  ASSERT_EQ(route_parameter_table().size(), 26U);
   const auto prepare = [](const Parameter<RouteParameters>& e, double value) {
     RouteParameters r;
     r.tree.goal_bias = r.tree.seed_bias = 0.0;

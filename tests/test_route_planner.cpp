@@ -66,7 +66,8 @@ TEST(RoutePlanner, NoRouteThroughATooNarrowDoorAndTheReportSaysWhere) {
 }
 
 // A 2 × 2 m room whose way out is a 0.78 m gap: 4 cm a side for the 0.7 m wide robot, less than
-// the shuffle search's 5 cm. It tries every pose in the room, and the report says so.
+// the shuffle search's 5 cm. It tries every pose in the room, on its lattice and on the one twice
+// as fine, and the report says so.
 TEST(RoutePlanner, ASearchThatTriedEveryPoseSaysSo) {
   const double gap_m = 0.78;
   const test::BoxWorld w{Bounds2{0.0, 0.0, 5.0, 2.0},
@@ -78,13 +79,44 @@ TEST(RoutePlanner, ASearchThatTriedEveryPoseSaysSo) {
   RouteParameters parameters;
   parameters.tree.samples = 2000;  // the tree has no way to say it tried everything
   parameters.margins.smallest_m = 0.05;
-  RouteReport report;
-  EXPECT_FALSE(plan_drivable_route(w.world(), test::drive_along_x(), request, parameters, &report));
-  EXPECT_TRUE(report.shuffle_exhausted);
-  EXPECT_FALSE(report.timed_out);
-  EXPECT_NE(report.explanation().find("tried every pose it reaches from here by turns of 5° and drives of 0.16 m"),
-            std::string::npos)
-      << report.explanation();
+  for (const auto& [refinements, said] :
+       {std::pair{0, "by turns of 5° and drives of 0.16 m"}, std::pair{1, "by turns of 2.5° and drives of 0.08 m"}}) {
+    parameters.shuffle.refinements = refinements;
+    RouteReport report;
+    EXPECT_FALSE(plan_drivable_route(w.world(), test::drive_along_x(), request, parameters, &report));
+    EXPECT_TRUE(report.shuffle_exhausted);
+    EXPECT_FALSE(report.timed_out);
+    EXPECT_NE(report.explanation().find(std::string("tried every pose it reaches from here ") + said),
+              std::string::npos)
+        << report.explanation();
+    EXPECT_EQ(report.explanation().find("so a route may exist"), std::string::npos) << report.explanation();
+  }
+}
+
+// A 0.81 m door (5.5 cm a side at the 5 cm margin) that no pose on the 5° / 0.16 m lattice
+// from this start lines up with: the lattice twice as fine threads it, keeping the margin.
+TEST(RoutePlanner, AFinerLatticeThreadsADoorTheCoarseOneCannot) {
+  const test::BoxWorld w = door_world(0.81);
+  const CollisionWorld world = w.world();
+  const DriveKinematics k = test::drive_along_x();
+  RouteRequest request = through_the_door();
+  request.start = {2.0, 2.0, 0.3};
+  request.time_s = 60.0;  // the budgets end the searches, also under the sanitizers
+  RouteParameters parameters;
+  parameters.tree.samples = 2000;
+  parameters.margins.smallest_m = 0.05;
+  parameters.shuffle.refinements = 0;
+  RouteReport coarse;
+  EXPECT_FALSE(plan_drivable_route(world, k, request, parameters, &coarse));
+  EXPECT_TRUE(coarse.shuffle_exhausted);
+  parameters.shuffle.refinements = 1;
+  RouteReport finer;
+  const auto route = plan_drivable_route(world, k, request, parameters, &finer);
+  ASSERT_TRUE(route.has_value()) << finer.explanation();
+  for (std::size_t i = 1; i < route->size(); ++i) {
+    EXPECT_GE(w.route_step_clearance(k, (*route)[i - 1], (*route)[i]), 0.05 - 1e-3) << "step " << i;
+  }
+  EXPECT_LE(std::hypot(route->back().x_m - 8.0, route->back().y_m - 6.0), 0.3 + 1e-9);
 }
 
 TEST(RoutePlanner, AWalledOffGoalIsReportedAsSuch) {

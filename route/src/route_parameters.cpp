@@ -21,7 +21,7 @@ constexpr double kMostCount = 2147483647.0;  // an OMPL int parameter's largest 
 
 #define FAULTNAV_FIELD(path) FAULTNAV_PARAMETER_FIELD(RouteParameters, path)
 
-const std::array<Parameter<RouteParameters>, 24> kTable{{
+const std::array<Parameter<RouteParameters>, 26> kTable{{
     {"margins.smallest_m", "route_smallest_margin", UnitKind::length, positive, "0.01:0.01:0.1",
      "a tracked route's margin halves down to this", FAULTNAV_FIELD(margins.smallest_m)},
     {"margins.smallest_offset_pivot_m", "route_smallest_margin_offset_pivot", UnitKind::length, positive,
@@ -38,8 +38,13 @@ const std::array<Parameter<RouteParameters>, 24> kTable{{
      "the guide route is probed for passages this far apart", FAULTNAV_FIELD(passages.spacing_m)},
     {"passages.room_m", "route_passage_room", UnitKind::length, non_negative, "0.0:0.1:1.0",
      "a probe with less than the margin plus this is a passage", FAULTNAV_FIELD(passages.room_m)},
-    {"tree.samples", "route_tree_samples", UnitKind::count, {1.0, kMostCount}, "",
-     "the pivot tree's samples per margin", FAULTNAV_FIELD(tree.samples)},
+    {"tree.samples",
+     "route_tree_samples",
+     UnitKind::count,
+     {1.0, kMostCount},
+     "",
+     "the pivot tree's samples per margin",
+     FAULTNAV_FIELD(tree.samples)},
     {"tree.budget_fraction", "route_tree_budget_fraction", UnitKind::fraction, unit_fraction, "0.5:0.1:1.0",
      "of each try's time limit, for the pivot tree", FAULTNAV_FIELD(tree.budget_fraction)},
     {"tree.hop_fraction", "route_tree_hop_fraction", UnitKind::factor, positive, "0.05:0.05:0.3",
@@ -52,8 +57,13 @@ const std::array<Parameter<RouteParameters>, 24> kTable{{
      "fraction of tree samples aimed at the goal", FAULTNAV_FIELD(tree.goal_bias)},
     {"tree.seed_bias", "route_seed_bias", UnitKind::fraction, closed_fraction, "0.0:0.1:0.8",
      "fraction of tree samples on approach lines, escape lines and passages", FAULTNAV_FIELD(tree.seed_bias)},
-    {"shuffle.heading_bins", "route_lattice_heading_bins", UnitKind::count, {8.0, 65536.0}, "",
-     "the shuffle search's heading steps per turn", FAULTNAV_FIELD(shuffle.heading_bins)},
+    {"shuffle.heading_bins",
+     "route_lattice_heading_bins",
+     UnitKind::count,
+     {8.0, 65536.0},
+     "",
+     "the shuffle search's heading steps per turn",
+     FAULTNAV_FIELD(shuffle.heading_bins)},
     {"shuffle.step_m", "route_lattice_step", UnitKind::length, positive, "0.05:0.05:0.5",
      "the shuffle search's drive per edge", FAULTNAV_FIELD(shuffle.step_m)},
     {"shuffle.cell_m", "route_lattice_cell", UnitKind::length, positive, "0.05:0.05:0.5",
@@ -66,17 +76,34 @@ const std::array<Parameter<RouteParameters>, 24> kTable{{
      "x the centre's grid distance to the goal", FAULTNAV_FIELD(shuffle.heuristic_weight)},
     {"shuffle.smallest_margin_m", "route_lattice_smallest_margin", UnitKind::length, positive, "0.01:0.01:0.1",
      "a shuffle keeps at least this where the start and goal leave room", FAULTNAV_FIELD(shuffle.smallest_margin_m)},
-    {"shuffle.expansions", "route_lattice_expansions", UnitKind::count, {1.0, kMostCount}, "",
-     "the shuffle search's node expansions", FAULTNAV_FIELD(shuffle.expansions)},
+    {"shuffle.expansions",
+     "route_lattice_expansions",
+     UnitKind::count,
+     {1.0, kMostCount},
+     "",
+     "the shuffle search's node expansions",
+     FAULTNAV_FIELD(shuffle.expansions)},
     {"shuffle.budget_factor", "route_lattice_budget_factor", UnitKind::factor, positive, "1:1:8",
      "the shuffle search's time limit, x the time per margin", FAULTNAV_FIELD(shuffle.budget_factor)},
+    {"shuffle.refinements",
+     "route_lattice_refinements",
+     UnitKind::count,
+     {0.0, 8.0},
+     "",
+     "where the shuffle search tries every pose, it searches again this many times, each lattice twice as fine",
+     FAULTNAV_FIELD(shuffle.refinements)},
+    {"shuffle.refinement_time_fraction", "route_lattice_refinement_time", UnitKind::fraction, unit_fraction,
+     "0.2:0.2:1.0", "the finer lattices search until the request has taken this x its time",
+     FAULTNAV_FIELD(shuffle.refinement_time_fraction)},
 }};
 
 #undef FAULTNAV_FIELD
 
 }  // namespace
 
-span<const Parameter<RouteParameters>> route_parameter_table() { return kTable; }
+span<const Parameter<RouteParameters>> route_parameter_table() {
+  return kTable;
+}
 
 void validate(const RouteParameters& p, std::string_view source) {
   for (const Parameter<RouteParameters>& e : kTable) {

@@ -1,6 +1,7 @@
 #include "faultnav/route/route_planner.hpp"
 
 #include <algorithm>
+#include <chrono>
 #include <cmath>
 #include <limits>
 
@@ -68,11 +69,12 @@ std::optional<std::vector<Pose2>> plan_with_tree(const PivotMotion& motion, cons
   return detail::shortcut(motion, *path);
 }
 
-// The shuffle search at one margin, its path straightened and shortcut.
+// The shuffle search at one margin within `time_s`, its path straightened and shortcut.
 std::optional<std::vector<Pose2>> plan_shuffle(const PivotMotion& motion, const RouteRequest& request,
-                                               const ShuffleParameters& parameters, bool& timed_out, bool& exhausted) {
+                                               const ShuffleParameters& parameters, double time_s, bool& timed_out,
+                                               bool& exhausted) {
+  const auto limit = detail::SearchLimit::after(time_s, request.stop_requested);  // building the lattice counts
   const detail::PivotLattice lattice(motion, parameters);
-  const auto limit = detail::SearchLimit::after(parameters.budget_factor * request.time_s, request.stop_requested);
   detail::PivotLattice::Stats stats;
   const auto path = lattice.search(request.start, parameters.expansions, limit, &stats);
   exhausted = stats.exhausted;
@@ -97,14 +99,49 @@ void find_guide(const CollisionWorld& world, const DriveKinematics& k, const Rou
 }
 
 // The shuffle search at the last margin: at least its own smallest margin, where the start and
-// goal leave room for that.
+// goal leave room for that. Where it tried every pose on its lattice, it searches again on one
+// twice as fine (half the turn, the step and the cell; shuffle.refinements times) until the
+// request has taken shuffle.refinement_time_fraction of its time since `began`: a passage a
+// coarse lattice cannot thread may take a finer one. `report` (may be null) says which lattices ran out of poses and
+// where it stopped.
 std::optional<std::vector<Pose2>> last_shuffle(const CollisionWorld& world, const DriveKinematics& k,
                                                const RouteRequest& request, const RouteParameters& parameters,
-                                               double margin_m, double room_m, bool& timed_out, bool& exhausted) {
+                                               double margin_m, double room_m,
+                                               std::chrono::steady_clock::time_point began, bool& timed_out,
+                                               RouteReport& report) {
   const double shuffle_margin_m =
       std::max(margin_m, std::min(parameters.shuffle.smallest_margin_m, parameters.margins.room_fraction * room_m));
   const PivotMotion motion(world, k, request.goal, request.tolerance_m, shuffle_margin_m);
-  return plan_shuffle(motion, request, parameters.shuffle, timed_out, exhausted);
+  ShuffleParameters lattice = parameters.shuffle;
+  double time_s = lattice.budget_factor * request.time_s;
+  for (int refinement = 0;; ++refinement) {
+    bool exhausted = false;
+    bool lattice_timed_out = false;
+    auto route = plan_shuffle(motion, request, lattice, time_s, lattice_timed_out, exhausted);
+    if (route) return route;
+    const bool tried_every_pose = exhausted && !lattice_timed_out;
+    if (refinement == 0) timed_out = timed_out || lattice_timed_out;
+    if (tried_every_pose) {
+      report.shuffle_exhausted = true;
+      report.shuffle_turn_deg = 360.0 / lattice.heading_bins;
+      report.shuffle_step_m = lattice.step_m;
+      report.finer_shuffle_turn_deg = 0.0;
+    } else if (refinement > 0) {
+      report.finer_shuffle_timed_out = lattice_timed_out;
+    }
+    if (!tried_every_pose || refinement == parameters.shuffle.refinements) return std::nullopt;
+    lattice.heading_bins *= 2;
+    lattice.step_m *= 0.5;
+    lattice.cell_m *= 0.5;
+    report.finer_shuffle_turn_deg = 360.0 / lattice.heading_bins;
+    report.finer_shuffle_step_m = lattice.step_m;
+    time_s = parameters.shuffle.refinement_time_fraction * request.time_s -
+             std::chrono::duration<double>(std::chrono::steady_clock::now() - began).count();
+    if (time_s <= 0.0) {
+      report.finer_shuffle_timed_out = true;
+      return std::nullopt;
+    }
+  }
 }
 
 // Fills `report` for a request that found no route: the narrowest spot of the guide route at
@@ -114,8 +151,6 @@ void explain(const CollisionWorld& world, const DriveKinematics& k, const RouteR
              RouteReport& report) {
   report.guide_found = guide.has_value();
   report.needed_clearance_m = smallest_margin_m;
-  report.shuffle_turn_deg = 360.0 / parameters.shuffle.heading_bins;
-  report.shuffle_step_m = parameters.shuffle.step_m;
   const Footprint& footprint = world.footprint();
   report.swept_width_m =
       footprint.length_m * std::abs(k.drive_axis.y()) + footprint.width_m * std::abs(k.drive_axis.x());
@@ -174,13 +209,21 @@ std::string RouteReport::explanation() const {
   if (!centre_gets_through) {
     return "the goal is walled off for this footprint: even its narrow side finds no way through";
   }
-  const std::string searched = timed_out ? "; the searches stopped at their time limit, so a slower route may exist"
-                               : shuffle_exhausted
-                                   ? fmt::format(
-                                         "; the shuffle search tried every pose it reaches from here by turns of {:g}° "
-                                         "and drives of {:g} m, and none gets through",
-                                         shuffle_turn_deg, shuffle_step_m)
-                                   : "; no turn sequence through it was found within the search budgets";
+  std::string searched;
+  if (shuffle_exhausted) {
+    searched = fmt::format(
+        "; the shuffle search tried every pose it reaches from here by turns of {:g}° and drives of {:g} m, and none "
+        "gets through",
+        shuffle_turn_deg, shuffle_step_m);
+    if (finer_shuffle_turn_deg > 0.0) {
+      searched +=
+          fmt::format("; by turns of {:g}° and drives of {:g} m it stopped at its {}, so a route may exist",
+                      finer_shuffle_turn_deg, finer_shuffle_step_m, finer_shuffle_timed_out ? "time limit" : "budget");
+    }
+  } else {
+    searched = timed_out ? "; the searches stopped at their time limit, so a slower route may exist"
+                         : "; no turn sequence through it was found within the search budgets";
+  }
   return fmt::format(
       "the narrowest passage on the way is at ({:.2f}, {:.2f}), {:.2f} m from its middle to the nearest wall; "
       "driving straight through along its drive axis the robot sweeps {:.2f} m, keeps at most {:.3f} m and needs "
@@ -193,6 +236,7 @@ std::optional<std::vector<Pose2>> plan_drivable_route(const CollisionWorld& worl
                                                       const RouteRequest& request, const RouteParameters& parameters,
                                                       RouteReport* report) {
   validate(parameters, "route parameters");
+  const auto began = std::chrono::steady_clock::now();
   const MarginParameters& margins = parameters.margins;
   // A tracked route is followed to a few centimetres, so the margin halves down to a few
   // centimetres but never to contact.
@@ -233,13 +277,14 @@ std::optional<std::vector<Pose2>> plan_drivable_route(const CollisionWorld& worl
       }
     }
     if (margin <= smallest_margin_m) {
-      bool exhausted = false;
+      RouteReport shuffle_report;
       // Without a guide route not even the centre gets through.
-      auto route = guide ? last_shuffle(world, kinematics, request, parameters, margin, room, timed_out, exhausted)
-                         : std::nullopt;
+      auto route =
+          guide ? last_shuffle(world, kinematics, request, parameters, margin, room, began, timed_out, shuffle_report)
+                : std::nullopt;
       if (!route && report != nullptr) {
+        *report = shuffle_report;
         report->timed_out = timed_out;
-        report->shuffle_exhausted = exhausted && !timed_out;
         explain(world, kinematics, request, parameters, guide, margin, *report);
       }
       return route;

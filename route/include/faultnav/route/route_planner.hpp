@@ -40,10 +40,15 @@ struct RouteReport {
   //! on a slow machine or a world with costly collision checks, a route may still exist.
   bool timed_out = false;
   //! Whether the shuffle search, the last one, ended with no pose left to try: at its resolution
-  //! (turns of shuffle_turn_deg, drives of shuffle_step_m) no route exists, whatever the budgets.
+  //! (turns of shuffle_turn_deg, drives of shuffle_step_m, the finest lattice that ran out) no
+  //! route exists, whatever the budgets.
   bool shuffle_exhausted = false;
   double shuffle_turn_deg = 0.0;
   double shuffle_step_m = 0.0;
+  //! The finer lattice tried after that and stopped at its budget or time limit (0: none).
+  double finer_shuffle_turn_deg = 0.0;
+  double finer_shuffle_step_m = 0.0;
+  bool finer_shuffle_timed_out = false;
   //! One sentence for a user.
   [[nodiscard]] std::string explanation() const;
 };
