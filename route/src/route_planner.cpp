@@ -102,8 +102,8 @@ void find_guide(const CollisionWorld& world, const DriveKinematics& k, const Rou
 // goal leave room for that. Where it tried every pose on its lattice, it searches again on one
 // twice as fine (half the turn, the step and the cell; shuffle.refinements times) until the
 // request has taken shuffle.refinement_time_fraction of its time since `began`: a passage a
-// coarse lattice cannot thread may take a finer one. `report` (may be null) says which lattices ran out of poses and
-// where it stopped.
+// coarse lattice cannot thread may take a finer one. `report` gets the finest lattice that ran
+// out of poses and how the next one stopped.
 std::optional<std::vector<Pose2>> last_shuffle(const CollisionWorld& world, const DriveKinematics& k,
                                                const RouteRequest& request, const RouteParameters& parameters,
                                                double margin_m, double room_m,
