@@ -1,10 +1,11 @@
 // The mission runner and its parts: one clock and one fault monitor over every leg, a finished
-// mission drives no more, the progress monitor's stuck and time-out tests, and the safety
-// guard's halvings.
+// mission drives no more, the progress monitor's stuck and time-out tests, the safety guard's
+// halvings and stoppable speed, and a route drive that closes on a wall as the guard allows.
 
 #include <gtest/gtest.h>
 
 #include <cmath>
+#include <numbers>
 
 #include "faultnav/core/error.hpp"
 #include "faultnav/planner/fault_monitor.hpp"
@@ -23,8 +24,9 @@ using test::paper;
 // body x, which the paper map's start faces).
 TrackedRoute healthy_route_ahead(const Pose2& start, double length_m) {
   TrackedRoute route;
-  route.poses = {start, {start.x_m + length_m * std::cos(start.theta_rad),
-                         start.y_m + length_m * std::sin(start.theta_rad), start.theta_rad}};
+  route.poses = {start,
+                 {start.x_m + length_m * std::cos(start.theta_rad), start.y_m + length_m * std::sin(start.theta_rad),
+                  start.theta_rad}};
   return route;
 }
 
@@ -85,8 +87,9 @@ TEST(MissionRunner, BadInputIsRefusedBeforeTheStart) {
       Error);
   RunOptions bad;
   bad.control_period_s = -1.0;
-  EXPECT_THROW({ MissionRunner runner(paper().model, paper().world, paper().rules, paper().mission(), FaultSet{}, {}, bad); },
-               Error);
+  EXPECT_THROW(
+      { MissionRunner runner(paper().model, paper().world, paper().rules, paper().mission(), FaultSet{}, {}, bad); },
+      Error);
 }
 
 TEST(FaultMonitor, WithoutFdiTheActualFaultsAreKnownAtEachPeriod) {
@@ -130,14 +133,78 @@ TEST(ProgressMonitor, StuckWithoutProgressAndTimedOutAtTheLimit) {
   EXPECT_FALSE(progress.timed_out(120.0));
 }
 
+// The wall at x = 12 to 12.5 across a 20 m room.
+CollisionWorld walled_room(const RobotParameters& robot) {
+  return CollisionWorld(Bounds2{0, 0, 20, 20}, {{"wall", BoxObstacle{12.25, 10.0, 0.5, 20.0, 0.0, 0.0, 1.0}}},
+                        Footprint{robot.footprint_length_m, robot.footprint_width_m});
+}
+
+TEST(SafetyGuard, TheStoppableSpeedCoastsToTheMarginAndNoFarther) {
+  const RobotParameters robot;
+  const MecanumModel model(robot);
+  const CollisionWorld world = walled_room(robot);
+  const SafetyGuard guard(model, world, SafetyParameters{});
+  const double margin_m = SafetyParameters{}.margin_m;
+  // Head-on at the wall along body x and along the S5 diagonal, the heading turned so that the
+  // drive points at +x.
+  for (const Eigen::Vector2d& direction :
+       {Eigen::Vector2d(1.0, 0.0), Eigen::Vector2d(1.0 / std::numbers::sqrt2, 1.0 / std::numbers::sqrt2)}) {
+    const double heading = -std::atan2(direction.y(), direction.x());
+    for (const double clearance_m : {0.03, 0.05, 0.2}) {
+      const Pose2 probe{10.0, 10.0, heading};
+      const Pose2 pose{probe.x_m + world.clearance(probe) - clearance_m, 10.0, heading};
+      ASSERT_NEAR(world.clearance(pose), clearance_m, 1e-9);
+      const double speed = guard.stoppable_speed_mps(direction, clearance_m - margin_m);
+      const auto coasting_at = [&](double v) { return RobotState{pose, {v * direction.x(), v * direction.y(), 0.0}}; };
+      EXPECT_TRUE(guard.coast_is_safe(coasting_at(0.99 * speed), margin_m)) << clearance_m;
+      EXPECT_FALSE(guard.coast_is_safe(coasting_at(1.05 * speed), margin_m)) << clearance_m;
+    }
+  }
+}
+
+TEST(MissionRunner, ARouteSegmentEndingNearAWallClosesOnItAsTheGuardAllows) {
+  // Wheels 2 and 4 failed, known from the start: the robot drives along its body diagonal. A
+  // route segment of 0.4 m straight at the wall, ending 3.5 cm from it, as the shuffle search's
+  // zig-zags between shelves do, then back past the start to the goal. The drive closes on the
+  // wall no faster than the robot can coast to rest short of the guard's margin, so the guard
+  // has nothing to withhold.
+  const RobotParameters robot;
+  const MecanumModel model(robot);
+  const CollisionWorld world = walled_room(robot);
+  const FaultSet failed = FaultSet::parse("24");
+  const DriveKinematics drive = route_drive_kinematics(model, failed);
+  const double heading = -drive.drive_angle_rad(1.0);
+  const Pose2 probe{10.0, 10.0, heading};
+  const Pose2 end{probe.x_m + world.clearance(probe) - 0.035, 10.0, heading};
+  const Pose2 start{end.x_m - 0.4, 10.0, heading};
+  const Pose2 back{start.x_m - 0.3, 10.0, heading};
+  Mission mission;
+  mission.start = start;
+  mission.goal = Eigen::Vector2d(back.x_m, back.y_m);
+  RunOptions options;
+  options.use_fdi = false;
+  options.goal_tolerance_m = 0.05;
+  MissionRunner runner(model, world, paper().rules, mission, failed, {}, options);
+  LegGuidance guidance;
+  guidance.route = TrackedRoute{{start, end, back}, failed, RouteTracking{}};
+  EXPECT_EQ(runner.drive_leg(guidance), LegEnd::mission_over);
+  const RunResult r = std::move(runner).finish();
+  ASSERT_EQ(r.outcome, Outcome::reached) << r.message;
+  EXPECT_EQ(r.collisions, 0);
+  EXPECT_EQ(r.safety_withheld, 0) << "of " << r.steps << " periods";
+  ASSERT_TRUE(r.min_clearance_m.has_value());
+  EXPECT_GT(*r.min_clearance_m, options.safety.margin_m);
+  EXPECT_LT(*r.min_clearance_m, 0.06);  // it did drive to the segment's end
+}
+
 TEST(SafetyGuard, ACommandIsHalvedUntilSafeOrWithheld) {
   const RobotParameters robot;
   const MecanumModel model(robot);
   const CollisionWorld world(Bounds2{0, 0, 20, 20}, {{"wall", BoxObstacle{12.25, 10.0, 0.5, 20.0, 0.0, 0.0, 1.0}}},
                              Footprint{robot.footprint_length_m, robot.footprint_width_m});
   const SafetyGuard guard(model, world, SafetyParameters{});
-  const WheelVector forward = saturate_uniformly(allocation_matrix(model, FaultSet{}) * BodyVector(1e4, 0.0, 0.0),
-                                                 robot.max_wheel_torque_Nm);
+  const WheelVector forward =
+      saturate_uniformly(allocation_matrix(model, FaultSet{}) * BodyVector(1e4, 0.0, 0.0), robot.max_wheel_torque_Nm);
   int cut = 0;
   int withheld = 0;
   for (double x = 2.0; x < 11.5; x += 0.05) {

@@ -247,7 +247,8 @@ void FaultTolerantController::apply_twist_loop(const RobotState& state, ControlC
 }
 
 ControlCommand FaultTolerantController::follow_segment(const RobotState& state, const Eigen::Vector2d& from,
-                                                       const Eigen::Vector2d& to, double sign, double look_ahead_m) {
+                                                       const Eigen::Vector2d& to, double sign, double look_ahead_m,
+                                                       double max_speed_mps) {
   ControlCommand cmd;
   const Eigen::Vector2d pivot = world_point(state.pose, kinematics_.pivot_m);
   const Eigen::Vector2d segment = to - from;
@@ -273,7 +274,7 @@ ControlCommand FaultTolerantController::follow_segment(const RobotState& state, 
   const double stop_speed = std::sqrt(2.0 * params_.segment_stop_deceleration_mps2 * std::max(0.0, left));
   const double turn_factor = std::max(params_.segment_slowest_speed_fraction,
                                       1.0 - params_.segment_turn_slowdown_per_rad * std::abs(cmd.angle_to_goal_rad));
-  const double speed = std::min(speed_cap_mps_, stop_speed) * turn_factor;
+  const double speed = std::min({speed_cap_mps_, stop_speed, max_speed_mps}) * turn_factor;
   const double yaw_rate = steering * yaw_cap_radps_;
   const Eigen::Vector2d d = sign * kinematics_.drive_axis;
   const Eigen::Vector2d& lateral = kinematics_.turn_lateral_mps_per_radps;

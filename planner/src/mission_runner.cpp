@@ -111,7 +111,7 @@ class MissionRunner::Simulation {
     // manoeuvre it kept for the last leg's targets do not carry over to new guidance.
     controller_.emplace(model_, rules_, options_.controller, &world_);
     controller_->set_known_faults(monitor_.known());
-    tracker_.emplace(model_, leg_mission_, route_ ? &*route_ : nullptr, options_.via_radius_m);
+    tracker_.emplace(model_, leg_mission_, route_ ? &*route_ : nullptr, options_.via_radius_m, &guard_);
     progress_.start_leg(t_);
     const FaultSet planned_for = route_ ? route_->faults : monitor_.final_faults();
     progress_.extend_limit(t_ + faultnav::time_limit_s(model_, options_, planned_for, distance_to_goal_m()));

@@ -2,6 +2,7 @@
 
 #include <array>
 #include <cmath>
+#include <limits>
 
 #include "faultnav/robot/mecanum_kinematics.hpp"
 
@@ -43,8 +44,8 @@ RouteTracking scaled(RouteTracking t, const RobotScale& scale) {
 }
 
 RouteTracker::RouteTracker(const MecanumModel& model, const Mission& mission, const TrackedRoute* route,
-                           double via_radius_m)
-    : route_(route), via_radius_m_(via_radius_m), points_(mission.via_m) {
+                           double via_radius_m, const SafetyGuard* guard)
+    : route_(route), guard_(guard), via_radius_m_(via_radius_m), points_(mission.via_m) {
   if (route_ != nullptr) {
     kinematics_ = route_drive_kinematics(model, route_->faults);
     points_.clear();
@@ -124,13 +125,24 @@ void RouteTracker::advance_phase(const Pose2& pose) {
   }
 }
 
+double RouteTracker::drive_speed_limit_mps(const NearestObstacle& nearest) const {
+  if (guard_ == nullptr || !guard_->parameters().enabled) return std::numeric_limits<double>::infinity();
+  // The closing speed is the drive's speed along the nearest point's direction; a segment
+  // driving along a wall or away from it is not limited.
+  const double sign = drives_[segment_].sign;
+  const double closing = std::cos(nearest.bearing_rad - kinematics_.drive_angle_rad(sign));
+  if (closing <= 0.0) return std::numeric_limits<double>::infinity();
+  const double room_m = nearest.distance_m - guard_->parameters().margin_m;
+  return guard_->stoppable_speed_mps(sign * kinematics_.drive_axis, room_m) / closing;
+}
+
 ControlCommand RouteTracker::command(FaultTolerantController& controller, const RobotState& state,
                                      const NearestObstacle& nearest) const {
   switch (phase_) {
     case Phase::turn_to_segment: return controller.turn_to(state, drives_[segment_].heading_rad);
     case Phase::drive:
       return controller.follow_segment(state, segment_start(segment_), points_[segment_], drives_[segment_].sign,
-                                       route_->tracking.look_ahead_m);
+                                       route_->tracking.look_ahead_m, drive_speed_limit_mps(nearest));
     case Phase::turn_at_vertex: return controller.turn_to(state, route_->poses[segment_ + 1].theta_rad);
     case Phase::brake: return controller.hold(state);
     case Phase::done: break;

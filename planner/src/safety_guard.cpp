@@ -69,6 +69,12 @@ double SafetyGuard::coast_reach_m(const Twist2& twist) const {
   return params_.coast_stretch * std::sqrt(energy * reach_weight_) / decay_rate_per_s_;
 }
 
+double SafetyGuard::stoppable_speed_mps(const Eigen::Vector2d& body_direction, double room_m) const {
+  // coast_reach_m is proportional to the twist: the reach of a unit speed scales to room_m.
+  const double reach_per_mps = coast_reach_m(Twist2{body_direction.x(), body_direction.y(), 0.0});
+  return std::max(0.0, room_m) / reach_per_mps;
+}
+
 double SafetyGuard::command_reach_m(const RobotState& state, const WheelVector& commanded, double period_s) const {
   // Whichever wheels fail, each applies at most its commanded torque (and at most τ_max), so
   // each twist component changes by at most |M⁻¹ J⁻ᵀ| |τ| × period, and the footprint moves at

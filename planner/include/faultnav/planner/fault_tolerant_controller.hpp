@@ -18,6 +18,7 @@
 //! obstacle in front is kept.
 
 #include <filesystem>
+#include <limits>
 
 #include "faultnav/collision/collision_world.hpp"
 #include "faultnav/core/parameter_table.hpp"
@@ -164,10 +165,12 @@ class FaultTolerantController {
   //! Route following (hybrid planner), for a route checked for these kinematics: the pivot
   //! moves along the segment `from`→`to` with the drive axis signed by `sign`, steered by the
   //! Run-To-Goal rule base toward a point `look_ahead_m` ahead on the segment. It slows to
-  //! stop at `to`. The obstacle controller stays off: the route already keeps the clearance,
-  //! and its repulsion would push the robot off it where the margin is a few centimetres.
+  //! stop at `to`, and drives no faster than `max_speed_mps`. The obstacle controller stays off:
+  //! the route already keeps the clearance, and its repulsion would push the robot off it where
+  //! the margin is a few centimetres.
   [[nodiscard]] ControlCommand follow_segment(const RobotState& state, const Eigen::Vector2d& from,
-                                              const Eigen::Vector2d& to, double sign, double look_ahead_m);
+                                              const Eigen::Vector2d& to, double sign, double look_ahead_m,
+                                              double max_speed_mps = std::numeric_limits<double>::infinity());
   //! Turns about the pivot to `heading_rad` (the shorter way).
   [[nodiscard]] ControlCommand turn_to(const RobotState& state, double heading_rad);
   //! Brakes toward rest with the wheels it knows to be healthy.

@@ -8,11 +8,12 @@
 
 #include <Eigen/Core>
 
+#include "faultnav/core/pose.hpp"
 #include "faultnav/planner/fault_tolerant_controller.hpp"
+#include "faultnav/planner/safety_guard.hpp"
 #include "faultnav/robot/drive_kinematics.hpp"
 #include "faultnav/robot/fault_set.hpp"
 #include "faultnav/robot/robot_scale.hpp"
-#include "faultnav/core/pose.hpp"
 #include "faultnav/scene/scenario.hpp"
 
 namespace faultnav {
@@ -60,8 +61,12 @@ class RouteTracker {
 
   //! `route` null: steer to `mission.via_m` (each passed within `via_radius_m`), then the goal.
   //! Otherwise track `route`'s segments, then steer to the goal; its pivot points replace the via points.
-  RouteTracker(const MecanumModel& model, const Mission& mission, const TrackedRoute* route, double via_radius_m);
-  RouteTracker(const MecanumModel&&, const Mission&, const TrackedRoute*, double) = delete;
+  //! With `guard`, a segment's drive closes on the nearest obstacle no faster than the guard lets
+  //! it coast to rest short of the margin (SafetyGuard::stoppable_speed_mps); it must outlive the tracker.
+  RouteTracker(const MecanumModel& model, const Mission& mission, const TrackedRoute* route, double via_radius_m,
+               const SafetyGuard* guard = nullptr);
+  RouteTracker(const MecanumModel&&, const Mission&, const TrackedRoute*, double,
+               const SafetyGuard* = nullptr) = delete;
 
   //! Moves the target on to the route point the robot at `pose` heads for next, and returns
   //! the distance left along the route from the robot's reference point [m].
@@ -90,8 +95,11 @@ class RouteTracker {
   [[nodiscard]] Eigen::Vector2d reference_point(const Pose2& pose) const;
   [[nodiscard]] Eigen::Vector2d segment_start(std::size_t i) const;
   [[nodiscard]] bool heading_reached(double heading_rad, const Pose2& pose) const;
+  //! The drive's speed limit from the guard for the nearest obstacle (infinite without a guard).
+  [[nodiscard]] double drive_speed_limit_mps(const NearestObstacle& nearest) const;
 
   const TrackedRoute* route_;
+  const SafetyGuard* guard_;
   double via_radius_m_;
   DriveKinematics kinematics_;
   std::vector<SegmentDrive> drives_;

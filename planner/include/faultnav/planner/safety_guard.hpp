@@ -80,6 +80,12 @@ class SafetyGuard {
   //! the believed model, × coast_stretch.
   [[nodiscard]] double coast_reach_m(const Twist2& twist) const;
 
+  //! The fastest drive along `body_direction` (a unit vector in the body frame, no turn) whose
+  //! coast, stretched by coast_stretch, moves the robot no more than `room_m`: a tracker that
+  //! closes on an obstacle no faster than this for the clearance less the margin leaves the
+  //! guard nothing to withhold.
+  [[nodiscard]] double stoppable_speed_mps(const Eigen::Vector2d& body_direction, double room_m) const;
+
   [[nodiscard]] const SafetyParameters& parameters() const { return params_; }
 
  private:
