@@ -35,7 +35,8 @@ namespace ranges = parameter_ranges;
 
 const std::array<Parameter<HybridOptions>, 8> kTable{{
     {"route_time_s", "route_time", UnitKind::compute_time, ranges::positive, "1:1:30",
-     "wall-clock limit per margin tried; the searches stop at their budgets first", FAULTNAV_FIELD(route_time_s)},
+     "wall-clock limit of each route request, all its margins and searches; they stop at their budgets first",
+     FAULTNAV_FIELD(route_time_s)},
     {"max_replans",
      "max_replans",
      UnitKind::count,
@@ -144,8 +145,12 @@ std::optional<std::vector<Pose2>> plan_route(const CollisionWorld& world, const 
   // No margin beyond what the start and the roomiest goal heading have: they must be valid.
   const double room = std::min(world.clearance(start), world.best_clearance_at(goal));
   double margin = std::min(clearance_m, parameters.margins.room_fraction * room);
+  // The three margins share the time limit: each gets what the ones before left.
+  const auto began = std::chrono::steady_clock::now();
   for (int attempt = 0; attempt < 3; ++attempt) {
-    if (auto route = plan_with_margin(world, start, goal, tolerance_m, margin, time_s, stop_requested)) return route;
+    const double left_s = time_s - std::chrono::duration<double>(std::chrono::steady_clock::now() - began).count();
+    if (left_s <= 0.0) break;
+    if (auto route = plan_with_margin(world, start, goal, tolerance_m, margin, left_s, stop_requested)) return route;
     margin = attempt == 0 ? 0.5 * margin : 0.0;
   }
   return std::nullopt;

@@ -232,14 +232,30 @@ std::string RouteReport::explanation() const {
       needed_clearance_m, searched);
 }
 
+namespace {
+
+// `request` whose stop_requested also says stop once its time limit from `began` is over: each
+// search's own limit is a share of the request's time, and together they stop at it too.
+RouteRequest stopping_at_time_limit(const RouteRequest& request, std::chrono::steady_clock::time_point began) {
+  RouteRequest bounded = request;
+  const auto deadline = began + std::chrono::duration_cast<std::chrono::steady_clock::duration>(
+                                    std::chrono::duration<double>(request.time_s));
+  bounded.stop_requested = [deadline, stop = request.stop_requested] {
+    return std::chrono::steady_clock::now() >= deadline || (stop && stop());
+  };
+  return bounded;
+}
+
+}  // namespace
+
 std::optional<std::vector<Pose2>> plan_drivable_route(const CollisionWorld& world, const DriveKinematics& kinematics,
                                                       const RouteRequest& request, const RouteParameters& parameters,
                                                       RouteReport* report) {
   validate(parameters, "route parameters");
   const auto began = std::chrono::steady_clock::now();
+  const RouteRequest bounded = stopping_at_time_limit(request, began);
   const MarginParameters& margins = parameters.margins;
-  // A tracked route is followed to a few centimetres, so the margin halves down to a few
-  // centimetres but never to contact.
+  // A tracked route is followed to a few centimetres: the margin halves to a few, never to contact.
   const double smallest_margin_m =
       kinematics.pivot_m.norm() > 1e-3 ? margins.smallest_offset_pivot_m : margins.smallest_m;
   if (auto after = plan_after_back_off(world, kinematics, request, parameters, smallest_margin_m, report))
@@ -272,7 +288,7 @@ std::optional<std::vector<Pose2>> plan_drivable_route(const CollisionWorld& worl
         continue;
       }
       // At the last margin the bottleneck is an estimate on a grid: the tree tries anyway.
-      if (auto route = plan_with_tree(motion, request, passages.seeds, budget_factor, parameters, timed_out)) {
+      if (auto route = plan_with_tree(motion, bounded, passages.seeds, budget_factor, parameters, timed_out)) {
         return route;
       }
     }
@@ -280,7 +296,7 @@ std::optional<std::vector<Pose2>> plan_drivable_route(const CollisionWorld& worl
       RouteReport shuffle_report;
       // Without a guide route not even the centre gets through.
       auto route =
-          guide ? last_shuffle(world, kinematics, request, parameters, margin, room, began, timed_out, shuffle_report)
+          guide ? last_shuffle(world, kinematics, bounded, parameters, margin, room, began, timed_out, shuffle_report)
                 : std::nullopt;
       if (!route && report != nullptr) {
         *report = shuffle_report;
