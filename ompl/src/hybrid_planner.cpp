@@ -35,7 +35,7 @@ namespace ranges = parameter_ranges;
 
 const std::array<Parameter<HybridOptions>, 8> kTable{{
     {"route_time_s", "route_time", UnitKind::compute_time, ranges::positive, "1:1:30",
-     "wall-clock limit of each route request, all its margins and searches; they stop at their budgets first",
+     "wall-clock limit of a mission's route planning; each request gets what earlier ones left, at least half",
      FAULTNAV_FIELD(route_time_s)},
     {"max_replans",
      "max_replans",
@@ -202,20 +202,18 @@ std::optional<std::vector<Pose2>> plan_leg(const MecanumModel& model, const Coll
   const FaultSet known = runner.known_faults();
   const Pose2 from = runner.state().pose;
   const double clearance_m = route_clearance_m(known, hybrid);
+  // The mission's requests share the route time (a fault reported at the start re-plans at
+  // once): each gets what the earlier ones left, and at least half of it.
+  const double time_s = std::max(0.5 * hybrid.route_time_s, hybrid.route_time_s - out.planning_time_s);
   RouteReport report;
   std::optional<std::vector<Pose2>> route;
   if (hybrid.track_route) {
-    const RouteRequest request{from,
-                               mission.goal,
-                               options.goal_tolerance_m,
-                               clearance_m,
-                               hybrid.route_time_s,
-                               ompl::RNG::getSeed(),
-                               options.stop_requested};
+    const RouteRequest request{from,   mission.goal,         options.goal_tolerance_m, clearance_m,
+                               time_s, ompl::RNG::getSeed(), options.stop_requested};
     route = plan_drivable_route(world, route_drive_kinematics(model, known), request, hybrid.route, &report);
   } else {
-    route = plan_route(world, from, mission.goal, options.goal_tolerance_m, clearance_m, hybrid.route_time_s, nullptr,
-                       hybrid.route, options.stop_requested);
+    route = plan_route(world, from, mission.goal, options.goal_tolerance_m, clearance_m, time_s, nullptr, hybrid.route,
+                       options.stop_requested);
   }
   out.planning_time_s += std::chrono::duration<double>(std::chrono::steady_clock::now() - planning_start).count();
   if (!route && options.stop_requested && options.stop_requested()) {

@@ -94,7 +94,7 @@ const std::array<Parameter<RouteParameters>, 26> kTable{{
      "where the shuffle search tries every pose, it searches again this many times, each lattice twice as fine",
      FAULTNAV_FIELD(shuffle.refinements)},
     {"shuffle.refinement_time_fraction", "route_lattice_refinement_time", UnitKind::fraction, unit_fraction,
-     "0.2:0.2:1.0", "the finer lattices search until the request has taken this x its time",
+     "0.2:0.2:1.0", "the shuffle searches, the finer lattices too, stop once the request has taken this x its time",
      FAULTNAV_FIELD(shuffle.refinement_time_fraction)},
 }};
 

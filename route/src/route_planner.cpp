@@ -99,11 +99,11 @@ void find_guide(const CollisionWorld& world, const DriveKinematics& k, const Rou
 }
 
 // The shuffle search at the last margin: at least its own smallest margin, where the start and
-// goal leave room for that. Where it tried every pose on its lattice, it searches again on one
-// twice as fine (half the turn, the step and the cell; shuffle.refinements times) until the
-// request has taken shuffle.refinement_time_fraction of its time since `began`: a passage a
-// coarse lattice cannot thread may take a finer one. `report` gets the finest lattice that ran
-// out of poses and how the next one stopped.
+// goal leave room for that, until the request has taken shuffle.refinement_time_fraction of its
+// time since `began` (the rest is the report's and the run's). Where it tried every pose on its
+// lattice, it searches again on one twice as fine (half the turn, the step and the cell;
+// shuffle.refinements times): a passage a coarse lattice cannot thread may take a finer one.
+// `report` gets the finest lattice that ran out of poses and how the next one stopped.
 std::optional<std::vector<Pose2>> last_shuffle(const CollisionWorld& world, const DriveKinematics& k,
                                                const RouteRequest& request, const RouteParameters& parameters,
                                                double margin_m, double room_m,
@@ -113,7 +113,11 @@ std::optional<std::vector<Pose2>> last_shuffle(const CollisionWorld& world, cons
       std::max(margin_m, std::min(parameters.shuffle.smallest_margin_m, parameters.margins.room_fraction * room_m));
   const PivotMotion motion(world, k, request.goal, request.tolerance_m, shuffle_margin_m);
   ShuffleParameters lattice = parameters.shuffle;
-  double time_s = lattice.budget_factor * request.time_s;
+  const auto time_left_s = [&] {
+    return parameters.shuffle.refinement_time_fraction * request.time_s -
+           std::chrono::duration<double>(std::chrono::steady_clock::now() - began).count();
+  };
+  double time_s = std::min(lattice.budget_factor * request.time_s, time_left_s());
   for (int refinement = 0;; ++refinement) {
     bool exhausted = false;
     bool lattice_timed_out = false;
@@ -135,8 +139,7 @@ std::optional<std::vector<Pose2>> last_shuffle(const CollisionWorld& world, cons
     lattice.cell_m *= 0.5;
     report.finer_shuffle_turn_deg = 360.0 / lattice.heading_bins;
     report.finer_shuffle_step_m = lattice.step_m;
-    time_s = parameters.shuffle.refinement_time_fraction * request.time_s -
-             std::chrono::duration<double>(std::chrono::steady_clock::now() - began).count();
+    time_s = time_left_s();
     if (time_s <= 0.0) {
       report.finer_shuffle_timed_out = true;
       return std::nullopt;

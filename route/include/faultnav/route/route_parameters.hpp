@@ -73,9 +73,9 @@ struct ShuffleParameters {
   long expansions = 400000;
   double budget_factor = 4.0;  //!< its time limit, × the request's (which stops it too)
   //! Where it tries every pose on its lattice, it searches again on one twice as fine (half the
-  //! turn, step and cell), this many times, until the request has taken
-  //! refinement_time_fraction × its time (a no-route answer stays within the request's time,
-  //! with room for a route planned before it in the same run).
+  //! turn, step and cell), this many times. It stops, on any lattice, once the request has taken
+  //! refinement_time_fraction × its time: a no-route answer, with its report, stays within the
+  //! request's time.
   int refinements = 1;
   double refinement_time_fraction = 0.8;
 };
