@@ -96,42 +96,84 @@ void PrintTo(const SceneTolerance& scene, std::ostream* out) {
 
 class OmplAppScene : public ::testing::TestWithParam<SceneTolerance> {};
 
-TEST_P(OmplAppScene, SolidsAgreeWithFclOnTheWholeMesh) {
-  const SceneTolerance& scene = GetParam();
-  const auto path = corpus_dir() / "omplapp" / (std::string(scene.name) + "_planar_env.dae");
-  if (!std::filesystem::exists(path)) GTEST_SKIP() << "no world corpus at " << path.string();
-  const TriangleMesh mesh = load_mesh(path);
+struct Agreement {
+  int cases = 0;
+  int collisions = 0;   // poses both call in collision
+  int disagreeing = 0;  // validity differs
+  double worst_m = 0.0;
+};
+
+// The scene read through `band` against the whole-mesh reference at random poses. Each valid
+// pose's distance error must stay within 1e-6 m + `distance_relative` of the distance, where
+// `check_each` (else only the worst is returned). `spanning`: the scene lifted 1 m clear of the
+// ground, and the band from the ground to 1 m above the scene's top instead.
+Agreement agreement(const char* name, HeightBand band, double distance_relative, bool check_each, bool spanning) {
+  const auto path = corpus_dir() / "omplapp" / (std::string(name) + "_planar_env.dae");
+  TriangleMesh mesh = load_mesh(path);
+  if (spanning) {
+    double z_lo = mesh.vertices.front().z();
+    double z_hi = z_lo;
+    for (const auto& v : mesh.vertices) {
+      z_lo = std::min(z_lo, v.z());
+      z_hi = std::max(z_hi, v.z());
+    }
+    for (auto& v : mesh.vertices) v.z() += 1.0 - z_lo;
+    band = HeightBand{0.5, z_hi - z_lo + 2.0};
+  }
   const Footprint footprint{1.2, 0.7};
-  const HeightBand band{0.05, 0.6};
   const CollisionWorld world(Bounds2{-60, -60, 60, 60}, {Obstacle{"scene", mesh}}, footprint, band);
   const WholeMeshReference reference(mesh);
   test::Random rnd(test::seed() + 11);
-  const int cases = test::case_count(1000);
-  int collisions = 0;
-  int disagreeing = 0;
-  double worst_m = 0.0;
-  for (int k = 0; k < cases; ++k) {
+  Agreement a;
+  a.cases = test::case_count(1000);
+  for (int k = 0; k < a.cases; ++k) {
     const Pose2 pose{rnd.uniform(-55, 55), rnd.uniform(-55, 55), rnd.uniform(-3.14159, 3.14159)};
     const auto [in_collision, distance_m] = reference.query(pose, footprint, band);
     if (world.collides_with_obstacle(pose) != in_collision) {
-      ++disagreeing;
+      ++a.disagreeing;
       continue;
     }
-    collisions += in_collision ? 1 : 0;
+    a.collisions += in_collision ? 1 : 0;
     if (in_collision) continue;
     const double error_m = std::abs(world.nearest_obstacle(pose).distance_m - distance_m);
-    worst_m = std::max(worst_m, error_m);
-    if (scene.worst_distance_m <= 1e-6) {
-      EXPECT_LE(error_m, 1e-6 + scene.distance_relative * distance_m)
-          << scene.name << " at " << pose.x_m << ", " << pose.y_m << ", " << pose.theta_rad;
+    a.worst_m = std::max(a.worst_m, error_m);
+    if (check_each) {
+      EXPECT_LE(error_m, 1e-6 + distance_relative * distance_m)
+          << name << " at " << pose.x_m << ", " << pose.y_m << ", " << pose.theta_rad;
     }
   }
-  EXPECT_LE(disagreeing, scene.disagreeing_fraction * cases) << scene.name;
-  EXPECT_LE(worst_m, std::max(scene.worst_distance_m, 1e-6 + scene.distance_relative * 60.0)) << scene.name;
+  std::cout << name << ", band " << band.min_obstacle_height_m << "-" << band.max_obstacle_height_m
+            << " m: " << a.collisions << " of " << a.cases << " poses in collision, " << a.disagreeing
+            << " disagree with FCL, worst distance " << a.worst_m << " m\n";
+  return a;
+}
+
+bool scene_present(const char* name) {
+  return std::filesystem::exists(corpus_dir() / "omplapp" / (std::string(name) + "_planar_env.dae"));
+}
+
+TEST_P(OmplAppScene, SolidsAgreeWithFclOnTheWholeMesh) {
+  const SceneTolerance& scene = GetParam();
+  if (!scene_present(scene.name)) GTEST_SKIP() << "no world corpus at " << corpus_dir().string();
+  const Agreement a =
+      agreement(scene.name, HeightBand{0.05, 0.6}, scene.distance_relative, scene.worst_distance_m <= 1e-6, false);
+  EXPECT_LE(a.disagreeing, scene.disagreeing_fraction * a.cases) << scene.name;
+  EXPECT_LE(a.worst_m, std::max(scene.worst_distance_m, 1e-6 + scene.distance_relative * 60.0)) << scene.name;
   // The scenes are cluttered: a good share of random poses stand inside solid material.
-  EXPECT_GT(collisions, cases / 5) << scene.name;
-  std::cout << scene.name << ": " << disagreeing << " of " << cases << " poses disagree with FCL, worst distance "
-            << worst_m << " m\n";
+  EXPECT_GT(a.collisions, a.cases / 5) << scene.name;
+}
+
+// Where the band spans the whole mesh (the scene lifted clear of the ground), the reading is the
+// reference's own question, a footprint box spanning the mesh's height: validity equal at every
+// pose in every scene and the distance to 1e-6 m (20 000 poses: 0 differ, worst 1.4e-14 m). The
+// band's differences above are the band's: what it reads as ground and how much of a leaning
+// wall it meets.
+TEST_P(OmplAppScene, SolidsAgreeWithFclEverywhereWhenTheBandSpansTheMesh) {
+  const SceneTolerance& scene = GetParam();
+  if (!scene_present(scene.name)) GTEST_SKIP() << "no world corpus at " << corpus_dir().string();
+  const Agreement a = agreement(scene.name, HeightBand{}, 0.0, true, true);
+  EXPECT_EQ(a.disagreeing, 0) << scene.name;
+  EXPECT_GT(a.collisions, a.cases / 5) << scene.name;
 }
 
 INSTANTIATE_TEST_SUITE_P(Corpus, OmplAppScene,
