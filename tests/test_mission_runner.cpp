@@ -1,11 +1,10 @@
 // The mission runner and its parts: one clock and one fault monitor over every leg, a finished
 // mission drives no more, the progress monitor's stuck and time-out tests, the safety guard's
-// halvings and stoppable speed, and a route drive that closes on a wall as the guard allows.
+// halvings, and a route drive that closes on a wall as the guard allows.
 
 #include <gtest/gtest.h>
 
 #include <cmath>
-#include <numbers>
 
 #include "faultnav/core/error.hpp"
 #include "faultnav/planner/fault_monitor.hpp"
@@ -139,29 +138,6 @@ CollisionWorld walled_room(const RobotParameters& robot) {
                         Footprint{robot.footprint_length_m, robot.footprint_width_m});
 }
 
-TEST(SafetyGuard, TheStoppableSpeedCoastsToTheMarginAndNoFarther) {
-  const RobotParameters robot;
-  const MecanumModel model(robot);
-  const CollisionWorld world = walled_room(robot);
-  const SafetyGuard guard(model, world, SafetyParameters{});
-  const double margin_m = SafetyParameters{}.margin_m;
-  // Head-on at the wall along body x and along the S5 diagonal, the heading turned so that the
-  // drive points at +x.
-  for (const Eigen::Vector2d& direction :
-       {Eigen::Vector2d(1.0, 0.0), Eigen::Vector2d(1.0 / std::numbers::sqrt2, 1.0 / std::numbers::sqrt2)}) {
-    const double heading = -std::atan2(direction.y(), direction.x());
-    for (const double clearance_m : {0.03, 0.05, 0.2}) {
-      const Pose2 probe{10.0, 10.0, heading};
-      const Pose2 pose{probe.x_m + world.clearance(probe) - clearance_m, 10.0, heading};
-      ASSERT_NEAR(world.clearance(pose), clearance_m, 1e-9);
-      const double speed = guard.stoppable_speed_mps(direction, clearance_m - margin_m);
-      const auto coasting_at = [&](double v) { return RobotState{pose, {v * direction.x(), v * direction.y(), 0.0}}; };
-      EXPECT_TRUE(guard.coast_is_safe(coasting_at(0.99 * speed), margin_m)) << clearance_m;
-      EXPECT_FALSE(guard.coast_is_safe(coasting_at(1.05 * speed), margin_m)) << clearance_m;
-    }
-  }
-}
-
 TEST(MissionRunner, ARouteSegmentEndingNearAWallClosesOnItAsTheGuardAllows) {
   // Wheels 2 and 4 failed, known from the start: the robot drives along its body diagonal. A
   // route segment of 0.4 m straight at the wall, ending 3.5 cm from it, as the shuffle search's
@@ -200,8 +176,7 @@ TEST(MissionRunner, ARouteSegmentEndingNearAWallClosesOnItAsTheGuardAllows) {
 TEST(SafetyGuard, ACommandIsHalvedUntilSafeOrWithheld) {
   const RobotParameters robot;
   const MecanumModel model(robot);
-  const CollisionWorld world(Bounds2{0, 0, 20, 20}, {{"wall", BoxObstacle{12.25, 10.0, 0.5, 20.0, 0.0, 0.0, 1.0}}},
-                             Footprint{robot.footprint_length_m, robot.footprint_width_m});
+  const CollisionWorld world = walled_room(robot);
   const SafetyGuard guard(model, world, SafetyParameters{});
   const WheelVector forward =
       saturate_uniformly(allocation_matrix(model, FaultSet{}) * BodyVector(1e4, 0.0, 0.0), robot.max_wheel_torque_Nm);

@@ -1,5 +1,6 @@
-// The safety layer (safety_guard.hpp): its coast bound holds, and a command stream that
-// drives straight at a wall, gated by it, stops clear of the wall.
+// The safety layer (safety_guard.hpp): its coast bound holds, a command stream that drives
+// straight at a wall, gated by it, stops clear of the wall, and its stoppable speed coasts to
+// the margin and no farther.
 
 #include <gtest/gtest.h>
 
@@ -272,6 +273,29 @@ TEST(SafetyGuard, ARobotStoppedAtAWallMayBackAway) {
     // Driving on into the wall instead is withheld inside the margin.
     if (clearance_factor < 1.0) {
       EXPECT_TRUE(guard.guard(s, -back, failed, 0.02, clearance_m).withheld);
+    }
+  }
+}
+
+TEST(SafetyGuard, TheStoppableSpeedCoastsToTheMarginAndNoFarther) {
+  const RobotParameters robot;
+  const MecanumModel model(robot);
+  const CollisionWorld world = walled_world(robot);
+  const SafetyGuard guard(model, world, SafetyParameters{});
+  const double margin_m = SafetyParameters{}.margin_m;
+  // Head-on at the wall along body x and along the S5 diagonal, the heading turned so that the
+  // drive points at +x.
+  for (const Eigen::Vector2d& direction :
+       {Eigen::Vector2d(1.0, 0.0), Eigen::Vector2d(1.0 / std::numbers::sqrt2, 1.0 / std::numbers::sqrt2)}) {
+    const double heading = -std::atan2(direction.y(), direction.x());
+    for (const double clearance_m : {0.03, 0.05, 0.2}) {
+      const Pose2 probe{10.0, 10.0, heading};
+      const Pose2 pose{probe.x_m + world.clearance(probe) - clearance_m, 10.0, heading};
+      ASSERT_NEAR(world.clearance(pose), clearance_m, 1e-9);
+      const double speed = guard.stoppable_speed_mps(direction, clearance_m - margin_m);
+      const auto coasting_at = [&](double v) { return RobotState{pose, {v * direction.x(), v * direction.y(), 0.0}}; };
+      EXPECT_TRUE(guard.coast_is_safe(coasting_at(0.99 * speed), margin_m)) << clearance_m;
+      EXPECT_FALSE(guard.coast_is_safe(coasting_at(1.05 * speed), margin_m)) << clearance_m;
     }
   }
 }
