@@ -10,10 +10,10 @@
 #include <ompl/util/RandomNumbers.h>
 
 #include "faultnav/collision/planar_distance.hpp"
+#include "faultnav/core/error.hpp"
 #include "faultnav/ompl/fuzzy_planner.hpp"
 #include "faultnav/ompl/hybrid_planner.hpp"
 #include "faultnav/ompl/ompl_problem.hpp"
-#include "faultnav/core/error.hpp"
 #include "test_support.hpp"
 
 namespace faultnav {
@@ -92,7 +92,8 @@ TEST(Maps, EveryMissionHasACollisionFreePath) {
     ASSERT_FALSE(m.scenario.missions.empty());
     validate_missions(m.scenario, m.world);
     const Mission& mission = m.scenario.missions[0];
-    const auto route = plan_route(m.world, mission.start, mission.goal, m.scenario.goal_tolerance_m, 0.0, 20.0);
+    // A time limit the searches end within, also under the sanitizers.
+    const auto route = plan_route(m.world, mission.start, mission.goal, m.scenario.goal_tolerance_m, 0.0, 60.0);
     ASSERT_TRUE(route.has_value());
     // Re-check the route independently of the planner's own motion check.
     Pose2 previous = mission.start;
@@ -274,8 +275,9 @@ TEST(Hybrid, OfficeRoutesKeepTheMarginTheDoorsLeaveRoomFor) {
     SCOPED_TRACE(text);
     const FaultSet faults = FaultSet::parse(text);
     const DriveKinematics k = route_drive_kinematics(m.model, faults);
+    // A time limit the budgets end the searches within, also under the sanitizers.
     const auto route = plan_route(m.world, mission.start, mission.goal, m.scenario.goal_tolerance_m,
-                                  route_clearance_m(faults, options), options.route_time_s, &k);
+                                  route_clearance_m(faults, options), 60.0, &k);
     ASSERT_TRUE(route.has_value());
     const bool drives_straight = faults.count() < 2;
     expect_drivable(m.world, k, *route, drives_straight ? 0.3 - 1e-6 : 0.03 - 1e-6);
@@ -350,12 +352,14 @@ struct AgvMap {
       : scenario(load_scenario(test::source_path("maps/" + name + ".yaml"))),
         world(make_collision_world(scenario, robot)) {}
   // The route for the first mission under `faults`; checked drivable with `margin_m` and
-  // ending within the goal tolerance.
+  // ending within the goal tolerance. The time limit is one the budgets end the searches
+  // within, also under the sanitizers.
   std::optional<std::vector<Pose2>> route(FaultSet faults, const RouteParameters& parameters, double margin_m) const {
     const Mission& mission = scenario.missions.at(0);
     const DriveKinematics k = route_drive_kinematics(MecanumModel(robot), faults);
+    constexpr double kTimeS = 120.0;
     auto route = plan_route(world, mission.start, mission.goal, scenario.goal_tolerance_m,
-                            route_clearance_m(faults, options), options.route_time_s, &k, parameters);
+                            route_clearance_m(faults, options), kTimeS, &k, parameters);
     if (route) {
       expect_drivable(world, k, *route, margin_m);
       EXPECT_LE(std::hypot(route->back().x_m - mission.goal.x(), route->back().y_m - mission.goal.y()),

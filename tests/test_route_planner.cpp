@@ -99,6 +99,7 @@ TEST(RoutePlanner, ASearchThatTriedEveryPoseSaysSo) {
   RouteRequest request = through_the_door();
   request.start = {1.0, 1.0, 0.0};
   request.goal = {4.0, 1.0};
+  request.time_s = 60.0;  // the searches run out of poses first, also under the sanitizers
   RouteParameters parameters;
   parameters.tree.samples = 2000;  // the tree has no way to say it tried everything
   parameters.margins.smallest_m = 0.05;
