@@ -1,10 +1,8 @@
 // The margin schedule (plan_drivable_route): through a door the robot fits, a route keeping the
 // margin; through one it does not, none, with a report of where and by how much; to a goal
-// walled off, none, saying so; a request stops at its time limit.
+// walled off, none, saying so.
 
 #include <gtest/gtest.h>
-
-#include <chrono>
 
 #include "faultnav/route/route_planner.hpp"
 #include "route_test_support.hpp"
@@ -65,27 +63,6 @@ TEST(RoutePlanner, NoRouteThroughATooNarrowDoorAndTheReportSaysWhere) {
   EXPECT_DOUBLE_EQ(report.needed_clearance_m, RouteParameters{}.margins.smallest_m);
   EXPECT_NE(report.explanation().find("narrowest passage on the way is at (4."), std::string::npos)
       << report.explanation();
-}
-
-// The searches' own limits are shares of the request's time (the pivot tree's 0.9 × 4 at the
-// last margin, the shuffle's 4): with budgets that never end them, the request as a whole still
-// stops at its time limit, and says so.
-TEST(RoutePlanner, ARequestStopsAtItsTimeLimitWhateverItsSearchesBudgets) {
-  const CollisionWorld world = door_world(0.74).world();  // no route: 2 cm a side
-  RouteRequest request = through_the_door();
-  request.time_s = 0.5;
-  RouteParameters endless;
-  endless.tree.samples = 1'000'000'000;
-  endless.shuffle.expansions = 1'000'000'000;
-  RouteReport report;
-  const auto began = std::chrono::steady_clock::now();
-  EXPECT_FALSE(plan_drivable_route(world, test::drive_along_x(), request, endless, &report));
-  const double took_s = std::chrono::duration<double>(std::chrono::steady_clock::now() - began).count();
-  // Less than the tree's own limit at the last margin alone (1.8 s); the rest is polling and
-  // the report, which no search limit covers.
-  EXPECT_LT(took_s, request.time_s + 1.0);
-  EXPECT_TRUE(report.timed_out);
-  EXPECT_NE(report.explanation().find("time limit"), std::string::npos) << report.explanation();
 }
 
 // A 2 × 2 m room whose way out is a 0.78 m gap: 4 cm a side for the 0.7 m wide robot, less than

@@ -35,8 +35,7 @@ namespace ranges = parameter_ranges;
 
 const std::array<Parameter<HybridOptions>, 8> kTable{{
     {"route_time_s", "route_time", UnitKind::compute_time, ranges::positive, "1:1:30",
-     "wall-clock limit of a mission's route planning; each request gets what earlier ones left, at least half",
-     FAULTNAV_FIELD(route_time_s)},
+     "wall-clock limit per margin tried; the searches stop at their budgets first", FAULTNAV_FIELD(route_time_s)},
     {"max_replans",
      "max_replans",
      UnitKind::count,
@@ -145,12 +144,8 @@ std::optional<std::vector<Pose2>> plan_route(const CollisionWorld& world, const 
   // No margin beyond what the start and the roomiest goal heading have: they must be valid.
   const double room = std::min(world.clearance(start), world.best_clearance_at(goal));
   double margin = std::min(clearance_m, parameters.margins.room_fraction * room);
-  // The three margins share the time limit: each gets what the ones before left.
-  const auto began = std::chrono::steady_clock::now();
   for (int attempt = 0; attempt < 3; ++attempt) {
-    const double left_s = time_s - std::chrono::duration<double>(std::chrono::steady_clock::now() - began).count();
-    if (left_s <= 0.0) break;
-    if (auto route = plan_with_margin(world, start, goal, tolerance_m, margin, left_s, stop_requested)) return route;
+    if (auto route = plan_with_margin(world, start, goal, tolerance_m, margin, time_s, stop_requested)) return route;
     margin = attempt == 0 ? 0.5 * margin : 0.0;
   }
   return std::nullopt;
@@ -202,18 +197,20 @@ std::optional<std::vector<Pose2>> plan_leg(const MecanumModel& model, const Coll
   const FaultSet known = runner.known_faults();
   const Pose2 from = runner.state().pose;
   const double clearance_m = route_clearance_m(known, hybrid);
-  // The mission's requests share the route time (a fault reported at the start re-plans at
-  // once): each gets what the earlier ones left, and at least half of it.
-  const double time_s = std::max(0.5 * hybrid.route_time_s, hybrid.route_time_s - out.planning_time_s);
   RouteReport report;
   std::optional<std::vector<Pose2>> route;
   if (hybrid.track_route) {
-    const RouteRequest request{from,   mission.goal,         options.goal_tolerance_m, clearance_m,
-                               time_s, ompl::RNG::getSeed(), options.stop_requested};
+    const RouteRequest request{from,
+                               mission.goal,
+                               options.goal_tolerance_m,
+                               clearance_m,
+                               hybrid.route_time_s,
+                               ompl::RNG::getSeed(),
+                               options.stop_requested};
     route = plan_drivable_route(world, route_drive_kinematics(model, known), request, hybrid.route, &report);
   } else {
-    route = plan_route(world, from, mission.goal, options.goal_tolerance_m, clearance_m, time_s, nullptr, hybrid.route,
-                       options.stop_requested);
+    route = plan_route(world, from, mission.goal, options.goal_tolerance_m, clearance_m, hybrid.route_time_s, nullptr,
+                       hybrid.route, options.stop_requested);
   }
   out.planning_time_s += std::chrono::duration<double>(std::chrono::steady_clock::now() - planning_start).count();
   if (!route && options.stop_requested && options.stop_requested()) {

@@ -46,8 +46,7 @@ const std::array<Parameter<RouteParameters>, 26> kTable{{
      "the pivot tree's samples per margin",
      FAULTNAV_FIELD(tree.samples)},
     {"tree.budget_fraction", "route_tree_budget_fraction", UnitKind::fraction, unit_fraction, "0.5:0.1:1.0",
-     "the pivot tree's time limit per margin, x the request's (which stops it too)",
-     FAULTNAV_FIELD(tree.budget_fraction)},
+     "of each try's time limit, for the pivot tree", FAULTNAV_FIELD(tree.budget_fraction)},
     {"tree.hop_fraction", "route_tree_hop_fraction", UnitKind::factor, positive, "0.05:0.05:0.3",
      "tree hops: this x the map's diagonal, within the hop bounds", FAULTNAV_FIELD(tree.hop_fraction)},
     {"tree.min_hop_m", "route_tree_min_hop", UnitKind::length, positive, "0.5:0.5:3", "the shortest tree hop",
@@ -85,7 +84,7 @@ const std::array<Parameter<RouteParameters>, 26> kTable{{
      "the shuffle search's node expansions",
      FAULTNAV_FIELD(shuffle.expansions)},
     {"shuffle.budget_factor", "route_lattice_budget_factor", UnitKind::factor, positive, "1:1:8",
-     "the shuffle search's time limit, x the request's (which stops it too)", FAULTNAV_FIELD(shuffle.budget_factor)},
+     "the shuffle search's time limit, x the time per margin", FAULTNAV_FIELD(shuffle.budget_factor)},
     {"shuffle.refinements",
      "route_lattice_refinements",
      UnitKind::count,
@@ -94,7 +93,7 @@ const std::array<Parameter<RouteParameters>, 26> kTable{{
      "where the shuffle search tries every pose, it searches again this many times, each lattice twice as fine",
      FAULTNAV_FIELD(shuffle.refinements)},
     {"shuffle.refinement_time_fraction", "route_lattice_refinement_time", UnitKind::fraction, unit_fraction,
-     "0.2:0.2:1.0", "the shuffle searches, the finer lattices too, stop once the request has taken this x its time",
+     "0.2:0.2:1.0", "the finer lattices search until the request has taken this x its time",
      FAULTNAV_FIELD(shuffle.refinement_time_fraction)},
 }};
 

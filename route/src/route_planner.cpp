@@ -99,11 +99,11 @@ void find_guide(const CollisionWorld& world, const DriveKinematics& k, const Rou
 }
 
 // The shuffle search at the last margin: at least its own smallest margin, where the start and
-// goal leave room for that, until the request has taken shuffle.refinement_time_fraction of its
-// time since `began` (the rest is the report's and the run's). Where it tried every pose on its
-// lattice, it searches again on one twice as fine (half the turn, the step and the cell;
-// shuffle.refinements times): a passage a coarse lattice cannot thread may take a finer one.
-// `report` gets the finest lattice that ran out of poses and how the next one stopped.
+// goal leave room for that. Where it tried every pose on its lattice, it searches again on one
+// twice as fine (half the turn, the step and the cell; shuffle.refinements times) until the
+// request has taken shuffle.refinement_time_fraction of its time since `began`: a passage a
+// coarse lattice cannot thread may take a finer one. `report` gets the finest lattice that ran
+// out of poses and how the next one stopped.
 std::optional<std::vector<Pose2>> last_shuffle(const CollisionWorld& world, const DriveKinematics& k,
                                                const RouteRequest& request, const RouteParameters& parameters,
                                                double margin_m, double room_m,
@@ -113,11 +113,7 @@ std::optional<std::vector<Pose2>> last_shuffle(const CollisionWorld& world, cons
       std::max(margin_m, std::min(parameters.shuffle.smallest_margin_m, parameters.margins.room_fraction * room_m));
   const PivotMotion motion(world, k, request.goal, request.tolerance_m, shuffle_margin_m);
   ShuffleParameters lattice = parameters.shuffle;
-  const auto time_left_s = [&] {
-    return parameters.shuffle.refinement_time_fraction * request.time_s -
-           std::chrono::duration<double>(std::chrono::steady_clock::now() - began).count();
-  };
-  double time_s = std::min(lattice.budget_factor * request.time_s, time_left_s());
+  double time_s = lattice.budget_factor * request.time_s;
   for (int refinement = 0;; ++refinement) {
     bool exhausted = false;
     bool lattice_timed_out = false;
@@ -139,7 +135,8 @@ std::optional<std::vector<Pose2>> last_shuffle(const CollisionWorld& world, cons
     lattice.cell_m *= 0.5;
     report.finer_shuffle_turn_deg = 360.0 / lattice.heading_bins;
     report.finer_shuffle_step_m = lattice.step_m;
-    time_s = time_left_s();
+    time_s = parameters.shuffle.refinement_time_fraction * request.time_s -
+             std::chrono::duration<double>(std::chrono::steady_clock::now() - began).count();
     if (time_s <= 0.0) {
       report.finer_shuffle_timed_out = true;
       return std::nullopt;
@@ -235,30 +232,14 @@ std::string RouteReport::explanation() const {
       needed_clearance_m, searched);
 }
 
-namespace {
-
-// `request` whose stop_requested also says stop once its time limit from `began` is over: each
-// search's own limit is a share of the request's time, and together they stop at it too.
-RouteRequest stopping_at_time_limit(const RouteRequest& request, std::chrono::steady_clock::time_point began) {
-  RouteRequest bounded = request;
-  const auto deadline = began + std::chrono::duration_cast<std::chrono::steady_clock::duration>(
-                                    std::chrono::duration<double>(request.time_s));
-  bounded.stop_requested = [deadline, stop = request.stop_requested] {
-    return std::chrono::steady_clock::now() >= deadline || (stop && stop());
-  };
-  return bounded;
-}
-
-}  // namespace
-
 std::optional<std::vector<Pose2>> plan_drivable_route(const CollisionWorld& world, const DriveKinematics& kinematics,
                                                       const RouteRequest& request, const RouteParameters& parameters,
                                                       RouteReport* report) {
   validate(parameters, "route parameters");
   const auto began = std::chrono::steady_clock::now();
-  const RouteRequest bounded = stopping_at_time_limit(request, began);
   const MarginParameters& margins = parameters.margins;
-  // A tracked route is followed to a few centimetres: the margin halves to a few, never to contact.
+  // A tracked route is followed to a few centimetres, so the margin halves down to a few
+  // centimetres but never to contact.
   const double smallest_margin_m =
       kinematics.pivot_m.norm() > 1e-3 ? margins.smallest_offset_pivot_m : margins.smallest_m;
   if (auto after = plan_after_back_off(world, kinematics, request, parameters, smallest_margin_m, report))
@@ -291,7 +272,7 @@ std::optional<std::vector<Pose2>> plan_drivable_route(const CollisionWorld& worl
         continue;
       }
       // At the last margin the bottleneck is an estimate on a grid: the tree tries anyway.
-      if (auto route = plan_with_tree(motion, bounded, passages.seeds, budget_factor, parameters, timed_out)) {
+      if (auto route = plan_with_tree(motion, request, passages.seeds, budget_factor, parameters, timed_out)) {
         return route;
       }
     }
@@ -299,7 +280,7 @@ std::optional<std::vector<Pose2>> plan_drivable_route(const CollisionWorld& worl
       RouteReport shuffle_report;
       // Without a guide route not even the centre gets through.
       auto route =
-          guide ? last_shuffle(world, kinematics, bounded, parameters, margin, room, began, timed_out, shuffle_report)
+          guide ? last_shuffle(world, kinematics, request, parameters, margin, room, began, timed_out, shuffle_report)
                 : std::nullopt;
       if (!route && report != nullptr) {
         *report = shuffle_report;

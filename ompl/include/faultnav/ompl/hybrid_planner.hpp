@@ -24,10 +24,9 @@
 namespace faultnav {
 
 struct HybridOptions {
-  //! Time limit of a mission's route planning, all its margins and searches (see plan_route):
-  //! each request gets what the mission's earlier ones left, and at least half. A guard for slow
-  //! machines: the searches stop at their budgets in RouteParameters first, and only then is a
-  //! route independent of the machine's speed.
+  //! Time limit per margin tried (see plan_route). A guard for slow machines: the searches stop
+  //! at their budgets in RouteParameters first (on the reference VM within about 3 s), and
+  //! only then is a route independent of the machine's speed.
   double route_time_s = 10.0;
   int max_replans = 6;                        //!< re-plans after the first route
   double full_mobility_clearance_m = 0.3;     //!< route margin for S1/S2

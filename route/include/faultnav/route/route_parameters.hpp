@@ -43,7 +43,7 @@ struct TreeParameters {
   //! takes 1–20 µs; the largest tree that found a route on the shipped maps needed 110 000
   //! samples above the smallest margin, 335 000 at it.
   long samples = 150000;
-  double budget_fraction = 0.9;  //!< its time limit per margin, × the request's (which stops it too)
+  double budget_fraction = 0.9;  //!< of each try's time limit
   //! Hops: this fraction of the map's diagonal, within [min_hop_m, max_hop_m].
   double hop_fraction = 0.1;
   double min_hop_m = 1.0;
@@ -71,11 +71,11 @@ struct ShuffleParameters {
   //! Its budget in node expansions (deterministic, as TreeParameters::samples); about 50 000 a
   //! second.
   long expansions = 400000;
-  double budget_factor = 4.0;  //!< its time limit, × the request's (which stops it too)
+  double budget_factor = 4.0;  //!< its time limit, × the time per margin
   //! Where it tries every pose on its lattice, it searches again on one twice as fine (half the
-  //! turn, step and cell), this many times. It stops, on any lattice, once the request has taken
-  //! refinement_time_fraction × its time: a no-route answer, with its report, stays within the
-  //! request's time.
+  //! turn, step and cell), this many times, until the request has taken
+  //! refinement_time_fraction × its time (a no-route answer stays within the request's time,
+  //! with room for a route planned before it in the same run).
   int refinements = 1;
   double refinement_time_fraction = 0.8;
 };

@@ -59,9 +59,8 @@ struct RouteRequest {
   Eigen::Vector2d goal = Eigen::Vector2d::Zero();
   double tolerance_m = 0.5;  //!< the centre ends within this of the goal
   double clearance_m = 0.3;  //!< the margin to keep from obstacles and the boundary, if it fits
-  //! Time limit of the whole request, every margin and search in it (each search's own limit is
-  //! a share of it): a guard for slow machines. The searches stop at their budgets in
-  //! RouteParameters first, and only then is a route independent of the machine's speed.
+  //! Time limit per margin tried: a guard for slow machines. The searches stop at their budgets
+  //! in RouteParameters first, and only then is a route independent of the machine's speed.
   double time_s = 10.0;
   std::uint64_t seed = 0;  //!< with the request, seeds the pivot tree's samples
   //! Polled by the searches (every few samples): true gives up at once, with no route (an
