@@ -24,6 +24,14 @@ CollisionWorld walled_world(const RobotParameters& robot) {
                         Footprint{robot.footprint_length_m, robot.footprint_width_m});
 }
 
+// The default robot before the wall, and a guard with the default parameters.
+struct WalledGuard {
+  RobotParameters robot;
+  MecanumModel model{robot};
+  CollisionWorld world = walled_world(robot);
+  SafetyGuard guard{model, world, SafetyParameters{}};
+};
+
 // The robot with 40 % less wheel friction: it coasts 1.67 times as far as `robot` predicts.
 MecanumModel slippery_plant(RobotParameters robot) {
   robot.wheel_friction_Nms *= 0.6;
@@ -40,10 +48,10 @@ MecanumModel heavy_plant(RobotParameters robot) {
 
 // The farthest any footprint corner travels while coasting never exceeds coast_reach_m.
 TEST(SafetyGuard, CoastReachBoundsTheCoast) {
-  const RobotParameters robot;
-  const MecanumModel model(robot);
-  const CollisionWorld world = walled_world(robot);
-  const SafetyGuard guard(model, world, SafetyParameters{});
+  const WalledGuard walled;
+  const MecanumModel& model = walled.model;
+  const CollisionWorld& world = walled.world;
+  const SafetyGuard& guard = walled.guard;
   test::Random random;
   for (int i = 0; i < test::case_count(50); ++i) {
     RobotState s{{5.0, 5.0, random.uniform(-3.0, 3.0)},
@@ -65,10 +73,11 @@ TEST(SafetyGuard, CoastReachBoundsTheCoast) {
 // Full torque straight at the wall on every wheel, every period, gated by the guard: the robot
 // stops short of the wall and never touches it. Without the guard it hits it.
 TEST(SafetyGuard, FullTorqueAtAWallStopsShortOfIt) {
-  const RobotParameters robot;
-  const MecanumModel model(robot);
-  const CollisionWorld world = walled_world(robot);
-  const SafetyGuard guard(model, world, SafetyParameters{});
+  const WalledGuard walled;
+  const RobotParameters& robot = walled.robot;
+  const MecanumModel& model = walled.model;
+  const CollisionWorld& world = walled.world;
+  const SafetyGuard& guard = walled.guard;
   const WheelVector forward = saturate_uniformly(allocation_matrix(model, FaultSet{}) * BodyVector(1e4, 0.0, 0.0),
                                                  robot.max_wheel_torque_Nm);  // all out along +x
   for (const bool gated : {true, false}) {
@@ -199,10 +208,11 @@ TEST(SafetyGuard, ACoastPastPillarsKeepsTheFloor) {
 // stretch lengthens them along their line, so they pass, and every plant's coast keeps the
 // floor. An allowance for the stretch taken in any direction (0.7 × the path) refuses them all.
 TEST(SafetyGuard, ACoastAlongAWallIsPassed) {
-  const RobotParameters robot;
-  const MecanumModel model(robot);
-  const CollisionWorld world = walled_world(robot);
-  const SafetyGuard guard(model, world, SafetyParameters{});
+  const WalledGuard walled;
+  const RobotParameters& robot = walled.robot;
+  const MecanumModel& model = walled.model;
+  const CollisionWorld& world = walled.world;
+  const SafetyGuard& guard = walled.guard;
   const double floor_m = SafetyParameters{}.margin_m;
   test::Random random(8);
   const double half_width_m = 0.5 * robot.footprint_width_m;
@@ -278,10 +288,9 @@ TEST(SafetyGuard, ARobotStoppedAtAWallMayBackAway) {
 }
 
 TEST(SafetyGuard, TheStoppableSpeedCoastsToTheMarginAndNoFarther) {
-  const RobotParameters robot;
-  const MecanumModel model(robot);
-  const CollisionWorld world = walled_world(robot);
-  const SafetyGuard guard(model, world, SafetyParameters{});
+  const WalledGuard walled;
+  const CollisionWorld& world = walled.world;
+  const SafetyGuard& guard = walled.guard;
   const double margin_m = SafetyParameters{}.margin_m;
   // Head-on at the wall along body x and along the S5 diagonal, the heading turned so that the
   // drive points at +x.
